@@ -1,0 +1,64 @@
+# The README's two commands: `make paper` and `make test`.
+# Everything runs inside .venv, created from environment.txt on first use.
+SHELL := /bin/bash
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+VENV_STAMP := $(VENV)/.installed
+export MPLBACKEND := Agg
+export PYTHONHASHSEED := 0
+
+.PHONY: all paper figures tex test validate bench clean purge-simulation-data help venv
+
+help:
+	@echo "make paper     - set up, run the notebooks under analysis/, build paper/main.pdf and paper/reproduction.pdf"
+	@echo "make test      - run the fast test suite (pytest, excludes tests marked slow)"
+	@echo "make validate  - run the long validation tests (pytest -m slow)"
+	@echo "make bench     - print the benchmarks (benchmarks/*.py)"
+	@echo "make clean     - remove build output (never touches data/)"
+	@echo "make purge-simulation-data - delete cached simulation data, after asking"
+
+all: test paper
+
+venv: $(VENV_STAMP)
+
+$(VENV_STAMP): environment.txt pyproject.toml
+	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -r environment.txt
+	$(PY) -m pip install --quiet --no-deps --no-build-isolation -e .
+	@touch $@
+
+tex:
+	@bash tools/ensure_tex.sh
+
+figures: $(VENV_STAMP)
+	$(PY) tools/run_notebooks.py
+
+paper: $(VENV_STAMP) tex figures
+	cd paper && latexmk -pdf -bibtex -interaction=nonstopmode -halt-on-error -quiet main.tex reproduction.tex
+	$(PY) tools/check_latex_log.py paper/main.log paper/reproduction.log
+	@echo "paper: paper/main.pdf paper/reproduction.pdf"
+
+# pytest exits 5 when it collected no test: that is a broken suite, not a pass.
+test: $(VENV_STAMP)
+	@$(PY) -m pytest -q; rc=$$?; \
+	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests" >&2; exit 1; fi; exit $$rc
+
+validate: $(VENV_STAMP)
+	$(PY) -m pytest -q -m slow -o addopts=""
+
+bench: $(VENV_STAMP)
+	@for b in benchmarks/*.py; do echo "== $$b"; $(PY) $$b || exit 1; done
+
+clean:
+	rm -rf build
+	cd paper && latexmk -C -quiet main.tex reproduction.tex 2>/dev/null || true
+	rm -f paper/figures/*.pdf paper/generated/*.tex paper/*Notes.bib
+	find . -name __pycache__ -type d -prune -not -path './$(VENV)/*' -exec rm -rf {} +
+
+# Deletes cached simulation data (committed results under data/ and the quick cache).
+purge-simulation-data:
+	@echo "This deletes cached simulation data under data/ (hours of computation)."
+	@read -r -p "Type 'yes' to delete: " ans; [ "$$ans" = yes ] || { echo "aborted"; exit 1; }
+	rm -rf data/quick data/campaign data/calibration

@@ -1,0 +1,3 @@
+from microrheology.cli import main
+
+raise SystemExit(main())

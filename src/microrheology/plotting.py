@@ -1,0 +1,70 @@
+"""Figure style shared by the notebooks: revtex column width, vector PDF, Type-42 fonts."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+COLUMN_WIDTH_IN = 3.4  # revtex4-1 two-column \columnwidth, inches
+REPO_ROOT = Path(__file__).resolve().parents[2]
+FIGURE_DIR = REPO_ROOT / "paper" / "figures"
+GENERATED_DIR = REPO_ROOT / "paper" / "generated"
+DATA_DIR = REPO_ROOT / "data"
+
+STYLE = {
+    "pdf.fonttype": 42,
+    "ps.fonttype": 42,
+    "font.size": 8,
+    "axes.labelsize": 8,
+    "legend.fontsize": 6.5,
+    "xtick.labelsize": 7,
+    "ytick.labelsize": 7,
+    "lines.linewidth": 1.0,
+    "lines.markersize": 3,
+    "axes.linewidth": 0.6,
+    "savefig.bbox": "tight",
+    "savefig.pad_inches": 0.02,
+    "mathtext.fontset": "cm",
+}
+
+
+def use_style() -> None:
+    matplotlib.rcParams.update(STYLE)
+
+
+def figure(height_in: float = 2.6, width_in: float = COLUMN_WIDTH_IN, **kwargs):
+    """A new figure of revtex column width (inches) with the project style applied."""
+    import matplotlib.pyplot as plt
+
+    use_style()
+    return plt.figure(figsize=(width_in, height_in), **kwargs)
+
+
+def save_figure(fig, name: str) -> Path:
+    """Save ``fig`` as vector PDF ``paper/figures/<name>.pdf`` atomically and return the path."""
+    import io
+
+    from microrheology.provenance import atomic_write_bytes
+
+    buf = io.BytesIO()
+    # fixed metadata so the PDF bytes do not change between identical runs
+    fig.savefig(buf, format="pdf", metadata={"CreationDate": None, "Creator": "microrheology"})
+    return atomic_write_bytes(FIGURE_DIR / f"{name}.pdf", buf.getvalue())
+
+
+def write_generated(name: str, text: str) -> Path:
+    """Write a generated LaTeX snippet ``paper/generated/<name>`` (numbers the report quotes)."""
+    from microrheology.provenance import atomic_write_text
+
+    return atomic_write_text(GENERATED_DIR / name, text)
+
+
+def placeholder_figure(name: str, label: str, issue: str) -> Path:
+    """A clearly labelled placeholder, for a figure whose computation has not landed yet."""
+    fig = figure(2.0)
+    ax = fig.add_subplot(111)
+    ax.set_axis_off()
+    ax.text(0.5, 0.5, f"PLACEHOLDER\n{label}\nnot yet generated ({issue})",
+            ha="center", va="center", fontsize=9, color="0.3",
+            bbox=dict(boxstyle="round", fc="0.95", ec="0.5", ls="--"))
+    return save_figure(fig, name)

@@ -1,0 +1,140 @@
+"""Provenance records and atomic output, shared by every long computation.
+
+* ``atomic_write_bytes / atomic_write_text / atomic_write_json / atomic_save_npz``:
+  write to a temporary file in the target folder, fsync, then ``os.replace``: a reader
+  never sees a partial file, a killed run leaves at most a stray ``*.tmp``.
+* ``provenance(parameters, **extra)``: a JSON-ready dict with the parameters, package
+  version, git commit (and whether the tree was dirty), host, Python/numpy/numba versions,
+  and a UTC timestamp. Callers add seed, runtime, event counts.
+* ``progress(iterable=None, **kw)``: tqdm that is silent when stderr is not a TTY
+  (CI logs, notebooks) unless ``MICRORHEOLOGY_PROGRESS=1``.
+"""
+from __future__ import annotations
+
+import datetime as _dt
+import io
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from microrheology import __version__
+
+_REPO_ROOT = Path(__file__).resolve().parents[2]
+
+
+def _tmp_path(path: Path) -> tuple[int, str]:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+
+
+def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
+    path = Path(path)
+    fd, tmp = _tmp_path(path)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def atomic_write_text(path: str | os.PathLike, text: str) -> Path:
+    return atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def _json_default(obj: Any):
+    if isinstance(obj, np.integer):
+        return int(obj)
+    if isinstance(obj, np.floating):
+        return float(obj)
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, Path):
+        return str(obj)
+    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
+
+
+def to_json(obj: Any) -> str:
+    """JSON text with numpy scalars/arrays converted; NaN is written as null."""
+    return json.dumps(_nan_to_none(obj), indent=2, sort_keys=True, default=_json_default)
+
+
+def _nan_to_none(obj: Any):
+    if isinstance(obj, float) and not np.isfinite(obj):
+        return None
+    if isinstance(obj, dict):
+        return {k: _nan_to_none(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_nan_to_none(v) for v in obj]
+    return obj
+
+
+def atomic_write_json(path: str | os.PathLike, obj: Any) -> Path:
+    return atomic_write_text(path, to_json(obj) + "\n")
+
+
+def atomic_save_npz(path: str | os.PathLike, **arrays: np.ndarray) -> Path:
+    buf = io.BytesIO()
+    np.savez_compressed(buf, **arrays)
+    return atomic_write_bytes(path, buf.getvalue())
+
+
+def git_commit() -> dict[str, Any]:
+    """The commit of the source tree and whether it had uncommitted changes (None outside git)."""
+    try:
+        commit = subprocess.run(
+            ["git", "rev-parse", "HEAD"], cwd=_REPO_ROOT, capture_output=True, text=True, timeout=10
+        )
+        if commit.returncode != 0:
+            return {"commit": None, "dirty": None}
+        status = subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=no", "--", "src"],
+            cwd=_REPO_ROOT, capture_output=True, text=True, timeout=10,
+        )
+        return {"commit": commit.stdout.strip(), "dirty": bool(status.stdout.strip())}
+    except (OSError, subprocess.SubprocessError):
+        return {"commit": None, "dirty": None}
+
+
+def provenance(parameters: dict[str, Any], **extra: Any) -> dict[str, Any]:
+    import numba
+
+    record = {
+        "parameters": dict(parameters),
+        "package": "microrheology",
+        "package_version": __version__,
+        "git": git_commit(),
+        "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        "host": platform.node(),
+        "python": sys.version.split()[0],
+        "numpy": np.__version__,
+        "numba": numba.__version__,
+    }
+    record.update(extra)
+    return record
+
+
+def progress(iterable=None, **kwargs):
+    """A tqdm progress bar, off when stderr is not a terminal (override: MICRORHEOLOGY_PROGRESS=1/0)."""
+    from tqdm.auto import tqdm
+
+    env = os.environ.get("MICRORHEOLOGY_PROGRESS")
+    if env is not None:
+        disable = env in ("0", "false", "no", "")
+    else:
+        disable = not sys.stderr.isatty()
+    kwargs.setdefault("disable", disable)
+    kwargs.setdefault("dynamic_ncols", True)
+    return tqdm(iterable, **kwargs)
