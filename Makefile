@@ -1,6 +1,9 @@
 # The README's two commands: `make paper` and `make test`.
 # Everything runs inside .venv, created from environment.txt on first use.
 SHELL := /bin/bash
+.SHELLFLAGS := -o pipefail -c
+# pip warns about each optional local index folder that is absent; that noise is filtered
+PIPQ := 2>&1 | { grep -v 'is ignored: it is neither a file nor a directory' || true; }
 PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
@@ -24,9 +27,8 @@ venv: $(VENV_STAMP)
 
 $(VENV_STAMP): environment.txt pyproject.toml
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -r environment.txt
-	$(PY) -m pip install --quiet --no-deps --no-build-isolation -e .
+	$(PY) -m pip install --quiet -r environment.txt $(PIPQ)
+	$(PY) -m pip install --quiet --no-deps --no-build-isolation -e . $(PIPQ)
 	@touch $@
 
 tex:
