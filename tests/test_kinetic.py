@@ -154,3 +154,10 @@ def test_bad_input_boltzmann():
         kinetic.free_path(-0.1)
     with pytest.raises(ValueError, match="dimension"):
         kinetic.free_path(0.1, dimension=4)
+
+
+def test_solver_converges_far_outside_the_accuracy_range():
+    # round-off limit cycles of Newton once broke the convergence test (y ~ 1e8 .. 1e10)
+    y = np.logspace(-12, 14, 3001)
+    ratio = kinetic.friction(y)
+    assert np.all(np.isfinite(ratio)) and np.all(np.diff(ratio) > 0)

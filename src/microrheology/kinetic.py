@@ -138,18 +138,19 @@ def _solve_x(y: np.ndarray) -> np.ndarray:
     # asymptotic starts: ballistic x ~ sqrt(2c) (c small), overdamped x ~ c + 1 (c large)
     x = np.where(c < 1.0, np.sqrt(2.0 * c), c + 1.0)
     logc = np.log(c)
-    for _ in range(100):
+    for _ in range(60):
         gx = _g(x)
         step = (np.log(gx) - logc) * gx / _dg(x)
         x_new = x - step
         # keep positive: halve towards zero if Newton overshoots
         x_new = np.where(x_new <= 0, 0.5 * x, x_new)
-        done = np.abs(x_new - x) <= 1e-15 * x
+        done = np.abs(x_new - x) <= 1e-14 * x  # round-off level (limit cycles of ~2e-15 occur)
         x = x_new
         if np.all(done):
             break
-    else:  # pragma: no cover - the iteration converges quadratically from these starts
-        raise ArithmeticError("collision-time equation did not converge")
+    residual = np.abs(np.log(_g(x)) - logc)
+    if not np.all(residual < 1e-12):  # pragma: no cover - quadratic convergence from these starts
+        raise ArithmeticError(f"collision-time equation did not converge (residual {residual.max():.1e})")
     return x
 
 
