@@ -1,0 +1,182 @@
+"""Sweeps of state points over a ``concurrent.futures.Executor``, cached by content key.
+
+A *task* is one state point: a runner name, its keyword parameters and a seed. Its content key is
+the SHA-256 of (runner, parameters, seed, runner version), so a changed parameter, seed or
+simulator version is a new cache entry, and an unchanged one is skipped. Each task writes
+``<cache>/<key>.json`` (summary + provenance, always last and atomically) and optional array files
+named in it, with their SHA-256. A cache entry is *valid* only if the JSON parses, names the same
+key, says ``"complete": true`` and every listed file exists with the recorded hash; anything else
+(a killed run, a truncated file, a hand-edited one) is redone.
+
+Runners are looked up by name in ``RUNNERS`` ("module:function" strings, imported on the worker),
+so tasks pickle as plain data and the same sweep runs on a local process pool or a Dask cluster
+(``executor_for(scheduler_address)``, the ``Client.get_executor()`` interface).
+
+A runner is ``f(parameters: dict, seed: int, out_stem: pathlib.Path) -> dict``: it writes whatever
+array files it wants as ``out_stem.<suffix>`` (atomically) and returns a JSON-ready summary with a
+``"files"`` list of the file names it wrote.
+"""
+from __future__ import annotations
+
+import concurrent.futures as cf
+import hashlib
+import importlib
+import json
+import os
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Iterable, Sequence
+
+from microrheology.provenance import atomic_write_json, progress, provenance
+
+#: runner name -> "module:function"; the version string is part of every content key
+RUNNERS: dict[str, str] = {
+    "simulate": "microrheology.simulation:run_campaign_point",
+}
+
+
+def runner_version(name: str) -> str:
+    """Version of a runner's code: the module's ``RUNNER_VERSION`` (or the package version)."""
+    module_name, _ = _spec(name)
+    module = importlib.import_module(module_name)
+    from microrheology import __version__
+
+    return str(getattr(module, "RUNNER_VERSION", __version__))
+
+
+def _spec(name: str) -> tuple[str, str]:
+    if name not in RUNNERS:
+        raise ValueError(f"runner must be one of {sorted(RUNNERS)}, got {name!r}")
+    module_name, func_name = RUNNERS[name].split(":")
+    return module_name, func_name
+
+
+def _canonical(obj: Any) -> str:
+    return json.dumps(obj, sort_keys=True, separators=(",", ":"), allow_nan=False)
+
+
+@dataclass(frozen=True)
+class Task:
+    """One state point: ``runner`` name, keyword ``parameters`` (JSON-ready) and ``seed``."""
+
+    runner: str
+    parameters: dict = field(hash=False)
+    seed: int = 0
+
+    def key(self, version: str | None = None) -> str:
+        version = runner_version(self.runner) if version is None else version
+        payload = {"runner": self.runner, "parameters": self.parameters, "seed": int(self.seed),
+                   "version": version}
+        return hashlib.sha256(_canonical(payload).encode()).hexdigest()[:20]
+
+
+def _sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for chunk in iter(lambda: fh.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def load_valid(cache_dir: Path, key: str) -> dict | None:
+    """The cached record of ``key`` if it is complete and intact, else None."""
+    path = Path(cache_dir) / f"{key}.json"
+    try:
+        record = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+    if record.get("key") != key or record.get("complete") is not True:
+        return None
+    for name, digest in record.get("file_sha256", {}).items():
+        f = Path(cache_dir) / name
+        if not f.is_file() or _sha256(f) != digest:
+            return None
+    return record
+
+
+def run_task(task: Task, cache_dir: str | os.PathLike) -> dict:
+    """Run one task unless a valid cache entry exists; return its record (with ``"cached"``)."""
+    cache_dir = Path(cache_dir)
+    version = runner_version(task.runner)
+    key = task.key(version)
+    cached = load_valid(cache_dir, key)
+    if cached is not None:
+        return dict(cached, cached=True)
+    module_name, func_name = _spec(task.runner)
+    func = getattr(importlib.import_module(module_name), func_name)
+    cache_dir.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    summary = func(dict(task.parameters), int(task.seed), cache_dir / key)
+    wall = time.perf_counter() - t0
+    files = list(summary.pop("files", []))
+    record = provenance(task.parameters, runner=task.runner, runner_version=version, seed=task.seed,
+                        key=key, wall_seconds=wall, summary=summary,
+                        file_sha256={n: _sha256(cache_dir / n) for n in files}, complete=True)
+    atomic_write_json(cache_dir / f"{key}.json", record)
+    return dict(record, cached=False)
+
+
+def executor_for(scheduler: str | None = None, max_workers: int | None = None) -> cf.Executor:
+    """A local process pool (all cores by default), or a Dask cluster's executor at ``scheduler``.
+
+    ``scheduler`` is a Dask scheduler address such as ``tcp://10.0.0.5:8786``; see README
+    ("Running a campaign on a cluster") for starting a scheduler and workers, also under SLURM.
+    """
+    if scheduler:
+        from distributed import Client
+
+        return Client(scheduler).get_executor()
+    return cf.ProcessPoolExecutor(max_workers=max_workers or os.cpu_count() or 1)
+
+
+def run_sweep(tasks: Sequence[Task], cache_dir: str | os.PathLike, executor: cf.Executor | None = None,
+              description: str = "sweep") -> list[dict]:
+    """Run every task (skipping valid cache entries) and return the records in task order.
+
+    With ``executor=None`` a local process pool over all cores is used and shut down afterwards.
+    A task that raises is reported with its parameters and re-raised after the others finish.
+    """
+    cache_dir = Path(cache_dir)
+    records: list[dict | None] = [None] * len(tasks)
+    pending = []
+    for i, task in enumerate(tasks):
+        cached = load_valid(cache_dir, task.key())
+        if cached is not None:
+            records[i] = dict(cached, cached=True)
+        else:
+            pending.append(i)
+    own = executor is None
+    pool = executor_for() if own else executor
+    errors: list[tuple[Task, BaseException]] = []
+    try:
+        futures = {pool.submit(run_task, tasks[i], cache_dir): i for i in pending}
+        bar = progress(total=len(tasks), initial=len(tasks) - len(pending), desc=description, unit="pt")
+        for fut in cf.as_completed(futures):
+            i = futures[fut]
+            try:
+                records[i] = fut.result()
+            except BaseException as exc:  # noqa: BLE001 - collect, report, re-raise below
+                errors.append((tasks[i], exc))
+            bar.update(1)
+        bar.close()
+    finally:
+        if own:
+            pool.shutdown()
+    if errors:
+        task, exc = errors[0]
+        raise RuntimeError(f"{len(errors)} state point(s) failed; first: {task.parameters} "
+                           f"seed {task.seed}: {type(exc).__name__}: {exc}") from exc
+    return records  # type: ignore[return-value]
+
+
+def tasks_from_grid(runner: str, base: dict, vary: dict[str, Iterable], seeds: Iterable[int]) -> list[Task]:
+    """The Cartesian product of ``vary`` over ``base`` parameters, one task per seed."""
+    import itertools
+
+    names = list(vary)
+    out = []
+    for values in itertools.product(*(list(vary[n]) for n in names)):
+        params = dict(base, **dict(zip(names, values)))
+        out.extend(Task(runner, params, int(s)) for s in seeds)
+    return out

@@ -1,0 +1,54 @@
+"""The notebook runner's change detection (content hashes, not mtimes)."""
+import importlib.util
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture()
+def runner(tmp_path, monkeypatch):
+    spec = importlib.util.spec_from_file_location("run_notebooks", ROOT / "tools" / "run_notebooks.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    (tmp_path / "src" / "microrheology").mkdir(parents=True)
+    (tmp_path / "src" / "microrheology" / "a.py").write_text("x = 1\n")
+    (tmp_path / "data").mkdir()
+    (tmp_path / "data" / "in.csv").write_text("1,2\n")
+    (tmp_path / "analysis").mkdir()
+    monkeypatch.setattr(mod, "ROOT", tmp_path)
+    return mod, tmp_path
+
+
+def test_header_lists_are_parsed():
+    from importlib import util
+
+    spec = util.spec_from_file_location("rn", ROOT / "tools" / "run_notebooks.py")
+    mod = util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    text = "# depends: data/a.csv data/*.json\n# outputs: paper/figures/x.pdf\nprint(1)\n"
+    assert mod.header_list(text, "depends") == ["data/a.csv", "data/*.json"]
+    assert mod.header_list(text, "outputs") == ["paper/figures/x.pdf"]
+
+
+def test_key_changes_with_notebook_source_and_inputs_only(runner):
+    mod, root = runner
+    nb = root / "analysis" / "fig.py"
+    nb.write_text("# depends: data/*.csv\nprint(1)\n")
+    k0 = mod.content_key(nb)
+    assert mod.content_key(nb) == k0  # deterministic
+    (root / "data" / "other.txt").write_text("not an input")
+    assert mod.content_key(nb) == k0  # files it does not depend on do not matter
+    (root / "data" / "in.csv").write_text("1,3\n")
+    k1 = mod.content_key(nb)
+    assert k1 != k0  # an input changed
+    (root / "src" / "microrheology" / "a.py").write_text("x = 2\n")
+    k2 = mod.content_key(nb)
+    assert k2 != k1  # the package source changed
+    nb.write_text("# depends: data/*.csv\nprint(2)\n")
+    assert mod.content_key(nb) != k2  # the notebook changed
+    # touching a file without changing it does not change the key (no mtimes)
+    k3 = mod.content_key(nb)
+    (root / "data" / "in.csv").write_text("1,3\n")
+    assert mod.content_key(nb) == k3
