@@ -72,6 +72,8 @@ def main() -> int:
     parser.add_argument("--force", action="store_true", help="re-execute even if up to date")
     args = parser.parse_args()
     os.environ.setdefault("MPLBACKEND", "Agg")
+    # the kernel "python3" must be this interpreter (the venv's), whatever kernelspecs the machine has
+    os.environ["PATH"] = os.path.dirname(sys.executable) + os.pathsep + os.environ.get("PATH", "")
     notebooks = sorted(ANALYSIS.glob("*.py"))
     if args.names:
         notebooks = [nb for nb in notebooks if nb.stem in args.names]

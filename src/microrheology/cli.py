@@ -15,7 +15,6 @@ import importlib.util
 import sys
 
 SUBCOMMAND_MODULES = (
-    "microrheology.kinetic_cli",
     "microrheology.mct_cli",
     "microrheology.simulation_cli",
     "microrheology.campaign_cli",
