@@ -13,12 +13,13 @@ import numpy as np
 from microrheology.mct import solver
 from microrheology.mct.equations import ProbeEquation, check_real, couplings
 
-BLOCK_SIZE = 256  # points per block; friction converged to < 1e-4 relative (tests, report)
+BLOCK_SIZE = 512  # points per block; friction converged to < 1e-4 relative (tests, report)
 H0_HOST = 2.0 ** -17  # ~7.6e-6: first step of the host (physics.md: 1e-6..1e-4, not 1e-9)
 H0_RESOLUTION = 0.05  # probe: h0 <= H0_RESOLUTION / max(nu_s, sqrt|Omega_s^2|)
 TAU_LEVEL = 0.1  # tau_alpha: first time the host correlator reaches 0.1
 TAU_FACTOR = 1.0e3  # default t_max = TAU_FACTOR * tau_alpha (liquid)
 T_MAX_GLASS = 1.0e12  # default t_max where phi never reaches TAU_LEVEL (glass, critical point)
+T_CAP_LIQUID = 1.0e30  # liquid default: the run stops at TAU_FACTOR * tau_alpha, long before this
 DIVERGENCE_BOUND = 1.0 + 1.0e-6  # |phi_s| above this is a divergence
 
 
@@ -91,12 +92,15 @@ def solve_host(sigma: float, *, block_size: int = BLOCK_SIZE, t_max: float | Non
                h0: float = H0_HOST) -> HostSolution:
     """Solve the F12 host at distance sigma (> -1) from the transition (sigma < 0: liquid).
 
-    t_max=None runs until TAU_FACTOR * tau_alpha (tau_alpha: phi(tau_alpha) = 0.1), or to
-    T_MAX_GLASS where phi never decays to 0.1.
+    t_max=None runs until TAU_FACTOR * tau_alpha (tau_alpha: phi(tau_alpha) = 0.1) in the liquid
+    (sigma < 0), and to T_MAX_GLASS for sigma >= 0. Units: t in 1/Omega.
     """
     v1, v2 = couplings(sigma)
     block_size, h0, t_max = _validate_grid(block_size, h0, t_max)
-    t_end = T_MAX_GLASS if t_max is None else t_max
+    if t_max is None:
+        t_end = T_CAP_LIQUID if sigma < 0 else T_MAX_GLASS
+    else:
+        t_end = t_max
     n_blocks = max(1, int(math.ceil(math.log2(t_end / ((block_size - 1) * h0)))) + 1)
     out = np.zeros((n_blocks, block_size), dtype=np.complex128)
     params = np.array([v1, v2])
