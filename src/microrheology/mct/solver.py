@@ -8,7 +8,7 @@ where W (the stiffness in front of phi) and P (the prefactor in front of the mem
 complex numbers and the kernel ``m`` is selected by an integer code, so that one compiled function
 serves every closure, formulation and state point (no recompilation per parameter set):
 
-* ``KERNEL_F12``        m = v1 phi + v2 phi^2                      params = [v1, v2]
+* ``KERNEL_F12``        m = v1 phi + v2 phi^2 (real phi: the host)  params = [v1, v2]
 * ``KERNEL_EXP``        m = K0 exp(-t / tau)  (prescribed)         params = [K0, tau]
 * ``KERNEL_PROBE_RE``   m = v_A phi_host(t) Re[phi]                params = [v_A]
 * ``KERNEL_PROBE_ABS``  m = v_A phi_host(t) |phi|                  params = [v_A]
@@ -28,6 +28,7 @@ in closed form: a quadratic for F12, a 2x2 real linear system in (Re phi, Im phi
 and a quadratic in |phi| for the |phi|-kernel (so no kernel here needs an iterative fallback). After a
 block the grid keeps every second point, averages neighbouring moments, and doubles h.
 
+The kernel m is real for every code (K = P m), which halves the work of the O(N) sums.
 Start: points 0..3 from the Taylor series phi = 1 - W t^2/2 + nu W t^3/6 (exact to O(t^4)).
 Units: times in units of 1/Omega (Omega = 1).
 """
@@ -49,20 +50,21 @@ STATUS_DIVERGED = 1
 
 
 @njit(cache=True)
-def _kernel_value(kind, phi, P, params, ext, t):
-    """K = P m(phi) at one point (used for the Taylor start)."""
+def _kernel_value(kind, phi, params, ext, t):
+    """The real kernel m(phi) at one point (K = P m; used for the Taylor start)."""
     if kind == KERNEL_F12:
-        return P * (params[0] * phi + params[1] * phi * phi)
+        x = phi.real
+        return params[0] * x + params[1] * x * x
     if kind == KERNEL_EXP:
-        return P * params[0] * math.exp(-t / params[1])
+        return params[0] * math.exp(-t / params[1])
     if kind == KERNEL_PROBE_RE:
-        return P * params[0] * ext * phi.real
-    return P * params[0] * ext * abs(phi)
+        return params[0] * ext * phi.real
+    return params[0] * ext * abs(phi)
 
 
 @njit(cache=True)
 def _solve_point(kind, C1, C2, C3, P, params, ext, t):
-    """Solve C1 phi - C2 K(phi) = C3 for the new point; returns (phi, K)."""
+    """Solve C1 phi - C2 P m(phi) = C3 for the new point; returns (phi, m) with m real."""
     if kind == KERNEL_F12:
         # -C2 P v2 phi^2 + (C1 - C2 P v1) phi - C3 = 0: root continuous with v2 -> 0
         p = C2 * P * params[1]
@@ -71,10 +73,11 @@ def _solve_point(kind, C1, C2, C3, P, params, ext, t):
         if q.real * s.real + q.imag * s.imag < 0.0:
             s = -s
         phi = 2.0 * C3 / (q + s)
-        return phi, P * (params[0] * phi + params[1] * phi * phi)
+        x = phi.real
+        return phi, params[0] * x + params[1] * x * x
     if kind == KERNEL_EXP:
-        K = P * params[0] * math.exp(-t / params[1])
-        return (C3 + C2 * K) / C1, K
+        m = params[0] * math.exp(-t / params[1])
+        return (C3 + C2 * P * m) / C1, m
     a = P * params[0] * ext
     if kind == KERNEL_PROBE_RE:
         # K = a x with x = Re phi: (C1 - C2 a) x + i C1 y = C3, a real 2x2 system in (x, y)
@@ -83,7 +86,7 @@ def _solve_point(kind, C1, C2, C3, P, params, ext, t):
         det = A.real * B.imag - B.real * A.imag
         x = (C3.real * B.imag - B.real * C3.imag) / det
         y = (A.real * C3.imag - C3.real * A.imag) / det
-        return complex(x, y), a * x
+        return complex(x, y), params[0] * ext * x
     # KERNEL_PROBE_ABS: K = a r with r = |phi|; phi = (C3 + C2 a r)/C1 and |phi| = r give
     # (|C1|^2 - |C2 a|^2) r^2 - 2 Re(conj(C3) C2 a) r - |C3|^2 = 0: one positive root.
     ca = C2 * a
@@ -91,7 +94,7 @@ def _solve_point(kind, C1, C2, C3, P, params, ext, t):
     qb = (C3.conjugate() * ca).real
     qc = abs(C3) ** 2
     if qa <= 0.0:
-        return complex(np.nan, np.nan), complex(np.nan, np.nan)
+        return complex(np.nan, np.nan), np.nan
     sq = math.sqrt(qb * qb + qa * qc)
     if qb >= 0.0:
         r = (qb + sq) / qa
@@ -99,10 +102,10 @@ def _solve_point(kind, C1, C2, C3, P, params, ext, t):
         r = qc / (sq - qb)
     else:
         r = 0.0
-    return (C3 + ca * r) / C1, a * r
+    return (C3 + ca * r) / C1, params[0] * ext * r
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"reassoc", "contract", "arcp"})
 def integrate(kind, nu, W, P, params, ext, N, h0, n_blocks, bound, tau_level, tau_factor, out):
     """Run up to ``n_blocks`` blocks; block b (step h0 2^b) is written to ``out[b, :]``.
 
@@ -113,45 +116,52 @@ def integrate(kind, nu, W, P, params, ext, N, h0, n_blocks, bound, tau_level, ta
     Returns (status, blocks_done, block_of_failure, index_of_failure, tau).
     """
     phi = np.zeros(N, dtype=np.complex128)
-    K = np.zeros(N, dtype=np.complex128)
-    dphi = np.zeros(N + 1, dtype=np.complex128)
-    dK = np.zeros(N + 1, dtype=np.complex128)
+    dphi_ = np.zeros(N, dtype=np.complex128)  # phi_k - phi_{k-1}
+    m = np.zeros(N)  # real kernel; K = P m
+    dm_ = np.zeros(N)  # m_k - m_{k-1}
+    Mphi = np.zeros(N + 1, dtype=np.complex128)  # interval means of phi
+    Mm = np.zeros(N + 1)  # interval means of m
     half = N // 2
     h = h0
     tau = -1.0
     for i in range(4):
         t = i * h
         phi[i] = 1.0 - W * t * t / 2.0 + nu * W * t * t * t / 6.0
-        K[i] = _kernel_value(kind, phi[i], P, params, ext[0, i], t)
+        m[i] = _kernel_value(kind, phi[i], params, ext[0, i], t)
     for i in range(1, 4):
-        dphi[i] = 0.5 * (phi[i - 1] + phi[i])
-        dK[i] = 0.5 * (K[i - 1] + K[i])
+        Mphi[i] = 0.5 * (phi[i - 1] + phi[i])
+        Mm[i] = 0.5 * (m[i - 1] + m[i])
+        dphi_[i] = phi[i] - phi[i - 1]
+        dm_[i] = m[i] - m[i - 1]
     start = 4
     for b in range(n_blocks):
         inv_h2 = 1.0 / (h * h)
         nu_2h = nu / (2.0 * h)
-        C1 = 2.0 * inv_h2 + 3.0 * nu_2h + W + dK[1]
-        C2 = phi[0] - dphi[1]
+        C1 = 2.0 * inv_h2 + 3.0 * nu_2h + W + P * Mm[1]
+        C2 = phi[0] - Mphi[1]
         for i in range(start, N):
             j = i // 2
-            R = K[i - j] * phi[j] - dphi[1] * K[i - 1] - dK[1] * phi[i - 1]
+            # memory integral without its unknown part, divided by P
+            R = m[i - j] * phi[j] - Mphi[1] * m[i - 1] - Mm[1] * phi[i - 1]
             for k in range(2, j + 1):
-                R += dphi[k] * (K[i - k + 1] - K[i - k])
+                R += Mphi[k] * dm_[i - k + 1]
             for k in range(2, i - j + 1):
-                R += dK[k] * (phi[i - k + 1] - phi[i - k])
+                R += Mm[k] * dphi_[i - k + 1]
             C3 = -((-5.0 * phi[i - 1] + 4.0 * phi[i - 2] - phi[i - 3]) * inv_h2
-                   + (-4.0 * phi[i - 1] + phi[i - 2]) * nu_2h + R)
+                   + (-4.0 * phi[i - 1] + phi[i - 2]) * nu_2h + P * R)
             t = i * h
-            p, kk = _solve_point(kind, C1, C2, C3, P, params, ext[b, i], t)
+            p, mm = _solve_point(kind, C1, C2, C3, P, params, ext[b, i], t)
             if not (math.isfinite(p.real) and math.isfinite(p.imag)) or abs(p) > bound:
-                for m in range(i, N):
-                    phi[m] = complex(np.nan, np.nan)
+                for q in range(i, N):
+                    phi[q] = complex(np.nan, np.nan)
                 out[b, :] = phi
                 return STATUS_DIVERGED, b + 1, b, i, tau
             phi[i] = p
-            K[i] = kk
-            dphi[i] = 0.5 * (phi[i - 1] + p)
-            dK[i] = 0.5 * (K[i - 1] + kk)
+            m[i] = mm
+            dphi_[i] = p - phi[i - 1]
+            dm_[i] = mm - m[i - 1]
+            Mphi[i] = 0.5 * (phi[i - 1] + p)
+            Mm[i] = 0.5 * (m[i - 1] + mm)
             if tau < 0.0 and tau_level > 0.0 and p.real <= tau_level:
                 # linear interpolation of the crossing
                 p0 = phi[i - 1].real
@@ -159,12 +169,15 @@ def integrate(kind, nu, W, P, params, ext, N, h0, n_blocks, bound, tau_level, ta
         out[b, :] = phi
         if tau > 0.0 and (N - 1) * h >= tau_factor * tau:
             return STATUS_OK, b + 1, -1, -1, tau
-        for m in range(1, half):
-            dphi[m] = 0.5 * (dphi[2 * m - 1] + dphi[2 * m])
-            dK[m] = 0.5 * (dK[2 * m - 1] + dK[2 * m])
-        for m in range(half):
-            phi[m] = phi[2 * m]
-            K[m] = K[2 * m]
+        for q in range(1, half):
+            Mphi[q] = 0.5 * (Mphi[2 * q - 1] + Mphi[2 * q])
+            Mm[q] = 0.5 * (Mm[2 * q - 1] + Mm[2 * q])
+        for q in range(half):
+            phi[q] = phi[2 * q]
+            m[q] = m[2 * q]
+        for q in range(1, half):
+            dphi_[q] = phi[q] - phi[q - 1]
+            dm_[q] = m[q] - m[q - 1]
         h *= 2.0
         start = half
     return STATUS_OK, n_blocks, -1, -1, tau
