@@ -5,10 +5,11 @@ Public API: ``solve_host``, ``solve_probe``, ``friction_curve``, ``DivergenceErr
 the numba time-doubling solver in ``solver``.
 """
 from microrheology.mct.correlators import (
-    DivergenceError, HostSolution, ProbeSolution, friction_curve, solve_host, solve_probe,
+    DivergenceError, FrictionCurve, HostSolution, ProbeSolution, converged_friction_curve,
+    friction_curve, solve_host, solve_probe,
 )
 from microrheology.mct.equations import CLOSURES, FORMULATIONS
 from microrheology.mct.stability import stability_margin
 
 __all__ = ["solve_host", "solve_probe", "friction_curve", "DivergenceError", "stability_margin",
-           "HostSolution", "ProbeSolution", "CLOSURES", "FORMULATIONS"]
+           "HostSolution", "ProbeSolution", "FrictionCurve", "converged_friction_curve", "CLOSURES", "FORMULATIONS"]
