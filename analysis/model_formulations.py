@@ -338,6 +338,31 @@ for s in SIGMAS:
     macros[f"MctBigF{SIG_TAG[s]}"] = fmt(refined["linear"][s][-1], 3)
     macros[f"MctZetaLR{SIG_TAG[s]}"] = fmt(refined["linear"][s][0], 3)
 macros["MctNKeys"] = str(len(keys))
+# printed model: short-time instability windows at v_A = V_A (roots of F^2 (1 + v_A) = nu_s^2)
+q = np.roots([1.0, 0.0, 2.0 - (1.0 + V_A), 0.0, 1.0])  # (1 + F^2)^2 - (1 + v_A) F^2
+q = np.sort(q[(np.abs(q.imag) < 1e-12) & (q.real > 0)].real)
+macros["MctPrintedQuadLo"], macros["MctPrintedQuadHi"] = f"{q[0]:.3f}", f"{q[1]:.1f}"
+macros["MctPrintedLinLo"] = f"{1.0 / (math.sqrt(1.0 + V_A) - 1.0):.3f}"  # (1 + F) = sqrt(1+v_A) F
+# printed model at V_A: force dependence where it is stable, and where it diverges
+dev, div_F = 0.0, {"linear": [], "quadratic": []}
+for cl in ("linear", "quadratic"):
+    for s_ in SIGMAS:
+        z = curves["printed"].friction[cl][s_]
+        ok = np.isfinite(z)
+        dev = max(dev, float(np.max(np.abs(z[ok] / z[0] - 1))))
+        div_F[cl] += list(FORCES[~ok])
+macros["MctPrintedMaxDev"] = sci(dev)
+macros["MctPrintedQuadDivLo"] = fmt(min(div_F["quadratic"]), 2)
+macros["MctPrintedQuadDivHi"] = fmt(max(div_F["quadratic"]), 2)
+macros["MctPrintedLinDivLo"] = fmt(min(div_F["linear"]), 2)
+re_div = [F_ for cl in ("linear", "quadratic") for s_ in SIGMAS
+          for F_ in FORCES[np.isnan(curves["real-prefactor"].friction[cl][s_])]]
+macros["MctRealPrefDivLo"] = fmt(min(re_div), 2)
+for form in ("printed", "printed-abs"):
+    vmin = min(MAP_V[np.any(maps[form, cl][0], axis=1)].min() for cl in ("linear", "quadratic"))
+    macros["MctMinVDiv" + form.replace("-", " ").title().replace(" ", "")] = fmt(vmin, 2)
+ratios = [fm / fo for _, _, fo, fm, _, _ in sens if np.isfinite(fo)]
+macros["MctRatioLo"], macros["MctRatioHi"] = fmt(min(ratios), 2), fmt(max(ratios), 2)
 text = "".join(f"\\newcommand{{\\{k}}}{{{v}}}\n" for k, v in macros.items())
 write_generated("mct_numbers.tex", text)
 print(text)
