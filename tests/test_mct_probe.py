@@ -242,3 +242,29 @@ def test_bad_host_argument():
         solve_probe(-0.1, 10.0, 1.0, "linear", host=host, h0=host.h0 / 3)
     with pytest.raises(ValueError, match="forces"):
         friction_curve(-0.1, 10.0, [1.0, float("nan")], "linear", host=host)
+
+
+def test_converged_friction_curve_refines_until_rtol():
+    from microrheology.mct import converged_friction_curve
+
+    r = converged_friction_curve(-0.05, 200.0, [0.0, 100.0, 1e4], "quadratic",
+                                 "real-prefactor-abs", rtol=1e-4)
+    assert np.all(r.change < 1e-4) and np.all(np.isnan(r.diverged_at))
+    for k, F in enumerate(r.forces):  # the returned value is the solution at the returned N
+        host = solve_host(-0.05, block_size=int(r.block_size[k]))
+        z = solve_probe(-0.05, 200.0, F, "quadratic", "real-prefactor-abs", host=host).friction
+        assert r.friction[k] == z
+    d = converged_friction_curve(-0.05, 200.0, [1.0], "quadratic", "printed", max_block_size=2048)
+    assert np.isnan(d.friction[0]) and d.diverged_at[0] > 0
+
+
+def test_claims_detect_a_flat_curve():
+    """The claim functions are not vacuous: a force-independent curve fails thinning and minimum."""
+    from microrheology.mct.evidence import Curves, claims
+
+    F = np.logspace(-2, 4, 61)
+    flat = {cl: {s: np.full(F.size, 10.0 / abs(s)) for s in (-0.1, -0.01)} for cl in ("linear", "quadratic")}
+    v = {k: ok for k, _, ok, _ in claims(Curves("x", 1.0, (-0.1, -0.01), F, flat))}
+    assert v["solvable"] and v["plateau"]
+    assert not v["glass"]  # zeta grows only x10 between the two sigma (threshold x100)
+    assert not v["thinning"] and not v["bare"] and not v["minimum"] and v["equivalent"]
