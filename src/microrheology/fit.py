@@ -1,0 +1,168 @@
+"""Fit the schematic probe correlator to simulated intruder correlators (paper Sec. II B).
+
+The paper fits (v_A, sigma) of the schematic model to the simulated phi_s(t) of the intruder at
+F_ex = 1 and 250, with the model's time unit taken equal to the simulation's. We fit
+
+    Re phi_s^sim(q, t_k; F) ~ Re phi_s^model(t_k / s; v_A, sigma, F)      for every F given,
+
+by least squares over log-spaced lag times, with parameters (v_A, sigma) (``time_scale=False``,
+s = 1: the paper's choice) or (v_A, sigma, s) (``time_scale=True``: a free factor between
+model and simulation time, reported separately). v_A is fitted in log, s in log; sigma is
+bounded to the liquid side (-0.9 <= sigma <= -1e-5) like the paper's fits. A parameter set for
+which the model diverges (``DivergenceError``) gets residuals of 2 (|phi_s| <= 1 cannot be
+further away), so the optimiser is pushed back.
+
+Uncertainties come from the Gauss-Newton covariance s^2 (J^T J)^-1 with the residual variance
+s^2; the residuals of a correlator are correlated in time, so these are lower bounds. A bootstrap
+over independent simulation seeds (``bootstrap``) is the honest error bar when seeds are given.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Mapping, Sequence
+
+import numpy as np
+from scipy import optimize
+
+from microrheology import mct
+
+SIGMA_BOUNDS = (-0.9, -1e-5)
+V_A_BOUNDS = (1.0, 1e4)
+TIME_SCALE_BOUNDS = (1e-3, 1e3)
+
+
+@dataclass
+class CorrelatorFit:
+    v_A: float
+    sigma: float
+    time_scale: float
+    v_A_error: float
+    sigma_error: float
+    time_scale_error: float
+    rms: float  # root-mean-square residual over all points
+    rms_by_force: dict = field(default_factory=dict)
+    fitted_time_scale: bool = False
+    closure: str = "quadratic"
+    formulation: str = "real-prefactor-abs"
+    evaluations: int = 0
+    success: bool = True
+    message: str = ""
+
+    def as_dict(self) -> dict:
+        return {k: getattr(self, k) for k in self.__dataclass_fields__}
+
+
+def model_correlator(times, force, v_A, sigma, *, time_scale=1.0, closure="quadratic",
+                     formulation="real-prefactor-abs", host=None) -> np.ndarray:
+    """Re phi_s of the model at simulation times ``times`` (model time = times / time_scale)."""
+    sol = mct.solve_probe(sigma, v_A, force, closure, formulation, host=host)
+    tm = np.asarray(times, float) / time_scale
+    t, re = sol.t, sol.phi_s.real
+    # phi_s(0) = 1: prepend t = 0 for times below the first grid point; beyond t_max it has decayed
+    return np.interp(tm, np.concatenate(([0.0], t)), np.concatenate(([1.0], re)), right=re[-1])
+
+
+def _check_data(data: Mapping[float, tuple[np.ndarray, np.ndarray]]):
+    if not data:
+        raise ValueError("data must map at least one force to (times, Re phi_s)")
+    out = {}
+    for force, (t, y) in data.items():
+        t, y = np.asarray(t, float), np.asarray(y, float)
+        if t.shape != y.shape or t.ndim != 1 or t.size < 3:
+            raise ValueError(f"data[{force}] must be two equal 1-d arrays of >= 3 points")
+        if not (np.all(np.isfinite(t)) and np.all(np.isfinite(y))) or np.any(t <= 0):
+            raise ValueError(f"data[{force}]: times must be positive and values finite")
+        out[float(force)] = (t, y)
+    return out
+
+
+def fit_correlators(data: Mapping[float, tuple[np.ndarray, np.ndarray]], *, p0=(200.0, -0.05),
+                    time_scale: bool = False, closure: str = "quadratic",
+                    formulation: str = "real-prefactor-abs", weights: Mapping[float, float] | None = None
+                    ) -> CorrelatorFit:
+    """Least-squares fit of (v_A, sigma[, s]) to ``data = {F: (times, Re phi_s)}``.
+
+    ``p0`` = (v_A, sigma[, s]) start values; ``weights`` = {F: w} multiplies each force's residuals.
+    """
+    data = _check_data(data)
+    if closure not in mct.CLOSURES:
+        raise ValueError(f"closure must be one of {sorted(mct.CLOSURES)}, got {closure!r}")
+    if formulation not in mct.FORMULATIONS:
+        raise ValueError(f"formulation must be one of {sorted(mct.FORMULATIONS)}, got {formulation!r}")
+    v0, s0 = float(p0[0]), float(p0[1])
+    if not V_A_BOUNDS[0] <= v0 <= V_A_BOUNDS[1]:
+        raise ValueError(f"p0 v_A must be in {V_A_BOUNDS}, got {v0}")
+    if not SIGMA_BOUNDS[0] <= s0 <= SIGMA_BOUNDS[1]:
+        raise ValueError(f"p0 sigma must be in {SIGMA_BOUNDS}, got {s0}")
+    x0 = [math.log(v0), s0] + ([math.log(float(p0[2]) if len(p0) > 2 else 1.0)] if time_scale else [])
+    lo = [math.log(V_A_BOUNDS[0]), SIGMA_BOUNDS[0]] + ([math.log(TIME_SCALE_BOUNDS[0])] if time_scale else [])
+    hi = [math.log(V_A_BOUNDS[1]), SIGMA_BOUNDS[1]] + ([math.log(TIME_SCALE_BOUNDS[1])] if time_scale else [])
+    w = {f: (1.0 if weights is None else float(weights.get(f, 1.0))) for f in data}
+    hosts: dict[float, mct.HostSolution] = {}
+    n_eval = [0]
+
+    def unpack(x):
+        return math.exp(x[0]), float(x[1]), (math.exp(x[2]) if time_scale else 1.0)
+
+    def residuals(x):
+        n_eval[0] += 1
+        v_A, sigma, s = unpack(x)
+        key = round(sigma, 12)
+        if key not in hosts:
+            if len(hosts) > 64:
+                hosts.clear()
+            hosts[key] = mct.solve_host(sigma)
+        parts = []
+        for force, (t, y) in data.items():
+            try:
+                model = model_correlator(t, force, v_A, sigma, time_scale=s, closure=closure,
+                                         formulation=formulation, host=hosts[key])
+                parts.append(w[force] * (model - y))
+            except mct.DivergenceError:
+                parts.append(np.full(t.size, 2.0 * w[force]))
+        return np.concatenate(parts)
+
+    res = optimize.least_squares(residuals, x0, bounds=(lo, hi), x_scale="jac", diff_step=1e-4,
+                                 xtol=1e-8, ftol=1e-10, max_nfev=400)
+    v_A, sigma, s = unpack(res.x)
+    r = res.fun
+    dof = max(r.size - res.x.size, 1)
+    s2 = float(r @ r) / dof
+    try:
+        cov = np.linalg.inv(res.jac.T @ res.jac) * s2
+        err = np.sqrt(np.clip(np.diag(cov), 0, None))
+    except np.linalg.LinAlgError:
+        err = np.full(res.x.size, np.nan)
+    rms_by_force, i = {}, 0
+    for force, (t, _) in data.items():
+        rms_by_force[force] = float(np.sqrt(np.mean((r[i:i + t.size] / w[force]) ** 2)))
+        i += t.size
+    return CorrelatorFit(
+        v_A=v_A, sigma=sigma, time_scale=s,
+        v_A_error=float(v_A * err[0]), sigma_error=float(err[1]),
+        time_scale_error=float(s * err[2]) if time_scale else 0.0,
+        rms=float(np.sqrt(np.mean(r**2))), rms_by_force=rms_by_force, fitted_time_scale=time_scale,
+        closure=closure, formulation=formulation, evaluations=n_eval[0], success=bool(res.success),
+        message=str(res.message))
+
+
+def bootstrap(datasets: Sequence[Mapping[float, tuple[np.ndarray, np.ndarray]]], *, resamples: int = 20,
+              seed: int = 0, **fit_kwargs) -> dict:
+    """Bootstrap over independent runs: refit the seed-averaged data of resampled seed sets.
+
+    ``datasets`` is one ``{F: (times, Re phi_s)}`` per simulation seed (same times). Returns the
+    standard deviations of v_A, sigma (and s) over the resamples, with the resampled fits.
+    """
+    if len(datasets) < 2:
+        raise ValueError("bootstrap needs datasets from at least 2 seeds")
+    rng = np.random.default_rng(seed)
+    fits = []
+    for _ in range(resamples):
+        pick = rng.integers(0, len(datasets), len(datasets))
+        avg = {f: (datasets[0][f][0], np.mean([datasets[j][f][1] for j in pick], axis=0))
+               for f in datasets[0]}
+        fits.append(fit_correlators(avg, **fit_kwargs))
+    arr = np.array([[f.v_A, f.sigma, f.time_scale] for f in fits])
+    return {"v_A_std": float(arr[:, 0].std(ddof=1)), "sigma_std": float(arr[:, 1].std(ddof=1)),
+            "time_scale_std": float(arr[:, 2].std(ddof=1)), "fits": fits}
