@@ -1,0 +1,71 @@
+"""Cell lists on the periodic square box: doubly linked lists, O(1) insert and remove.
+
+Cells are squares of side CS >= the largest host contact distance (2 R_b = 2.5), so two host
+disks in contact always sit in the same or adjacent cells; the intruder (contact distance
+R_0 + R_b = 3.25) scans KINTR = ceil(3.25/CS) cells in each direction, and every host disk
+checks the intruder when it lies within that range. Cells never change velocities, so a cell
+crossing leaves the validity counters alone.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .state import CELL, IMX, IMY, NXT, PRV, X, Y
+
+
+@njit(cache=True)
+def cell_insert(i, c, I, head):
+    """Put particle i at the front of cell c."""
+    first = head[c]
+    I[i, NXT] = first
+    I[i, PRV] = -1
+    if first >= 0:
+        I[first, PRV] = i
+    head[c] = i
+    I[i, CELL] = c
+
+
+@njit(cache=True)
+def cell_remove(i, I, head):
+    """Unlink particle i from its cell."""
+    p = I[i, PRV]
+    q = I[i, NXT]
+    if p >= 0:
+        I[p, NXT] = q
+    else:
+        head[I[i, CELL]] = q
+    if q >= 0:
+        I[q, PRV] = p
+
+
+@njit(cache=True)
+def _wrap(P, I, i, col, img, L):
+    s = math.floor(P[i, col] / L)
+    if s != 0:
+        P[i, col] -= s * L
+        I[i, img] += int(s)
+    if P[i, col] >= L:  # round-off of the subtraction
+        P[i, col] -= L
+        I[i, img] += 1
+
+
+@njit(cache=True)
+def build_cells(P, I, head, L, cs, ncell):
+    """Wrap every position into [0, L) (counting images) and rebuild all cell lists."""
+    head[:] = -1
+    n = P.shape[0]
+    for i in range(n):
+        _wrap(P, I, i, X, IMX, L)
+        _wrap(P, I, i, Y, IMY, L)
+        cx = min(int(P[i, X] / cs), ncell - 1)
+        cy = min(int(P[i, Y] / cs), ncell - 1)
+        cell_insert(i, cy * ncell + cx, I, head)
+
+
+def cell_geometry(box: float, largest_contact: float) -> tuple[int, float]:
+    """Number of cells per side and cell side for a box of side ``box``."""
+    ncell = max(1, int(np.floor(box / largest_contact)))
+    return ncell, box / ncell

@@ -1,0 +1,189 @@
+"""Pair collision times and the collision rule for smooth inelastic hard disks.
+
+Contact distance sigma(t) = (R_i + R_j) (s_ref + gamma (t - t_ref)): gamma > 0 only while the
+packing is grown (Lubachevsky-Stillinger); otherwise sigma = R_i + R_j.
+
+* Straight flights (both hosts): |dr + dv t|^2 = (A + B t)^2 is a quadratic, solved in the
+  cancellation-free form t = c / (-b + sqrt(b^2 - a c)).
+* Intruder pairs with the pulling force: the relative acceleration a e_x makes
+  f(t) = |dr + dv t + a t^2 e_x / 2|^2 - sigma^2 a quartic. Its smallest positive root in
+  [0, T] is found robustly: the roots of f'' (a quadratic) split [0, T] into pieces where f'
+  is monotone, the roots of f' (bracketed, safeguarded Newton) split those into pieces where f
+  is monotone, and the first piece where f goes from > 0 to <= 0 holds the collision, found by
+  safeguarded Newton. T is the particle's current earliest event (its next kick or cell
+  crossing), never infinite (see ``quartic_horizon``).
+"""
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+INF = math.inf
+
+
+@njit(cache=True)
+def quadratic_time(drx, dry, dvx, dvy, A, B):
+    """Time until |dr + dv t| = A + B t (first contact), inf if never; 0 if overlapping and approaching."""
+    b = drx * dvx + dry * dvy - A * B
+    c = drx * drx + dry * dry - A * A
+    if c <= 0.0 and b < 0.0:
+        return 0.0
+    a = dvx * dvx + dvy * dvy - B * B
+    if b >= 0.0 and a >= 0.0:
+        return INF
+    disc = b * b - a * c
+    if disc < 0.0:
+        return INF
+    if b < 0.0:
+        return c / (-b + math.sqrt(disc))
+    return (-b - math.sqrt(disc)) / a
+
+
+@njit(cache=True)
+def _poly(c0, c1, c2, c3, c4, t):
+    return (((c4 * t + c3) * t + c2) * t + c1) * t + c0
+
+
+@njit(cache=True)
+def _dpoly(c0, c1, c2, c3, c4, t):
+    return ((4.0 * c4 * t + 3.0 * c3) * t + 2.0 * c2) * t + c1
+
+
+@njit(cache=True)
+def _root(c0, c1, c2, c3, c4, lo, hi, flo):
+    """Root of the quartic in [lo, hi] given sign(f(lo)) = sign(flo) != sign(f(hi)); f monotone there."""
+    t = 0.5 * (lo + hi)
+    for _ in range(100):
+        f = _poly(c0, c1, c2, c3, c4, t)
+        if (f > 0.0) == (flo > 0.0):
+            lo = t
+        else:
+            hi = t
+        d = _dpoly(c0, c1, c2, c3, c4, t)
+        tn = t - f / d if d != 0.0 else 0.5 * (lo + hi)
+        if not (lo < tn < hi):
+            tn = 0.5 * (lo + hi)
+        if abs(tn - t) <= 1e-15 * (1.0 + abs(t)) or hi - lo <= 1e-15 * (1.0 + abs(t)):
+            t = tn
+            break
+        t = tn
+    return t
+
+
+@njit(cache=True)
+def _cubic_root(d0, d1, d2, d3, lo, hi, glo):
+    """Root of g(t) = d0 + d1 t + d2 t^2 + d3 t^3 in [lo, hi], monotone there, sign(g(lo)) = sign(glo)."""
+    t = 0.5 * (lo + hi)
+    for _ in range(100):
+        g = ((d3 * t + d2) * t + d1) * t + d0
+        if (g > 0.0) == (glo > 0.0):
+            lo = t
+        else:
+            hi = t
+        dg = (3.0 * d3 * t + 2.0 * d2) * t + d1
+        tn = t - g / dg if dg != 0.0 else 0.5 * (lo + hi)
+        if not (lo < tn < hi):
+            tn = 0.5 * (lo + hi)
+        if abs(tn - t) <= 1e-15 * (1.0 + abs(t)):
+            t = tn
+            break
+        t = tn
+    return t
+
+
+@njit(cache=True)
+def quartic_horizon(drx, dry, dvx, dvy, a, sigma):
+    """A time after which |dr + dv t + a t^2/2| > sigma for sure (a != 0)."""
+    r = math.sqrt(drx * drx + dry * dry) + sigma
+    v = math.sqrt(dvx * dvx + dvy * dvy)
+    aa = abs(a)
+    return (v + math.sqrt(v * v + 2.0 * aa * r)) / aa * 1.000001 + 1e-12
+
+
+@njit(cache=True)
+def quartic_time(drx, dry, dvx, dvy, a, sigma, tmax):
+    """First t in [0, tmax] with |dr + dv t + (a t^2/2) e_x| = sigma (approaching), else inf."""
+    c4 = 0.25 * a * a
+    c3 = a * dvx
+    c2 = dvx * dvx + dvy * dvy + a * drx
+    c1 = 2.0 * (drx * dvx + dry * dvy)
+    c0 = drx * drx + dry * dry - sigma * sigma
+    if c0 <= 0.0 and c1 < 0.0:
+        return 0.0
+    T = min(tmax, quartic_horizon(drx, dry, dvx, dvy, a, sigma))
+    if not (T > 0.0):
+        return INF
+    # breakpoints: roots of f'' = 12 c4 t^2 + 6 c3 t + 2 c2 (f' monotone between them)
+    pts = [0.0, T, T, T, T, T]
+    npt = 1
+    qa = 12.0 * c4
+    qb = 6.0 * c3
+    qc = 2.0 * c2
+    disc = qb * qb - 4.0 * qa * qc
+    if disc > 0.0:
+        sq = math.sqrt(disc)
+        q = -0.5 * (qb + math.copysign(sq, qb))
+        r1 = q / qa
+        r2 = qc / q if q != 0.0 else r1
+        if r1 > r2:
+            r1, r2 = r2, r1
+        if 0.0 < r1 < T:
+            pts[npt] = r1
+            npt += 1
+        if 0.0 < r2 < T and r2 != r1:
+            pts[npt] = r2
+            npt += 1
+    pts[npt] = T
+    npt += 1
+    # roots of f' inside each piece
+    d0 = c1
+    d1 = 2.0 * c2
+    d2 = 3.0 * c3
+    d3 = 4.0 * c4
+    brk = [0.0, T, T, T, T, T, T]
+    nb = 1
+    glo = d0
+    for k in range(1, npt):
+        lo = pts[k - 1]
+        hi = pts[k]
+        ghi = ((d3 * hi + d2) * hi + d1) * hi + d0
+        glo = ((d3 * lo + d2) * lo + d1) * lo + d0
+        if (glo > 0.0) != (ghi > 0.0) and glo != 0.0:
+            brk[nb] = _cubic_root(d0, d1, d2, d3, lo, hi, glo)
+            nb += 1
+    brk[nb] = T
+    nb += 1
+    # first piece on which f goes from > 0 to <= 0
+    flo = c0
+    rising = c1 >= 0.0  # with c0 <= 0 the pair is receding at t = 0: skip that piece
+    for k in range(1, nb):
+        lo = brk[k - 1]
+        hi = brk[k]
+        fhi = _poly(c0, c1, c2, c3, c4, hi)
+        if k > 1:
+            flo = _poly(c0, c1, c2, c3, c4, lo)
+        if fhi <= 0.0:
+            if flo > 0.0:
+                return _root(c0, c1, c2, c3, c4, lo, hi, flo)
+            if k > 1 or not rising:
+                return lo
+        flo = fhi
+    return INF
+
+
+@njit(cache=True)
+def collision_impulse(nx, ny, un, B, eps, mi, mj):
+    """Change of the normal relative velocity u_n = (v_i - v_j).n (n from j to i): -(1+eps)(u_n - B).
+
+    Returns (du, lost): the velocity changes are v_i += (mu/m_i) du n, v_j -= (mu/m_j) du n with
+    mu = m_i m_j/(m_i + m_j); ``lost`` is the kinetic energy dissipated (B = 0). No impulse when
+    the pair is not approaching (u_n >= B, round-off at a grazing contact).
+    """
+    w = un - B
+    if w >= 0.0:
+        return 0.0, 0.0
+    du = -(1.0 + eps) * w
+    mu = mi * mj / (mi + mj)
+    lost = 0.5 * mu * (1.0 - eps * eps) * w * w if B == 0.0 else 0.0
+    return du, lost

@@ -1,0 +1,475 @@
+"""The event loop: one scheduled event per particle in a binary heap, lazy particle states.
+
+Event types (``state.EV_*``), one per particle, the earliest of
+  COLL   collision with PARTNER; valid iff COUNT[PARTNER] still equals PCOUNT (the partner's
+         velocity has not changed since the prediction)
+  CROSS  crossing of a cell wall in direction AUX (0 +x, 1 -x, 2 +y, 3 -y); wraps at the box edge
+  KICK   the particle's own Ornstein-Uhlenbeck kick (``driving``), every KDT
+Invariants
+  * a particle's own event is re-predicted every time its trajectory changes (collision, kick)
+    or its cell changes, so it is never stale itself; only the partner can be (checked lazily);
+  * positions and velocities are stored at the particle's own time PT: x(t) = x + v (t - PT)
+    + AX (t - PT)^2/2; only the intruder has AX != 0 (parabolic flights, quartic collision times);
+  * predictions never look beyond the particle's current earliest event (its kick or crossing):
+    the trajectory is re-predicted there anyway;
+  * the heap key of particle i is P[i, EVT]; the heap has exactly N entries.
+Global sampling (intruder position, host kinetic energy) is interleaved at times NEXTS, NEXTS +
+SDT, ... into a caller-provided buffer. ``advance`` returns to Python at t_stop or when the
+event budget or the sample buffer is exhausted; Python then updates progress, writes
+checkpoints, and post-processes the samples.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .cells import cell_insert, cell_remove, build_cells
+from .collisions import collision_impulse, quadratic_time, quartic_time
+from .driving import normal_pair
+from .state import (AUX, AX, CELL, COUNT, CS, EKICK, ELOST, EPS, EV_COLL, EV_CROSS, EV_KICK,
+                    EV_NONE, EVT, EVTYPE, GROW, HEAP, HPOS, IMX, IMY, INTR, KDEC, KDRI, KDT,
+                    KHOST, KINT, KINTR, KNEXT, KNOI, L_, LASTC, M, MAXOV, NCELL, NCOLL,
+                    NCOLL_INTR, NCROSS, NEVENT, NEXTS, NINVAL, NKICK, NSAMP, NTC, NXT, PARTNER,
+                    PCOUNT, PT, R, SDT, SREF, TC, TKL, TNOW, TREF, VIRIAL, VX, VY, X, Y)
+
+INF = math.inf
+
+# sample buffer columns
+S_T, S_X, S_Y, S_KHOST, S_KINT, S_NCOLL = range(6)
+NSCOL = 6
+
+
+# ---------------------------------------------------------------- heap
+@njit(cache=True)
+def _sift_up(k, P, I):
+    i = I[k, HEAP]
+    t = P[i, EVT]
+    while k > 0:
+        p = (k - 1) >> 1
+        j = I[p, HEAP]
+        if P[j, EVT] <= t:
+            break
+        I[k, HEAP] = j
+        I[j, HPOS] = k
+        k = p
+    I[k, HEAP] = i
+    I[i, HPOS] = k
+
+
+@njit(cache=True)
+def _sift_down(k, P, I):
+    n = P.shape[0]
+    i = I[k, HEAP]
+    t = P[i, EVT]
+    while True:
+        c = 2 * k + 1
+        if c >= n:
+            break
+        if c + 1 < n and P[I[c + 1, HEAP], EVT] < P[I[c, HEAP], EVT]:
+            c += 1
+        j = I[c, HEAP]
+        if P[j, EVT] >= t:
+            break
+        I[k, HEAP] = j
+        I[j, HPOS] = k
+        k = c
+    I[k, HEAP] = i
+    I[i, HPOS] = k
+
+
+@njit(cache=True)
+def heap_update(i, P, I):
+    k = I[i, HPOS]
+    if k > 0 and P[I[(k - 1) >> 1, HEAP], EVT] > P[i, EVT]:
+        _sift_up(k, P, I)
+    else:
+        _sift_down(k, P, I)
+
+
+@njit(cache=True)
+def heap_build(P, I):
+    n = P.shape[0]
+    for k in range(n):
+        I[k, HEAP] = k
+        I[k, HPOS] = k
+    for k in range(n // 2 - 1, -1, -1):
+        _sift_down(k, P, I)
+
+
+# ---------------------------------------------------------------- particle motion
+@njit(cache=True)
+def update(i, t, P):
+    """Advance particle i along its flight to time t."""
+    dt = t - P[i, PT]
+    if dt != 0.0:
+        ax = P[i, AX]
+        P[i, X] += (P[i, VX] + 0.5 * ax * dt) * dt
+        P[i, Y] += P[i, VY] * dt
+        P[i, VX] += ax * dt
+        P[i, PT] = t
+
+
+@njit(cache=True)
+def _crossing(x, v, a, lo, hi):
+    """Time to leave [lo, hi) moving with velocity v and acceleration a; (t, +1 | -1)."""
+    if a == 0.0:
+        if v > 0.0:
+            return max(0.0, (hi - x) / v), 1
+        if v < 0.0:
+            return max(0.0, (lo - x) / v), -1
+        return INF, 0
+    # a > 0 (pulling force along +x): always leaves through hi, unless first through lo
+    if v < 0.0:
+        d = x - lo
+        disc = v * v - 2.0 * a * d
+        if disc >= 0.0:
+            return max(0.0, 2.0 * d / (-v + math.sqrt(disc))), -1
+        d = hi - x
+        return max(0.0, (-v + math.sqrt(v * v + 2.0 * a * d)) / a), 1
+    d = hi - x
+    s = v + math.sqrt(max(0.0, v * v + 2.0 * a * d))
+    return (max(0.0, 2.0 * d / s) if s > 0.0 else 0.0), 1
+
+
+@njit(cache=True)
+def _pair_time(i, j, t, horizon, P, par):
+    """Time from t until i and j touch (inf if not before t + horizon)."""
+    L = par[L_]
+    dtj = t - P[j, PT]
+    axj = P[j, AX]
+    xj = P[j, X] + (P[j, VX] + 0.5 * axj * dtj) * dtj
+    yj = P[j, Y] + P[j, VY] * dtj
+    drx = P[i, X] - xj
+    dry = P[i, Y] - yj
+    drx -= L * np.rint(drx / L)
+    dry -= L * np.rint(dry / L)
+    dvx = P[i, VX] - (P[j, VX] + axj * dtj)
+    dvy = P[i, VY] - P[j, VY]
+    s0 = P[i, R] + P[j, R]
+    a = P[i, AX] - axj
+    if a == 0.0:
+        return quadratic_time(drx, dry, dvx, dvy, s0 * (par[SREF] + par[GROW] * (t - par[TREF])),
+                              s0 * par[GROW])
+    return quartic_time(drx, dry, dvx, dvy, a, s0 * par[SREF], horizon)
+
+
+@njit(cache=True)
+def predict(i, t, P, I, head, par, ipar):
+    """Schedule particle i's next event (i must be at time t)."""
+    nc = ipar[NCELL]
+    cs = par[CS]
+    intr = ipar[INTR]
+    best = P[i, KNEXT]
+    btype = EV_KICK if best < INF else EV_NONE
+    bpart = -1
+    baux = 0
+    c = I[i, CELL]
+    cx = c % nc
+    cy = c // nc
+    if nc > 1:
+        tx, sx = _crossing(P[i, X], P[i, VX], P[i, AX], cx * cs, (cx + 1) * cs)
+        ty, sy = _crossing(P[i, Y], P[i, VY], 0.0, cy * cs, (cy + 1) * cs)
+        if tx <= ty and sx != 0 and t + tx < best:
+            best = t + tx
+            btype = EV_CROSS
+            baux = 0 if sx > 0 else 1
+        elif ty < tx and sy != 0 and t + ty < best:
+            best = t + ty
+            btype = EV_CROSS
+            baux = 2 if sy > 0 else 3
+    k = ipar[KINTR] if i == intr else 1
+    w = 2 * k + 1
+    if w > nc:
+        w = nc
+        k0 = 0
+    else:
+        k0 = -k
+    for oy in range(w):
+        ccy = (cy + k0 + oy) % nc
+        for ox in range(w):
+            ccx = (cx + k0 + ox) % nc
+            j = head[ccy * nc + ccx]
+            while j >= 0:
+                if j != i and j != intr:
+                    dt = _pair_time(i, j, t, best - t, P, par)
+                    if t + dt < best:
+                        best = t + dt
+                        btype = EV_COLL
+                        bpart = j
+                j = I[j, NXT]
+    if intr >= 0 and intr != i:
+        ic = I[intr, CELL]
+        dx = abs(ic % nc - cx)
+        dy = abs(ic // nc - cy)
+        dx = min(dx, nc - dx)
+        dy = min(dy, nc - dy)
+        if dx <= ipar[KINTR] and dy <= ipar[KINTR]:
+            dt = _pair_time(i, intr, t, best - t, P, par)
+            if t + dt < best:
+                best = t + dt
+                btype = EV_COLL
+                bpart = intr
+    P[i, EVT] = best
+    I[i, EVTYPE] = btype
+    I[i, PARTNER] = bpart
+    I[i, AUX] = baux
+    if bpart >= 0:
+        I[i, PCOUNT] = I[bpart, COUNT]
+
+
+# ---------------------------------------------------------------- event actions
+@njit(cache=True)
+def _host_energy_change(t, dk, par):
+    par[KINT] += par[KHOST] * (t - par[TKL])
+    par[TKL] = t
+    par[KHOST] += dk
+
+
+@njit(cache=True)
+def _collide(i, j, t, P, I, par, ipar):
+    L = par[L_]
+    update(i, t, P)
+    update(j, t, P)
+    drx = P[i, X] - P[j, X]
+    dry = P[i, Y] - P[j, Y]
+    drx -= L * np.rint(drx / L)
+    dry -= L * np.rint(dry / L)
+    d = math.sqrt(drx * drx + dry * dry)
+    sig = (P[i, R] + P[j, R]) * (par[SREF] + par[GROW] * (t - par[TREF]))
+    if sig - d > par[MAXOV]:
+        par[MAXOV] = sig - d
+    nx = drx / d
+    ny = dry / d
+    un = (P[i, VX] - P[j, VX]) * nx + (P[i, VY] - P[j, VY]) * ny
+    eps = par[EPS]
+    if t - P[i, LASTC] < par[TC] or t - P[j, LASTC] < par[TC]:
+        if eps < 1.0:
+            ipar[NTC] += 1
+        eps = 1.0
+    mi = P[i, M]
+    mj = P[j, M]
+    du, lost = collision_impulse(nx, ny, un, (P[i, R] + P[j, R]) * par[GROW], eps, mi, mj)
+    mu = mi * mj / (mi + mj)
+    intr = ipar[INTR]
+    k0 = 0.0
+    if i != intr:
+        k0 += 0.5 * mi * (P[i, VX] ** 2 + P[i, VY] ** 2)
+    if j != intr:
+        k0 += 0.5 * mj * (P[j, VX] ** 2 + P[j, VY] ** 2)
+    P[i, VX] += mu / mi * du * nx
+    P[i, VY] += mu / mi * du * ny
+    P[j, VX] -= mu / mj * du * nx
+    P[j, VY] -= mu / mj * du * ny
+    k1 = 0.0
+    if i != intr:
+        k1 += 0.5 * mi * (P[i, VX] ** 2 + P[i, VY] ** 2)
+    if j != intr:
+        k1 += 0.5 * mj * (P[j, VX] ** 2 + P[j, VY] ** 2)
+    _host_energy_change(t, k1 - k0, par)
+    par[VIRIAL] += d * mu * du
+    par[ELOST] += lost
+    P[i, LASTC] = t
+    P[j, LASTC] = t
+    I[i, COUNT] += 1
+    I[j, COUNT] += 1
+    ipar[NCOLL] += 1
+    if i == intr or j == intr:
+        ipar[NCOLL_INTR] += 1
+
+
+@njit(cache=True)
+def _cross(i, t, P, I, head, par, ipar):
+    update(i, t, P)
+    nc = ipar[NCELL]
+    L = par[L_]
+    c = I[i, CELL]
+    cx = c % nc
+    cy = c // nc
+    a = I[i, AUX]
+    if a == 0:
+        cx += 1
+        if cx == nc:
+            cx = 0
+            P[i, X] -= L
+            I[i, IMX] += 1
+    elif a == 1:
+        cx -= 1
+        if cx < 0:
+            cx = nc - 1
+            P[i, X] += L
+            I[i, IMX] -= 1
+    elif a == 2:
+        cy += 1
+        if cy == nc:
+            cy = 0
+            P[i, Y] -= L
+            I[i, IMY] += 1
+    else:
+        cy -= 1
+        if cy < 0:
+            cy = nc - 1
+            P[i, Y] += L
+            I[i, IMY] -= 1
+    cell_remove(i, I, head)
+    cell_insert(i, cy * nc + cx, I, head)
+    ipar[NCROSS] += 1
+
+
+@njit(cache=True)
+def _kick(i, t, P, I, par, ipar, rng):
+    update(i, t, P)
+    xi, eta = normal_pair(rng)
+    m = P[i, M]
+    k0 = 0.5 * m * (P[i, VX] ** 2 + P[i, VY] ** 2)
+    P[i, VX] = P[i, VX] * P[i, KDEC] + P[i, KDRI] + P[i, KNOI] * xi
+    P[i, VY] = P[i, VY] * P[i, KDEC] + P[i, KNOI] * eta
+    k1 = 0.5 * m * (P[i, VX] ** 2 + P[i, VY] ** 2)
+    if i != ipar[INTR]:
+        _host_energy_change(t, k1 - k0, par)
+    par[EKICK] += k1 - k0
+    P[i, KNEXT] += par[KDT]
+    I[i, COUNT] += 1
+    ipar[NKICK] += 1
+
+
+@njit(cache=True)
+def _sample(ts, P, I, par, ipar, buf, ns):
+    buf[ns, S_T] = ts
+    buf[ns, S_KHOST] = par[KHOST]
+    buf[ns, S_KINT] = par[KINT] + par[KHOST] * (ts - par[TKL])
+    buf[ns, S_NCOLL] = ipar[NCOLL]
+    k = ipar[INTR]
+    if k >= 0:
+        dt = ts - P[k, PT]
+        L = par[L_]
+        buf[ns, S_X] = P[k, X] + (P[k, VX] + 0.5 * P[k, AX] * dt) * dt + L * I[k, IMX]
+        buf[ns, S_Y] = P[k, Y] + P[k, VY] * dt + L * I[k, IMY]
+
+
+# ---------------------------------------------------------------- the loop
+@njit(cache=True)
+def advance(t_stop, max_events, P, I, head, par, ipar, rng, buf):
+    """Process events until t_stop (returns 0), the event budget (1) or a full sample buffer (2).
+
+    Samples are taken at NEXTS, NEXTS + SDT, ... <= t_stop into ``buf``; ipar[NSAMP] counts them.
+    """
+    ns = 0
+    cap = buf.shape[0]
+    ne = 0
+    while True:
+        i = I[0, HEAP]
+        t = P[i, EVT]
+        while par[NEXTS] <= t and par[NEXTS] <= t_stop:   # samples before this event
+            if ns >= cap:
+                ipar[NSAMP] = ns
+                return 2
+            _sample(par[NEXTS], P, I, par, ipar, buf, ns)
+            ns += 1
+            par[NEXTS] += par[SDT]
+        if t > t_stop:
+            par[TNOW] = t_stop
+            ipar[NSAMP] = ns
+            return 0
+        if ne >= max_events:
+            par[TNOW] = t
+            ipar[NSAMP] = ns
+            return 1
+        ne += 1
+        ipar[NEVENT] += 1
+        typ = I[i, EVTYPE]
+        if typ == EV_COLL:
+            j = I[i, PARTNER]
+            if I[j, COUNT] != I[i, PCOUNT]:          # partner changed: re-predict i
+                ipar[NINVAL] += 1
+                update(i, t, P)
+                predict(i, t, P, I, head, par, ipar)
+                heap_update(i, P, I)
+                continue
+            _collide(i, j, t, P, I, par, ipar)
+            predict(i, t, P, I, head, par, ipar)
+            heap_update(i, P, I)
+            predict(j, t, P, I, head, par, ipar)
+            heap_update(j, P, I)
+        elif typ == EV_CROSS:
+            _cross(i, t, P, I, head, par, ipar)
+            predict(i, t, P, I, head, par, ipar)
+            heap_update(i, P, I)
+        elif typ == EV_KICK:
+            _kick(i, t, P, I, par, ipar, rng)
+            predict(i, t, P, I, head, par, ipar)
+            heap_update(i, P, I)
+        else:                                        # no event at all (t = inf)
+            par[TNOW] = t_stop
+            ipar[NSAMP] = ns
+            return 0
+
+
+# ---------------------------------------------------------------- whole-system operations
+@njit(cache=True)
+def synchronise(t, P, I, head, par, ipar):
+    """Bring every particle to time t, re-bin, re-predict everything and rebuild the heap."""
+    n = P.shape[0]
+    for i in range(n):
+        update(i, t, P)
+    build_cells(P, I, head, par[L_], par[CS], ipar[NCELL])
+    for i in range(n):
+        predict(i, t, P, I, head, par, ipar)
+    heap_build(P, I)
+    par[TNOW] = t
+
+
+@njit(cache=True)
+def positions_at(t, P, I, L, unwrapped):
+    """Positions and velocities of all particles at time t (state unchanged)."""
+    n = P.shape[0]
+    pos = np.empty((n, 2))
+    vel = np.empty((n, 2))
+    for i in range(n):
+        dt = t - P[i, PT]
+        pos[i, 0] = P[i, X] + (P[i, VX] + 0.5 * P[i, AX] * dt) * dt
+        pos[i, 1] = P[i, Y] + P[i, VY] * dt
+        vel[i, 0] = P[i, VX] + P[i, AX] * dt
+        vel[i, 1] = P[i, VY]
+        if unwrapped:
+            pos[i, 0] += L * I[i, IMX]
+            pos[i, 1] += L * I[i, IMY]
+    return pos, vel
+
+
+@njit(cache=True)
+def worst_overlap(t, P, I, head, par, ipar):
+    """max over pairs of (contact distance - distance) at time t, via the cell lists (state unchanged)."""
+    pos, _ = positions_at(t, P, I, par[L_], False)
+    n = P.shape[0]
+    nc = ipar[NCELL]
+    L = par[L_]
+    s = par[SREF] + par[GROW] * (t - par[TREF])
+    worst = -INF
+    intr = ipar[INTR]
+    for i in range(n):
+        c = I[i, CELL]
+        cx = c % nc
+        cy = c // nc
+        k = ipar[KINTR] if i == intr else 1
+        w = 2 * k + 1
+        k0 = -k
+        if w > nc:
+            w = nc
+            k0 = 0
+        for oy in range(w):
+            for ox in range(w):
+                cc = ((cy + k0 + oy) % nc) * nc + (cx + k0 + ox) % nc
+                j = head[cc]
+                while j >= 0:
+                    if j > i or (i == intr and j != i):
+                        dx = pos[i, 0] - pos[j, 0]
+                        dy = pos[i, 1] - pos[j, 1]
+                        dx -= L * np.rint(dx / L)
+                        dy -= L * np.rint(dy / L)
+                        ov = (P[i, R] + P[j, R]) * s - math.sqrt(dx * dx + dy * dy)
+                        if ov > worst:
+                            worst = ov
+                    j = I[j, NXT]
+    return worst

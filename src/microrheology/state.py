@@ -1,0 +1,67 @@
+"""Memory layout of the simulator state: every quantity lives in a few numpy arrays.
+
+The numba kernels address columns by the integer constants below, so a checkpoint is the
+set of arrays plus the RNG state (see ``simulation.py``). Units: R_s = m_s = 1, and T = 1 at
+F_ex = 0 defines the unit of time.
+
+``P`` (float64, N x NP): one row per particle
+    X, Y      position at the particle's own time PT (lazy update), inside [0, L) up to a
+              cell-crossing, wrapped when the particle crosses the box edge
+    VX, VY    velocity at PT
+    PT        time of the last update of this particle
+    AX        constant acceleration along +x (F_ex / m_0 for the intruder, else 0)
+    R, M      radius at full size and mass
+    LASTC     time of the last collision (TC model)
+    KNEXT     time of the next kick (inf without driving)
+    EVT       time of the scheduled event (the heap key)
+    KDEC, KNOI, KDRI   kick coefficients: v <- v KDEC + KDRI e_x + KNOI xi
+``I`` (int64, N x NI): one row per particle
+    COUNT     number of velocity changes (collisions and kicks): validity counter
+    CELL, NXT, PRV     cell index and doubly linked cell list
+    EVTYPE, PARTNER, PCOUNT, AUX   scheduled event: type, partner, partner's COUNT at
+              prediction time, crossing direction
+    HPOS      position in the heap; HEAP: the heap itself (slot k holds particle HEAP[k])
+    IMX, IMY  periodic image counters (unwrapped position = X + IMX L)
+``par`` (float64) scalar parameters and running accumulators, ``ipar`` (int64) integers and
+counters, ``rng`` (uint64[4]) xoshiro256** state.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+# --- P columns
+X, Y, VX, VY, PT, AX, R, M, LASTC, KNEXT, EVT, KDEC, KNOI, KDRI = range(14)
+NP = 14
+# --- I columns
+COUNT, CELL, NXT, PRV, EVTYPE, PARTNER, PCOUNT, AUX, HPOS, HEAP, IMX, IMY = range(12)
+NI = 12
+
+# --- event types
+EV_NONE, EV_COLL, EV_CROSS, EV_KICK = 0, 1, 2, 3
+
+# --- par entries (float64)
+(L_, CS, EPS, TC, KDT, SREF, TREF, GROW, TNOW, NEXTS, SDT,
+ VIRIAL, ELOST, EKICK, KHOST, KINT, TKL, MAXOV) = range(18)
+NPAR = 18
+# --- ipar entries (int64)
+(NCELL, INTR, KINTR, NSAMP, NCOLL, NKICK, NCROSS, NINVAL, NTC, NEVENT,
+ NCOLL_INTR) = range(11)
+NIPAR = 11
+
+
+def allocate(n: int, ncell: int) -> dict[str, np.ndarray]:
+    """Zeroed state arrays for ``n`` particles and ``ncell`` x ``ncell`` cells."""
+    P = np.zeros((n, NP))
+    I = np.zeros((n, NI), dtype=np.int64)
+    P[:, KNEXT] = np.inf
+    P[:, EVT] = np.inf
+    P[:, LASTC] = -np.inf
+    P[:, KDEC] = 1.0
+    return {
+        "P": P,
+        "I": I,
+        "head": -np.ones(ncell * ncell, dtype=np.int64),
+        "par": np.zeros(NPAR),
+        "ipar": np.zeros(NIPAR, dtype=np.int64),
+        "rng": np.zeros(4, dtype=np.uint64),
+    }
