@@ -37,8 +37,8 @@ from .state import (AUX, AX, CELL, COUNT, CS, EKICK, ELOST, EPS, EV_COLL, EV_CRO
 INF = math.inf
 
 # sample buffer columns
-S_T, S_X, S_Y, S_KHOST, S_KINT, S_NCOLL = range(6)
-NSCOL = 6
+S_T, S_X, S_Y, S_KHOST, S_KINT, S_NCOLL, S_VX, S_VY = range(8)
+NSCOL = 8
 
 
 # ---------------------------------------------------------------- heap
@@ -346,6 +346,8 @@ def _sample(ts, P, I, par, ipar, buf, ns):
         L = par[L_]
         buf[ns, S_X] = P[k, X] + (P[k, VX] + 0.5 * P[k, AX] * dt) * dt + L * I[k, IMX]
         buf[ns, S_Y] = P[k, Y] + P[k, VY] * dt + L * I[k, IMY]
+        buf[ns, S_VX] = P[k, VX] + P[k, AX] * dt
+        buf[ns, S_VY] = P[k, VY]
 
 
 # ---------------------------------------------------------------- the loop

@@ -30,7 +30,7 @@ import numpy as np
 from . import state as S
 from .cells import cell_geometry
 from .driving import kick_coefficients, seed_state, uniform  # noqa: F401  (uniform: numba RNG)
-from .events import NSCOL, S_KINT, S_NCOLL, S_T, S_X, S_Y, advance, positions_at, synchronise, worst_overlap
+from .events import NSCOL, S_KHOST, S_KINT, S_NCOLL, S_T, S_VX, S_VY, S_X, S_Y, advance, positions_at, synchronise, worst_overlap
 from .observables import accumulate, batch_means, hexatic_order, log_lags, q_vectors
 from .packing import INSERTION_PACKING, max_packing_fraction, random_insertion
 from .provenance import atomic_save_npz, atomic_write_json, progress, provenance
@@ -263,6 +263,7 @@ class Run:
         self.stage = 0          # 0 growth, 1 equilibration, 2 measurement, 3 done
         self.chunk = 0
         self.wall = 0.0
+        self.wall_meas = 0.0
         self.obs: dict[str, np.ndarray] = {}
         if self.n_growth == 0:
             self._begin_equilibration()
@@ -298,7 +299,8 @@ class Run:
             "first": np.full(NSCOL, np.nan),
             "last": np.full(NSCOL, np.nan),
             "block_start": np.full(NSCOL, np.nan),
-            "blocks": np.zeros((0, 4)),
+            "blocks": np.zeros((0, 6)),
+            "vsums": np.zeros(5),
             "par0": par.copy(),
             "ipar0": ipar.copy(),
             "momentum0": (m[:, None] * vel).sum(0),
@@ -335,7 +337,9 @@ class Run:
         elif self.stage == 2:
             k = self.chunk + 1
             t_stop = self.t_meas0 + p.duration * k / self.n_meas
+            tw = time.perf_counter()
             self._advance(t_stop, buf, measure=True)
+            self.wall_meas += time.perf_counter() - tw
             ov = worst_overlap(t_stop, P, I, head, par, ipar)
             self.obs["overlap_scan"] = np.array(max(float(self.obs["overlap_scan"]), ov))
             pos, _ = positions_at(t_stop, P, I, par[S.L_], False)
@@ -376,11 +380,13 @@ class Run:
             a, b = o["block_start"], buf[k]
             dt = b[S_T] - a[S_T]
             rows.append([(b[S_X] - a[S_X]) / dt, (b[S_Y] - a[S_Y]) / dt, (b[S_KINT] - a[S_KINT]) / dt,
-                         (b[S_NCOLL] - a[S_NCOLL]) / dt])
+                         (b[S_NCOLL] - a[S_NCOLL]) / dt, b[S_KHOST], b[S_NCOLL] - o["first"][S_NCOLL]])
             o["block_start"] = buf[k].copy()
         if rows:
             o["blocks"] = np.vstack([o["blocks"], rows])
         o["nsamples"] = np.array(s0 + ns, dtype=np.int64)
+        vx, vy = buf[:ns, S_VX], buf[:ns, S_VY]
+        o["vsums"] = o["vsums"] + np.array([vx.sum(), (vx * vx).sum(), vy.sum(), (vy * vy).sum(), ns])
 
     # -- checkpoint
     def state_arrays(self) -> dict[str, np.ndarray]:
@@ -389,6 +395,7 @@ class Run:
         d["run_stage"] = np.array(self.stage)
         d["run_chunk"] = np.array(self.chunk)
         d["run_wall"] = np.array(self.wall)
+        d["run_wall_meas"] = np.array(self.wall_meas)
         d["run_meas0"] = np.array(getattr(self, "t_meas0", np.nan))
         return d
 
@@ -399,6 +406,7 @@ class Run:
         self.stage = int(d["run_stage"])
         self.chunk = int(d["run_chunk"])
         self.wall = float(d["run_wall"])
+        self.wall_meas = float(d["run_wall_meas"])
         self.t_meas0 = float(d["run_meas0"])
 
     def total_chunks(self):
@@ -436,6 +444,14 @@ class Run:
             frerr = p.pulling_force * verr / v**2
         else:
             fr = frerr = math.nan
+        vs = o["vsums"]
+        if intr >= 0 and vs[4] > 0:
+            vmx, vmy = vs[0] / vs[4], vs[2] / vs[4]
+            summary_intr = {"intruder_vx_mean_sampled": vmx, "intruder_vx_variance": vs[1] / vs[4] - vmx**2,
+                            "intruder_vy_variance": vs[3] / vs[4] - vmy**2}
+        else:
+            summary_intr = {"intruder_vx_mean_sampled": math.nan, "intruder_vx_variance": math.nan,
+                            "intruder_vy_variance": math.nan}
         pos, vel = positions_at(t_end, P, I, par[S.L_], True)
         m = P[:, S.M]
         mom = (m[:, None] * vel).sum(0)
@@ -483,8 +499,11 @@ class Run:
             "energy_end": float(energy),
             "q_vectors": o["qv"].tolist(),
             "wall_seconds": self.wall,
+            **summary_intr,
         }
-        summary["collisions_per_second"] = ncoll / self.wall if self.wall > 0 else math.nan
+        summary["measurement_wall_seconds"] = self.wall_meas
+        summary["collisions_per_second"] = ncoll / self.wall_meas if self.wall_meas > 0 else math.nan
+        summary["events_per_second"] = summary["events"] / self.wall_meas if self.wall_meas > 0 else math.nan
         arrays = {
             "lag_times": o["lags"] * p.sample_interval,
             "q_vectors": o["qv"],
@@ -497,6 +516,8 @@ class Run:
             "block_intruder_vy": blocks[:, 1],
             "block_host_temperature": blocks[:, 2] / max(nhost, 1),
             "block_collision_rate": blocks[:, 3],
+            "block_host_temperature_instant": blocks[:, 4] / max(nhost, 1),
+            "block_collisions": blocks[:, 5],
             "psi6_samples": psi6,
             "final_positions": pos,
             "final_velocities": vel,

@@ -1,0 +1,95 @@
+"""Pair collision times against brute force, and the collision rule's conservation laws."""
+import math
+
+import numpy as np
+import pytest
+
+from microrheology.collisions import collision_impulse, quadratic_time, quartic_time
+
+
+def brute_first_contact(dr, dv, a, sigma, tmax, growth=(None, 0.0), n=200001):
+    t = np.linspace(0.0, tmax, n)
+    x = dr[0] + dv[0] * t + 0.5 * a * t**2
+    y = dr[1] + dv[1] * t
+    A, B = growth
+    s = sigma if A is None else A + B * t
+    f = x * x + y * y - s * s
+    idx = np.nonzero(f <= 0)[0]
+    if idx.size == 0:
+        return math.inf
+    k = idx[0]
+    if k == 0:
+        return 0.0
+    # linear interpolation between the two grid points
+    return t[k - 1] + (t[k] - t[k - 1]) * f[k - 1] / (f[k - 1] - f[k])
+
+
+def test_quadratic_head_on_exact():
+    # two disks 10 apart approaching at relative speed 2: contact distance 2 reached at t = 4
+    assert quadratic_time(10.0, 0.0, -2.0, 0.0, 2.0, 0.0) == pytest.approx(4.0, rel=1e-15)
+    assert quadratic_time(10.0, 0.0, 2.0, 0.0, 2.0, 0.0) == math.inf       # receding
+    assert quadratic_time(10.0, 3.0, -2.0, 0.0, 2.0, 0.0) == math.inf      # misses (impact parameter 3 > 2)
+
+
+def test_quadratic_with_growth_matches_brute_force():
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        dr = rng.uniform(-6, 6, 2)
+        if np.hypot(*dr) < 2.5:
+            continue
+        dv = rng.normal(size=2)
+        A, B = 2.0, rng.uniform(0, 0.3)
+        t = quadratic_time(dr[0], dr[1], dv[0], dv[1], A, B)
+        tb = brute_first_contact(dr, dv, 0.0, None, 40.0, growth=(A, B))
+        if math.isinf(tb):
+            assert t > 40.0 - 1e-3
+        else:
+            assert t == pytest.approx(tb, abs=1e-6)
+
+
+@pytest.mark.parametrize("a", [0.5, 10.0, 1250.0])
+def test_quartic_matches_brute_force(a):
+    """Intruder pairs (relative acceleration a along x): smallest positive root of the quartic."""
+    rng = np.random.default_rng(int(a * 10))
+    tmax = 2.0 if a < 100 else 0.2
+    found = 0
+    for _ in range(300):
+        dr = rng.uniform(-8, 8, 2)
+        if np.hypot(*dr) < 3.3:
+            continue
+        dv = rng.normal(size=2) * 3
+        t = quartic_time(dr[0], dr[1], dv[0], dv[1], a, 3.25, tmax)
+        tb = brute_first_contact(dr, dv, a, 3.25, tmax)
+        if math.isinf(tb):
+            assert math.isinf(t)
+        else:
+            found += 1
+            assert t == pytest.approx(tb, abs=1e-6 * max(1.0, tmax))
+    assert found > 10
+
+
+def test_quartic_recollision_after_bounce():
+    """Intruder just bounced back off a disk in front of it: the force brings it back."""
+    sigma = 3.25
+    # touching, intruder (i) behind host j: dr = r_i - r_j = (-sigma, 0), receding dv_x = -1
+    t = quartic_time(-sigma, 0.0, -1.0, 0.0, 4.0, sigma, 10.0)
+    # x_rel(t) = -sigma - t + 2 t^2 returns to -sigma at t = 0.5
+    assert t == pytest.approx(0.5, rel=1e-12)
+
+
+def test_collision_rule_conserves_momentum_and_dissipates_exactly():
+    mi, mj, eps = 1.0, 25 / 16, 0.7
+    n = np.array([0.6, 0.8])
+    vi = np.array([-1.0, 0.3])
+    vj = np.array([0.5, 1.2])
+    un = (vi - vj) @ n
+    du, lost = collision_impulse(n[0], n[1], un, 0.0, eps, mi, mj)
+    mu = mi * mj / (mi + mj)
+    vi2 = vi + mu / mi * du * n
+    vj2 = vj - mu / mj * du * n
+    assert np.allclose(mi * vi + mj * vj, mi * vi2 + mj * vj2, atol=1e-15)
+    assert (vi2 - vj2) @ n == pytest.approx(-eps * un, rel=1e-14)
+    k0 = 0.5 * mi * vi @ vi + 0.5 * mj * vj @ vj
+    k1 = 0.5 * mi * vi2 @ vi2 + 0.5 * mj * vj2 @ vj2
+    assert k0 - k1 == pytest.approx(lost, rel=1e-12)
+    assert collision_impulse(n[0], n[1], 0.1, 0.0, eps, mi, mj) == (0.0, 0.0)  # not approaching
