@@ -1,0 +1,92 @@
+"""Friction, driving, restitution: free particle, homogeneous cooling, determinism, bad input."""
+import math
+
+import numpy as np
+import pytest
+
+from microrheology.simulation import SimulationParameters, simulate
+
+
+def free_particle(force, kick_interval, duration=20000.0, seed=2):
+    p = SimulationParameters(packing_fraction=0.01, restitution=0.9, bare_friction=1.0, driving_temperature=1.5,
+                             pulling_force=force, particles=1, intruder=True, duration=duration,
+                             equilibration=20.0, kick_interval=kick_interval, block_time=10.0, seed=seed)
+    return simulate(p, show_progress=False).summary
+
+
+@pytest.mark.parametrize("force,dt", [(0.0, 0.02), (3.0, 0.02), (200.0, 1.0)])
+def test_free_particle_mean_velocity_and_temperature(force, dt):
+    """<v> = F/zeta0 and <v_x^2> - <v_x>^2 = T_dr/m_0 for any kick interval (the kicks are exact).
+
+    dt = 1 (zeta0 dt/m_0 = 1/4) would bias <v> by x^2/12 = 0.5 percent (= 1.0 at F = 200, 30 error
+    bars) without the drift correction of the kick (driving.py).
+    The velocity variance is exact at kick times; the time average adds the sawtooth of the exact
+    parabolic flight between kicks, (F dt/m_0)^2/12 (exact for this scheme: 208.3 at F = 200, dt = 1;
+    3e-4 at F = 3, dt = 0.02). In a dense host the collisions, not the bare friction, carry the
+    drag, and the sawtooth amplitude is the bare-friction loss zeta0 v dt/m_0 instead.
+    """
+    s = free_particle(force, dt)
+    # statistical error of a variance estimated from an OU series of duration D: sqrt(2 tau_c/D)
+    rel = 4 * math.sqrt(2 * 4.0 / s["simulated_time"])
+    v, err = s["intruder_velocity"], s["intruder_velocity_error"]
+    assert abs(v - force / 1.0) < 4 * err, (v, err)
+    assert err < 0.1
+    assert s["intruder_vx_variance"] == pytest.approx(1.5 / 4.0 + (force * dt / 4.0) ** 2 / 12, rel=rel)
+    assert s["intruder_vy_variance"] == pytest.approx(1.5 / 4.0, rel=rel)
+    assert s["collisions"] == 0
+
+
+def test_homogeneous_cooling_law():
+    """No driving, no friction: T(c) = T0 exp(-(1 - eps^2) c/2), c = collisions per particle (dilute)."""
+    eps = 0.9
+    n = 2000
+    p = SimulationParameters(packing_fraction=0.05, restitution=eps, bare_friction=0.0, particles=n,
+                             intruder=False, small_fraction=1.0, duration=60.0, equilibration=0.0,
+                             block_time=0.5, seed=4)
+    r = simulate(p, show_progress=False)
+    c = 2 * r.arrays["block_collisions"] / n
+    T = r.arrays["block_host_temperature_instant"]
+    sel = c <= 8.0
+    assert c[sel].max() > 6.0
+    slope = np.polyfit(c[sel], np.log(T[sel]), 1)[0]
+    assert slope == pytest.approx(-(1 - eps**2) / 2, rel=0.03)
+    assert r.summary["energy_dissipated"] > 0
+
+
+def small_driven(**kw):
+    base = dict(packing_fraction=0.6, restitution=0.8, bare_friction=1.0, driving_temperature=1.3,
+                pulling_force=2.0, particles=120, duration=4.0, equilibration=1.0, seed=11)
+    base.update(kw)
+    return simulate(SimulationParameters(**base), show_progress=False)
+
+
+def test_same_seed_same_output_bit_for_bit():
+    a, b = small_driven(), small_driven()
+    for k in a.arrays:
+        assert np.array_equal(a.arrays[k], b.arrays[k], equal_nan=True), k
+    for k in ("collisions", "kicks", "temperature", "intruder_velocity", "compressibility_factor"):
+        assert a.summary[k] == b.summary[k]
+    c = small_driven(seed=12)
+    assert c.summary["collisions"] != a.summary["collisions"]
+    assert a.summary["max_overlap"] < 1e-9
+
+
+@pytest.mark.parametrize("kw,name", [
+    (dict(packing_fraction=0.0), "packing_fraction"),
+    (dict(packing_fraction=0.9), "packing_fraction"),
+    (dict(packing_fraction=0.75, small_fraction=1.0), "packing_fraction"),
+    (dict(packing_fraction=math.nan), "packing_fraction"),
+    (dict(restitution=1.1), "restitution"),
+    (dict(restitution=-0.1), "restitution"),
+    (dict(bare_friction=-1.0), "bare_friction"),
+    (dict(particles=-5), "particles"),
+    (dict(particles=0), "particles"),
+    (dict(pulling_force=math.nan), "pulling_force"),
+    (dict(driving_temperature=math.inf), "driving_temperature"),
+    (dict(driving_temperature="hot"), "driving_temperature"),
+    (dict(duration=0.0), "duration"),
+    (dict(small_fraction=1.5), "small_fraction"),
+])
+def test_bad_input_names_the_parameter(kw, name):
+    with pytest.raises(ValueError, match=name):
+        simulate(SimulationParameters(**kw), show_progress=False)
