@@ -108,3 +108,73 @@ def enskog_driving_temperature(packing_fraction, restitution, bare_friction, sma
     mbar = np.sum(x * m)
     g = bare_friction / mbar
     return 1.0 + (1 - restitution**2) * np.sqrt(np.pi) * n * loss / (2 * g)
+
+
+# ---------------------------------------------------------------- calibration of T_dr
+CALIBRATION_PARTICLES = 1024
+CALIBRATION_TOLERANCE = 0.003
+
+
+def calibration_dir():
+    import os
+    from pathlib import Path
+
+    from .provenance import _REPO_ROOT
+    return Path(os.environ.get("MICRORHEOLOGY_CALIBRATION_DIR", Path(_REPO_ROOT) / "data" / "calibration"))
+
+
+def calibration_key(p) -> dict:
+    """What the calibration depends on: the host state, not N, not the intruder or its force."""
+    return {"packing_fraction": float(p.packing_fraction), "restitution": float(p.restitution),
+            "bare_friction": float(p.bare_friction), "small_fraction": float(p.small_fraction),
+            "kick_interval": float(p.kick_interval), "tc": float(p.tc)}
+
+
+def _calibration_file(key: dict):
+    name = "phi{packing_fraction:g}_eps{restitution:g}_zeta{bare_friction:g}_xs{small_fraction:g}" \
+           "_dt{kick_interval:g}_tc{tc:g}.json".format(**key)
+    return calibration_dir() / name
+
+
+def calibrated_driving_temperature(p, refresh: bool = False) -> float:
+    """T_dr such that the host temperature is 1 at F_ex = 0, cached in data/calibration/.
+
+    Start from the Enskog energy balance (``enskog_driving_temperature``), then iterate with short
+    host-only runs (N = 1024): with the measured T, hard-disk scaling of the collisional loss
+    (~ T^{3/2} at fixed structure) gives T_dr <- 1 + (T_dr - T)/T^{3/2}, until |T - 1| < 0.3 percent.
+    """
+    import dataclasses
+    import json
+
+    from .provenance import atomic_write_json, provenance
+    from .simulation import SimulationParameters, simulate
+
+    key = calibration_key(p)
+    path = _calibration_file(key)
+    if path.exists() and not refresh:
+        rec = json.loads(path.read_text())
+        if rec.get("key") == key:
+            return float(rec["driving_temperature"])
+    td = float(enskog_driving_temperature(p.packing_fraction, p.restitution, p.bare_friction, p.small_fraction))
+    history = []
+    for it in range(8):
+        q = SimulationParameters(packing_fraction=p.packing_fraction, restitution=p.restitution,
+                                 bare_friction=p.bare_friction, driving_temperature=td, pulling_force=0.0,
+                                 particles=CALIBRATION_PARTICLES, small_fraction=p.small_fraction, intruder=False,
+                                 duration=20.0, equilibration=10.0, seed=1000 + it,
+                                 kick_interval=p.kick_interval, tc=p.tc)
+        s = simulate(q, show_progress=False).summary
+        T = s["temperature"]
+        history.append({"driving_temperature": td, "temperature": T, "psi6": s["psi6"],
+                        "tc_fraction": s["tc_fraction"], "wall_seconds": s["wall_seconds"]})
+        if abs(T - 1.0) < CALIBRATION_TOLERANCE:
+            break
+        td = 1.0 + (td - T) / T**1.5
+    else:
+        raise RuntimeError(f"driving-temperature calibration did not converge: {history}")
+    rec = {"key": key, "driving_temperature": td, "enskog_estimate": history[0]["driving_temperature"],
+           "iterations": history,
+           "provenance": provenance(key, calibration_particles=CALIBRATION_PARTICLES,
+                                    tolerance=CALIBRATION_TOLERANCE)}
+    atomic_write_json(path, rec)
+    return td

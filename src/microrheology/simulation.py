@@ -46,9 +46,11 @@ class SimulationParameters:
     """All inputs of one run (units: R_s = m_s = 1, T = 1 at F_ex = 0, zeta0 in units of m_s/time).
 
     tc: TC-model time (Luding & McNamara 1998): a collision is elastic if either partner collided
-        less than tc ago. Default 1e-4, i.e. ~1/400 of the mean free time at phi = 0.8, T = 1
-        (omega ~ 25): it only acts inside clusters where a particle collides > 1e4 times per unit
-        time (inelastic collapse), and the number of collisions it touched is reported.
+        less than tc ago. Default 1e-5, ~1/3000 of the mean free time at phi = 0.8, T = 1
+        (omega ~ 30): at eps = 0.9 it touches ~7e-4 of the collisions (chance coincidences, the
+        fraction scales with tc and T does not move measurably between tc = 1e-4 and 1e-6); at
+        eps = 0.1 it touches a quarter of them, inside the long-lasting contacts it exists for.
+        The number of collisions it touched is reported (``tc_collisions``, ``tc_fraction``).
     kick_interval: OU kick period dt; zeta0 dt/m_s = 0.02 and dt ~ 1/2 mean free time at phi = 0.8
         by default; convergence is tested by halving it.
     """
@@ -65,7 +67,7 @@ class SimulationParameters:
     equilibration: float = 20.0
     seed: int = 0
     kick_interval: float = 0.02
-    tc: float = 1e-4
+    tc: float = 1e-5
     sample_interval: float = 0.01
     block_time: float = 0.5
     max_lag: float | None = None
@@ -560,6 +562,7 @@ def simulate(params: SimulationParameters | None = None, out: str | os.PathLike 
         with np.load(ck) as d:
             if str(d["key"]) == key:
                 run.load(d)
+    checkpoint_seconds = float(os.environ.get("MICRORHEOLOGY_CHECKPOINT_SECONDS", checkpoint_seconds))
     last_ck = time.perf_counter()
     bar = progress(total=run.total_chunks(), initial=run.chunks_done(), desc="simulate", unit="chunk",
                    **({} if show_progress else {"disable": True}))
@@ -568,7 +571,8 @@ def simulate(params: SimulationParameters | None = None, out: str | os.PathLike 
         bar.update(1)
         if ck is not None and (time.perf_counter() - last_ck >= checkpoint_seconds or checkpoint_seconds <= 0):
             atomic_save_npz(ck, key=np.array(key), **run.state_arrays())
-            last_ck = time.perf_counter()
+            checkpoint_seconds = float(os.environ.get("MICRORHEOLOGY_CHECKPOINT_SECONDS", checkpoint_seconds))
+    last_ck = time.perf_counter()
     bar.close()
     summary, arrays = run.results()
     summary["provenance"] = provenance(p.to_dict(), seed=p.seed, driving_temperature=td,
