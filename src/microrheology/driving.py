@@ -112,7 +112,6 @@ def enskog_driving_temperature(packing_fraction, restitution, bare_friction, sma
 
 # ---------------------------------------------------------------- calibration of T_dr
 CALIBRATION_PARTICLES = 1024
-CALIBRATION_TOLERANCE = 0.003
 
 
 def calibration_dir():
@@ -139,11 +138,13 @@ def _calibration_file(key: dict):
 def calibrated_driving_temperature(p, refresh: bool = False) -> float:
     """T_dr such that the host temperature is 1 at F_ex = 0, cached in data/calibration/.
 
-    Start from the Enskog energy balance (``enskog_driving_temperature``), then iterate with short
-    host-only runs (N = 1024): with the measured T, hard-disk scaling of the collisional loss
-    (~ T^{3/2} at fixed structure) gives T_dr <- 1 + (T_dr - T)/T^{3/2}, until |T - 1| < 0.3 percent.
+    Start from the Enskog energy balance (``enskog_driving_temperature``); with a measured T,
+    hard-disk scaling of the collisional loss (~ T^{3/2} at fixed structure) gives the update
+    T_dr <- 1 + (T_dr - T)/T^{3/2}. Up to 4 short host-only runs (N = 1024, 20 time units) bring
+    T within 3 percent; then 4 longer runs (50 time units, fresh packings) each give an update,
+    and their mean is the calibration (its standard error is recorded as ``uncertainty``:
+    run-to-run scatter of T from packing to packing, ~1 percent, exceeds the in-run error).
     """
-    import dataclasses
     import json
 
     from .provenance import atomic_write_json, provenance
@@ -157,24 +158,39 @@ def calibrated_driving_temperature(p, refresh: bool = False) -> float:
             return float(rec["driving_temperature"])
     td = float(enskog_driving_temperature(p.packing_fraction, p.restitution, p.bare_friction, p.small_fraction))
     history = []
-    for it in range(8):
+
+    def measure(td, seed, duration):
         q = SimulationParameters(packing_fraction=p.packing_fraction, restitution=p.restitution,
                                  bare_friction=p.bare_friction, driving_temperature=td, pulling_force=0.0,
                                  particles=CALIBRATION_PARTICLES, small_fraction=p.small_fraction, intruder=False,
-                                 duration=20.0, equilibration=10.0, seed=1000 + it,
+                                 duration=duration, equilibration=10.0, seed=seed,
                                  kick_interval=p.kick_interval, tc=p.tc)
         s = simulate(q, show_progress=False).summary
-        T = s["temperature"]
-        history.append({"driving_temperature": td, "temperature": T, "psi6": s["psi6"],
-                        "tc_fraction": s["tc_fraction"], "wall_seconds": s["wall_seconds"]})
-        if abs(T - 1.0) < CALIBRATION_TOLERANCE:
+        history.append({"driving_temperature": td, "temperature": s["temperature"], "duration": duration,
+                        "seed": seed, "psi6": s["psi6"], "psi6_local": s["psi6_local"],
+                        "tc_fraction": s["tc_fraction"], "collision_rate_per_particle":
+                        s["collision_rate_per_particle"], "wall_seconds": s["wall_seconds"]})
+        return s["temperature"]
+
+    for it in range(4):
+        T = measure(td, 1000 + it, 20.0)
+        if abs(T - 1.0) < 0.03:
             break
         td = 1.0 + (td - T) / T**1.5
-    else:
-        raise RuntimeError(f"driving-temperature calibration did not converge: {history}")
-    rec = {"key": key, "driving_temperature": td, "enskog_estimate": history[0]["driving_temperature"],
-           "iterations": history,
-           "provenance": provenance(key, calibration_particles=CALIBRATION_PARTICLES,
-                                    tolerance=CALIBRATION_TOLERANCE)}
+    estimates = []
+    for it in range(4):
+        T = measure(td, 2000 + it, 50.0)
+        estimates.append(1.0 + (td - T) / T**1.5)
+    est = np.array(estimates)
+    final = float(est.mean())
+    unc = float(est.std(ddof=1) / np.sqrt(est.size))
+    temps = np.array([h["temperature"] for h in history[-4:]])
+    rec = {"key": key, "driving_temperature": final, "uncertainty": unc,
+           "enskog_estimate": history[0]["driving_temperature"], "final_runs_temperature_mean": float(temps.mean()),
+           "final_runs_temperature_spread": float(temps.std(ddof=1)), "iterations": history,
+           "psi6": float(np.mean([h["psi6"] for h in history[-4:]])),
+           "psi6_local": float(np.mean([h["psi6_local"] for h in history[-4:]])),
+           "tc_fraction": float(np.mean([h["tc_fraction"] for h in history[-4:]])),
+           "provenance": provenance(key, calibration_particles=CALIBRATION_PARTICLES)}
     atomic_write_json(path, rec)
-    return td
+    return final

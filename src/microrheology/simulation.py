@@ -483,6 +483,7 @@ class Run:
             "tc_collisions": int(ipar[S.NTC] - ipar0[S.NTC]),
             "tc_fraction": (ipar[S.NTC] - ipar0[S.NTC]) / ncoll if ncoll else 0.0,
             "temperature": temp,
+            "temperature_error": batch_means(blocks[:, 2] / max(nhost, 1))[1] if nhost and blocks.size else math.nan,
             "compressibility_factor": z,
             "collision_rate_per_particle": rate,
             "intruder_velocity": v,
