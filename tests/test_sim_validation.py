@@ -1,0 +1,81 @@
+"""Long validations of the simulator (``make validate``; pytest -m slow). Each prints its numbers."""
+import math
+
+import numpy as np
+import pytest
+
+from microrheology.simulation import SimulationParameters, simulate
+
+from test_sim_intruder import boltzmann_friction
+
+pytestmark = pytest.mark.slow
+
+
+def henderson(phi):
+    return (1 + phi**2 / 8) / (1 - phi) ** 2
+
+
+@pytest.mark.parametrize("phi", [0.3, 0.4, 0.5, 0.6])
+def test_henderson_and_virial_identity_large(phi):
+    p = SimulationParameters(packing_fraction=phi, restitution=1.0, bare_friction=0.0, particles=2000,
+                             small_fraction=1.0, intruder=False, duration=60.0 * 0.6 / phi, equilibration=10.0, seed=5)
+    s = simulate(p, show_progress=False).summary
+    z = s["compressibility_factor"]
+    omega_v = 4 / math.sqrt(math.pi) * (z - 1) * math.sqrt(s["temperature"]) / 2
+    print(f"phi={phi}: Z={z:.4f} Henderson={henderson(phi):.4f} ({z / henderson(phi) - 1:+.2%}); "
+          f"omega={s['collision_rate_per_particle']:.4f} virial={omega_v:.4f} "
+          f"({s['collision_rate_per_particle'] / omega_v - 1:+.3%}); psi6={s['psi6']:.3f}")
+    assert abs(z / henderson(phi) - 1) < 0.02
+    assert abs(s["collision_rate_per_particle"] / omega_v - 1) < 0.01
+    assert s["energy_end"] == pytest.approx(s["energy_start"], rel=1e-11)
+    assert s["max_overlap"] < 1e-9
+
+
+@pytest.mark.parametrize("eps", [0.9, 0.7, 0.1])
+def test_auto_driving_unit_temperature(eps):
+    p = SimulationParameters(packing_fraction=0.8, restitution=eps, pulling_force=0.0, particles=2000, intruder=False,
+                             duration=40.0, equilibration=10.0, seed=31)
+    s = simulate(p, show_progress=False).summary
+    print(f"eps={eps}: T_dr={s['driving_temperature']:.4f} T={s['temperature']:.4f}+-{s['temperature_error']:.4f} "
+          f"psi6={s['psi6']:.3f} psi6_local={s['psi6_local']:.3f} tc_fraction={s['tc_fraction']:.4f} "
+          f"omega={s['collision_rate_per_particle']:.2f}")
+    assert s["temperature"] == pytest.approx(1.0, rel=0.02)
+    assert s["psi6"] < 0.2
+    assert s["max_overlap"] < 1e-9
+
+
+@pytest.mark.parametrize("force,n,duration", [(1.0, 1000, 600.0), (5000.0, 2000, 20.0)])
+def test_kick_interval_halving(force, n, duration):
+    res = {}
+    for dt in (0.02, 0.01):
+        p = SimulationParameters(packing_fraction=0.8, restitution=0.9, pulling_force=force, particles=n,
+                                 duration=duration, equilibration=10.0, seed=41, kick_interval=dt)
+        res[dt] = simulate(p, show_progress=False).summary
+    a, b = res[0.02], res[0.01]
+    print(f"F={force}: zeta(dt=0.02)={a['friction']:.3f}+-{a['friction_error']:.3f} "
+          f"zeta(dt=0.01)={b['friction']:.3f}+-{b['friction_error']:.3f}; "
+          f"T={a['temperature']:.4f}/{b['temperature']:.4f}")
+    assert abs(a["friction"] - b["friction"]) < 2 * math.hypot(a["friction_error"], b["friction_error"])
+
+
+def test_dilute_intruder_boltzmann_long():
+    p = SimulationParameters(packing_fraction=0.05, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
+                             pulling_force=1000.0, particles=2000, duration=400.0, equilibration=5.0, seed=3)
+    s = simulate(p, show_progress=False).summary
+    zb, ze = boltzmann_friction(p), boltzmann_friction(p, enskog=True)
+    print(f"dilute F=1000: zeta={s['friction']:.3f}+-{s['friction_error']:.3f} Boltzmann={zb:.3f} Enskog={ze:.3f} "
+          f"ratio={s['friction'] / zb:.4f}; host T={s['temperature']:.2f}")
+    assert abs(s["friction"] - zb) < 3 * s["friction_error"] + abs(ze - zb)
+
+
+def test_homogeneous_cooling_large():
+    eps, n = 0.9, 10000
+    p = SimulationParameters(packing_fraction=0.05, restitution=eps, bare_friction=0.0, particles=n, intruder=False,
+                             small_fraction=1.0, duration=60.0, equilibration=0.0, block_time=0.5, seed=8)
+    r = simulate(p, show_progress=False)
+    c = 2 * r.arrays["block_collisions"] / n
+    T = r.arrays["block_host_temperature_instant"]
+    sel = c <= 8.0
+    slope = np.polyfit(c[sel], np.log(T[sel]), 1)[0]
+    print(f"cooling: slope={slope:.5f} exact={-(1 - eps**2) / 2:.5f} ({slope / (-(1 - eps**2) / 2) - 1:+.2%})")
+    assert slope == pytest.approx(-(1 - eps**2) / 2, rel=0.02)
