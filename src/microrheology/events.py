@@ -475,3 +475,27 @@ def worst_overlap(t, P, I, head, par, ipar):
                             worst = ov
                     j = I[j, NXT]
     return worst
+
+
+def spatial_order(P, I, ipar) -> np.ndarray:
+    """Permutation that stores particles cell by cell (intruder first): neighbours become neighbours in memory."""
+    intr = int(ipar[INTR])
+    key = I[:, CELL].astype(np.int64).copy()
+    if intr >= 0:
+        key[intr] = -1
+    return np.argsort(key, kind="stable")
+
+
+def reorder(t, P, I, head, par, ipar) -> None:
+    """Renumber the particles in spatial order (all at time t), then re-predict everything.
+
+    Particle identity is not observable (the intruder stays at index 0; counters, kick phases and
+    TC times move with their particle), so this changes results only through round-off of the
+    re-prediction, deterministically.
+    """
+    for i in range(P.shape[0]):
+        update(i, t, P)
+    perm = spatial_order(P, I, ipar)
+    P[:] = P[perm]
+    I[:] = I[perm]
+    synchronise(t, P, I, head, par, ipar)

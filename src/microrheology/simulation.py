@@ -30,7 +30,8 @@ import numpy as np
 from . import state as S
 from .cells import cell_geometry
 from .driving import kick_coefficients, seed_state, uniform  # noqa: F401  (uniform: numba RNG)
-from .events import NSCOL, S_KHOST, S_KINT, S_NCOLL, S_T, S_VX, S_VY, S_X, S_Y, advance, positions_at, synchronise, worst_overlap
+from .events import (NSCOL, S_KHOST, S_KINT, S_NCOLL, S_T, S_VX, S_VY, S_X, S_Y, advance, positions_at, reorder,
+                     synchronise, worst_overlap)
 from .observables import accumulate, batch_means, hexatic_order, log_lags, q_vectors
 from .packing import INSERTION_PACKING, max_packing_fraction, random_insertion
 from .provenance import atomic_save_npz, atomic_write_json, progress, provenance
@@ -332,6 +333,7 @@ class Run:
             self.chunk = k
         elif self.stage == 1:
             k = self.chunk + 1
+            reorder(par[S.TNOW], P, I, head, par, ipar)   # memory locality: renumber cell by cell
             self._advance(p.equilibration * k / self.n_eq, buf)
             self.chunk = k
             if k == self.n_eq:
@@ -340,6 +342,7 @@ class Run:
             k = self.chunk + 1
             t_stop = self.t_meas0 + p.duration * k / self.n_meas
             tw = time.perf_counter()
+            reorder(par[S.TNOW], P, I, head, par, ipar)
             self._advance(t_stop, buf, measure=True)
             self.wall_meas += time.perf_counter() - tw
             ov = worst_overlap(t_stop, P, I, head, par, ipar)
