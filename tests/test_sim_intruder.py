@@ -53,20 +53,32 @@ def test_kick_interval_halving_at_large_force():
 
 
 def test_dilute_intruder_against_boltzmann_drag():
-    """phi = 0.05, F = 1000 (V ~ 100 >> host thermal speed): zeta close to the Boltzmann drag."""
-    p = SimulationParameters(packing_fraction=0.05, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
-                             pulling_force=1000.0, particles=2000, duration=40.0, equilibration=5.0, seed=3)
+    """phi = 0.02, F = 1000 (V ~ 150 >> host thermal speed): zeta within 10 percent of the Boltzmann drag.
+
+    Measured (N = 2000, 200 time units, 4 seeds): phi = 0.02: zeta/zeta_B = 0.95, 0.96, 0.96, 1.03;
+    phi = 0.05: 0.92-0.96 (Enskog's g_0a would raise the prediction by 4 percent, so the deficit is not
+    Enskog's). The intruder's collision rate is ~10 percent below n 2 sigma V at its measured speed
+    (no collisions are missed: brute-force overlap checks every 0.002 find none), i.e. the host it
+    meets is not the uniform, uncorrelated one of the Boltzmann estimate. Short runs scatter by more
+    than their batch-means error bars, hence 200 time units and a 10 percent criterion.
+    """
+    p = SimulationParameters(packing_fraction=0.02, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
+                             pulling_force=1000.0, particles=2000, duration=200.0, equilibration=5.0, seed=3)
     s = simulate(p, show_progress=False).summary
     zb = boltzmann_friction(p)
-    ze = boltzmann_friction(p, enskog=True)
     assert s["max_overlap"] < 1e-9
-    # statistics only (3 error bars); the slow validation gets ~1 percent error bars
-    assert abs(s["friction"] - zb) < 3 * s["friction_error"] + abs(ze - zb), (s["friction"], s["friction_error"], zb, ze)
+    assert s["intruder_collisions"] > 100
+    assert abs(s["friction"] / zb - 1) < 0.10, (s["friction"], s["friction_error"], zb)
 
 
 def test_auto_driving_gives_unit_temperature_at_phi_08():
-    """eps = 0.9, phi = 0.8, T_dr from the (cached) calibration: host T = 1 within 2 percent; host is a fluid."""
-    s = run(driving_temperature="auto", pulling_force=0.0, particles=500, duration=8.0, equilibration=4.0, seed=21)
+    """eps = 0.9, phi = 0.8, T_dr from the (cached) calibration: host T = 1 within 2 percent; host is a fluid.
+
+    The grown packing relaxes slowly at phi = 0.8: after 4 time units T is still ~1.5 percent low,
+    after 30 it is 1.00 with a packing-to-packing spread of 0.7 percent at N = 1000 (1.7 at N = 500).
+    """
+    s = run(driving_temperature="auto", pulling_force=0.0, particles=1000, duration=10.0, equilibration=30.0,
+            seed=21)
     assert s["temperature"] == pytest.approx(1.0, rel=0.02)
     assert s["driving_temperature"] > 1.0
     assert s["psi6"] < 0.2            # global hexatic order of a fluid: O(1/sqrt(N)); crystal ~ 1

@@ -134,25 +134,21 @@ def _crossing(x, v, a, lo, hi):
 
 
 @njit(cache=True)
-def _pair_time(i, j, t, horizon, P, par):
-    """Time from t until i and j touch (inf if not before t + horizon)."""
-    L = par[L_]
+def _pair_time(i, j, t, horizon, P, L, invL, sfac, grow):
+    """Time from t until i and j touch (inf if not before t + horizon); sfac = s(t), grow = ds/dt."""
     dtj = t - P[j, PT]
     axj = P[j, AX]
-    xj = P[j, X] + (P[j, VX] + 0.5 * axj * dtj) * dtj
-    yj = P[j, Y] + P[j, VY] * dtj
-    drx = P[i, X] - xj
-    dry = P[i, Y] - yj
-    drx -= L * np.rint(drx / L)
-    dry -= L * np.rint(dry / L)
+    drx = P[i, X] - (P[j, X] + (P[j, VX] + 0.5 * axj * dtj) * dtj)
+    dry = P[i, Y] - (P[j, Y] + P[j, VY] * dtj)
+    drx -= L * np.rint(drx * invL)
+    dry -= L * np.rint(dry * invL)
     dvx = P[i, VX] - (P[j, VX] + axj * dtj)
     dvy = P[i, VY] - P[j, VY]
     s0 = P[i, R] + P[j, R]
     a = P[i, AX] - axj
     if a == 0.0:
-        return quadratic_time(drx, dry, dvx, dvy, s0 * (par[SREF] + par[GROW] * (t - par[TREF])),
-                              s0 * par[GROW])
-    return quartic_time(drx, dry, dvx, dvy, a, s0 * par[SREF], horizon)
+        return quadratic_time(drx, dry, dvx, dvy, s0 * sfac, s0 * grow)
+    return quartic_time(drx, dry, dvx, dvy, a, s0 * sfac, horizon)
 
 
 @njit(cache=True)
@@ -186,6 +182,10 @@ def predict(i, t, P, I, head, par, ipar):
         k0 = 0
     else:
         k0 = -k
+    L = par[L_]
+    invL = 1.0 / L
+    grow = par[GROW]
+    sfac = par[SREF] + grow * (t - par[TREF])
     for oy in range(w):
         ccy = (cy + k0 + oy) % nc
         for ox in range(w):
@@ -193,7 +193,7 @@ def predict(i, t, P, I, head, par, ipar):
             j = head[ccy * nc + ccx]
             while j >= 0:
                 if j != i and j != intr:
-                    dt = _pair_time(i, j, t, best - t, P, par)
+                    dt = _pair_time(i, j, t, best - t, P, L, invL, sfac, grow)
                     if t + dt < best:
                         best = t + dt
                         btype = EV_COLL
@@ -206,7 +206,7 @@ def predict(i, t, P, I, head, par, ipar):
         dx = min(dx, nc - dx)
         dy = min(dy, nc - dy)
         if dx <= ipar[KINTR] and dy <= ipar[KINTR]:
-            dt = _pair_time(i, intr, t, best - t, P, par)
+            dt = _pair_time(i, intr, t, best - t, P, L, invL, sfac, grow)
             if t + dt < best:
                 best = t + dt
                 btype = EV_COLL

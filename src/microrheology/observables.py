@@ -64,17 +64,24 @@ def accumulate(buf, ns, s0, hist, lags, stride, qv, cre, cim, ccount, msd):
             msd[a, 2] += dy * dy
 
 
-def batch_means(series: np.ndarray, nbatch: int = 20) -> tuple[float, float]:
-    """Mean and batch-means standard error of a (correlated) time series."""
+def batch_means(series: np.ndarray, nbatch: tuple[int, ...] = (10, 20, 40)) -> tuple[float, float]:
+    """Mean and batch-means standard error of a (correlated) time series.
+
+    Blocking analysis: the error is computed with 10, 20 and 40 equal batches and the largest is
+    returned (batches shorter than the correlation time underestimate it; the intruder's velocity
+    has slow components in a periodic box). NaN with fewer than 2 batches.
+    """
     series = np.asarray(series, dtype=float)
     if series.size == 0:
         return math.nan, math.nan
-    nb = min(nbatch, series.size)
-    m = series.size // nb
-    if nb < 2 or m < 1:
-        return float(series.mean()), math.nan
-    b = series[: nb * m].reshape(nb, m).mean(axis=1)
-    return float(series.mean()), float(b.std(ddof=1) / math.sqrt(nb))
+    errs = []
+    for nb in nbatch:
+        m = series.size // nb
+        if nb < 2 or m < 1:
+            continue
+        b = series[: nb * m].reshape(nb, m).mean(axis=1)
+        errs.append(float(b.std(ddof=1) / math.sqrt(nb)))
+    return float(series.mean()), (max(errs) if errs else math.nan)
 
 
 @njit(cache=True)

@@ -52,6 +52,8 @@ class SimulationParameters:
         fraction scales with tc and T does not move measurably between tc = 1e-4 and 1e-6); at
         eps = 0.1 it touches a quarter of them, inside the long-lasting contacts it exists for.
         The number of collisions it touched is reported (``tc_collisions``, ``tc_fraction``).
+    equilibration: time with the full dynamics before measuring; the grown packing at phi = 0.8
+        needs ~30 time units before the host temperature settles (1.5 percent low after 4).
     kick_interval: OU kick period dt; zeta0 dt/m_s = 0.02 and dt ~ 1/2 mean free time at phi = 0.8
         by default; convergence is tested by halving it.
     """
@@ -65,7 +67,7 @@ class SimulationParameters:
     small_fraction: float = 0.5
     intruder: bool = True
     duration: float = 100.0
-    equilibration: float = 20.0
+    equilibration: float = 50.0
     seed: int = 0
     kick_interval: float = 0.02
     tc: float = 1e-5

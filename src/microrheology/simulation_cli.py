@@ -27,7 +27,7 @@ def register(subparsers) -> None:
     p.add_argument("--small-fraction", type=float, default=0.5, help="fraction of small host disks")
     p.add_argument("--no-intruder", action="store_true", help="host only")
     p.add_argument("--duration", type=float, default=100.0, help="measured time")
-    p.add_argument("--equilibration", type=float, default=20.0, help="time before measuring")
+    p.add_argument("--equilibration", type=float, default=50.0, help="time before measuring")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--kick-interval", type=float, default=None, help="OU kick period (default 0.02)")
     p.add_argument("--out", type=str, default=None, help="write OUT.npz and OUT.json (checkpoint OUT.checkpoint.npz)")
