@@ -64,15 +64,18 @@ for dt in (0.02, 0.01):
 print({dt: (s["friction"], s["friction_error"]) for dt, s in halving.items()})
 
 # %% dilute intruder against the Boltzmann drag (physics.md Sec. 2)
-pd = SimulationParameters(packing_fraction=0.05, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
-                          pulling_force=1000.0, particles=2000, duration=40.0, equilibration=5.0, seed=3)
+pd = SimulationParameters(packing_fraction=0.02, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
+                          pulling_force=1000.0, particles=2000, duration=200.0, equilibration=5.0, seed=3)
 dil = simulate(pd, show_progress=False).summary
 radii, masses, _ = composition(pd)
 area = box_side(pd, radii) ** 2
 kappa = 4 / 3 * (1 + pd.restitution) * sum(
     (radii[1:] == ra).sum() / area * (4 * ma / (4 + ma)) * (2 + ra) for ra, ma in ((1.0, 1.0), (1.25, 25 / 16)))
 zeta_b = (1 + math.sqrt(1 + 4 * kappa * pd.pulling_force)) / 2
-print("dilute", dil["friction"], dil["friction_error"], zeta_b)
+v_meas = pd.pulling_force / dil["friction"]
+rate_b = sum((radii[1:] == ra).sum() / area * 2 * (2 + ra) for ra in (1.0, 1.25)) * v_meas
+rate_meas = dil["intruder_collisions"] / pd.duration
+print("dilute", dil["friction"], dil["friction_error"], zeta_b, rate_meas, rate_b)
 
 # %% calibrations at phi = 0.8
 cal = {}
@@ -131,6 +134,7 @@ macros = {
     "SimDiluteBoltzmann": fmt(zeta_b, 2),
     "SimDiluteRatio": fmt(dil["friction"] / zeta_b, 3),
     "SimDiluteHostT": fmt(dil["temperature"], 1),
+    "SimDiluteRateRatio": fmt(rate_meas / rate_b, 3),
 }
 for eps, name in ((0.9, "A"), (0.7, "B"), (0.1, "C")):
     cc = cal[eps]

@@ -12,7 +12,8 @@ Invariants
     + AX (t - PT)^2/2; only the intruder has AX != 0 (parabolic flights, quartic collision times);
   * predictions never look beyond the particle's current earliest event (its kick or crossing):
     the trajectory is re-predicted there anyway;
-  * the heap key of particle i is P[i, EVT]; the heap has exactly N entries.
+  * the heap key of particle i is P[i, EVT] (copied into the contiguous heap arrays H, HK);
+    the heap has exactly N entries.
 Global sampling (intruder position, host kinetic energy) is interleaved at times NEXTS, NEXTS +
 SDT, ... into a caller-provided buffer. ``advance`` returns to Python at t_stop or when the
 event budget or the sample buffer is exhausted; Python then updates progress, writes
@@ -29,7 +30,7 @@ from .cells import cell_insert, cell_remove, build_cells
 from .collisions import collision_impulse, quadratic_time, quartic_time
 from .driving import normal_pair
 from .state import (AUX, AX, CELL, COUNT, CS, EKICK, ELOST, EPS, EV_COLL, EV_CROSS, EV_KICK,
-                    EV_NONE, EVT, EVTYPE, GROW, HEAP, HPOS, IMX, IMY, INTR, KDEC, KDRI, KDT,
+                    EV_NONE, EVT, EVTYPE, GROW, IMX, IMY, INTR, KDEC, KDRI, KDT,
                     KHOST, KINT, KINTR, KNEXT, KNOI, L_, LASTC, M, MAXOV, NCELL, NCOLL,
                     NCOLL_INTR, NCROSS, NEVENT, NEXTS, NINVAL, NKICK, NSAMP, NTC, NXT, PARTNER,
                     PCOUNT, PT, R, SDT, SREF, TC, TKL, TNOW, TREF, VIRIAL, VX, VY, X, Y)
@@ -42,60 +43,70 @@ NSCOL = 8
 
 
 # ---------------------------------------------------------------- heap
+# Contiguous arrays, so that a sift touches only them: HK[k] is the key (event time) in slot k,
+# H[0, k] the particle in slot k, H[1, i] the slot of particle i. The key also sits in P[i, EVT].
 @njit(cache=True)
-def _sift_up(k, P, I):
-    i = I[k, HEAP]
-    t = P[i, EVT]
+def _sift_up(k, H, HK):
+    i = H[0, k]
+    t = HK[k]
     while k > 0:
         p = (k - 1) >> 1
-        j = I[p, HEAP]
-        if P[j, EVT] <= t:
+        if HK[p] <= t:
             break
-        I[k, HEAP] = j
-        I[j, HPOS] = k
+        j = H[0, p]
+        H[0, k] = j
+        HK[k] = HK[p]
+        H[1, j] = k
         k = p
-    I[k, HEAP] = i
-    I[i, HPOS] = k
+    H[0, k] = i
+    HK[k] = t
+    H[1, i] = k
 
 
 @njit(cache=True)
-def _sift_down(k, P, I):
-    n = P.shape[0]
-    i = I[k, HEAP]
-    t = P[i, EVT]
+def _sift_down(k, H, HK):
+    n = HK.shape[0]
+    i = H[0, k]
+    t = HK[k]
     while True:
         c = 2 * k + 1
         if c >= n:
             break
-        if c + 1 < n and P[I[c + 1, HEAP], EVT] < P[I[c, HEAP], EVT]:
+        if c + 1 < n and HK[c + 1] < HK[c]:
             c += 1
-        j = I[c, HEAP]
-        if P[j, EVT] >= t:
+        if HK[c] >= t:
             break
-        I[k, HEAP] = j
-        I[j, HPOS] = k
+        j = H[0, c]
+        H[0, k] = j
+        HK[k] = HK[c]
+        H[1, j] = k
         k = c
-    I[k, HEAP] = i
-    I[i, HPOS] = k
+    H[0, k] = i
+    HK[k] = t
+    H[1, i] = k
 
 
 @njit(cache=True)
-def heap_update(i, P, I):
-    k = I[i, HPOS]
-    if k > 0 and P[I[(k - 1) >> 1, HEAP], EVT] > P[i, EVT]:
-        _sift_up(k, P, I)
+def heap_update(i, P, H, HK):
+    """Restore the heap after particle i's event time P[i, EVT] changed."""
+    k = H[1, i]
+    t = P[i, EVT]
+    HK[k] = t
+    if k > 0 and HK[(k - 1) >> 1] > t:
+        _sift_up(k, H, HK)
     else:
-        _sift_down(k, P, I)
+        _sift_down(k, H, HK)
 
 
 @njit(cache=True)
-def heap_build(P, I):
+def heap_build(P, H, HK):
     n = P.shape[0]
     for k in range(n):
-        I[k, HEAP] = k
-        I[k, HPOS] = k
+        H[0, k] = k
+        H[1, k] = k
+        HK[k] = P[k, EVT]
     for k in range(n // 2 - 1, -1, -1):
-        _sift_down(k, P, I)
+        _sift_down(k, H, HK)
 
 
 # ---------------------------------------------------------------- particle motion
@@ -352,7 +363,7 @@ def _sample(ts, P, I, par, ipar, buf, ns):
 
 # ---------------------------------------------------------------- the loop
 @njit(cache=True)
-def advance(t_stop, max_events, P, I, head, par, ipar, rng, buf):
+def advance(t_stop, max_events, P, I, head, par, ipar, rng, buf, H, HK):
     """Process events until t_stop (returns 0), the event budget (1) or a full sample buffer (2).
 
     Samples are taken at NEXTS, NEXTS + SDT, ... <= t_stop into ``buf``; ipar[NSAMP] counts them.
@@ -361,7 +372,7 @@ def advance(t_stop, max_events, P, I, head, par, ipar, rng, buf):
     cap = buf.shape[0]
     ne = 0
     while True:
-        i = I[0, HEAP]
+        i = H[0, 0]
         t = P[i, EVT]
         while par[NEXTS] <= t and par[NEXTS] <= t_stop:   # samples before this event
             if ns >= cap:
@@ -387,21 +398,21 @@ def advance(t_stop, max_events, P, I, head, par, ipar, rng, buf):
                 ipar[NINVAL] += 1
                 update(i, t, P)
                 predict(i, t, P, I, head, par, ipar)
-                heap_update(i, P, I)
+                heap_update(i, P, H, HK)
                 continue
             _collide(i, j, t, P, I, par, ipar)
             predict(i, t, P, I, head, par, ipar)
-            heap_update(i, P, I)
+            heap_update(i, P, H, HK)
             predict(j, t, P, I, head, par, ipar)
-            heap_update(j, P, I)
+            heap_update(j, P, H, HK)
         elif typ == EV_CROSS:
             _cross(i, t, P, I, head, par, ipar)
             predict(i, t, P, I, head, par, ipar)
-            heap_update(i, P, I)
+            heap_update(i, P, H, HK)
         elif typ == EV_KICK:
             _kick(i, t, P, I, par, ipar, rng)
             predict(i, t, P, I, head, par, ipar)
-            heap_update(i, P, I)
+            heap_update(i, P, H, HK)
         else:                                        # no event at all (t = inf)
             par[TNOW] = t_stop
             ipar[NSAMP] = ns
@@ -410,7 +421,7 @@ def advance(t_stop, max_events, P, I, head, par, ipar, rng, buf):
 
 # ---------------------------------------------------------------- whole-system operations
 @njit(cache=True)
-def synchronise(t, P, I, head, par, ipar):
+def synchronise(t, P, I, head, par, ipar, H, HK):
     """Bring every particle to time t, re-bin, re-predict everything and rebuild the heap."""
     n = P.shape[0]
     for i in range(n):
@@ -418,7 +429,7 @@ def synchronise(t, P, I, head, par, ipar):
     build_cells(P, I, head, par[L_], par[CS], ipar[NCELL])
     for i in range(n):
         predict(i, t, P, I, head, par, ipar)
-    heap_build(P, I)
+    heap_build(P, H, HK)
     par[TNOW] = t
 
 
@@ -486,7 +497,7 @@ def spatial_order(P, I, ipar) -> np.ndarray:
     return np.argsort(key, kind="stable")
 
 
-def reorder(t, P, I, head, par, ipar) -> None:
+def reorder(t, P, I, head, par, ipar, H, HK) -> None:
     """Renumber the particles in spatial order (all at time t), then re-predict everything.
 
     Particle identity is not observable (the intruder stays at index 0; counters, kick phases and
@@ -498,4 +509,4 @@ def reorder(t, P, I, head, par, ipar) -> None:
     perm = spatial_order(P, I, ipar)
     P[:] = P[perm]
     I[:] = I[perm]
-    synchronise(t, P, I, head, par, ipar)
+    synchronise(t, P, I, head, par, ipar, H, HK)

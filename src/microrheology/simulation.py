@@ -190,7 +190,7 @@ def initial_state(p: SimulationParameters) -> dict[str, np.ndarray]:
     ipar[S.NCELL] = ncell
     ipar[S.INTR] = intr
     ipar[S.KINTR] = int(math.ceil((R_INTRUDER + hmax) / cs)) if intr >= 0 else 1
-    synchronise(0.0, P, I, st["head"], par, ipar)
+    synchronise(0.0, P, I, st["head"], par, ipar, st["H"], st["HK"])
     return st
 
 
@@ -222,7 +222,7 @@ def start_dynamics(p: SimulationParameters, st: dict, driving_temperature: float
     """After growth: shift time to 0, switch on restitution, TC, driving and the pulling force."""
     P, I, par, ipar = st["P"], st["I"], st["par"], st["ipar"]
     t = par[S.TNOW]
-    synchronise(t, P, I, st["head"], par, ipar)
+    synchronise(t, P, I, st["head"], par, ipar, st["H"], st["HK"])
     P[:, S.PT] = 0.0
     par[S.SREF], par[S.GROW], par[S.TREF] = 1.0, 0.0, 0.0
     intr = ipar[S.INTR]
@@ -243,7 +243,7 @@ def start_dynamics(p: SimulationParameters, st: dict, driving_temperature: float
     par[S.KHOST] = _host_kinetic(P, intr)
     par[S.KINT] = 0.0
     par[S.TKL] = 0.0
-    synchronise(0.0, P, I, st["head"], par, ipar)
+    synchronise(0.0, P, I, st["head"], par, ipar, st["H"], st["HK"])
 
 
 def _uniform(rng):
@@ -269,6 +269,7 @@ class Run:
         self.chunk = 0
         self.wall = 0.0
         self.wall_meas = 0.0
+        self.last_reorder = -1
         self.obs: dict[str, np.ndarray] = {}
         if self.n_growth == 0:
             self._begin_equilibration()
@@ -319,6 +320,7 @@ class Run:
     def step(self) -> None:
         p, st = self.p, self.st
         P, I, head, par, ipar, rng = st["P"], st["I"], st["head"], st["par"], st["ipar"], st["rng"]
+        H, HK = st["H"], st["HK"]
         t0w = time.perf_counter()
         buf = np.zeros((SAMPLE_CAPACITY, NSCOL))
         if self.stage == 0:
@@ -329,13 +331,13 @@ class Run:
                 self.wall += time.perf_counter() - t0w
                 self._begin_equilibration()
                 return
-            synchronise(t_stop, P, I, head, par, ipar)
+            synchronise(t_stop, P, I, head, par, ipar, H, HK)
             _rescale(P, ipar[S.INTR], 1.0)
-            synchronise(t_stop, P, I, head, par, ipar)
+            synchronise(t_stop, P, I, head, par, ipar, H, HK)
             self.chunk = k
         elif self.stage == 1:
             k = self.chunk + 1
-            reorder(par[S.TNOW], P, I, head, par, ipar)   # memory locality: renumber cell by cell
+            self._maybe_reorder()
             self._advance(p.equilibration * k / self.n_eq, buf)
             self.chunk = k
             if k == self.n_eq:
@@ -344,7 +346,7 @@ class Run:
             k = self.chunk + 1
             t_stop = self.t_meas0 + p.duration * k / self.n_meas
             tw = time.perf_counter()
-            reorder(par[S.TNOW], P, I, head, par, ipar)
+            self._maybe_reorder()
             self._advance(t_stop, buf, measure=True)
             self.wall_meas += time.perf_counter() - tw
             ov = worst_overlap(t_stop, P, I, head, par, ipar)
@@ -358,11 +360,19 @@ class Run:
                 self.stage = 3
         self.wall += time.perf_counter() - t0w
 
+    def _maybe_reorder(self):
+        """Renumber particles cell by cell (memory locality) once 50 N events have passed since the last time."""
+        st = self.st
+        ne = int(st["ipar"][S.NEVENT])
+        if self.last_reorder < 0 or ne - self.last_reorder >= 50 * st["P"].shape[0]:
+            reorder(st["par"][S.TNOW], st["P"], st["I"], st["head"], st["par"], st["ipar"], st["H"], st["HK"])
+            self.last_reorder = ne
+
     def _advance(self, t_stop, buf, measure=False):
         st = self.st
         while True:
             code = advance(t_stop, MAX_EVENTS_PER_CALL, st["P"], st["I"], st["head"], st["par"], st["ipar"],
-                           st["rng"], buf)
+                           st["rng"], buf, st["H"], st["HK"])
             ns = int(st["ipar"][S.NSAMP])
             if measure and ns:
                 self._consume(buf, ns)
@@ -403,6 +413,7 @@ class Run:
         d["run_chunk"] = np.array(self.chunk)
         d["run_wall"] = np.array(self.wall)
         d["run_wall_meas"] = np.array(self.wall_meas)
+        d["run_last_reorder"] = np.array(self.last_reorder)
         d["run_meas0"] = np.array(getattr(self, "t_meas0", np.nan))
         return d
 
@@ -414,6 +425,7 @@ class Run:
         self.chunk = int(d["run_chunk"])
         self.wall = float(d["run_wall"])
         self.wall_meas = float(d["run_wall_meas"])
+        self.last_reorder = int(d["run_last_reorder"])
         self.t_meas0 = float(d["run_meas0"])
 
     def total_chunks(self):

@@ -20,10 +20,10 @@ F_ex = 0 defines the unit of time.
     CELL, NXT, PRV     cell index and doubly linked cell list
     EVTYPE, PARTNER, PCOUNT, AUX   scheduled event: type, partner, partner's COUNT at
               prediction time, crossing direction
-    HPOS      position in the heap; HEAP: the heap itself (slot k holds particle HEAP[k])
     IMX, IMY  periodic image counters (unwrapped position = X + IMX L)
 ``par`` (float64) scalar parameters and running accumulators, ``ipar`` (int64) integers and
-counters, ``rng`` (uint64[4]) xoshiro256** state.
+counters, ``rng`` (uint64[4]) xoshiro256** state; ``H`` (int64, 2 x N) and ``HK`` (float64, N) the
+binary heap of event times: HK[k] key in slot k, H[0, k] its particle, H[1, i] the slot of i.
 """
 from __future__ import annotations
 
@@ -33,8 +33,8 @@ import numpy as np
 X, Y, VX, VY, PT, AX, R, M, LASTC, KNEXT, EVT, KDEC, KNOI, KDRI = range(14)
 NP = 14
 # --- I columns
-COUNT, CELL, NXT, PRV, EVTYPE, PARTNER, PCOUNT, AUX, HPOS, HEAP, IMX, IMY = range(12)
-NI = 12
+COUNT, CELL, NXT, PRV, EVTYPE, PARTNER, PCOUNT, AUX, IMX, IMY = range(10)
+NI = 10
 
 # --- event types
 EV_NONE, EV_COLL, EV_CROSS, EV_KICK = 0, 1, 2, 3
@@ -64,4 +64,6 @@ def allocate(n: int, ncell: int) -> dict[str, np.ndarray]:
         "par": np.zeros(NPAR),
         "ipar": np.zeros(NIPAR, dtype=np.int64),
         "rng": np.zeros(4, dtype=np.uint64),
+        "H": np.zeros((2, n), dtype=np.int64),
+        "HK": np.full(n, np.inf),
     }
