@@ -30,26 +30,31 @@ from typing import Any, Iterable, Sequence
 
 from microrheology.provenance import atomic_write_json, progress, provenance
 
-#: runner name -> "module:function"; the version string is part of every content key
-RUNNERS: dict[str, str] = {
-    "simulate": "microrheology.simulation:run_campaign_point",
+#: Version of the simulator's results: part of every simulation cache key. Bump it when a change to
+#: the simulator changes what a state point produces (not for refactors or speed-ups that keep the
+#: statistics), so stale cached runs are redone.
+SIMULATOR_VERSION = "1"
+
+#: runner name -> ("module:function", "module:VERSION_CONSTANT"); the version is part of every key
+RUNNERS: dict[str, tuple[str, str]] = {
+    "simulate": ("microrheology.campaign:simulate_point", "microrheology.campaign:SIMULATOR_VERSION"),
 }
 
 
+def _resolve(path: str):
+    module_name, attr = path.split(":")
+    return getattr(importlib.import_module(module_name), attr)
+
+
 def runner_version(name: str) -> str:
-    """Version of a runner's code: the module's ``RUNNER_VERSION`` (or the package version)."""
-    module_name, _ = _spec(name)
-    module = importlib.import_module(module_name)
-    from microrheology import __version__
-
-    return str(getattr(module, "RUNNER_VERSION", __version__))
+    """Version of a runner's code (e.g. ``simulation.SIMULATOR_VERSION``): bump it when results change."""
+    _check_runner(name)
+    return str(_resolve(RUNNERS[name][1]))
 
 
-def _spec(name: str) -> tuple[str, str]:
+def _check_runner(name: str) -> None:
     if name not in RUNNERS:
         raise ValueError(f"runner must be one of {sorted(RUNNERS)}, got {name!r}")
-    module_name, func_name = RUNNERS[name].split(":")
-    return module_name, func_name
 
 
 def _canonical(obj: Any) -> str:
@@ -103,8 +108,7 @@ def run_task(task: Task, cache_dir: str | os.PathLike) -> dict:
     cached = load_valid(cache_dir, key)
     if cached is not None:
         return dict(cached, cached=True)
-    module_name, func_name = _spec(task.runner)
-    func = getattr(importlib.import_module(module_name), func_name)
+    func = _resolve(RUNNERS[task.runner][0])
     cache_dir.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     summary = func(dict(task.parameters), int(task.seed), cache_dir / key)
@@ -168,6 +172,17 @@ def run_sweep(tasks: Sequence[Task], cache_dir: str | os.PathLike, executor: cf.
         raise RuntimeError(f"{len(errors)} state point(s) failed; first: {task.parameters} "
                            f"seed {task.seed}: {type(exc).__name__}: {exc}") from exc
     return records  # type: ignore[return-value]
+
+
+def simulate_point(parameters: dict, seed: int, out_stem: Path) -> dict:
+    """Runner ``"simulate"``: one event-driven simulation, written as ``<stem>.sim.npz/.sim.json``."""
+    from microrheology.simulation import SimulationParameters, simulate
+
+    stem = Path(str(out_stem) + ".sim")
+    result = simulate(SimulationParameters(**parameters, seed=seed), out=stem, show_progress=False)
+    summary = {k: v for k, v in result.summary.items() if k != "provenance"}
+    summary["files"] = [stem.name + ".npz", stem.name + ".json"]
+    return summary
 
 
 def tasks_from_grid(runner: str, base: dict, vary: dict[str, Iterable], seeds: Iterable[int]) -> list[Task]:

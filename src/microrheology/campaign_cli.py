@@ -1,0 +1,97 @@
+"""``python -m microrheology campaign``: run the simulation campaign and write its tables.
+
+    python -m microrheology campaign                 # full campaign into data/campaign/
+    python -m microrheology campaign --quick         # reduced version into data/quick/
+    python -m microrheology campaign --sweep friction --workers 2
+    python -m microrheology campaign --scheduler tcp://HOST:8786   # on a Dask cluster
+
+Every state point is cached by content key (parameters + seed + simulator version) under
+``<folder>/runs/``; a rerun skips what is there, a killed campaign resumes, a corrupt or partial
+entry is redone. After the runs, ``friction.csv`` and ``correlators.csv`` are rewritten from the
+cache and ``data/SHA256SUMS`` is refreshed (full campaign only).
+"""
+from __future__ import annotations
+
+import hashlib
+import time
+from pathlib import Path
+
+from microrheology.provenance import atomic_write_text
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("campaign", help="run the simulation campaign (Figs. 2, 3)",
+                              description=__doc__, formatter_class=_raw())
+    p.add_argument("--quick", action="store_true", help="reduced campaign into data/quick/ (minutes)")
+    p.add_argument("--sweep", action="append", choices=["friction", "finite_size", "density", "bare_friction"],
+                   help="run only these sweeps (repeatable; default all)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler address, e.g. tcp://host:8786")
+    p.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
+    p.add_argument("--tables-only", action="store_true", help="only rebuild the tables from the cache")
+    p.set_defaults(func=run)
+
+
+def _raw():
+    import argparse
+
+    return argparse.RawDescriptionHelpFormatter
+
+
+def write_tables(records: list[dict], folder: Path, cache: Path) -> list[Path]:
+    from microrheology import sweeps
+
+    friction = [r for r in records if r["parameters"].get("pulling_force", 0) > 0]
+    out = [atomic_write_text(folder / "friction.csv",
+                             sweeps.rows_to_csv(sweeps.friction_rows(friction), sweeps.FRICTION_COLUMNS))]
+    corr = [r for r in records if r["parameters"]["packing_fraction"] == 0.8
+            and r["parameters"]["particles"] == min(x["parameters"]["particles"] for x in records)]
+    out.append(atomic_write_text(folder / "correlators.csv",
+                                 sweeps.rows_to_csv(sweeps.correlator_rows(corr, cache),
+                                                    sweeps.CORRELATOR_COLUMNS)))
+    return out
+
+
+def write_checksums(data_dir: Path) -> Path:
+    """``data/SHA256SUMS`` over every committed data file (the quick cache excluded)."""
+    lines = []
+    for f in sorted(data_dir.rglob("*")):
+        rel = f.relative_to(data_dir)
+        if not f.is_file() or rel.parts[0] == "quick" or f.name == "SHA256SUMS" or f.name.startswith("."):
+            continue
+        lines.append(f"{hashlib.sha256(f.read_bytes()).hexdigest()}  {rel.as_posix()}")
+    return atomic_write_text(data_dir / "SHA256SUMS", "\n".join(lines) + "\n")
+
+
+def run(args) -> int:
+    from microrheology import campaign, sweeps
+
+    if args.workers is not None and args.workers < 1:
+        raise ValueError(f"workers must be >= 1, got {args.workers}")
+    cache = sweeps.QUICK_CACHE if args.quick else sweeps.FULL_CACHE
+    folder = cache.parent
+    plan = sweeps.plan(quick=args.quick)
+    names = args.sweep or list(plan)
+    t0 = time.perf_counter()
+    records = []
+    executor = None if args.tables_only else campaign.executor_for(args.scheduler, args.workers)
+    try:
+        for name in names:
+            tasks = plan[name]
+            if args.tables_only:
+                found = [campaign.load_valid(cache, t.key()) for t in tasks]
+                records += [r for r in found if r is not None]
+                print(f"{name}: {sum(r is not None for r in found)}/{len(tasks)} state points cached")
+                continue
+            done = campaign.run_sweep(tasks, cache, executor=executor, description=name)
+            print(f"{name}: {len(done)} state points ({sum(not r['cached'] for r in done)} run now)", flush=True)
+            records += done
+    finally:
+        if executor is not None:
+            executor.shutdown()
+    if records:
+        for path in write_tables(records, folder, cache):
+            print(f"wrote {path}")
+    if not args.quick:
+        print(f"wrote {write_checksums(sweeps.DATA_DIR)}")
+    print(f"campaign: {time.perf_counter() - t0:.0f} s wall")
+    return 0

@@ -1,0 +1,174 @@
+"""The simulation campaign behind Figs. 2 and 3: named sweeps of state points and their tables.
+
+Sweeps (each a list of ``campaign.Task``):
+
+* ``friction``   phi = 0.8, eps in {0.9, 0.7, 0.1}, zeta0 = 1, T = 1 at F = 0 ("auto" driving),
+                 forces 0.5 ... 5000 (13 values incl. 1 and 250), several seeds each (Fig. 3);
+                 the runs at F = 1 and 250 also give the intruder correlators (Fig. 2).
+* ``finite_size`` eps = 0.9, F = 250 and 5000 at N and 4 N (the wake of a fast intruder in a
+                 periodic box).
+* ``density``    eps = 0.9 at phi = 0.5, 0.2, 0.05 and large forces (sqrt(F) law vs density,
+                 kinetic theory and Boltzmann drag).
+* ``bare_friction`` eps = 0.9, phi = 0.8, zeta0 = 0.5 and 2 at large forces (independence of zeta0).
+
+``plan(quick=False)`` returns the sweeps; ``quick=True`` is a reduced version (smaller N, shorter
+runs, fewer forces) that runs in minutes and goes into a separate cache folder.
+``friction_table(records)`` and ``correlator_table(records, ...)`` reduce cached runs to the
+committed CSV tables. Units: R_s = m_s = 1, T = 1 at F = 0, time in R_s sqrt(m_s/T).
+"""
+from __future__ import annotations
+
+import csv
+import io
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Iterable, Sequence
+
+import numpy as np
+
+from microrheology.campaign import Task
+
+DATA_DIR = Path(__file__).resolve().parents[2] / "data"
+FULL_CACHE = DATA_DIR / "campaign" / "runs"
+QUICK_CACHE = DATA_DIR / "quick" / "runs"
+
+RESTITUTIONS = (0.9, 0.7, 0.1)
+FORCES = (0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 250.0, 500.0, 1000.0, 2000.0, 5000.0)
+CORRELATOR_FORCES = (1.0, 250.0)
+
+
+@dataclass(frozen=True)
+class SweepSettings:
+    particles: int
+    duration: float  # measured simulated time per run (forces >= SLOW_FORCE)
+    slow_duration: float  # measured simulated time per run for forces < SLOW_FORCE (small v, large errors)
+    equilibration: float
+    seeds: tuple[int, ...]
+    forces: tuple[float, ...]
+    restitutions: tuple[float, ...] = RESTITUTIONS
+    density_forces: tuple[float, ...] = (250.0, 1000.0, 5000.0)
+    densities: tuple[float, ...] = (0.5, 0.2, 0.05)
+    bare_frictions: tuple[float, ...] = (0.5, 2.0)
+    large_forces: tuple[float, ...] = (1000.0, 5000.0)
+    finite_size_forces: tuple[float, ...] = (250.0, 5000.0)
+
+
+SLOW_FORCE = 10.0
+FULL = SweepSettings(particles=1000, duration=200.0, slow_duration=600.0, equilibration=50.0,
+                     seeds=(1, 2), forces=FORCES)
+QUICK = SweepSettings(particles=256, duration=20.0, slow_duration=20.0, equilibration=10.0, seeds=(1,),
+                      forces=(1.0, 250.0, 5000.0), restitutions=(0.9,), density_forces=(1000.0,),
+                      densities=(0.2,), bare_frictions=(2.0,), large_forces=(1000.0,),
+                      finite_size_forces=(250.0,))
+
+
+def _task(phi, eps, force, n, duration, equilibration, seed, bare_friction=1.0) -> Task:
+    return Task("simulate", {
+        "packing_fraction": float(phi), "restitution": float(eps), "bare_friction": float(bare_friction),
+        "driving_temperature": "auto", "pulling_force": float(force), "particles": int(n),
+        "duration": float(duration), "equilibration": float(equilibration),
+    }, int(seed))
+
+
+def plan(quick: bool = False) -> dict[str, list[Task]]:
+    """The named sweeps of the campaign (``quick``: the reduced version)."""
+    s = QUICK if quick else FULL
+
+    def dur(force):
+        return s.slow_duration if force < SLOW_FORCE else s.duration
+
+    friction = [_task(0.8, eps, f, s.particles, dur(f), s.equilibration, seed)
+                for eps in s.restitutions for f in s.forces for seed in s.seeds]
+    # 4x the particles for a quarter of the time: the same cost per run
+    finite_size = [_task(0.8, 0.9, f, 4 * s.particles, s.duration / 4, s.equilibration, seed)
+                   for f in s.finite_size_forces for seed in s.seeds]
+    density = [_task(phi, 0.9, f, s.particles, s.duration, s.equilibration, seed)
+               for phi in s.densities for f in s.density_forces for seed in s.seeds]
+    bare_friction = [_task(0.8, 0.9, f, s.particles, s.duration, s.equilibration, seed, z0)
+                     for z0 in s.bare_frictions for f in s.large_forces for seed in s.seeds]
+    return {"friction": friction, "finite_size": finite_size, "density": density,
+            "bare_friction": bare_friction}
+
+
+# ----------------------------------------------------------------------------- tables
+FRICTION_COLUMNS = ["packing_fraction", "restitution", "bare_friction", "force", "friction", "friction_error",
+                    "intruder_velocity", "intruder_velocity_error", "temperature", "driving_temperature",
+                    "particles",
+                    "simulated_time", "seeds", "tc_fraction", "max_overlap"]
+
+
+def _group(records: Iterable[dict], keys: Sequence[str]) -> dict[tuple, list[dict]]:
+    groups: dict[tuple, list[dict]] = {}
+    for r in records:
+        p = r["parameters"]
+        groups.setdefault(tuple(p[k] for k in keys), []).append(r)
+    return groups
+
+
+def combine_velocity(velocities: Sequence[float], errors: Sequence[float]) -> tuple[float, float]:
+    """Mean over independent runs; error = max(propagated batch-means error, seed scatter / sqrt(n))."""
+    v = np.asarray(velocities, float)
+    e = np.asarray(errors, float)
+    n = v.size
+    mean = float(v.mean())
+    err = float(np.sqrt(np.sum(e**2)) / n)
+    if n >= 3:
+        err = max(err, float(v.std(ddof=1) / math.sqrt(n)))
+    return mean, err
+
+
+def friction_rows(records: Iterable[dict]) -> list[dict]:
+    """One row per (phi, eps, F, N): friction zeta = F/<v> with its error, seeds combined."""
+    rows = []
+    keys = ("packing_fraction", "restitution", "bare_friction", "pulling_force", "particles")
+    for (phi, eps, z0, force, n), group in sorted(_group(records, keys).items()):
+        s = [g["summary"] for g in group]
+        v, verr = combine_velocity([x["intruder_velocity"] for x in s],
+                                   [x["intruder_velocity_error"] for x in s])
+        fr = force / v if v > 0 else math.nan
+        frerr = force * verr / v**2 if v > 0 else math.nan
+        rows.append({
+            "packing_fraction": phi, "restitution": eps, "bare_friction": z0, "force": force, "friction": fr,
+            "friction_error": frerr, "intruder_velocity": v, "intruder_velocity_error": verr,
+            "temperature": float(np.mean([x["temperature"] for x in s])),
+            "driving_temperature": float(np.mean([x["driving_temperature"] for x in s])), "particles": n,
+            "simulated_time": float(sum(x["simulated_time"] for x in s)),
+            "seeds": " ".join(str(g["seed"]) for g in sorted(group, key=lambda g: g["seed"])),
+            "tc_fraction": float(np.mean([x["tc_fraction"] for x in s])),
+            "max_overlap": float(max(x["max_overlap"] for x in s)),
+        })
+    return rows
+
+
+def rows_to_csv(rows: Sequence[dict], columns: Sequence[str]) -> str:
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=list(columns), extrasaction="ignore", lineterminator="\n")
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: (f"{v:.10g}" if isinstance(v, float) else v) for k, v in r.items()})
+    return buf.getvalue()
+
+
+def correlator_rows(records: Iterable[dict], cache_dir: Path) -> list[dict]:
+    """Intruder self correlator phi_s(q, t), averaged over seeds, one row per (eps, F, q, lag)."""
+    rows = []
+    keys = ("packing_fraction", "restitution", "pulling_force", "particles")
+    for (phi, eps, force, n), group in sorted(_group(records, keys).items()):
+        acc = None
+        for g in group:
+            with np.load(Path(cache_dir) / f"{g['key']}.sim.npz") as d:
+                lags, qv, phis = d["lag_times"], d["q_vectors"], d["phi_s"]
+            acc = phis if acc is None else acc + phis
+        phis = acc / len(group)
+        for iq, q in enumerate(qv):
+            for it, t in enumerate(lags):
+                rows.append({"packing_fraction": phi, "restitution": eps, "force": force,
+                             "particles": n, "qx": float(q[0]), "qy": float(q[1]), "time": float(t),
+                             "re_phi_s": float(phis[it, iq].real), "im_phi_s": float(phis[it, iq].imag),
+                             "seeds": len(group)})
+    return rows
+
+
+CORRELATOR_COLUMNS = ["packing_fraction", "restitution", "force", "particles", "qx", "qy", "time",
+                      "re_phi_s", "im_phi_s", "seeds"]
