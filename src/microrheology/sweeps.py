@@ -64,11 +64,17 @@ QUICK = SweepSettings(particles=256, duration=20.0, slow_duration=20.0, equilibr
 
 
 def _task(phi, eps, force, n, duration, equilibration, seed, bare_friction=1.0) -> Task:
-    return Task("simulate", {
-        "packing_fraction": float(phi), "restitution": float(eps), "bare_friction": float(bare_friction),
-        "driving_temperature": "auto", "pulling_force": float(force), "particles": int(n),
-        "duration": float(duration), "equilibration": float(equilibration),
-    }, int(seed))
+    """A simulation task with *every* simulator parameter spelled out (defaults included), so a
+    later change of a default cannot silently reuse runs made with the old one."""
+    from microrheology.simulation import SimulationParameters
+
+    p = SimulationParameters(packing_fraction=float(phi), restitution=float(eps),
+                             bare_friction=float(bare_friction), driving_temperature="auto",
+                             pulling_force=float(force), particles=int(n), duration=float(duration),
+                             equilibration=float(equilibration))
+    params = p.to_dict()
+    params.pop("seed")
+    return Task("simulate", params, int(seed))
 
 
 def plan(quick: bool = False) -> dict[str, list[Task]]:
