@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable, Sequence
 
-from microrheology.provenance import atomic_write_json, progress, provenance
+from microrheology.provenance import atomic_write_json, progress, provenance, to_json
 
 #: Version of the simulator's results: part of every simulation cache key. Bump it when a change to
 #: the simulator changes what a state point produces (not for refactors or speed-ups that keep the
@@ -118,7 +118,8 @@ def run_task(task: Task, cache_dir: str | os.PathLike) -> dict:
                         key=key, wall_seconds=wall, summary=summary,
                         file_sha256={n: _sha256(cache_dir / n) for n in files}, complete=True)
     atomic_write_json(cache_dir / f"{key}.json", record)
-    return dict(record, cached=False)
+    # return what a later cached read returns (JSON-normalised: NaN -> None, numpy -> Python)
+    return dict(json.loads(to_json(record)), cached=False)
 
 
 def executor_for(scheduler: str | None = None, max_workers: int | None = None) -> cf.Executor:
@@ -128,10 +129,27 @@ def executor_for(scheduler: str | None = None, max_workers: int | None = None) -
     ("Running a campaign on a cluster") for starting a scheduler and workers, also under SLURM.
     """
     if scheduler:
+        return DaskExecutor(scheduler)
+    return cf.ProcessPoolExecutor(max_workers=max_workers or os.cpu_count() or 1)
+
+
+class DaskExecutor(cf.Executor):
+    """``Client(address).get_executor()`` that also closes its client on ``shutdown``."""
+
+    def __init__(self, address: str):
         from distributed import Client
 
-        return Client(scheduler).get_executor()
-    return cf.ProcessPoolExecutor(max_workers=max_workers or os.cpu_count() or 1)
+        self._client = Client(address)
+        self._executor = self._client.get_executor(pure=False)
+
+    def submit(self, fn, /, *args, **kwargs):
+        return self._executor.submit(fn, *args, **kwargs)
+
+    def shutdown(self, wait=True, *, cancel_futures=False):
+        try:
+            self._executor.shutdown(wait=wait)
+        finally:
+            self._client.close()
 
 
 def run_sweep(tasks: Sequence[Task], cache_dir: str | os.PathLike, executor: cf.Executor | None = None,

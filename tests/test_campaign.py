@@ -1,0 +1,93 @@
+"""Campaign runner: content-keyed cache, skip / resume / redo, local pool and a real Dask cluster."""
+import json
+
+import numpy as np
+import pytest
+
+from microrheology import campaign, sweeps
+
+
+def _tiny(force=5.0, seed=1, **kw):
+    params = dict(packing_fraction=0.3, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
+                  pulling_force=force, particles=30, duration=2.0, equilibration=0.5)
+    params.update(kw)
+    return campaign.Task("simulate", params, seed)
+
+
+def test_key_depends_on_parameters_seed_and_version(monkeypatch):
+    a, b = _tiny(), _tiny()
+    assert a.key() == b.key()
+    assert _tiny(force=6.0).key() != a.key()
+    assert _tiny(seed=2).key() != a.key()
+    before = a.key()
+    monkeypatch.setattr(campaign, "SIMULATOR_VERSION", campaign.SIMULATOR_VERSION + "-changed")
+    assert a.key() != before  # a new simulator version invalidates every cached run
+
+
+def test_unknown_runner():
+    with pytest.raises(ValueError, match="runner"):
+        campaign.Task("nope", {}, 0).key()
+
+
+def test_run_skip_and_redo_corrupt_entries(tmp_path):
+    task = _tiny()
+    first = campaign.run_task(task, tmp_path)
+    assert first["cached"] is False and first["complete"] is True
+    assert np.isfinite(first["summary"]["intruder_velocity"])
+    again = campaign.run_task(task, tmp_path)
+    assert again["cached"] is True and again["summary"] == first["summary"]
+    key = task.key()
+    # a truncated array file is detected (hash mismatch) and the point is redone, identically
+    npz = tmp_path / f"{key}.sim.npz"
+    npz.write_bytes(npz.read_bytes()[:100])
+    assert campaign.load_valid(tmp_path, key) is None
+    redone = campaign.run_task(task, tmp_path)
+    assert redone["cached"] is False
+    assert redone["summary"]["intruder_velocity"] == first["summary"]["intruder_velocity"]
+    # a partial record (killed before completion) is redone too
+    rec = json.loads((tmp_path / f"{key}.json").read_text())
+    rec["complete"] = False
+    (tmp_path / f"{key}.json").write_text(json.dumps(rec))
+    assert campaign.load_valid(tmp_path, key) is None
+    (tmp_path / f"{key}.json").write_text("{not json")
+    assert campaign.load_valid(tmp_path, key) is None
+
+
+def test_sweep_on_local_pool_resumes(tmp_path):
+    tasks = [_tiny(force=f) for f in (2.0, 20.0)]
+    campaign.run_task(tasks[0], tmp_path)  # as if a killed campaign had finished the first point
+    records = campaign.run_sweep(tasks, tmp_path, executor=None)
+    assert [r["cached"] for r in records] == [True, False]
+    assert [r["parameters"]["pulling_force"] for r in records] == [2.0, 20.0]
+    rows = sweeps.friction_rows(records)
+    assert [r["force"] for r in rows] == [2.0, 20.0]
+    assert all(np.isfinite(r["friction"]) or r["intruder_velocity"] <= 0 for r in rows)
+
+
+def test_sweep_on_a_real_dask_cluster(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        executor = campaign.executor_for(cluster.scheduler_address)
+        try:
+            tasks = [_tiny(force=f, seed=s) for f in (3.0, 30.0) for s in (1, 2)]
+            records = campaign.run_sweep(tasks, tmp_path, executor=executor)
+        finally:
+            executor.shutdown()
+    assert len(records) == 4 and not any(r["cached"] for r in records)
+    local = campaign.run_task(tasks[0], tmp_path / "local")  # same task on this process: same result
+    assert local["summary"]["intruder_velocity"] == records[0]["summary"]["intruder_velocity"]
+
+
+def test_failing_point_is_reported_with_its_parameters(tmp_path):
+    bad = _tiny(packing_fraction=0.99)  # above what the composition can pack
+    with pytest.raises(RuntimeError, match="packing_fraction"):
+        campaign.run_sweep([bad], tmp_path, executor=None)
+
+
+def test_combine_velocity_uses_the_larger_error():
+    v, e = sweeps.combine_velocity([1.0, 1.1, 0.9], [0.001, 0.001, 0.001])
+    assert v == pytest.approx(1.0)
+    assert e == pytest.approx(0.1 / np.sqrt(3))
+    v, e = sweeps.combine_velocity([1.0, 1.0], [0.3, 0.4])
+    assert e == pytest.approx(0.25)
