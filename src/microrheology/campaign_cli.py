@@ -43,8 +43,11 @@ def write_tables(records: list[dict], folder: Path, cache: Path) -> list[Path]:
     friction = [r for r in records if r["parameters"].get("pulling_force", 0) > 0]
     out = [atomic_write_text(folder / "friction.csv",
                              sweeps.rows_to_csv(sweeps.friction_rows(friction), sweeps.FRICTION_COLUMNS))]
-    corr = [r for r in records if r["parameters"]["packing_fraction"] == 0.8
-            and r["parameters"]["particles"] == min(x["parameters"]["particles"] for x in records)]
+    # correlators of the host at phi = 0.8, zeta0 = 1 and the friction sweep's N (smallest N there)
+    host = [r for r in records if r["parameters"]["packing_fraction"] == 0.8
+            and r["parameters"]["bare_friction"] == 1.0]
+    n_main = min((r["parameters"]["particles"] for r in host), default=0)
+    corr = [r for r in host if r["parameters"]["particles"] == n_main]
     out.append(atomic_write_text(folder / "correlators.csv",
                                  sweeps.rows_to_csv(sweeps.correlator_rows(corr, cache),
                                                     sweeps.CORRELATOR_COLUMNS)))

@@ -108,7 +108,7 @@ def fit_correlators(data: Mapping[float, tuple[np.ndarray, np.ndarray]], *, p0=(
     def residuals(x):
         n_eval[0] += 1
         v_A, sigma, s = unpack(x)
-        key = round(sigma, 12)
+        key = sigma  # exact: solve_probe insists the host was solved at the same sigma
         if key not in hosts:
             if len(hosts) > 64:
                 hosts.clear()
@@ -166,3 +166,54 @@ def bootstrap(datasets: Sequence[Mapping[float, tuple[np.ndarray, np.ndarray]]],
     arr = np.array([[f.v_A, f.sigma, f.time_scale] for f in fits])
     return {"v_A_std": float(arr[:, 0].std(ddof=1)), "sigma_std": float(arr[:, 1].std(ddof=1)),
             "time_scale_std": float(arr[:, 2].std(ddof=1)), "fits": fits}
+
+
+# ----------------------------------------------------------------------------- campaign data
+Q_ALONG_FORCE = (math.pi, 0.0)  # |q| = 2 pi / (2 R_s), along F: the correlator the fits use
+
+
+def load_correlators(path, restitution: float, forces=(1.0, 250.0), q=Q_ALONG_FORCE,
+                     packing_fraction: float = 0.8, bare_friction: float | None = None):
+    """``{F: (times, Re phi_s, Im phi_s)}`` from a ``correlators.csv`` of the campaign."""
+    import csv
+
+    rows = list(csv.DictReader(open(path)))
+    out = {}
+    for force in forces:
+        sel = [r for r in rows
+               if math.isclose(float(r["restitution"]), restitution)
+               and math.isclose(float(r["packing_fraction"]), packing_fraction)
+               and math.isclose(float(r["force"]), force)
+               and math.isclose(float(r["qx"]), q[0], abs_tol=1e-9)
+               and math.isclose(float(r["qy"]), q[1], abs_tol=1e-9)]
+        if not sel:
+            raise ValueError(f"no correlator for restitution={restitution}, force={force}, q={q} in {path}")
+        sel.sort(key=lambda r: float(r["time"]))
+        out[force] = tuple(np.array([float(r[k]) for r in sel]) for k in ("time", "re_phi_s", "im_phi_s"))
+    return out
+
+
+#: the paper's fitted (v_A, sigma) per restitution (Sec. II B)
+PAPER_PARAMETERS = {0.9: (200.0, -0.05), 0.7: (300.0, -0.09), 0.1: (600.0, -0.13)}
+Q_PERPENDICULAR = (0.0, math.pi)
+
+
+def campaign_fits(path, restitutions=(0.9, 0.7, 0.1), forces=(1.0, 250.0)) -> dict:
+    """The fits reported for the campaign, per restitution (start values: the paper's).
+
+    ``"two-parameter"``: (v_A, sigma), model time = simulation time (the paper's procedure), on
+    Re phi_s at q = pi along F; ``"time-scale"``: (v_A, sigma, s) on the same data;
+    ``"perpendicular"``: (v_A, sigma) on Re phi_s at q = pi perpendicular to F (no drift phase).
+    """
+    out = {}
+    for eps in restitutions:
+        p0 = PAPER_PARAMETERS.get(eps, (200.0, -0.05))
+        par = load_correlators(path, eps, forces, Q_ALONG_FORCE)
+        perp = load_correlators(path, eps, forces, Q_PERPENDICULAR)
+        data = {f: (t, re) for f, (t, re, _) in par.items()}
+        out[eps] = {
+            "two-parameter": fit_correlators(data, p0=p0),
+            "time-scale": fit_correlators(data, p0=(*p0, 1.0), time_scale=True),
+            "perpendicular": fit_correlators({f: (t, re) for f, (t, re, _) in perp.items()}, p0=p0),
+        }
+    return out
