@@ -1,11 +1,92 @@
-# outputs: paper/figures/fig2_correlators.pdf
+# depends: data/campaign/correlators.csv
+# outputs: paper/figures/fig2_correlators.pdf paper/figures/report_correlators.pdf paper/generated/fig2_numbers.tex
+# ---
+# jupyter:
+#   jupytext:
+#     formats: py:percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
 # %% [markdown]
-# # Fig. 2 (intruder correlators, simulation vs model): placeholder
+# # Fig. 2: the intruder's density correlator, simulation vs schematic model
 #
-# The computation behind this figure has not landed yet (campaign issue). This notebook writes a clearly
-# labelled placeholder so that the paper builds; the issue replaces it with the real figure.
+# phi = 0.8, eps = 0.9, F_ex = 1 and 250. Simulation (dashed): our event-driven runs,
+# phi_s(q, t) = <exp(i q . (r(t) - r(0)))> at |q| = pi = 2 pi/(2 R_s) along F, averaged over time
+# origins and seeds (`data/campaign/correlators.csv`). Model (solid): nu_s = 1 + F^2,
+# formulation `real-prefactor-abs`, at the (v_A, sigma) fitted to these curves with model time =
+# simulation time (the paper's procedure); thin dotted: the fit with a free time-scale factor.
+# The paper's figure shows one real curve per force; we plot Re phi_s. The imaginary part (the
+# drift phase) and the perpendicular q go to the report figure.
 
 # %%
-from microrheology.plotting import placeholder_figure
+import numpy as np
 
-placeholder_figure("fig2_correlators", "Fig. 2 (intruder correlators, simulation vs model)", "campaign issue")
+from microrheology import fit
+from microrheology.plotting import DATA_DIR, figure, placeholder_figure, save_figure, write_generated
+
+CORRELATORS = DATA_DIR / "campaign" / "correlators.csv"
+EPS, FORCES = 0.9, (1.0, 250.0)
+have_data = CORRELATORS.exists()
+if not have_data:
+    print("missing campaign data (run `make data`): data/campaign/correlators.csv")
+    for name in ("fig2_correlators", "report_correlators"):
+        placeholder_figure(name, "Fig. 2 (intruder correlators)", "no campaign data: make data")
+    write_generated("fig2_numbers.tex", "% no campaign data\n")
+
+# %%
+if have_data:
+    fits = fit.campaign_fits(CORRELATORS, restitutions=(EPS,))[EPS]
+    par = fit.load_correlators(CORRELATORS, EPS, FORCES, fit.Q_ALONG_FORCE)
+    perp = fit.load_correlators(CORRELATORS, EPS, FORCES, fit.Q_PERPENDICULAR)
+    tt = np.logspace(-2, 3, 300)
+    f2, f3 = fits["two-parameter"], fits["time-scale"]
+    fig = figure(2.5)
+    ax = fig.add_subplot(111)
+    for F, c in zip(FORCES, ("C0", "C3")):
+        t, re, _ = par[F]
+        ax.semilogx(t, re, "--", color=c, label=rf"simulation $F_{{ex}}={F:g}$")
+        ax.semilogx(tt, fit.model_correlator(tt, F, f2.v_A, f2.sigma), "-", color=c,
+                    label=rf"model $F_{{ex}}={F:g}$")
+        ax.semilogx(tt, fit.model_correlator(tt, F, f3.v_A, f3.sigma, time_scale=f3.time_scale), ":",
+                    color=c, lw=0.7)
+    ax.set_xlabel(r"$t$")
+    ax.set_ylabel(r"Re $\phi_s(t)$")
+    ax.set_xlim(1e-2, 1e3)
+    ax.legend(frameon=False, fontsize=6)
+    save_figure(fig, "fig2_correlators")
+
+    # report figure: real and imaginary parts along F, and the perpendicular q
+    fig = figure(2.6, width_in=6.8)
+    axes = fig.subplots(1, 3, sharex=True)
+    for F, c in zip(FORCES, ("C0", "C3")):
+        t, re, im = par[F]
+        tp, rep, imp = perp[F]
+        sol_t = tt
+        model = {"re": fit.model_correlator(sol_t, F, f2.v_A, f2.sigma)}
+        axes[0].semilogx(t, re, "--", color=c, label=rf"$F={F:g}$")
+        axes[0].semilogx(sol_t, model["re"], "-", color=c)
+        axes[1].semilogx(t, im, "--", color=c)
+        axes[2].semilogx(tp, rep, "--", color=c)
+        axes[2].semilogx(sol_t, fit.model_correlator(sol_t, F, fits["perpendicular"].v_A,
+                                                     fits["perpendicular"].sigma), "-", color=c)
+    axes[0].set_title(r"Re $\phi_s$, $q\parallel F$", fontsize=7)
+    axes[1].set_title(r"Im $\phi_s$, $q\parallel F$ (simulation)", fontsize=7)
+    axes[2].set_title(r"Re $\phi_s$, $q\perp F$", fontsize=7)
+    axes[0].legend(frameon=False)
+    for a in axes:
+        a.set_xlabel(r"$t$")
+    save_figure(fig, "report_correlators")
+
+    lines = []
+    for name, k in (("two-parameter", "Two"), ("time-scale", "Scaled"), ("perpendicular", "Perp")):
+        f = fits[name]
+        lines += [rf"\newcommand{{\CorrFit{k}VA}}{{{f.v_A:.3g}}}",
+                  rf"\newcommand{{\CorrFit{k}Sigma}}{{{f.sigma:.3g}}}",
+                  rf"\newcommand{{\CorrFit{k}Scale}}{{{f.time_scale:.3g}}}",
+                  rf"\newcommand{{\CorrFit{k}RmsOne}}{{{f.rms_by_force[1.0]:.3f}}}",
+                  rf"\newcommand{{\CorrFit{k}RmsTwoFifty}}{{{f.rms_by_force[250.0]:.3f}}}"]
+        print(name, f.as_dict())
+    write_generated("fig2_numbers.tex", "\n".join(lines) + "\n")

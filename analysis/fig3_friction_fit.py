@@ -1,11 +1,74 @@
-# outputs: paper/figures/fig3_friction_fit.pdf
+# depends: data/campaign/friction.csv data/campaign/correlators.csv
+# outputs: paper/figures/fig3_friction_fit.pdf paper/generated/fig3_numbers.tex
+# ---
+# jupyter:
+#   jupytext:
+#     formats: py:percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
 # %% [markdown]
-# # Fig. 3 (friction, simulation vs model): placeholder
+# # Fig. 3: friction of the intruder, simulation vs schematic model
 #
-# The computation behind this figure has not landed yet (campaign issue). This notebook writes a clearly
-# labelled placeholder so that the paper builds; the issue replaces it with the real figure.
+# Simulation points: our event-driven simulations at phi = 0.8, zeta0 = 1, T = 1 at F = 0,
+# N = 1000 host particles (`data/campaign/friction.csv`, made by `make data`), error bars one
+# standard error (batch means within runs, combined over seeds). Curves: the schematic model with
+# nu_s = 1 + F^2 in the formulation the report justifies (`real-prefactor-abs`), at the (v_A, sigma)
+# fitted to the simulated correlators (solid, `fit.campaign_fits`, two-parameter fit as in the
+# paper) and at the paper's printed values (dotted).
 
 # %%
-from microrheology.plotting import placeholder_figure
+from pathlib import Path
 
-placeholder_figure("fig3_friction_fit", "Fig. 3 (friction, simulation vs model)", "campaign issue")
+import numpy as np
+
+from microrheology import fit, mct, sweeps
+from microrheology.plotting import DATA_DIR, figure, placeholder_figure, save_figure, write_generated
+
+FRICTION = DATA_DIR / "campaign" / "friction.csv"
+CORRELATORS = DATA_DIR / "campaign" / "correlators.csv"
+missing = [str(p.relative_to(DATA_DIR.parent)) for p in (FRICTION, CORRELATORS) if not p.exists()]
+if missing:
+    print("missing campaign data (run `make data`):", ", ".join(missing))
+    placeholder_figure("fig3_friction_fit", "Fig. 3 (friction, simulation vs model)",
+                       "no campaign data: make data")
+    write_generated("fig3_numbers.tex", "% no campaign data\n")
+
+# %%
+if not missing:
+    rows = sweeps.read_table(FRICTION)
+    fits = fit.campaign_fits(CORRELATORS)
+    forces_model = np.logspace(-1, np.log10(5000), 40)
+    colors = {0.9: "C0", 0.7: "C1", 0.1: "C2"}
+    fig = figure(2.8)
+    ax = fig.add_subplot(111)
+    lines = []
+    for eps, c in colors.items():
+        sel = [r for r in sweeps.select(rows, packing_fraction=0.8, restitution=eps, bare_friction=1.0,
+                                        particles=1000) if np.isfinite(r["friction"])]
+        F = np.array([r["force"] for r in sel])
+        z = np.array([r["friction"] for r in sel])
+        dz = np.array([r["friction_error"] for r in sel])
+        ax.errorbar(F, z, yerr=np.minimum(dz, 0.95 * z), fmt="o", color=c, ms=3, capsize=1.5,
+                    label=rf"$\varepsilon={eps}$")
+        f2 = fits[eps]["two-parameter"]
+        for (v_A, sigma), ls in (((f2.v_A, f2.sigma), "-"), (fit.PAPER_PARAMETERS[eps], ":")):
+            curve = mct.converged_friction_curve(sigma, v_A, forces_model, "quadratic",
+                                                 "real-prefactor-abs", rtol=1e-3, max_block_size=4096)
+            ax.loglog(forces_model, curve.friction, ls, color=c, lw=0.9)
+        lines.append(rf"$\varepsilon={eps}$: fitted $v_A={f2.v_A:.3g}$, $\sigma={f2.sigma:.3g}$ "
+                     rf"(paper {fit.PAPER_PARAMETERS[eps][0]:g}, {fit.PAPER_PARAMETERS[eps][1]:g})")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"$F_{ex}$")
+    ax.set_ylabel(r"$\zeta/\zeta_0$")
+    ax.legend(frameon=False, loc="upper left")
+    save_figure(fig, "fig3_friction_fit")
+    print("\n".join(lines))
+    write_generated("fig3_numbers.tex", "% fitted parameters used in Fig. 3\n" + "\n".join(
+        rf"\newcommand{{\FitVA{k}}}{{{fits[eps]['two-parameter'].v_A:.3g}}}"
+        rf"\newcommand{{\FitSigma{k}}}{{{fits[eps]['two-parameter'].sigma:.3g}}}"
+        for eps, k in ((0.9, "A"), (0.7, "B"), (0.1, "C"))) + "\n")

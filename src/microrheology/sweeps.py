@@ -178,3 +178,24 @@ def correlator_rows(records: Iterable[dict], cache_dir: Path) -> list[dict]:
 
 CORRELATOR_COLUMNS = ["packing_fraction", "restitution", "force", "particles", "qx", "qy", "time",
                       "re_phi_s", "im_phi_s", "seeds"]
+
+
+def read_table(path) -> list[dict]:
+    """Rows of a campaign CSV with numbers converted (empty / 'nan' -> nan)."""
+    out = []
+    with open(path) as fh:
+        for row in csv.DictReader(fh):
+            conv = {}
+            for k, v in row.items():
+                try:
+                    conv[k] = float(v) if v not in ("", None) else math.nan
+                except ValueError:
+                    conv[k] = v
+            out.append(conv)
+    return out
+
+
+def select(rows: Sequence[dict], **match) -> list[dict]:
+    """Rows whose columns equal ``match`` (floats compared with isclose), sorted by force."""
+    sel = [r for r in rows if all(math.isclose(float(r[k]), float(v)) for k, v in match.items())]
+    return sorted(sel, key=lambda r: r["force"])
