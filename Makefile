@@ -11,13 +11,15 @@ VENV_STAMP := $(VENV)/.installed
 export MPLBACKEND := Agg
 export PYTHONHASHSEED := 0
 
-.PHONY: all paper figures tex test validate bench clean purge-simulation-data help venv
+.PHONY: all paper figures tex test validate bench data clean purge-simulation-data help venv
 
 help:
 	@echo "make paper     - set up, run the notebooks under analysis/, build paper/main.pdf and paper/reproduction.pdf"
 	@echo "make test      - run the fast test suite (pytest, excludes tests marked slow)"
 	@echo "make validate  - run the long validation tests (pytest -m slow)"
 	@echo "make bench     - print the benchmarks (benchmarks/*.py)"
+	@echo "make data      - run the simulation campaign into data/campaign/ (hours; QUICK=1: minutes, into data/quick/;"
+	@echo "                 SCHEDULER=tcp://host:8786 runs it on a Dask cluster)"
 	@echo "make clean     - remove build output (never touches data/)"
 	@echo "make purge-simulation-data - delete cached simulation data, after asking"
 
@@ -52,6 +54,10 @@ validate: $(VENV_STAMP)
 
 bench: $(VENV_STAMP)
 	@for b in benchmarks/*.py; do echo "== $$b"; $(PY) $$b || exit 1; done
+
+# The simulation campaign (never started by `make paper`). QUICK=1: reduced version into data/quick/.
+data: $(VENV_STAMP)
+	$(PY) -m microrheology campaign $(if $(QUICK),--quick) $(if $(SCHEDULER),--scheduler $(SCHEDULER))
 
 clean:
 	rm -rf build
