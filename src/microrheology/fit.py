@@ -29,7 +29,7 @@ from microrheology import mct
 
 SIGMA_BOUNDS = (-0.9, -1e-5)
 V_A_BOUNDS = (1.0, 1e4)
-TIME_SCALE_BOUNDS = (1e-3, 1e3)
+TIME_SCALE_BOUNDS = (1e-7, 1e3)
 
 
 @dataclass
@@ -77,6 +77,33 @@ def _check_data(data: Mapping[float, tuple[np.ndarray, np.ndarray]]):
     return out
 
 
+def _half_time(t, y):
+    """First time at which y drops below 1/2 (log-interpolated), nan if never."""
+    below = np.nonzero(y < 0.5)[0]
+    if below.size == 0 or below[0] == 0:
+        return math.nan
+    k = below[0]
+    a, b = y[k - 1], y[k]
+    frac = (a - 0.5) / (a - b)
+    return float(math.exp(math.log(t[k - 1]) + frac * (math.log(t[k]) - math.log(t[k - 1]))))
+
+
+def _guess_time_scale(data, v_A, sigma, closure, formulation) -> float:
+    """Start value of s: ratio of the half-decay times of simulation and model (median over forces)."""
+    ratios = []
+    host = mct.solve_host(sigma)
+    for force, (t, y) in data.items():
+        t_sim = _half_time(t, y)
+        sol = mct.solve_probe(sigma, v_A, force, closure, formulation, host=host) if math.isfinite(t_sim) else None
+        if sol is not None:
+            t_mod = _half_time(sol.t, sol.phi_s.real)
+            if math.isfinite(t_mod) and t_mod > 0:
+                ratios.append(t_sim / t_mod)
+    if not ratios:
+        return 1.0
+    return float(np.clip(np.exp(np.median(np.log(ratios))), *TIME_SCALE_BOUNDS))
+
+
 def fit_correlators(data: Mapping[float, tuple[np.ndarray, np.ndarray]], *, p0=(200.0, -0.05),
                     time_scale: bool = False, closure: str = "quadratic",
                     formulation: str = "real-prefactor-abs", weights: Mapping[float, float] | None = None
@@ -95,7 +122,11 @@ def fit_correlators(data: Mapping[float, tuple[np.ndarray, np.ndarray]], *, p0=(
         raise ValueError(f"p0 v_A must be in {V_A_BOUNDS}, got {v0}")
     if not SIGMA_BOUNDS[0] <= s0 <= SIGMA_BOUNDS[1]:
         raise ValueError(f"p0 sigma must be in {SIGMA_BOUNDS}, got {s0}")
-    x0 = [math.log(v0), s0] + ([math.log(float(p0[2]) if len(p0) > 2 else 1.0)] if time_scale else [])
+    if time_scale:
+        scale0 = float(p0[2]) if len(p0) > 2 else _guess_time_scale(data, v0, s0, closure, formulation)
+        if not TIME_SCALE_BOUNDS[0] <= scale0 <= TIME_SCALE_BOUNDS[1]:
+            raise ValueError(f"p0 time scale must be in {TIME_SCALE_BOUNDS}, got {scale0}")
+    x0 = [math.log(v0), s0] + ([math.log(scale0)] if time_scale else [])
     lo = [math.log(V_A_BOUNDS[0]), SIGMA_BOUNDS[0]] + ([math.log(TIME_SCALE_BOUNDS[0])] if time_scale else [])
     hi = [math.log(V_A_BOUNDS[1]), SIGMA_BOUNDS[1]] + ([math.log(TIME_SCALE_BOUNDS[1])] if time_scale else [])
     w = {f: (1.0 if weights is None else float(weights.get(f, 1.0))) for f in data}
@@ -213,7 +244,7 @@ def campaign_fits(path, restitutions=(0.9, 0.7, 0.1), forces=(1.0, 250.0)) -> di
         data = {f: (t, re) for f, (t, re, _) in par.items()}
         out[eps] = {
             "two-parameter": fit_correlators(data, p0=p0),
-            "time-scale": fit_correlators(data, p0=(*p0, 1.0), time_scale=True),
+            "time-scale": fit_correlators(data, p0=p0, time_scale=True),
             "perpendicular": fit_correlators({f: (t, re) for f, (t, re, _) in perp.items()}, p0=p0),
         }
     return out
