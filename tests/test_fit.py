@@ -47,3 +47,14 @@ def test_bad_input():
         fit.fit_correlators(_synthetic(100.0, -0.05, (1.0,)), closure="cubic")
     with pytest.raises(ValueError, match="sigma"):
         fit.fit_correlators(_synthetic(100.0, -0.05, (1.0,)), p0=(100.0, 0.5))
+
+
+def test_time_scale_start_value_finds_a_distant_scale():
+    # model time = simulation time / 2e-3: far from s = 1, reached only through the start guess
+    times = np.logspace(-4, 2, 60)
+    host = mct.solve_host(-0.06)
+    data = {F: (times, fit.model_correlator(times, F, 150.0, -0.06, time_scale=2e-3, host=host))
+            for F in (1.0, 250.0)}
+    res = fit.fit_correlators(data, p0=(200.0, -0.05), time_scale=True)
+    assert res.time_scale == pytest.approx(2e-3, rel=0.05)
+    assert res.rms < 1e-3
