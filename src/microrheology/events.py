@@ -43,14 +43,14 @@ NSCOL = 8
 
 
 # ---------------------------------------------------------------- heap
-# Contiguous arrays, so that a sift touches only them: HK[k] is the key (event time) in slot k,
+# A 4-ary min-heap (half the depth of a binary one: fewer cache misses for large N). Contiguous arrays, so that a sift touches only them: HK[k] is the key (event time) in slot k,
 # H[0, k] the particle in slot k, H[1, i] the slot of particle i. The key also sits in P[i, EVT].
 @njit(cache=True)
 def _sift_up(k, H, HK):
     i = H[0, k]
     t = HK[k]
     while k > 0:
-        p = (k - 1) >> 1
+        p = (k - 1) >> 2
         if HK[p] <= t:
             break
         j = H[0, p]
@@ -69,12 +69,16 @@ def _sift_down(k, H, HK):
     i = H[0, k]
     t = HK[k]
     while True:
-        c = 2 * k + 1
-        if c >= n:
+        c0 = 4 * k + 1
+        if c0 >= n:
             break
-        if c + 1 < n and HK[c + 1] < HK[c]:
-            c += 1
-        if HK[c] >= t:
+        c = c0
+        hc = HK[c0]
+        for d in range(c0 + 1, min(c0 + 4, n)):
+            if HK[d] < hc:
+                hc = HK[d]
+                c = d
+        if hc >= t:
             break
         j = H[0, c]
         H[0, k] = j
@@ -92,7 +96,7 @@ def heap_update(i, P, H, HK):
     k = H[1, i]
     t = P[i, EVT]
     HK[k] = t
-    if k > 0 and HK[(k - 1) >> 1] > t:
+    if k > 0 and HK[(k - 1) >> 2] > t:
         _sift_up(k, H, HK)
     else:
         _sift_down(k, H, HK)
@@ -105,7 +109,7 @@ def heap_build(P, H, HK):
         H[0, k] = k
         H[1, k] = k
         HK[k] = P[k, EVT]
-    for k in range(n // 2 - 1, -1, -1):
+    for k in range((n - 2) // 4, -1, -1):
         _sift_down(k, H, HK)
 
 

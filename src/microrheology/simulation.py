@@ -54,7 +54,7 @@ class SimulationParameters:
         The number of collisions it touched is reported (``tc_collisions``, ``tc_fraction``).
     equilibration: time with the full dynamics before measuring; the grown packing at phi = 0.8
         needs ~30 time units before the host temperature settles (1.5 percent low after 4).
-    kick_interval: OU kick period dt; zeta0 dt/m_s = 0.02 and dt ~ 1/2 mean free time at phi = 0.8
+    kick_interval: OU kick period dt; zeta0 dt/m_s = 0.02 and dt ~ 2/3 of the mean free time at phi = 0.8
         by default; convergence is tested by halving it.
     """
 
@@ -118,6 +118,8 @@ class SimulationParameters:
             raise ValueError("particles must be >= 2 without an intruder")
         if self.block_time < self.sample_interval:
             raise ValueError("block_time must be >= sample_interval")
+        if self.duration < 10 * self.sample_interval:
+            raise ValueError(f"duration must be >= 10 sample intervals ({10 * self.sample_interval}), got {self.duration}")
 
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)

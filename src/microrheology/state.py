@@ -31,10 +31,10 @@ import numpy as np
 
 # --- P columns
 X, Y, VX, VY, PT, AX, R, M, LASTC, KNEXT, EVT, KDEC, KNOI, KDRI = range(14)
-NP = 14
+NP = 16  # 2 pad columns: 128-byte rows, the hot columns X..R (pair tests) in one cache line
 # --- I columns
 COUNT, CELL, NXT, PRV, EVTYPE, PARTNER, PCOUNT, AUX, IMX, IMY = range(10)
-NI = 10
+NI = 16  # padded to 128-byte rows
 
 # --- event types
 EV_NONE, EV_COLL, EV_CROSS, EV_KICK = 0, 1, 2, 3
