@@ -77,6 +77,23 @@ rate_b = sum((radii[1:] == ra).sum() / area * 2 * (2 + ra) for ra in (1.0, 1.25)
 rate_meas = dil["intruder_collisions"] / pd.duration
 print("dilute", dil["friction"], dil["friction_error"], zeta_b, rate_meas, rate_b)
 
+# %% dilute intruder: finite-size scan (the deficit shrinks with the box)
+def zeta_boltzmann(p):
+    r_, m_, _ = composition(p)
+    a_ = box_side(p, r_) ** 2
+    k_ = 4 / 3 * (1 + p.restitution) * sum(
+        (r_[1:] == ra).sum() / a_ * (4 * ma / (4 + ma)) * (2 + ra) for ra, ma in ((1.0, 1.0), (1.25, 25 / 16)))
+    return (1 + math.sqrt(1 + 4 * k_ * p.pulling_force)) / 2
+
+
+scan = {}
+for n_ in (1000, 4000, 16000):
+    q_ = SimulationParameters(packing_fraction=0.02, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
+                              pulling_force=1000.0, particles=n_, duration=60.0, equilibration=5.0, seed=2)
+    s_ = simulate(q_, show_progress=False).summary
+    scan[n_] = (s_["friction"] / zeta_boltzmann(q_), s_["friction_error"] / zeta_boltzmann(q_), s_["temperature"])
+print("dilute scan", scan)
+
 # %% calibrations at phi = 0.8
 cal = {}
 for eps in (0.9, 0.7, 0.1):
@@ -135,6 +152,10 @@ macros = {
     "SimDiluteRatio": fmt(dil["friction"] / zeta_b, 3),
     "SimDiluteHostT": fmt(dil["temperature"], 1),
     "SimDiluteRateRatio": fmt(rate_meas / rate_b, 3),
+    "SimScanRatioA": fmt(scan[1000][0], 3), "SimScanErrA": fmt(scan[1000][1], 3), "SimScanTA": fmt(scan[1000][2], 0),
+    "SimScanRatioB": fmt(scan[4000][0], 3), "SimScanErrB": fmt(scan[4000][1], 3), "SimScanTB": fmt(scan[4000][2], 0),
+    "SimScanRatioC": fmt(scan[16000][0], 3), "SimScanErrC": fmt(scan[16000][1], 3), "SimScanTC": fmt(scan[16000][2], 0),
+    "SimHalvingHostT": fmt(halving[0.02]["temperature"], 0),
 }
 for eps, name in ((0.9, "A"), (0.7, "B"), (0.1, "C")):
     cc = cal[eps]

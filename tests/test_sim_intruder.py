@@ -56,11 +56,11 @@ def test_dilute_intruder_against_boltzmann_drag():
     """phi = 0.02, F = 1000 (V ~ 150 >> host thermal speed): zeta within 10 percent of the Boltzmann drag.
 
     Measured (N = 2000, 200 time units, 4 seeds): phi = 0.02: zeta/zeta_B = 0.95, 0.96, 0.96, 1.03;
-    phi = 0.05: 0.92-0.96 (Enskog's g_0a would raise the prediction by 4 percent, so the deficit is not
-    Enskog's). The intruder's collision rate is ~10 percent below n 2 sigma V at its measured speed
-    (no collisions are missed: brute-force overlap checks every 0.002 find none), i.e. the host it
-    meets is not the uniform, uncorrelated one of the Boltzmann estimate. Short runs scatter by more
-    than their batch-means error bars, hence 200 time units and a 10 percent criterion.
+    phi = 0.05: 0.77-0.96. The intruder's collision rate is ~10 percent below n 2 sigma V at its
+    measured speed (no collisions are missed: brute-force overlap checks every 0.002 find none): a
+    finite-box effect (the intruder sweeps the periodic box faster than the frictional host refills its
+    track); with N = 16000 at phi = 0.02 the ratio is 1.00-1.04 (slow validation). Short runs scatter by
+    more than their batch-means error bars, hence 200 time units and a 10 percent criterion here.
     """
     p = SimulationParameters(packing_fraction=0.02, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
                              pulling_force=1000.0, particles=2000, duration=200.0, equilibration=5.0, seed=3)

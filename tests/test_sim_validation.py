@@ -58,14 +58,24 @@ def test_kick_interval_halving(force, n, duration):
     assert abs(a["friction"] - b["friction"]) < 2 * math.hypot(a["friction_error"], b["friction_error"])
 
 
-def test_dilute_intruder_boltzmann_long():
-    p = SimulationParameters(packing_fraction=0.05, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
-                             pulling_force=1000.0, particles=2000, duration=400.0, equilibration=5.0, seed=3)
-    s = simulate(p, show_progress=False).summary
-    zb, ze = boltzmann_friction(p), boltzmann_friction(p, enskog=True)
-    print(f"dilute phi=0.05 F=1000: zeta={s['friction']:.3f}+-{s['friction_error']:.3f} Boltzmann={zb:.3f} Enskog={ze:.3f} "
-          f"ratio={s['friction'] / zb:.4f}; host T={s['temperature']:.2f}")
-    assert abs(s["friction"] / zb - 1) < 0.2   # measured 0.85-0.97 over seeds at phi = 0.05 (see test_sim_intruder)
+def test_dilute_intruder_boltzmann_large_host():
+    """phi = 0.02, F = 1000, N = 16000 (two seeds): zeta within 5 percent of the Boltzmann drag.
+
+    Smaller hosts fall short (finite box: the intruder sweeps the box faster than the frictional host
+    refills its track, and heats the host): measured zeta/zeta_B at phi = 0.05, N = 2000 was 0.77-0.96
+    depending on seed and run length; at phi = 0.02 it rises from ~0.95-0.99 (N = 1000) to 1.00-1.04
+    (N = 16000).
+    """
+    ratios = []
+    for seed in (2, 3):
+        p = SimulationParameters(packing_fraction=0.02, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
+                                 pulling_force=1000.0, particles=16000, duration=60.0, equilibration=5.0, seed=seed)
+        s = simulate(p, show_progress=False).summary
+        ratios.append(s["friction"] / boltzmann_friction(p))
+        print(f"dilute phi=0.02 N=16000 seed={seed}: zeta={s['friction']:.3f}+-{s['friction_error']:.3f} "
+              f"Boltzmann={boltzmann_friction(p):.3f} ratio={ratios[-1]:.4f} host T={s['temperature']:.2f}")
+        assert s["max_overlap"] < 1e-9
+    assert abs(np.mean(ratios) - 1) < 0.05
 
 
 def test_homogeneous_cooling_large():
