@@ -1,4 +1,4 @@
-"""The event loop: one scheduled event per particle in a binary heap, lazy particle states.
+"""The event loop: one scheduled event per particle in a 4-ary heap, lazy particle states.
 
 Event types (``state.EV_*``), one per particle, the earliest of
   COLL   collision with PARTNER; valid iff COUNT[PARTNER] still equals PCOUNT (the partner's
@@ -43,8 +43,9 @@ NSCOL = 8
 
 
 # ---------------------------------------------------------------- heap
-# A 4-ary min-heap (half the depth of a binary one: fewer cache misses for large N). Contiguous arrays, so that a sift touches only them: HK[k] is the key (event time) in slot k,
-# H[0, k] the particle in slot k, H[1, i] the slot of particle i. The key also sits in P[i, EVT].
+# A 4-ary min-heap (half the depth of a binary one: fewer cache misses at large N) in contiguous
+# arrays, so that a sift touches only them: HK[k] is the key (event time) in slot k, H[0, k] the
+# particle in slot k, H[1, i] the slot of particle i. The key also sits in P[i, EVT].
 @njit(cache=True)
 def _sift_up(k, H, HK):
     i = H[0, k]

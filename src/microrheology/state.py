@@ -23,7 +23,7 @@ F_ex = 0 defines the unit of time.
     IMX, IMY  periodic image counters (unwrapped position = X + IMX L)
 ``par`` (float64) scalar parameters and running accumulators, ``ipar`` (int64) integers and
 counters, ``rng`` (uint64[4]) xoshiro256** state; ``H`` (int64, 2 x N) and ``HK`` (float64, N) the
-binary heap of event times: HK[k] key in slot k, H[0, k] its particle, H[1, i] the slot of i.
+4-ary heap of event times: HK[k] key in slot k, H[0, k] its particle, H[1, i] the slot of i.
 """
 from __future__ import annotations
 
