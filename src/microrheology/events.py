@@ -31,7 +31,7 @@ from .collisions import collision_impulse, quadratic_time, quartic_time
 from .driving import normal_pair
 from .state import (AUX, AX, CELL, COUNT, CS, EKICK, ELOST, EPS, EV_COLL, EV_CROSS, EV_KICK,
                     EV_NONE, EVT, EVTYPE, GROW, IMX, IMY, INTR, KDEC, KDRI, KDT,
-                    KHOST, KINT, KINTR, KNEXT, KNOI, L_, LASTC, M, MAXOV, NCELL, NCOLL,
+                    KHOST, KHOSTN, KINT, KINTR, KNEXT, KNOI, L_, LASTC, M, MAXOV, NCELL, NCOLL,
                     NCOLL_INTR, NCROSS, NEVENT, NEXTS, NINVAL, NKICK, NSAMP, NTC, NXT, PARTNER,
                     PCOUNT, PT, R, SDT, SREF, TC, TKL, TNOW, TREF, VIRIAL, VX, VY, X, Y)
 
@@ -191,7 +191,7 @@ def predict(i, t, P, I, head, par, ipar):
             best = t + ty
             btype = EV_CROSS
             baux = 2 if sy > 0 else 3
-    k = ipar[KINTR] if i == intr else 1
+    k = ipar[KINTR] if i == intr else ipar[KHOSTN]
     w = 2 * k + 1
     if w > nc:
         w = nc
@@ -470,7 +470,7 @@ def worst_overlap(t, P, I, head, par, ipar):
         c = I[i, CELL]
         cx = c % nc
         cy = c // nc
-        k = ipar[KINTR] if i == intr else 1
+        k = ipar[KINTR] if i == intr else ipar[KHOSTN]
         w = 2 * k + 1
         k0 = -k
         if w > nc:

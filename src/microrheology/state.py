@@ -45,8 +45,8 @@ EV_NONE, EV_COLL, EV_CROSS, EV_KICK = 0, 1, 2, 3
 NPAR = 18
 # --- ipar entries (int64)
 (NCELL, INTR, KINTR, NSAMP, NCOLL, NKICK, NCROSS, NINVAL, NTC, NEVENT,
- NCOLL_INTR) = range(11)
-NIPAR = 11
+ NCOLL_INTR, KHOSTN) = range(12)
+NIPAR = 12
 
 
 def allocate(n: int, ncell: int) -> dict[str, np.ndarray]:
