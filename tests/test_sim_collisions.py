@@ -47,11 +47,11 @@ def test_quadratic_with_growth_matches_brute_force():
             assert t == pytest.approx(tb, abs=1e-6)
 
 
-@pytest.mark.parametrize("a", [0.5, 10.0, 1250.0])
+@pytest.mark.parametrize("a", [0.5, 10.0, 1250.0, -250.0])
 def test_quartic_matches_brute_force(a):
     """Intruder pairs (relative acceleration a along x): smallest positive root of the quartic."""
-    rng = np.random.default_rng(int(a * 10))
-    tmax = 2.0 if a < 100 else 0.2
+    rng = np.random.default_rng(abs(int(a * 10)))
+    tmax = 2.0 if abs(a) < 100 else 0.2
     found = 0
     for _ in range(300):
         dr = rng.uniform(-8, 8, 2)
