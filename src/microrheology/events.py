@@ -1,4 +1,4 @@
-"""The event loop: one scheduled event per particle in a binary heap, lazy particle states.
+"""The event loop: one scheduled event per particle in a 4-ary heap, lazy particle states.
 
 Event types (``state.EV_*``), one per particle, the earliest of
   COLL   collision with PARTNER; valid iff COUNT[PARTNER] still equals PCOUNT (the partner's
@@ -31,7 +31,7 @@ from .collisions import collision_impulse, quadratic_time, quartic_time
 from .driving import normal_pair
 from .state import (AUX, AX, CELL, COUNT, CS, EKICK, ELOST, EPS, EV_COLL, EV_CROSS, EV_KICK,
                     EV_NONE, EVT, EVTYPE, GROW, IMX, IMY, INTR, KDEC, KDRI, KDT,
-                    KHOST, KINT, KINTR, KNEXT, KNOI, L_, LASTC, M, MAXOV, NCELL, NCOLL,
+                    KHOST, KHOSTN, KINT, KINTR, KNEXT, KNOI, L_, LASTC, M, MAXOV, NCELL, NCOLL,
                     NCOLL_INTR, NCROSS, NEVENT, NEXTS, NINVAL, NKICK, NSAMP, NTC, NXT, PARTNER,
                     PCOUNT, PT, R, SDT, SREF, TC, TKL, TNOW, TREF, VIRIAL, VX, VY, X, Y)
 
@@ -43,14 +43,15 @@ NSCOL = 8
 
 
 # ---------------------------------------------------------------- heap
-# Contiguous arrays, so that a sift touches only them: HK[k] is the key (event time) in slot k,
-# H[0, k] the particle in slot k, H[1, i] the slot of particle i. The key also sits in P[i, EVT].
+# A 4-ary min-heap (half the depth of a binary one: fewer cache misses at large N) in contiguous
+# arrays, so that a sift touches only them: HK[k] is the key (event time) in slot k, H[0, k] the
+# particle in slot k, H[1, i] the slot of particle i. The key also sits in P[i, EVT].
 @njit(cache=True)
 def _sift_up(k, H, HK):
     i = H[0, k]
     t = HK[k]
     while k > 0:
-        p = (k - 1) >> 1
+        p = (k - 1) >> 2
         if HK[p] <= t:
             break
         j = H[0, p]
@@ -69,12 +70,16 @@ def _sift_down(k, H, HK):
     i = H[0, k]
     t = HK[k]
     while True:
-        c = 2 * k + 1
-        if c >= n:
+        c0 = 4 * k + 1
+        if c0 >= n:
             break
-        if c + 1 < n and HK[c + 1] < HK[c]:
-            c += 1
-        if HK[c] >= t:
+        c = c0
+        hc = HK[c0]
+        for d in range(c0 + 1, min(c0 + 4, n)):
+            if HK[d] < hc:
+                hc = HK[d]
+                c = d
+        if hc >= t:
             break
         j = H[0, c]
         H[0, k] = j
@@ -92,7 +97,7 @@ def heap_update(i, P, H, HK):
     k = H[1, i]
     t = P[i, EVT]
     HK[k] = t
-    if k > 0 and HK[(k - 1) >> 1] > t:
+    if k > 0 and HK[(k - 1) >> 2] > t:
         _sift_up(k, H, HK)
     else:
         _sift_down(k, H, HK)
@@ -105,7 +110,7 @@ def heap_build(P, H, HK):
         H[0, k] = k
         H[1, k] = k
         HK[k] = P[k, EVT]
-    for k in range(n // 2 - 1, -1, -1):
+    for k in range((n - 2) // 4, -1, -1):
         _sift_down(k, H, HK)
 
 
@@ -186,7 +191,7 @@ def predict(i, t, P, I, head, par, ipar):
             best = t + ty
             btype = EV_CROSS
             baux = 2 if sy > 0 else 3
-    k = ipar[KINTR] if i == intr else 1
+    k = ipar[KINTR] if i == intr else ipar[KHOSTN]
     w = 2 * k + 1
     if w > nc:
         w = nc
@@ -465,7 +470,7 @@ def worst_overlap(t, P, I, head, par, ipar):
         c = I[i, CELL]
         cx = c % nc
         cy = c // nc
-        k = ipar[KINTR] if i == intr else 1
+        k = ipar[KINTR] if i == intr else ipar[KHOSTN]
         w = 2 * k + 1
         k0 = -k
         if w > nc:

@@ -39,6 +39,10 @@ from .provenance import atomic_save_npz, atomic_write_json, progress, provenance
 R_SMALL, R_BIG, R_INTRUDER = 1.0, 1.25, 2.0
 M_SMALL, M_BIG, M_INTRUDER = 1.0, 25.0 / 16.0, 4.0
 SAMPLE_CAPACITY = 20000
+#: cells of side >= (largest host contact distance) / CELL_SUBDIVISION; hosts scan
+#: ceil(contact/side) cells each way. 1 (3 x 3 cells) measured faster than 2 (5 x 5 smaller cells:
+#: 0.80 vs 0.84 M collisions/s at N = 4096, 0.40 vs 0.49 at N = 65536, elastic, phi = 0.8).
+CELL_SUBDIVISION = 1
 MAX_EVENTS_PER_CALL = 1 << 62
 
 
@@ -54,7 +58,7 @@ class SimulationParameters:
         The number of collisions it touched is reported (``tc_collisions``, ``tc_fraction``).
     equilibration: time with the full dynamics before measuring; the grown packing at phi = 0.8
         needs ~30 time units before the host temperature settles (1.5 percent low after 4).
-    kick_interval: OU kick period dt; zeta0 dt/m_s = 0.02 and dt ~ 1/2 mean free time at phi = 0.8
+    kick_interval: OU kick period dt; zeta0 dt/m_s = 0.02 and dt ~ 2/3 of the mean free time at phi = 0.8
         by default; convergence is tested by halving it.
     """
 
@@ -118,6 +122,8 @@ class SimulationParameters:
             raise ValueError("particles must be >= 2 without an intruder")
         if self.block_time < self.sample_interval:
             raise ValueError("block_time must be >= sample_interval")
+        if self.duration < 10 * self.sample_interval:
+            raise ValueError(f"duration must be >= 10 sample intervals ({10 * self.sample_interval}), got {self.duration}")
 
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
@@ -155,7 +161,7 @@ def initial_state(p: SimulationParameters) -> dict[str, np.ndarray]:
     L = box_side(p, radii)
     host = radii if intr < 0 else radii[1:]
     hmax = host.max() if host.size else radii.max()
-    ncell, cs = cell_geometry(L, 2 * hmax)
+    ncell, cs = cell_geometry(L, 2 * hmax / CELL_SUBDIVISION)
     if n > 1 and L <= 2 * (2 * radii.max()):
         raise ValueError(f"particles: {p.particles} disks give a box L = {L:.3g} smaller than twice the largest "
                          "contact distance; use more particles")
@@ -190,6 +196,7 @@ def initial_state(p: SimulationParameters) -> dict[str, np.ndarray]:
     ipar[S.NCELL] = ncell
     ipar[S.INTR] = intr
     ipar[S.KINTR] = int(math.ceil((R_INTRUDER + hmax) / cs)) if intr >= 0 else 1
+    ipar[S.KHOSTN] = int(math.ceil(2 * hmax / cs))
     synchronise(0.0, P, I, st["head"], par, ipar, st["H"], st["HK"])
     return st
 

@@ -23,7 +23,7 @@ F_ex = 0 defines the unit of time.
     IMX, IMY  periodic image counters (unwrapped position = X + IMX L)
 ``par`` (float64) scalar parameters and running accumulators, ``ipar`` (int64) integers and
 counters, ``rng`` (uint64[4]) xoshiro256** state; ``H`` (int64, 2 x N) and ``HK`` (float64, N) the
-binary heap of event times: HK[k] key in slot k, H[0, k] its particle, H[1, i] the slot of i.
+4-ary heap of event times: HK[k] key in slot k, H[0, k] its particle, H[1, i] the slot of i.
 """
 from __future__ import annotations
 
@@ -31,10 +31,10 @@ import numpy as np
 
 # --- P columns
 X, Y, VX, VY, PT, AX, R, M, LASTC, KNEXT, EVT, KDEC, KNOI, KDRI = range(14)
-NP = 14
+NP = 16  # 2 pad columns: 128-byte rows, the hot columns X..R (pair tests) in one cache line
 # --- I columns
 COUNT, CELL, NXT, PRV, EVTYPE, PARTNER, PCOUNT, AUX, IMX, IMY = range(10)
-NI = 10
+NI = 16  # padded to 128-byte rows
 
 # --- event types
 EV_NONE, EV_COLL, EV_CROSS, EV_KICK = 0, 1, 2, 3
@@ -45,8 +45,8 @@ EV_NONE, EV_COLL, EV_CROSS, EV_KICK = 0, 1, 2, 3
 NPAR = 18
 # --- ipar entries (int64)
 (NCELL, INTR, KINTR, NSAMP, NCOLL, NKICK, NCROSS, NINVAL, NTC, NEVENT,
- NCOLL_INTR) = range(11)
-NIPAR = 11
+ NCOLL_INTR, KHOSTN) = range(12)
+NIPAR = 12
 
 
 def allocate(n: int, ncell: int) -> dict[str, np.ndarray]:
