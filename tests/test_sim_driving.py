@@ -14,7 +14,7 @@ def free_particle(force, kick_interval, duration=20000.0, seed=2):
     return simulate(p, show_progress=False).summary
 
 
-@pytest.mark.parametrize("force,dt", [(0.0, 0.02), (3.0, 0.02), (200.0, 1.0)])
+@pytest.mark.parametrize("force,dt", [(0.0, 0.02), (3.0, 0.02), (-3.0, 0.02), (200.0, 1.0)])
 def test_free_particle_mean_velocity_and_temperature(force, dt):
     """<v> = F/zeta0 and <v_x^2> - <v_x>^2 = T_dr/m_0 for any kick interval (the kicks are exact).
 
@@ -90,3 +90,12 @@ def test_same_seed_same_output_bit_for_bit():
 def test_bad_input_names_the_parameter(kw, name):
     with pytest.raises(ValueError, match=name):
         simulate(SimulationParameters(**kw), show_progress=False)
+
+
+def test_negative_force_pulls_along_minus_x_with_positive_friction():
+    s = simulate(SimulationParameters(packing_fraction=0.5, restitution=0.9, driving_temperature=1.0,
+                                      pulling_force=-50.0, particles=80, duration=20.0, equilibration=5.0,
+                                      seed=4), show_progress=False).summary
+    assert s["intruder_velocity"] < -4 * s["intruder_velocity_error"]
+    assert s["friction"] > 1.0  # at least the bare friction
+    assert s["friction"] == pytest.approx(-50.0 / s["intruder_velocity"])

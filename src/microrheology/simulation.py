@@ -2,7 +2,7 @@
 
 Model (paper Eq. 1, Sec. II B): 2D periodic square box; host = bidisperse smooth hard disks
 R_s = 1, R_b = 5/4, m_s = 1, m_b = 25/16 (fraction ``small_fraction`` small); optional intruder
-R_0 = 2, m_0 = 4, pulled along +x by ``pulling_force``; normal restitution ``restitution`` with
+R_0 = 2, m_0 = 4, pulled along x by ``pulling_force`` (negative: along -x); normal restitution ``restitution`` with
 the TC model; bare friction ``bare_friction`` and random driving at ``driving_temperature``
 on every particle (exact OU kicks every ``kick_interval``, see ``driving``). Units: R_s = m_s = 1,
 time such that the host temperature is T = 1 at F_ex = 0 (``driving_temperature="auto"``).
@@ -95,7 +95,7 @@ class SimulationParameters:
         finite("packing_fraction", 0.0, phimax, lo_open=True)
         finite("restitution", 0.0, 1.0)
         finite("bare_friction", 0.0, math.inf, hi_open=True)
-        finite("pulling_force", 0.0, math.inf, hi_open=True)
+        finite("pulling_force", -math.inf, math.inf, lo_open=True, hi_open=True)  # sign: +x or -x
         finite("duration", 0.0, math.inf, lo_open=True, hi_open=True)
         finite("equilibration", 0.0, math.inf, hi_open=True)
         finite("kick_interval", 0.0, math.inf, lo_open=True, hi_open=True)
@@ -465,7 +465,7 @@ class Run:
             vy = (last[S_Y] - first[S_Y]) / tau
         else:
             v = verr = vy = math.nan
-        if intr >= 0 and p.pulling_force > 0 and v > 0:
+        if intr >= 0 and p.pulling_force != 0 and v * p.pulling_force > 0:  # F and <v> along the same way
             fr = p.pulling_force / v
             frerr = p.pulling_force * verr / v**2
         else:

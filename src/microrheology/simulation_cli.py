@@ -22,7 +22,7 @@ def register(subparsers) -> None:
     p.add_argument("--restitution", type=float, required=True, help="normal restitution eps in [0, 1]")
     p.add_argument("--bare-friction", type=float, required=True, help="zeta0 >= 0 (0: no friction, no driving)")
     p.add_argument("--driving-temperature", type=str, default="auto", help="'auto' (T = 1 at F = 0) or T_dr")
-    p.add_argument("--pulling-force", type=float, default=0.0, help="F_ex along +x on the intruder")
+    p.add_argument("--pulling-force", type=float, default=0.0, help="F_ex on the intruder along +x (negative: along -x)")
     p.add_argument("--particles", type=int, default=1000, help="number of disks, intruder included")
     p.add_argument("--small-fraction", type=float, default=0.5, help="fraction of small host disks")
     p.add_argument("--no-intruder", action="store_true", help="host only")
