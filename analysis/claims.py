@@ -91,23 +91,33 @@ if HAVE_DATA:
     table = sweeps.read_table(FRICTION)
     main = {eps: [r for r in sweeps.select(table, packing_fraction=0.8, restitution=eps, bare_friction=1.0,
                                            particles=1000)] for eps in (0.9, 0.7, 0.1)}
+    main = {eps: r for eps, r in main.items() if r}
     fits = fit.campaign_fits(CORRELATORS)
-    # fit quality at F = 250 vs F = 1 (eps = 0.9)
-    f2 = fits[0.9]["two-parameter"]
-    r1, r250 = f2.rms_by_force[1.0], f2.rms_by_force[250.0]
-    add("Fit", r"model fits $\phi_s$ well at $F_{ex}=250$, with deviations at $F_{ex}=1$ ($\varepsilon=0.9$)",
-        f"rms {r250:.3f} at 250, {r1:.3f} at 1", yesno(r250 < r1 and r250 < 0.05),
-        "two-parameter fit, Re $\\phi_s$, $q=\\pi$ along $F$; yes if rms(250) $<$ rms(1) and $<0.05$")
-    s_fit = {eps: fits[eps]["two-parameter"].sigma for eps in (0.9, 0.7, 0.1)}
-    ordered = abs(s_fit[0.9]) < abs(s_fit[0.7]) < abs(s_fit[0.1])
-    add("Fit", r"fitted $|\sigma|$ grows as $\varepsilon$ decreases (0.9, 0.7, 0.1)",
-        ", ".join(f"{s_fit[e]:.3g}" for e in (0.9, 0.7, 0.1)), yesno(ordered),
-        "paper: $-0.05, -0.09, -0.13$")
-    v_fit = {eps: fits[eps]["two-parameter"].v_A for eps in (0.9, 0.7, 0.1)}
-    add("Fit", r"fitted $v_A$ = 200, 300, 600 for $\varepsilon=0.9, 0.7, 0.1$",
-        ", ".join(f"{v_fit[e]:.3g}" for e in (0.9, 0.7, 0.1)),
-        yesno(all(abs(math.log(v_fit[e] / fit.PAPER_PARAMETERS[e][0])) < math.log(1.5) for e in v_fit)),
-        "yes if within a factor 1.5 of the paper's")
+    all_eps = (0.9, 0.7, 0.1)
+    complete = all(e in fits for e in all_eps)
+    missing_eps = [e for e in all_eps if e not in fits]
+    # fit quality at F = 250 vs F = 1 (eps = 0.9): the paper's procedure (s = 1) and with a time scale
+    for name, label in (("two-parameter", "model time = simulation time"), ("time-scale", "free time scale")):
+        if 0.9 not in fits:
+            break
+        f = fits[0.9][name]
+        r1, r250 = f.rms_by_force[1.0], f.rms_by_force[250.0]
+        scale = f", $s={f.time_scale:.2g}$" if name == "time-scale" else ""
+        add("Fit", r"model fits $\phi_s$ well at $F_{ex}=250$, with deviations at $F_{ex}=1$ ($\varepsilon=0.9$)",
+            f"rms {r250:.3f} at 250, {r1:.3f} at 1 ({label}{scale})", yesno(r250 < r1 and r250 < 0.05),
+            "Re $\\phi_s$, $q=\\pi$ along $F$; yes if rms(250) $<$ rms(1) and $<0.05$")
+    for name in ("two-parameter", "time-scale"):
+        s_fit = {e: fits[e][name].sigma for e in all_eps if e in fits}
+        v_fit = {e: fits[e][name].v_A for e in all_eps if e in fits}
+        txt = ", ".join(f"{s_fit[e]:.3g}$\\pm${fits[e][name].sigma_error:.1g}" for e in s_fit)
+        ordered = complete and abs(s_fit[0.9]) < abs(s_fit[0.7]) < abs(s_fit[0.1])
+        add("Fit", r"fitted $|\sigma|$ grows as $\varepsilon$ decreases (0.9, 0.7, 0.1)", f"{txt} ({name})",
+            yesno(ordered) if complete else "open", "paper: $-0.05, -0.09, -0.13$"
+            + (f"; no data for $\\varepsilon$={missing_eps}" if missing_eps else ""))
+        add("Fit", r"fitted $v_A$ = 200, 300, 600 for $\varepsilon=0.9, 0.7, 0.1$",
+            ", ".join(f"{v_fit[e]:.3g}" for e in v_fit) + f" ({name})",
+            yesno(all(abs(math.log(v_fit[e] / fit.PAPER_PARAMETERS[e][0])) < math.log(1.5) for e in v_fit))
+            if complete else "open", "yes if within a factor 1.5 of the paper's")
 
     # collapse for F >~ 500 and the common minimum
     def curve(eps):
@@ -117,30 +127,30 @@ if HAVE_DATA:
 
     spreads = []
     for F in sorted({r["force"] for r in main[0.9] if r["force"] >= 500}):
-        z = [dict(zip(curve(e)[0], curve(e)[1])).get(F, math.nan) for e in (0.9, 0.7, 0.1)]
+        z = [dict(zip(curve(e)[0], curve(e)[1])).get(F, math.nan) for e in main]
         spreads.append(np.nanmax(z) / np.nanmin(z) - 1)
     coll = float(np.max(spreads)) if spreads else math.nan
     add("Sim", r"simulated $\zeta$ for $\varepsilon=0.9,0.7,0.1$ follow one curve for $F_{ex}\gtrsim500$",
-        f"max spread {100 * coll:.0f}\\%", yesno(coll < 0.1), "yes if max/min $-1<10\\%$ at every $F\\ge500$")
+        f"max spread {100 * coll:.0f}\\%", yesno(coll < 0.1) if len(main) == 3 else "open", "yes if max/min $-1<10\\%$ at every $F\\ge500$")
     minima = {}
-    for eps in (0.9, 0.7, 0.1):
+    for eps in main:
         F, z, dz = curve(eps)
         minima[eps] = F[int(np.argmin(z))] if z.size else math.nan
     ratio_min = max(minima.values()) / min(minima.values())
     add("Sim", r"the friction minimum is similar for all $\varepsilon$",
-        ", ".join(f"$F_{{min}}={minima[e]:g}$" for e in (0.9, 0.7, 0.1)), yesno(ratio_min <= 2.5),
+        ", ".join(f"$\\varepsilon={e}$: $F_{{min}}={minima[e]:g}$" for e in minima), yesno(ratio_min <= 2.5) if len(main) == 3 else "open",
         "yes if the minima lie within a factor 2.5 (one to two grid steps)")
     # small-force plateau and error bars
     rel = {eps: [r["friction_error"] / r["friction"] for r in main[eps] if r["force"] <= 2 and r["friction"] > 0]
-           for eps in (0.9, 0.7, 0.1)}
+           for eps in main}
     worst = {e: (max(v) if v else math.inf) for e, v in rel.items()}
     add("Sim", r"a linear-response plateau at small forces, visible only for $\varepsilon=0.1$",
-        ", ".join(f"{100 * worst[e]:.0f}\\%" for e in (0.9, 0.7, 0.1)) + " rel.\\ error at $F\\le2$",
+        ", ".join(f"{100 * worst[e]:.0f}\\%" for e in worst) + " rel.\\ error at $F\\le2$",
         "open" if min(worst.values()) > 0.3 else "partly",
         "our error bars at $F\\le2$ are too large to see a plateau (paper: same problem at $\\varepsilon=0.1$)")
     # square-root law at large forces
     expo = {}
-    for eps in (0.9, 0.7, 0.1):
+    for eps in main:
         F, z, dz = curve(eps)
         m = F >= 500
         if m.sum() >= 3:

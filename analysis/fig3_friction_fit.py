@@ -47,6 +47,9 @@ if not missing:
     ax = fig.add_subplot(111)
     lines = []
     for eps, c in colors.items():
+        if eps not in fits:
+            print(f"no campaign data for eps = {eps} yet")
+            continue
         sel = [r for r in sweeps.select(rows, packing_fraction=0.8, restitution=eps, bare_friction=1.0,
                                         particles=1000) if np.isfinite(r["friction"])]
         F = np.array([r["force"] for r in sel])
@@ -71,4 +74,4 @@ if not missing:
     write_generated("fig3_numbers.tex", "% fitted parameters used in Fig. 3\n" + "\n".join(
         rf"\newcommand{{\FitVA{k}}}{{{fits[eps]['two-parameter'].v_A:.3g}}}"
         rf"\newcommand{{\FitSigma{k}}}{{{fits[eps]['two-parameter'].sigma:.3g}}}"
-        for eps, k in ((0.9, "A"), (0.7, "B"), (0.1, "C"))) + "\n")
+        for eps, k in ((0.9, "A"), (0.7, "B"), (0.1, "C")) if eps in fits) + "\n")

@@ -235,11 +235,16 @@ def campaign_fits(path, restitutions=(0.9, 0.7, 0.1), forces=(1.0, 250.0)) -> di
     ``"two-parameter"``: (v_A, sigma), model time = simulation time (the paper's procedure), on
     Re phi_s at q = pi along F; ``"time-scale"``: (v_A, sigma, s) on the same data;
     ``"perpendicular"``: (v_A, sigma) on Re phi_s at q = pi perpendicular to F (no drift phase).
+    Restitutions without correlators in ``path`` are skipped (with a message).
     """
     out = {}
     for eps in restitutions:
         p0 = PAPER_PARAMETERS.get(eps, (200.0, -0.05))
-        par = load_correlators(path, eps, forces, Q_ALONG_FORCE)
+        try:
+            par = load_correlators(path, eps, forces, Q_ALONG_FORCE)
+        except ValueError as exc:  # that restitution has not been simulated (yet): say so, go on
+            print(f"campaign_fits: skipping restitution {eps}: {exc}")
+            continue
         perp = load_correlators(path, eps, forces, Q_PERPENDICULAR)
         data = {f: (t, re) for f, (t, re, _) in par.items()}
         out[eps] = {
