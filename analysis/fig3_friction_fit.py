@@ -17,8 +17,9 @@
 # N = 1000 host particles (`data/campaign/friction.csv`, made by `make data`), error bars one
 # standard error (batch means within runs, combined over seeds). Curves: the schematic model with
 # nu_s = 1 + F^2 in the formulation the report justifies (`real-prefactor-abs`), at the (v_A, sigma)
-# fitted to the simulated correlators (solid, `fit.campaign_fits`, two-parameter fit as in the
-# paper) and at the paper's printed values (dotted).
+# fitted to these friction data (solid, `fit.fit_friction`, weighted in log zeta) and at the paper's
+# printed values (dotted). The fits to the correlators (`fit.campaign_fits`) are compared in the
+# report.
 
 # %%
 from pathlib import Path
@@ -40,14 +41,14 @@ if missing:
 # %%
 if not missing:
     rows = sweeps.read_table(FRICTION)
-    fits = fit.campaign_fits(CORRELATORS)
     forces_model = np.logspace(-1, np.log10(5000), 40)
     colors = {0.9: "C0", 0.7: "C1", 0.1: "C2"}
     fig = figure(2.8)
     ax = fig.add_subplot(111)
     lines = []
+    friction_fits = {}
     for eps, c in colors.items():
-        if eps not in fits:
+        if not sweeps.select(rows, packing_fraction=0.8, restitution=eps, bare_friction=1.0, particles=1000):
             print(f"no campaign data for eps = {eps} yet")
             continue
         sel = [r for r in sweeps.select(rows, packing_fraction=0.8, restitution=eps, bare_friction=1.0,
@@ -57,12 +58,13 @@ if not missing:
         dz = np.array([r["friction_error"] for r in sel])
         ax.errorbar(F, z, yerr=np.minimum(dz, 0.95 * z), fmt="o", color=c, ms=3, capsize=1.5,
                     label=rf"$\varepsilon={eps}$")
-        f2 = fits[eps]["two-parameter"]
-        for (v_A, sigma), ls in (((f2.v_A, f2.sigma), "-"), (fit.PAPER_PARAMETERS[eps], ":")):
+        ff = fit.fit_friction(F, z, dz, p0=fit.PAPER_PARAMETERS[eps])
+        friction_fits[eps] = ff
+        for (v_A, sigma), ls in (((ff.v_A, ff.sigma), "-"), (fit.PAPER_PARAMETERS[eps], ":")):
             curve = mct.converged_friction_curve(sigma, v_A, forces_model, "quadratic",
                                                  "real-prefactor-abs", rtol=1e-3, max_block_size=4096)
             ax.loglog(forces_model, curve.friction, ls, color=c, lw=0.9)
-        lines.append(rf"$\varepsilon={eps}$: fitted $v_A={f2.v_A:.3g}$, $\sigma={f2.sigma:.3g}$ "
+        lines.append(rf"$\varepsilon={eps}$: fitted $v_A={ff.v_A:.3g}$, $\sigma={ff.sigma:.3g}$ "
                      rf"(paper {fit.PAPER_PARAMETERS[eps][0]:g}, {fit.PAPER_PARAMETERS[eps][1]:g})")
     ax.set_xscale("log")
     ax.set_yscale("log")
@@ -71,7 +73,8 @@ if not missing:
     ax.legend(frameon=False, loc="upper left")
     save_figure(fig, "fig3_friction_fit")
     print("\n".join(lines))
-    write_generated("fig3_numbers.tex", "% fitted parameters used in Fig. 3\n" + "\n".join(
-        rf"\newcommand{{\FitVA{k}}}{{{fits[eps]['two-parameter'].v_A:.3g}}}"
-        rf"\newcommand{{\FitSigma{k}}}{{{fits[eps]['two-parameter'].sigma:.3g}}}"
-        for eps, k in ((0.9, "A"), (0.7, "B"), (0.1, "C")) if eps in fits) + "\n")
+    rows_tex = [rf"{eps} & {ff.v_A:.3g} $\pm$ {ff.v_A_error:.2g} & {ff.sigma:.3g} $\pm$ {ff.sigma_error:.2g} & "
+                rf"{ff.chi2_per_dof:.2g} & {fit.PAPER_PARAMETERS[eps][0]:g}, {fit.PAPER_PARAMETERS[eps][1]:g}\\"
+                for eps, ff in friction_fits.items()]
+    write_generated("fig3_numbers.tex", "% friction fits used in Fig. 3 (eps & v_A & sigma & chi2/dof & paper)\n"
+                    + "\n".join(rows_tex) + "\n")

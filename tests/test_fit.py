@@ -58,3 +58,16 @@ def test_time_scale_start_value_finds_a_distant_scale():
     res = fit.fit_correlators(data, p0=(200.0, -0.05), time_scale=True)
     assert res.time_scale == pytest.approx(2e-3, rel=0.05)
     assert res.rms < 1e-3
+
+
+def test_friction_fit_recovers_parameters_from_model_curve():
+    F = np.array([0.5, 1, 2, 5, 10, 20, 50, 100, 250, 500, 1000])
+    truth = mct.friction_curve(-0.07, 120.0, F, "quadratic", "real-prefactor-abs")
+    rng = np.random.default_rng(1)
+    noisy = truth * (1 + 0.01 * rng.standard_normal(F.size))
+    res = fit.fit_friction(F, noisy, 0.01 * noisy, p0=(200.0, -0.05))
+    assert res.v_A == pytest.approx(120.0, rel=0.05)
+    assert res.sigma == pytest.approx(-0.07, abs=0.005)
+    assert res.chi2_per_dof < 3
+    with pytest.raises(ValueError, match="friction"):
+        fit.fit_friction(F, -noisy, noisy)

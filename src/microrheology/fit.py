@@ -253,3 +253,65 @@ def campaign_fits(path, restitutions=(0.9, 0.7, 0.1), forces=(1.0, 250.0)) -> di
             "perpendicular": fit_correlators({f: (t, re) for f, (t, re, _) in perp.items()}, p0=p0),
         }
     return out
+
+
+@dataclass
+class FrictionFit:
+    v_A: float
+    sigma: float
+    v_A_error: float
+    sigma_error: float
+    chi2_per_dof: float
+    forces: np.ndarray
+    model: np.ndarray
+    closure: str = "quadratic"
+    formulation: str = "real-prefactor-abs"
+
+
+def fit_friction(forces, friction, friction_error, *, p0=(200.0, -0.05), closure: str = "quadratic",
+                 formulation: str = "real-prefactor-abs", relative_error_floor: float = 0.1) -> FrictionFit:
+    """Fit (v_A, sigma) of the model's zeta/zeta0 to simulated frictions (weighted, in log zeta).
+
+    Points are weighted by their relative error, floored at ``relative_error_floor`` (default 10
+    percent: the model is schematic, and with the bare statistical errors of 0.5 percent at large
+    forces the fit ignores the plateau and thinning regime entirely; the floor is a choice, and
+    chi2/dof is reported with it); points whose
+    relative error exceeds 1 carry almost no weight. Diverged model points count as a miss of 10
+    (in log zeta).
+    """
+    F = np.asarray(forces, float)
+    z = np.asarray(friction, float)
+    dz = np.asarray(friction_error, float)
+    if not (F.shape == z.shape == dz.shape) or F.ndim != 1 or F.size < 3:
+        raise ValueError("forces, friction, friction_error must be equal 1-d arrays of >= 3 points")
+    if not (np.all(np.isfinite(F)) and np.all(z > 0) and np.all(dz >= 0)):
+        raise ValueError("friction must be positive and friction_error non-negative and finite")
+    sig = np.maximum(dz / z, relative_error_floor)
+    hosts: dict[float, mct.HostSolution] = {}
+
+    def model(v_A, sigma):
+        if sigma not in hosts:
+            if len(hosts) > 64:
+                hosts.clear()
+            hosts[sigma] = mct.solve_host(sigma)
+        out, _ = mct.friction_curve(sigma, v_A, F, closure, formulation, host=hosts[sigma], return_status=True)
+        return out
+
+    def residuals(x):
+        m = model(math.exp(x[0]), float(x[1]))
+        r = (np.log(np.where(np.isfinite(m), m, 1.0)) - np.log(z)) / sig
+        return np.where(np.isfinite(m), r, 10.0 / sig)
+
+    x0 = [math.log(p0[0]), p0[1]]
+    lo = [math.log(V_A_BOUNDS[0]), SIGMA_BOUNDS[0]]
+    hi = [math.log(V_A_BOUNDS[1]), SIGMA_BOUNDS[1]]
+    res = optimize.least_squares(residuals, x0, bounds=(lo, hi), x_scale="jac", diff_step=1e-4, max_nfev=300)
+    dof = max(F.size - 2, 1)
+    chi2 = float(res.fun @ res.fun) / dof
+    try:
+        err = np.sqrt(np.diag(np.linalg.inv(res.jac.T @ res.jac)) * max(chi2, 1.0))
+    except np.linalg.LinAlgError:
+        err = np.full(2, np.nan)
+    v_A, sigma = math.exp(res.x[0]), float(res.x[1])
+    return FrictionFit(v_A, sigma, v_A * float(err[0]), float(err[1]), chi2, F, model(v_A, sigma),
+                       closure, formulation)
