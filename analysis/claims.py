@@ -1,5 +1,5 @@
 # depends: data/campaign/friction.csv data/campaign/correlators.csv
-# outputs: paper/generated/claims_table.tex paper/generated/claims_numbers.tex
+# outputs: paper/generated/claims_table.tex paper/generated/claims_numbers.tex paper/generated/campaign_numbers.tex paper/generated/fits_table.tex
 # ---
 # jupyter:
 #   jupytext:
@@ -217,8 +217,46 @@ if HAVE_DATA:
         add("Ours", rf"$\varphi={phi:g}$, $F={r['force']:g}$: simulated $\zeta$ vs kinetic theory / Boltzmann",
             f"{r['friction']:.3g} vs {kt:.3g} / {bz:.3g}", "note",
             f"ratios sim/KT {r['friction'] / kt:.2f}, sim/Boltzmann {r['friction'] / bz:.2f}; host $T$={r['temperature']:.3g}")
+    # campaign summary and the fits table for the report
+    import json
+
+    recs = [json.loads(p.read_text()) for p in (DATA_DIR / "campaign" / "runs").glob("*.json")
+            if not p.name.endswith(".sim.json")]
+    cpu = sum(r["wall_seconds"] for r in recs)
+    sim_time = sum(r["summary"]["simulated_time"] for r in recs)
+    colls = sum(r["summary"]["collisions"] for r in recs)
+    rel_err = [r["friction_error"] / r["friction"] for rs in main.values() for r in rs
+               if r["friction"] > 0 and np.isfinite(r["friction_error"])]
+    big_err = max((r["friction_error"] / r["friction"] for rs in main.values() for r in rs
+                   if r["force"] >= 50 and r["friction"] > 0), default=math.nan)
+    small_err = max((r["friction_error"] / r["friction"] for rs in main.values() for r in rs
+                     if 1 <= r["force"] < 50 and r["friction"] > 0), default=math.nan)
+    hot = max((r["temperature"] for rs in main.values() for r in rs), default=math.nan)
+    write_generated("campaign_numbers.tex", "".join(rf"\newcommand{{\{k}}}{{{v}}}" + "\n" for k, v in {
+        "CampRuns": len(recs), "CampCpuHours": f"{cpu / 3600:.2f}", "CampSimTime": f"{sim_time:.3g}",
+        "CampCollisions": f"{colls:.3g}", "CampErrLarge": f"{100 * big_err:.1f}",
+        "CampErrSmall": f"{100 * small_err:.0f}", "CampHottest": f"{hot:.3g}",
+        "CampMissing": ", ".join(str(e) for e in missing_eps) if missing_eps else "none",
+    }.items()))
+    frows = []
+    for eps in fits:
+        sel = [r for r in main.get(eps, []) if np.isfinite(r["friction"])]
+        ff = fit.fit_friction([r["force"] for r in sel], [r["friction"] for r in sel],
+                              [r["friction_error"] for r in sel], p0=fit.PAPER_PARAMETERS[eps])
+        cells = []
+        for name in ("two-parameter", "time-scale", "perpendicular"):
+            f = fits[eps][name]
+            cells.append(f"{f.v_A:.3g}, {f.sigma:.3g}" + (f", $s$={f.time_scale:.2g}" if name == "time-scale" else ""))
+        frows.append(f"{eps} & " + " & ".join(cells) + f" & {ff.v_A:.3g}, {ff.sigma:.3g} ($\\chi^2$/dof {ff.chi2_per_dof:.2g})"
+                     + f" & {fit.PAPER_PARAMETERS[eps][0]:g}, {fit.PAPER_PARAMETERS[eps][1]:g}\\\\")
+    write_generated("fits_table.tex", "\n".join(
+        [r"\begin{tabular}{llllll}\toprule",
+         r"$\varepsilon$ & $\phi_s$, $q\parallel F$ & $\phi_s$, $q\parallel F$, time scale & $\phi_s$, $q\perp F$ & friction & paper\\ \midrule"]
+        + frows + [r"\bottomrule\end{tabular}"]) + "\n")
 else:
     add("Sim", "all simulation claims", "no campaign data", "open", "run \\texttt{make data}")
+    write_generated("campaign_numbers.tex", "% no campaign data\n")
+    write_generated("fits_table.tex", "no campaign data\n")
 
 # %%
 def esc(s):
