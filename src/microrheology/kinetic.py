@@ -132,6 +132,13 @@ def reduced_force(force, bare_friction=1.0, mass=1.0, free_path=1.0):
     return np.where(f == 0, 0.0, y)
 
 
+def _broadcast_inputs(force, bare_friction, mass, free_path):
+    """Validated (y, |F|, zeta0, m, l0), broadcast to one shape."""
+    y = reduced_force(force, bare_friction, mass, free_path)
+    f = np.abs(np.asarray(force, dtype=float))
+    return np.broadcast_arrays(y, f, *(np.asarray(a, dtype=float) for a in (bare_friction, mass, free_path)))
+
+
 def _solve_x(y: np.ndarray) -> np.ndarray:
     """Solve g(x) = 1/y for x = t_c / tau_v > 0 (y > 0 finite), Newton on log g."""
     c = 1.0 / y
@@ -159,12 +166,7 @@ def collision_time(force, bare_friction=1.0, mass=1.0, free_path=1.0):
 
     Units of the time unit (R_s sqrt(m_s/T) in the paper's normalisation). inf at F = 0.
     """
-    y = reduced_force(force, bare_friction, mass, free_path)
-    f = np.abs(_check_force(force))
-    z0 = np.asarray(bare_friction, dtype=float)
-    m = np.asarray(mass, dtype=float)
-    l0 = np.asarray(free_path, dtype=float)
-    y, f, z0, m, l0 = np.broadcast_arrays(y, f, z0, m, l0)
+    y, f, z0, m, l0 = _broadcast_inputs(force, bare_friction, mass, free_path)
     out = np.full(y.shape, np.inf)
     ballistic = (z0 == 0) & (f > 0)
     out[ballistic] = np.sqrt(2.0 * m[ballistic] * l0[ballistic] / f[ballistic])
@@ -183,12 +185,7 @@ def friction(force, bare_friction=1.0, mass=1.0, free_path=1.0):
     sqrt(2 m |F| / l0). Relative accuracy better than 1e-12 over y = F m/(zeta0^2 l0) in
     [1e-8, 1e8] (tested against a 50-digit evaluation).
     """
-    y = reduced_force(force, bare_friction, mass, free_path)
-    f = np.abs(_check_force(force))
-    z0 = np.asarray(bare_friction, dtype=float)
-    m = np.asarray(mass, dtype=float)
-    l0 = np.asarray(free_path, dtype=float)
-    y, f, z0, m, l0 = np.broadcast_arrays(y, f, z0, m, l0)
+    y, f, z0, m, l0 = _broadcast_inputs(force, bare_friction, mass, free_path)
     out = np.array(z0, dtype=float, copy=True)  # F = 0 limit
     ballistic = (z0 == 0) & (f > 0)
     out[ballistic] = np.sqrt(2.0 * m[ballistic] * f[ballistic] / l0[ballistic])
