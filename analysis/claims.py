@@ -255,7 +255,11 @@ if HAVE_DATA:
         + frows + [r"\bottomrule\end{tabular}"]) + "\n")
 else:
     add("Sim", "all simulation claims", "no campaign data", "open", "run \\texttt{make data}")
-    write_generated("campaign_numbers.tex", "% no campaign data\n")
+    write_generated("campaign_numbers.tex", "% no campaign data\n" + "".join(
+        rf"\newcommand{{\{k}}}{{--}}" + "\n" for k in ("CampRuns", "CampCpuHours", "CampSimTime",
+                                                      "CampCollisions", "CampErrLarge", "CampErrSmall",
+                                                      "CampHottest"))
+        + r"\newcommand{\CampMissing}{all (no campaign data: run \texttt{make data})}" + "\n")
     write_generated("fits_table.tex", "no campaign data\n")
 
 # %%
