@@ -121,7 +121,7 @@ if HAVE_DATA:
 
     # collapse for F >~ 500 and the common minimum
     def curve(eps):
-        sel = [r for r in main[eps] if np.isfinite(r["friction"])]
+        sel = [r for r in main[eps] if np.isfinite(r["friction"]) and r["friction"] > 0]
         return (np.array([r["force"] for r in sel]), np.array([r["friction"] for r in sel]),
                 np.array([r["friction_error"] for r in sel]))
 
@@ -211,12 +211,18 @@ if HAVE_DATA:
         n = 1.0 / area_per
         l0 = kinetic.free_path([n / 2, n / 2], 2.0, [1.0, 1.25])
         kap = kinetic.boltzmann_kappa([n / 2, n / 2], [1.0, 1.25], [1.0, 25 / 16], 2.0, 4.0, 0.9)
+        # Enskog: contact values of intruder (diameter 4) with host diameters 2 and 2.5 (Jenkins-Mancini)
+        mean_d, mean_d2 = 0.5 * (2.0 + 2.5), 0.5 * (4.0 + 6.25)
+        chi = [kinetic.contact_value_jenkins_mancini(phi, 4.0, d, mean_d, mean_d2) for d in (2.0, 2.5)]
+        kap_e = kinetic.boltzmann_kappa([n / 2, n / 2], [1.0, 1.25], [1.0, 25 / 16], 2.0, 4.0, 0.9, chi)
         r = sel[-1]
         kt = kinetic.friction(r["force"], 1.0, 4.0, l0)
         bz = kinetic.boltzmann_friction(r["force"], kap, 1.0)
-        add("Ours", rf"$\varphi={phi:g}$, $F={r['force']:g}$: simulated $\zeta$ vs kinetic theory / Boltzmann",
-            f"{r['friction']:.3g} vs {kt:.3g} / {bz:.3g}", "note",
-            f"ratios sim/KT {r['friction'] / kt:.2f}, sim/Boltzmann {r['friction'] / bz:.2f}; host $T$={r['temperature']:.3g}")
+        en = kinetic.boltzmann_friction(r["force"], kap_e, 1.0)
+        add("Ours", rf"$\varphi={phi:g}$, $F={r['force']:g}$: simulated $\zeta$ vs kinetic theory / Boltzmann / Enskog",
+            f"{r['friction']:.3g} vs {kt:.3g} / {bz:.3g} / {en:.3g}", "note",
+            f"sim/KT {r['friction'] / kt:.2f}, sim/Boltzmann {r['friction'] / bz:.2f}, sim/Enskog {r['friction'] / en:.2f};"
+            f" host $T$={r['temperature']:.3g} (not cold: the intruder heats the $N=1000$ box)")
     # campaign summary and the fits table for the report
     import json
 
@@ -240,7 +246,9 @@ if HAVE_DATA:
     }.items()))
     frows = []
     for eps in fits:
-        sel = [r for r in main.get(eps, []) if np.isfinite(r["friction"])]
+        sel = [r for r in main.get(eps, []) if np.isfinite(r["friction"]) and r["friction"] > 0]
+        if len(sel) < 3:
+            continue
         ff = fit.fit_friction([r["force"] for r in sel], [r["friction"] for r in sel],
                               [r["friction_error"] for r in sel], p0=fit.PAPER_PARAMETERS[eps])
         cells = []

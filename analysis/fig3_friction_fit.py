@@ -52,20 +52,25 @@ if not missing:
             print(f"no campaign data for eps = {eps} yet")
             continue
         sel = [r for r in sweeps.select(rows, packing_fraction=0.8, restitution=eps, bare_friction=1.0,
-                                        particles=1000) if np.isfinite(r["friction"])]
+                                        particles=1000) if np.isfinite(r["friction"]) and r["friction"] > 0]
         F = np.array([r["force"] for r in sel])
         z = np.array([r["friction"] for r in sel])
         dz = np.array([r["friction_error"] for r in sel])
         ax.errorbar(F, z, yerr=np.minimum(dz, 0.95 * z), fmt="o", color=c, ms=3, capsize=1.5,
                     label=rf"$\varepsilon={eps}$")
-        ff = fit.fit_friction(F, z, dz, p0=fit.PAPER_PARAMETERS[eps])
-        friction_fits[eps] = ff
-        for (v_A, sigma), ls in (((ff.v_A, ff.sigma), "-"), (fit.PAPER_PARAMETERS[eps], ":")):
+        if len(sel) >= 3:
+            ff = fit.fit_friction(F, z, dz, p0=fit.PAPER_PARAMETERS[eps])
+            friction_fits[eps] = ff
+        else:
+            print(f"eps = {eps}: only {len(sel)} forces simulated so far, no friction fit")
+        for (v_A, sigma), ls in ((((ff.v_A, ff.sigma), "-"),) if eps in friction_fits else ()) + (
+                (fit.PAPER_PARAMETERS[eps], ":"),):
             curve = mct.converged_friction_curve(sigma, v_A, forces_model, "quadratic",
                                                  "real-prefactor-abs", rtol=1e-3, max_block_size=4096)
             ax.loglog(forces_model, curve.friction, ls, color=c, lw=0.9)
-        lines.append(rf"$\varepsilon={eps}$: fitted $v_A={ff.v_A:.3g}$, $\sigma={ff.sigma:.3g}$ "
-                     rf"(paper {fit.PAPER_PARAMETERS[eps][0]:g}, {fit.PAPER_PARAMETERS[eps][1]:g})")
+        if eps in friction_fits:
+            lines.append(rf"$\varepsilon={eps}$: fitted $v_A={ff.v_A:.3g}$, $\sigma={ff.sigma:.3g}$ "
+                         rf"(paper {fit.PAPER_PARAMETERS[eps][0]:g}, {fit.PAPER_PARAMETERS[eps][1]:g})")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel(r"$F_{ex}$")
