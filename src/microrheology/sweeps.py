@@ -3,7 +3,8 @@
 Sweeps (each a list of ``campaign.Task``):
 
 * ``friction``   phi = 0.8, eps in {0.9, 0.7, 0.1}, zeta0 = 1, T = 1 at F = 0 ("auto" driving),
-                 forces 0.5 ... 5000 (13 values incl. 1 and 250), several seeds each (Fig. 3);
+                 forces 0.5 ... 5000 (13 values incl. 1 and 250), two seeds each (Fig. 3); eps = 0.1
+                 one seed and 4x shorter runs (its collisions per time unit are 20-400x those at 0.9);
                  the runs at F = 1 and 250 also give the intruder correlators (Fig. 2).
 * ``finite_size`` eps = 0.9, F = 250 and 5000 at N and 4 N (the wake of a fast intruder in a
                  periodic box).
@@ -55,6 +56,8 @@ class SweepSettings:
 
 
 SLOW_FORCE = 10.0
+STRONGLY_INELASTIC = (0.1,)  # restitutions run with one seed and STRONGLY_INELASTIC_SHORTEN x shorter
+STRONGLY_INELASTIC_SHORTEN = 4.0
 FULL = SweepSettings(particles=1000, duration=200.0, slow_duration=600.0, equilibration=50.0,
                      seeds=(1, 2), forces=FORCES)
 QUICK = SweepSettings(particles=256, duration=20.0, slow_duration=20.0, equilibration=10.0, seeds=(1,),
@@ -85,7 +88,13 @@ def plan(quick: bool = False) -> dict[str, list[Task]]:
         return s.slow_duration if force < SLOW_FORCE else s.duration
 
     friction = [_task(0.8, eps, f, s.particles, dur(f), s.equilibration, seed)
-                for eps in s.restitutions for f in s.forces for seed in s.seeds]
+                for eps in s.restitutions if eps not in STRONGLY_INELASTIC
+                for f in s.forces for seed in s.seeds]
+    # eps = 0.1: long-lasting contacts make a time unit ~20x (F = 0) to ~400x (F = 5000) more
+    # collisions than at eps = 0.9 (TC fraction 0.24 ... 0.59): one seed, shorter runs
+    friction += [_task(0.8, eps, f, s.particles, dur(f) / STRONGLY_INELASTIC_SHORTEN,
+                       s.equilibration / STRONGLY_INELASTIC_SHORTEN, s.seeds[0])
+                 for eps in s.restitutions if eps in STRONGLY_INELASTIC for f in s.forces]
     # 4x the particles for a quarter of the time: the same cost per run
     finite_size = [_task(0.8, 0.9, f, 4 * s.particles, s.duration / 4, s.equilibration, seed)
                    for f in s.finite_size_forces for seed in s.seeds]
