@@ -238,11 +238,28 @@ if HAVE_DATA:
     small_err = max((r["friction_error"] / r["friction"] for rs in main.values() for r in rs
                      if 1 <= r["force"] < 50 and r["friction"] > 0), default=math.nan)
     hot = max((r["temperature"] for rs in main.values() for r in rs), default=math.nan)
+
+    def coll_rate(eps, force):
+        v = [r["summary"]["collision_rate_per_particle"] for r in recs
+             if r["parameters"]["restitution"] == eps and r["parameters"]["pulling_force"] == force
+             and r["parameters"]["packing_fraction"] == 0.8 and r["parameters"]["bare_friction"] == 1.0
+             and r["parameters"]["particles"] == 1000]
+        return float(np.mean(v)) if v else math.nan
+
+    def tc_frac(eps, force):
+        v = [r["summary"]["tc_fraction"] for r in recs if r["parameters"]["restitution"] == eps
+             and r["parameters"]["pulling_force"] == force and r["parameters"]["packing_fraction"] == 0.8]
+        return float(np.mean(v)) if v else math.nan
+
+    f_lo, f_hi = min(sweeps.FORCES), max(sweeps.FORCES)
+    ratio_lo, ratio_hi = coll_rate(0.1, f_lo) / coll_rate(0.9, f_lo), coll_rate(0.1, f_hi) / coll_rate(0.9, f_hi)
     write_generated("campaign_numbers.tex", "".join(rf"\newcommand{{\{k}}}{{{v}}}" + "\n" for k, v in {
         "CampRuns": len(recs), "CampCpuHours": f"{cpu / 3600:.2f}", "CampSimTime": f"{sim_time:.3g}",
         "CampCollisions": f"{colls:.3g}", "CampErrLarge": f"{100 * big_err:.1f}",
         "CampErrSmall": f"{100 * small_err:.0f}", "CampHottest": f"{hot:.3g}",
         "CampMissing": ", ".join(str(e) for e in missing_eps) if missing_eps else "none",
+        "CampCollRatioLow": f"{ratio_lo:.2g}", "CampCollRatioHigh": f"{ratio_hi:.2g}",
+        "CampTcLow": f"{tc_frac(0.1, f_lo):.2g}", "CampTcHigh": f"{tc_frac(0.1, f_hi):.2g}",
     }.items()))
     frows = []
     for eps in fits:
@@ -266,7 +283,8 @@ else:
     write_generated("campaign_numbers.tex", "% no campaign data\n" + "".join(
         rf"\newcommand{{\{k}}}{{--}}" + "\n" for k in ("CampRuns", "CampCpuHours", "CampSimTime",
                                                       "CampCollisions", "CampErrLarge", "CampErrSmall",
-                                                      "CampHottest"))
+                                                      "CampHottest", "CampCollRatioLow",
+                                                      "CampCollRatioHigh", "CampTcLow", "CampTcHigh"))
         + r"\newcommand{\CampMissing}{all (no campaign data: run \texttt{make data})}" + "\n")
     write_generated("fits_table.tex", "no campaign data\n")
 
