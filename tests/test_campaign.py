@@ -91,3 +91,10 @@ def test_combine_velocity_uses_the_larger_error():
     assert e == pytest.approx(0.1 / np.sqrt(3))
     v, e = sweeps.combine_velocity([1.0, 1.0], [0.3, 0.4])
     assert e == pytest.approx(0.25)
+
+
+def test_failing_point_can_be_reported_in_place(tmp_path):
+    good, bad = _tiny(), _tiny(packing_fraction=0.99)
+    records = campaign.run_sweep([good, bad], tmp_path, executor=None, on_error="report")
+    assert records[0]["complete"] is True
+    assert records[1]["failed"] is True and "packing_fraction" in records[1]["error"]

@@ -99,3 +99,16 @@ def test_negative_force_pulls_along_minus_x_with_positive_friction():
     assert s["intruder_velocity"] < -4 * s["intruder_velocity_error"]
     assert s["friction"] > 1.0  # at least the bare friction
     assert s["friction"] == pytest.approx(-50.0 / s["intruder_velocity"])
+
+
+def test_zero_time_collision_cascade_raises_instead_of_hanging(monkeypatch):
+    """Known defect (eps = 0.1, pulled intruder, grazing resting contact): it must fail loudly."""
+    import microrheology.simulation as simulation
+    from microrheology.simulation import SimulationStuckError
+
+    monkeypatch.setattr(simulation, "MAX_EVENTS_PER_CALL", 1 << 20)  # the check runs between calls
+
+    p = SimulationParameters(restitution=0.1, pulling_force=0.5, particles=256, duration=8.0,
+                             equilibration=2.0, seed=1)
+    with pytest.raises(SimulationStuckError, match="stuck at t = "):
+        simulate(p, show_progress=False)

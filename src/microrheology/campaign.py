@@ -153,12 +153,16 @@ class DaskExecutor(cf.Executor):
 
 
 def run_sweep(tasks: Sequence[Task], cache_dir: str | os.PathLike, executor: cf.Executor | None = None,
-              description: str = "sweep") -> list[dict]:
+              description: str = "sweep", on_error: str = "raise") -> list[dict]:
     """Run every task (skipping valid cache entries) and return the records in task order.
 
     With ``executor=None`` a local process pool over all cores is used and shut down afterwards.
-    A task that raises is reported with its parameters and re-raised after the others finish.
+    A task that raises is reported with its parameters after the others finish: re-raised
+    (``on_error="raise"``) or returned as ``{"failed": True, "error": ..., "parameters": ...,
+    "seed": ...}`` in its place (``on_error="report"``).
     """
+    if on_error not in ("raise", "report"):
+        raise ValueError(f"on_error must be 'raise' or 'report', got {on_error!r}")
     cache_dir = Path(cache_dir)
     records: list[dict | None] = [None] * len(tasks)
     pending = []
@@ -178,14 +182,16 @@ def run_sweep(tasks: Sequence[Task], cache_dir: str | os.PathLike, executor: cf.
             i = futures[fut]
             try:
                 records[i] = fut.result()
-            except BaseException as exc:  # noqa: BLE001 - collect, report, re-raise below
+            except Exception as exc:  # noqa: BLE001 - collect, report (and re-raise) below
                 errors.append((tasks[i], exc))
+                records[i] = {"failed": True, "error": f"{type(exc).__name__}: {exc}",
+                              "parameters": tasks[i].parameters, "seed": tasks[i].seed}
             bar.update(1)
         bar.close()
     finally:
         if own:
             pool.shutdown()
-    if errors:
+    if errors and on_error == "raise":
         task, exc = errors[0]
         raise RuntimeError(f"{len(errors)} state point(s) failed; first: {task.parameters} "
                            f"seed {task.seed}: {type(exc).__name__}: {exc}") from exc

@@ -75,7 +75,7 @@ def run(args) -> int:
     plan = sweeps.plan(quick=args.quick)
     names = args.sweep or list(plan)
     t0 = time.perf_counter()
-    records = []
+    records, failed = [], []
     executor = None if args.tables_only else campaign.executor_for(args.scheduler, args.workers)
     try:
         for name in names:
@@ -85,7 +85,9 @@ def run(args) -> int:
                 records += [r for r in found if r is not None]
                 print(f"{name}: {sum(r is not None for r in found)}/{len(tasks)} state points cached")
                 continue
-            done = campaign.run_sweep(tasks, cache, executor=executor, description=name)
+            done = campaign.run_sweep(tasks, cache, executor=executor, description=name, on_error="report")
+            failed += [r for r in done if r.get("failed")]
+            done = [r for r in done if not r.get("failed")]
             print(f"{name}: {len(done)} state points ({sum(not r['cached'] for r in done)} run now)", flush=True)
             records += done
     finally:
@@ -97,4 +99,9 @@ def run(args) -> int:
     if not args.quick:
         print(f"wrote {write_checksums(sweeps.DATA_DIR)}")
     print(f"campaign: {time.perf_counter() - t0:.0f} s wall")
+    for r in failed:
+        print(f"FAILED: {r['parameters']} seed {r['seed']}: {r['error']}")
+    if failed:
+        print(f"campaign: {len(failed)} state point(s) failed; the tables hold the others")
+        return 1
     return 0

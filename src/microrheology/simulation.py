@@ -43,7 +43,19 @@ SAMPLE_CAPACITY = 20000
 #: ceil(contact/side) cells each way. 1 (3 x 3 cells) measured faster than 2 (5 x 5 smaller cells:
 #: 0.80 vs 0.84 M collisions/s at N = 4096, 0.40 vs 0.49 at N = 65536, elastic, phi = 0.8).
 CELL_SUBDIVISION = 1
-MAX_EVENTS_PER_CALL = 1 << 62
+# events per compiled call; between calls the run checks that simulated time advances (a Zeno
+# cascade at a grazing contact would otherwise hang silently, see SimulationStuckError)
+MAX_EVENTS_PER_CALL = 1 << 24
+
+
+class SimulationStuckError(ArithmeticError):
+    """The event loop processed MAX_EVENTS_PER_CALL events without simulated time advancing.
+
+    Seen at eps = 0.1, phi = 0.8 with a pulled intruder: the accelerated intruder and a host disk at a
+    grazing, resting contact (normal relative velocity ~1e-16 after the collision) are re-predicted
+    to collide after zero time, forever. The TC model does not help (an elastic collision reverses a
+    ~1e-16 velocity). Known open problem; needs a minimum separation velocity or a resting-contact rule.
+    """
 
 
 @dataclass(frozen=True)
@@ -378,8 +390,14 @@ class Run:
     def _advance(self, t_stop, buf, measure=False):
         st = self.st
         while True:
+            t_before = float(st["par"][S.TNOW])
             code = advance(t_stop, MAX_EVENTS_PER_CALL, st["P"], st["I"], st["head"], st["par"], st["ipar"],
                            st["rng"], buf, st["H"], st["HK"])
+            if code != 0 and float(st["par"][S.TNOW]) <= t_before:
+                raise SimulationStuckError(
+                    f"simulated time stuck at t = {t_before!r} after {MAX_EVENTS_PER_CALL} events "
+                    f"(restitution = {self.p.restitution}, pulling_force = {self.p.pulling_force}, "
+                    f"seed = {self.p.seed}): a zero-time collision cascade")
             ns = int(st["ipar"][S.NSAMP])
             if measure and ns:
                 self._consume(buf, ns)
