@@ -264,7 +264,7 @@ if HAVE_DATA:
     frows = []
     for eps in fits:
         sel = [r for r in main.get(eps, []) if np.isfinite(r["friction"]) and r["friction"] > 0]
-        if len(sel) < 3:
+        if len(sel) < 6:  # as in fig3: a fit needs the small-force regime too
             continue
         ff = fit.fit_friction([r["force"] for r in sel], [r["friction"] for r in sel],
                               [r["friction_error"] for r in sel], p0=fit.PAPER_PARAMETERS[eps])

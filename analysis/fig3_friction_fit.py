@@ -30,6 +30,7 @@ from microrheology import fit, mct, sweeps
 from microrheology.plotting import DATA_DIR, figure, placeholder_figure, save_figure, write_generated
 
 FRICTION = DATA_DIR / "campaign" / "friction.csv"
+MIN_FORCES_FOR_FIT = 6  # a (v_A, sigma) fit needs the plateau/thinning regime, not only large forces
 CORRELATORS = DATA_DIR / "campaign" / "correlators.csv"
 missing = [str(p.relative_to(DATA_DIR.parent)) for p in (FRICTION, CORRELATORS) if not p.exists()]
 if missing:
@@ -58,7 +59,7 @@ if not missing:
         dz = np.array([r["friction_error"] for r in sel])
         ax.errorbar(F, z, yerr=np.minimum(dz, 0.95 * z), fmt="o", color=c, ms=3, capsize=1.5,
                     label=rf"$\varepsilon={eps}$")
-        if len(sel) >= 3:
+        if len(sel) >= MIN_FORCES_FOR_FIT:
             ff = fit.fit_friction(F, z, dz, p0=fit.PAPER_PARAMETERS[eps])
             friction_fits[eps] = ff
         else:
@@ -75,7 +76,7 @@ if not missing:
     ax.set_yscale("log")
     ax.set_xlabel(r"$F_{ex}$")
     ax.set_ylabel(r"$\zeta/\zeta_0$")
-    ax.legend(frameon=False, loc="upper left")
+    ax.legend(frameon=False, loc="lower left")
     save_figure(fig, "fig3_friction_fit")
     print("\n".join(lines))
     rows_tex = [rf"{eps} & {ff.v_A:.3g} $\pm$ {ff.v_A_error:.2g} & {ff.sigma:.3g} $\pm$ {ff.sigma_error:.2g} & "
