@@ -1,4 +1,4 @@
-# depends: data/campaign/friction.csv data/campaign/correlators.csv
+# depends: data/campaign/friction.csv data/campaign/correlators.csv data/campaign/runs/*.json data/calibration/*.json
 # outputs: paper/generated/claims_table.tex paper/generated/claims_numbers.tex paper/generated/campaign_numbers.tex paper/generated/fits_table.tex
 # ---
 # jupyter:
@@ -251,14 +251,22 @@ if HAVE_DATA:
              and r["parameters"]["pulling_force"] == force and r["parameters"]["packing_fraction"] == 0.8]
         return float(np.mean(v)) if v else math.nan
 
-    f_lo, f_hi = min(sweeps.FORCES), max(sweeps.FORCES)
-    ratio_lo, ratio_hi = coll_rate(0.1, f_lo) / coll_rate(0.9, f_lo), coll_rate(0.1, f_hi) / coll_rate(0.9, f_hi)
+    def calib_rate(eps):  # collision rate per particle at F = 0 from the driving calibration runs
+        c = json.loads((DATA_DIR / "calibration" / f"phi0.8_eps{eps:g}_zeta1_xs0.5_dt0.02_tc1e-05.json").read_text())
+        return float(np.mean([it["collision_rate_per_particle"] for it in c["iterations"]]))
+
+    both = [f for f in sweeps.FORCES if np.isfinite(coll_rate(0.1, f) / coll_rate(0.9, f))]
+    f_lo, f_hi = (min(both), max(both)) if both else (math.nan, math.nan)
+    ratio_lo = coll_rate(0.1, f_lo) / coll_rate(0.9, f_lo) if both else math.nan
+    ratio_hi = coll_rate(0.1, f_hi) / coll_rate(0.9, f_hi) if both else math.nan
     write_generated("campaign_numbers.tex", "".join(rf"\newcommand{{\{k}}}{{{v}}}" + "\n" for k, v in {
         "CampRuns": len(recs), "CampCpuHours": f"{cpu / 3600:.2f}", "CampSimTime": f"{sim_time:.3g}",
         "CampCollisions": f"{colls:.3g}", "CampErrLarge": f"{100 * big_err:.1f}",
         "CampErrSmall": f"{100 * small_err:.0f}", "CampHottest": f"{hot:.3g}",
         "CampMissing": ", ".join(str(e) for e in missing_eps) if missing_eps else "none",
         "CampCollRatioLow": f"{ratio_lo:.2g}", "CampCollRatioHigh": f"{ratio_hi:.2g}",
+        "CampCollForceLow": f"{f_lo:g}", "CampCollForceHigh": f"{f_hi:g}",
+        "CampCollRatioZero": f"{calib_rate(0.1) / calib_rate(0.9):.2g}",
         "CampTcLow": f"{tc_frac(0.1, f_lo):.2g}", "CampTcHigh": f"{tc_frac(0.1, f_hi):.2g}",
     }.items()))
     frows = []
@@ -284,7 +292,9 @@ else:
         rf"\newcommand{{\{k}}}{{--}}" + "\n" for k in ("CampRuns", "CampCpuHours", "CampSimTime",
                                                       "CampCollisions", "CampErrLarge", "CampErrSmall",
                                                       "CampHottest", "CampCollRatioLow",
-                                                      "CampCollRatioHigh", "CampTcLow", "CampTcHigh"))
+                                                      "CampCollRatioHigh", "CampTcLow", "CampTcHigh",
+                                                      "CampCollForceLow", "CampCollForceHigh",
+                                                      "CampCollRatioZero"))
         + r"\newcommand{\CampMissing}{all (no campaign data: run \texttt{make data})}" + "\n")
     write_generated("fits_table.tex", "no campaign data\n")
 

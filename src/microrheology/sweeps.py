@@ -4,7 +4,7 @@ Sweeps (each a list of ``campaign.Task``):
 
 * ``friction``   phi = 0.8, eps in {0.9, 0.7, 0.1}, zeta0 = 1, T = 1 at F = 0 ("auto" driving),
                  forces 0.5 ... 5000 (13 values incl. 1 and 250), two seeds each (Fig. 3); eps = 0.1
-                 one seed and 4x shorter runs (its collisions per time unit are 20-400x those at 0.9);
+                 one seed and 4x shorter runs (about 10x the collisions per time unit of eps = 0.9);
                  the runs at F = 1 and 250 also give the intruder correlators (Fig. 2).
 * ``finite_size`` eps = 0.9, F = 250 and 5000 at N and 4 N (the wake of a fast intruder in a
                  periodic box).
@@ -90,8 +90,8 @@ def plan(quick: bool = False) -> dict[str, list[Task]]:
     friction = [_task(0.8, eps, f, s.particles, dur(f), s.equilibration, seed)
                 for eps in s.restitutions if eps not in STRONGLY_INELASTIC
                 for f in s.forces for seed in s.seeds]
-    # eps = 0.1: long-lasting contacts make a time unit ~20x (F = 0) to ~400x (F = 5000) more
-    # collisions than at eps = 0.9 (TC fraction 0.24 ... 0.59): one seed, shorter runs
+    # eps = 0.1: long-lasting contacts make a time unit about ten times more expensive in
+    # collisions than at eps = 0.9 (TC fraction 0.24 ... 0.59; report): one seed, shorter runs
     friction += [_task(0.8, eps, f, s.particles, dur(f) / STRONGLY_INELASTIC_SHORTEN,
                        s.equilibration / STRONGLY_INELASTIC_SHORTEN, s.seeds[0])
                  for eps in s.restitutions if eps in STRONGLY_INELASTIC for f in s.forces]
