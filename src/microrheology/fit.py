@@ -53,6 +53,20 @@ class CorrelatorFit:
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
 
 
+def _host_cache(size: int = 64):
+    """``host_at(sigma)``: host solutions memoised by the exact sigma (solve_probe insists on it)."""
+    hosts: dict[float, mct.HostSolution] = {}
+
+    def host_at(sigma: float) -> mct.HostSolution:
+        if sigma not in hosts:
+            if len(hosts) >= size:
+                hosts.clear()
+            hosts[sigma] = mct.solve_host(sigma)
+        return hosts[sigma]
+
+    return host_at
+
+
 def model_correlator(times, force, v_A, sigma, *, time_scale=1.0, closure="quadratic",
                      formulation="real-prefactor-abs", host=None) -> np.ndarray:
     """Re phi_s of the model at simulation times ``times`` (model time = times / time_scale)."""
@@ -130,7 +144,7 @@ def fit_correlators(data: Mapping[float, tuple[np.ndarray, np.ndarray]], *, p0=(
     lo = [math.log(V_A_BOUNDS[0]), SIGMA_BOUNDS[0]] + ([math.log(TIME_SCALE_BOUNDS[0])] if time_scale else [])
     hi = [math.log(V_A_BOUNDS[1]), SIGMA_BOUNDS[1]] + ([math.log(TIME_SCALE_BOUNDS[1])] if time_scale else [])
     w = {f: (1.0 if weights is None else float(weights.get(f, 1.0))) for f in data}
-    hosts: dict[float, mct.HostSolution] = {}
+    host_at = _host_cache()
     n_eval = [0]
 
     def unpack(x):
@@ -139,16 +153,12 @@ def fit_correlators(data: Mapping[float, tuple[np.ndarray, np.ndarray]], *, p0=(
     def residuals(x):
         n_eval[0] += 1
         v_A, sigma, s = unpack(x)
-        key = sigma  # exact: solve_probe insists the host was solved at the same sigma
-        if key not in hosts:
-            if len(hosts) > 64:
-                hosts.clear()
-            hosts[key] = mct.solve_host(sigma)
+        host = host_at(sigma)
         parts = []
         for force, (t, y) in data.items():
             try:
                 model = model_correlator(t, force, v_A, sigma, time_scale=s, closure=closure,
-                                         formulation=formulation, host=hosts[key])
+                                         formulation=formulation, host=host)
                 parts.append(w[force] * (model - y))
             except mct.DivergenceError:
                 parts.append(np.full(t.size, 2.0 * w[force]))
@@ -287,14 +297,10 @@ def fit_friction(forces, friction, friction_error, *, p0=(200.0, -0.05), closure
     if not (np.all(np.isfinite(F)) and np.all(z > 0) and np.all(dz >= 0)):
         raise ValueError("friction must be positive and friction_error non-negative and finite")
     sig = np.maximum(dz / z, relative_error_floor)
-    hosts: dict[float, mct.HostSolution] = {}
+    host_at = _host_cache()
 
     def model(v_A, sigma):
-        if sigma not in hosts:
-            if len(hosts) > 64:
-                hosts.clear()
-            hosts[sigma] = mct.solve_host(sigma)
-        out, _ = mct.friction_curve(sigma, v_A, F, closure, formulation, host=hosts[sigma], return_status=True)
+        out, _ = mct.friction_curve(sigma, v_A, F, closure, formulation, host=host_at(sigma), return_status=True)
         return out
 
     def residuals(x):
