@@ -188,22 +188,20 @@ def localised(F, form):
         return False, False
 
 
-lo, hi = 0.5 * fc_rows["real-prefactor-abs"][0], 1.5 * fc_rows["real-prefactor-abs"][0]
-for _ in range(30):
-    mid = 0.5 * (lo + hi)
-    if localised(mid, "real-prefactor-abs")[0]:
-        lo = mid
-    else:
-        hi = mid
-Fc_num_abs = 0.5 * (lo + hi)
-lo, hi = 0.5 * fc_rows["real-prefactor"][0], 1.5 * fc_rows["real-prefactor"][0]
-for _ in range(30):
-    mid = 0.5 * (lo + hi)
-    if localised(mid, "real-prefactor")[0]:
-        lo = mid
-    else:
-        hi = mid
-Fc_num_re = 0.5 * (lo + hi)
+def bisect_fc(form):
+    """Delocalisation force by bisection between 0.5 and 1.5 times the predicted F_c."""
+    lo, hi = 0.5 * fc_rows[form][0], 1.5 * fc_rows[form][0]
+    for _ in range(30):
+        mid = 0.5 * (lo + hi)
+        if localised(mid, form)[0]:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+Fc_num_abs = bisect_fc("real-prefactor-abs")
+Fc_num_re = bisect_fc("real-prefactor")
 print("F_c numeric: abs", Fc_num_abs, "re", Fc_num_re)
 
 # %% [markdown]
