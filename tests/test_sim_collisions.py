@@ -93,3 +93,65 @@ def test_collision_rule_conserves_momentum_and_dissipates_exactly():
     k1 = 0.5 * mi * vi2 @ vi2 + 0.5 * mj * vj2 @ vj2
     assert k0 - k1 == pytest.approx(lost, rel=1e-12)
     assert collision_impulse(n[0], n[1], 0.1, 0.0, eps, mi, mj) == (0.0, 0.0)  # not approaching
+
+
+def test_resting_contact_floor_rule():
+    """The floor raises slow departures to w_min, leaves fast ones alone, and books the energy."""
+    mi, mj, eps, w_min = 4.0, 25 / 16, 0.1, 1e-3
+    mu = mi * mj / (mi + mj)
+    for un, expected in [(-1.0, 0.1), (-1e-3, 1e-3), (0.0, 1e-3), (2e-17, 1e-3), (5e-4, 1e-3)]:
+        du, lost = collision_impulse(1.0, 0.0, un, 0.0, eps, mi, mj, w_min)
+        assert un + du == pytest.approx(expected, rel=1e-12)
+        assert lost == pytest.approx(0.5 * mu * (un**2 - expected**2), rel=1e-9, abs=1e-18)
+    assert collision_impulse(1.0, 0.0, 2e-3, 0.0, eps, mi, mj, w_min) == (0.0, 0.0)  # leaving faster
+
+
+def _pushed_pair(force, eps, min_bounce, gap, t_end):
+    """Intruder (R 2, m 4) pulled along +x into a host disk (R 5/4, m 25/16) at rest, NVE, big box."""
+    from microrheology import state as S
+    from microrheology.events import advance, synchronise
+
+    st = S.allocate(2, 1)
+    P, I, par, ipar = st["P"], st["I"], st["par"], st["ipar"]
+    L = 200.0
+    P[0, [S.X, S.Y, S.R, S.M, S.AX]] = [50.0, 100.0, 2.0, 4.0, force / 4.0]
+    P[1, [S.X, S.Y, S.R, S.M]] = [50.0 + 3.25 + gap, 100.0, 1.25, 25 / 16]
+    par[S.L_], par[S.CS], par[S.SREF], par[S.EPS], par[S.TC], par[S.MINB] = L, L, 1.0, eps, 1e-5, min_bounce
+    par[S.NEXTS], par[S.SDT] = math.inf, 1.0
+    ipar[S.NCELL], ipar[S.INTR], ipar[S.KINTR], ipar[S.KHOSTN] = 1, 0, 1, 1
+    synchronise(0.0, P, I, st["head"], par, ipar, st["H"], st["HK"])
+    code = advance(t_end, 1 << 22, P, I, st["head"], par, ipar, st["rng"], np.zeros((4, 8)), st["H"], st["HK"])
+    assert code == 0
+    for i in range(2):  # bring both to t_end
+        dt = t_end - P[i, S.PT]
+        P[i, S.X] += (P[i, S.VX] + 0.5 * P[i, S.AX] * dt) * dt
+        P[i, S.VX] += P[i, S.AX] * dt
+    return P, ipar, par
+
+
+@pytest.mark.parametrize("force", [1.0, 250.0])
+def test_pushed_host_disk_moves_with_the_intruder(force):
+    """Exact limit: after the inelastic collapse the pair moves as one body, acceleration F/(m0 + m1).
+
+    With the floor the contact is a bounce of height min_bounce and period 2 w_min / a_n
+    (a_n = F/m0, w_min = sqrt(2 a_n min_bounce)): the relative velocity stays within w_min, the
+    host's velocity within m0 w_min / M of F t / M, and the collision count follows the period.
+    """
+    from microrheology import state as S
+
+    m0, m1, delta, gap = 4.0, 25 / 16, 1e-6, 0.01
+    M = m0 + m1
+    a_n = force / m0
+    w_min = math.sqrt(2 * a_n * delta)
+    t_hit = math.sqrt(2 * gap / a_n)
+    t_end = t_hit + 400 * 2 * w_min / a_n
+    P, ipar, par = _pushed_pair(force, 0.1, delta, gap, t_end)
+    assert m0 * P[0, S.VX] + m1 * P[1, S.VX] == pytest.approx(force * t_end, rel=1e-12)  # momentum
+    assert abs(P[0, S.VX] - P[1, S.VX]) <= w_min * (1 + 1e-9)
+    assert P[1, S.VX] == pytest.approx(force * t_end / M, abs=m0 * w_min / M)
+    gap_end = P[1, S.X] - P[0, S.X] - 3.25
+    assert -1e-9 < gap_end <= delta * (1 + 1e-6)
+    assert par[S.MAXOV] < 1e-9
+    # the inelastic approach (eps = 0.1 takes ~log10(v_hit / w_min) collisions), then bouncing
+    assert 390 <= ipar[S.NCOLL] <= 420
+    assert ipar[S.NFLOOR] >= 390

@@ -102,13 +102,23 @@ def test_negative_force_pulls_along_minus_x_with_positive_friction():
 
 
 def test_zero_time_collision_cascade_raises_instead_of_hanging(monkeypatch):
-    """Known defect (eps = 0.1, pulled intruder, grazing resting contact): it must fail loudly."""
+    """Without the resting-contact floor (min_bounce = 0) the eps = 0.1 grazing contact hangs: it must fail loudly."""
     import microrheology.simulation as simulation
     from microrheology.simulation import SimulationStuckError
 
     monkeypatch.setattr(simulation, "MAX_EVENTS_PER_CALL", 1 << 20)  # the check runs between calls
 
     p = SimulationParameters(restitution=0.1, pulling_force=0.5, particles=256, duration=8.0,
-                             equilibration=2.0, seed=1)
+                             equilibration=2.0, seed=1, min_bounce=0.0)
     with pytest.raises(SimulationStuckError, match="stuck at t = "):
         simulate(p, show_progress=False)
+
+
+def test_resting_contact_floor_removes_the_cascade():
+    """The same state point with the default floor runs through, with the floor in use and no overlap."""
+    p = SimulationParameters(restitution=0.1, pulling_force=0.5, particles=256, duration=8.0,
+                             equilibration=2.0, seed=1)
+    s = simulate(p, show_progress=False).summary
+    assert s["floor_collisions"] > 0
+    assert s["max_overlap"] < 1e-9
+    assert s["floor_collisions"] < 0.05 * s["collisions"]

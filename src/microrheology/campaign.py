@@ -33,7 +33,8 @@ from microrheology.provenance import atomic_write_json, progress, provenance, to
 #: Version of the simulator's results: part of every simulation cache key. Bump it when a change to
 #: the simulator changes what a state point produces (not for refactors or speed-ups that keep the
 #: statistics), so stale cached runs are redone.
-SIMULATOR_VERSION = "1"
+#: history: "1" first campaign; "2" resting-contact floor (``min_bounce``) for pushed intruder contacts.
+SIMULATOR_VERSION = "2"
 
 #: runner name -> ("module:function", "module:VERSION_CONSTANT"); the version is part of every key
 RUNNERS: dict[str, tuple[str, str]] = {

@@ -173,17 +173,27 @@ def quartic_time(drx, dry, dvx, dvy, a, sigma, tmax):
 
 
 @njit(cache=True)
-def collision_impulse(nx, ny, un, B, eps, mi, mj):
-    """Change of the normal relative velocity u_n = (v_i - v_j).n (n from j to i): -(1+eps)(u_n - B).
+def collision_impulse(nx, ny, un, B, eps, mi, mj, w_min=0.0):
+    """Change of the normal relative velocity u_n = (v_i - v_j).n (n from j to i).
 
+    Ordinary collision (approaching, u_n < B): u_n -> B - eps (u_n - B), i.e. du = -(1+eps)(u_n - B).
+    Resting-contact floor ``w_min`` >= 0 (only for a pair that the pulling force pushes together,
+    B = 0): the pair leaves the contact with u_n' = max(-eps u_n, w_min), also when u_n is ~0 or
+    slightly positive (round-off at a grazing contact that the force would drive into overlap).
     Returns (du, lost): the velocity changes are v_i += (mu/m_i) du n, v_j -= (mu/m_j) du n with
-    mu = m_i m_j/(m_i + m_j); ``lost`` is the kinetic energy dissipated (B = 0). No impulse when
-    the pair is not approaching (u_n >= B, round-off at a grazing contact).
+    mu = m_i m_j/(m_i + m_j); ``lost`` is the kinetic energy dissipated (B = 0; negative where the
+    floor adds energy). No impulse when the pair is separating faster than the floor.
     """
     w = un - B
-    if w >= 0.0:
-        return 0.0, 0.0
-    du = -(1.0 + eps) * w
+    if w_min > 0.0:
+        target = max(-eps * w, w_min) if w < 0.0 else w_min
+        if w >= target:
+            return 0.0, 0.0
+        du = target - w
+    else:
+        if w >= 0.0:
+            return 0.0, 0.0
+        du = -(1.0 + eps) * w
     mu = mi * mj / (mi + mj)
-    lost = 0.5 * mu * (1.0 - eps * eps) * w * w if B == 0.0 else 0.0
+    lost = 0.5 * mu * (w * w - (w + du) * (w + du)) if B == 0.0 else 0.0
     return du, lost

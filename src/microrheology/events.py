@@ -5,6 +5,10 @@ Event types (``state.EV_*``), one per particle, the earliest of
          velocity has not changed since the prediction)
   CROSS  crossing of a cell wall in direction AUX (0 +x, 1 -x, 2 +y, 3 -y); wraps at the box edge
   KICK   the particle's own Ornstein-Uhlenbeck kick (``driving``), every KDT
+Collision rule: normal restitution eps (1 inside the TC time); a pair that the pulling force
+pushes together (normal rate an > 0) leaves with at least w_min = sqrt(2 an MINB), so that it
+separates by MINB before the force brings it back (the resting-contact floor, counted in NFLOOR;
+without it a pushed contact collapses to zero-time collisions at round-off).
 Invariants
   * a particle's own event is re-predicted every time its trajectory changes (collision, kick)
     or its cell changes, so it is never stale itself; only the partner can be (checked lazily);
@@ -31,8 +35,8 @@ from .collisions import collision_impulse, quadratic_time, quartic_time
 from .driving import normal_pair
 from .state import (AUX, AX, CELL, COUNT, CS, EKICK, ELOST, EPS, EV_COLL, EV_CROSS, EV_KICK,
                     EV_NONE, EVT, EVTYPE, GROW, IMX, IMY, INTR, KDEC, KDRI, KDT,
-                    KHOST, KHOSTN, KINT, KINTR, KNEXT, KNOI, L_, LASTC, M, MAXOV, NCELL, NCOLL,
-                    NCOLL_INTR, NCROSS, NEVENT, NEXTS, NINVAL, NKICK, NSAMP, NTC, NXT, PARTNER,
+                    KHOST, KHOSTN, KINT, KINTR, KNEXT, KNOI, L_, LASTC, M, MAXOV, MINB, NCELL, NCOLL,
+                    NCOLL_INTR, NCROSS, NEVENT, NFLOOR, NEXTS, NINVAL, NKICK, NSAMP, NTC, NXT, PARTNER,
                     PCOUNT, PT, R, SDT, SREF, TC, TKL, TNOW, TREF, VIRIAL, VX, VY, X, Y)
 
 INF = math.inf
@@ -266,7 +270,12 @@ def _collide(i, j, t, P, I, par, ipar):
         eps = 1.0
     mi = P[i, M]
     mj = P[j, M]
-    du, lost = collision_impulse(nx, ny, un, (P[i, R] + P[j, R]) * par[GROW], eps, mi, mj)
+    # resting-contact floor: the pulling force drives the pair together at the normal rate an > 0
+    an = -(P[i, AX] - P[j, AX]) * nx
+    w_min = math.sqrt(2.0 * an * par[MINB]) if an > 0.0 else 0.0
+    du, lost = collision_impulse(nx, ny, un, (P[i, R] + P[j, R]) * par[GROW], eps, mi, mj, w_min)
+    if w_min > 0.0 and du > 0.0 and -eps * un < w_min:
+        ipar[NFLOOR] += 1
     mu = mi * mj / (mi + mj)
     intr = ipar[INTR]
     k0 = 0.0

@@ -51,11 +51,12 @@ MAX_EVENTS_PER_CALL = 1 << 24
 class SimulationStuckError(ArithmeticError):
     """The event loop processed MAX_EVENTS_PER_CALL events without simulated time advancing.
 
-    Seen at eps = 0.1, phi = 0.8 with a pulled intruder: the accelerated intruder and a host disk at a
-    grazing, resting contact (normal relative velocity ~1e-16 after the collision) are re-predicted
-    to collide after zero time, forever. The TC model does not help (an elastic collision reverses a
-    ~1e-16 velocity). Known open problem; needs a minimum separation velocity or a resting-contact rule.
-    """
+    Seen (before the resting-contact floor ``min_bounce`` existed) at eps = 0.1, phi = 0.8 with a
+    pulled intruder: the accelerated intruder and a host disk at a grazing contact that the force
+    drives into overlap, normal relative velocity ~1e-16, re-predicted to collide after zero time,
+    forever (the TC model cannot help: an elastic collision reverses a ~1e-16 velocity). With
+    ``min_bounce > 0`` this is not expected; the check stays as a guard against hangs.
+"""
 
 
 @dataclass(frozen=True)
@@ -68,6 +69,17 @@ class SimulationParameters:
         fraction scales with tc and T does not move measurably between tc = 1e-4 and 1e-6); at
         eps = 0.1 it touches a quarter of them, inside the long-lasting contacts it exists for.
         The number of collisions it touched is reported (``tc_collisions``, ``tc_fraction``).
+    min_bounce: resting-contact floor (units R_s). A host disk that the pulled intruder pushes
+        ahead of it is, in exact hard-disk dynamics with eps < 1, an inelastic collapse (infinitely
+        many collisions, then a lasting contact); in floating point it ends in zero-time collisions
+        with a normal velocity at round-off. Every collision of a pair that the force drives
+        together (normal rate a_n > 0) therefore leaves with a normal velocity of at least
+        sqrt(2 a_n min_bounce): the pair separates by min_bounce before it returns. The mean
+        momentum flow through such a bouncing contact is the exact contact force mu a_n for any
+        floor; the floor adds a little energy (<= mu a_n w_min / 4 per time unit per contact) and
+        costs sqrt(a_n / (8 min_bounce)) collisions per time unit per contact (1.2e4 at F = 5000).
+        The collisions it raised are counted (``floor_collisions``). 0 switches it off (not
+        recommended with a pulling force and eps < 1: see SimulationStuckError).
     equilibration: time with the full dynamics before measuring; the grown packing at phi = 0.8
         needs ~30 time units before the host temperature settles (1.5 percent low after 4).
     kick_interval: OU kick period dt; zeta0 dt/m_s = 0.02 and dt ~ 2/3 of the mean free time at phi = 0.8
@@ -87,6 +99,7 @@ class SimulationParameters:
     seed: int = 0
     kick_interval: float = 0.02
     tc: float = 1e-5
+    min_bounce: float = 1e-6
     sample_interval: float = 0.01
     block_time: float = 0.5
     max_lag: float | None = None
@@ -112,6 +125,7 @@ class SimulationParameters:
         finite("equilibration", 0.0, math.inf, hi_open=True)
         finite("kick_interval", 0.0, math.inf, lo_open=True, hi_open=True)
         finite("tc", 0.0, math.inf, hi_open=True)
+        finite("min_bounce", 0.0, 1e-3)
         finite("sample_interval", 0.0, math.inf, lo_open=True, hi_open=True)
         finite("block_time", 0.0, math.inf, lo_open=True, hi_open=True)
         finite("growth_rate", 0.0, math.inf, lo_open=True, hi_open=True)
@@ -248,6 +262,7 @@ def start_dynamics(p: SimulationParameters, st: dict, driving_temperature: float
     _rescale(P, intr, 1.0)
     par[S.EPS] = p.restitution
     par[S.TC] = p.tc
+    par[S.MINB] = p.min_bounce
     ax = np.zeros(P.shape[0])
     if intr >= 0:
         ax[intr] = p.pulling_force / M_INTRUDER
@@ -524,6 +539,7 @@ class Run:
             "cell_crossings": int(ipar[S.NCROSS] - ipar0[S.NCROSS]),
             "tc_collisions": int(ipar[S.NTC] - ipar0[S.NTC]),
             "tc_fraction": (ipar[S.NTC] - ipar0[S.NTC]) / ncoll if ncoll else 0.0,
+            "floor_collisions": int(ipar[S.NFLOOR] - ipar0[S.NFLOOR]),
             "temperature": temp,
             "temperature_error": batch_means(blocks[:, 2] / max(nhost, 1))[1] if nhost and blocks.size else math.nan,
             "compressibility_factor": z,

@@ -41,12 +41,12 @@ EV_NONE, EV_COLL, EV_CROSS, EV_KICK = 0, 1, 2, 3
 
 # --- par entries (float64)
 (L_, CS, EPS, TC, KDT, SREF, TREF, GROW, TNOW, NEXTS, SDT,
- VIRIAL, ELOST, EKICK, KHOST, KINT, TKL, MAXOV) = range(18)
-NPAR = 18
+ VIRIAL, ELOST, EKICK, KHOST, KINT, TKL, MAXOV, MINB) = range(19)
+NPAR = 19
 # --- ipar entries (int64)
 (NCELL, INTR, KINTR, NSAMP, NCOLL, NKICK, NCROSS, NINVAL, NTC, NEVENT,
- NCOLL_INTR, KHOSTN) = range(12)
-NIPAR = 12
+ NCOLL_INTR, KHOSTN, NFLOOR) = range(13)
+NIPAR = 13
 
 
 def allocate(n: int, ncell: int) -> dict[str, np.ndarray]:

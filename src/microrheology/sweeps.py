@@ -4,7 +4,7 @@ Sweeps (each a list of ``campaign.Task``):
 
 * ``friction``   phi = 0.8, eps in {0.9, 0.7, 0.1}, zeta0 = 1, T = 1 at F = 0 ("auto" driving),
                  forces 0.5 ... 5000 (13 values incl. 1 and 250), two seeds each (Fig. 3); eps = 0.1
-                 one seed and 4x shorter runs (about 10x the collisions per time unit of eps = 0.9);
+                 one seed and 2x shorter runs (about 3-5x the collisions per time unit of eps = 0.9);
                  the runs at F = 1 and 250 also give the intruder correlators (Fig. 2).
 * ``finite_size`` eps = 0.9, F = 250 and 5000 at N and 4 N (the wake of a fast intruder in a
                  periodic box).
@@ -57,7 +57,7 @@ class SweepSettings:
 
 SLOW_FORCE = 10.0
 STRONGLY_INELASTIC = (0.1,)  # restitutions run with one seed and STRONGLY_INELASTIC_SHORTEN x shorter
-STRONGLY_INELASTIC_SHORTEN = 4.0
+STRONGLY_INELASTIC_SHORTEN = 2.0
 FULL = SweepSettings(particles=1000, duration=200.0, slow_duration=600.0, equilibration=50.0,
                      seeds=(1, 2), forces=FORCES)
 QUICK = SweepSettings(particles=256, duration=20.0, slow_duration=20.0, equilibration=10.0, seeds=(1,),
