@@ -255,6 +255,9 @@ if HAVE_DATA:
         c = json.loads((DATA_DIR / "calibration" / f"phi0.8_eps{eps:g}_zeta1_xs0.5_dt0.02_tc1e-05.json").read_text())
         return float(np.mean([it["collision_rate_per_particle"] for it in c["iterations"]]))
 
+    # resting-contact floor: largest fraction of collisions it raised in any eps = 0.1 run
+    floor_frac = max((r["summary"].get("floor_collisions", 0) / r["summary"]["collisions"] for r in recs
+                      if r["parameters"]["restitution"] == 0.1 and r["summary"]["collisions"]), default=math.nan)
     both = [f for f in sweeps.FORCES if np.isfinite(coll_rate(0.1, f) / coll_rate(0.9, f))]
     f_lo, f_hi = (min(both), max(both)) if both else (math.nan, math.nan)
     ratio_lo = coll_rate(0.1, f_lo) / coll_rate(0.9, f_lo) if both else math.nan
@@ -268,6 +271,7 @@ if HAVE_DATA:
         "CampCollForceLow": f"{f_lo:g}", "CampCollForceHigh": f"{f_hi:g}",
         "CampCollRatioZero": f"{calib_rate(0.1) / calib_rate(0.9):.2g}",
         "CampTcLow": f"{tc_frac(0.1, f_lo):.2g}", "CampTcHigh": f"{tc_frac(0.1, f_hi):.2g}",
+        "CampFloorFraction": f"{floor_frac:.2g}",
     }.items()))
     frows = []
     for eps in fits:
@@ -294,7 +298,7 @@ else:
                                                       "CampHottest", "CampCollRatioLow",
                                                       "CampCollRatioHigh", "CampTcLow", "CampTcHigh",
                                                       "CampCollForceLow", "CampCollForceHigh",
-                                                      "CampCollRatioZero"))
+                                                      "CampCollRatioZero", "CampFloorFraction"))
         + r"\newcommand{\CampMissing}{all (no campaign data: run \texttt{make data})}" + "\n")
     write_generated("fits_table.tex", "no campaign data\n")
 

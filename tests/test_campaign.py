@@ -98,3 +98,28 @@ def test_failing_point_can_be_reported_in_place(tmp_path):
     records = campaign.run_sweep([good, bad], tmp_path, executor=None, on_error="report")
     assert records[0]["complete"] is True
     assert records[1]["failed"] is True and "packing_fraction" in records[1]["error"]
+
+
+def test_stale_entries_are_the_files_of_no_planned_task(tmp_path, monkeypatch):
+    from microrheology.campaign_cli import stale_entries
+
+    kept, old = _tiny(), _tiny(force=7.0)
+    for t in (kept, old):
+        for suffix in (".json", ".sim.json", ".sim.npz"):
+            (tmp_path / f"{t.key()}{suffix}").write_text("x")
+    plan = {"friction": [kept]}
+    assert [f.name for f in stale_entries(tmp_path, plan)] == sorted(
+        f"{old.key()}{s}" for s in (".json", ".sim.json", ".sim.npz"))
+    # a new simulator version makes every entry stale
+    monkeypatch.setattr(campaign, "SIMULATOR_VERSION", campaign.SIMULATOR_VERSION + "-next")
+    assert len(stale_entries(tmp_path, plan)) == 6
+
+
+def test_combine_velocity_weights_runs_by_their_time():
+    # a 3x longer run counts 3x: the total displacement over the total time
+    v, e = sweeps.combine_velocity([1.0, 2.0], [0.3, 0.1], [100.0, 300.0])
+    assert v == pytest.approx(1.75)
+    assert e == pytest.approx(np.hypot(0.25 * 0.3, 0.75 * 0.1))
+    # equal times reproduce the plain mean, also with the scatter term
+    assert sweeps.combine_velocity([1.0, 1.1, 0.9], [0.001] * 3, [5.0] * 3) == pytest.approx(
+        sweeps.combine_velocity([1.0, 1.1, 0.9], [0.001] * 3))

@@ -44,17 +44,25 @@ def test_auto_driving_unit_temperature(eps):
     assert s["max_overlap"] < 1e-9
 
 
-@pytest.mark.parametrize("force,n,duration", [(1.0, 1000, 600.0), (5000.0, 2000, 20.0)])
-def test_kick_interval_halving(force, n, duration):
+# F = 1 runs at phi = 0.2 with a fixed driving temperature: at phi = 0.8 the friction error bar at
+# F = 1 exceeds 100 percent even after 600 time units (the test could not fail), while at phi = 0.2
+# 4000 time units give ~5 percent, and kicks outnumber collisions ~200 : 1 there, so the kick
+# discretisation matters most. F = 5000 runs at phi = 0.8 (calibrated driving).
+@pytest.mark.parametrize("force,phi,n,duration,driving", [(1.0, 0.2, 200, 4000.0, 1.0),
+                                                          (5000.0, 0.8, 2000, 20.0, "auto")])
+def test_kick_interval_halving(force, phi, n, duration, driving):
     res = {}
     for dt in (0.02, 0.01):
-        p = SimulationParameters(packing_fraction=0.8, restitution=0.9, pulling_force=force, particles=n,
-                                 duration=duration, equilibration=10.0, seed=41, kick_interval=dt)
+        p = SimulationParameters(packing_fraction=phi, restitution=0.9, pulling_force=force, particles=n,
+                                 driving_temperature=driving, duration=duration, equilibration=10.0, seed=41,
+                                 kick_interval=dt)
         res[dt] = simulate(p, show_progress=False).summary
     a, b = res[0.02], res[0.01]
-    print(f"F={force}: zeta(dt=0.02)={a['friction']:.3f}+-{a['friction_error']:.3f} "
+    print(f"F={force} phi={phi}: zeta(dt=0.02)={a['friction']:.3f}+-{a['friction_error']:.3f} "
           f"zeta(dt=0.01)={b['friction']:.3f}+-{b['friction_error']:.3f}; "
           f"T={a['temperature']:.4f}/{b['temperature']:.4f}")
+    for s in (a, b):
+        assert s["friction_error"] < 0.1 * s["friction"]  # the comparison must be able to fail
     assert abs(a["friction"] - b["friction"]) < 2 * math.hypot(a["friction_error"], b["friction_error"])
 
 

@@ -23,11 +23,14 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("campaign", help="run the simulation campaign (Figs. 2, 3)",
                               description=__doc__, formatter_class=_raw())
     p.add_argument("--quick", action="store_true", help="reduced campaign into data/quick/ (minutes)")
-    p.add_argument("--sweep", action="append", choices=["friction", "finite_size", "density", "bare_friction"],
+    p.add_argument("--sweep", action="append", choices=["friction", "finite_size", "density", "bare_friction", "small_force"],
                    help="run only these sweeps (repeatable; default all)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler address, e.g. tcp://host:8786")
     p.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
     p.add_argument("--tables-only", action="store_true", help="only rebuild the tables from the cache")
+    p.add_argument("--prune", action="store_true",
+                   help="delete cache entries that no state point of the current plan uses "
+                        "(e.g. made by an older simulator version); listed otherwise")
     p.set_defaults(func=run)
 
 
@@ -65,6 +68,14 @@ def write_checksums(data_dir: Path) -> Path:
     return atomic_write_text(data_dir / "SHA256SUMS", "\n".join(lines) + "\n")
 
 
+def stale_entries(cache: Path, plan: dict) -> list[Path]:
+    """Files in ``cache`` whose content key belongs to no task of ``plan`` (old versions, old plans)."""
+    keys = {t.key() for tasks in plan.values() for t in tasks}
+    if not cache.is_dir():
+        return []
+    return sorted(f for f in cache.iterdir() if f.is_file() and f.name.split(".")[0] not in keys)
+
+
 def run(args) -> int:
     from microrheology import campaign, sweeps
 
@@ -93,6 +104,14 @@ def run(args) -> int:
     finally:
         if executor is not None:
             executor.shutdown()
+    stale = stale_entries(cache, plan)
+    if stale and args.prune:
+        for f in stale:
+            f.unlink()
+        print(f"pruned {len(stale)} stale cache file(s) from {cache}")
+    elif stale:
+        print(f"{len(stale)} cache file(s) in {cache} belong to no state point of the current plan "
+              f"(older simulator version or plan); --prune deletes them")
     if records:
         for path in write_tables(records, folder, cache):
             print(f"wrote {path}")

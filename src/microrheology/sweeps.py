@@ -11,6 +11,8 @@ Sweeps (each a list of ``campaign.Task``):
 * ``density``    eps = 0.9 at phi = 0.5, 0.2, 0.05 and large forces (sqrt(F) law vs density,
                  kinetic theory and Boltzmann drag).
 * ``bare_friction`` eps = 0.9, phi = 0.8, zeta0 = 0.5 and 2 at large forces (independence of zeta0).
+* ``small_force`` extra long runs at 5 <= F <= 50 (eps = 0.9, 0.7), merged into the friction rows,
+                 for 5 percent error bars there (``SMALL_FORCE_EXTRA``; full campaign only).
 
 ``plan(quick=False)`` returns the sweeps; ``quick=True`` is a reduced version (smaller N, shorter
 runs, fewer forces) that runs in minutes and goes into a separate cache folder.
@@ -56,6 +58,15 @@ class SweepSettings:
 
 
 SLOW_FORCE = 10.0
+#: Small-force extension (full campaign only): extra runs of SMALL_FORCE_RUN time units, seeds
+#: 101, 102, ..., merged with the friction sweep's runs (time-weighted). Counts from the noise
+#: measured in the first campaign: the intruder's mean-velocity error behaves as sqrt(2 D / T)
+#: with 2 D = 0.013 ... 0.056 (eps = 0.9, F = 5 ... 20) and 0.04 ... 0.11 (eps = 0.7), so 5 percent
+#: needs T = 400 (2 D) / v^2: ~38000 time units at F = 5, eps = 0.9. F = 1 and 2 would need
+#: 1e5 ... 2e5 time units per restitution (about 3 CPU hours each): not in this campaign.
+SMALL_FORCE_RUN = 4000.0
+SMALL_FORCE_EXTRA = {(0.9, 5.0): 9, (0.9, 10.0): 6, (0.9, 20.0): 2, (0.9, 50.0): 1,
+                     (0.7, 5.0): 5, (0.7, 10.0): 2, (0.7, 20.0): 1}
 STRONGLY_INELASTIC = (0.1,)  # restitutions run with one seed and STRONGLY_INELASTIC_SHORTEN x shorter
 STRONGLY_INELASTIC_SHORTEN = 2.0
 FULL = SweepSettings(particles=1000, duration=200.0, slow_duration=600.0, equilibration=50.0,
@@ -102,8 +113,11 @@ def plan(quick: bool = False) -> dict[str, list[Task]]:
                for phi in s.densities for f in s.density_forces for seed in s.seeds]
     bare_friction = [_task(0.8, 0.9, f, s.particles, s.duration, s.equilibration, seed, z0)
                      for z0 in s.bare_frictions for f in s.large_forces for seed in s.seeds]
+    small_force = [] if quick else [
+        _task(0.8, eps, f, s.particles, SMALL_FORCE_RUN, s.equilibration, 100 + k)
+        for (eps, f), count in SMALL_FORCE_EXTRA.items() for k in range(1, count + 1)]
     return {"friction": friction, "finite_size": finite_size, "density": density,
-            "bare_friction": bare_friction}
+            "bare_friction": bare_friction, "small_force": small_force}
 
 
 # ----------------------------------------------------------------------------- tables
@@ -121,15 +135,21 @@ def _group(records: Iterable[dict], keys: Sequence[str]) -> dict[tuple, list[dic
     return groups
 
 
-def combine_velocity(velocities: Sequence[float], errors: Sequence[float]) -> tuple[float, float]:
-    """Mean over independent runs; error = max(propagated batch-means error, seed scatter / sqrt(n))."""
+def combine_velocity(velocities: Sequence[float], errors: Sequence[float],
+                     times: Sequence[float] | None = None) -> tuple[float, float]:
+    """Mean over independent runs weighted by their simulated ``times`` (equal weights if None):
+    the total displacement over the total time. Error = max(propagated batch-means error,
+    weighted seed scatter / sqrt(n_eff)), the scatter used from 3 runs on."""
     v = np.asarray(velocities, float)
     e = np.asarray(errors, float)
-    n = v.size
-    mean = float(v.mean())
-    err = float(np.sqrt(np.sum(e**2)) / n)
-    if n >= 3:
-        err = max(err, float(v.std(ddof=1) / math.sqrt(n)))
+    w = np.ones_like(v) if times is None else np.asarray(times, float)
+    w = w / w.sum()
+    mean = float(np.sum(w * v))
+    err = float(np.sqrt(np.sum((w * e) ** 2)))
+    if v.size >= 3:
+        n_eff = 1.0 / np.sum(w**2)
+        var = np.sum(w * (v - mean) ** 2) * n_eff / (n_eff - 1.0)  # unbiased for equal weights
+        err = max(err, float(math.sqrt(var / n_eff)))
     return mean, err
 
 
@@ -140,7 +160,8 @@ def friction_rows(records: Iterable[dict]) -> list[dict]:
     for (phi, eps, z0, force, n), group in sorted(_group(records, keys).items()):
         s = [g["summary"] for g in group]
         v, verr = combine_velocity([x["intruder_velocity"] for x in s],
-                                   [x["intruder_velocity_error"] for x in s])
+                                   [x["intruder_velocity_error"] for x in s],
+                                   [x["simulated_time"] for x in s])
         fr = force / v if v > 0 else math.nan
         frerr = force * verr / v**2 if v > 0 else math.nan
         rows.append({
