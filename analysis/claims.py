@@ -132,14 +132,23 @@ if HAVE_DATA:
     coll = float(np.max(spreads)) if spreads else math.nan
     add("Sim", r"simulated $\zeta$ for $\varepsilon=0.9,0.7,0.1$ follow one curve for $F_{ex}\gtrsim500$",
         f"max spread {100 * coll:.0f}\\%", yesno(coll < 0.1) if len(main) == 3 else "open", "yes if max/min $-1<10\\%$ at every $F\\ge500$")
-    minima = {}
+    # the minimum over the resolved points (relative error <= 10 %); an unresolved point counts
+    # against it only if it lies more than 2 sigma below (an argmin over 50 % error bars is noise)
+    minima, below = {}, {}
     for eps in main:
         F, z, dz = curve(eps)
-        minima[eps] = F[int(np.argmin(z))] if z.size else math.nan
+        ok = dz / z <= 0.1
+        minima[eps] = F[ok][int(np.argmin(z[ok]))] if ok.any() else math.nan
+        zmin = z[ok].min() if ok.any() else math.nan
+        below[eps] = [f for f, zz, d in zip(F[~ok], z[~ok], dz[~ok]) if zz + 2 * d < zmin]
     ratio_min = max(minima.values()) / min(minima.values())
+    significant = any(below.values())
     add("Sim", r"the friction minimum is similar for all $\varepsilon$",
-        ", ".join(f"$\\varepsilon={e}$: $F_{{min}}={minima[e]:g}$" for e in minima), yesno(ratio_min <= 2.5) if len(main) == 3 else "open",
-        "yes if the minima lie within a factor 2.5 (one to two grid steps)")
+        ", ".join(f"$\\varepsilon={e}$: $F_{{min}}={minima[e]:g}$" for e in minima),
+        yesno(ratio_min <= 2.5 and not significant) if len(main) == 3 else "open",
+        "minimum over points with relative error $\\le10\\%$; yes if the minima lie within a factor 2.5 "
+        "(one to two grid steps) and no less precise point lies $2\\sigma$ below"
+        + ("; below: " + ", ".join(f"$\\varepsilon={e}$: $F=" + ",".join(f"{x:g}" for x in b) + "$" for e, b in below.items() if b) if significant else ""))
     # small-force plateau and error bars
     rel = {eps: [r["friction_error"] / r["friction"] for r in main[eps] if r["force"] <= 2 and r["friction"] > 0]
            for eps in main}
@@ -238,6 +247,11 @@ if HAVE_DATA:
     small_err = max((r["friction_error"] / r["friction"] for rs in main.values() for r in rs
                      if 1 <= r["force"] < 50 and r["friction"] > 0), default=math.nan)
     hot = max((r["temperature"] for rs in main.values() for r in rs), default=math.nan)
+    # where the small-force extension runs (eps = 0.9, 0.7; 5 <= F <= 50) and below it
+    ext_err = max((r["friction_error"] / r["friction"] for e in (0.9, 0.7) for r in main.get(e, [])
+                   if 5 <= r["force"] <= 50 and r["friction"] > 0), default=math.nan)
+    tiny_err = min((r["friction_error"] / r["friction"] for rs in main.values() for r in rs
+                    if 1 <= r["force"] <= 2 and r["friction"] > 0), default=math.nan)
 
     def coll_rate(eps, force):
         v = [r["summary"]["collision_rate_per_particle"] for r in recs
@@ -272,6 +286,7 @@ if HAVE_DATA:
         "CampCollRatioZero": f"{calib_rate(0.1) / calib_rate(0.9):.2g}",
         "CampTcLow": f"{tc_frac(0.1, f_lo):.2g}", "CampTcHigh": f"{tc_frac(0.1, f_hi):.2g}",
         "CampFloorFraction": f"{floor_frac:.2g}",
+        "CampErrExt": f"{100 * ext_err:.1f}", "CampErrTiny": f"{100 * tiny_err:.0f}",
     }.items()))
     frows = []
     for eps in fits:
@@ -298,7 +313,8 @@ else:
                                                       "CampHottest", "CampCollRatioLow",
                                                       "CampCollRatioHigh", "CampTcLow", "CampTcHigh",
                                                       "CampCollForceLow", "CampCollForceHigh",
-                                                      "CampCollRatioZero", "CampFloorFraction"))
+                                                      "CampCollRatioZero", "CampFloorFraction",
+                                                      "CampErrExt", "CampErrTiny"))
         + r"\newcommand{\CampMissing}{all (no campaign data: run \texttt{make data})}" + "\n")
     write_generated("fits_table.tex", "no campaign data\n")
 

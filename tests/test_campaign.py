@@ -123,3 +123,21 @@ def test_combine_velocity_weights_runs_by_their_time():
     # equal times reproduce the plain mean, also with the scatter term
     assert sweeps.combine_velocity([1.0, 1.1, 0.9], [0.001] * 3, [5.0] * 3) == pytest.approx(
         sweeps.combine_velocity([1.0, 1.1, 0.9], [0.001] * 3))
+
+
+def test_correlator_rows_average_runs_on_one_lag_grid(tmp_path):
+    """Runs of different length (different lag grids) are not mixed: the grid with most time wins."""
+    def rec(key, lags, value, time):
+        qv = np.array([[np.pi, 0.0]])
+        np.savez(tmp_path / f"{key}.sim.npz", lag_times=np.array(lags), q_vectors=qv,
+                 phi_s=np.full((len(lags), 1), value, dtype=complex))
+        return {"key": key, "seed": 0, "summary": {"simulated_time": time},
+                "parameters": {"packing_fraction": 0.8, "restitution": 0.9, "pulling_force": 5.0, "particles": 10}}
+
+    records = [rec("a", [0.1, 1.0], 0.5, 600.0), rec("b", [0.1, 1.0], 0.7, 600.0),
+               rec("c", [0.1, 1.0, 10.0], 0.2, 4000.0)]
+    rows = sweeps.correlator_rows(records, tmp_path)
+    assert [r["time"] for r in rows] == [0.1, 1.0, 10.0]
+    assert all(r["re_phi_s"] == pytest.approx(0.2) and r["seeds"] == 1 for r in rows)
+    rows = sweeps.correlator_rows(records[:2], tmp_path)
+    assert [r["re_phi_s"] for r in rows] == pytest.approx([0.6, 0.6])

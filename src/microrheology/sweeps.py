@@ -187,16 +187,24 @@ def rows_to_csv(rows: Sequence[dict], columns: Sequence[str]) -> str:
 
 
 def correlator_rows(records: Iterable[dict], cache_dir: Path) -> list[dict]:
-    """Intruder self correlator phi_s(q, t), averaged over seeds, one row per (eps, F, q, lag)."""
+    """Intruder self correlator phi_s(q, t), averaged over seeds, one row per (eps, F, q, lag).
+
+    Runs of different length have different lag grids (the longest lag is a fifth of the run):
+    per state point only the runs on one grid are averaged, the grid with the most simulated time.
+    """
     rows = []
     keys = ("packing_fraction", "restitution", "pulling_force", "particles")
     for (phi, eps, force, n), group in sorted(_group(records, keys).items()):
-        acc = None
+        grids: dict[tuple, list] = {}
         for g in group:
             with np.load(Path(cache_dir) / f"{g['key']}.sim.npz") as d:
                 lags, qv, phis = d["lag_times"], d["q_vectors"], d["phi_s"]
-            acc = phis if acc is None else acc + phis
-        phis = acc / len(group)
+            grids.setdefault(tuple(lags), []).append((g["summary"]["simulated_time"], qv, phis))
+        runs = max(grids.values(), key=lambda rs: sum(r[0] for r in rs))
+        lags = np.array(next(k for k, v in grids.items() if v is runs))
+        qv = runs[0][1]
+        phis = sum(r[2] for r in runs) / len(runs)
+        group = runs
         for iq, q in enumerate(qv):
             for it, t in enumerate(lags):
                 rows.append({"packing_fraction": phi, "restitution": eps, "force": force,
