@@ -155,3 +155,31 @@ def test_pushed_host_disk_moves_with_the_intruder(force):
     # the inelastic approach (eps = 0.1 takes ~log10(v_hit / w_min) collisions), then bouncing
     assert 390 <= ipar[S.NCOLL] <= 420
     assert ipar[S.NFLOOR] >= 390
+
+
+def test_pair_time_horizon_pruning_never_drops_a_collision_before_the_horizon():
+    """_pair_time skips pairs that cannot collide before the horizon; below it, it is quadratic_time exactly."""
+    from microrheology import state as S
+    from microrheology.events import _pair_time
+
+    rng = np.random.default_rng(11)
+    P = np.zeros((2, S.NP))
+    P[:, S.R] = [1.0, 1.25]
+    L = 1000.0
+    kept = 0
+    for _ in range(20000):
+        P[0, [S.X, S.Y]] = 500.0 + rng.uniform(-4, 4, 2)
+        P[1, [S.X, S.Y]] = 500.0
+        P[0, [S.VX, S.VY]] = rng.normal(size=2)
+        P[1, [S.VX, S.VY]] = rng.normal(size=2)
+        dr = P[0, [S.X, S.Y]] - P[1, [S.X, S.Y]]
+        dv = P[0, [S.VX, S.VY]] - P[1, [S.VX, S.VY]]
+        exact = quadratic_time(dr[0], dr[1], dv[0], dv[1], 2.25, 0.0)
+        horizon = rng.uniform(0.0, 2.0)
+        got = _pair_time(0, 1, 0.0, horizon, P, L, 1.0 / L, 1.0, 0.0)
+        if exact <= horizon:
+            assert got == exact
+            kept += 1
+        else:
+            assert got > horizon
+    assert kept > 1000
