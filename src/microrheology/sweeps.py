@@ -4,7 +4,7 @@ Sweeps (each a list of ``campaign.Task``):
 
 * ``friction``   phi = 0.8, eps in {0.9, 0.7, 0.1}, zeta0 = 1, T = 1 at F = 0 ("auto" driving),
                  forces 0.5 ... 5000 (13 values incl. 1 and 250), two seeds each (Fig. 3); eps = 0.1
-                 one seed and 2x shorter runs (about 3-5x the collisions per time unit of eps = 0.9);
+                 2x shorter runs (about ten times the collisions per time unit of eps = 0.9);
                  the runs at F = 1 and 250 also give the intruder correlators (Fig. 2).
 * ``finite_size`` eps = 0.9, F = 250 and 5000 at N and 4 N (the wake of a fast intruder in a
                  periodic box).
@@ -67,7 +67,7 @@ SLOW_FORCE = 10.0
 SMALL_FORCE_RUN = 4000.0
 SMALL_FORCE_EXTRA = {(0.9, 5.0): 9, (0.9, 10.0): 6, (0.9, 20.0): 2, (0.9, 50.0): 1,
                      (0.7, 5.0): 5, (0.7, 10.0): 2, (0.7, 20.0): 1}
-STRONGLY_INELASTIC = (0.1,)  # restitutions run with one seed and STRONGLY_INELASTIC_SHORTEN x shorter
+STRONGLY_INELASTIC = (0.1,)  # restitutions run STRONGLY_INELASTIC_SHORTEN x shorter
 STRONGLY_INELASTIC_SHORTEN = 2.0
 FULL = SweepSettings(particles=1000, duration=200.0, slow_duration=600.0, equilibration=50.0,
                      seeds=(1, 2), forces=FORCES)
@@ -102,10 +102,10 @@ def plan(quick: bool = False) -> dict[str, list[Task]]:
                 for eps in s.restitutions if eps not in STRONGLY_INELASTIC
                 for f in s.forces for seed in s.seeds]
     # eps = 0.1: long-lasting contacts make a time unit about ten times more expensive in
-    # collisions than at eps = 0.9 (TC fraction 0.24 ... 0.59; report): one seed, shorter runs
+    # collisions than at eps = 0.9 (TC fraction 0.24 ... 0.57; report): shorter runs
     friction += [_task(0.8, eps, f, s.particles, dur(f) / STRONGLY_INELASTIC_SHORTEN,
-                       s.equilibration / STRONGLY_INELASTIC_SHORTEN, s.seeds[0])
-                 for eps in s.restitutions if eps in STRONGLY_INELASTIC for f in s.forces]
+                       s.equilibration / STRONGLY_INELASTIC_SHORTEN, seed)
+                 for eps in s.restitutions if eps in STRONGLY_INELASTIC for f in s.forces for seed in s.seeds]
     # 4x the particles for a quarter of the time: the same cost per run
     finite_size = [_task(0.8, 0.9, f, 4 * s.particles, s.duration / 4, s.equilibration, seed)
                    for f in s.finite_size_forces for seed in s.seeds]
