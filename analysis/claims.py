@@ -210,6 +210,35 @@ if HAVE_DATA:
         add("Ours", r"finite size: $N=4000$ vs $1000$ ($\varepsilon=0.9$)",
             "; ".join(f"$F={F:g}$: {100 * d:+.0f}\\%, $T$={t1:.3g} vs {t4:.3g}" for F, d, t1, t4 in fs),
             "note", "the intruder heats the host: $T$ at $F_{ex}=0$ is 1, not at large $F_{ex}$")
+    # small-force friction against eps at fixed host temperature (every particle is kicked at T_dr)
+    import json as _json
+
+    from microrheology.simulation import M_INTRUDER
+
+    def intruder_temperature(eps, force):  # from the velocity variance across the force
+        v = [M_INTRUDER * d["intruder_vy_variance"] for d in
+             (_json.loads(f.read_text()) for f in (DATA_DIR / "campaign" / "runs").glob("*.sim.json"))
+             if d["provenance"]["parameters"]["restitution"] == eps
+             and d["provenance"]["parameters"]["pulling_force"] == force
+             and d["provenance"]["parameters"]["packing_fraction"] == 0.8
+             and d["provenance"]["parameters"]["bare_friction"] == 1.0
+             and d["provenance"]["parameters"]["particles"] == 1000]
+        return float(np.mean(v)) if v else math.nan
+
+    small = []
+    for eps in sorted(main, reverse=True):
+        r = [x for x in main[eps] if x["force"] == 5.0]
+        if r:
+            small.append((eps, r[0]["friction"], r[0]["friction_error"], r[0]["driving_temperature"],
+                          intruder_temperature(eps, 5.0)))
+    if len(small) == 3:
+        falls = small[0][1] > small[1][1] > small[2][1]
+        add("Ours", r"small-force friction ($F_{ex}=5$) against $\varepsilon$ at host $T=1$",
+            "; ".join(f"$\\varepsilon={e}$: {z:.3g}$\\pm${dz:.2g} ($T_{{\\rm dr}}$={td:.3g}, intruder $T$={ti:.3g})"
+                      for e, z, dz, td, ti in small),
+            "note", ("falls" if falls else "does not fall monotonically")
+            + " with decreasing $\\varepsilon$ (the paper's fitted $v_A$ grows); every disk, the intruder "
+            "too, is kicked at $T_{\\rm dr}$, but the intruder is only slightly hotter than the host")
     # low density: kinetic theory vs Boltzmann
     for phi in (0.05, 0.2):
         sel = [r for r in sweeps.select(table, packing_fraction=phi, restitution=0.9, bare_friction=1.0)
