@@ -200,17 +200,15 @@ def correlator_rows(records: Iterable[dict], cache_dir: Path) -> list[dict]:
             with np.load(Path(cache_dir) / f"{g['key']}.sim.npz") as d:
                 lags, qv, phis = d["lag_times"], d["q_vectors"], d["phi_s"]
             grids.setdefault(tuple(lags), []).append((g["summary"]["simulated_time"], qv, phis))
-        runs = max(grids.values(), key=lambda rs: sum(r[0] for r in rs))
-        lags = np.array(next(k for k, v in grids.items() if v is runs))
-        qv = runs[0][1]
+        grid, runs = max(grids.items(), key=lambda kv: sum(r[0] for r in kv[1]))
+        lags, qv = np.array(grid), runs[0][1]
         phis = sum(r[2] for r in runs) / len(runs)
-        group = runs
         for iq, q in enumerate(qv):
             for it, t in enumerate(lags):
                 rows.append({"packing_fraction": phi, "restitution": eps, "force": force,
                              "particles": n, "qx": float(q[0]), "qy": float(q[1]), "time": float(t),
                              "re_phi_s": float(phis[it, iq].real), "im_phi_s": float(phis[it, iq].imag),
-                             "seeds": len(group)})
+                             "seeds": len(runs)})
     return rows
 
 
