@@ -211,18 +211,21 @@ if HAVE_DATA:
             "; ".join(f"$F={F:g}$: {100 * d:+.0f}\\%, $T$={t1:.3g} vs {t4:.3g}" for F, d, t1, t4 in fs),
             "note", "the intruder heats the host: $T$ at $F_{ex}=0$ is 1, not at large $F_{ex}$")
     # small-force friction against eps at fixed host temperature (every particle is kicked at T_dr)
-    import json as _json
+    import json
 
     from microrheology.simulation import M_INTRUDER
 
+    recs = [json.loads(p.read_text()) for p in (DATA_DIR / "campaign" / "runs").glob("*.json")
+            if not p.name.endswith(".sim.json")]
+
+    def main_summaries(eps, force):  # runs of the main friction sweep: phi = 0.8, zeta0 = 1, N = 1000
+        return [r["summary"] for r in recs
+                if r["parameters"]["restitution"] == eps and r["parameters"]["pulling_force"] == force
+                and r["parameters"]["packing_fraction"] == 0.8 and r["parameters"]["bare_friction"] == 1.0
+                and r["parameters"]["particles"] == 1000]
+
     def intruder_temperature(eps, force):  # from the velocity variance across the force
-        v = [M_INTRUDER * d["intruder_vy_variance"] for d in
-             (_json.loads(f.read_text()) for f in (DATA_DIR / "campaign" / "runs").glob("*.sim.json"))
-             if d["provenance"]["parameters"]["restitution"] == eps
-             and d["provenance"]["parameters"]["pulling_force"] == force
-             and d["provenance"]["parameters"]["packing_fraction"] == 0.8
-             and d["provenance"]["parameters"]["bare_friction"] == 1.0
-             and d["provenance"]["parameters"]["particles"] == 1000]
+        v = [M_INTRUDER * s["intruder_vy_variance"] for s in main_summaries(eps, force)]
         return float(np.mean(v)) if v else math.nan
 
     small = []
@@ -262,10 +265,6 @@ if HAVE_DATA:
             f"sim/KT {r['friction'] / kt:.2f}, sim/Boltzmann {r['friction'] / bz:.2f}, sim/Enskog {r['friction'] / en:.2f};"
             f" host $T$={r['temperature']:.3g} (not cold: the intruder heats the $N=1000$ box)")
     # campaign summary and the fits table for the report
-    import json
-
-    recs = [json.loads(p.read_text()) for p in (DATA_DIR / "campaign" / "runs").glob("*.json")
-            if not p.name.endswith(".sim.json")]
     cpu = sum(r["wall_seconds"] for r in recs)
     sim_time = sum(r["summary"]["simulated_time"] for r in recs)
     colls = sum(r["summary"]["collisions"] for r in recs)
@@ -283,10 +282,7 @@ if HAVE_DATA:
                     if 1 <= r["force"] <= 2 and r["friction"] > 0), default=math.nan)
 
     def coll_rate(eps, force):
-        v = [r["summary"]["collision_rate_per_particle"] for r in recs
-             if r["parameters"]["restitution"] == eps and r["parameters"]["pulling_force"] == force
-             and r["parameters"]["packing_fraction"] == 0.8 and r["parameters"]["bare_friction"] == 1.0
-             and r["parameters"]["particles"] == 1000]
+        v = [s["collision_rate_per_particle"] for s in main_summaries(eps, force)]
         return float(np.mean(v)) if v else math.nan
 
     def tc_frac(eps, force):
