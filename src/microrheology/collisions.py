@@ -23,12 +23,20 @@ INF = math.inf
 
 
 @njit(cache=True)
-def quadratic_time(drx, dry, dvx, dvy, A, B):
-    """Time until |dr + dv t| = A + B t (first contact), inf if never; 0 if overlapping and approaching."""
+def quadratic_time(drx, dry, dvx, dvy, A, B, horizon=INF):
+    """Time until |dr + dv t| = A + B t (first contact), inf if never; 0 if overlapping and approaching.
+
+    ``horizon``: the caller needs the time only if it is below this; at fixed size (B = 0) an
+    approaching pair meets no earlier than c / (-2 b) (the root c / (-b + sqrt(b^2 - a c)) with
+    a c >= 0), so pairs that cannot beat the horizon return inf without the square root (a time
+    below the horizon is returned unchanged).
+    """
     b = drx * dvx + dry * dvy - A * B
     c = drx * drx + dry * dry - A * A
     if c <= 0.0 and b < 0.0:
         return 0.0
+    if B == 0.0 and b < 0.0 and c > -2.0 * b * horizon * (1.0 + 1e-12):
+        return INF
     a = dvx * dvx + dvy * dvy - B * B
     if b >= 0.0 and a >= 0.0:
         return INF

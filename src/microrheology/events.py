@@ -167,18 +167,7 @@ def _pair_time(i, j, t, horizon, P, L, invL, sfac, grow):
     s0 = P[i, R] + P[j, R]
     a = P[i, AX] - axj
     if a == 0.0:
-        if grow == 0.0:
-            # straight flights at fixed size: receding pairs never meet, and an approaching pair
-            # meets no earlier than c / (-2 b) (the root c / (-b + sqrt(b^2 - a c)) with a c >= 0):
-            # skip the square root for pairs that cannot beat the horizon (results unchanged)
-            b = drx * dvx + dry * dvy
-            if b >= 0.0:
-                return INF
-            A = s0 * sfac
-            c = drx * drx + dry * dry - A * A
-            if c > 0.0 and c > -2.0 * b * horizon * (1.0 + 1e-12):
-                return INF
-        return quadratic_time(drx, dry, dvx, dvy, s0 * sfac, s0 * grow)
+        return quadratic_time(drx, dry, dvx, dvy, s0 * sfac, s0 * grow, horizon)
     return quartic_time(drx, dry, dvx, dvy, a, s0 * sfac, horizon)
 
 
