@@ -56,7 +56,7 @@ class SimulationStuckError(ArithmeticError):
     drives into overlap, normal relative velocity ~1e-16, re-predicted to collide after zero time,
     forever (the TC model cannot help: an elastic collision reverses a ~1e-16 velocity). With
     ``min_bounce > 0`` this is not expected; the check stays as a guard against hangs.
-"""
+    """
 
 
 @dataclass(frozen=True)
