@@ -1,13 +1,15 @@
 """Where the simulator's time goes: cost of its kernels one by one (issue 4, performance).
 
 Elastic hard disks at phi = 0.8 (N = 4096, no intruder, no driving), after a fast growth:
-  * ``predict``      one particle's next-event prediction (3 x 3 cell lists + pair times)
-  * ``cell walk``    the same cell-list walk without the pair times (memory traffic alone)
+  * ``predict``      one particle's next-event prediction (its neighbour list + pair times)
+  * ``list walk``    the same neighbour-list walk without the pair times (memory traffic alone)
+  * ``rebuild``      one neighbour-list rebuild (leave old lists, 3 x 3 cell scan, join new ones)
   * ``heap_update``  one heap repair with an unchanged key
   * ``advance``      the event loop itself, per event and per collision
 Numbers are wall-clock nanoseconds per call on one core (numba-compiled, warm). They show which
-part a speed-up has to attack: with ~11 candidates per prediction and ~2.3 predictions per
-collision, the pair candidates dominate. Usage: python benchmarks/bench_event_costs.py [N]
+part a speed-up has to attack. History: with 3 x 3 cell lists instead of neighbour lists (up to
+commit 330c54b) a prediction walked 11.45 disks and cost 354 ns, an event 0.83 us (N = 4096).
+Usage: python benchmarks/bench_event_costs.py [N]
 """
 from __future__ import annotations
 
@@ -22,33 +24,34 @@ from numba import njit  # noqa: E402
 
 from microrheology import state as S  # noqa: E402
 from microrheology.events import advance, heap_update, predict, synchronise  # noqa: E402
+from microrheology.neighbours import rebuild  # noqa: E402
 from microrheology.simulation import Run, SimulationParameters  # noqa: E402
 
 
 @njit(cache=True)
-def _predict_all(reps, P, I, head, par, ipar):
+def _predict_all(reps, P, I, NB, par, ipar):
     for _ in range(reps):
         for i in range(P.shape[0]):
-            predict(i, P[i, S.PT], P, I, head, par, ipar)
+            predict(i, P[i, S.PT], P, I, NB, par, ipar)
 
 
 @njit(cache=True)
-def _walk_all(reps, P, I, head, ipar):
-    nc = ipar[S.NCELL]
+def _walk_all(reps, P, I, NB):
     acc = 0.0
     count = 0
     for _ in range(reps):
         for i in range(P.shape[0]):
-            c = I[i, S.CELL]
-            cx, cy = c % nc, c // nc
-            for oy in range(3):
-                for ox in range(3):
-                    j = head[((cy - 1 + oy) % nc) * nc + (cx - 1 + ox) % nc]
-                    while j >= 0:
-                        acc += P[j, S.X]
-                        count += 1
-                        j = I[j, S.NXT]
+            for k in range(I[i, S.NN]):
+                acc += P[NB[i, k], S.X]
+                count += 1
     return acc, count
+
+
+@njit(cache=True)
+def _rebuild_all(reps, P, I, NB, head, par, ipar):
+    for _ in range(reps):
+        for i in range(P.shape[0]):
+            rebuild(i, P, I, NB, head, par, ipar)
 
 
 @njit(cache=True)
@@ -73,26 +76,30 @@ def main() -> int:
     while run.stage < 2:
         run.step()
     st = run.st
-    P, I, head, par, ipar, H, HK = (st[k] for k in ("P", "I", "head", "par", "ipar", "H", "HK"))
+    P, I, NB, head, par, ipar, H, HK = (st[k] for k in ("P", "I", "NB", "head", "par", "ipar", "H", "HK"))
     P0, I0 = P.copy(), I.copy()
-    t_pred, _ = _per_call(_predict_all, n, P, I, head, par, ipar)
-    t_walk, (_, count) = _per_call(_walk_all, n, P, I, head, ipar)
+    t_pred, _ = _per_call(_predict_all, n, P, I, NB, par, ipar)
+    t_walk, (_, count) = _per_call(_walk_all, n, P, I, NB)
     t_heap, _ = _per_call(_heap_all, n, P, H, HK)
+    t_rebuild, _ = _per_call(_rebuild_all, n, P, I, NB, head, par, ipar)
     P[:], I[:] = P0, I0
-    synchronise(par[S.TNOW], P, I, head, par, ipar, H, HK)
+    synchronise(par[S.TNOW], P, I, NB, head, par, ipar, H, HK)
     buf = np.zeros((20000, 8))
-    advance(par[S.TNOW] + 0.2, 1 << 40, P, I, head, par, ipar, st["rng"], buf, H, HK)  # warm
-    ne0, nc0, ni0 = ipar[S.NEVENT], ipar[S.NCOLL], ipar[S.NINVAL]
+    advance(par[S.TNOW] + 0.2, 1 << 40, P, I, NB, head, par, ipar, st["rng"], buf, H, HK)  # warm
+    ne0, nc0, ni0, nr0 = ipar[S.NEVENT], ipar[S.NCOLL], ipar[S.NINVAL], ipar[S.NREBUILD]
     t = time.perf_counter()
-    advance(par[S.TNOW] + 2.0, 1 << 40, P, I, head, par, ipar, st["rng"], buf, H, HK)
+    advance(par[S.TNOW] + 2.0, 1 << 40, P, I, NB, head, par, ipar, st["rng"], buf, H, HK)
     dt = time.perf_counter() - t
-    ne, nc, ni = ipar[S.NEVENT] - ne0, ipar[S.NCOLL] - nc0, ipar[S.NINVAL] - ni0
-    print(f"N = {n}, phi = 0.8, elastic; {count / (20 * n):.2f} disks in the 3 x 3 cells per prediction (itself included)")
+    ne, nc, ni, nr = (ipar[S.NEVENT] - ne0, ipar[S.NCOLL] - nc0, ipar[S.NINVAL] - ni0,
+                      ipar[S.NREBUILD] - nr0)
+    print(f"N = {n}, phi = 0.8, elastic, skin {par[S.SKIN]}; {count / (20 * n):.2f} neighbours per prediction")
     print(f"predict      {t_pred:7.1f} ns per call")
-    print(f"cell walk    {t_walk:7.1f} ns per call (no pair times)")
+    print(f"list walk    {t_walk:7.1f} ns per call (no pair times)")
+    print(f"rebuild      {t_rebuild:7.1f} ns per call")
     print(f"heap_update  {t_heap:7.1f} ns per call")
     print(f"advance      {dt / ne * 1e9:7.1f} ns per event, {dt / nc * 1e9:7.1f} ns per collision "
-          f"({ne} events, {nc} collisions, {ni / nc:.2f} invalid events per collision)")
+          f"({ne} events, {nc} collisions, {ni / nc:.2f} invalid events and {nr / nc:.3f} rebuilds "
+          "per collision)")
     return 0
 
 

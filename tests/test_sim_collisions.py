@@ -77,6 +77,18 @@ def test_quartic_recollision_after_bounce():
     assert t == pytest.approx(0.5, rel=1e-12)
 
 
+def test_quartic_pressed_contact_at_rest_collides_now():
+    """Pair at contact (overlap at round-off) with normal velocity exactly 0 that the force presses
+    together (c1 = 0, c2 < 0): collides now. It used to be taken for a receding pair (inf), and with
+    min_bounce = 0 the intruder then passed into the host disk unseen."""
+    sigma = 3.25
+    for overlap in (1e-15, 0.0):
+        assert quartic_time(-sigma + overlap, 0.0, 0.0, 0.0, 0.25, sigma, 10.0) == 0.0
+    # the same contact that the force pulls apart, or at rest without force: no collision
+    assert math.isinf(quartic_time(-sigma + 1e-15, 0.0, 0.0, 0.0, -0.25, sigma, 10.0))
+    assert math.isinf(quadratic_time(-sigma + 1e-15, 0.0, 0.0, 0.0, sigma, 0.0, 10.0))
+
+
 def test_collision_rule_conserves_momentum_and_dissipates_exactly():
     mi, mj, eps = 1.0, 25 / 16, 0.7
     n = np.array([0.6, 0.8])
@@ -119,8 +131,8 @@ def _pushed_pair(force, eps, min_bounce, gap, t_end):
     par[S.L_], par[S.CS], par[S.SREF], par[S.EPS], par[S.TC], par[S.MINB] = L, L, 1.0, eps, 1e-5, min_bounce
     par[S.NEXTS], par[S.SDT] = math.inf, 1.0
     ipar[S.NCELL], ipar[S.INTR], ipar[S.KINTR], ipar[S.KHOSTN] = 1, 0, 1, 1
-    synchronise(0.0, P, I, st["head"], par, ipar, st["H"], st["HK"])
-    code = advance(t_end, 1 << 22, P, I, st["head"], par, ipar, st["rng"], np.zeros((4, 8)), st["H"], st["HK"])
+    synchronise(0.0, P, I, st["NB"], st["head"], par, ipar, st["H"], st["HK"])
+    code = advance(t_end, 1 << 22, P, I, st["NB"], st["head"], par, ipar, st["rng"], np.zeros((4, 8)), st["H"], st["HK"])
     assert code == 0
     for i in range(2):  # bring both to t_end
         dt = t_end - P[i, S.PT]

@@ -101,17 +101,45 @@ def test_negative_force_pulls_along_minus_x_with_positive_friction():
     assert s["friction"] == pytest.approx(-50.0 / s["intruder_velocity"])
 
 
+def _resting_contact_run(min_bounce):
+    """Intruder pulled along +x with one host disk resting in exact contact ahead of it (NVE)."""
+    import numpy as np
+
+    from microrheology import state as S
+    from microrheology.events import synchronise
+    from microrheology.simulation import Run
+
+    p = SimulationParameters(packing_fraction=0.1, particles=2, restitution=0.1, bare_friction=0.0,
+                             pulling_force=1.0, duration=1.0, equilibration=1.0, seed=1, min_bounce=min_bounce)
+    run = Run(p, None)
+    while run.stage < 1:
+        run.step()
+    st = run.st
+    P, par = st["P"], st["par"]
+    t, L = float(par[S.TNOW]), float(par[S.L_])
+    P[:, S.PT] = t
+    P[:, [S.VX, S.VY]] = 0.0
+    P[0, [S.X, S.Y]] = [0.5 * L, 0.5 * L]
+    P[1, [S.X, S.Y]] = [0.5 * L + P[0, S.R] + P[1, S.R], 0.5 * L]
+    synchronise(t, P, st["I"], st["NB"], st["head"], par, st["ipar"], st["H"], st["HK"])
+    return run, t, np.zeros((16, 8))
+
+
 def test_zero_time_collision_cascade_raises_instead_of_hanging(monkeypatch):
-    """Without the resting-contact floor (min_bounce = 0) the eps = 0.1 grazing contact hangs: it must fail loudly."""
+    """Without the resting-contact floor (min_bounce = 0) a contact that the force presses shut
+    (normal velocity 0, here exactly) repeats after zero time forever: it must fail loudly."""
     import microrheology.simulation as simulation
     from microrheology.simulation import SimulationStuckError
 
-    monkeypatch.setattr(simulation, "MAX_EVENTS_PER_CALL", 1 << 20)  # the check runs between calls
-
-    p = SimulationParameters(restitution=0.1, pulling_force=0.5, particles=256, duration=8.0,
-                             equilibration=2.0, seed=1, min_bounce=0.0)
+    monkeypatch.setattr(simulation, "MAX_EVENTS_PER_CALL", 1 << 16)  # the check runs between calls
+    run, t, buf = _resting_contact_run(0.0)
     with pytest.raises(SimulationStuckError, match="stuck at t = "):
-        simulate(p, show_progress=False)
+        run._advance(t + 1.0, buf)
+    run, t, buf = _resting_contact_run(1e-6)  # the floor lifts the same contact off: time advances
+    run._advance(t + 1.0, buf)
+    from microrheology import state as S
+    assert run.st["ipar"][S.NFLOOR] > 0
+    assert run.st["par"][S.TNOW] == t + 1.0
 
 
 def test_resting_contact_floor_removes_the_cascade():

@@ -1,10 +1,10 @@
 """Cell lists on the periodic square box: doubly linked lists, O(1) insert and remove.
 
-Cells are squares of side CS >= the largest host contact distance (2 R_b = 2.5), so two host
-disks in contact always sit in the same or adjacent cells; the intruder (contact distance
-R_0 + R_b = 3.25) scans KINTR = ceil(3.25/CS) cells in each direction, and every host disk
-checks the intruder when it lies within that range. Cells never change velocities, so a cell
-crossing leaves the validity counters alone.
+A particle is binned by its neighbourhood centre (``neighbours``), which moves only when its
+neighbour list is rebuilt; cells are squares of side CS >= 2 R_b + 2 SKIN, so two host disks
+whose neighbourhoods can touch sit in the same or adjacent cells, and the intruder (reach
+R_0 + R_b + 2 SKIN) scans KINTR cells in each direction. The cells serve the list rebuilds and
+the independent overlap scan (``events.worst_overlap``), never the prediction itself.
 """
 from __future__ import annotations
 
@@ -42,7 +42,8 @@ def cell_remove(i, I, head):
 
 
 @njit(cache=True)
-def _wrap(P, I, i, col, img, L):
+def wrap_particle(P, I, i, col, img, L):
+    """Wrap coordinate ``col`` of particle i into [0, L), counting the image in ``img``."""
     s = math.floor(P[i, col] / L)
     if s != 0:
         P[i, col] -= s * L
@@ -58,8 +59,8 @@ def build_cells(P, I, head, L, cs, ncell):
     head[:] = -1
     n = P.shape[0]
     for i in range(n):
-        _wrap(P, I, i, X, IMX, L)
-        _wrap(P, I, i, Y, IMY, L)
+        wrap_particle(P, I, i, X, IMX, L)
+        wrap_particle(P, I, i, Y, IMY, L)
         cx = min(int(P[i, X] / cs), ncell - 1)
         cy = min(int(P[i, Y] / cs), ncell - 1)
         cell_insert(i, cy * ncell + cx, I, head)

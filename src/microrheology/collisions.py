@@ -117,7 +117,10 @@ def quartic_time(drx, dry, dvx, dvy, a, sigma, tmax):
     c2 = dvx * dvx + dvy * dvy + a * drx
     c1 = 2.0 * (drx * dvx + dry * dvy)
     c0 = drx * drx + dry * dry - sigma * sigma
-    if c0 <= 0.0 and c1 < 0.0:
+    # approaching at t = 0: the first non-zero derivative of f = |dr(t)|^2 - sigma^2 is negative
+    # (c1 = 0 exactly, c2 < 0: a pair at rest at contact that the force presses together)
+    approaching = c1 < 0.0 or (c1 == 0.0 and (c2 < 0.0 or (c2 == 0.0 and c3 < 0.0)))
+    if c0 <= 0.0 and approaching:
         return 0.0
     T = min(tmax, quartic_horizon(drx, dry, dvx, dvy, a, sigma))
     if not (T > 0.0):
@@ -164,7 +167,7 @@ def quartic_time(drx, dry, dvx, dvy, a, sigma, tmax):
     nb += 1
     # first piece on which f goes from > 0 to <= 0
     flo = c0
-    rising = c1 >= 0.0  # with c0 <= 0 the pair is receding at t = 0: skip that piece
+    rising = not approaching  # with c0 <= 0 the pair is receding at t = 0: skip that piece
     for k in range(1, nb):
         lo = brk[k - 1]
         hi = brk[k]

@@ -3,7 +3,8 @@
 Event types (``state.EV_*``), one per particle, the earliest of
   COLL   collision with PARTNER; valid iff COUNT[PARTNER] still equals PCOUNT (the partner's
          velocity has not changed since the prediction)
-  CROSS  crossing of a cell wall in direction AUX (0 +x, 1 -x, 2 +y, 3 -y); wraps at the box edge
+  NBR    exit from its neighbourhood square: rebuild of its neighbour list (``neighbours``);
+         wraps the position into the box
   KICK   the particle's own Ornstein-Uhlenbeck kick (``driving``), every KDT
 Collision rule: normal restitution eps (1 inside the TC time); a pair that the pulling force
 pushes together (normal rate an > 0) leaves with at least w_min = sqrt(2 an MINB), so that it
@@ -11,10 +12,13 @@ separates by MINB before the force brings it back (the resting-contact floor, co
 without it a pushed contact collapses to zero-time collisions at round-off).
 Invariants
   * a particle's own event is re-predicted every time its trajectory changes (collision, kick)
-    or its cell changes, so it is never stale itself; only the partner can be (checked lazily);
+    or its neighbour list changes (rebuild), so it is never stale itself; only the partner can
+    be (checked lazily);
+  * a prediction tests exactly the particle's neighbours NB[i, :NN[i]]; the lists are symmetric,
+    so every pair that can collide is covered by the prediction of at least one of the two;
   * positions and velocities are stored at the particle's own time PT: x(t) = x + v (t - PT)
     + AX (t - PT)^2/2; only the intruder has AX != 0 (parabolic flights, quartic collision times);
-  * predictions never look beyond the particle's current earliest event (its kick or crossing):
+  * predictions never look beyond the particle's current earliest event (its kick or exit):
     the trajectory is re-predicted there anyway;
   * the heap key of particle i is P[i, EVT] (copied into the contiguous heap arrays H, HK);
     the heap has exactly N entries.
@@ -30,14 +34,15 @@ import math
 import numpy as np
 from numba import njit
 
-from .cells import cell_insert, cell_remove, build_cells
+from .cells import build_cells
 from .collisions import collision_impulse, quadratic_time, quartic_time
 from .driving import normal_pair
-from .state import (AUX, AX, CELL, COUNT, CS, EKICK, ELOST, EPS, EV_COLL, EV_CROSS, EV_KICK,
+from .neighbours import build_all, rebuild
+from .state import (AX, CELL, COUNT, CS, EKICK, ELOST, EPS, EV_COLL, EV_KICK, EV_NBR,
                     EV_NONE, EVT, EVTYPE, GROW, IMX, IMY, INTR, KDEC, KDRI, KDT,
                     KHOST, KHOSTN, KINT, KINTR, KNEXT, KNOI, L_, LASTC, M, MAXOV, MINB, NCELL, NCOLL,
-                    NCOLL_INTR, NCROSS, NEVENT, NFLOOR, NEXTS, NINVAL, NKICK, NSAMP, NTC, NXT, PARTNER,
-                    PCOUNT, PT, R, SDT, SREF, TC, TKL, TNOW, TREF, VIRIAL, VX, VY, X, Y)
+                    NCOLL_INTR, NCX, NCY, NEVENT, NFLOOR, NEXTS, NINVAL, NKICK, NN, NREBUILD, NSAMP, NTC,
+                    NXT, PARTNER, PCOUNT, PT, R, SDT, SKIN, SREF, TC, TKL, TNOW, TREF, VIRIAL, VX, VY, X, Y)
 
 INF = math.inf
 
@@ -172,69 +177,32 @@ def _pair_time(i, j, t, horizon, P, L, invL, sfac, grow):
 
 
 @njit(cache=True)
-def predict(i, t, P, I, head, par, ipar):
+def predict(i, t, P, I, NB, par, ipar):
     """Schedule particle i's next event (i must be at time t)."""
-    nc = ipar[NCELL]
-    cs = par[CS]
-    intr = ipar[INTR]
     best = P[i, KNEXT]
     btype = EV_KICK if best < INF else EV_NONE
     bpart = -1
-    baux = 0
-    c = I[i, CELL]
-    cx = c % nc
-    cy = c // nc
-    if nc > 1:
-        tx, sx = _crossing(P[i, X], P[i, VX], P[i, AX], cx * cs, (cx + 1) * cs)
-        ty, sy = _crossing(P[i, Y], P[i, VY], 0.0, cy * cs, (cy + 1) * cs)
-        if tx <= ty and sx != 0 and t + tx < best:
-            best = t + tx
-            btype = EV_CROSS
-            baux = 0 if sx > 0 else 1
-        elif ty < tx and sy != 0 and t + ty < best:
-            best = t + ty
-            btype = EV_CROSS
-            baux = 2 if sy > 0 else 3
-    k = ipar[KINTR] if i == intr else ipar[KHOSTN]
-    w = 2 * k + 1
-    if w > nc:
-        w = nc
-        k0 = 0
-    else:
-        k0 = -k
+    h = par[SKIN]
+    tx, sx = _crossing(P[i, X], P[i, VX], P[i, AX], P[i, NCX] - h, P[i, NCX] + h)
+    ty, sy = _crossing(P[i, Y], P[i, VY], 0.0, P[i, NCY] - h, P[i, NCY] + h)
+    te = min(tx if sx != 0 else INF, ty if sy != 0 else INF)
+    if t + te < best:
+        best = t + te
+        btype = EV_NBR
     L = par[L_]
     invL = 1.0 / L
     grow = par[GROW]
     sfac = par[SREF] + grow * (t - par[TREF])
-    for oy in range(w):
-        ccy = (cy + k0 + oy) % nc
-        for ox in range(w):
-            ccx = (cx + k0 + ox) % nc
-            j = head[ccy * nc + ccx]
-            while j >= 0:
-                if j != i and j != intr:
-                    dt = _pair_time(i, j, t, best - t, P, L, invL, sfac, grow)
-                    if t + dt < best:
-                        best = t + dt
-                        btype = EV_COLL
-                        bpart = j
-                j = I[j, NXT]
-    if intr >= 0 and intr != i:
-        ic = I[intr, CELL]
-        dx = abs(ic % nc - cx)
-        dy = abs(ic // nc - cy)
-        dx = min(dx, nc - dx)
-        dy = min(dy, nc - dy)
-        if dx <= ipar[KINTR] and dy <= ipar[KINTR]:
-            dt = _pair_time(i, intr, t, best - t, P, L, invL, sfac, grow)
-            if t + dt < best:
-                best = t + dt
-                btype = EV_COLL
-                bpart = intr
+    for k in range(I[i, NN]):
+        j = NB[i, k]
+        dt = _pair_time(i, j, t, best - t, P, L, invL, sfac, grow)
+        if t + dt < best:
+            best = t + dt
+            btype = EV_COLL
+            bpart = j
     P[i, EVT] = best
     I[i, EVTYPE] = btype
     I[i, PARTNER] = bpart
-    I[i, AUX] = baux
     if bpart >= 0:
         I[i, PCOUNT] = I[bpart, COUNT]
 
@@ -305,41 +273,10 @@ def _collide(i, j, t, P, I, par, ipar):
 
 
 @njit(cache=True)
-def _cross(i, t, P, I, head, par, ipar):
+def _exit(i, t, P, I, NB, head, par, ipar):
     update(i, t, P)
-    nc = ipar[NCELL]
-    L = par[L_]
-    c = I[i, CELL]
-    cx = c % nc
-    cy = c // nc
-    a = I[i, AUX]
-    if a == 0:
-        cx += 1
-        if cx == nc:
-            cx = 0
-            P[i, X] -= L
-            I[i, IMX] += 1
-    elif a == 1:
-        cx -= 1
-        if cx < 0:
-            cx = nc - 1
-            P[i, X] += L
-            I[i, IMX] -= 1
-    elif a == 2:
-        cy += 1
-        if cy == nc:
-            cy = 0
-            P[i, Y] -= L
-            I[i, IMY] += 1
-    else:
-        cy -= 1
-        if cy < 0:
-            cy = nc - 1
-            P[i, Y] += L
-            I[i, IMY] -= 1
-    cell_remove(i, I, head)
-    cell_insert(i, cy * nc + cx, I, head)
-    ipar[NCROSS] += 1
+    rebuild(i, P, I, NB, head, par, ipar)
+    ipar[NREBUILD] += 1
 
 
 @njit(cache=True)
@@ -377,7 +314,7 @@ def _sample(ts, P, I, par, ipar, buf, ns):
 
 # ---------------------------------------------------------------- the loop
 @njit(cache=True)
-def advance(t_stop, max_events, P, I, head, par, ipar, rng, buf, H, HK):
+def advance(t_stop, max_events, P, I, NB, head, par, ipar, rng, buf, H, HK):
     """Process events until t_stop (returns 0), the event budget (1) or a full sample buffer (2).
 
     Samples are taken at NEXTS, NEXTS + SDT, ... <= t_stop into ``buf``; ipar[NSAMP] counts them.
@@ -411,21 +348,21 @@ def advance(t_stop, max_events, P, I, head, par, ipar, rng, buf, H, HK):
             if I[j, COUNT] != I[i, PCOUNT]:          # partner changed: re-predict i
                 ipar[NINVAL] += 1
                 update(i, t, P)
-                predict(i, t, P, I, head, par, ipar)
+                predict(i, t, P, I, NB, par, ipar)
                 heap_update(i, P, H, HK)
                 continue
             _collide(i, j, t, P, I, par, ipar)
-            predict(i, t, P, I, head, par, ipar)
+            predict(i, t, P, I, NB, par, ipar)
             heap_update(i, P, H, HK)
-            predict(j, t, P, I, head, par, ipar)
+            predict(j, t, P, I, NB, par, ipar)
             heap_update(j, P, H, HK)
-        elif typ == EV_CROSS:
-            _cross(i, t, P, I, head, par, ipar)
-            predict(i, t, P, I, head, par, ipar)
+        elif typ == EV_NBR:
+            _exit(i, t, P, I, NB, head, par, ipar)
+            predict(i, t, P, I, NB, par, ipar)
             heap_update(i, P, H, HK)
         elif typ == EV_KICK:
             _kick(i, t, P, I, par, ipar, rng)
-            predict(i, t, P, I, head, par, ipar)
+            predict(i, t, P, I, NB, par, ipar)
             heap_update(i, P, H, HK)
         else:                                        # no event at all (t = inf)
             par[TNOW] = t_stop
@@ -435,14 +372,16 @@ def advance(t_stop, max_events, P, I, head, par, ipar, rng, buf, H, HK):
 
 # ---------------------------------------------------------------- whole-system operations
 @njit(cache=True)
-def synchronise(t, P, I, head, par, ipar, H, HK):
-    """Bring every particle to time t, re-bin, re-predict everything and rebuild the heap."""
+def synchronise(t, P, I, NB, head, par, ipar, H, HK):
+    """Bring every particle to time t, re-bin, rebuild all neighbour lists, re-predict everything
+    and rebuild the heap."""
     n = P.shape[0]
     for i in range(n):
         update(i, t, P)
     build_cells(P, I, head, par[L_], par[CS], ipar[NCELL])
+    build_all(P, I, NB, head, par, ipar)
     for i in range(n):
-        predict(i, t, P, I, head, par, ipar)
+        predict(i, t, P, I, NB, par, ipar)
     heap_build(P, H, HK)
     par[TNOW] = t
 
@@ -511,7 +450,7 @@ def spatial_order(P, I, ipar) -> np.ndarray:
     return np.argsort(key, kind="stable")
 
 
-def reorder(t, P, I, head, par, ipar, H, HK) -> None:
+def reorder(t, P, I, NB, head, par, ipar, H, HK) -> None:
     """Renumber the particles in spatial order (all at time t), then re-predict everything.
 
     Particle identity is not observable (the intruder stays at index 0; counters, kick phases and
@@ -523,4 +462,4 @@ def reorder(t, P, I, head, par, ipar, H, HK) -> None:
     perm = spatial_order(P, I, ipar)
     P[:] = P[perm]
     I[:] = I[perm]
-    synchronise(t, P, I, head, par, ipar, H, HK)
+    synchronise(t, P, I, NB, head, par, ipar, H, HK)

@@ -29,6 +29,7 @@ import numpy as np
 
 from . import state as S
 from .cells import cell_geometry
+from .neighbours import max_neighbours
 from .driving import kick_coefficients, seed_state, uniform  # noqa: F401  (uniform: numba RNG)
 from .events import (NSCOL, S_KHOST, S_KINT, S_NCOLL, S_T, S_VX, S_VY, S_X, S_Y, advance, positions_at, reorder,
                      synchronise, worst_overlap)
@@ -39,13 +40,18 @@ from .provenance import atomic_save_npz, atomic_write_json, progress, provenance
 R_SMALL, R_BIG, R_INTRUDER = 1.0, 1.25, 2.0
 M_SMALL, M_BIG, M_INTRUDER = 1.0, 25.0 / 16.0, 4.0
 SAMPLE_CAPACITY = 20000
-#: cells of side >= (largest host contact distance) / CELL_SUBDIVISION; hosts scan
-#: ceil(contact/side) cells each way. 1 (3 x 3 cells) measured faster than 2 (5 x 5 smaller cells:
-#: 0.80 vs 0.84 M collisions/s at N = 4096, 0.40 vs 0.49 at N = 65536, elastic, phi = 0.8).
-CELL_SUBDIVISION = 1
+#: neighbourhood half side h (units R_s) of the neighbour lists, an engine setting, not a model
+#: parameter (results change only through round-off): h = max(SKIN_DENSE, SKIN_FREE x free
+#: spacing), the free spacing 1/sqrt(n) - 2 <R> between the host disks (n = number density), so
+#: dense fluids get short lists and dilute gases, whose disks fly far, rare rebuilds.
+SKIN_DENSE = 0.3
+SKIN_FREE = 0.5
 # events per compiled call; between calls the run checks that simulated time advances (a Zeno
 # cascade at a grazing contact would otherwise hang silently, see SimulationStuckError)
 MAX_EVENTS_PER_CALL = 1 << 24
+#: layout of the checkpointed state arrays, part of the checkpoint key: a checkpoint written by an
+#: engine with another layout is not resumed but started afresh (2: neighbour lists ``NB``)
+CHECKPOINT_FORMAT = 2
 
 
 class SimulationStuckError(ArithmeticError):
@@ -180,6 +186,17 @@ def _hash(d: dict) -> str:
     return hashlib.sha256(json.dumps(d, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
+def neighbour_skin(radii: np.ndarray, L: float) -> float:
+    """Neighbourhood half side h for this composition and box (see SKIN_DENSE), at most
+    0.45 (L/2 - largest contact distance), so that the minimum image of two neighbourhood
+    centres is the image in which their disks can touch."""
+    n = radii.size / L**2
+    free = max(0.0, 1.0 / math.sqrt(n) - 2.0 * float(np.mean(radii)))
+    h = max(SKIN_DENSE, SKIN_FREE * free)
+    top = float(np.sum(np.sort(radii)[-2:])) if radii.size >= 2 else 2.0 * float(radii.max())
+    return min(h, 0.45 * (0.5 * L - top))
+
+
 def initial_state(p: SimulationParameters) -> dict[str, np.ndarray]:
     """Random insertion at low density, Maxwellian velocities at T = 1, growth set up (not run)."""
     radii, masses, intr = composition(p)
@@ -187,15 +204,17 @@ def initial_state(p: SimulationParameters) -> dict[str, np.ndarray]:
     L = box_side(p, radii)
     host = radii if intr < 0 else radii[1:]
     hmax = host.max() if host.size else radii.max()
-    ncell, cs = cell_geometry(L, 2 * hmax / CELL_SUBDIVISION)
     if n > 1 and L <= 2 * (2 * radii.max()):
         raise ValueError(f"particles: {p.particles} disks give a box L = {L:.3g} smaller than twice the largest "
                          "contact distance; use more particles")
-    st = S.allocate(n, ncell)
-    P, I, par, ipar = st["P"], st["I"], st["par"], st["ipar"]
-    st["rng"][:] = seed_state(p.seed)
     phi0 = min(p.packing_fraction, INSERTION_PACKING)
     s0 = math.sqrt(phi0 / p.packing_fraction)
+    skin = neighbour_skin(radii, L)
+    ncell, cs = cell_geometry(L, 2 * hmax + 2 * skin)
+    maxnb = max_neighbours(float(radii.max()), float(radii.max()), float(radii.min()), skin, s0)
+    st = S.allocate(n, ncell, maxnb)
+    P, I, par, ipar = st["P"], st["I"], st["par"], st["ipar"]
+    st["rng"][:] = seed_state(p.seed)
     pos, ok = random_insertion(radii * s0, L, st["rng"], 100000)
     if not ok:
         raise ValueError("packing_fraction: random insertion failed")
@@ -212,6 +231,7 @@ def initial_state(p: SimulationParameters) -> dict[str, np.ndarray]:
     _rescale(P, intr, 1.0)
     par[S.L_] = L
     par[S.CS] = cs
+    par[S.SKIN] = skin
     par[S.EPS] = 1.0
     par[S.KDT] = p.kick_interval
     par[S.SREF] = s0
@@ -221,9 +241,9 @@ def initial_state(p: SimulationParameters) -> dict[str, np.ndarray]:
     par[S.MAXOV] = -math.inf
     ipar[S.NCELL] = ncell
     ipar[S.INTR] = intr
-    ipar[S.KINTR] = int(math.ceil((R_INTRUDER + hmax) / cs)) if intr >= 0 else 1
-    ipar[S.KHOSTN] = int(math.ceil(2 * hmax / cs))
-    synchronise(0.0, P, I, st["head"], par, ipar, st["H"], st["HK"])
+    ipar[S.KINTR] = int(math.ceil((R_INTRUDER + hmax + 2 * skin) / cs)) if intr >= 0 else 1
+    ipar[S.KHOSTN] = int(math.ceil((2 * hmax + 2 * skin) / cs))
+    synchronise(0.0, P, I, st["NB"], st["head"], par, ipar, st["H"], st["HK"])
     return st
 
 
@@ -255,7 +275,7 @@ def start_dynamics(p: SimulationParameters, st: dict, driving_temperature: float
     """After growth: shift time to 0, switch on restitution, TC, driving and the pulling force."""
     P, I, par, ipar = st["P"], st["I"], st["par"], st["ipar"]
     t = par[S.TNOW]
-    synchronise(t, P, I, st["head"], par, ipar, st["H"], st["HK"])
+    synchronise(t, P, I, st["NB"], st["head"], par, ipar, st["H"], st["HK"])
     P[:, S.PT] = 0.0
     par[S.SREF], par[S.GROW], par[S.TREF] = 1.0, 0.0, 0.0
     intr = ipar[S.INTR]
@@ -277,7 +297,7 @@ def start_dynamics(p: SimulationParameters, st: dict, driving_temperature: float
     par[S.KHOST] = _host_kinetic(P, intr)
     par[S.KINT] = 0.0
     par[S.TKL] = 0.0
-    synchronise(0.0, P, I, st["head"], par, ipar, st["H"], st["HK"])
+    synchronise(0.0, P, I, st["NB"], st["head"], par, ipar, st["H"], st["HK"])
 
 
 def _uniform(rng):
@@ -365,9 +385,9 @@ class Run:
                 self.wall += time.perf_counter() - t0w
                 self._begin_equilibration()
                 return
-            synchronise(t_stop, P, I, head, par, ipar, H, HK)
+            synchronise(t_stop, P, I, st["NB"], head, par, ipar, H, HK)
             _rescale(P, ipar[S.INTR], 1.0)
-            synchronise(t_stop, P, I, head, par, ipar, H, HK)
+            synchronise(t_stop, P, I, st["NB"], head, par, ipar, H, HK)
             self.chunk = k
         elif self.stage == 1:
             k = self.chunk + 1
@@ -399,14 +419,14 @@ class Run:
         st = self.st
         ne = int(st["ipar"][S.NEVENT])
         if self.last_reorder < 0 or ne - self.last_reorder >= 50 * st["P"].shape[0]:
-            reorder(st["par"][S.TNOW], st["P"], st["I"], st["head"], st["par"], st["ipar"], st["H"], st["HK"])
+            reorder(st["par"][S.TNOW], st["P"], st["I"], st["NB"], st["head"], st["par"], st["ipar"], st["H"], st["HK"])
             self.last_reorder = ne
 
     def _advance(self, t_stop, buf, measure=False):
         st = self.st
         while True:
             t_before = float(st["par"][S.TNOW])
-            code = advance(t_stop, MAX_EVENTS_PER_CALL, st["P"], st["I"], st["head"], st["par"], st["ipar"],
+            code = advance(t_stop, MAX_EVENTS_PER_CALL, st["P"], st["I"], st["NB"], st["head"], st["par"], st["ipar"],
                            st["rng"], buf, st["H"], st["HK"])
             if code != 0 and float(st["par"][S.TNOW]) <= t_before:
                 raise SimulationStuckError(
@@ -525,6 +545,7 @@ class Run:
             "host_particles": nhost,
             "box_side": float(par[S.L_]),
             "cells_per_side": int(ipar[S.NCELL]),
+            "neighbour_skin": float(par[S.SKIN]),
             "driving_temperature": self.td,
             "simulated_time": float(p.duration),
             "equilibration_time": float(p.equilibration),
@@ -536,7 +557,7 @@ class Run:
             "events": int(ipar[S.NEVENT] - ipar0[S.NEVENT]),
             "events_total": int(ipar[S.NEVENT]),
             "invalid_events": int(ipar[S.NINVAL] - ipar0[S.NINVAL]),
-            "cell_crossings": int(ipar[S.NCROSS] - ipar0[S.NCROSS]),
+            "neighbour_rebuilds": int(ipar[S.NREBUILD] - ipar0[S.NREBUILD]),
             "tc_collisions": int(ipar[S.NTC] - ipar0[S.NTC]),
             "tc_fraction": (ipar[S.NTC] - ipar0[S.NTC]) / ncoll if ncoll else 0.0,
             "floor_collisions": int(ipar[S.NFLOOR] - ipar0[S.NFLOOR]),
@@ -615,7 +636,7 @@ def simulate(params: SimulationParameters | None = None, out: str | os.PathLike 
     p.validate()
     td = resolve_driving_temperature(p)
     run = Run(p, td)
-    key = _hash({"params": p.to_dict(), "td": td})
+    key = _hash({"params": p.to_dict(), "td": td, "format": CHECKPOINT_FORMAT})
     ck = Path(str(out) + ".checkpoint.npz") if out is not None else None
     if ck is not None and ck.exists():
         with np.load(ck) as d:

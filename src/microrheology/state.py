@@ -5,8 +5,8 @@ set of arrays plus the RNG state (see ``simulation.py``). Units: R_s = m_s = 1, 
 F_ex = 0 defines the unit of time.
 
 ``P`` (float64, N x NP): one row per particle
-    X, Y      position at the particle's own time PT (lazy update), inside [0, L) up to a
-              cell-crossing, wrapped when the particle crosses the box edge
+    X, Y      position at the particle's own time PT (lazy update), wrapped into [0, L) at every
+              neighbour-list rebuild (so at most SKIN outside it)
     VX, VY    velocity at PT
     PT        time of the last update of this particle
     AX        constant acceleration along +x (F_ex / m_0 for the intruder, else 0)
@@ -15,14 +15,17 @@ F_ex = 0 defines the unit of time.
     KNEXT     time of the next kick (inf without driving)
     EVT       time of the scheduled event (the heap key)
     KDEC, KNOI, KDRI   kick coefficients: v <- v KDEC + KDRI e_x + KNOI xi
+    NCX, NCY  centre of the particle's neighbourhood (a square of half side SKIN that it stays in
+              until its next neighbour-list rebuild)
 ``I`` (int64, N x NI): one row per particle
     COUNT     number of velocity changes (collisions and kicks): validity counter
-    CELL, NXT, PRV     cell index and doubly linked cell list
-    EVTYPE, PARTNER, PCOUNT, AUX   scheduled event: type, partner, partner's COUNT at
-              prediction time, crossing direction
+    CELL, NXT, PRV     cell of the neighbourhood centre and doubly linked cell list
+    EVTYPE, PARTNER, PCOUNT   scheduled event: type, partner, partner's COUNT at prediction time
+    NN        number of neighbours, listed in NB[i, :NN]
     IMX, IMY  periodic image counters (unwrapped position = X + IMX L)
 ``par`` (float64) scalar parameters and running accumulators, ``ipar`` (int64) integers and
-counters, ``rng`` (uint64[4]) xoshiro256** state; ``H`` (int64, 2 x N) and ``HK`` (float64, N) the
+counters, ``NB`` (int32, N x MAXNB) the symmetric neighbour lists (``neighbours.py``),
+``rng`` (uint64[4]) xoshiro256** state; ``H`` (int64, 2 x N) and ``HK`` (float64, N) the
 4-ary heap of event times: HK[k] key in slot k, H[0, k] its particle, H[1, i] the slot of i.
 """
 from __future__ import annotations
@@ -30,38 +33,47 @@ from __future__ import annotations
 import numpy as np
 
 # --- P columns
-X, Y, VX, VY, PT, AX, R, M, LASTC, KNEXT, EVT, KDEC, KNOI, KDRI = range(14)
-NP = 16  # 2 pad columns: 128-byte rows, the hot columns X..R (pair tests) in one cache line
+X, Y, VX, VY, PT, AX, R, M, LASTC, KNEXT, EVT, KDEC, KNOI, KDRI, NCX, NCY = range(16)
+NP = 16  # 128-byte rows, the hot columns X..R (pair tests) in one cache line
 # --- I columns
-COUNT, CELL, NXT, PRV, EVTYPE, PARTNER, PCOUNT, AUX, IMX, IMY = range(10)
+COUNT, CELL, NXT, PRV, EVTYPE, PARTNER, PCOUNT, NN, IMX, IMY = range(10)
 NI = 16  # padded to 128-byte rows
 
 # --- event types
-EV_NONE, EV_COLL, EV_CROSS, EV_KICK = 0, 1, 2, 3
+EV_NONE, EV_COLL, EV_NBR, EV_KICK = 0, 1, 2, 3
 
 # --- par entries (float64)
 (L_, CS, EPS, TC, KDT, SREF, TREF, GROW, TNOW, NEXTS, SDT,
- VIRIAL, ELOST, EKICK, KHOST, KINT, TKL, MAXOV, MINB) = range(19)
-NPAR = 19
+ VIRIAL, ELOST, EKICK, KHOST, KINT, TKL, MAXOV, MINB, SKIN) = range(20)
+NPAR = 20
 # --- ipar entries (int64)
-(NCELL, INTR, KINTR, NSAMP, NCOLL, NKICK, NCROSS, NINVAL, NTC, NEVENT,
+(NCELL, INTR, KINTR, NSAMP, NCOLL, NKICK, NREBUILD, NINVAL, NTC, NEVENT,
  NCOLL_INTR, KHOSTN, NFLOOR) = range(13)
 NIPAR = 13
 
 
-def allocate(n: int, ncell: int) -> dict[str, np.ndarray]:
-    """Zeroed state arrays for ``n`` particles and ``ncell`` x ``ncell`` cells."""
+#: default neighbourhood half side SKIN (units R_s) when a caller sets none (see ``simulation``)
+DEFAULT_SKIN = 0.25
+
+
+def allocate(n: int, ncell: int, max_neighbours: int | None = None) -> dict[str, np.ndarray]:
+    """Zeroed state arrays for ``n`` particles, ``ncell`` x ``ncell`` cells and neighbour lists of
+    ``max_neighbours`` entries (default: n - 1, always enough)."""
+    maxnb = max(1, n - 1) if max_neighbours is None else max(1, min(int(max_neighbours), n - 1))
     P = np.zeros((n, NP))
     I = np.zeros((n, NI), dtype=np.int64)
     P[:, KNEXT] = np.inf
     P[:, EVT] = np.inf
     P[:, LASTC] = -np.inf
     P[:, KDEC] = 1.0
+    par = np.zeros(NPAR)
+    par[SKIN] = DEFAULT_SKIN
     return {
         "P": P,
         "I": I,
         "head": -np.ones(ncell * ncell, dtype=np.int64),
-        "par": np.zeros(NPAR),
+        "NB": np.zeros((n, maxnb), dtype=np.int32),
+        "par": par,
         "ipar": np.zeros(NIPAR, dtype=np.int64),
         "rng": np.zeros(4, dtype=np.uint64),
         "H": np.zeros((2, n), dtype=np.int64),
