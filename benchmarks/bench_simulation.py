@@ -4,7 +4,10 @@ phi = 0.8, N = 1000, 4096, 16384, 65536; elastic NVE (eps = 1, no friction, no d
 driven eps = 0.9 (zeta0 = 1, T_dr from the cached calibration or the Enskog estimate, kicks
 every 0.02 counted as events). Timed: the measurement stage only (after a fast growth of the
 packing and a short equilibration); compilation is excluded (numba cache, warm-up run first).
-Goals: >= 1.5 M collisions/s elastic at N = 4096; events/s within 30 percent over N; driven
+The whole run is timed, observables included: 10 chunks, each ending with the overlap scan and
+psi6 (~1 us per particle and chunk; a campaign run of 200-4000 time units has 100 chunks of 2-40
+time units, a benchmark chunk is 0.3-18 time units). ``bench_event_costs.py`` times the bare event
+loop. Goals: >= 1.5 M collisions/s elastic at N = 4096; events/s within 30 percent over N; driven
 >= 0.5 M collisions/s. Usage: python benchmarks/bench_simulation.py [--quick]
 """
 from __future__ import annotations
@@ -34,7 +37,7 @@ def one(n: int, driven: bool, collisions_target: float, td: float) -> dict:
     p = SimulationParameters(packing_fraction=0.8, restitution=0.9 if driven else 1.0,
                              bare_friction=1.0 if driven else 0.0, driving_temperature=td if driven else "auto",
                              particles=n, intruder=False, duration=duration, equilibration=1.0, seed=1,
-                             growth_rate=0.02, block_time=max(0.05, duration / 50))
+                             growth_rate=0.02, block_time=max(0.05, duration / 10))
     s = simulate(p, show_progress=False).summary
     return {"N": n, "mode": "driven eps=0.9" if driven else "elastic NVE", "collisions": s["collisions"],
             "events": s["events"], "kicks": s["kicks"], "seconds": s["measurement_wall_seconds"],

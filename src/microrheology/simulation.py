@@ -49,6 +49,10 @@ SKIN_FREE = 0.5
 # events per compiled call; between calls the run checks that simulated time advances (a Zeno
 # cascade at a grazing contact would otherwise hang silently, see SimulationStuckError)
 MAX_EVENTS_PER_CALL = 1 << 24
+#: events per particle between two renumberings in spatial order (``events.reorder``, ~0.85 us per
+#: particle, the cost of ~1.3 collisions): at phi = 0.8 a disk moves less than its cage size in
+#: 500 events, so memory order decays slowly; 50 (before) spent 3 percent of the run on it
+REORDER_EVENTS = 500
 #: layout of the checkpointed state arrays, part of the checkpoint key: a checkpoint written by an
 #: engine with another layout is not resumed but started afresh (2: neighbour lists ``NB``)
 CHECKPOINT_FORMAT = 2
@@ -415,10 +419,10 @@ class Run:
         self.wall += time.perf_counter() - t0w
 
     def _maybe_reorder(self):
-        """Renumber particles cell by cell (memory locality) once 50 N events have passed since the last time."""
+        """Renumber particles cell by cell (memory locality) once REORDER_EVENTS N events have passed since the last time."""
         st = self.st
         ne = int(st["ipar"][S.NEVENT])
-        if self.last_reorder < 0 or ne - self.last_reorder >= 50 * st["P"].shape[0]:
+        if self.last_reorder < 0 or ne - self.last_reorder >= REORDER_EVENTS * st["P"].shape[0]:
             reorder(st["par"][S.TNOW], st["P"], st["I"], st["NB"], st["head"], st["par"], st["ipar"], st["H"], st["HK"])
             self.last_reorder = ne
 
