@@ -1,5 +1,5 @@
 # depends: data/campaign/friction.csv data/campaign/correlators.csv data/campaign/runs/*.json data/calibration/*.json
-# outputs: paper/generated/claims_table.tex paper/generated/claims_numbers.tex paper/generated/campaign_numbers.tex paper/generated/fits_table.tex
+# outputs: paper/generated/claims_table.tex paper/generated/claims_numbers.tex paper/generated/campaign_numbers.tex paper/generated/fits_table.tex paper/generated/small_force_budget.tex paper/generated/small_force_numbers.tex
 # ---
 # jupyter:
 #   jupytext:
@@ -313,6 +313,27 @@ if HAVE_DATA:
         "CampFloorFraction": f"{floor_frac:.2g}",
         "CampErrExt": f"{100 * ext_err:.1f}", "CampErrTiny": f"{100 * tiny_err:.0f}",
     }.items()))
+    # error budget at small forces: what 5 percent would cost (error ~ T^-1/2), per state point
+    extra_runs = sum(1 for r in recs if r["seed"] > 100 and r["parameters"]["packing_fraction"] == 0.8)
+    brows = []
+    for eps in (0.9, 0.7, 0.1):
+        for r in main.get(eps, []):
+            if not (1 <= r["force"] <= 50) or not r["friction"] > 0:
+                continue
+            runs = [x for x in recs if x["parameters"]["restitution"] == eps
+                    and x["parameters"]["pulling_force"] == r["force"] and x["parameters"]["packing_fraction"] == 0.8
+                    and x["parameters"]["bare_friction"] == 1.0 and x["parameters"]["particles"] == 1000]
+            cpu_per_t = sum(x["wall_seconds"] for x in runs) / sum(x["summary"]["simulated_time"] for x in runs)
+            e = r["friction_error"] / r["friction"]
+            need = r["simulated_time"] * (e / 0.05) ** 2
+            more = max(0.0, need - r["simulated_time"]) * cpu_per_t / 3600
+            brows.append(f"{eps:g} & {r['force']:g} & {r['friction']:.3g} & {100 * e:.1f} & {r['simulated_time']:.3g}"
+                         f" & {need:.2g} & {more:.2g}\\\\")
+    write_generated("small_force_budget.tex", "\n".join(
+        [r"\begin{tabular}{lllllll}\toprule",
+         r"$\varepsilon$ & $F_{ex}$ & $\zeta$ & error (\%) & time simulated & time for 5\% & CPU h more\\ \midrule"]
+        + brows + [r"\bottomrule\end{tabular}"]) + "\n")
+    write_generated("small_force_numbers.tex", rf"\newcommand{{\CampExtraRuns}}{{{extra_runs}}}" + "\n")
     frows = []
     for eps in fits:
         sel = [r for r in main.get(eps, []) if np.isfinite(r["friction"]) and r["friction"] > 0]
@@ -342,6 +363,8 @@ else:
                                                       "CampErrExt", "CampErrTiny"))
         + r"\newcommand{\CampMissing}{all (no campaign data: run \texttt{make data})}" + "\n")
     write_generated("fits_table.tex", "no campaign data\n")
+    write_generated("small_force_budget.tex", "no campaign data\n")
+    write_generated("small_force_numbers.tex", r"\newcommand{\CampExtraRuns}{--}" + "\n")
 
 # %%
 def esc(s):

@@ -11,7 +11,7 @@ Sweeps (each a list of ``campaign.Task``):
 * ``density``    eps = 0.9 at phi = 0.5, 0.2, 0.05 and large forces (sqrt(F) law vs density,
                  kinetic theory and Boltzmann drag).
 * ``bare_friction`` eps = 0.9, phi = 0.8, zeta0 = 0.5 and 2 at large forces (independence of zeta0).
-* ``small_force`` extra long runs at 5 <= F <= 50 (eps = 0.9, 0.7), merged into the friction rows,
+* ``small_force`` extra long runs at 5 <= F <= 50 (eps = 0.9, 0.7, 0.1), merged into the friction rows,
                  for 5 percent error bars there (``SMALL_FORCE_EXTRA``; full campaign only).
 
 ``plan(quick=False)`` returns the sweeps; ``quick=True`` is a reduced version (smaller N, shorter
@@ -59,14 +59,17 @@ class SweepSettings:
 
 SLOW_FORCE = 10.0
 #: Small-force extension (full campaign only): extra runs of SMALL_FORCE_RUN time units, seeds
-#: 101, 102, ..., merged with the friction sweep's runs (time-weighted). Counts from the noise
-#: measured in the first campaign: the intruder's mean-velocity error behaves as sqrt(2 D / T)
-#: with 2 D = 0.013 ... 0.056 (eps = 0.9, F = 5 ... 20) and 0.04 ... 0.11 (eps = 0.7), so 5 percent
-#: needs T = 400 (2 D) / v^2: ~38000 time units at F = 5, eps = 0.9. F = 1 and 2 would need
-#: 1e5 ... 2e5 time units per restitution (about 3 CPU hours each): not in this campaign.
+#: 101, 102, ..., merged with the friction sweep's runs (time-weighted). The intruder's mean-velocity
+#: error behaves as sqrt(2 D / T), so a relative friction error e after T time units needs
+#: T (e / 0.05)^2 for 5 percent; the counts are that, times 1.25 (the error estimates are noisy),
+#: from the errors measured after the second campaign (eps 0.9: F 5 9.1 %, 10 9.1 %; eps 0.7: F 5
+#: 7.5 %, 10 12.6 %, 20 5.7 %; eps 0.1: F 5 24.8 %, 10 22.5 %, 20 13.7 %, 50 5.8 %), cheapest
+#: first. F = 1 and 2 would need ~3e6 (eps 0.9, F = 1), 6e5 (0.7) and 3e5 (0.1) time units: tens of
+#: CPU hours, not in this campaign.
 SMALL_FORCE_RUN = 4000.0
-SMALL_FORCE_EXTRA = {(0.9, 5.0): 9, (0.9, 10.0): 6, (0.9, 20.0): 2, (0.9, 50.0): 1,
-                     (0.7, 5.0): 5, (0.7, 10.0): 2, (0.7, 20.0): 1}
+SMALL_FORCE_EXTRA = {(0.7, 20.0): 2, (0.1, 50.0): 1, (0.1, 20.0): 1, (0.1, 10.0): 2,
+                     (0.7, 5.0): 15, (0.7, 10.0): 17, (0.1, 5.0): 5, (0.9, 10.0): 25, (0.9, 5.0): 39,
+                     (0.9, 20.0): 2, (0.9, 50.0): 1}
 STRONGLY_INELASTIC = (0.1,)  # restitutions run STRONGLY_INELASTIC_SHORTEN x shorter
 STRONGLY_INELASTIC_SHORTEN = 2.0
 FULL = SweepSettings(particles=1000, duration=200.0, slow_duration=600.0, equilibration=50.0,
