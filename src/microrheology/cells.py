@@ -16,7 +16,7 @@ from numba import njit
 from .state import CELL, IMX, IMY, NXT, PRV, X, Y
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def cell_insert(i, c, I, head):
     """Put particle i at the front of cell c."""
     first = head[c]
@@ -28,7 +28,7 @@ def cell_insert(i, c, I, head):
     I[i, CELL] = c
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def cell_remove(i, I, head):
     """Unlink particle i from its cell."""
     p = I[i, PRV]
@@ -41,7 +41,7 @@ def cell_remove(i, I, head):
         I[q, PRV] = p
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def wrap_particle(P, I, i, col, img, L):
     """Wrap coordinate ``col`` of particle i into [0, L), counting the image in ``img``."""
     s = math.floor(P[i, col] / L)

@@ -55,7 +55,7 @@ NSCOL = 8
 # A 4-ary min-heap (half the depth of a binary one: fewer cache misses at large N) in contiguous
 # arrays, so that a sift touches only them: HK[k] is the key (event time) in slot k, H[0, k] the
 # particle in slot k, H[1, i] the slot of particle i. The key also sits in P[i, EVT].
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _sift_up(k, H, HK):
     i = H[0, k]
     t = HK[k]
@@ -73,7 +73,7 @@ def _sift_up(k, H, HK):
     H[1, i] = k
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _sift_down(k, H, HK):
     n = HK.shape[0]
     i = H[0, k]
@@ -100,7 +100,7 @@ def _sift_down(k, H, HK):
     H[1, i] = k
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def heap_update(i, P, H, HK):
     """Restore the heap after particle i's event time P[i, EVT] changed."""
     k = H[1, i]
@@ -124,7 +124,7 @@ def heap_build(P, H, HK):
 
 
 # ---------------------------------------------------------------- particle motion
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def update(i, t, P):
     """Advance particle i along its flight to time t."""
     dt = t - P[i, PT]
@@ -158,7 +158,7 @@ def _crossing(x, v, a, lo, hi):
     return (max(0.0, 2.0 * d / s) if s > 0.0 else 0.0), 1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _pair_time(i, j, t, horizon, P, L, invL, sfac, grow):
     """Time from t until i and j touch (inf if not before t + horizon); sfac = s(t), grow = ds/dt."""
     dtj = t - P[j, PT]
@@ -176,7 +176,7 @@ def _pair_time(i, j, t, horizon, P, L, invL, sfac, grow):
     return quartic_time(drx, dry, dvx, dvy, a, s0 * sfac, horizon)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def predict(i, t, P, I, NB, par, ipar):
     """Schedule particle i's next event (i must be at time t)."""
     best = P[i, KNEXT]
@@ -208,14 +208,14 @@ def predict(i, t, P, I, NB, par, ipar):
 
 
 # ---------------------------------------------------------------- event actions
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _host_energy_change(t, dk, par):
     par[KINT] += par[KHOST] * (t - par[TKL])
     par[TKL] = t
     par[KHOST] += dk
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _collide(i, j, t, P, I, par, ipar):
     L = par[L_]
     update(i, t, P)
@@ -272,14 +272,14 @@ def _collide(i, j, t, P, I, par, ipar):
         ipar[NCOLL_INTR] += 1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _exit(i, t, P, I, NB, head, par, ipar):
     update(i, t, P)
     rebuild(i, P, I, NB, head, par, ipar)
     ipar[NREBUILD] += 1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _kick(i, t, P, I, par, ipar, rng):
     update(i, t, P)
     xi, eta = normal_pair(rng)
@@ -296,7 +296,7 @@ def _kick(i, t, P, I, par, ipar, rng):
     ipar[NKICK] += 1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _sample(ts, P, I, par, ipar, buf, ns):
     buf[ns, S_T] = ts
     buf[ns, S_KHOST] = par[KHOST]
@@ -313,7 +313,10 @@ def _sample(ts, P, I, par, ipar, buf, ns):
 
 
 # ---------------------------------------------------------------- the loop
-@njit(cache=True)
+# _nrt=False: the loop allocates nothing, so it needs no reference counting of the arrays it gets;
+# with it, numba wrapped every (inlined) helper call in atomic incref/decref pairs of its array
+# arguments, which took a third of the run time (perf: NRT_incref/NRT_decref, N = 4096)
+@njit(cache=True, _nrt=False)
 def advance(t_stop, max_events, P, I, NB, head, par, ipar, rng, buf, H, HK):
     """Process events until t_stop (returns 0), the event budget (1) or a full sample buffer (2).
 

@@ -29,7 +29,7 @@ from .state import CELL, IMX, IMY, INTR, KHOSTN, KINTR, L_, CS, NCELL, NCX, NCY,
 GAP_SLACK = 1e-9
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def are_neighbours(i, j, P, L, invL, gap):
     """True iff the neighbourhoods of i and j (half side gap/2, minus slack) can hold touching disks."""
     dx = P[i, NCX] - P[j, NCX]
@@ -44,7 +44,7 @@ def are_neighbours(i, j, P, L, invL, gap):
     return gx * gx + gy * gy <= s * s
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _gather(i, P, I, NB, head, par, ipar):
     """Fill NB[i, :NN[i]] with all neighbours of i (other lists untouched)."""
     nc = ipar[NCELL]
@@ -82,7 +82,7 @@ def _gather(i, P, I, NB, head, par, ipar):
     I[i, NN] = nn
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _recentre(i, P, I, head, par, ipar):
     """Wrap i's position into the box, centre its neighbourhood there and re-bin it."""
     L = par[L_]
@@ -98,7 +98,7 @@ def _recentre(i, P, I, head, par, ipar):
         cell_insert(i, c, I, head)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def rebuild(i, P, I, NB, head, par, ipar):
     """Particle i (brought to the current time by the caller) gets a new neighbourhood and list."""
     for a in range(I[i, NN]):                 # leave the old neighbours' lists
