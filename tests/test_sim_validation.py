@@ -48,22 +48,33 @@ def test_auto_driving_unit_temperature(eps):
 # F = 1 exceeds 100 percent even after 600 time units (the test could not fail), while at phi = 0.2
 # 4000 time units give ~5 percent, and kicks outnumber collisions ~200 : 1 there, so the kick
 # discretisation matters most. F = 5000 runs at phi = 0.8 (calibrated driving).
+# Three seeds per kick interval, pooled, compared at 3 sigma: one seed per interval at 2 sigma
+# failed by chance (seed 41 after a round-off change of the engine: 2.514 +- 0.105 vs
+# 2.815 +- 0.095, 2.1 sigma), while seven seeds gave 2.636 +- 0.042 vs 2.680 +- 0.034 (0.8 sigma),
+# with a seed scatter equal to the per-run error bars. The pooled test resolves ~0.27 (10 percent)
+# at F = 1, as the single-seed 2-sigma test did, with a false-alarm rate of 0.3 instead of 5 percent.
+HALVING_SEEDS = (41, 42, 43)
+
+
 @pytest.mark.parametrize("force,phi,n,duration,driving", [(1.0, 0.2, 200, 4000.0, 1.0),
                                                           (5000.0, 0.8, 2000, 20.0, "auto")])
 def test_kick_interval_halving(force, phi, n, duration, driving):
     res = {}
     for dt in (0.02, 0.01):
-        p = SimulationParameters(packing_fraction=phi, restitution=0.9, pulling_force=force, particles=n,
-                                 driving_temperature=driving, duration=duration, equilibration=10.0, seed=41,
-                                 kick_interval=dt)
-        res[dt] = simulate(p, show_progress=False).summary
-    a, b = res[0.02], res[0.01]
-    print(f"F={force} phi={phi}: zeta(dt=0.02)={a['friction']:.3f}+-{a['friction_error']:.3f} "
-          f"zeta(dt=0.01)={b['friction']:.3f}+-{b['friction_error']:.3f}; "
-          f"T={a['temperature']:.4f}/{b['temperature']:.4f}")
-    for s in (a, b):
-        assert s["friction_error"] < 0.1 * s["friction"]  # the comparison must be able to fail
-    assert abs(a["friction"] - b["friction"]) < 2 * math.hypot(a["friction_error"], b["friction_error"])
+        runs = []
+        for seed in HALVING_SEEDS:
+            p = SimulationParameters(packing_fraction=phi, restitution=0.9, pulling_force=force, particles=n,
+                                     driving_temperature=driving, duration=duration, equilibration=10.0,
+                                     seed=seed, kick_interval=dt)
+            runs.append(simulate(p, show_progress=False).summary)
+        zeta = sum(s["friction"] for s in runs) / len(runs)
+        err = math.sqrt(sum(s["friction_error"] ** 2 for s in runs)) / len(runs)
+        res[dt] = (zeta, err, [s["friction"] for s in runs])
+    (a, ea, za), (b, eb, zb) = res[0.02], res[0.01]
+    print(f"F={force} phi={phi}: zeta(dt=0.02)={a:.3f}+-{ea:.3f} {za} zeta(dt=0.01)={b:.3f}+-{eb:.3f} {zb}")
+    for z, e in ((a, ea), (b, eb)):
+        assert e < 0.05 * z  # the comparison must be able to fail
+    assert abs(a - b) < 3 * math.hypot(ea, eb)
 
 
 def test_dilute_intruder_boltzmann_large_host():
