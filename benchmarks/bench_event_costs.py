@@ -7,8 +7,10 @@ Elastic hard disks at phi = 0.8 (N = 4096, no intruder, no driving), after a fas
   * ``heap_update``  one heap repair with an unchanged key
   * ``advance``      the event loop itself, per event and per collision
 Numbers are wall-clock nanoseconds per call on one core (numba-compiled, warm). They show which
-part a speed-up has to attack. History: with 3 x 3 cell lists instead of neighbour lists (up to
-commit 330c54b) a prediction walked 11.45 disks and cost 354 ns, an event 0.83 us (N = 4096).
+part a speed-up has to attack. History (N = 4096): with 3 x 3 cell lists (up to commit 330c54b) a
+prediction walked 11.45 disks and cost 354 ns, an event 0.83 us; neighbour lists: 170 ns, 0.51 us;
+without the reference counting of array arguments (commit 7d83330; perf had shown 30 percent of a
+run in NRT_incref/NRT_decref): 145 ns, 0.37 us. The VM scatters by +-10 percent, occasionally 2x.
 Usage: python benchmarks/bench_event_costs.py [N]
 """
 from __future__ import annotations
