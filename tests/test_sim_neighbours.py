@@ -114,3 +114,20 @@ def test_list_overflow_is_an_error_not_a_miss():
     with pytest.raises(RuntimeError, match="neighbour list overflow"):
         synchronise(float(st["par"][S.TNOW]), st["P"], st["I"], st["NB"], st["head"], st["par"], st["ipar"],
                     st["H"], st["HK"])
+
+
+def test_list_overflow_inside_the_event_loop_is_an_error():
+    """Lists exactly as long as the longest one at the start: a later rebuild overflows them, inside
+    ``advance`` (compiled without reference counting), and must raise, not write past the row."""
+    from microrheology.events import synchronise
+    p = SimulationParameters(packing_fraction=0.8, particles=100, duration=1.0, equilibration=0.5, seed=2)
+    run = Run(p, 2.0)
+    while run.stage < 2:
+        run.step()
+    st = run.st
+    t = float(st["par"][S.TNOW])
+    width = int(st["I"][:, S.NN].max())
+    st["NB"] = np.zeros((st["P"].shape[0], width), dtype=np.int32)
+    synchronise(t, st["P"], st["I"], st["NB"], st["head"], st["par"], st["ipar"], st["H"], st["HK"])
+    with pytest.raises(RuntimeError, match="neighbour list overflow"):
+        _advance_to(run, t + 50.0)
