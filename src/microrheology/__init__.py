@@ -18,8 +18,9 @@ def _source_keyed_numba_cache() -> None:
     numba's ``cache=True`` checks only the source file of the cached function itself: a compiled
     ``events.advance`` would keep using an old ``neighbours.rebuild`` after an edit of
     ``neighbours.py``. Keying the whole cache on all sources makes any edit a clean recompile.
-    Location: $MICRORHEOLOGY_NUMBA_CACHE, else $XDG_CACHE_HOME (~/.cache)/microrheology/numba,
-    one sub-folder per source hash (old ones can be deleted at any time).
+    Location: $MICRORHEOLOGY_NUMBA_CACHE, else $NUMBA_CACHE_DIR (if set), else
+    $XDG_CACHE_HOME (~/.cache)/microrheology/numba, one sub-folder per source hash (old ones can be
+    deleted at any time).
     """
     import hashlib
     import os
@@ -32,9 +33,13 @@ def _source_keyed_numba_cache() -> None:
     for f in sorted(here.rglob("*.py")):
         h.update(str(f.relative_to(here)).encode())
         h.update(f.read_bytes())
-    base = os.environ.get("MICRORHEOLOGY_NUMBA_CACHE") or os.path.join(
+    base = os.environ.get("MICRORHEOLOGY_NUMBA_CACHE") or os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
         os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "microrheology", "numba")
     path = os.path.join(base, h.hexdigest()[:16])
+    try:
+        os.makedirs(path, exist_ok=True)
+    except OSError:  # not writable: keep numba's default (__pycache__ next to the sources)
+        return
     # read by every cache=True decorator of the package when its module is imported (after this);
     # set in numba's config, not in the environment, so other numba code is not affected
     numba.config.CACHE_DIR = path
