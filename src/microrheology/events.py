@@ -136,26 +136,22 @@ def update(i, t, P):
         P[i, PT] = t
 
 
-@njit(cache=True)
-def _crossing(x, v, a, lo, hi):
-    """Time to leave [lo, hi) moving with velocity v and acceleration a; (t, +1 | -1)."""
-    if a == 0.0:
-        if v > 0.0:
-            return max(0.0, (hi - x) / v), 1
-        if v < 0.0:
-            return max(0.0, (lo - x) / v), -1
-        return INF, 0
-    # a > 0 (pulling force along +x): always leaves through hi, unless first through lo
-    if v < 0.0:
-        d = x - lo
-        disc = v * v - 2.0 * a * d
-        if disc >= 0.0:
-            return max(0.0, 2.0 * d / (-v + math.sqrt(disc))), -1
-        d = hi - x
-        return max(0.0, (-v + math.sqrt(v * v + 2.0 * a * d)) / a), 1
-    d = hi - x
-    s = v + math.sqrt(max(0.0, v * v + 2.0 * a * d))
-    return (max(0.0, 2.0 * d / s) if s > 0.0 else 0.0), 1
+@njit(cache=True, inline="always")
+def _reach(d, v, a):
+    """First t >= 0 with v t + a t^2/2 = d (d >= 0), inf if never; any signs of v and a."""
+    if d <= 0.0:
+        return 0.0
+    disc = v * v + 2.0 * a * d
+    if disc < 0.0:                  # decelerates and turns before reaching d
+        return INF
+    s = v + math.sqrt(disc)         # 2 d / s: the smaller positive root, without cancellation
+    return 2.0 * d / s if s > 0.0 else INF
+
+
+@njit(cache=True, inline="always")
+def exit_time(x, v, a, lo, hi):
+    """Time until x + v t + a t^2/2 leaves [lo, hi] (through either end), inf if never."""
+    return min(_reach(hi - x, v, a), _reach(x - lo, -v, -a))
 
 
 @njit(cache=True, inline="always")
@@ -183,9 +179,8 @@ def predict(i, t, P, I, NB, par, ipar):
     btype = EV_KICK if best < INF else EV_NONE
     bpart = -1
     h = par[SKIN]
-    tx, sx = _crossing(P[i, X], P[i, VX], P[i, AX], P[i, NCX] - h, P[i, NCX] + h)
-    ty, sy = _crossing(P[i, Y], P[i, VY], 0.0, P[i, NCY] - h, P[i, NCY] + h)
-    te = min(tx if sx != 0 else INF, ty if sy != 0 else INF)
+    te = min(exit_time(P[i, X], P[i, VX], P[i, AX], P[i, NCX] - h, P[i, NCX] + h),
+             exit_time(P[i, Y], P[i, VY], 0.0, P[i, NCY] - h, P[i, NCY] + h))
     if t + te < best:
         best = t + te
         btype = EV_NBR
