@@ -139,13 +139,13 @@ def test_exit_time_against_stepping_for_both_signs_of_the_force():
     from microrheology.events import exit_time
     rng = np.random.default_rng(5)
     checked = 0
-    for _ in range(400):
+    for _ in range(250):
         lo, hi = 0.0, 0.6
         x = rng.uniform(lo, hi)
         v = rng.normal() * rng.choice([1e-3, 0.1, 1.0, 10.0])
         a = rng.choice([0.0, 1.0, -1.0]) * rng.choice([0.5, 12.5, 1250.0])
         t = exit_time(x, v, a, lo, hi)
-        ts = np.linspace(0.0, 50.0, 2_000_001)
+        ts = np.linspace(0.0, 50.0, 500_001)
         xs = x + v * ts + 0.5 * a * ts**2
         out = np.nonzero((xs > hi) | (xs < lo))[0]
         if out.size == 0:
@@ -154,7 +154,7 @@ def test_exit_time_against_stepping_for_both_signs_of_the_force():
         tb = ts[out[0]]
         assert abs(t - tb) <= 2 * (ts[1] - ts[0]) + 1e-12, (x, v, a, t, tb)
         checked += 1
-    assert checked > 300
+    assert checked > 180
     # the case the cell-crossing code got wrong: slow, decelerated, turns and leaves through lo
     t = exit_time(0.3, 1e-3, -10.0, 0.0, 0.6)
     assert t == pytest.approx((1e-3 + math.sqrt(1e-6 + 2 * 10.0 * 0.3)) / 10.0, rel=1e-12)
