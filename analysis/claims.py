@@ -313,6 +313,10 @@ if HAVE_DATA:
         "CampFloorFraction": f"{floor_frac:.2g}",
         "CampErrExt": f"{100 * ext_err:.1f}", "CampErrTiny": f"{100 * tiny_err:.0f}",
     }.items()))
+    def _sci(x):  # 2 significant digits, powers of ten as LaTeX
+        m, ex = f"{x:.2g}e0".split("e")[:2]
+        return f"${m}\\times10^{{{int(ex)}}}$" if abs(int(ex)) >= 3 else f"{x:.3g}"
+
     # error budget at small forces: what 5 percent would cost (error ~ T^-1/2), per state point
     extra_runs = sum(1 for r in recs if r["seed"] > 100 and r["parameters"]["packing_fraction"] == 0.8)
     brows = []
@@ -327,8 +331,8 @@ if HAVE_DATA:
             e = r["friction_error"] / r["friction"]
             need = r["simulated_time"] * (e / 0.05) ** 2
             more = max(0.0, need - r["simulated_time"]) * cpu_per_t / 3600
-            brows.append(f"{eps:g} & {r['force']:g} & {r['friction']:.3g} & {100 * e:.1f} & {r['simulated_time']:.3g}"
-                         f" & {need:.2g} & {more:.2g}\\\\")
+            brows.append(f"{eps:g} & {r['force']:g} & {r['friction']:.3g} & {100 * e:.1f} & {_sci(r['simulated_time'])}"
+                         f" & {_sci(need)} & {more:.2g}\\\\")
     write_generated("small_force_budget.tex", "\n".join(
         [r"\begin{tabular}{lllllll}\toprule",
          r"$\varepsilon$ & $F_{ex}$ & $\zeta$ & error (\%) & time simulated & time for 5\% & CPU h more\\ \midrule"]
