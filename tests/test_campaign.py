@@ -141,3 +141,20 @@ def test_correlator_rows_average_runs_on_one_lag_grid(tmp_path):
     assert all(r["re_phi_s"] == pytest.approx(0.2) and r["seeds"] == 1 for r in rows)
     rows = sweeps.correlator_rows(records[:2], tmp_path)
     assert [r["re_phi_s"] for r in rows] == pytest.approx([0.6, 0.6])
+
+
+def test_running_one_sweep_keeps_the_other_sweeps_in_the_tables(tmp_path, monkeypatch):
+    """``campaign --sweep X`` used to rewrite friction.csv from X's runs alone, dropping every other row."""
+    import argparse
+
+    from microrheology import campaign_cli
+
+    plan = {"friction": [_tiny(force=5.0)], "small_force": [_tiny(force=7.0)]}
+    monkeypatch.setattr(sweeps, "plan", lambda quick=False: plan)
+    monkeypatch.setattr(sweeps, "QUICK_CACHE", tmp_path / "quick" / "runs")
+    for name in ("friction", "small_force"):
+        args = argparse.Namespace(quick=True, sweep=[name], scheduler=None, workers=1, tables_only=False,
+                                  prune=False)
+        assert campaign_cli.run(args) == 0
+    rows = sweeps.read_table(tmp_path / "quick" / "friction.csv")
+    assert sorted(r["force"] for r in rows) == [5.0, 7.0]

@@ -112,6 +112,10 @@ def run(args) -> int:
     elif stale:
         print(f"{len(stale)} cache file(s) in {cache} belong to no state point of the current plan "
               f"(older simulator version or plan); --prune deletes them")
+    if args.sweep:  # the tables cover every cached state point of the plan, not only the swept ones
+        swept = {r["key"] for r in records}
+        records += [r for name in plan if name not in names for t in plan[name]
+                    if (r := campaign.load_valid(cache, t.key())) is not None and r["key"] not in swept]
     if records:
         for path in write_tables(records, folder, cache):
             print(f"wrote {path}")
