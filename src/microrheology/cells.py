@@ -53,6 +53,22 @@ def wrap_particle(P, I, i, col, img, L):
         I[i, img] += 1
 
 
+@njit(cache=True, inline="always")
+def cell_of(x, y, cs, ncell):
+    """Index of the cell holding the point (x, y) of the box [0, L)^2."""
+    return min(int(y / cs), ncell - 1) * ncell + min(int(x / cs), ncell - 1)
+
+
+@njit(cache=True, inline="always")
+def stencil(c, ncell, k):
+    """The block of cells within k cells of cell c: (cx, cy, w, k0), cells (cx + k0 + ox) % ncell,
+    (cy + k0 + oy) % ncell for ox, oy in range(w); the whole box (once) if it is narrower."""
+    w = 2 * k + 1
+    if w > ncell:
+        return c % ncell, c // ncell, ncell, 0
+    return c % ncell, c // ncell, w, -k
+
+
 @njit(cache=True)
 def build_cells(P, I, head, L, cs, ncell):
     """Wrap every position into [0, L) (counting images) and rebuild all cell lists."""
@@ -61,9 +77,7 @@ def build_cells(P, I, head, L, cs, ncell):
     for i in range(n):
         wrap_particle(P, I, i, X, IMX, L)
         wrap_particle(P, I, i, Y, IMY, L)
-        cx = min(int(P[i, X] / cs), ncell - 1)
-        cy = min(int(P[i, Y] / cs), ncell - 1)
-        cell_insert(i, cy * ncell + cx, I, head)
+        cell_insert(i, cell_of(P[i, X], P[i, Y], cs, ncell), I, head)
 
 
 def cell_geometry(box: float, largest_contact: float) -> tuple[int, float]:

@@ -34,7 +34,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .cells import build_cells
+from .cells import build_cells, stencil
 from .collisions import collision_impulse, quadratic_time, quartic_time
 from .driving import normal_pair
 from .neighbours import build_all, rebuild
@@ -413,15 +413,7 @@ def worst_overlap(t, P, I, head, par, ipar):
     worst = -INF
     intr = ipar[INTR]
     for i in range(n):
-        c = I[i, CELL]
-        cx = c % nc
-        cy = c // nc
-        k = ipar[KINTR] if i == intr else ipar[KHOSTN]
-        w = 2 * k + 1
-        k0 = -k
-        if w > nc:
-            w = nc
-            k0 = 0
+        cx, cy, w, k0 = stencil(I[i, CELL], nc, ipar[KINTR] if i == intr else ipar[KHOSTN])
         for oy in range(w):
             for ox in range(w):
                 cc = ((cy + k0 + oy) % nc) * nc + (cx + k0 + ox) % nc

@@ -22,7 +22,7 @@ import math
 
 from numba import njit
 
-from .cells import cell_insert, cell_remove, wrap_particle
+from .cells import cell_insert, cell_of, cell_remove, stencil, wrap_particle
 from .state import CELL, IMX, IMY, INTR, KHOSTN, KINTR, L_, CS, NCELL, NCX, NCY, NN, NXT, R, SKIN, X, Y
 
 #: absolute slack (units R_s) on the square gap 2h, for the round-off of the positions at an exit
@@ -45,6 +45,16 @@ def are_neighbours(i, j, P, L, invL, gap):
 
 
 @njit(cache=True, inline="always")
+def _append(i, j, NB, I):
+    """Put j at the end of i's list; a full list is an error, never a missed pair."""
+    n = I[i, NN]
+    if n >= NB.shape[1]:
+        raise RuntimeError("neighbour list overflow (max_neighbours too small)")
+    NB[i, n] = j
+    I[i, NN] = n + 1
+
+
+@njit(cache=True, inline="always")
 def _gather(i, P, I, NB, head, par, ipar):
     """Fill NB[i, :NN[i]] with all neighbours of i (other lists untouched)."""
     nc = ipar[NCELL]
@@ -52,34 +62,18 @@ def _gather(i, P, I, NB, head, par, ipar):
     L = par[L_]
     invL = 1.0 / L
     gap = 2.0 * par[SKIN] + GAP_SLACK
-    cap = NB.shape[1]
-    c = I[i, CELL]
-    cx = c % nc
-    cy = c // nc
-    k = ipar[KINTR] if i == intr else ipar[KHOSTN]
-    w = 2 * k + 1
-    k0 = -k
-    if w > nc:
-        w = nc
-        k0 = 0
-    nn = 0
+    cx, cy, w, k0 = stencil(I[i, CELL], nc, ipar[KINTR] if i == intr else ipar[KHOSTN])
+    I[i, NN] = 0
     for oy in range(w):
         ccy = (cy + k0 + oy) % nc
         for ox in range(w):
             j = head[ccy * nc + (cx + k0 + ox) % nc]
             while j >= 0:
                 if j != i and j != intr and are_neighbours(i, j, P, L, invL, gap):
-                    if nn >= cap:
-                        raise RuntimeError("neighbour list overflow (max_neighbours too small)")
-                    NB[i, nn] = j
-                    nn += 1
+                    _append(i, j, NB, I)
                 j = I[j, NXT]
     if intr >= 0 and intr != i and are_neighbours(i, intr, P, L, invL, gap):
-        if nn >= cap:
-            raise RuntimeError("neighbour list overflow (max_neighbours too small)")
-        NB[i, nn] = intr
-        nn += 1
-    I[i, NN] = nn
+        _append(i, intr, NB, I)
 
 
 @njit(cache=True, inline="always")
@@ -90,9 +84,7 @@ def _recentre(i, P, I, head, par, ipar):
     wrap_particle(P, I, i, Y, IMY, L)
     P[i, NCX] = P[i, X]
     P[i, NCY] = P[i, Y]
-    nc = ipar[NCELL]
-    cs = par[CS]
-    c = min(int(P[i, Y] / cs), nc - 1) * nc + min(int(P[i, X] / cs), nc - 1)
+    c = cell_of(P[i, X], P[i, Y], par[CS], ipar[NCELL])
     if c != I[i, CELL]:
         cell_remove(i, I, head)
         cell_insert(i, c, I, head)
@@ -111,14 +103,8 @@ def rebuild(i, P, I, NB, head, par, ipar):
                 break
     _recentre(i, P, I, head, par, ipar)
     _gather(i, P, I, NB, head, par, ipar)
-    cap = NB.shape[1]
     for a in range(I[i, NN]):                 # join the new ones'
-        j = NB[i, a]
-        n = I[j, NN]
-        if n >= cap:
-            raise RuntimeError("neighbour list overflow (max_neighbours too small)")
-        NB[j, n] = i
-        I[j, NN] = n + 1
+        _append(NB[i, a], i, NB, I)
 
 
 @njit(cache=True)
