@@ -218,11 +218,14 @@ if HAVE_DATA:
     recs = [json.loads(p.read_text()) for p in (DATA_DIR / "campaign" / "runs").glob("*.json")
             if not p.name.endswith(".sim.json")]
 
-    def main_summaries(eps, force):  # runs of the main friction sweep: phi = 0.8, zeta0 = 1, N = 1000
-        return [r["summary"] for r in recs
+    def main_runs(eps, force):  # runs of the main friction sweep: phi = 0.8, zeta0 = 1, N = 1000
+        return [r for r in recs
                 if r["parameters"]["restitution"] == eps and r["parameters"]["pulling_force"] == force
                 and r["parameters"]["packing_fraction"] == 0.8 and r["parameters"]["bare_friction"] == 1.0
                 and r["parameters"]["particles"] == 1000]
+
+    def main_summaries(eps, force):
+        return [r["summary"] for r in main_runs(eps, force)]
 
     def intruder_temperature(eps, force):  # from the velocity variance across the force
         v = [M_INTRUDER * s["intruder_vy_variance"] for s in main_summaries(eps, force)]
@@ -275,9 +278,7 @@ if HAVE_DATA:
     small_err = max((r["friction_error"] / r["friction"] for rs in main.values() for r in rs
                      if 1 <= r["force"] < 50 and r["friction"] > 0), default=math.nan)
     hot = max((r["temperature"] for rs in main.values() for r in rs), default=math.nan)
-    # where the small-force extension runs (eps = 0.9, 0.7; 5 <= F <= 50) and below it
-    ext_err = max((r["friction_error"] / r["friction"] for e in (0.9, 0.7) for r in main.get(e, [])
-                   if 5 <= r["force"] <= 50 and r["friction"] > 0), default=math.nan)
+    # below the small-force extension
     tiny_err = min((r["friction_error"] / r["friction"] for rs in main.values() for r in rs
                     if 1 <= r["force"] <= 2 and r["friction"] > 0), default=math.nan)
 
@@ -311,7 +312,7 @@ if HAVE_DATA:
         "CampCollRatioZero": f"{calib_rate(0.1) / calib_rate(0.9):.2g}",
         "CampTcLow": f"{tc_frac(0.1, f_lo):.2g}", "CampTcHigh": f"{tc_frac(0.1, f_hi):.2g}",
         "CampFloorFraction": f"{floor_frac:.2g}",
-        "CampErrExt": f"{100 * ext_err:.1f}", "CampErrTiny": f"{100 * tiny_err:.0f}",
+        "CampErrTiny": f"{100 * tiny_err:.0f}",
     }.items()))
     def _sci(x):  # 2 significant digits, powers of ten as LaTeX
         m, ex = f"{x:.2g}e0".split("e")[:2]
@@ -324,9 +325,7 @@ if HAVE_DATA:
         for r in main.get(eps, []):
             if not (1 <= r["force"] <= 50) or not r["friction"] > 0:
                 continue
-            runs = [x for x in recs if x["parameters"]["restitution"] == eps
-                    and x["parameters"]["pulling_force"] == r["force"] and x["parameters"]["packing_fraction"] == 0.8
-                    and x["parameters"]["bare_friction"] == 1.0 and x["parameters"]["particles"] == 1000]
+            runs = main_runs(eps, r["force"])
             cpu_per_t = sum(x["wall_seconds"] for x in runs) / sum(x["summary"]["simulated_time"] for x in runs)
             e = r["friction_error"] / r["friction"]
             need = r["simulated_time"] * (e / 0.05) ** 2
@@ -364,7 +363,7 @@ else:
                                                       "CampCollRatioHigh", "CampTcLow", "CampTcHigh",
                                                       "CampCollForceLow", "CampCollForceHigh",
                                                       "CampCollRatioZero", "CampFloorFraction",
-                                                      "CampErrExt", "CampErrTiny"))
+                                                      "CampErrTiny"))
         + r"\newcommand{\CampMissing}{all (no campaign data: run \texttt{make data})}" + "\n")
     write_generated("fits_table.tex", "no campaign data\n")
     write_generated("small_force_budget.tex", "no campaign data\n")

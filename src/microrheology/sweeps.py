@@ -64,8 +64,9 @@ SLOW_FORCE = 10.0
 #: T (e / 0.05)^2 for 5 percent; the counts are that, times 1.25 (the error estimates are noisy),
 #: from the errors measured after the second campaign (eps 0.9: F 5 9.1 %, 10 9.1 %; eps 0.7: F 5
 #: 7.5 %, 10 12.6 %, 20 5.7 %; eps 0.1: F 5 24.8 %, 10 22.5 %, 20 13.7 %, 50 5.8 %), cheapest
-#: first; then +3 (eps 0.7, F 5: 5.1 %) and +2 (eps 0.1, F 5: 5.7 %) after the third. F = 1 and 2 would need ~3e6 (eps 0.9, F = 1), 6e5 (0.7) and 3e5 (0.1) time units: tens of
-#: CPU hours, not in this campaign.
+#: first; then +3 (eps 0.7, F 5: 5.1 %) and +2 (eps 0.1, F 5: 5.7 %) after the third. F = 1 and 2
+#: would need ~3e6 (eps 0.9, F = 1), 6e5 (0.7) and 3e5 (0.1) time units: tens of CPU hours, not in
+#: this campaign.
 SMALL_FORCE_RUN = 4000.0
 SMALL_FORCE_EXTRA = {(0.7, 20.0): 2, (0.1, 50.0): 1, (0.1, 20.0): 1, (0.1, 10.0): 2,
                      (0.7, 5.0): 18, (0.7, 10.0): 17, (0.1, 5.0): 7, (0.9, 10.0): 25, (0.9, 5.0): 39,
