@@ -11,7 +11,7 @@ Sweeps (each a list of ``campaign.Task``):
 * ``density``    eps = 0.9 at phi = 0.5, 0.2, 0.05 and large forces (sqrt(F) law vs density,
                  kinetic theory and Boltzmann drag).
 * ``bare_friction`` eps = 0.9, phi = 0.8, zeta0 = 0.5 and 2 at large forces (independence of zeta0).
-* ``small_force`` extra long runs at 5 <= F <= 50 (eps = 0.9, 0.7, 0.1), merged into the friction rows,
+* ``small_force`` extra long runs at 2 <= F <= 50 (eps = 0.9, 0.7, 0.1), merged into the friction rows,
                  for 5 percent error bars there (``SMALL_FORCE_EXTRA``; full campaign only).
 
 ``plan(quick=False)`` returns the sweeps; ``quick=True`` is a reduced version (smaller N, shorter
@@ -64,13 +64,16 @@ SLOW_FORCE = 10.0
 #: T (e / 0.05)^2 for 5 percent; the counts are that, times 1.25 (the error estimates are noisy),
 #: from the errors measured after the second campaign (eps 0.9: F 5 9.1 %, 10 9.1 %; eps 0.7: F 5
 #: 7.5 %, 10 12.6 %, 20 5.7 %; eps 0.1: F 5 24.8 %, 10 22.5 %, 20 13.7 %, 50 5.8 %), cheapest
-#: first; then +3 (eps 0.7, F 5: 5.1 %) and +2 (eps 0.1, F 5: 5.7 %) after the third. F = 1 and 2
-#: would need ~3e6 (eps 0.9, F = 1), 6e5 (0.7) and 3e5 (0.1) time units: tens of CPU hours, not in
-#: this campaign.
+#: first; then +3 (eps 0.7, F 5: 5.1 %) and +2 (eps 0.1, F 5: 5.7 %) after the third; then (fourth)
+#: +6 at eps 0.1, F 20 (12.1 % after 4.2e3 time units) and 30 at eps 0.1, F 2. The F = 2 count is not
+#: from its own error (31 % after 600 time units, itself uncertain by ~50 %) but from the diffusion
+#: measured at F = 5, sigma_v^2 T = 0.133, with zeta(2) ~ zeta(5) = 96: T = 1.2e5 time units.
+#: Estimated the same way, F = 2 at eps 0.9 and 0.7 needs 6.8e5 and 3.9e5 time units (~5 CPU h
+#: each here) and F = 1 needs 2.7e6, 1.5e6 and 4.8e5 (eps 0.9, 0.7, 0.1): not in this campaign.
 SMALL_FORCE_RUN = 4000.0
-SMALL_FORCE_EXTRA = {(0.7, 20.0): 2, (0.1, 50.0): 1, (0.1, 20.0): 1, (0.1, 10.0): 2,
+SMALL_FORCE_EXTRA = {(0.7, 20.0): 2, (0.1, 50.0): 1, (0.1, 20.0): 7, (0.1, 10.0): 2,
                      (0.7, 5.0): 18, (0.7, 10.0): 17, (0.1, 5.0): 7, (0.9, 10.0): 25, (0.9, 5.0): 39,
-                     (0.9, 20.0): 2, (0.9, 50.0): 1}
+                     (0.9, 20.0): 2, (0.9, 50.0): 1, (0.1, 2.0): 30}
 STRONGLY_INELASTIC = (0.1,)  # restitutions run STRONGLY_INELASTIC_SHORTEN x shorter
 STRONGLY_INELASTIC_SHORTEN = 2.0
 FULL = SweepSettings(particles=1000, duration=200.0, slow_duration=600.0, equilibration=50.0,
