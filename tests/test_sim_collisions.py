@@ -95,7 +95,8 @@ def test_collision_rule_conserves_momentum_and_dissipates_exactly():
     vi = np.array([-1.0, 0.3])
     vj = np.array([0.5, 1.2])
     un = (vi - vj) @ n
-    du, lost = collision_impulse(n[0], n[1], un, 0.0, eps, mi, mj)
+    du, lost, floored = collision_impulse(n[0], n[1], un, 0.0, eps, mi, mj)
+    assert not floored
     mu = mi * mj / (mi + mj)
     vi2 = vi + mu / mi * du * n
     vj2 = vj - mu / mj * du * n
@@ -104,7 +105,7 @@ def test_collision_rule_conserves_momentum_and_dissipates_exactly():
     k0 = 0.5 * mi * vi @ vi + 0.5 * mj * vj @ vj
     k1 = 0.5 * mi * vi2 @ vi2 + 0.5 * mj * vj2 @ vj2
     assert k0 - k1 == pytest.approx(lost, rel=1e-12)
-    assert collision_impulse(n[0], n[1], 0.1, 0.0, eps, mi, mj) == (0.0, 0.0)  # not approaching
+    assert collision_impulse(n[0], n[1], 0.1, 0.0, eps, mi, mj) == (0.0, 0.0, False)  # not approaching
 
 
 def test_resting_contact_floor_rule():
@@ -112,10 +113,11 @@ def test_resting_contact_floor_rule():
     mi, mj, eps, w_min = 4.0, 25 / 16, 0.1, 1e-3
     mu = mi * mj / (mi + mj)
     for un, expected in [(-1.0, 0.1), (-1e-3, 1e-3), (0.0, 1e-3), (2e-17, 1e-3), (5e-4, 1e-3)]:
-        du, lost = collision_impulse(1.0, 0.0, un, 0.0, eps, mi, mj, w_min)
+        du, lost, floored = collision_impulse(1.0, 0.0, un, 0.0, eps, mi, mj, w_min)
         assert un + du == pytest.approx(expected, rel=1e-12)
+        assert floored == (expected == w_min)  # only the fast departure keeps its restitution
         assert lost == pytest.approx(0.5 * mu * (un**2 - expected**2), rel=1e-9, abs=1e-18)
-    assert collision_impulse(1.0, 0.0, 2e-3, 0.0, eps, mi, mj, w_min) == (0.0, 0.0)  # leaving faster
+    assert collision_impulse(1.0, 0.0, 2e-3, 0.0, eps, mi, mj, w_min) == (0.0, 0.0, False)  # leaving faster
 
 
 def _pushed_pair(force, eps, min_bounce, gap, t_end):

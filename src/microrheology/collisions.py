@@ -191,20 +191,23 @@ def collision_impulse(nx, ny, un, B, eps, mi, mj, w_min=0.0):
     Resting-contact floor ``w_min`` >= 0 (only for a pair that the pulling force pushes together,
     B = 0): the pair leaves the contact with u_n' = max(-eps u_n, w_min), also when u_n is ~0 or
     slightly positive (round-off at a grazing contact that the force would drive into overlap).
-    Returns (du, lost): the velocity changes are v_i += (mu/m_i) du n, v_j -= (mu/m_j) du n with
-    mu = m_i m_j/(m_i + m_j); ``lost`` is the kinetic energy dissipated (B = 0; negative where the
-    floor adds energy). No impulse when the pair is separating faster than the floor.
+    Returns (du, lost, floored): the velocity changes are v_i += (mu/m_i) du n, v_j -= (mu/m_j) du n
+    with mu = m_i m_j/(m_i + m_j); ``lost`` is the kinetic energy dissipated (B = 0; negative where
+    the floor adds energy); ``floored`` is True where the floor, not the restitution, set the
+    outgoing speed. No impulse when the pair is separating faster than the floor.
     """
     w = un - B
+    floored = False
     if w_min > 0.0:
-        target = max(-eps * w, w_min) if w < 0.0 else w_min
+        floored = w >= 0.0 or -eps * w < w_min
+        target = w_min if floored else -eps * w
         if w >= target:
-            return 0.0, 0.0
+            return 0.0, 0.0, False
         du = target - w
     else:
         if w >= 0.0:
-            return 0.0, 0.0
+            return 0.0, 0.0, False
         du = -(1.0 + eps) * w
     mu = mi * mj / (mi + mj)
     lost = 0.5 * mu * (w * w - (w + du) * (w + du)) if B == 0.0 else 0.0
-    return du, lost
+    return du, lost, floored

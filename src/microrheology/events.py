@@ -236,8 +236,8 @@ def _collide(i, j, t, P, I, par, ipar):
     # resting-contact floor: the pulling force drives the pair together at the normal rate an > 0
     an = -(P[i, AX] - P[j, AX]) * nx
     w_min = math.sqrt(2.0 * an * par[MINB]) if an > 0.0 else 0.0
-    du, lost = collision_impulse(nx, ny, un, (P[i, R] + P[j, R]) * par[GROW], eps, mi, mj, w_min)
-    if w_min > 0.0 and du > 0.0 and -eps * un < w_min:
+    du, lost, floored = collision_impulse(nx, ny, un, (P[i, R] + P[j, R]) * par[GROW], eps, mi, mj, w_min)
+    if floored:
         ipar[NFLOOR] += 1
     mu = mi * mj / (mi + mj)
     intr = ipar[INTR]

@@ -44,7 +44,7 @@ SAMPLE_CAPACITY = 20000
 #: parameter (results change only through round-off): h = max(SKIN_DENSE, SKIN_FREE x free
 #: spacing), the free spacing 1/sqrt(n) - 2 <R> between the host disks (n = number density), so
 #: dense fluids get short lists and dilute gases, whose disks fly far, rare rebuilds.
-SKIN_DENSE = 0.3
+SKIN_DENSE = S.SKIN_DENSE
 SKIN_FREE = 0.5
 # events per compiled call; between calls the run checks that simulated time advances (a Zeno
 # cascade at a grazing contact would otherwise hang silently, see SimulationStuckError)

@@ -52,8 +52,9 @@ NPAR = 20
 NIPAR = 13
 
 
-#: default neighbourhood half side SKIN (units R_s) when a caller sets none (see ``simulation``)
-DEFAULT_SKIN = 0.25
+#: neighbourhood half side SKIN (units R_s) of a dense fluid, also the default of a state built by
+#: hand; ``simulation.neighbour_skin`` widens it for dilute gases
+SKIN_DENSE = 0.3
 
 
 def allocate(n: int, ncell: int, max_neighbours: int | None = None) -> dict[str, np.ndarray]:
@@ -67,7 +68,7 @@ def allocate(n: int, ncell: int, max_neighbours: int | None = None) -> dict[str,
     P[:, LASTC] = -np.inf
     P[:, KDEC] = 1.0
     par = np.zeros(NPAR)
-    par[SKIN] = DEFAULT_SKIN
+    par[SKIN] = SKIN_DENSE
     return {
         "P": P,
         "I": I,
