@@ -281,6 +281,13 @@ if HAVE_DATA:
     # below the small-force extension
     tiny_err = min((r["friction_error"] / r["friction"] for rs in main.values() for r in rs
                     if 1 <= r["force"] <= 2 and r["friction"] > 0), default=math.nan)
+    # every state point at F >= 1 whose friction error is still above 5 percent
+    over = []
+    for eps, rs in main.items():
+        pts = [f"{r['force']:g} ({100 * r['friction_error'] / r['friction']:.0f}\\%)" for r in rs
+               if r["force"] >= 1 and r["friction"] > 0 and r["friction_error"] / r["friction"] > 0.05]
+        if pts:
+            over.append(f"$\\varepsilon={eps:g}$: $F_{{ex}}=$ " + ", ".join(pts))
 
     def coll_rate(eps, force):
         v = [s["collision_rate_per_particle"] for s in main_summaries(eps, force)]
@@ -313,6 +320,7 @@ if HAVE_DATA:
         "CampTcLow": f"{tc_frac(0.1, f_lo):.2g}", "CampTcHigh": f"{tc_frac(0.1, f_hi):.2g}",
         "CampFloorFraction": f"{floor_frac:.2g}",
         "CampErrTiny": f"{100 * tiny_err:.0f}",
+        "CampOverFive": "; ".join(over) if over else "none",
     }.items()))
     def _sci(x):  # 2 significant digits, powers of ten as LaTeX
         m, ex = f"{x:.2g}e0".split("e")[:2]
@@ -320,21 +328,34 @@ if HAVE_DATA:
 
     # error budget at small forces: what 5 percent would cost (error ~ T^-1/2), per state point
     extra_runs = sum(1 for r in recs if r["seed"] > 100 and r["parameters"]["packing_fraction"] == 0.8)
+    # Below LINEAR_REF a point's own error is too uncertain to size its runs (31-200 % after 600-1200
+    # time units). In the linear regime the velocity noise sigma_v^2 T does not depend on F while
+    # <v> = F / zeta, so T_5(F) = T_5(F_ref) (F_ref / F)^2 (zeta(F) / zeta(F_ref))^2: at least
+    # T_5(F_ref) (F_ref / F)^2 where the friction does not fall below zeta(F_ref) (no thinning yet).
+    LINEAR_REF = 5.0
     brows = []
     for eps in (0.9, 0.7, 0.1):
+        ref = [r for r in main.get(eps, []) if r["force"] == LINEAR_REF and r["friction"] > 0]
+        need_ref = (ref[0]["simulated_time"] * (ref[0]["friction_error"] / ref[0]["friction"] / 0.05) ** 2
+                    if ref else None)
+        ref_runs = main_runs(eps, LINEAR_REF)
         for r in main.get(eps, []):
             if not (1 <= r["force"] <= 50) or not r["friction"] > 0:
                 continue
-            runs = main_runs(eps, r["force"])
+            linear = need_ref * (LINEAR_REF / r["force"]) ** 2 if need_ref and r["force"] < LINEAR_REF else None
+            # cost per time unit: the point's own runs, or for the linear-response rows those at
+            # F_ref (the long runs of the current engine; the cost hardly depends on F down there)
+            runs = ref_runs if linear else main_runs(eps, r["force"])
             cpu_per_t = sum(x["wall_seconds"] for x in runs) / sum(x["summary"]["simulated_time"] for x in runs)
             e = r["friction_error"] / r["friction"]
             need = r["simulated_time"] * (e / 0.05) ** 2
-            more = max(0.0, need - r["simulated_time"]) * cpu_per_t / 3600
+            more = max(0.0, (linear or need) - r["simulated_time"]) * cpu_per_t / 3600
             brows.append(f"{eps:g} & {r['force']:g} & {r['friction']:.3g} & {100 * e:.1f} & {_sci(r['simulated_time'])}"
-                         f" & {_sci(need)} & {more:.2g}\\\\")
+                         f" & {_sci(need)} & {_sci(linear) if linear else '--'} & {more:.2g}\\\\")
     write_generated("small_force_budget.tex", "\n".join(
-        [r"\begin{tabular}{lllllll}\toprule",
-         r"$\varepsilon$ & $F_{ex}$ & $\zeta$ & error (\%) & time simulated & time for 5\% & CPU h more\\ \midrule"]
+        [r"\begin{tabular}{llllllll}\toprule",
+         r"$\varepsilon$ & $F_{ex}$ & $\zeta$ & error (\%) & time simulated & time for 5\% & from $F_{ex}=5$"
+         r" & CPU h more\\ \midrule"]
         + brows + [r"\bottomrule\end{tabular}"]) + "\n")
     write_generated("small_force_numbers.tex", rf"\newcommand{{\CampExtraRuns}}{{{extra_runs}}}" + "\n")
     frows = []
@@ -363,7 +384,7 @@ else:
                                                       "CampCollRatioHigh", "CampTcLow", "CampTcHigh",
                                                       "CampCollForceLow", "CampCollForceHigh",
                                                       "CampCollRatioZero", "CampFloorFraction",
-                                                      "CampErrTiny"))
+                                                      "CampErrTiny", "CampOverFive"))
         + r"\newcommand{\CampMissing}{all (no campaign data: run \texttt{make data})}" + "\n")
     write_generated("fits_table.tex", "no campaign data\n")
     write_generated("small_force_budget.tex", "no campaign data\n")
