@@ -158,3 +158,21 @@ def test_running_one_sweep_keeps_the_other_sweeps_in_the_tables(tmp_path, monkey
         assert campaign_cli.run(args) == 0
     rows = sweeps.read_table(tmp_path / "quick" / "friction.csv")
     assert sorted(r["force"] for r in rows) == [5.0, 7.0]
+
+
+def test_correlator_table_uses_the_friction_sweeps_particle_number(tmp_path):
+    """The small-box check (N = 250) must not replace the N = 1000 correlators (it used to: smallest N)."""
+    from microrheology import campaign_cli
+
+    def rec(key, n, value):
+        np.savez(tmp_path / f"{key}.sim.npz", lag_times=np.array([0.1, 1.0]), q_vectors=np.array([[np.pi, 0.0]]),
+                 phi_s=np.full((2, 1), value, dtype=complex))
+        return {"key": key, "seed": 0, "summary": {"simulated_time": 100.0},
+                "parameters": {"packing_fraction": 0.8, "restitution": 0.9, "bare_friction": 1.0,
+                               "pulling_force": 0.0, "particles": n}}
+
+    records = [rec("small", 250, 0.3), rec("main", 1000, 0.6)]
+    campaign_cli.write_tables(records, tmp_path, tmp_path, particles=1000)
+    rows = sweeps.read_table(tmp_path / "correlators.csv")
+    assert {r["particles"] for r in rows} == {1000}
+    assert all(r["re_phi_s"] == pytest.approx(0.6) for r in rows)

@@ -20,10 +20,12 @@ from microrheology.provenance import atomic_write_text
 
 
 def register(subparsers) -> None:
+    from microrheology.sweeps import SWEEP_NAMES
+
     p = subparsers.add_parser("campaign", help="run the simulation campaign (Figs. 2, 3)",
                               description=__doc__, formatter_class=_raw())
     p.add_argument("--quick", action="store_true", help="reduced campaign into data/quick/ (minutes)")
-    p.add_argument("--sweep", action="append", choices=["friction", "finite_size", "density", "bare_friction", "small_force"],
+    p.add_argument("--sweep", action="append", choices=SWEEP_NAMES,
                    help="run only these sweeps (repeatable; default all)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler address, e.g. tcp://host:8786")
     p.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
@@ -40,17 +42,16 @@ def _raw():
     return argparse.RawDescriptionHelpFormatter
 
 
-def write_tables(records: list[dict], folder: Path, cache: Path) -> list[Path]:
+def write_tables(records: list[dict], folder: Path, cache: Path, particles: int) -> list[Path]:
+    """friction.csv (every cached run) and correlators.csv (phi = 0.8, zeta0 = 1, N = ``particles``,
+    the friction sweep's N) in ``folder``."""
     from microrheology import sweeps
 
     friction = [r for r in records if r["parameters"].get("pulling_force", 0) > 0]
     out = [atomic_write_text(folder / "friction.csv",
                              sweeps.rows_to_csv(sweeps.friction_rows(friction), sweeps.FRICTION_COLUMNS))]
-    # correlators of the host at phi = 0.8, zeta0 = 1 and the friction sweep's N (smallest N there)
-    host = [r for r in records if r["parameters"]["packing_fraction"] == 0.8
-            and r["parameters"]["bare_friction"] == 1.0]
-    n_main = min((r["parameters"]["particles"] for r in host), default=0)
-    corr = [r for r in host if r["parameters"]["particles"] == n_main]
+    corr = [r for r in records if r["parameters"]["packing_fraction"] == 0.8
+            and r["parameters"]["bare_friction"] == 1.0 and r["parameters"]["particles"] == particles]
     out.append(atomic_write_text(folder / "correlators.csv",
                                  sweeps.rows_to_csv(sweeps.correlator_rows(corr, cache),
                                                     sweeps.CORRELATOR_COLUMNS)))
@@ -117,7 +118,8 @@ def run(args) -> int:
         records += [r for name in plan if name not in names for t in plan[name]
                     if (r := campaign.load_valid(cache, t.key())) is not None and r["key"] not in swept]
     if records:
-        for path in write_tables(records, folder, cache):
+        settings = sweeps.QUICK if args.quick else sweeps.FULL
+        for path in write_tables(records, folder, cache, settings.particles):
             print(f"wrote {path}")
     if not args.quick:
         print(f"wrote {write_checksums(sweeps.DATA_DIR)}")

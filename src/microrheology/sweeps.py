@@ -13,6 +13,8 @@ Sweeps (each a list of ``campaign.Task``):
 * ``bare_friction`` eps = 0.9, phi = 0.8, zeta0 = 0.5 and 2 at large forces (independence of zeta0).
 * ``small_force`` extra long runs at 2 <= F <= 50 (eps = 0.9, 0.7, 0.1), merged into the friction rows,
                  for 5 percent error bars there (``SMALL_FORCE_EXTRA``; full campaign only).
+* ``small_box``  N = 250 instead of 1000 at F = 5 (all eps): does a quarter of the host give the same
+                 small-force friction (``SMALL_BOX_RUNS``; full campaign only)?
 
 ``plan(quick=False)`` returns the sweeps; ``quick=True`` is a reduced version (smaller N, shorter
 runs, fewer forces) that runs in minutes and goes into a separate cache folder.
@@ -36,6 +38,7 @@ DATA_DIR = Path(__file__).resolve().parents[2] / "data"
 FULL_CACHE = DATA_DIR / "campaign" / "runs"
 QUICK_CACHE = DATA_DIR / "quick" / "runs"
 
+SWEEP_NAMES = ("friction", "finite_size", "density", "bare_friction", "small_force", "small_box")
 RESTITUTIONS = (0.9, 0.7, 0.1)
 FORCES = (0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 250.0, 500.0, 1000.0, 2000.0, 5000.0)
 CORRELATOR_FORCES = (1.0, 250.0)
@@ -74,6 +77,14 @@ SMALL_FORCE_RUN = 4000.0
 SMALL_FORCE_EXTRA = {(0.7, 20.0): 2, (0.1, 50.0): 1, (0.1, 20.0): 7, (0.1, 10.0): 2,
                      (0.7, 5.0): 18, (0.7, 10.0): 17, (0.1, 5.0): 7, (0.9, 10.0): 25, (0.9, 5.0): 39,
                      (0.9, 20.0): 2, (0.9, 50.0): 1, (0.1, 2.0): 30}
+#: Small-box check (full campaign only): N = SMALL_BOX_PARTICLES at F = SMALL_BOX_FORCE, runs of
+#: SMALL_FORCE_RUN time units, seeds 201, 202, ..., against the N = 1000 friction there. At small
+#: forces the intruder barely moves and no wake crosses the box; if a quarter of the host gives the
+#: same friction, the F <= 2 points (2e5 ... 3e6 time units for 5 percent, table in the report)
+#: cost a quarter. Counts: the N = 1000 time for 5 percent at F = 5 (9.7e4, 6.2e4, 1.9e4), x 1.25.
+SMALL_BOX_PARTICLES = 250
+SMALL_BOX_FORCE = 5.0
+SMALL_BOX_RUNS = {0.9: 30, 0.7: 20, 0.1: 6}
 STRONGLY_INELASTIC = (0.1,)  # restitutions run STRONGLY_INELASTIC_SHORTEN x shorter
 STRONGLY_INELASTIC_SHORTEN = 2.0
 FULL = SweepSettings(particles=1000, duration=200.0, slow_duration=600.0, equilibration=50.0,
@@ -123,8 +134,13 @@ def plan(quick: bool = False) -> dict[str, list[Task]]:
     small_force = [] if quick else [
         _task(0.8, eps, f, s.particles, SMALL_FORCE_RUN, s.equilibration, 100 + k)
         for (eps, f), count in SMALL_FORCE_EXTRA.items() for k in range(1, count + 1)]
-    return {"friction": friction, "finite_size": finite_size, "density": density,
-            "bare_friction": bare_friction, "small_force": small_force}
+    small_box = [] if quick else [
+        _task(0.8, eps, SMALL_BOX_FORCE, SMALL_BOX_PARTICLES, SMALL_FORCE_RUN, s.equilibration, 200 + k)
+        for eps, count in SMALL_BOX_RUNS.items() for k in range(1, count + 1)]
+    sweeps = {"friction": friction, "finite_size": finite_size, "density": density,
+              "bare_friction": bare_friction, "small_force": small_force, "small_box": small_box}
+    assert tuple(sweeps) == SWEEP_NAMES
+    return sweeps
 
 
 # ----------------------------------------------------------------------------- tables
