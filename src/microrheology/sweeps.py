@@ -13,8 +13,8 @@ Sweeps (each a list of ``campaign.Task``):
 * ``bare_friction`` eps = 0.9, phi = 0.8, zeta0 = 0.5 and 2 at large forces (independence of zeta0).
 * ``small_force`` extra long runs at 2 <= F <= 50 (eps = 0.9, 0.7, 0.1), merged into the friction rows,
                  for 5 percent error bars there (``SMALL_FORCE_EXTRA``; full campaign only).
-* ``small_box``  N = 250 instead of 1000 at F = 5 (all eps): does a quarter of the host give the same
-                 small-force friction (``SMALL_BOX_RUNS``; full campaign only)?
+* ``small_box``  N = 250 instead of 1000 at F = 5 (all eps): the N dependence of the small-force
+                 friction (``SMALL_BOX_RUNS``; full campaign only).
 
 ``plan(quick=False)`` returns the sweeps; ``quick=True`` is a reduced version (smaller N, shorter
 runs, fewer forces) that runs in minutes and goes into a separate cache folder.
@@ -78,13 +78,14 @@ SMALL_FORCE_EXTRA = {(0.7, 20.0): 2, (0.1, 50.0): 1, (0.1, 20.0): 7, (0.1, 10.0)
                      (0.7, 5.0): 18, (0.7, 10.0): 17, (0.1, 5.0): 7, (0.9, 10.0): 25, (0.9, 5.0): 39,
                      (0.9, 20.0): 2, (0.9, 50.0): 1, (0.1, 2.0): 30}
 #: Small-box check (full campaign only): N = SMALL_BOX_PARTICLES at F = SMALL_BOX_FORCE, runs of
-#: SMALL_FORCE_RUN time units, seeds 201, 202, ..., against the N = 1000 friction there. At small
-#: forces the intruder barely moves and no wake crosses the box; if a quarter of the host gives the
-#: same friction, the F <= 2 points (2e5 ... 3e6 time units for 5 percent, table in the report)
-#: cost a quarter. Counts: the N = 1000 time for 5 percent at F = 5 (9.7e4, 6.2e4, 1.9e4), x 1.25.
+#: SMALL_FORCE_RUN time units, seeds 201, 202, ..., against the N = 1000 friction there. Planned as a
+#: cheaper route to F <= 2 (a quarter of the host, a quarter of the cost); the first ten runs
+#: (eps 0.9: zeta 235 vs 664) showed instead how strongly the small-force friction depends on N:
+#: momentum balance makes the whole host drift along F with mean velocity (F/zeta0 - v)/N_host
+#: (report, finite-size section). Counts: enough for ~3 percent per eps at N = 250.
 SMALL_BOX_PARTICLES = 250
 SMALL_BOX_FORCE = 5.0
-SMALL_BOX_RUNS = {0.9: 30, 0.7: 20, 0.1: 6}
+SMALL_BOX_RUNS = {0.9: 10, 0.7: 8, 0.1: 4}
 STRONGLY_INELASTIC = (0.1,)  # restitutions run STRONGLY_INELASTIC_SHORTEN x shorter
 STRONGLY_INELASTIC_SHORTEN = 2.0
 FULL = SweepSettings(particles=1000, duration=200.0, slow_duration=600.0, equilibration=50.0,
