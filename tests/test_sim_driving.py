@@ -150,3 +150,38 @@ def test_resting_contact_floor_removes_the_cascade():
     assert s["floor_collisions"] > 0
     assert s["max_overlap"] < 1e-9
     assert s["floor_collisions"] < 0.05 * s["collisions"]
+
+
+def _total_velocity(force, seed, duration=500.0):
+    """Time average of sum_i v_x,i over the measurement, exactly: the summed unwrapped displacement / time."""
+    from microrheology import state as S
+    from microrheology.events import positions_at
+    from microrheology.simulation import Run
+
+    p = SimulationParameters(packing_fraction=0.3, restitution=0.8, bare_friction=1.0, driving_temperature=1.0,
+                             pulling_force=force, particles=40, duration=duration, equilibration=20.0, seed=seed)
+    run = Run(p, 1.0)
+    st = run.st
+
+    def summed_x():  # permutation invariant, so the spatial renumbering does not matter
+        pos, _ = positions_at(st["par"][S.TNOW], st["P"], st["I"], st["par"][S.L_], True)
+        return pos[:, 0].sum(), float(st["par"][S.TNOW])
+
+    while run.stage < 2:
+        run.step()
+    x0, t0 = summed_x()
+    while run.stage < 3:
+        run.step()
+    x1, t1 = summed_x()
+    return (x1 - x0) / (t1 - t0)
+
+
+def test_momentum_balance_fixes_the_summed_velocity():
+    """Collisions conserve momentum, so d<P>/dt = F - zeta0 <sum_i v_i>: in the steady state the summed
+    velocity is exactly F/zeta0, whatever the collisions do (the host drifts with the intruder; the
+    report's finite-size section rests on this). Same seeds with and without force cancel most of the
+    kick noise; the kicks are exact up to O((zeta0 dt/m)^2) ~ 1e-4 here (measured -1.6e-4 +- 0.5e-4),
+    so 1e-3 is the bound. A mass-weighted friction (sum m_i v_i = F/zeta0) would miss it by 2x."""
+    force = 20.0
+    d = [_total_velocity(force, s) - _total_velocity(0.0, s) for s in (1, 2, 3)]
+    assert np.mean(d) == pytest.approx(force / 1.0, rel=1e-3), d
