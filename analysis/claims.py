@@ -1,5 +1,5 @@
 # depends: data/campaign/friction.csv data/campaign/correlators.csv data/campaign/runs/*.json data/calibration/*.json
-# outputs: paper/generated/claims_table.tex paper/generated/claims_numbers.tex paper/generated/campaign_numbers.tex paper/generated/fits_table.tex paper/generated/small_force_budget.tex paper/generated/small_force_numbers.tex
+# outputs: paper/generated/claims_table.tex paper/generated/claims_numbers.tex paper/generated/campaign_numbers.tex paper/generated/fits_table.tex paper/generated/small_force_budget.tex paper/generated/small_force_numbers.tex paper/generated/drift_table.tex paper/generated/drift_numbers.tex
 # ---
 # jupyter:
 #   jupytext:
@@ -156,7 +156,8 @@ if HAVE_DATA:
     add("Sim", r"a linear-response plateau at small forces, visible only for $\varepsilon=0.1$",
         ", ".join(f"{100 * worst[e]:.0f}\\%" for e in worst) + " rel.\\ error at $F\\le2$",
         "open" if min(worst.values()) > 0.3 else "partly",
-        "our error bars at $F\\le2$ are too large to see a plateau (paper: same problem at $\\varepsilon=0.1$)")
+        "our error bars at $F\\le2$ are too large to see a plateau (paper: same problem at $\\varepsilon=0.1$);"
+        " at $N=1000$ the small-force friction is set largely by the host's drift, Sec.~\\ref{sec:drift}")
     # square-root law at large forces
     expo = {}
     for eps in main:
@@ -210,6 +211,77 @@ if HAVE_DATA:
         add("Ours", r"finite size: $N=4000$ vs $1000$ ($\varepsilon=0.9$)",
             "; ".join(f"$F={F:g}$: {100 * d:+.0f}\\%, $T$={t1:.3g} vs {t4:.3g}" for F, d, t1, t4 in fs),
             "note", "the intruder heats the host: $T$ at $F_{ex}=0$ is 1, not at large $F_{ex}$")
+    # Finite size through the total momentum. Collisions conserve momentum, so in the steady state
+    # sum_i <v_i> = F / zeta0 exactly (test_sim_driving): the host drifts along F with the mean
+    # velocity u = (F / zeta0 - v) / N_host, a fraction u / v ~ zeta / (zeta0 N_host) of the
+    # intruder's own velocity v. Drift model: the friction relative to the host mean,
+    # zeta_host = F / (v - u), does not depend on N; then the lab friction at another N follows.
+    def host_frame(row):  # (zeta_host, its error, u / v); "particles" counts the intruder
+        nh = row["particles"] - 1
+        v, dv = row["intruder_velocity"], row["intruder_velocity_error"]
+        rel = v * (1 + 1 / nh) - row["force"] / (row["bare_friction"] * nh)
+        return row["force"] / rel, row["force"] * dv * (1 + 1 / nh) / rel**2, (v - rel) / v
+
+    def lab_from_host(zh, dzh, force, z0, nh):
+        v = (force / zh + force / (z0 * nh)) / (1 + 1 / nh)
+        return force / v, force * (force * dzh / zh**2) / (1 + 1 / nh) / v**2
+
+    drift = []
+    pairs = [(eps, sweeps.SMALL_BOX_FORCE, sweeps.SMALL_BOX_PARTICLES, 1000) for eps in (0.9, 0.7, 0.1)]
+    pairs += [(0.9, F, 4000, 1000) for F in (250.0, 5000.0)]
+    for eps, F, n_other, n_ref in pairs:
+        a_ = sweeps.select(table, packing_fraction=0.8, restitution=eps, bare_friction=1.0, force=F, particles=n_ref)
+        b_ = sweeps.select(table, packing_fraction=0.8, restitution=eps, bare_friction=1.0, force=F, particles=n_other)
+        if a_ and b_ and a_[0]["friction"] > 0 and b_[0]["friction"] > 0:
+            zh, dzh, share = host_frame(a_[0])
+            pred, dpred = lab_from_host(zh, dzh, F, 1.0, n_other - 1)
+            zh2, dzh2, share2 = host_frame(b_[0])
+            drift.append(dict(eps=eps, F=F, n_ref=n_ref, n_other=n_other, ref=a_[0], other=b_[0], zh=zh, dzh=dzh,
+                              share=share, zh2=zh2, dzh2=dzh2, share2=share2, pred=pred, dpred=dpred))
+    if drift:
+        def zsig(d):  # measured minus drift-model prediction, in combined standard errors
+            return (d["other"]["friction"] - d["pred"]) / math.hypot(d["other"]["friction_error"], d["dpred"])
+        small = [d for d in drift if d["F"] == sweeps.SMALL_BOX_FORCE]
+        if small:
+            add("Ours", rf"small box: $N={sweeps.SMALL_BOX_PARTICLES}$ vs 1000 at $F_{{ex}}={sweeps.SMALL_BOX_FORCE:g}$",
+                "; ".join(f"$\\varepsilon={d['eps']:g}$: {d['other']['friction']:.3g}$\\pm${d['other']['friction_error']:.2g}"
+                          f" vs {d['ref']['friction']:.3g}$\\pm${d['ref']['friction_error']:.2g}" for d in small),
+                yesno(all(abs(d["other"]["friction"] / d["ref"]["friction"] - 1) < 0.05 for d in small)),
+                "same friction within 5\\%? (the lab friction depends on $N$ through the host drift, Sec.~\\ref{sec:drift})")
+        if small:  # at large forces the heating of the host (energy balance) dominates instead
+            add("Ours", r"drift model at small force: $\zeta_{\rm host}=F/(v-u)$ independent of $N$",
+                "; ".join(f"$\\varepsilon={d['eps']:g}$: measured minus predicted {zsig(d):+.1f}$\\sigma$" for d in small),
+                yesno(all(abs(zsig(d)) < 2 for d in small)),
+                f"lab friction at $N={sweeps.SMALL_BOX_PARTICLES}$ predicted from $N=1000$; yes if within 2 standard errors")
+        def pm(x, dx):  # value +- error, no exponents
+            return (f"{x:.0f}$\\pm${dx:.0f}" if x >= 1000 else f"{x:.3g}$\\pm${dx:.2g}")
+
+        drows = [f"{d['eps']:g} & {d['F']:g} & {pm(d['ref']['friction'], d['ref']['friction_error'])} & "
+                 f"{100 * d['share']:.0f} & {pm(d['zh'], d['dzh'])} & {d['n_other']} & "
+                 f"{pm(d['other']['friction'], d['other']['friction_error'])} & {pm(d['pred'], d['dpred'])} & "
+                 f"{pm(d['zh2'], d['dzh2'])}\\\\" for d in drift]
+        write_generated("drift_table.tex", "\n".join(
+            [r"\begin{tabular}{lllllllll}\toprule",
+             r"$\varepsilon$ & $F_{ex}$ & $\zeta$, $N=1000$ & $u/v$ (\%) & $\zeta_{\rm host}$ & $N$ & $\zeta$ at $N$"
+             r" & predicted & $\zeta_{\rm host}$ at $N$\\ \midrule"] + drows + [r"\bottomrule\end{tabular}"]) + "\n")
+    else:
+        write_generated("drift_table.tex", "no finite-size data\n")
+    # drift share of the lab friction along the N = 1000 friction curves: u / v = zeta / (zeta0 N) roughly
+    shares = {eps: {r["force"]: host_frame(r)[2] for r in main.get(eps, []) if r["friction"] > 0}
+              for eps in (0.9, 0.7, 0.1)}
+
+    def share_at(eps, force):
+        return f"{100 * shares[eps][force]:.0f}" if force in shares.get(eps, {}) else "--"
+
+    write_generated("drift_numbers.tex", "".join(rf"\newcommand{{\{k}}}{{{v}}}" + "\n" for k, v in {
+        "DriftShareNineFive": share_at(0.9, 5.0), "DriftShareNineFifty": share_at(0.9, 50.0),
+        "DriftShareNineLarge": share_at(0.9, 5000.0), "DriftShareOneFive": share_at(0.1, 5.0),
+        "DriftShareSevenFive": share_at(0.7, 5.0),
+        "DriftHostRatioNineFive": next((f"{d['zh'] / d['ref']['friction']:.2g}" for d in drift
+                                        if d["eps"] == 0.9 and d["F"] == sweeps.SMALL_BOX_FORCE), "--"),
+        "DriftSmallBoxRatioNine": next((f"{d['other']['friction'] / d['ref']['friction']:.2g}" for d in drift
+                                        if d["eps"] == 0.9 and d["F"] == sweeps.SMALL_BOX_FORCE), "--"),
+        }.items()))
     # small-force friction against eps at fixed host temperature (every particle is kicked at T_dr)
     import json
 
@@ -389,6 +461,10 @@ else:
     write_generated("fits_table.tex", "no campaign data\n")
     write_generated("small_force_budget.tex", "no campaign data\n")
     write_generated("small_force_numbers.tex", r"\newcommand{\CampExtraRuns}{--}" + "\n")
+    write_generated("drift_table.tex", "no campaign data\n")
+    write_generated("drift_numbers.tex", "".join(rf"\newcommand{{\{k}}}{{--}}" + "\n" for k in (
+        "DriftShareNineFive", "DriftShareNineFifty", "DriftShareNineLarge", "DriftShareOneFive",
+        "DriftShareSevenFive", "DriftHostRatioNineFive", "DriftSmallBoxRatioNine")))
 
 # %%
 def esc(s):
