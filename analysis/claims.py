@@ -23,6 +23,7 @@ import math
 
 import numpy as np
 
+from microrheology import drift as drift_model
 from microrheology import fit, kinetic, sweeps
 from microrheology.mct import evidence
 from microrheology.plotting import DATA_DIR, write_generated
@@ -211,20 +212,12 @@ if HAVE_DATA:
         add("Ours", r"finite size: $N=4000$ vs $1000$ ($\varepsilon=0.9$)",
             "; ".join(f"$F={F:g}$: {100 * d:+.0f}\\%, $T$={t1:.3g} vs {t4:.3g}" for F, d, t1, t4 in fs),
             "note", "the intruder heats the host: $T$ at $F_{ex}=0$ is 1, not at large $F_{ex}$")
-    # Finite size through the total momentum. Collisions conserve momentum, so in the steady state
-    # sum_i <v_i> = F / zeta0 exactly (test_sim_driving): the host drifts along F with the mean
-    # velocity u = (F / zeta0 - v) / N_host, a fraction u / v ~ zeta / (zeta0 N_host) of the
-    # intruder's own velocity v. Drift model: the friction relative to the host mean,
-    # zeta_host = F / (v - u), does not depend on N; then the lab friction at another N follows.
+    # Finite size through the total momentum: the host drifts with the intruder (microrheology.drift;
+    # the table's host_velocity and friction_host_frame columns). Drift model: zeta_host does not
+    # depend on N, so the lab friction at another N follows from the N = 1000 one.
     def host_frame(row):  # (zeta_host, its error, u / v); "particles" counts the intruder
-        nh = row["particles"] - 1
-        v, dv = row["intruder_velocity"], row["intruder_velocity_error"]
-        rel = v * (1 + 1 / nh) - row["force"] / (row["bare_friction"] * nh)
-        return row["force"] / rel, row["force"] * dv * (1 + 1 / nh) / rel**2, (v - rel) / v
-
-    def lab_from_host(zh, dzh, force, z0, nh):
-        v = (force / zh + force / (z0 * nh)) / (1 + 1 / nh)
-        return force / v, force * (force * dzh / zh**2) / (1 + 1 / nh) / v**2
+        zh, dzh = row["friction_host_frame"], row["friction_host_frame_error"]
+        return zh, dzh, row["host_velocity"] / row["intruder_velocity"]
 
     drift = []
     pairs = [(eps, sweeps.SMALL_BOX_FORCE, sweeps.SMALL_BOX_PARTICLES, 1000) for eps in (0.9, 0.7, 0.1)]
@@ -232,9 +225,9 @@ if HAVE_DATA:
     for eps, F, n_other, n_ref in pairs:
         a_ = sweeps.select(table, packing_fraction=0.8, restitution=eps, bare_friction=1.0, force=F, particles=n_ref)
         b_ = sweeps.select(table, packing_fraction=0.8, restitution=eps, bare_friction=1.0, force=F, particles=n_other)
-        if a_ and b_ and a_[0]["friction"] > 0 and b_[0]["friction"] > 0:
+        if a_ and b_ and a_[0]["friction_host_frame"] > 0 and b_[0]["friction"] > 0:
             zh, dzh, share = host_frame(a_[0])
-            pred, dpred = lab_from_host(zh, dzh, F, 1.0, n_other - 1)
+            pred, dpred = drift_model.lab_friction(zh, dzh, F, n_other, 1.0)
             zh2, dzh2, share2 = host_frame(b_[0])
             drift.append(dict(eps=eps, F=F, n_ref=n_ref, n_other=n_other, ref=a_[0], other=b_[0], zh=zh, dzh=dzh,
                               share=share, zh2=zh2, dzh2=dzh2, share2=share2, pred=pred, dpred=dpred))

@@ -32,6 +32,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
+from microrheology import drift
 from microrheology.campaign import Task
 
 DATA_DIR = Path(__file__).resolve().parents[2] / "data"
@@ -148,7 +149,8 @@ def plan(quick: bool = False) -> dict[str, list[Task]]:
 FRICTION_COLUMNS = ["packing_fraction", "restitution", "bare_friction", "force", "friction", "friction_error",
                     "intruder_velocity", "intruder_velocity_error", "temperature", "driving_temperature",
                     "particles",
-                    "simulated_time", "seeds", "tc_fraction", "max_overlap"]
+                    "simulated_time", "seeds", "tc_fraction", "max_overlap",
+                    "host_velocity", "friction_host_frame", "friction_host_frame_error"]
 
 
 def _group(records: Iterable[dict], keys: Sequence[str]) -> dict[tuple, list[dict]]:
@@ -178,7 +180,8 @@ def combine_velocity(velocities: Sequence[float], errors: Sequence[float],
 
 
 def friction_rows(records: Iterable[dict]) -> list[dict]:
-    """One row per (phi, eps, F, N): friction zeta = F/<v> with its error, seeds combined."""
+    """One row per (phi, eps, F, N): friction zeta = F/<v> with its error, seeds combined, and the
+    host's mean drift u with the friction F/(<v> - u) relative to it (``microrheology.drift``)."""
     rows = []
     keys = ("packing_fraction", "restitution", "bare_friction", "pulling_force", "particles")
     for (phi, eps, z0, force, n), group in sorted(_group(records, keys).items()):
@@ -198,6 +201,10 @@ def friction_rows(records: Iterable[dict]) -> list[dict]:
             "tc_fraction": float(np.mean([x["tc_fraction"] for x in s])),
             "max_overlap": float(max(x["max_overlap"] for x in s)),
         })
+        # the host's drift (momentum balance) and the friction relative to it: microrheology.drift
+        rows[-1]["host_velocity"] = drift.host_velocity(force, v, n, z0)
+        zh, dzh = drift.host_frame_friction(force, v, verr, n, z0)
+        rows[-1]["friction_host_frame"], rows[-1]["friction_host_frame_error"] = zh, dzh
     return rows
 
 
