@@ -158,3 +158,24 @@ def test_exit_time_against_stepping_for_both_signs_of_the_force():
     # the case the cell-crossing code got wrong: slow, decelerated, turns and leaves through lo
     t = exit_time(0.3, 1e-3, -10.0, 0.0, 0.6)
     assert t == pytest.approx((1e-3 + math.sqrt(1e-6 + 2 * 10.0 * 0.3)) / 10.0, rel=1e-12)
+
+
+def test_prefetch_hint_compiles_for_every_state_array_and_changes_nothing():
+    """memory.prefetch_row is an LLVM intrinsic call; it must compile for the dtypes of P, I, NB
+    (float64, int64, int32) and any integer index type, and leave the arrays untouched."""
+    from numba import njit
+
+    from microrheology.memory import prefetch_row
+
+    @njit
+    def touch(A, rows):
+        for k in range(rows.shape[0]):
+            prefetch_row(A, rows[k])
+        return A.sum()
+
+    for dtype in (np.float64, np.int64, np.int32):
+        A = np.arange(40, dtype=dtype).reshape(8, 5)
+        before = A.copy()
+        assert touch(A, np.array([0, 7, 3], dtype=np.int32)) == before.sum()
+        assert touch(A, np.array([5], dtype=np.int64)) == before.sum()
+        assert np.array_equal(A, before)

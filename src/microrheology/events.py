@@ -36,6 +36,7 @@ from numba import njit
 
 from .cells import build_cells, stencil
 from .collisions import collision_impulse, quadratic_time, quartic_time
+from .memory import prefetch_row
 from .driving import normal_pair
 from .neighbours import build_all, rebuild
 from .state import (AX, CELL, COUNT, CS, EKICK, ELOST, EPS, EV_COLL, EV_KICK, EV_NBR,
@@ -308,6 +309,31 @@ def _sample(ts, P, I, par, ipar, buf, ns):
 
 
 # ---------------------------------------------------------------- the loop
+#: software prefetch in the event loop (memory.py): while an event is processed, the rows of the
+#: probable next event's particle (earliest child of the heap's root) and of the neighbours about
+#: to be re-predicted are requested ahead of use. Results are bit-identical either way; at
+#: N = 65536 (state ~30 MB, beyond the 4 MB L2) it gave +30 % events/s elastic and +50-70 % driven,
+#: nothing measurable at N <= 4096 (benchmarks/bench_simulation.py). False: measure without.
+PREFETCH = True
+
+
+@njit(cache=True, inline="always")
+def _prefetch_next(P, I, NB, HK, H):
+    """Start loading the rows of the probable next event's particle (the earliest child of the
+    heap's root) while this event is processed."""
+    n = HK.shape[0]
+    if n < 5:
+        return
+    c = 1
+    for d in range(2, 5):
+        if HK[d] < HK[c]:
+            c = d
+    nx = H[0, c]
+    prefetch_row(P, nx)
+    prefetch_row(I, nx)
+    prefetch_row(NB, nx)
+
+
 # _nrt=False: the loop allocates nothing, so it needs no reference counting of the arrays it gets;
 # with it, numba wrapped every (inlined) helper call in atomic incref/decref pairs of its array
 # arguments, which took a third of the run time (perf: NRT_incref/NRT_decref, N = 4096)
@@ -341,8 +367,15 @@ def advance(t_stop, max_events, P, I, NB, head, par, ipar, rng, buf, H, HK):
         ne += 1
         ipar[NEVENT] += 1
         typ = I[i, EVTYPE]
+        if PREFETCH:                                 # memory hints only (memory.py)
+            _prefetch_next(P, I, NB, HK, H)
+            for k in range(I[i, NN]):
+                prefetch_row(P, NB[i, k])
         if typ == EV_COLL:
             j = I[i, PARTNER]
+            if PREFETCH:
+                for k in range(I[j, NN]):
+                    prefetch_row(P, NB[j, k])
             if I[j, COUNT] != I[i, PCOUNT]:          # partner changed: re-predict i
                 ipar[NINVAL] += 1
                 update(i, t, P)
