@@ -10,7 +10,10 @@ Numbers are wall-clock nanoseconds per call on one core (numba-compiled, warm). 
 part a speed-up has to attack. History (N = 4096): with 3 x 3 cell lists (up to commit 330c54b) a
 prediction walked 11.45 disks and cost 354 ns, an event 0.83 us; neighbour lists: 170 ns, 0.51 us;
 without the reference counting of array arguments (commit 7d83330; perf had shown 30 percent of a
-run in NRT_incref/NRT_decref): 145 ns, 0.37 us. The VM scatters by +-10 percent, occasionally 2x.
+run in NRT_incref/NRT_decref): 145 ns, 0.37 us. Software prefetch in the loop (commit c3951f1)
+changes nothing measurable at N = 4096 and helps at N = 65536 (bench_simulation: elastic 0.87-0.99
+-> 1.23-1.47 M events/s, driven 1.10-1.47 -> 1.92-1.99, A/B alternated three times on one warm
+machine). The VM scatters by +-10 percent, occasionally 2x.
 Usage: python benchmarks/bench_event_costs.py [N]
 """
 from __future__ import annotations
