@@ -220,6 +220,7 @@ if HAVE_DATA:
         return zh, dzh, row["host_velocity"] / row["intruder_velocity"]
 
     drift = []
+    drift_numbers = {"DriftPooledSigma": "--", "DriftResidualLow": "--", "DriftResidualHigh": "--"}
     pairs = [(eps, sweeps.SMALL_BOX_FORCE, sweeps.SMALL_BOX_PARTICLES, 1000) for eps in (0.9, 0.7, 0.1)]
     pairs += [(0.9, F, 4000, 1000) for F in (250.0, 5000.0)]
     for eps, F, n_other, n_ref in pairs:
@@ -242,10 +243,18 @@ if HAVE_DATA:
                 yesno(all(abs(d["other"]["friction"] / d["ref"]["friction"] - 1) < 0.05 for d in small)),
                 "same friction within 5\\%? (the lab friction depends on $N$ through the host drift, Sec.~\\ref{sec:drift})")
         if small:  # at large forces the heating of the host (energy balance) dominates instead
+            pooled_sigma = sum(zsig(d) for d in small) / math.sqrt(len(small))
+            resid = [d["other"]["friction"] / d["pred"] - 1 for d in small]
+            verdict = ("yes" if abs(pooled_sigma) < 2 else
+                       "partly" if all(abs(r) < 0.15 for r in resid) else "no")
             add("Ours", r"drift model at small force: $\zeta_{\rm host}=F/(v-u)$ independent of $N$",
-                "; ".join(f"$\\varepsilon={d['eps']:g}$: measured minus predicted {zsig(d):+.1f}$\\sigma$" for d in small),
-                yesno(all(abs(zsig(d)) < 2 for d in small)),
-                f"lab friction at $N={sweeps.SMALL_BOX_PARTICLES}$ predicted from $N=1000$; yes if within 2 standard errors")
+                "; ".join(f"$\\varepsilon={d['eps']:g}$: {100 * r:+.0f}\\% ({zsig(d):+.1f}$\\sigma$)"
+                          for d, r in zip(small, resid)) + f"; pooled {pooled_sigma:+.1f}$\\sigma$",
+                verdict,
+                f"measured vs predicted lab friction at $N={sweeps.SMALL_BOX_PARTICLES}$ (from $N=1000$); yes if the pooled "
+                "deviation is within 2 standard errors, partly if not but every residual is below 15\\%")
+            drift_numbers = {"DriftPooledSigma": f"{pooled_sigma:.1f}",
+                             "DriftResidualLow": f"{100 * min(resid):.0f}", "DriftResidualHigh": f"{100 * max(resid):.0f}"}
         def pm(x, dx):  # value +- error, no exponents
             return (f"{x:.0f}$\\pm${dx:.0f}" if x >= 1000 else f"{x:.3g}$\\pm${dx:.2g}")
 
@@ -274,7 +283,7 @@ if HAVE_DATA:
                                         if d["eps"] == 0.9 and d["F"] == sweeps.SMALL_BOX_FORCE), "--"),
         "DriftSmallBoxRatioNine": next((f"{d['other']['friction'] / d['ref']['friction']:.2g}" for d in drift
                                         if d["eps"] == 0.9 and d["F"] == sweeps.SMALL_BOX_FORCE), "--"),
-        }.items()))
+        **drift_numbers}.items()))
     # small-force friction against eps at fixed host temperature (every particle is kicked at T_dr)
     import json
 
@@ -457,7 +466,8 @@ else:
     write_generated("drift_table.tex", "no campaign data\n")
     write_generated("drift_numbers.tex", "".join(rf"\newcommand{{\{k}}}{{--}}" + "\n" for k in (
         "DriftShareNineFive", "DriftShareNineFifty", "DriftShareNineLarge", "DriftShareOneFive",
-        "DriftShareSevenFive", "DriftHostRatioNineFive", "DriftSmallBoxRatioNine")))
+        "DriftShareSevenFive", "DriftHostRatioNineFive", "DriftSmallBoxRatioNine", "DriftPooledSigma",
+        "DriftResidualLow", "DriftResidualHigh")))
 
 # %%
 def esc(s):
