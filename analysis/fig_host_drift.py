@@ -1,0 +1,59 @@
+# depends: data/campaign/friction.csv
+# outputs: paper/figures/report_host_drift.pdf
+# ---
+# jupyter:
+#   jupytext:
+#     formats: py:percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Report figure: the host drifts with the intruder
+#
+# In a periodic box the summed velocity of all disks is F/zeta0 (momentum balance), so the host
+# drifts along F with u = (F/zeta0 - v)/(N - 1) (`microrheology.drift`). Filled: the lab friction
+# F/v at N = 1000 (Fig. 3's points); open: the friction relative to the host's mean drift,
+# F/(v - u), at N = 1000; crosses: the lab friction of the small box (N = 250, F = 5). Dashed: the
+# bound N zeta0 that no lab friction of an N = 1000 box can exceed.
+
+# %%
+import numpy as np
+
+from microrheology import sweeps
+from microrheology.plotting import DATA_DIR, figure, placeholder_figure, save_figure
+
+FRICTION = DATA_DIR / "campaign" / "friction.csv"
+if not FRICTION.exists():
+    print("missing campaign data (run `make data`): data/campaign/friction.csv")
+    placeholder_figure("report_host_drift", "host drift", "no campaign data: make data")
+
+# %%
+if FRICTION.exists():
+    rows = sweeps.read_table(FRICTION)
+    fig = figure(2.8)
+    ax = fig.add_subplot(111)
+    for eps, c in {0.9: "C0", 0.7: "C1", 0.1: "C2"}.items():
+        sel = [r for r in sweeps.select(rows, packing_fraction=0.8, restitution=eps, bare_friction=1.0,
+                                        particles=1000) if r["friction"] > 0]
+        F = np.array([r["force"] for r in sel])
+        z, dz = np.array([r["friction"] for r in sel]), np.array([r["friction_error"] for r in sel])
+        zh = np.array([r["friction_host_frame"] for r in sel])
+        dzh = np.array([r["friction_host_frame_error"] for r in sel])
+        ok = np.isfinite(zh) & (zh > 0) & (dzh < 0.5 * zh)  # drop points whose v - u is lost in noise
+        ax.errorbar(F, z, yerr=np.minimum(dz, 0.95 * z), fmt="o", color=c, ms=3, capsize=1.5,
+                    label=rf"$\varepsilon={eps}$")
+        ax.errorbar(F[ok], zh[ok], yerr=dzh[ok], fmt="o", mfc="none", color=c, ms=3.5, capsize=1.5)
+        small = sweeps.select(rows, packing_fraction=0.8, restitution=eps, bare_friction=1.0,
+                              particles=sweeps.SMALL_BOX_PARTICLES)
+        for r in small:
+            ax.errorbar([r["force"] * 1.08], [r["friction"]], yerr=[r["friction_error"]], fmt="x", color=c, ms=4)
+    ax.axhline(1000.0, ls="--", color="0.5", lw=0.8)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"$F_{ex}$")
+    ax.set_ylabel(r"$\zeta/\zeta_0$")
+    ax.legend(frameon=False, loc="lower left")
+    save_figure(fig, "report_host_drift")
