@@ -154,10 +154,23 @@ if HAVE_DATA:
     rel = {eps: [r["friction_error"] / r["friction"] for r in main[eps] if r["force"] <= 2 and r["friction"] > 0]
            for eps in main}
     worst = {e: (max(v) if v else math.inf) for e, v in rel.items()}
+    # plateau seen: the two smallest forces with <= 10 % error agree within 2 combined standard errors
+    plateau = {}
+    for e in main:
+        good = sorted((r for r in main[e] if r["friction"] > 0 and r["friction_error"] <= 0.1 * r["friction"]),
+                      key=lambda r: r["force"])[:2]
+        if len(good) == 2:
+            a_, b_ = good
+            zs = (a_["friction"] - b_["friction"]) / math.hypot(a_["friction_error"], b_["friction_error"])
+            plateau[e] = (a_["force"], b_["force"], zs)
+    seen = {e: abs(p[2]) < 2 for e, p in plateau.items()}
     add("Sim", r"a linear-response plateau at small forces, visible only for $\varepsilon=0.1$",
-        ", ".join(f"{100 * worst[e]:.0f}\\%" for e in worst) + " rel.\\ error at $F\\le2$",
-        "open" if min(worst.values()) > 0.3 else "partly",
-        "our error bars at $F\\le2$ are too large to see a plateau (paper: same problem at $\\varepsilon=0.1$);"
+        "; ".join(f"$\\varepsilon={e:g}$: $\\zeta({p[0]:g})-\\zeta({p[1]:g})$ = {p[2]:+.1f}$\\sigma$"
+                  for e, p in plateau.items())
+        + "; rel.\\ error at $F\\le2$: " + ", ".join(f"{100 * worst[e]:.0f}\\%" for e in worst),
+        ("yes" if seen.get(0.1) and not any(seen.get(e) for e in (0.9, 0.7)) else "no")
+        if len(plateau) == 3 else "open",
+        "plateau seen where the two smallest forces with $\\le10\\%$ error agree within $2\\sigma$;"
         " at $N=1000$ the small-force friction is set largely by the host's drift, Sec.~\\ref{sec:drift}")
     # square-root law at large forces
     expo = {}
