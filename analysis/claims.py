@@ -208,12 +208,17 @@ if HAVE_DATA:
             a = sweeps.select(table, packing_fraction=0.8, restitution=0.9, bare_friction=z0, force=F)
             b = sweeps.select(table, packing_fraction=0.8, restitution=0.9, bare_friction=1.0, force=F, particles=1000)
             if a and b:
-                zdep.append((z0, F, (a[0]["friction"] - b[0]["friction"]) / b[0]["friction"]))
+                zdep.append((z0, F, (a[0]["friction"] - b[0]["friction"]) / b[0]["friction"],
+                             a[0]["friction_host_frame"] / b[0]["friction_host_frame"] - 1))
     if zdep:
         # the kinetic theory predicts zeta(z0) - zeta(1) ~ (z0 - 1)/3 at large forces: tiny relative change
         add("Sim", r"at large forces $\zeta$ is independent of $\zeta_0$",
-            ", ".join(f"$\\zeta_0={z:g}$, $F={F:g}$: {100 * d:+.0f}\\%" for z, F, d in zdep),
-            yesno(all(abs(d) < 0.1 for _, _, d in zdep)), "relative to $\\zeta_0=1$; yes if within 10\\%")
+            ", ".join(f"$\\zeta_0={z:g}$, $F={F:g}$: {100 * d:+.0f}\\%" for z, F, d, _ in zdep),
+            yesno(all(abs(d) < 0.1 for _, _, d, _ in zdep)), "relative to $\\zeta_0=1$; yes if within 10\\%")
+        # the host's drift u/v ~ zeta/(zeta0 N) is larger for smaller zeta0: compare in the host frame
+        add("Ours", r"\ldots in the host frame, $\zeta_{\rm host}=F/(v-u)$ (Sec.~\ref{sec:drift})",
+            ", ".join(f"$\\zeta_0={z:g}$, $F={F:g}$: {100 * h:+.0f}\\%" for z, F, _, h in zdep),
+            yesno(all(abs(h) < 0.1 for *_, h in zdep)), "relative to $\\zeta_0=1$; yes if within 10\\%")
     # finite size
     fs = []
     for F in (250.0, 5000.0):
