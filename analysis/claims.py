@@ -173,22 +173,37 @@ if HAVE_DATA:
         "plateau seen where the two smallest forces with $\\le10\\%$ error agree within $2\\sigma$;"
         " at $N=1000$ the small-force friction is set largely by the host's drift, Sec.~\\ref{sec:drift}")
     # square-root law at large forces
-    expo = {}
+    def large_force_exponent(F, z, dz):  # weighted log-log slope over F >= 500, error scaled by chi2
+        m = F >= 500
+        if m.sum() < 3:
+            return None
+        w = 1.0 / np.maximum(dz[m] / z[m], 1e-3) ** 2
+        A = np.vstack([np.log(F[m]), np.ones(m.sum())]).T
+        cov = np.linalg.inv(A.T @ (A * w[:, None]))
+        coef = cov @ (A.T @ (w * np.log(z[m])))
+        resid = np.log(z[m]) - A @ coef
+        chi2 = float(np.sum(w * resid**2) / max(m.sum() - 2, 1))
+        return coef[0], math.sqrt(cov[0, 0] * max(chi2, 1.0))
+
+    expo, expo_host = {}, {}
     for eps in main:
         F, z, dz = curve(eps)
-        m = F >= 500
-        if m.sum() >= 3:
-            w = 1.0 / np.maximum(dz[m] / z[m], 1e-3) ** 2
-            A = np.vstack([np.log(F[m]), np.ones(m.sum())]).T
-            cov = np.linalg.inv(A.T @ (A * w[:, None]))
-            coef = cov @ (A.T @ (w * np.log(z[m])))
-            resid = np.log(z[m]) - A @ coef
-            chi2 = float(np.sum(w * resid**2) / max(m.sum() - 2, 1))
-            expo[eps] = (coef[0], math.sqrt(cov[0, 0] * max(chi2, 1.0)))
+        if (e := large_force_exponent(F, z, dz)) is not None:
+            expo[eps] = e
+        big = [r for r in main[eps] if r["force"] >= 500 and r["friction_host_frame"] > 0]
+        if (e := large_force_exponent(np.array([r["force"] for r in big]),
+                                      np.array([r["friction_host_frame"] for r in big]),
+                                      np.array([r["friction_host_frame_error"] for r in big]))) is not None:
+            expo_host[eps] = e
     add("Sim", r"$\zeta\propto\sqrt{F_{ex}}$ at large forces",
         ", ".join(f"{a:.2f}$\\pm${b:.2f}" for a, b in expo.values()) + " ($F\\ge500$)",
         yesno(all(abs(a - 0.5) < max(2 * b, 0.05) for a, b in expo.values())),
         "exponent of a weighted log-log fit per $\\varepsilon$; yes if within $2\\sigma$ (or 0.05) of 1/2")
+    if expo_host:
+        add("Ours", r"\ldots in the host frame (Sec.~\ref{sec:drift})",
+            ", ".join(f"{a:.2f}$\\pm${b:.2f}" for a, b in expo_host.values()) + " ($F\\ge500$)",
+            yesno(all(abs(a - 0.5) < max(2 * b, 0.05) for a, b in expo_host.values())),
+            "the drift share grows with $\\zeta$ and lowers the lab exponent; the host heats too (Sec.~\\ref{sec:campaign})")
     # density independence of the exponent
     dens = {}
     for phi in (0.5, 0.2, 0.05):
