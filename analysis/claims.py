@@ -262,9 +262,9 @@ if HAVE_DATA:
         if a_ and b_ and a_[0]["friction_host_frame"] > 0 and b_[0]["friction"] > 0:
             zh, dzh, share = host_frame(a_[0])
             pred, dpred = drift_model.lab_friction(zh, dzh, F, n_other, 1.0)
-            zh2, dzh2, share2 = host_frame(b_[0])
-            drift.append(dict(eps=eps, F=F, n_ref=n_ref, n_other=n_other, ref=a_[0], other=b_[0], zh=zh, dzh=dzh,
-                              share=share, zh2=zh2, dzh2=dzh2, share2=share2, pred=pred, dpred=dpred))
+            zh2, dzh2, _ = host_frame(b_[0])
+            drift.append(dict(eps=eps, F=F, n_other=n_other, ref=a_[0], other=b_[0], zh=zh, dzh=dzh,
+                              share=share, zh2=zh2, dzh2=dzh2, pred=pred, dpred=dpred))
     if drift:
         def zsig(d):  # measured minus drift-model prediction, in combined standard errors
             return (d["other"]["friction"] - d["pred"]) / math.hypot(d["other"]["friction_error"], d["dpred"])
@@ -275,7 +275,7 @@ if HAVE_DATA:
                           f" vs {d['ref']['friction']:.3g}$\\pm${d['ref']['friction_error']:.2g}" for d in small),
                 yesno(all(abs(d["other"]["friction"] / d["ref"]["friction"] - 1) < 0.05 for d in small)),
                 "same friction within 5\\%? (the lab friction depends on $N$ through the host drift, Sec.~\\ref{sec:drift})")
-        if small:  # at large forces the heating of the host (energy balance) dominates instead
+            # the drift model at small force only: at large forces the host's heating dominates instead
             pooled_sigma = sum(zsig(d) for d in small) / math.sqrt(len(small))
             resid = [d["other"]["friction"] / d["pred"] - 1 for d in small]
             verdict = ("yes" if abs(pooled_sigma) < 2 else
@@ -382,12 +382,7 @@ if HAVE_DATA:
                if r["friction"] > 0 and np.isfinite(r["friction_error"])]
     big_err = max((r["friction_error"] / r["friction"] for rs in main.values() for r in rs
                    if r["force"] >= 50 and r["friction"] > 0), default=math.nan)
-    small_err = max((r["friction_error"] / r["friction"] for rs in main.values() for r in rs
-                     if 1 <= r["force"] < 50 and r["friction"] > 0), default=math.nan)
     hot = max((r["temperature"] for rs in main.values() for r in rs), default=math.nan)
-    # below the small-force extension
-    tiny_err = min((r["friction_error"] / r["friction"] for rs in main.values() for r in rs
-                    if 1 <= r["force"] <= 2 and r["friction"] > 0), default=math.nan)
     # every state point at F >= 1 whose friction error is still above 5 percent
     over = []
     for eps, rs in main.items():
@@ -419,14 +414,13 @@ if HAVE_DATA:
     write_generated("campaign_numbers.tex", "".join(rf"\newcommand{{\{k}}}{{{v}}}" + "\n" for k, v in {
         "CampRuns": len(recs), "CampCpuHours": f"{cpu / 3600:.2f}", "CampSimTime": f"{sim_time:.3g}",
         "CampCollisions": f"{colls:.3g}", "CampErrLarge": f"{100 * big_err:.1f}",
-        "CampErrSmall": f"{100 * small_err:.0f}", "CampHottest": f"{hot:.3g}",
+        "CampHottest": f"{hot:.3g}",
         "CampMissing": ", ".join(str(e) for e in missing_eps) if missing_eps else "none",
         "CampCollRatioLow": f"{ratio_lo:.2g}", "CampCollRatioHigh": f"{ratio_hi:.2g}",
         "CampCollForceLow": f"{f_lo:g}", "CampCollForceHigh": f"{f_hi:g}",
         "CampCollRatioZero": f"{calib_rate(0.1) / calib_rate(0.9):.2g}",
         "CampTcLow": f"{tc_frac(0.1, f_lo):.2g}", "CampTcHigh": f"{tc_frac(0.1, f_hi):.2g}",
         "CampFloorFraction": f"{floor_frac:.2g}",
-        "CampErrTiny": f"{100 * tiny_err:.0f}",
         "CampOverFive": "; ".join(over) if over else "none",
     }.items()))
     def _sci(x):  # 2 significant digits, powers of ten as LaTeX
@@ -486,12 +480,12 @@ else:
     add("Sim", "all simulation claims", "no campaign data", "open", "run \\texttt{make data}")
     write_generated("campaign_numbers.tex", "% no campaign data\n" + "".join(
         rf"\newcommand{{\{k}}}{{--}}" + "\n" for k in ("CampRuns", "CampCpuHours", "CampSimTime",
-                                                      "CampCollisions", "CampErrLarge", "CampErrSmall",
+                                                      "CampCollisions", "CampErrLarge",
                                                       "CampHottest", "CampCollRatioLow",
                                                       "CampCollRatioHigh", "CampTcLow", "CampTcHigh",
                                                       "CampCollForceLow", "CampCollForceHigh",
                                                       "CampCollRatioZero", "CampFloorFraction",
-                                                      "CampErrTiny", "CampOverFive"))
+                                                      "CampOverFive"))
         + r"\newcommand{\CampMissing}{all (no campaign data: run \texttt{make data})}" + "\n")
     write_generated("fits_table.tex", "no campaign data\n")
     write_generated("small_force_budget.tex", "no campaign data\n")

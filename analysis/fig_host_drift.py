@@ -50,7 +50,7 @@ if FRICTION.exists():
                               particles=sweeps.SMALL_BOX_PARTICLES)
         for r in small:
             ax.errorbar([r["force"] * 1.08], [r["friction"]], yerr=[r["friction_error"]], fmt="x", color=c, ms=4)
-    ax.axhline(1000.0, ls="--", color="0.5", lw=0.8)
+    ax.axhline(sweeps.FULL.particles * 1.0, ls="--", color="0.5", lw=0.8)  # N zeta0, zeta0 = 1
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel(r"$F_{ex}$")
