@@ -20,7 +20,7 @@ import math
 
 
 def _check(force, particles, bare_friction):
-    if not (isinstance(particles, (int,)) or float(particles).is_integer()) or particles < 2:
+    if not float(particles).is_integer() or particles < 2:
         raise ValueError(f"particles must be an integer >= 2 (host + intruder), got {particles!r}")
     if not bare_friction > 0 or not math.isfinite(bare_friction):
         raise ValueError(f"bare_friction must be > 0 (the drift is set by it), got {bare_friction!r}")

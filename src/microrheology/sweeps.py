@@ -192,6 +192,7 @@ def friction_rows(records: Iterable[dict]) -> list[dict]:
                                    [x["simulated_time"] for x in s])
         fr = force / v if v > 0 else math.nan
         frerr = force * verr / v**2 if v > 0 else math.nan
+        zh, dzh = drift.host_frame_friction(force, v, verr, n, z0)  # relative to the host's drift
         rows.append({
             "packing_fraction": phi, "restitution": eps, "bare_friction": z0, "force": force, "friction": fr,
             "friction_error": frerr, "intruder_velocity": v, "intruder_velocity_error": verr,
@@ -201,11 +202,9 @@ def friction_rows(records: Iterable[dict]) -> list[dict]:
             "seeds": " ".join(str(g["seed"]) for g in sorted(group, key=lambda g: g["seed"])),
             "tc_fraction": float(np.mean([x["tc_fraction"] for x in s])),
             "max_overlap": float(max(x["max_overlap"] for x in s)),
+            "host_velocity": drift.host_velocity(force, v, n, z0),
+            "friction_host_frame": zh, "friction_host_frame_error": dzh,
         })
-        # the host's drift (momentum balance) and the friction relative to it: microrheology.drift
-        rows[-1]["host_velocity"] = drift.host_velocity(force, v, n, z0)
-        zh, dzh = drift.host_frame_friction(force, v, verr, n, z0)
-        rows[-1]["friction_host_frame"], rows[-1]["friction_host_frame_error"] = zh, dzh
     return rows
 
 
