@@ -19,7 +19,7 @@ help:
 	@echo "make validate  - run the long validation tests (pytest -m slow)"
 	@echo "make bench     - print the benchmarks (benchmarks/*.py)"
 	@echo "make data      - run the simulation campaign into data/campaign/ (hours; QUICK=1: minutes, into data/quick/;"
-	@echo "                 SCHEDULER=tcp://host:8786 runs it on a Dask cluster)"
+	@echo "                 SCHEDULER=tcp://host:8786 runs it on a Dask cluster; SWEEPS=\"friction finite_size\" only those)"
 	@echo "make clean     - remove build output (never touches data/)"
 	@echo "make purge-simulation-data - delete cached simulation data, after asking"
 
@@ -57,7 +57,8 @@ bench: $(VENV_STAMP)
 
 # The simulation campaign (never started by `make paper`). QUICK=1: reduced version into data/quick/.
 data: $(VENV_STAMP)
-	$(PY) -m microrheology campaign $(if $(QUICK),--quick) $(if $(SCHEDULER),--scheduler $(SCHEDULER))
+	$(PY) -m microrheology campaign $(if $(QUICK),--quick) $(if $(SCHEDULER),--scheduler $(SCHEDULER)) \
+		$(foreach s,$(SWEEPS),--sweep $(s))
 
 clean:
 	rm -rf build

@@ -434,7 +434,7 @@ if HAVE_DATA:
     # <v> = F / zeta, so T_5(F) = T_5(F_ref) (F_ref / F)^2 (zeta(F) / zeta(F_ref))^2: at least
     # T_5(F_ref) (F_ref / F)^2 where the friction does not fall below zeta(F_ref) (no thinning yet).
     LINEAR_REF = 5.0
-    brows = []
+    brows, more_total = [], 0.0
     for eps in (0.9, 0.7, 0.1):
         ref = [r for r in main.get(eps, []) if r["force"] == LINEAR_REF and r["friction"] > 0]
         need_ref = (ref[0]["simulated_time"] * (ref[0]["friction_error"] / ref[0]["friction"] / 0.05) ** 2
@@ -451,6 +451,7 @@ if HAVE_DATA:
             e = r["friction_error"] / r["friction"]
             need = r["simulated_time"] * (e / 0.05) ** 2
             more = max(0.0, (linear or need) - r["simulated_time"]) * cpu_per_t / 3600
+            more_total += more
             brows.append(f"{eps:g} & {r['force']:g} & {r['friction']:.3g} & {100 * e:.1f} & {_sci(r['simulated_time'])}"
                          f" & {_sci(need)} & {_sci(linear) if linear else '--'} & {more:.2g}\\\\")
     write_generated("small_force_budget.tex", "\n".join(
@@ -458,7 +459,40 @@ if HAVE_DATA:
          r"$\varepsilon$ & $F_{ex}$ & $\zeta$ & error (\%) & time simulated & time for 5\% & from $F_{ex}=5$"
          r" & CPU h more\\ \midrule"]
         + brows + [r"\bottomrule\end{tabular}"]) + "\n")
-    write_generated("small_force_numbers.tex", rf"\newcommand{{\CampExtraRuns}}{{{extra_runs}}}" + "\n")
+    write_generated("small_force_numbers.tex", rf"\newcommand{{\CampExtraRuns}}{{{extra_runs}}}" + "\n"
+                    + rf"\newcommand{{\CampFiveMoreHours}}{{{more_total:.2g}}}" + "\n")
+    # cost of `make data` by sweep: CPU hours of the cached runs, and of the planned runs not yet
+    # cached (at the mean cost per time unit of the cached runs of the same sweep and restitution)
+    by_key = {r["key"]: r for r in recs}
+    crows, core_cpu, all_cpu, all_left = [], 0.0, 0.0, 0.0
+    for name, tasks in sweeps.plan().items():
+        done = [by_key[t.key()] for t in tasks if t.key() in by_key]
+        cpu_sweep = sum(r["wall_seconds"] for r in done)
+        left = 0.0
+        for t in tasks:
+            if t.key() in by_key:
+                continue
+            eps_t = t.parameters["restitution"]
+            same = [r for r in done if r["parameters"]["restitution"] == eps_t] or done
+            if same:  # wall time per simulated time unit (run and equilibration)
+                length = lambda q: q["duration"] + q["equilibration"]  # noqa: E731
+                left += length(t.parameters) * sum(r["wall_seconds"] for r in same) / sum(
+                    length(r["parameters"]) for r in same)
+        all_cpu += cpu_sweep
+        all_left += left
+        if name in sweeps.CORE_SWEEPS:
+            core_cpu += cpu_sweep + left
+        crows.append(f"\\texttt{{{name.replace('_', chr(92) + '_')}}} & {len(tasks)} & {len(done)} & "
+                     f"{cpu_sweep / 3600:.2f} & {left / 3600:.3g}\\\\")
+    crows.append(rf"\midrule all & {sum(len(t) for t in sweeps.plan().values())} & {len(by_key)} & "
+                 rf"{all_cpu / 3600:.2f} & {all_left / 3600:.3g}\\")
+    write_generated("campaign_cost.tex", "\n".join(
+        [r"\begin{tabular}{lrrrr}\toprule",
+         r"sweep & runs planned & cached & CPU h (cached) & CPU h to finish\\ \midrule"]
+        + crows + [r"\bottomrule\end{tabular}"]) + "\n")
+    write_generated("campaign_cost_numbers.tex",  # wall hours on this machine's two cores
+                    rf"\newcommand{{\CampCoreWallHours}}{{{core_cpu / 3600 / 2:.2g}}}" + "\n"
+                    + rf"\newcommand{{\CampAllWallHours}}{{{(all_cpu + all_left) / 3600 / 2:.3g}}}" + "\n")
     frows = []
     for eps in fits:
         sel = [r for r in main.get(eps, []) if np.isfinite(r["friction"]) and r["friction"] > 0]
@@ -489,7 +523,11 @@ else:
         + r"\newcommand{\CampMissing}{all (no campaign data: run \texttt{make data})}" + "\n")
     write_generated("fits_table.tex", "no campaign data\n")
     write_generated("small_force_budget.tex", "no campaign data\n")
-    write_generated("small_force_numbers.tex", r"\newcommand{\CampExtraRuns}{--}" + "\n")
+    write_generated("campaign_cost.tex", "no campaign data\n")
+    write_generated("campaign_cost_numbers.tex", "".join(
+        rf"\newcommand{{\{k}}}{{--}}" + "\n" for k in ("CampCoreWallHours", "CampAllWallHours")))
+    write_generated("small_force_numbers.tex", r"\newcommand{\CampExtraRuns}{--}" + "\n"
+                    + r"\newcommand{\CampFiveMoreHours}{--}" + "\n")
     write_generated("drift_table.tex", "no campaign data\n")
     write_generated("drift_numbers.tex", "".join(rf"\newcommand{{\{k}}}{{--}}" + "\n" for k in (
         "DriftShareNineFive", "DriftShareNineFifty", "DriftShareNineLarge", "DriftShareOneFive",

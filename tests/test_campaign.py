@@ -176,3 +176,25 @@ def test_correlator_table_uses_the_friction_sweeps_particle_number(tmp_path):
     rows = sweeps.read_table(tmp_path / "correlators.csv")
     assert {r["particles"] for r in rows} == {1000}
     assert all(r["re_phi_s"] == pytest.approx(0.6) for r in rows)
+
+
+def test_sweep_names_cover_the_plan_and_the_core_is_a_part_of_it():
+    for quick in (False, True):
+        assert tuple(sweeps.plan(quick=quick)) == sweeps.SWEEP_NAMES
+    assert set(sweeps.CORE_SWEEPS) < set(sweeps.SWEEP_NAMES)
+
+
+def test_make_data_passes_the_selected_sweeps_to_the_campaign():
+    import shutil
+    import subprocess
+    from pathlib import Path
+
+    if shutil.which("make") is None:
+        pytest.skip("make not installed")
+    root = Path(__file__).resolve().parents[1]
+    out = subprocess.run(["make", "-n", "-C", str(root), "data", "SWEEPS=friction density"],
+                         capture_output=True, text=True, check=True).stdout
+    line = next(s for s in out.replace("\\\n", " ").splitlines() if "microrheology campaign" in s)
+    assert line.split().count("--sweep") == 2 and "friction" in line and "density" in line
+    out = subprocess.run(["make", "-n", "-C", str(root), "data"], capture_output=True, text=True, check=True).stdout
+    assert "--sweep" not in out

@@ -40,6 +40,9 @@ FULL_CACHE = DATA_DIR / "campaign" / "runs"
 QUICK_CACHE = DATA_DIR / "quick" / "runs"
 
 SWEEP_NAMES = ("friction", "finite_size", "density", "bare_friction", "small_force", "small_box")
+#: the campaign proper (Figs. 2, 3, the claims); ``small_force`` (5 percent error bars at small F)
+#: and ``small_box`` are extensions. ``make data SWEEPS="..."`` runs a selection.
+CORE_SWEEPS = ("friction", "finite_size", "density", "bare_friction")
 RESTITUTIONS = (0.9, 0.7, 0.1)
 FORCES = (0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 250.0, 500.0, 1000.0, 2000.0, 5000.0)
 CORRELATOR_FORCES = (1.0, 250.0)
