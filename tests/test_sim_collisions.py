@@ -197,3 +197,22 @@ def test_pair_time_horizon_pruning_never_drops_a_collision_before_the_horizon():
         else:
             assert got > horizon
     assert kept > 1000
+
+
+def test_quartic_time_compiles_inside_a_loop_without_the_nrt():
+    """``events.advance`` is compiled with ``_nrt=False``; a callee compiled first from there must
+    not allocate (quartic_time once built two Python lists per call: 'NRT required but not
+    enabled' whenever the event loop was the first to compile it, e.g. a user calling it directly)."""
+    from numba import njit
+
+    from microrheology import collisions
+
+    fresh = njit(collisions.quartic_time.py_func)  # a new dispatcher: nothing compiled yet
+
+    @njit(_nrt=False)
+    def first_use(a):
+        return fresh(3.0, 0.1, -1.0, 0.0, a, 2.0, 10.0)
+
+    t = first_use(-0.5)
+    assert 0.0 < t < 10.0
+    assert t == collisions.quartic_time(3.0, 0.1, -1.0, 0.0, -0.5, 2.0, 10.0)

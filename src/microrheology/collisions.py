@@ -125,8 +125,10 @@ def quartic_time(drx, dry, dvx, dvy, a, sigma, tmax):
     T = min(tmax, quartic_horizon(drx, dry, dvx, dvy, a, sigma))
     if not (T > 0.0):
         return INF
-    # breakpoints: roots of f'' = 12 c4 t^2 + 6 c3 t + 2 c2 (f' monotone between them)
-    pts = [0.0, T, T, T, T, T]
+    # breakpoints: roots of f'' = 12 c4 t^2 + 6 c3 t + 2 c2 (f' monotone between them); scalars,
+    # not lists: the event loop is compiled without the NRT, so its callees must not allocate
+    p1 = T
+    p2 = T
     npt = 1
     qa = 12.0 * c4
     qb = 6.0 * c3
@@ -140,37 +142,46 @@ def quartic_time(drx, dry, dvx, dvy, a, sigma, tmax):
         if r1 > r2:
             r1, r2 = r2, r1
         if 0.0 < r1 < T:
-            pts[npt] = r1
+            p1 = r1
             npt += 1
         if 0.0 < r2 < T and r2 != r1:
-            pts[npt] = r2
+            if npt == 1:
+                p1 = r2
+            else:
+                p2 = r2
             npt += 1
-    pts[npt] = T
-    npt += 1
-    # roots of f' inside each piece
+    npt += 1  # the pieces [0, p1], [p1, p2], ... end at T (unused p1, p2 are T)
+    # roots of f' inside each piece: at most one per piece, so at most three, b1 <= b2 <= b3
     d0 = c1
     d1 = 2.0 * c2
     d2 = 3.0 * c3
     d3 = 4.0 * c4
-    brk = [0.0, T, T, T, T, T, T]
+    b1 = T
+    b2 = T
+    b3 = T
     nb = 1
     glo = d0
     for k in range(1, npt):
-        lo = pts[k - 1]
-        hi = pts[k]
+        lo = 0.0 if k == 1 else (p1 if k == 2 else p2)
+        hi = T if k == npt - 1 else (p1 if k == 1 else p2)
         ghi = ((d3 * hi + d2) * hi + d1) * hi + d0
         glo = ((d3 * lo + d2) * lo + d1) * lo + d0
         if (glo > 0.0) != (ghi > 0.0) and glo != 0.0:
-            brk[nb] = _cubic_root(d0, d1, d2, d3, lo, hi, glo)
+            b = _cubic_root(d0, d1, d2, d3, lo, hi, glo)
+            if nb == 1:
+                b1 = b
+            elif nb == 2:
+                b2 = b
+            else:
+                b3 = b
             nb += 1
-    brk[nb] = T
     nb += 1
-    # first piece on which f goes from > 0 to <= 0
+    # first piece on which f goes from > 0 to <= 0 (pieces [0, b1], [b1, b2], ..., ending at T)
     flo = c0
     rising = not approaching  # with c0 <= 0 the pair is receding at t = 0: skip that piece
     for k in range(1, nb):
-        lo = brk[k - 1]
-        hi = brk[k]
+        lo = 0.0 if k == 1 else (b1 if k == 2 else (b2 if k == 3 else b3))
+        hi = T if k == nb - 1 else (b1 if k == 1 else (b2 if k == 2 else b3))
         fhi = _poly(c0, c1, c2, c3, c4, hi)
         if k > 1:
             flo = _poly(c0, c1, c2, c3, c4, lo)
