@@ -52,3 +52,17 @@ def test_key_changes_with_notebook_source_and_inputs_only(runner):
     k3 = mod.content_key(nb)
     (root / "data" / "in.csv").write_text("1,3\n")
     assert mod.content_key(nb) == k3
+
+
+@pytest.mark.slow
+def test_ab_event_loop_tool_times_a_copy_of_this_checkout():
+    """tools/ab_event_loop.py against an identical copy: bit-identical states, ratio printed."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    out = subprocess.run([sys.executable, str(root / "tools" / "ab_event_loop.py"), "--rounds", "2",
+                          "--collisions", "2e4", "--version", str(root / "src" / "microrheology"), "300:d"],
+                         capture_output=True, text=True, check=True).stdout
+    assert "N = 300 driven" in out and "ratio" in out

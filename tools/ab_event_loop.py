@@ -1,0 +1,116 @@
+"""Paired A/B timing of the event loop: this checkout's ``events.advance`` against other versions.
+
+This VM's speed drifts by +-15 percent within minutes (once 2x), so two benchmark runs of whole
+simulations cannot resolve a 10 percent change. Here every version advances *the same state* (one
+grown packing, copied before each call) over the same span of simulated time, in alternating
+order, several rounds; the versions must end in bit-identical states (a speed change must not
+change the physics), and the ratio to this checkout is taken round by round, so the slow drift
+cancels. Usage (each VERSION a copy of ``src/microrheology`` with a changed event loop, e.g. from
+``git worktree add /tmp/try HEAD``):
+
+    .venv/bin/python tools/ab_event_loop.py [--rounds 8] [--collisions 1e6] \\
+        --version /tmp/try/src/microrheology [--version ...] 65536:e 65536:d
+
+``N:e`` is elastic NVE, ``N:d`` driven eps = 0.9 (zeta0 = 1, the calibrated T_dr), both phi = 0.8,
+no intruder. Printed: median M events/s per version and the median (min-max) ratio to this checkout.
+Each version is copied under a new package name (``abv0``, ``abv1``, ...) into a temporary folder,
+so it is compiled afresh (numba cache keyed by its sources, see ``microrheology/__init__.py``).
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import os
+import shutil
+import sys
+import tempfile
+import time
+
+os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
+
+import microrheology.events as this  # noqa: E402
+from microrheology import state as S  # noqa: E402
+from microrheology.driving import _calibration_file, calibration_key, enskog_driving_temperature  # noqa: E402
+from microrheology.simulation import Run, SimulationParameters  # noqa: E402
+
+KEYS = ("P", "I", "NB", "head", "par", "ipar", "rng", "H", "HK")
+
+
+def driving_temperature() -> float:
+    f = _calibration_file(calibration_key(SimulationParameters(packing_fraction=0.8, restitution=0.9)))
+    if f.exists():
+        return float(json.loads(f.read_text())["driving_temperature"])
+    return float(enskog_driving_temperature(0.8, 0.9, 1.0, 0.5))
+
+
+def grown_state(n: int, driven: bool, td: float) -> dict:
+    p = SimulationParameters(packing_fraction=0.8, restitution=0.9 if driven else 1.0,
+                             bare_friction=1.0 if driven else 0.0, driving_temperature=td if driven else "auto",
+                             particles=n, intruder=False, duration=1.0, equilibration=0.5, seed=1, growth_rate=0.02)
+    run = Run(p, None)
+    while run.stage < 2:
+        run.step()
+    return {k: run.st[k].copy() for k in KEYS}
+
+
+def timed(events_module, base: dict, span: float, buf: np.ndarray) -> tuple[float, np.ndarray]:
+    a = {k: base[k].copy() for k in KEYS}
+    ne0 = a["ipar"][S.NEVENT]
+    t = time.perf_counter()
+    events_module.advance(a["par"][S.TNOW] + span, 1 << 40, a["P"], a["I"], a["NB"], a["head"], a["par"],
+                          a["ipar"], a["rng"], buf, a["H"], a["HK"])
+    dt = time.perf_counter() - t
+    return (a["ipar"][S.NEVENT] - ne0) / dt / 1e6, a["P"]
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--version", action="append", required=True, help="path of a microrheology package copy")
+    ap.add_argument("--rounds", type=int, default=8)
+    ap.add_argument("--collisions", type=float, default=1e6, help="collisions per timed call (about)")
+    ap.add_argument("cases", nargs="+", help="N:e (elastic) or N:d (driven)")
+    args = ap.parse_args()
+    if args.rounds < 1:
+        ap.error(f"--rounds must be >= 1, got {args.rounds}")
+    tmp = tempfile.mkdtemp(prefix="ab_event_loop_")
+    sys.path.insert(0, tmp)
+    versions = [("this", this)]
+    for k, path in enumerate(args.version):
+        if not os.path.isfile(os.path.join(path, "events.py")):
+            ap.error(f"--version {path}: no events.py there (give the package folder src/microrheology)")
+        shutil.copytree(path, os.path.join(tmp, f"abv{k}"), ignore=shutil.ignore_patterns("__pycache__"))
+        versions.append((path, importlib.import_module(f"abv{k}.events")))
+    td = driving_temperature()
+    buf = np.zeros((200000, 8))
+    for case in args.cases:
+        n, mode = case.split(":")
+        n, driven = int(n), mode == "d"
+        base = grown_state(n, driven, td)
+        span = args.collisions / (16.0 * n) * (0.5 if driven else 1.0)  # ~16 collisions per disk and time unit
+        for _, mod in versions:  # compile and warm up
+            timed(mod, base, 0.05 * span, buf)
+        rates = {name: [] for name, _ in versions}
+        for r in range(args.rounds):
+            ref = None
+            for name, mod in versions if r % 2 == 0 else versions[::-1]:
+                rate, final = timed(mod, base, span, buf)
+                rates[name].append(rate)
+                if ref is None:
+                    ref = final
+                elif not np.array_equal(ref, final):
+                    raise SystemExit(f"{name}: final state differs from the other versions (not bit-identical)")
+        a = np.array(rates["this"])
+        print(f"N = {n} {'driven' if driven else 'elastic'}: this checkout {np.median(a):.3f} M events/s")
+        for name, _ in versions[1:]:
+            ratio = np.array(rates[name]) / a
+            print(f"  {name}: {np.median(rates[name]):.3f} M events/s, ratio {np.median(ratio):.3f} "
+                  f"({ratio.min():.2f}-{ratio.max():.2f})", flush=True)
+    shutil.rmtree(tmp, ignore_errors=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
