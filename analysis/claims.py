@@ -493,6 +493,39 @@ if HAVE_DATA:
     write_generated("campaign_cost_numbers.tex",  # wall hours on this machine's two cores
                     rf"\newcommand{{\CampCoreWallHours}}{{{core_cpu / 3600 / 2:.2g}}}" + "\n"
                     + rf"\newcommand{{\CampAllWallHours}}{{{(all_cpu + all_left) / 3600 / 2:.3g}}}" + "\n")
+    # error bars: each run's batch-means error of <v> against the scatter of <v> between the runs
+    # of one state point (same length), for the points with at least ERRCHECK_MIN_RUNS runs
+    ERRCHECK_MIN_RUNS = 8
+    groups = {}
+    for r in recs:
+        q = r["parameters"]
+        groups.setdefault((q["packing_fraction"], q["restitution"], q["bare_friction"], q["pulling_force"],
+                           q["particles"], q["duration"]), []).append(r["summary"])
+    erows = []
+    for (phi_, eps_, z0_, f_, n_, dur_), ss in sorted(groups.items()):
+        if len(ss) < ERRCHECK_MIN_RUNS:
+            continue
+        v = np.array([x["intruder_velocity"] for x in ss])
+        be = np.array([x["intruder_velocity_error"] for x in ss])
+        ratio = float(np.std(v, ddof=1) / np.sqrt(np.mean(be ** 2)))
+        spread = 1.0 / math.sqrt(2.0 * (len(v) - 1))  # relative standard error of a sample std
+        erows.append(f"{eps_:g} & {f_:g} & {n_} & {len(v)} & {dur_:g} & {ratio:.2f} $\\pm$ {ratio * spread:.2f}\\\\")
+    # the points of the main sweep with two runs at F >= 50 (phi = 0.8, zeta0 = 1): pooled, each point
+    # one degree of freedom (var = (v1 - v2)^2 / 2 against the mean squared batch-means error)
+    pooled = [(np.var([x["intruder_velocity"] for x in ss], ddof=1),
+               np.mean([x["intruder_velocity_error"] ** 2 for x in ss]), dur_)
+              for (phi_, eps_, z0_, f_, n_, dur_), ss in groups.items()
+              if len(ss) == 2 and f_ >= 50 and phi_ == 0.8 and z0_ == 1.0 and n_ == 1000]
+    if pooled:
+        ratio = float(np.sqrt(np.mean([a / b for a, b, _ in pooled])))
+        durs = sorted({d for _, _, d in pooled})
+        erows.append(rf"\midrule all & $\ge50$ & 1000 & 2 each, {len(pooled)} points & "
+                     rf"{durs[0]:g}--{durs[-1]:g} & "
+                     rf"{ratio:.2f} $\pm$ {ratio / math.sqrt(2.0 * len(pooled)):.2f} (pooled)\\")
+    write_generated("error_check.tex", "\n".join(
+        [r"\begin{tabular}{llllll}\toprule",
+         r"$\varepsilon$ & $F_{ex}$ & $N$ & runs & time units per run & scatter / batch-means error\\ \midrule"]
+        + erows + [r"\bottomrule\end{tabular}"]) + "\n")
     frows = []
     for eps in fits:
         sel = [r for r in main.get(eps, []) if np.isfinite(r["friction"]) and r["friction"] > 0]
@@ -526,6 +559,7 @@ else:
     write_generated("campaign_cost.tex", "no campaign data\n")
     write_generated("campaign_cost_numbers.tex", "".join(
         rf"\newcommand{{\{k}}}{{--}}" + "\n" for k in ("CampCoreWallHours", "CampAllWallHours")))
+    write_generated("error_check.tex", "no campaign data\n")
     write_generated("small_force_numbers.tex", r"\newcommand{\CampExtraRuns}{--}" + "\n"
                     + r"\newcommand{\CampFiveMoreHours}{--}" + "\n")
     write_generated("drift_table.tex", "no campaign data\n")
