@@ -32,6 +32,27 @@ def test_header_lists_are_parsed():
     assert mod.header_list(text, "outputs") == ["paper/figures/x.pdf"]
 
 
+def test_every_generated_file_the_tex_uses_is_a_declared_notebook_output():
+    """A file under paper/generated/ or paper/figures/ that the TeX reads but no notebook lists in its
+    ``# outputs:`` header is not rebuilt when missing (make paper would fail on a fresh clone)."""
+    import re
+
+    from importlib import util
+
+    spec = util.spec_from_file_location("rn", ROOT / "tools" / "run_notebooks.py")
+    mod = util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    declared = {p for nb in (ROOT / "analysis").glob("*.py") for p in mod.header_list(nb.read_text(), "outputs")}
+    used = set()
+    for tex in [*(ROOT / "paper").glob("*.tex"), *(ROOT / "paper" / "sections").glob("*.tex")]:
+        text = re.sub(r"(?<!\\)%.*", "", tex.read_text())  # drop comments
+        used |= {f"paper/{m}" for m in re.findall(r"\\input\{(generated/[^}]+)\}", text)}
+        used |= {f"paper/{m}.pdf" if not m.endswith(".pdf") else f"paper/{m}"
+                 for m in re.findall(r"\\includegraphics(?:\[[^]]*\])?\{(figures/[^}]+)\}", text)}
+    assert used, "found no generated inputs: the pattern is broken"
+    assert sorted(used - declared) == []
+
+
 def test_key_changes_with_notebook_source_and_inputs_only(runner):
     mod, root = runner
     nb = root / "analysis" / "fig.py"
