@@ -162,16 +162,20 @@ if HAVE_DATA:
         if len(good) == 2:
             a_, b_ = good
             zs = (a_["friction"] - b_["friction"]) / math.hypot(a_["friction_error"], b_["friction_error"])
-            plateau[e] = (a_["force"], b_["force"], zs)
+            zh = ((a_["friction_host_frame"] - b_["friction_host_frame"])
+                  / math.hypot(a_["friction_host_frame_error"], b_["friction_host_frame_error"]))
+            plateau[e] = (a_["force"], b_["force"], zs, zh)
     seen = {e: abs(p[2]) < 2 for e, p in plateau.items()}
     add("Sim", r"a linear-response plateau at small forces, visible only for $\varepsilon=0.1$",
         "; ".join(f"$\\varepsilon={e:g}$: $\\zeta({p[0]:g})-\\zeta({p[1]:g})$ = {p[2]:+.1f}$\\sigma$"
-                  for e, p in plateau.items())
+                  f" (host frame {p[3]:+.1f}$\\sigma$)" for e, p in plateau.items())
         + "; rel.\\ error at $F\\le2$: " + ", ".join(f"{100 * worst[e]:.0f}\\%" for e in worst),
         ("yes" if seen.get(0.1) and not any(seen.get(e) for e in (0.9, 0.7)) else "no")
         if len(plateau) == 3 else "open",
         "plateau seen where the two smallest forces with $\\le10\\%$ error agree within $2\\sigma$;"
-        " at $N=1000$ the small-force friction is set largely by the host's drift, Sec.~\\ref{sec:drift}")
+        " at $N=1000$ the small-force friction is set largely by the host's drift, Sec.~\\ref{sec:drift}:"
+        " the lab friction is compressed toward $N\\zeta_0$ ($\\zeta\\approx\\zeta_h/(1+\\zeta_h/N_h\\zeta_0)$),"
+        " so a flat lab friction close to $N\\zeta_0$ is no proof of linear response")
     # square-root law at large forces
     def large_force_exponent(F, z, dz):  # weighted log-log slope over F >= 500, error scaled by chi2
         m = F >= 500
