@@ -7,11 +7,16 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 
-@pytest.fixture()
-def runner(tmp_path, monkeypatch):
+def _load_runner():
     spec = importlib.util.spec_from_file_location("run_notebooks", ROOT / "tools" / "run_notebooks.py")
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.fixture()
+def runner(tmp_path, monkeypatch):
+    mod = _load_runner()
     (tmp_path / "src" / "microrheology").mkdir(parents=True)
     (tmp_path / "src" / "microrheology" / "a.py").write_text("x = 1\n")
     (tmp_path / "data").mkdir()
@@ -22,11 +27,7 @@ def runner(tmp_path, monkeypatch):
 
 
 def test_header_lists_are_parsed():
-    from importlib import util
-
-    spec = util.spec_from_file_location("rn", ROOT / "tools" / "run_notebooks.py")
-    mod = util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    mod = _load_runner()
     text = "# depends: data/a.csv data/*.json\n# outputs: paper/figures/x.pdf\nprint(1)\n"
     assert mod.header_list(text, "depends") == ["data/a.csv", "data/*.json"]
     assert mod.header_list(text, "outputs") == ["paper/figures/x.pdf"]
@@ -37,11 +38,7 @@ def test_every_generated_file_the_tex_uses_is_a_declared_notebook_output():
     ``# outputs:`` header is not rebuilt when missing (make paper would fail on a fresh clone)."""
     import re
 
-    from importlib import util
-
-    spec = util.spec_from_file_location("rn", ROOT / "tools" / "run_notebooks.py")
-    mod = util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    mod = _load_runner()
     declared = {p for nb in (ROOT / "analysis").glob("*.py") for p in mod.header_list(nb.read_text(), "outputs")}
     used = set()
     for tex in [*(ROOT / "paper").glob("*.tex"), *(ROOT / "paper" / "sections").glob("*.tex")]:
@@ -80,10 +77,8 @@ def test_ab_event_loop_tool_times_a_copy_of_this_checkout():
     """tools/ab_event_loop.py against an identical copy: bit-identical states, ratio printed."""
     import subprocess
     import sys
-    from pathlib import Path
 
-    root = Path(__file__).resolve().parents[1]
-    out = subprocess.run([sys.executable, str(root / "tools" / "ab_event_loop.py"), "--rounds", "2",
-                          "--collisions", "2e4", "--version", str(root / "src" / "microrheology"), "300:d"],
+    out = subprocess.run([sys.executable, str(ROOT / "tools" / "ab_event_loop.py"), "--rounds", "2",
+                          "--collisions", "2e4", "--version", str(ROOT / "src" / "microrheology"), "300:d"],
                          capture_output=True, text=True, check=True).stdout
     assert "N = 300 driven" in out and "ratio" in out

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import json
 import os
 import shutil
 import sys
@@ -33,17 +32,12 @@ import numpy as np  # noqa: E402
 
 import microrheology.events as this  # noqa: E402
 from microrheology import state as S  # noqa: E402
-from microrheology.driving import _calibration_file, calibration_key, enskog_driving_temperature  # noqa: E402
 from microrheology.simulation import Run, SimulationParameters  # noqa: E402
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "benchmarks"))
+from bench_simulation import driving_temperature  # noqa: E402  (the benchmark's T_dr at eps = 0.9)
+
 KEYS = ("P", "I", "NB", "head", "par", "ipar", "rng", "H", "HK")
-
-
-def driving_temperature() -> float:
-    f = _calibration_file(calibration_key(SimulationParameters(packing_fraction=0.8, restitution=0.9)))
-    if f.exists():
-        return float(json.loads(f.read_text())["driving_temperature"])
-    return float(enskog_driving_temperature(0.8, 0.9, 1.0, 0.5))
 
 
 def grown_state(n: int, driven: bool, td: float) -> dict:
