@@ -82,3 +82,19 @@ def test_ab_event_loop_tool_times_a_copy_of_this_checkout():
                           "--collisions", "2e4", "--version", str(ROOT / "src" / "microrheology"), "300:d"],
                          capture_output=True, text=True, check=True).stdout
     assert "N = 300 driven" in out and "ratio" in out
+
+
+def test_memory_benchmark_prints_latencies_and_the_state_size():
+    """benchmarks/bench_memory.py --quick: a latency per working set, and the simulator's state
+    size per particle, which must be what the state arrays hold (P and I rows are 128 bytes each)."""
+    import re
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "bench_memory.py"), "--quick"],
+                         capture_output=True, text=True, check=True).stdout
+    lat = [float(m.group(1)) for m in re.finditer(r"^\s*[\d.]+\s+([\d.]+)\s+\d+", out, re.M)]
+    assert len(lat) == 3 and all(0 < x < 1e4 for x in lat)
+    per = float(re.search(r"state at phi = 0.8: (\d+) bytes per particle", out).group(1))
+    assert 256 + 24 < per < 2000
+    assert "N = 65536" in out
