@@ -80,12 +80,14 @@ SLOW_FORCE = 10.0
 #: each here) and F = 1 needs 2.7e6, 1.5e6 and 4.8e5 (eps 0.9, 0.7, 0.1). Fifth campaign: the
 #: 6.8e5 at eps 0.9, F = 2 (170 runs, the count already includes the 1.25; 5.0e5 would have done).
 #: Sixth: eps 0.7, F = 2, from sigma_v^2 T = 0.113 at F = 5 and zeta ~ 185 there: 3.9e5 time units,
-#: times 1.1: 106 runs.
+#: times 1.1: 106 runs (it reached 4.5 % after 44; sigma_v^2 T = 0.048 there, 0.43 of the F = 5 value).
+#: Seventh: eps 0.7, F = 1, from sigma_v^2 T = 0.048 at F = 2 (the nearest force; linear response,
+#: zeta(1) ~ zeta(2) = 172): 5.7e5 time units, times 1.25: 177 runs.
 SMALL_FORCE_RUN = 4000.0
 SMALL_FORCE_EXTRA = {(0.7, 20.0): 2, (0.1, 50.0): 1, (0.1, 20.0): 7, (0.1, 10.0): 2,
                      (0.7, 5.0): 18, (0.7, 10.0): 17, (0.1, 5.0): 7, (0.9, 10.0): 25, (0.9, 5.0): 39,
                      (0.9, 20.0): 2, (0.9, 50.0): 1, (0.1, 2.0): 34,
-                     (0.9, 2.0): 170, (0.7, 2.0): 106}
+                     (0.9, 2.0): 170, (0.7, 2.0): 106, (0.7, 1.0): 177}
 #: Small-box check (full campaign only): N = SMALL_BOX_PARTICLES at F = SMALL_BOX_FORCE, runs of
 #: SMALL_FORCE_RUN time units, seeds 201, 202, ..., against the N = 1000 friction there. Planned as a
 #: cheaper route to F <= 2 (a quarter of the host, a quarter of the cost); the first ten runs
