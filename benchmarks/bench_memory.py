@@ -6,8 +6,9 @@ neighbours, and sifts two heap paths: random accesses into the state. Whether th
 own cache depends on the state's size only. This script measures the latency of a random access
 (a dependent pointer chase, one pointer per 64-byte line, over a random cycle) for working sets
 from 0.5 to 64 MiB, once in memory advised MADV_NOHUGEPAGE (4 KiB pages) and once in 2 MiB-aligned
-memory advised MADV_HUGEPAGE (transparent huge pages: whether TLB misses matter), and prints next to it the simulator's
-state size per particle (measured on a grown phi = 0.8 state) and what that is at each benchmark N.
+memory advised MADV_HUGEPAGE (transparent huge pages: whether TLB misses matter), and prints next
+to it the simulator's state size per particle (measured on a grown phi = 0.8 state) and what that
+is at each benchmark N.
 
 Usage: python benchmarks/bench_memory.py [--quick]
 """
