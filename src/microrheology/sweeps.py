@@ -83,11 +83,16 @@ SLOW_FORCE = 10.0
 #: times 1.1: 106 runs (it reached 4.5 % after 44; sigma_v^2 T = 0.048 there, 0.43 of the F = 5 value).
 #: Seventh: eps 0.7, F = 1, from sigma_v^2 T = 0.048 at F = 2 (the nearest force; linear response,
 #: zeta(1) ~ zeta(2) = 172): 5.7e5 time units, times 1.25: 177 runs.
+#: Eighth: eps 0.9, F = 1, in stages: from sigma_v^2 T = 0.0092 at F = 2 and zeta(1) ~ zeta(2) = 730,
+#: 5 percent needs 2.0e6 time units (~14 CPU h here); the first stage is half of that, 250 runs
+#: (~7 percent expected, less if sigma_v^2 T falls again from F = 2 to 1 as it did at eps 0.7),
+#: to be re-sized from its own error.
 SMALL_FORCE_RUN = 4000.0
 SMALL_FORCE_EXTRA = {(0.7, 20.0): 2, (0.1, 50.0): 1, (0.1, 20.0): 7, (0.1, 10.0): 2,
                      (0.7, 5.0): 18, (0.7, 10.0): 17, (0.1, 5.0): 7, (0.9, 10.0): 25, (0.9, 5.0): 39,
                      (0.9, 20.0): 2, (0.9, 50.0): 1, (0.1, 2.0): 34,
-                     (0.9, 2.0): 170, (0.7, 2.0): 106, (0.7, 1.0): 177}
+                     (0.9, 2.0): 170, (0.7, 2.0): 106, (0.7, 1.0): 177,
+                     (0.9, 1.0): 250}
 #: Small-box check (full campaign only): N = SMALL_BOX_PARTICLES at F = SMALL_BOX_FORCE, runs of
 #: SMALL_FORCE_RUN time units, seeds 201, 202, ..., against the N = 1000 friction there. Planned as a
 #: cheaper route to F <= 2 (a quarter of the host, a quarter of the cost); the first ten runs
