@@ -433,38 +433,53 @@ if HAVE_DATA:
 
     # error budget at small forces: what 5 percent would cost (error ~ T^-1/2), per state point
     extra_runs = sum(1 for r in recs if r["seed"] > 100 and r["parameters"]["packing_fraction"] == 0.8)
-    # Below LINEAR_REF a point's own error is too uncertain to size its runs (31-200 % after 600-1200
-    # time units). In the linear regime the velocity noise sigma_v^2 T does not depend on F while
-    # <v> = F / zeta, so T_5(F) = T_5(F_ref) (F_ref / F)^2 (zeta(F) / zeta(F_ref))^2: at least
-    # T_5(F_ref) (F_ref / F)^2 where the friction does not fall below zeta(F_ref) (no thinning yet).
-    LINEAR_REF = 5.0
+    # A point's own error sizes its runs once it rests on OWN_ERROR_RUNS runs or more (the scatter of
+    # n run means fixes the error to 1/sqrt(2(n-1)), 24 % at n = 10); below that (31-200 % errors
+    # after 600-1200 time units) linear response does: the velocity noise sigma_v^2 T with
+    # <v> = F / zeta gives T_5(F) = T_5(F_ref) (F_ref / F)^2 (zeta(F) / zeta(F_ref))^2, at least
+    # T_5(F_ref) (F_ref / F)^2 where the friction has not thinned, from the nearest larger force
+    # F_ref whose own error is trusted (sigma_v^2 T itself falls from F = 5 to 2 at eps 0.9 and
+    # 0.7, so the nearest force is the better reference).
+    OWN_ERROR_RUNS = 10
     brows, more_total = [], 0.0
     for eps in (0.9, 0.7, 0.1):
-        ref = [r for r in main.get(eps, []) if r["force"] == LINEAR_REF and r["friction"] > 0]
-        need_ref = (ref[0]["simulated_time"] * (ref[0]["friction_error"] / ref[0]["friction"] / 0.05) ** 2
-                    if ref else None)
-        ref_runs = main_runs(eps, LINEAR_REF)
-        for r in main.get(eps, []):
-            if not (1 <= r["force"] <= 50) or not r["friction"] > 0:
+        points = sorted((r for r in main.get(eps, []) if r["friction"] > 0), key=lambda r: r["force"])
+        trusted = {r["force"]: r for r in points if len(main_runs(eps, r["force"])) >= OWN_ERROR_RUNS}
+        for r in points:
+            if not (1 <= r["force"] <= 50):
                 continue
-            linear = need_ref * (LINEAR_REF / r["force"]) ** 2 if need_ref and r["force"] < LINEAR_REF else None
-            # cost per time unit: the point's own runs, or for the linear-response rows those at
-            # F_ref (the long runs of the current engine; the cost hardly depends on F down there)
-            runs = ref_runs if linear else main_runs(eps, r["force"])
-            cpu_per_t = sum(x["wall_seconds"] for x in runs) / sum(x["summary"]["simulated_time"] for x in runs)
             e = r["friction_error"] / r["friction"]
             need = r["simulated_time"] * (e / 0.05) ** 2
+            ref_force = (None if r["force"] in trusted
+                         else min((f for f in trusted if f > r["force"]), default=None))
+            linear = None
+            if ref_force is not None:
+                ref = trusted[ref_force]
+                need_ref = ref["simulated_time"] * (ref["friction_error"] / ref["friction"] / 0.05) ** 2
+                linear = need_ref * (ref_force / r["force"]) ** 2
+            # cost per time unit: the point's own runs, or for the linear-response rows those at
+            # F_ref (the long runs of the current engine; the cost hardly depends on F down there)
+            runs = main_runs(eps, ref_force) if linear else main_runs(eps, r["force"])
+            cpu_per_t = sum(x["wall_seconds"] for x in runs) / sum(x["summary"]["simulated_time"] for x in runs)
             more = max(0.0, (linear or need) - r["simulated_time"]) * cpu_per_t / 3600
             more_total += more
-            brows.append(f"{eps:g} & {r['force']:g} & {r['friction']:.3g} & {100 * e:.1f} & {_sci(r['simulated_time'])}"
-                         f" & {_sci(need)} & {_sci(linear) if linear else '--'} & {more:.2g}\\\\")
+            brows.append(f"{eps:g} & {r['force']:g} & {len(main_runs(eps, r['force']))} & {r['friction']:.3g}"
+                         f" & {100 * e:.1f} & {_sci(r['simulated_time'])} & {_sci(need)}"
+                         f" & {(_sci(linear) + f' ({ref_force:g})') if linear else '--'} & {more:.2g}\\\\")
     write_generated("small_force_budget.tex", "\n".join(
-        [r"\begin{tabular}{llllllll}\toprule",
-         r"$\varepsilon$ & $F_{ex}$ & $\zeta$ & error (\%) & time simulated & time for 5\% & from $F_{ex}=5$"
+        [r"\begin{tabular}{lllllllll}\toprule",
+         r"$\varepsilon$ & $F_{ex}$ & runs & $\zeta$ & error (\%) & time simulated & time for 5\%"
+         r" & lin.\ resp.\ ($F_{\rm ref}$)"
          r" & CPU h more\\ \midrule"]
         + brows + [r"\bottomrule\end{tabular}"]) + "\n")
+    def noise(eps, force):  # velocity noise sigma_v^2 T = (error of <v>)^2 x simulated time
+        r = [x for x in main.get(eps, []) if x["force"] == force]
+        return r[0]["intruder_velocity_error"] ** 2 * r[0]["simulated_time"] if r else math.nan
+    noise_ratio = {eps: noise(eps, 2.0) / noise(eps, 5.0) for eps in (0.9, 0.7, 0.1)}
     write_generated("small_force_numbers.tex", rf"\newcommand{{\CampExtraRuns}}{{{extra_runs}}}" + "\n"
-                    + rf"\newcommand{{\CampFiveMoreHours}}{{{more_total:.2g}}}" + "\n")
+                    + rf"\newcommand{{\CampFiveMoreHours}}{{{more_total:.2g}}}" + "\n"
+                    + "".join(rf"\newcommand{{\CampNoiseRatio{name}}}{{{noise_ratio[eps]:.2f}}}" + "\n"
+                              for eps, name in ((0.9, "Nine"), (0.7, "Seven"), (0.1, "One"))))
     # cost of `make data` by sweep: CPU hours of the cached runs, and of the planned runs not yet
     # cached (at the mean cost per time unit of the cached runs of the same sweep and restitution)
     def run_length(q):  # simulated time units of a run, equilibration included
@@ -569,7 +584,8 @@ else:
         rf"\newcommand{{\{k}}}{{--}}" + "\n" for k in ("CampCoreWallHours", "CampAllWallHours")))
     write_generated("error_check.tex", "no campaign data\n")
     write_generated("small_force_numbers.tex", r"\newcommand{\CampExtraRuns}{--}" + "\n"
-                    + r"\newcommand{\CampFiveMoreHours}{--}" + "\n")
+                    + r"\newcommand{\CampFiveMoreHours}{--}" + "\n"
+                    + "".join(rf"\newcommand{{\CampNoiseRatio{n}}}{{--}}" + "\n" for n in ("Nine", "Seven", "One")))
     write_generated("drift_table.tex", "no campaign data\n")
     write_generated("drift_numbers.tex", "".join(rf"\newcommand{{\{k}}}{{--}}" + "\n" for k in (
         "DriftShareNineFive", "DriftShareNineFifty", "DriftShareNineLarge", "DriftShareOneFive",
