@@ -481,33 +481,22 @@ if HAVE_DATA:
                     + "".join(rf"\newcommand{{\CampNoiseRatio{name}}}{{{noise_ratio[eps]:.2f}}}" + "\n"
                               for eps, name in ((0.9, "Nine"), (0.7, "Seven"), (0.1, "One"))))
     # cost of `make data` by sweep: CPU hours of the cached runs, and of the planned runs not yet
-    # cached (at the mean cost per time unit of the cached runs of the same sweep and restitution)
-    def run_length(q):  # simulated time units of a run, equilibration included
-        return q["duration"] + q["equilibration"]
-
-    by_key = {r["key"]: r for r in recs}
+    # cached (sweeps.plan_status: at the cost per time unit of the cached runs of the same sweep
+    # and restitution)
     full_plan = sweeps.plan()
+    status = sweeps.plan_status(full_plan, recs)
     crows, core_cpu, all_cpu, all_left = [], 0.0, 0.0, 0.0
     for name, tasks in full_plan.items():
-        keyed = [(t, t.key()) for t in tasks]
-        done = [by_key[k] for _, k in keyed if k in by_key]
-        cpu_sweep = sum(r["wall_seconds"] for r in done)
-        left = 0.0
-        for t, k in keyed:
-            if k in by_key:
-                continue
-            eps_t = t.parameters["restitution"]
-            same = [r for r in done if r["parameters"]["restitution"] == eps_t] or done
-            if same:  # wall time per simulated time unit
-                left += run_length(t.parameters) * sum(r["wall_seconds"] for r in same) / sum(
-                    run_length(r["parameters"]) for r in same)
+        rows_ = [r for r in status if r["sweep"] == name]
+        cpu_sweep = 3600 * sum(r["cpu_hours"] for r in rows_)
+        left = 3600 * sum(r["cpu_hours_left"] for r in rows_)
         all_cpu += cpu_sweep
         all_left += left
         if name in sweeps.CORE_SWEEPS:
             core_cpu += cpu_sweep + left
-        crows.append(f"\\texttt{{{name.replace('_', chr(92) + '_')}}} & {len(tasks)} & {len(done)} & "
-                     f"{cpu_sweep / 3600:.2f} & {left / 3600:.3g}\\\\")
-    crows.append(rf"\midrule all & {sum(len(t) for t in full_plan.values())} & {len(by_key)} & "
+        crows.append(f"\\texttt{{{name.replace('_', chr(92) + '_')}}} & {len(tasks)} & "
+                     f"{sum(r['cached'] for r in rows_)} & {cpu_sweep / 3600:.2f} & {left / 3600:.3g}\\\\")
+    crows.append(rf"\midrule all & {sum(r['planned'] for r in status)} & {sum(r['cached'] for r in status)} & "
                  rf"{all_cpu / 3600:.2f} & {all_left / 3600:.3g}\\")
     write_generated("campaign_cost.tex", "\n".join(
         [r"\begin{tabular}{lrrrr}\toprule",

@@ -154,7 +154,7 @@ def test_running_one_sweep_keeps_the_other_sweeps_in_the_tables(tmp_path, monkey
     monkeypatch.setattr(sweeps, "QUICK_CACHE", tmp_path / "quick" / "runs")
     for name in ("friction", "small_force"):
         args = argparse.Namespace(quick=True, sweep=[name], scheduler=None, workers=1, tables_only=False,
-                                  prune=False)
+                                  prune=False, status=False)
         assert campaign_cli.run(args) == 0
     rows = sweeps.read_table(tmp_path / "quick" / "friction.csv")
     assert sorted(r["force"] for r in rows) == [5.0, 7.0]
@@ -198,3 +198,46 @@ def test_make_data_passes_the_selected_sweeps_to_the_campaign():
     assert line.split().count("--sweep") == 2 and "friction" in line and "density" in line
     out = subprocess.run(["make", "-n", "-C", str(root), "data"], capture_output=True, text=True, check=True).stdout
     assert "--sweep" not in out
+
+
+def test_plan_status_counts_runs_and_prices_the_missing_ones():
+    """Missing runs cost their length times the seconds per time unit of the cached runs of the same
+    sweep and restitution, else of the whole sweep; with nothing cached the estimate is nan."""
+    a1, a2, a3 = _tiny(force=5.0, seed=1), _tiny(force=5.0, seed=2), _tiny(force=5.0, seed=1, restitution=0.7)
+    b1 = _tiny(force=7.0)
+    a4 = _tiny(force=5.0, seed=3, duration=8.0)  # 8.5 time units instead of 2.5
+    plan = {"a": [a1, a2, a4, a3], "b": [b1]}
+    records = [{"key": a1.key(), "wall_seconds": 36.0, "parameters": a1.parameters},
+               {"key": "not-planned", "wall_seconds": 1e6, "parameters": b1.parameters}]
+    rows = sweeps.plan_status(plan, records)
+    assert [(r["sweep"], r["restitution"], r["planned"], r["cached"]) for r in rows] == [
+        ("a", 0.9, 3, 1), ("a", 0.7, 1, 0), ("b", 0.9, 1, 0)]
+    rate = 36.0 / 2.5  # wall seconds per time unit of the one cached run
+    assert rows[0]["cpu_hours"] == pytest.approx(36.0 / 3600)
+    assert rows[0]["cpu_hours_left"] == pytest.approx((2.5 + 8.5) * rate / 3600)
+    assert rows[1]["cpu_hours_left"] == pytest.approx(2.5 * rate / 3600)  # whole-sweep fallback
+    assert np.isnan(rows[2]["cpu_hours_left"]) and rows[2]["cpu_hours"] == 0.0
+
+
+def test_status_reports_progress_and_writes_nothing(tmp_path, monkeypatch, capsys):
+    import argparse
+
+    from microrheology import campaign_cli
+
+    # 20 time units: long enough for a batch-means error (a 2-unit run has none)
+    plan = {"friction": [_tiny(force=50.0, seed=s, duration=20.0) for s in (1, 2)]}
+    monkeypatch.setattr(sweeps, "plan", lambda quick=False: plan)
+    cache = tmp_path / "quick" / "runs"
+    monkeypatch.setattr(sweeps, "QUICK_CACHE", cache)
+    done = campaign.run_task(plan["friction"][0], cache)
+    args = argparse.Namespace(quick=True, sweep=None, scheduler=None, workers=2, tables_only=False,
+                              prune=False, status=True)
+    assert campaign_cli.run(args) == 0
+    out = capsys.readouterr().out
+    assert "phi 0.3 eps 0.9 zeta0 1 F 50 N 30: 1/2 runs" in out
+    row = sweeps.friction_rows([done])[0]
+    assert np.isfinite(row["friction_error"])
+    assert f"error {100 * row['friction_error'] / row['friction']:.1f} %" in out
+    left = done["wall_seconds"] / 3600  # the missing run has the cached one's length
+    assert f"{left:.2f} CPU h left" in out and f"(~{left / 2:.2f} h wall on 2 worker(s))" in out
+    assert sorted(p.name for p in (tmp_path / "quick").iterdir()) == ["runs"]  # no tables written

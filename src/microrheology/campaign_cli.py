@@ -4,6 +4,7 @@
     python -m microrheology campaign --quick         # reduced version into data/quick/
     python -m microrheology campaign --sweep friction --workers 2
     python -m microrheology campaign --scheduler tcp://HOST:8786   # on a Dask cluster
+    python -m microrheology campaign --status        # what is cached, what is left (runs nothing)
 
 Every state point is cached by content key (parameters + seed + simulator version) under
 ``<folder>/runs/``; a rerun skips what is there, a killed campaign resumes, a corrupt or partial
@@ -30,6 +31,10 @@ def register(subparsers) -> None:
     p.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler address, e.g. tcp://host:8786")
     p.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
     p.add_argument("--tables-only", action="store_true", help="only rebuild the tables from the cache")
+    p.add_argument("--status", action="store_true",
+                   help="print, per sweep and unfinished state point, the runs cached and planned, "
+                        "the friction error so far and the CPU hours left (estimated); runs and "
+                        "writes nothing")
     p.add_argument("--prune", action="store_true",
                    help="delete cache entries that no state point of the current plan uses "
                         "(e.g. made by an older simulator version); listed otherwise")
@@ -77,7 +82,43 @@ def stale_entries(cache: Path, plan: dict) -> list[Path]:
     return sorted(f for f in cache.iterdir() if f.is_file() and f.name.split(".")[0] not in keys)
 
 
+def status_report(plan: dict, records: list[dict], workers: int) -> str:
+    """The text of ``--status``: per sweep the runs planned / cached and CPU hours spent / left,
+    then every unfinished state point with its friction error so far (all cached runs of the point,
+    any sweep, as in friction.csv)."""
+    import math
+
+    from microrheology import sweeps
+
+    status = sweeps.plan_status(plan, records)
+    table = {tuple(r[k] for k in ("packing_fraction", "restitution", "bare_friction", "force", "particles")): r
+             for r in sweeps.friction_rows([r for r in records if r["parameters"]["pulling_force"] > 0])}
+    lines = [f"{'sweep':<14}{'planned':>8}{'cached':>8}{'CPU h':>9}{'CPU h left':>12}"]
+    for name in plan:
+        rows = [r for r in status if r["sweep"] == name]
+        lines.append(f"{name:<14}{sum(r['planned'] for r in rows):>8}{sum(r['cached'] for r in rows):>8}"
+                     f"{sum(r['cpu_hours'] for r in rows):>9.2f}{sum(r['cpu_hours_left'] for r in rows):>12.2f}")
+    left = sum(r["cpu_hours_left"] for r in status)
+    lines.append(f"{'all':<14}{sum(r['planned'] for r in status):>8}{sum(r['cached'] for r in status):>8}"
+                 f"{sum(r['cpu_hours'] for r in status):>9.2f}{left:>12.2f}"
+                 f"   (~{left / workers:.2f} h wall on {workers} worker(s))")
+    todo = [r for r in status if r["cached"] < r["planned"]]
+    if todo:
+        lines.append("unfinished state points (friction error from all cached runs of the point):")
+    for r in todo:
+        point = tuple(r[k] for k in sweeps.POINT_KEYS)
+        row = table.get(point)
+        err = (f"{100 * row['friction_error'] / row['friction']:.1f} %"
+               if row and row["friction"] > 0 and math.isfinite(row["friction_error"]) else "n/a")
+        lines.append(f"  {r['sweep']:<12} phi {point[0]:g} eps {point[1]:g} zeta0 {point[2]:g} F {point[3]:g}"
+                     f" N {point[4]}: {r['cached']}/{r['planned']} runs, error {err},"
+                     f" {r['cpu_hours_left']:.2f} CPU h left")
+    return "\n".join(lines)
+
+
 def run(args) -> int:
+    import os
+
     from microrheology import campaign, sweeps
 
     if args.workers is not None and args.workers < 1:
@@ -85,6 +126,11 @@ def run(args) -> int:
     cache = sweeps.QUICK_CACHE if args.quick else sweeps.FULL_CACHE
     folder = cache.parent
     plan = sweeps.plan(quick=args.quick)
+    if args.status:
+        keys = {t.key() for tasks in plan.values() for t in tasks}  # a task in two sweeps counts once
+        found = [r for k in sorted(keys) if (r := campaign.load_valid(cache, k)) is not None]
+        print(status_report(plan, found, args.workers or os.cpu_count() or 1))
+        return 0
     names = args.sweep or list(plan)
     t0 = time.perf_counter()
     records, failed = [], []

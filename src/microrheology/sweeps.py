@@ -160,6 +160,49 @@ def plan(quick: bool = False) -> dict[str, list[Task]]:
     return sweeps
 
 
+POINT_KEYS = ("packing_fraction", "restitution", "bare_friction", "pulling_force", "particles")
+
+
+def plan_status(plan: dict[str, list[Task]], records: Iterable[dict]) -> list[dict]:
+    """How far the campaign ``plan`` is, per sweep and state point (phi, eps, zeta0, F, N).
+
+    ``records`` are cached run records (``campaign.load_valid``; any with a ``key``). Each row:
+    ``sweep``, the state point's parameters, ``planned`` and ``cached`` runs, ``cpu_hours`` spent
+    (the runs' wall seconds) and ``cpu_hours_left``, an estimate: a missing run costs its length
+    (duration + equilibration, time units) times the wall seconds per time unit of the cached runs
+    of the same sweep and restitution, else of the whole sweep, else nan (nothing to go by).
+    Rows in plan order."""
+    by_key = {r["key"]: r for r in records}
+
+    def length(p):
+        return p["duration"] + p["equilibration"]
+
+    rows = []
+    for name, tasks in plan.items():
+        done = [by_key[t.key()] for t in tasks if t.key() in by_key]
+
+        def seconds_per_time(eps):
+            same = [r for r in done if r["parameters"]["restitution"] == eps] or done
+            if not same:
+                return math.nan
+            return sum(r["wall_seconds"] for r in same) / sum(length(r["parameters"]) for r in same)
+
+        points: dict[tuple, dict] = {}
+        for t in tasks:
+            point = tuple(t.parameters[k] for k in POINT_KEYS)
+            row = points.setdefault(point, dict(zip(POINT_KEYS, point), sweep=name, planned=0, cached=0,
+                                                cpu_hours=0.0, cpu_hours_left=0.0))
+            row["planned"] += 1
+            record = by_key.get(t.key())
+            if record is not None:
+                row["cached"] += 1
+                row["cpu_hours"] += record["wall_seconds"] / 3600
+            else:
+                row["cpu_hours_left"] += length(t.parameters) * seconds_per_time(t.parameters["restitution"]) / 3600
+        rows += points.values()
+    return rows
+
+
 # ----------------------------------------------------------------------------- tables
 FRICTION_COLUMNS = ["packing_fraction", "restitution", "bare_friction", "force", "friction", "friction_error",
                     "intruder_velocity", "intruder_velocity_error", "temperature", "driving_temperature",
