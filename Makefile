@@ -11,7 +11,7 @@ VENV_STAMP := $(VENV)/.installed
 export MPLBACKEND := Agg
 export PYTHONHASHSEED := 0
 
-.PHONY: all paper figures tex test validate bench data clean purge-simulation-data help venv
+.PHONY: all paper figures tex test validate bench data data-status clean purge-simulation-data help venv
 
 help:
 	@echo "make paper     - set up, run the notebooks under analysis/, build paper/main.pdf and paper/reproduction.pdf"
@@ -20,6 +20,7 @@ help:
 	@echo "make bench     - print the benchmarks (benchmarks/*.py)"
 	@echo "make data      - run the simulation campaign into data/campaign/ (hours; QUICK=1: minutes, into data/quick/;"
 	@echo "                 SCHEDULER=tcp://host:8786 runs it on a Dask cluster; SWEEPS=\"friction finite_size\" only those)"
+	@echo "make data-status - runs cached and left, CPU hours spent and still needed, per sweep and state point"
 	@echo "make clean     - remove build output (never touches data/)"
 	@echo "make purge-simulation-data - delete cached simulation data, after asking"
 
@@ -59,6 +60,10 @@ bench: $(VENV_STAMP)
 data: $(VENV_STAMP)
 	$(PY) -m microrheology campaign $(if $(QUICK),--quick) $(if $(SCHEDULER),--scheduler $(SCHEDULER)) \
 		$(foreach s,$(SWEEPS),--sweep $(s))
+
+# What the campaign has cached and what is left (runs nothing).
+data-status: $(VENV_STAMP)
+	$(PY) -m microrheology campaign --status $(if $(QUICK),--quick)
 
 clean:
 	rm -rf build
