@@ -86,7 +86,8 @@ SLOW_FORCE = 10.0
 #: Eighth: eps 0.9, F = 1, in stages: from sigma_v^2 T = 0.0092 at F = 2 and zeta(1) ~ zeta(2) = 730,
 #: 5 percent needs 2.0e6 time units (~14 CPU h here); the first stage is half of that, 250 runs
 #: (~7 percent expected, less if sigma_v^2 T falls again from F = 2 to 1 as it did at eps 0.7),
-#: to be re-sized from its own error.
+#: to be re-sized from its own error. (eps 0.7, F = 1 came out at 4.6 % after its 177 runs, with
+#: sigma_v^2 T = 0.045 against 0.048 at F = 2: flat below F = 2, so expect the full 2.0e6 here.)
 SMALL_FORCE_RUN = 4000.0
 SMALL_FORCE_EXTRA = {(0.7, 20.0): 2, (0.1, 50.0): 1, (0.1, 20.0): 7, (0.1, 10.0): 2,
                      (0.7, 5.0): 18, (0.7, 10.0): 17, (0.1, 5.0): 7, (0.9, 10.0): 25, (0.9, 5.0): 39,
