@@ -444,7 +444,8 @@ if HAVE_DATA:
     brows, more_total = [], 0.0
     for eps in (0.9, 0.7, 0.1):
         points = sorted((r for r in main.get(eps, []) if r["friction"] > 0), key=lambda r: r["force"])
-        trusted = {r["force"]: r for r in points if len(main_runs(eps, r["force"])) >= OWN_ERROR_RUNS}
+        runs_at = {r["force"]: main_runs(eps, r["force"]) for r in points}
+        trusted = {r["force"]: r for r in points if len(runs_at[r["force"]]) >= OWN_ERROR_RUNS}
         for r in points:
             if not (1 <= r["force"] <= 50):
                 continue
@@ -459,11 +460,11 @@ if HAVE_DATA:
                 linear = need_ref * (ref_force / r["force"]) ** 2
             # cost per time unit: the point's own runs, or for the linear-response rows those at
             # F_ref (the long runs of the current engine; the cost hardly depends on F down there)
-            runs = main_runs(eps, ref_force) if linear else main_runs(eps, r["force"])
+            runs = runs_at[ref_force] if linear else runs_at[r["force"]]
             cpu_per_t = sum(x["wall_seconds"] for x in runs) / sum(x["summary"]["simulated_time"] for x in runs)
             more = max(0.0, (linear or need) - r["simulated_time"]) * cpu_per_t / 3600
             more_total += more
-            brows.append(f"{eps:g} & {r['force']:g} & {len(main_runs(eps, r['force']))} & {r['friction']:.3g}"
+            brows.append(f"{eps:g} & {r['force']:g} & {len(runs_at[r['force']])} & {r['friction']:.3g}"
                          f" & {100 * e:.1f} & {_sci(r['simulated_time'])} & {_sci(need)}"
                          f" & {(_sci(linear) + f' ({ref_force:g})') if linear else '--'} & {more:.2g}\\\\")
     write_generated("small_force_budget.tex", "\n".join(

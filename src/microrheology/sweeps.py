@@ -178,28 +178,28 @@ def plan_status(plan: dict[str, list[Task]], records: Iterable[dict]) -> list[di
     def length(p):
         return p["duration"] + p["equilibration"]
 
+    def seconds_per_time(runs):
+        return sum(r["wall_seconds"] for r in runs) / sum(length(r["parameters"]) for r in runs)
+
     rows = []
     for name, tasks in plan.items():
-        done = [by_key[t.key()] for t in tasks if t.key() in by_key]
-
-        def seconds_per_time(eps):
-            same = [r for r in done if r["parameters"]["restitution"] == eps] or done
-            if not same:
-                return math.nan
-            return sum(r["wall_seconds"] for r in same) / sum(length(r["parameters"]) for r in same)
-
+        found = [(t, by_key.get(t.key())) for t in tasks]
+        done = [r for _, r in found if r is not None]
+        rate = {eps: seconds_per_time([r for r in done if r["parameters"]["restitution"] == eps])
+                for eps in {r["parameters"]["restitution"] for r in done}}
+        sweep_rate = seconds_per_time(done) if done else math.nan
         points: dict[tuple, dict] = {}
-        for t in tasks:
+        for t, record in found:
             point = tuple(t.parameters[k] for k in POINT_KEYS)
             row = points.setdefault(point, dict(zip(POINT_KEYS, point), sweep=name, planned=0, cached=0,
                                                 cpu_hours=0.0, cpu_hours_left=0.0))
             row["planned"] += 1
-            record = by_key.get(t.key())
             if record is not None:
                 row["cached"] += 1
                 row["cpu_hours"] += record["wall_seconds"] / 3600
             else:
-                row["cpu_hours_left"] += length(t.parameters) * seconds_per_time(t.parameters["restitution"]) / 3600
+                row["cpu_hours_left"] += (length(t.parameters) * rate.get(t.parameters["restitution"], sweep_rate)
+                                          / 3600)
         rows += points.values()
     return rows
 
@@ -242,8 +242,7 @@ def friction_rows(records: Iterable[dict]) -> list[dict]:
     """One row per (phi, eps, F, N): friction zeta = F/<v> with its error, seeds combined, and the
     host's mean drift u with the friction F/(<v> - u) relative to it (``microrheology.drift``)."""
     rows = []
-    keys = ("packing_fraction", "restitution", "bare_friction", "pulling_force", "particles")
-    for (phi, eps, z0, force, n), group in sorted(_group(records, keys).items()):
+    for (phi, eps, z0, force, n), group in sorted(_group(records, POINT_KEYS).items()):
         s = [g["summary"] for g in group]
         v, verr = combine_velocity([x["intruder_velocity"] for x in s],
                                    [x["intruder_velocity_error"] for x in s],
