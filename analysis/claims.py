@@ -24,9 +24,11 @@ import math
 import numpy as np
 
 from microrheology import drift as drift_model
-from microrheology import fit, kinetic, sweeps
-from microrheology.mct import evidence
-from microrheology.plotting import DATA_DIR, write_generated
+from microrheology import fit, kinetic
+from microrheology.campaign import plan, tables
+from microrheology.mct import fig1_claims as evidence
+from microrheology.paths import DATA_DIR
+from microrheology.plotting import write_generated
 
 FRICTION = DATA_DIR / "campaign" / "friction.csv"
 CORRELATORS = DATA_DIR / "campaign" / "correlators.csv"
@@ -89,8 +91,8 @@ add("KT", r"free path $l_0=\rho^{-1}\sigma_{cr}$", "not a length", "no",
 # %%
 numbers = []
 if HAVE_DATA:
-    table = sweeps.read_table(FRICTION)
-    main = {eps: [r for r in sweeps.select(table, packing_fraction=0.8, restitution=eps, bare_friction=1.0,
+    table = tables.read_table(FRICTION)
+    main = {eps: [r for r in tables.select(table, packing_fraction=0.8, restitution=eps, bare_friction=1.0,
                                            particles=1000)] for eps in (0.9, 0.7, 0.1)}
     main = {eps: r for eps, r in main.items() if r}
     fits = fit.campaign_fits(CORRELATORS)
@@ -211,7 +213,7 @@ if HAVE_DATA:
     # density independence of the exponent
     dens = {}
     for phi in (0.5, 0.2, 0.05):
-        sel = [r for r in sweeps.select(table, packing_fraction=phi, restitution=0.9, bare_friction=1.0)
+        sel = [r for r in tables.select(table, packing_fraction=phi, restitution=0.9, bare_friction=1.0)
                if np.isfinite(r["friction"])]
         if len(sel) >= 2:
             F = np.array([r["force"] for r in sel]); z = np.array([r["friction"] for r in sel])
@@ -224,8 +226,8 @@ if HAVE_DATA:
     zdep = []
     for z0 in (0.5, 2.0):
         for F in (1000.0, 5000.0):
-            a = sweeps.select(table, packing_fraction=0.8, restitution=0.9, bare_friction=z0, force=F)
-            b = sweeps.select(table, packing_fraction=0.8, restitution=0.9, bare_friction=1.0, force=F, particles=1000)
+            a = tables.select(table, packing_fraction=0.8, restitution=0.9, bare_friction=z0, force=F)
+            b = tables.select(table, packing_fraction=0.8, restitution=0.9, bare_friction=1.0, force=F, particles=1000)
             if a and b:
                 zdep.append((z0, F, (a[0]["friction"] - b[0]["friction"]) / b[0]["friction"],
                              a[0]["friction_host_frame"] / b[0]["friction_host_frame"] - 1))
@@ -241,8 +243,8 @@ if HAVE_DATA:
     # finite size
     fs = []
     for F in (250.0, 5000.0):
-        a = sweeps.select(table, packing_fraction=0.8, restitution=0.9, bare_friction=1.0, force=F, particles=1000)
-        b = sweeps.select(table, packing_fraction=0.8, restitution=0.9, bare_friction=1.0, force=F, particles=4000)
+        a = tables.select(table, packing_fraction=0.8, restitution=0.9, bare_friction=1.0, force=F, particles=1000)
+        b = tables.select(table, packing_fraction=0.8, restitution=0.9, bare_friction=1.0, force=F, particles=4000)
         if a and b:
             fs.append((F, b[0]["friction"] / a[0]["friction"] - 1, a[0]["temperature"], b[0]["temperature"]))
     if fs:
@@ -258,11 +260,11 @@ if HAVE_DATA:
 
     drift = []
     drift_numbers = {"DriftPooledSigma": "--", "DriftResidualLow": "--", "DriftResidualHigh": "--"}
-    pairs = [(eps, sweeps.SMALL_BOX_FORCE, sweeps.SMALL_BOX_PARTICLES, 1000) for eps in (0.9, 0.7, 0.1)]
+    pairs = [(eps, plan.SMALL_BOX_FORCE, plan.SMALL_BOX_PARTICLES, 1000) for eps in (0.9, 0.7, 0.1)]
     pairs += [(0.9, F, 4000, 1000) for F in (250.0, 5000.0)]
     for eps, F, n_other, n_ref in pairs:
-        a_ = sweeps.select(table, packing_fraction=0.8, restitution=eps, bare_friction=1.0, force=F, particles=n_ref)
-        b_ = sweeps.select(table, packing_fraction=0.8, restitution=eps, bare_friction=1.0, force=F, particles=n_other)
+        a_ = tables.select(table, packing_fraction=0.8, restitution=eps, bare_friction=1.0, force=F, particles=n_ref)
+        b_ = tables.select(table, packing_fraction=0.8, restitution=eps, bare_friction=1.0, force=F, particles=n_other)
         if a_ and b_ and a_[0]["friction_host_frame"] > 0 and b_[0]["friction"] > 0:
             zh, dzh, share = host_frame(a_[0])
             pred, dpred = drift_model.lab_friction(zh, dzh, F, n_other, 1.0)
@@ -272,9 +274,9 @@ if HAVE_DATA:
     if drift:
         def zsig(d):  # measured minus drift-model prediction, in combined standard errors
             return (d["other"]["friction"] - d["pred"]) / math.hypot(d["other"]["friction_error"], d["dpred"])
-        small = [d for d in drift if d["F"] == sweeps.SMALL_BOX_FORCE]
+        small = [d for d in drift if d["F"] == plan.SMALL_BOX_FORCE]
         if small:
-            add("Ours", rf"small box: $N={sweeps.SMALL_BOX_PARTICLES}$ vs 1000 at $F_{{ex}}={sweeps.SMALL_BOX_FORCE:g}$",
+            add("Ours", rf"small box: $N={plan.SMALL_BOX_PARTICLES}$ vs 1000 at $F_{{ex}}={plan.SMALL_BOX_FORCE:g}$",
                 "; ".join(f"$\\varepsilon={d['eps']:g}$: {d['other']['friction']:.3g}$\\pm${d['other']['friction_error']:.2g}"
                           f" vs {d['ref']['friction']:.3g}$\\pm${d['ref']['friction_error']:.2g}" for d in small),
                 yesno(all(abs(d["other"]["friction"] / d["ref"]["friction"] - 1) < 0.05 for d in small)),
@@ -288,7 +290,7 @@ if HAVE_DATA:
                 "; ".join(f"$\\varepsilon={d['eps']:g}$: {100 * r:+.0f}\\% ({zsig(d):+.1f}$\\sigma$)"
                           for d, r in zip(small, resid)) + f"; pooled {pooled_sigma:+.1f}$\\sigma$",
                 verdict,
-                f"measured vs predicted lab friction at $N={sweeps.SMALL_BOX_PARTICLES}$ (from $N=1000$); yes if the pooled "
+                f"measured vs predicted lab friction at $N={plan.SMALL_BOX_PARTICLES}$ (from $N=1000$); yes if the pooled "
                 "deviation is within 2 standard errors, partly if not but every residual is below 15\\%")
             drift_numbers = {"DriftPooledSigma": f"{pooled_sigma:.1f}",
                              "DriftResidualLow": f"{100 * min(resid):.0f}", "DriftResidualHigh": f"{100 * max(resid):.0f}"}
@@ -317,14 +319,14 @@ if HAVE_DATA:
         "DriftShareNineLarge": share_at(0.9, 5000.0), "DriftShareOneFive": share_at(0.1, 5.0),
         "DriftShareSevenFive": share_at(0.7, 5.0),
         "DriftHostRatioNineFive": next((f"{d['zh'] / d['ref']['friction']:.2g}" for d in drift
-                                        if d["eps"] == 0.9 and d["F"] == sweeps.SMALL_BOX_FORCE), "--"),
+                                        if d["eps"] == 0.9 and d["F"] == plan.SMALL_BOX_FORCE), "--"),
         "DriftSmallBoxRatioNine": next((f"{d['other']['friction'] / d['ref']['friction']:.2g}" for d in drift
-                                        if d["eps"] == 0.9 and d["F"] == sweeps.SMALL_BOX_FORCE), "--"),
+                                        if d["eps"] == 0.9 and d["F"] == plan.SMALL_BOX_FORCE), "--"),
         **drift_numbers}.items()))
     # small-force friction against eps at fixed host temperature (every particle is kicked at T_dr)
     import json
 
-    from microrheology.simulation import M_INTRUDER
+    from microrheology.system import M_INTRUDER
 
     recs = [json.loads(p.read_text()) for p in (DATA_DIR / "campaign" / "runs").glob("*.json")
             if not p.name.endswith(".sim.json")]
@@ -358,7 +360,7 @@ if HAVE_DATA:
             "too, is kicked at $T_{\\rm dr}$, but the intruder is only slightly hotter than the host")
     # low density: kinetic theory vs Boltzmann
     for phi in (0.05, 0.2):
-        sel = [r for r in sweeps.select(table, packing_fraction=phi, restitution=0.9, bare_friction=1.0)
+        sel = [r for r in tables.select(table, packing_fraction=phi, restitution=0.9, bare_friction=1.0)
                if np.isfinite(r["friction"])]
         if not sel:
             continue
@@ -411,7 +413,7 @@ if HAVE_DATA:
     # resting-contact floor: largest fraction of collisions it raised in any eps = 0.1 run
     floor_frac = max((r["summary"].get("floor_collisions", 0) / r["summary"]["collisions"] for r in recs
                       if r["parameters"]["restitution"] == 0.1 and r["summary"]["collisions"]), default=math.nan)
-    both = [f for f in sweeps.FORCES if np.isfinite(coll_rate(0.1, f) / coll_rate(0.9, f))]
+    both = [f for f in plan.FORCES if np.isfinite(coll_rate(0.1, f) / coll_rate(0.9, f))]
     f_lo, f_hi = (min(both), max(both)) if both else (math.nan, math.nan)
     ratio_lo = coll_rate(0.1, f_lo) / coll_rate(0.9, f_lo) if both else math.nan
     ratio_hi = coll_rate(0.1, f_hi) / coll_rate(0.9, f_hi) if both else math.nan
@@ -482,10 +484,10 @@ if HAVE_DATA:
                     + "".join(rf"\newcommand{{\CampNoiseRatio{name}}}{{{noise_ratio[eps]:.2f}}}" + "\n"
                               for eps, name in ((0.9, "Nine"), (0.7, "Seven"), (0.1, "One"))))
     # cost of `make data` by sweep: CPU hours of the cached runs, and of the planned runs not yet
-    # cached (sweeps.plan_status: at the cost per time unit of the cached runs of the same sweep
+    # cached (plan.plan_status: at the cost per time unit of the cached runs of the same sweep
     # and restitution)
-    full_plan = sweeps.plan()
-    status = sweeps.plan_status(full_plan, recs)
+    full_plan = plan.plan()
+    status = plan.plan_status(full_plan, recs)
     crows, core_cpu, all_cpu, all_left = [], 0.0, 0.0, 0.0
     for name, tasks in full_plan.items():
         rows_ = [r for r in status if r["sweep"] == name]
@@ -493,7 +495,7 @@ if HAVE_DATA:
         left = 3600 * sum(r["cpu_hours_left"] for r in rows_)
         all_cpu += cpu_sweep
         all_left += left
-        if name in sweeps.CORE_SWEEPS:
+        if name in plan.CORE_SWEEPS:
             core_cpu += cpu_sweep + left
         crows.append(f"\\texttt{{{name.replace('_', chr(92) + '_')}}} & {len(tasks)} & "
                      f"{sum(r['cached'] for r in rows_)} & {cpu_sweep / 3600:.2f} & {left / 3600:.3g}\\\\")

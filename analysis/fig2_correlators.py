@@ -25,7 +25,8 @@
 import numpy as np
 
 from microrheology import fit
-from microrheology.plotting import DATA_DIR, figure, placeholder_figure, save_figure, write_generated
+from microrheology.paths import DATA_DIR
+from microrheology.plotting import figure, placeholder_figure, save_figure, write_generated
 
 CORRELATORS = DATA_DIR / "campaign" / "correlators.csv"
 EPS, FORCES = 0.9, (1.0, 250.0)

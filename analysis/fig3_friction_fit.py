@@ -26,8 +26,10 @@ from pathlib import Path
 
 import numpy as np
 
-from microrheology import fit, mct, sweeps
-from microrheology.plotting import DATA_DIR, figure, placeholder_figure, save_figure, write_generated
+from microrheology import fit, mct
+from microrheology.campaign import tables
+from microrheology.paths import DATA_DIR
+from microrheology.plotting import figure, placeholder_figure, save_figure, write_generated
 
 FRICTION = DATA_DIR / "campaign" / "friction.csv"
 MIN_FORCES_FOR_FIT = 6  # a (v_A, sigma) fit needs the plateau/thinning regime, not only large forces
@@ -41,7 +43,7 @@ if missing:
 
 # %%
 if not missing:
-    rows = sweeps.read_table(FRICTION)
+    rows = tables.read_table(FRICTION)
     forces_model = np.logspace(-1, np.log10(5000), 40)
     colors = {0.9: "C0", 0.7: "C1", 0.1: "C2"}
     fig = figure(2.8)
@@ -49,10 +51,10 @@ if not missing:
     lines = []
     friction_fits = {}
     for eps, c in colors.items():
-        if not sweeps.select(rows, packing_fraction=0.8, restitution=eps, bare_friction=1.0, particles=1000):
+        if not tables.select(rows, packing_fraction=0.8, restitution=eps, bare_friction=1.0, particles=1000):
             print(f"no campaign data for eps = {eps} yet")
             continue
-        sel = [r for r in sweeps.select(rows, packing_fraction=0.8, restitution=eps, bare_friction=1.0,
+        sel = [r for r in tables.select(rows, packing_fraction=0.8, restitution=eps, bare_friction=1.0,
                                         particles=1000) if np.isfinite(r["friction"]) and r["friction"] > 0]
         F = np.array([r["force"] for r in sel])
         z = np.array([r["friction"] for r in sel])

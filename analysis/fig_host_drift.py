@@ -22,8 +22,9 @@
 # %%
 import numpy as np
 
-from microrheology import sweeps
-from microrheology.plotting import DATA_DIR, figure, placeholder_figure, save_figure
+from microrheology.campaign import plan, tables
+from microrheology.paths import DATA_DIR
+from microrheology.plotting import figure, placeholder_figure, save_figure
 
 FRICTION = DATA_DIR / "campaign" / "friction.csv"
 if not FRICTION.exists():
@@ -32,11 +33,11 @@ if not FRICTION.exists():
 
 # %%
 if FRICTION.exists():
-    rows = sweeps.read_table(FRICTION)
+    rows = tables.read_table(FRICTION)
     fig = figure(2.8)
     ax = fig.add_subplot(111)
     for eps, c in {0.9: "C0", 0.7: "C1", 0.1: "C2"}.items():
-        sel = [r for r in sweeps.select(rows, packing_fraction=0.8, restitution=eps, bare_friction=1.0,
+        sel = [r for r in tables.select(rows, packing_fraction=0.8, restitution=eps, bare_friction=1.0,
                                         particles=1000) if r["friction"] > 0]
         F = np.array([r["force"] for r in sel])
         z, dz = np.array([r["friction"] for r in sel]), np.array([r["friction_error"] for r in sel])
@@ -46,11 +47,11 @@ if FRICTION.exists():
         ax.errorbar(F, z, yerr=np.minimum(dz, 0.95 * z), fmt="o", color=c, ms=3, capsize=1.5,
                     label=rf"$\varepsilon={eps}$")
         ax.errorbar(F[ok], zh[ok], yerr=dzh[ok], fmt="o", mfc="none", color=c, ms=3.5, capsize=1.5)
-        small = sweeps.select(rows, packing_fraction=0.8, restitution=eps, bare_friction=1.0,
-                              particles=sweeps.SMALL_BOX_PARTICLES)
+        small = tables.select(rows, packing_fraction=0.8, restitution=eps, bare_friction=1.0,
+                              particles=plan.SMALL_BOX_PARTICLES)
         for r in small:
             ax.errorbar([r["force"] * 1.08], [r["friction"]], yerr=[r["friction_error"]], fmt="x", color=c, ms=4)
-    ax.axhline(sweeps.FULL.particles * 1.0, ls="--", color="0.5", lw=0.8)  # N zeta0, zeta0 = 1
+    ax.axhline(plan.FULL.particles * 1.0, ls="--", color="0.5", lw=0.8)  # N zeta0, zeta0 = 1
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel(r"$F_{ex}$")

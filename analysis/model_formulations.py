@@ -19,7 +19,7 @@ from microrheology.mct import (DivergenceError, converged_friction_curve, solve_
 from microrheology.mct.correlators import BLOCK_SIZE
 from microrheology.mct.equations import (EXPONENT_A, F_C, GAMMA, delocalisation_force,
                                           nonergodicity_parameter)
-from microrheology.mct.evidence import (claims, compute_curves, criterion_maps,
+from microrheology.mct.fig1_claims import (claims, compute_curves, criterion_maps,
                                         delocalisation_check, stability_map)
 from microrheology.plotting import figure, save_figure, write_generated
 
@@ -137,7 +137,7 @@ for cl in refined:
         rc = converged_friction_curve(s, V_A, FORCES, cl, CHOSEN, rtol=1e-3)
         refined[cl][s] = rc.friction
         max_change = max(max_change, float(np.nanmax(rc.change)))
-from microrheology.mct.evidence import Curves  # noqa: E402
+from microrheology.mct.fig1_claims import Curves  # noqa: E402
 
 v_ref = claims(Curves(CHOSEN, V_A, SIGMAS, FORCES, refined))
 same = [a[2] == b[2] for a, b in zip(v_ref, verdicts[CHOSEN])]
@@ -258,7 +258,7 @@ print(err_nomem, exp_errs, exp_order, a_num, gamma_num, sum_rule, doubling, zeta
 # ## Where the regimes sit as a function of v_A (chosen formulation, sigma = -0.05)
 
 # %%
-from microrheology.mct.evidence import onset_force  # noqa: E402
+from microrheology.mct.fig1_claims import onset_force  # noqa: E402
 
 sens = []
 for v in (10.0, 50.0, 100.0, 200.0, 600.0):

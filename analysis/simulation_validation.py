@@ -16,9 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
-from microrheology.driving import calibration_dir
+from microrheology.paths import calibration_dir
 from microrheology.plotting import figure, save_figure, write_generated
-from microrheology.simulation import SimulationParameters, box_side, composition, simulate
+from microrheology.simulator import SimulationParameters, simulate
+from microrheology.system import box_side, composition
 
 
 def run(**kw):

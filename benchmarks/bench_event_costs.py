@@ -27,9 +27,9 @@ os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 from numba import njit  # noqa: E402
 
-from microrheology import state as S  # noqa: E402
+from microrheology.simulator import layout as S  # noqa: E402
 from microrheology.events import advance, heap_update, predict, synchronise  # noqa: E402
-from microrheology.neighbours import rebuild  # noqa: E402
+from microrheology.simulator.neighbours import rebuild  # noqa: E402
 from microrheology.simulation import Run, SimulationParameters  # noqa: E402
 
 

@@ -23,7 +23,7 @@ from microrheology.simulation import SimulationParameters, simulate  # noqa: E40
 def driving_temperature() -> float:
     import json
 
-    from microrheology.driving import _calibration_file, calibration_key, enskog_driving_temperature
+    from microrheology.simulator.calibration import _calibration_file, calibration_key, enskog_driving_temperature
     p = SimulationParameters(packing_fraction=0.8, restitution=0.9)
     f = _calibration_file(calibration_key(p))
     if f.exists():

@@ -4,7 +4,9 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+from microrheology.paths import REPO_ROOT
+
+ROOT = REPO_ROOT
 
 
 def _load_runner():

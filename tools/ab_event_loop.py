@@ -31,7 +31,7 @@ os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 
 import microrheology.events as this  # noqa: E402
-from microrheology import state as S  # noqa: E402
+from microrheology.simulator import layout as S  # noqa: E402
 from microrheology.simulation import Run, SimulationParameters  # noqa: E402
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "benchmarks"))

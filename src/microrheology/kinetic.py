@@ -30,7 +30,7 @@ n_a, radius R_a, mass m_a, restitution eps) receives the mean collisional force 
 from integrating the momentum transfer (1 + eps) mu V cos^2(theta) over impact parameters.
 With bare friction, F = zeta0 V + kappa V^2, so zeta/zeta0 = [1 + sqrt(1 + 4 kappa F / zeta0^2)]/2.
 The Enskog correction multiplies each n_a by the pair contact value g_0a. This is the project's
-own extension (derived in ``shared/notes/physics.md``), not part of the paper.
+own extension (derived in the reproduction report, section on the kinetic theory), not part of the paper.
 """
 from __future__ import annotations
 

@@ -6,10 +6,7 @@ from pathlib import Path
 import matplotlib
 
 COLUMN_WIDTH_IN = 3.4  # revtex4-1 two-column \columnwidth, inches
-REPO_ROOT = Path(__file__).resolve().parents[2]
-FIGURE_DIR = REPO_ROOT / "paper" / "figures"
-GENERATED_DIR = REPO_ROOT / "paper" / "generated"
-DATA_DIR = REPO_ROOT / "data"
+from microrheology.paths import FIGURE_DIR, GENERATED_DIR
 
 STYLE = {
     "pdf.fonttype": 42,

@@ -25,8 +25,8 @@ from typing import Any
 import numpy as np
 
 from microrheology import __version__
+from microrheology.paths import REPO_ROOT
 
-_REPO_ROOT = Path(__file__).resolve().parents[2]
 _UMASK = os.umask(0)
 os.umask(_UMASK)
 
@@ -98,13 +98,13 @@ def git_commit() -> dict[str, Any]:
     """The commit of the source tree and whether it had uncommitted changes (None outside git)."""
     try:
         commit = subprocess.run(
-            ["git", "rev-parse", "HEAD"], cwd=_REPO_ROOT, capture_output=True, text=True, timeout=10
+            ["git", "rev-parse", "HEAD"], cwd=REPO_ROOT, capture_output=True, text=True, timeout=10
         )
         if commit.returncode != 0:
             return {"commit": None, "dirty": None}
         status = subprocess.run(
             ["git", "status", "--porcelain", "--untracked-files=no", "--", "src"],
-            cwd=_REPO_ROOT, capture_output=True, text=True, timeout=10,
+            cwd=REPO_ROOT, capture_output=True, text=True, timeout=10,
         )
         return {"commit": commit.stdout.strip(), "dirty": bool(status.stdout.strip())}
     except (OSError, subprocess.SubprocessError):

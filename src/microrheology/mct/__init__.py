@@ -1,13 +1,14 @@
 """Schematic mode-coupling theory: F12 host, complex probe correlator, friction (paper Sec. II A).
 
 Public API: ``solve_host``, ``solve_probe``, ``friction_curve``, ``DivergenceError``,
-``stability_margin``; the equations (closures, formulations, exact limits) in ``equations``,
-the numba time-doubling solver in ``solver``.
+``stability_margin``. One file per concept: the equations (closures, formulations, exact limits)
+in ``equations``, the numba time-doubling solver in ``solver``, the correlators in
+``correlators``, the friction integral (Eq. 6) in ``friction``, curves over the force in
+``curves``, the stability of the probe equation in ``stability`` and the checks of the paper's
+Fig. 1 claims in ``fig1_claims``.
 """
-from microrheology.mct.correlators import (
-    DivergenceError, FrictionCurve, HostSolution, ProbeSolution, converged_friction_curve,
-    friction_curve, solve_host, solve_probe,
-)
+from microrheology.mct.correlators import DivergenceError, HostSolution, ProbeSolution, solve_host, solve_probe
+from microrheology.mct.curves import FrictionCurve, converged_friction_curve, friction_curve
 from microrheology.mct.equations import CLOSURES, FORMULATIONS
 from microrheology.mct.stability import stability_margin
 

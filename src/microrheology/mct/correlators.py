@@ -1,4 +1,4 @@
-"""Public solvers: host correlator, probe correlator, friction curves.
+"""Public solvers: the host correlator phi(t) and the complex probe correlator phi_s(t).
 
 Units: R_s = m_s = 1, T = 1 at F = 0, zeta0 = 1, Omega = 1; time in 1/Omega, friction in zeta0,
 velocity v = F / zeta in the paper's units.
@@ -12,6 +12,7 @@ import numpy as np
 
 from microrheology.mct import solver
 from microrheology.mct.equations import ProbeEquation, check_real, couplings
+from microrheology.mct.friction import friction_integral
 
 BLOCK_SIZE = 512  # points per block; friction converged to < 1e-4 relative (tests, report)
 H0_HOST = 2.0 ** -17  # ~7.6e-6: first step of the host (physics.md: 1e-6..1e-4, not 1e-9)
@@ -187,111 +188,6 @@ def solve_probe(sigma: float, v_A: float, force: float, closure: str, formulatio
     t, phi_s = solver.flatten(out, N, h0p, done)
     _, phi = solver.flatten(ext.astype(np.complex128), N, h0p, done)
     phi = phi.real.copy()
-    integrand = phi_s.real * phi
-    friction = 1.0 + solver.trapezoid(t, integrand)
-    truncation = _tail_estimate(t, phi)
+    friction, truncation = friction_integral(t, phi_s, phi)
     return ProbeSolution(sigma, eq.v_A, eq.force, closure, formulation, t, phi, phi_s, friction,
                          eq.force / friction, truncation, h0p, N)
-
-
-def _tail_estimate(t, phi):
-    """Bound on |int_T^inf Re[phi_s] phi dt| (|phi_s| <= 1), extrapolating |phi| from its last points.
-
-    Exponential extrapolation from the last two grid points if |phi| decays there, otherwise
-    |phi(T)| * T (no decay seen: the integral has not converged, e.g. in the glass).
-    """
-    a, b = abs(phi[-2]), abs(phi[-1])
-    if b == 0.0:
-        return 0.0
-    if a > b:
-        tau = (t[-1] - t[-2]) / math.log(a / b)
-        return float(b * min(tau, t[-1]))
-    return float(b * t[-1])
-
-
-def friction_curve(sigma: float, v_A: float, forces, closure: str, formulation: str = "printed",
-                   *, host: HostSolution | None = None, return_status: bool = False, **kwargs):
-    """zeta/zeta0 at each force, reusing one host solution (the host does not depend on F).
-
-    A divergent point raises DivergenceError, unless return_status=True: then the result is
-    (friction, t_diverged) with friction = nan and t_diverged = the divergence time at those
-    points (t_diverged = nan where the solution is fine).
-    """
-    forces = np.atleast_1d(np.asarray(forces, dtype=float))
-    if forces.ndim != 1 or forces.size == 0 or not np.all(np.isfinite(forces)):
-        raise ValueError("forces must be a non-empty 1-d array of finite numbers")
-    if host is None:
-        host = solve_host(sigma, **{k: kwargs.pop(k) for k in ("block_size", "t_max") if k in kwargs})
-    zeta = np.empty(forces.size)
-    t_div = np.full(forces.size, np.nan)
-    for n, F in enumerate(forces):
-        try:
-            zeta[n] = solve_probe(sigma, v_A, F, closure, formulation, host=host, **kwargs).friction
-        except DivergenceError as exc:
-            if not return_status:
-                raise
-            zeta[n] = np.nan
-            t_div[n] = exc.time
-    return (zeta, t_div) if return_status else zeta
-
-
-@dataclass
-class FrictionCurve:
-    """Friction at each force, refined by block doubling (see ``converged_friction_curve``)."""
-
-    forces: np.ndarray
-    friction: np.ndarray  # nan where diverged
-    velocity: np.ndarray  # nan where diverged
-    diverged_at: np.ndarray  # divergence time (nan where fine)
-    block_size: np.ndarray  # block size of the accepted value
-    change: np.ndarray  # relative change of the last doubling (the error estimate)
-
-
-def converged_friction_curve(sigma: float, v_A: float, forces, closure: str,
-                             formulation: str = "printed", *, rtol: float = 1e-4,
-                             block_size: int = BLOCK_SIZE, max_block_size: int = 8192,
-                             hosts: dict | None = None) -> FrictionCurve:
-    """friction_curve with each point refined by block doubling until it changes by < rtol.
-
-    A point is accepted at block size N when the result at 2N differs by less than rtol
-    (relative); the value at 2N is returned, and the last change is the error estimate. Where
-    max_block_size is reached the last change is reported as it is (it may exceed rtol).
-    A point counts as diverged only if it diverges at the finest block size tried.
-    hosts: optional cache {block_size: HostSolution} shared between calls.
-    """
-    rtol = check_real("rtol", rtol, lo=0.0, hi=1.0, lo_open=True)
-    forces = np.atleast_1d(np.asarray(forces, dtype=float))
-    if forces.ndim != 1 or forces.size == 0 or not np.all(np.isfinite(forces)):
-        raise ValueError("forces must be a non-empty 1-d array of finite numbers")
-    hosts = {} if hosts is None else hosts
-
-    def host(N):
-        if N not in hosts:
-            hosts[N] = solve_host(sigma, block_size=N)
-        return hosts[N]
-
-    def one(F, N):
-        try:
-            return solve_probe(sigma, v_A, F, closure, formulation, host=host(N)).friction, math.nan
-        except DivergenceError as exc:
-            return math.nan, exc.time
-
-    n = forces.size
-    res = FrictionCurve(forces, np.full(n, np.nan), np.full(n, np.nan), np.full(n, np.nan),
-                        np.zeros(n, dtype=int), np.full(n, np.nan))
-    for k, F in enumerate(forces):
-        N = block_size
-        z, td = one(F, N)
-        while True:
-            z2, td2 = one(F, 2 * N)
-            change = abs(z2 / z - 1.0) if np.isfinite(z) and np.isfinite(z2) else math.inf
-            N *= 2
-            z, td = z2, td2
-            if change < rtol or 2 * N > max_block_size:
-                break
-        res.friction[k] = z
-        res.velocity[k] = F / z if np.isfinite(z) else math.nan
-        res.diverged_at[k] = td
-        res.block_size[k] = N
-        res.change[k] = change if np.isfinite(z) else math.nan
-    return res

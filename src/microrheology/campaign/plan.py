@@ -1,0 +1,205 @@
+"""The simulation campaign behind Figs. 2 and 3: its named sweeps of state points and their status.
+
+Sweeps (each a list of ``tasks.Task``):
+
+* ``friction``   phi = 0.8, eps in {0.9, 0.7, 0.1}, zeta0 = 1, T = 1 at F = 0 ("auto" driving),
+                 forces 0.5 ... 5000 (13 values incl. 1 and 250), two seeds each (Fig. 3); eps = 0.1
+                 2x shorter runs (about ten times the collisions per time unit of eps = 0.9);
+                 the runs at F = 1 and 250 also give the intruder correlators (Fig. 2).
+* ``finite_size`` eps = 0.9, F = 250 and 5000 at N and 4 N (the wake of a fast intruder in a
+                 periodic box).
+* ``density``    eps = 0.9 at phi = 0.5, 0.2, 0.05 and large forces (sqrt(F) law vs density,
+                 kinetic theory and Boltzmann drag).
+* ``bare_friction`` eps = 0.9, phi = 0.8, zeta0 = 0.5 and 2 at large forces (independence of zeta0).
+* ``small_force`` extra long runs at 2 <= F <= 50 (eps = 0.9, 0.7, 0.1), merged into the friction rows,
+                 for 5 percent error bars there (``SMALL_FORCE_EXTRA``; full campaign only).
+* ``small_box``  N = 250 instead of 1000 at F = 5 (all eps): the N dependence of the small-force
+                 friction (``SMALL_BOX_RUNS``; full campaign only).
+
+``plan(quick=False)`` returns the sweeps; ``quick=True`` is a reduced version (smaller N, shorter
+runs, fewer forces) that runs in minutes and goes into a separate cache folder.
+``plan_status`` says how far the cache is; ``tables`` reduces the cached runs to the committed
+CSV tables. Units: R_s = m_s = 1, T = 1 at F = 0, time in R_s sqrt(m_s/T).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Iterable
+
+from microrheology.campaign.tables import POINT_KEYS, friction_rows
+from microrheology.campaign.tasks import Task
+
+SWEEP_NAMES = ("friction", "finite_size", "density", "bare_friction", "small_force", "small_box")
+#: the campaign proper (Figs. 2, 3, the claims); ``small_force`` (5 percent error bars at small F)
+#: and ``small_box`` are extensions. ``make data SWEEPS="..."`` runs a selection.
+CORE_SWEEPS = ("friction", "finite_size", "density", "bare_friction")
+RESTITUTIONS = (0.9, 0.7, 0.1)
+FORCES = (0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 250.0, 500.0, 1000.0, 2000.0, 5000.0)
+CORRELATOR_FORCES = (1.0, 250.0)
+
+
+@dataclass(frozen=True)
+class SweepSettings:
+    particles: int
+    duration: float  # measured simulated time per run (forces >= SLOW_FORCE)
+    slow_duration: float  # measured simulated time per run for forces < SLOW_FORCE (small v, large errors)
+    equilibration: float
+    seeds: tuple[int, ...]
+    forces: tuple[float, ...]
+    restitutions: tuple[float, ...] = RESTITUTIONS
+    density_forces: tuple[float, ...] = (250.0, 1000.0, 5000.0)
+    densities: tuple[float, ...] = (0.5, 0.2, 0.05)
+    bare_frictions: tuple[float, ...] = (0.5, 2.0)
+    large_forces: tuple[float, ...] = (1000.0, 5000.0)
+    finite_size_forces: tuple[float, ...] = (250.0, 5000.0)
+
+
+SLOW_FORCE = 10.0
+#: Small-force extension (full campaign only): extra runs of SMALL_FORCE_RUN time units, seeds
+#: 101, 102, ..., merged time-weighted with the friction sweep's runs. A relative friction error e
+#: after T time units needs T (e / 0.05)^2 for 5 percent; each count is that estimate (from the
+#: point's own error, or the velocity noise at the nearest larger force) times 1.1-1.25. How each
+#: count was sized is in the report (section "Simulation campaign", "Error bars").
+SMALL_FORCE_RUN = 4000.0
+SMALL_FORCE_EXTRA = {(0.7, 20.0): 2, (0.1, 50.0): 1, (0.1, 20.0): 7, (0.1, 10.0): 2,
+                     (0.7, 5.0): 18, (0.7, 10.0): 17, (0.1, 5.0): 7, (0.9, 10.0): 25, (0.9, 5.0): 39,
+                     (0.9, 20.0): 2, (0.9, 50.0): 1, (0.1, 2.0): 34,
+                     (0.9, 2.0): 170, (0.7, 2.0): 106, (0.7, 1.0): 177,
+                     (0.9, 1.0): 250}
+#: Small-box check (full campaign only): N = SMALL_BOX_PARTICLES at F = SMALL_BOX_FORCE, runs of
+#: SMALL_FORCE_RUN time units, seeds 201, 202, ..., against the N = 1000 friction there. Planned as a
+#: cheaper route to F <= 2 (a quarter of the host, a quarter of the cost); the first ten runs
+#: (eps 0.9: zeta 235 vs 664) showed instead how strongly the small-force friction depends on N:
+#: momentum balance makes the whole host drift along F with mean velocity (F/zeta0 - v)/N_host
+#: (report, finite-size section). Counts: enough for ~3 percent per eps at N = 250.
+SMALL_BOX_PARTICLES = 250
+SMALL_BOX_FORCE = 5.0
+SMALL_BOX_RUNS = {0.9: 10, 0.7: 8, 0.1: 4}
+STRONGLY_INELASTIC = (0.1,)  # restitutions run STRONGLY_INELASTIC_SHORTEN x shorter
+STRONGLY_INELASTIC_SHORTEN = 2.0
+FULL = SweepSettings(particles=1000, duration=200.0, slow_duration=600.0, equilibration=50.0,
+                     seeds=(1, 2), forces=FORCES)
+QUICK = SweepSettings(particles=256, duration=20.0, slow_duration=20.0, equilibration=10.0, seeds=(1,),
+                      forces=(1.0, 250.0, 5000.0), restitutions=(0.9,), density_forces=(1000.0,),
+                      densities=(0.2,), bare_frictions=(2.0,), large_forces=(1000.0,),
+                      finite_size_forces=(250.0,))
+
+
+def _task(phi, eps, force, n, duration, equilibration, seed, bare_friction=1.0) -> Task:
+    """A simulation task with *every* simulator parameter spelled out (defaults included), so a
+    later change of a default cannot silently reuse runs made with the old one."""
+    from microrheology.simulator import SimulationParameters
+
+    p = SimulationParameters(packing_fraction=float(phi), restitution=float(eps),
+                             bare_friction=float(bare_friction), driving_temperature="auto",
+                             pulling_force=float(force), particles=int(n), duration=float(duration),
+                             equilibration=float(equilibration))
+    params = p.to_dict()
+    params.pop("seed")
+    return Task("simulate", params, int(seed))
+
+
+def plan(quick: bool = False) -> dict[str, list[Task]]:
+    """The named sweeps of the campaign (``quick``: the reduced version)."""
+    s = QUICK if quick else FULL
+
+    def dur(force):
+        return s.slow_duration if force < SLOW_FORCE else s.duration
+
+    friction = [_task(0.8, eps, f, s.particles, dur(f), s.equilibration, seed)
+                for eps in s.restitutions if eps not in STRONGLY_INELASTIC
+                for f in s.forces for seed in s.seeds]
+    # eps = 0.1: long-lasting contacts make a time unit about ten times more expensive in
+    # collisions than at eps = 0.9 (TC fraction 0.24 ... 0.57; report): shorter runs
+    friction += [_task(0.8, eps, f, s.particles, dur(f) / STRONGLY_INELASTIC_SHORTEN,
+                       s.equilibration / STRONGLY_INELASTIC_SHORTEN, seed)
+                 for eps in s.restitutions if eps in STRONGLY_INELASTIC for f in s.forces for seed in s.seeds]
+    # 4x the particles for a quarter of the time: the same cost per run
+    finite_size = [_task(0.8, 0.9, f, 4 * s.particles, s.duration / 4, s.equilibration, seed)
+                   for f in s.finite_size_forces for seed in s.seeds]
+    density = [_task(phi, 0.9, f, s.particles, s.duration, s.equilibration, seed)
+               for phi in s.densities for f in s.density_forces for seed in s.seeds]
+    bare_friction = [_task(0.8, 0.9, f, s.particles, s.duration, s.equilibration, seed, z0)
+                     for z0 in s.bare_frictions for f in s.large_forces for seed in s.seeds]
+    small_force = [] if quick else [
+        _task(0.8, eps, f, s.particles, SMALL_FORCE_RUN, s.equilibration, 100 + k)
+        for (eps, f), count in SMALL_FORCE_EXTRA.items() for k in range(1, count + 1)]
+    small_box = [] if quick else [
+        _task(0.8, eps, SMALL_BOX_FORCE, SMALL_BOX_PARTICLES, SMALL_FORCE_RUN, s.equilibration, 200 + k)
+        for eps, count in SMALL_BOX_RUNS.items() for k in range(1, count + 1)]
+    sweeps = {"friction": friction, "finite_size": finite_size, "density": density,
+              "bare_friction": bare_friction, "small_force": small_force, "small_box": small_box}
+    assert tuple(sweeps) == SWEEP_NAMES
+    return sweeps
+
+
+
+def plan_status(plan: dict[str, list[Task]], records: Iterable[dict]) -> list[dict]:
+    """How far the campaign ``plan`` is, per sweep and state point (phi, eps, zeta0, F, N).
+
+    ``records`` are cached run records (``campaign.load_valid``; any with a ``key``). Each row:
+    ``sweep``, the state point's parameters, ``planned`` and ``cached`` runs, ``cpu_hours`` spent
+    (the runs' wall seconds) and ``cpu_hours_left``, an estimate: a missing run costs its length
+    (duration + equilibration, time units) times the wall seconds per time unit of the cached runs
+    of the same sweep and restitution, else of the whole sweep, else nan (nothing to go by).
+    Rows in plan order."""
+    by_key = {r["key"]: r for r in records}
+
+    def length(p):
+        return p["duration"] + p["equilibration"]
+
+    def seconds_per_time(runs):
+        return sum(r["wall_seconds"] for r in runs) / sum(length(r["parameters"]) for r in runs)
+
+    rows = []
+    for name, tasks in plan.items():
+        found = [(t, by_key.get(t.key())) for t in tasks]
+        done = [r for _, r in found if r is not None]
+        rate = {eps: seconds_per_time([r for r in done if r["parameters"]["restitution"] == eps])
+                for eps in {r["parameters"]["restitution"] for r in done}}
+        sweep_rate = seconds_per_time(done) if done else math.nan
+        points: dict[tuple, dict] = {}
+        for t, record in found:
+            point = tuple(t.parameters[k] for k in POINT_KEYS)
+            row = points.setdefault(point, dict(zip(POINT_KEYS, point), sweep=name, planned=0, cached=0,
+                                                cpu_hours=0.0, cpu_hours_left=0.0))
+            row["planned"] += 1
+            if record is not None:
+                row["cached"] += 1
+                row["cpu_hours"] += record["wall_seconds"] / 3600
+            else:
+                row["cpu_hours_left"] += (length(t.parameters) * rate.get(t.parameters["restitution"], sweep_rate)
+                                          / 3600)
+        rows += points.values()
+    return rows
+
+
+def status_report(plan: dict, records: list[dict], workers: int) -> str:
+    """The text of ``--status``: per sweep the runs planned / cached and CPU hours spent / left,
+    then every unfinished state point with its friction error so far (all cached runs of the point,
+    any sweep, as in friction.csv)."""
+    status = plan_status(plan, records)
+    table = {tuple(r[k] for k in ("packing_fraction", "restitution", "bare_friction", "force", "particles")): r
+             for r in friction_rows([r for r in records if r["parameters"]["pulling_force"] > 0])}
+    lines = [f"{'sweep':<14}{'planned':>8}{'cached':>8}{'CPU h':>9}{'CPU h left':>12}"]
+    for name in plan:
+        rows = [r for r in status if r["sweep"] == name]
+        lines.append(f"{name:<14}{sum(r['planned'] for r in rows):>8}{sum(r['cached'] for r in rows):>8}"
+                     f"{sum(r['cpu_hours'] for r in rows):>9.2f}{sum(r['cpu_hours_left'] for r in rows):>12.2f}")
+    left = sum(r["cpu_hours_left"] for r in status)
+    lines.append(f"{'all':<14}{sum(r['planned'] for r in status):>8}{sum(r['cached'] for r in status):>8}"
+                 f"{sum(r['cpu_hours'] for r in status):>9.2f}{left:>12.2f}"
+                 f"   (~{left / workers:.2f} h wall on {workers} worker(s))")
+    todo = [r for r in status if r["cached"] < r["planned"]]
+    if todo:
+        lines.append("unfinished state points (friction error from all cached runs of the point):")
+    for r in todo:
+        point = tuple(r[k] for k in POINT_KEYS)
+        row = table.get(point)
+        err = (f"{100 * row['friction_error'] / row['friction']:.1f} %"
+               if row and row["friction"] > 0 and math.isfinite(row["friction_error"]) else "n/a")
+        lines.append(f"  {r['sweep']:<12} phi {point[0]:g} eps {point[1]:g} zeta0 {point[2]:g} F {point[3]:g}"
+                     f" N {point[4]}: {r['cached']}/{r['planned']} runs, error {err},"
+                     f" {r['cpu_hours_left']:.2f} CPU h left")
+    return "\n".join(lines)

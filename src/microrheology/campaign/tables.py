@@ -1,0 +1,172 @@
+"""The committed campaign tables: ``friction.csv`` (Fig. 3) and ``correlators.csv`` (Fig. 2), reduced
+from the cached runs, read back, and the checksums of everything under data/.
+
+friction.csv has one row per state point (phi, eps, zeta0, F, N): the lab friction F/<v> (the
+paper's definition), the host's mean drift and the friction relative to it (``drift``).
+"""
+from __future__ import annotations
+
+import csv
+import hashlib
+import io
+import math
+from pathlib import Path
+from typing import Iterable, Sequence
+
+import numpy as np
+
+from microrheology import drift
+from microrheology.provenance import atomic_write_text
+
+
+#: the parameters that name a state point (one row of friction.csv)
+POINT_KEYS = ("packing_fraction", "restitution", "bare_friction", "pulling_force", "particles")
+FRICTION_COLUMNS = ["packing_fraction", "restitution", "bare_friction", "force", "friction", "friction_error",
+                    "intruder_velocity", "intruder_velocity_error", "temperature", "driving_temperature",
+                    "particles",
+                    "simulated_time", "seeds", "tc_fraction", "max_overlap",
+                    "host_velocity", "friction_host_frame", "friction_host_frame_error"]
+
+
+def _group(records: Iterable[dict], keys: Sequence[str]) -> dict[tuple, list[dict]]:
+    groups: dict[tuple, list[dict]] = {}
+    for r in records:
+        p = r["parameters"]
+        groups.setdefault(tuple(p[k] for k in keys), []).append(r)
+    return groups
+
+
+def combine_velocity(velocities: Sequence[float], errors: Sequence[float],
+                     times: Sequence[float] | None = None) -> tuple[float, float]:
+    """Mean over independent runs weighted by their simulated ``times`` (equal weights if None):
+    the total displacement over the total time. Error = max(propagated batch-means error,
+    weighted seed scatter / sqrt(n_eff)), the scatter used from 3 runs on."""
+    v = np.asarray(velocities, float)
+    e = np.asarray(errors, float)
+    w = np.ones_like(v) if times is None else np.asarray(times, float)
+    w = w / w.sum()
+    mean = float(np.sum(w * v))
+    err = float(np.sqrt(np.sum((w * e) ** 2)))
+    if v.size >= 3:
+        n_eff = 1.0 / np.sum(w**2)
+        var = np.sum(w * (v - mean) ** 2) * n_eff / (n_eff - 1.0)  # unbiased for equal weights
+        err = max(err, float(math.sqrt(var / n_eff)))
+    return mean, err
+
+
+def friction_rows(records: Iterable[dict]) -> list[dict]:
+    """One row per (phi, eps, F, N): friction zeta = F/<v> with its error, seeds combined, and the
+    host's mean drift u with the friction F/(<v> - u) relative to it (``microrheology.drift``)."""
+    rows = []
+    for (phi, eps, z0, force, n), group in sorted(_group(records, POINT_KEYS).items()):
+        s = [g["summary"] for g in group]
+        v, verr = combine_velocity([x["intruder_velocity"] for x in s],
+                                   [x["intruder_velocity_error"] for x in s],
+                                   [x["simulated_time"] for x in s])
+        fr = force / v if v > 0 else math.nan
+        frerr = force * verr / v**2 if v > 0 else math.nan
+        zh, dzh = drift.host_frame_friction(force, v, verr, n, z0)  # relative to the host's drift
+        rows.append({
+            "packing_fraction": phi, "restitution": eps, "bare_friction": z0, "force": force, "friction": fr,
+            "friction_error": frerr, "intruder_velocity": v, "intruder_velocity_error": verr,
+            "temperature": float(np.mean([x["temperature"] for x in s])),
+            "driving_temperature": float(np.mean([x["driving_temperature"] for x in s])), "particles": n,
+            "simulated_time": float(sum(x["simulated_time"] for x in s)),
+            "seeds": " ".join(str(g["seed"]) for g in sorted(group, key=lambda g: g["seed"])),
+            "tc_fraction": float(np.mean([x["tc_fraction"] for x in s])),
+            "max_overlap": float(max(x["max_overlap"] for x in s)),
+            "host_velocity": drift.host_velocity(force, v, n, z0),
+            "friction_host_frame": zh, "friction_host_frame_error": dzh,
+        })
+    return rows
+
+
+def rows_to_csv(rows: Sequence[dict], columns: Sequence[str]) -> str:
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=list(columns), extrasaction="ignore", lineterminator="\n")
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: (f"{v:.10g}" if isinstance(v, float) else v) for k, v in r.items()})
+    return buf.getvalue()
+
+
+def correlator_rows(records: Iterable[dict], cache_dir: Path) -> list[dict]:
+    """Intruder self correlator phi_s(q, t), averaged over seeds, one row per (eps, F, q, lag).
+
+    Runs of different length have different lag grids (the longest lag is a fifth of the run):
+    per state point only the runs on one grid are averaged, the grid with the most simulated time.
+    """
+    rows = []
+    keys = ("packing_fraction", "restitution", "pulling_force", "particles")
+    for (phi, eps, force, n), group in sorted(_group(records, keys).items()):
+        grids: dict[tuple, list] = {}
+        for g in group:
+            with np.load(Path(cache_dir) / f"{g['key']}.sim.npz") as d:
+                lags, qv, phis = d["lag_times"], d["q_vectors"], d["phi_s"]
+            grids.setdefault(tuple(lags), []).append((g["summary"]["simulated_time"], qv, phis))
+        grid, runs = max(grids.items(), key=lambda kv: sum(r[0] for r in kv[1]))
+        lags, qv = np.array(grid), runs[0][1]
+        phis = sum(r[2] for r in runs) / len(runs)
+        for iq, q in enumerate(qv):
+            for it, t in enumerate(lags):
+                rows.append({"packing_fraction": phi, "restitution": eps, "force": force,
+                             "particles": n, "qx": float(q[0]), "qy": float(q[1]), "time": float(t),
+                             "re_phi_s": float(phis[it, iq].real), "im_phi_s": float(phis[it, iq].imag),
+                             "seeds": len(runs)})
+    return rows
+
+
+CORRELATOR_COLUMNS = ["packing_fraction", "restitution", "force", "particles", "qx", "qy", "time",
+                      "re_phi_s", "im_phi_s", "seeds"]
+
+
+def read_table(path) -> list[dict]:
+    """Rows of a campaign CSV with numbers converted (empty / 'nan' -> nan)."""
+    out = []
+    with open(path) as fh:
+        for row in csv.DictReader(fh):
+            conv = {}
+            for k, v in row.items():
+                try:
+                    conv[k] = float(v) if v not in ("", None) else math.nan
+                except ValueError:
+                    conv[k] = v
+            out.append(conv)
+    return out
+
+
+def select(rows: Sequence[dict], **match) -> list[dict]:
+    """Rows whose columns equal ``match`` (floats compared with isclose), sorted by force."""
+    sel = [r for r in rows if all(math.isclose(float(r[k]), float(v)) for k, v in match.items())]
+    return sorted(sel, key=lambda r: r["force"])
+
+
+def write_tables(records: list[dict], folder: Path, cache: Path, particles: int) -> list[Path]:
+    """friction.csv (every cached run) and correlators.csv (phi = 0.8, zeta0 = 1, N = ``particles``,
+    the friction sweep's N) in ``folder``."""
+    friction = [r for r in records if r["parameters"].get("pulling_force", 0) > 0]
+    out = [atomic_write_text(folder / "friction.csv", rows_to_csv(friction_rows(friction), FRICTION_COLUMNS))]
+    corr = [r for r in records if r["parameters"]["packing_fraction"] == 0.8
+            and r["parameters"]["bare_friction"] == 1.0 and r["parameters"]["particles"] == particles]
+    out.append(atomic_write_text(folder / "correlators.csv",
+                                 rows_to_csv(correlator_rows(corr, cache), CORRELATOR_COLUMNS)))
+    return out
+
+
+def write_checksums(data_dir: Path) -> Path:
+    """``data/SHA256SUMS`` over every committed data file (the quick cache excluded)."""
+    lines = []
+    for f in sorted(data_dir.rglob("*")):
+        rel = f.relative_to(data_dir)
+        if not f.is_file() or rel.parts[0] == "quick" or f.name == "SHA256SUMS" or f.name.startswith("."):
+            continue
+        lines.append(f"{hashlib.sha256(f.read_bytes()).hexdigest()}  {rel.as_posix()}")
+    return atomic_write_text(data_dir / "SHA256SUMS", "\n".join(lines) + "\n")
+
+
+def stale_entries(cache: Path, plan: dict) -> list[Path]:
+    """Files in ``cache`` whose content key belongs to no task of ``plan`` (old versions, old plans)."""
+    keys = {t.key() for tasks in plan.values() for t in tasks}
+    if not cache.is_dir():
+        return []
+    return sorted(f for f in cache.iterdir() if f.is_file() and f.name.split(".")[0] not in keys)

@@ -1,0 +1,217 @@
+"""Sweeps of state points over a ``concurrent.futures.Executor``, cached by content key.
+
+A *task* is one state point: a runner name, its keyword parameters and a seed. Its content key is
+the SHA-256 of (runner, parameters, seed, runner version), so a changed parameter, seed or
+simulator version is a new cache entry, and an unchanged one is skipped. Each task writes
+``<cache>/<key>.json`` (summary + provenance, always last and atomically) and optional array files
+named in it, with their SHA-256. A cache entry is *valid* only if the JSON parses, names the same
+key, says ``"complete": true`` and every listed file exists with the recorded hash; anything else
+(a killed run, a truncated file, a hand-edited one) is redone.
+
+Runners are looked up by name in ``RUNNERS`` ("module:function" strings, imported on the worker),
+so tasks pickle as plain data and the same sweep runs on a local process pool or a Dask cluster
+(``executor_for(scheduler_address)``, the ``Client.get_executor()`` interface).
+
+A runner is ``f(parameters: dict, seed: int, out_stem: pathlib.Path) -> dict``: it writes whatever
+array files it wants as ``out_stem.<suffix>`` (atomically) and returns a JSON-ready summary with a
+``"files"`` list of the file names it wrote.
+"""
+from __future__ import annotations
+
+import concurrent.futures as cf
+import hashlib
+import importlib
+import json
+import os
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Iterable, Sequence
+
+from microrheology.provenance import atomic_write_json, progress, provenance, to_json
+
+#: runner name -> ("module:function", "module:VERSION_CONSTANT"); the version is part of every key
+RUNNERS: dict[str, tuple[str, str]] = {
+    "simulate": ("microrheology.campaign.tasks:simulate_point",
+                 "microrheology.simulator.version:SIMULATOR_VERSION"),
+}
+
+
+def _resolve(path: str):
+    module_name, attr = path.split(":")
+    return getattr(importlib.import_module(module_name), attr)
+
+
+def runner_version(name: str) -> str:
+    """Version of a runner's code (e.g. ``simulator.SIMULATOR_VERSION``): bump it when results change."""
+    _check_runner(name)
+    return str(_resolve(RUNNERS[name][1]))
+
+
+def _check_runner(name: str) -> None:
+    if name not in RUNNERS:
+        raise ValueError(f"runner must be one of {sorted(RUNNERS)}, got {name!r}")
+
+
+def _canonical(obj: Any) -> str:
+    return json.dumps(obj, sort_keys=True, separators=(",", ":"), allow_nan=False)
+
+
+@dataclass(frozen=True)
+class Task:
+    """One state point: ``runner`` name, keyword ``parameters`` (JSON-ready) and ``seed``."""
+
+    runner: str
+    parameters: dict = field(hash=False)
+    seed: int = 0
+
+    def key(self, version: str | None = None) -> str:
+        version = runner_version(self.runner) if version is None else version
+        payload = {"runner": self.runner, "parameters": self.parameters, "seed": int(self.seed),
+                   "version": version}
+        return hashlib.sha256(_canonical(payload).encode()).hexdigest()[:20]
+
+
+def _sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for chunk in iter(lambda: fh.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def load_valid(cache_dir: Path, key: str) -> dict | None:
+    """The cached record of ``key`` if it is complete and intact, else None."""
+    path = Path(cache_dir) / f"{key}.json"
+    try:
+        record = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+    if record.get("key") != key or record.get("complete") is not True:
+        return None
+    for name, digest in record.get("file_sha256", {}).items():
+        f = Path(cache_dir) / name
+        if not f.is_file() or _sha256(f) != digest:
+            return None
+    return record
+
+
+def run_task(task: Task, cache_dir: str | os.PathLike) -> dict:
+    """Run one task unless a valid cache entry exists; return its record (with ``"cached"``)."""
+    cache_dir = Path(cache_dir)
+    version = runner_version(task.runner)
+    key = task.key(version)
+    cached = load_valid(cache_dir, key)
+    if cached is not None:
+        return dict(cached, cached=True)
+    func = _resolve(RUNNERS[task.runner][0])
+    cache_dir.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    summary = func(dict(task.parameters), int(task.seed), cache_dir / key)
+    wall = time.perf_counter() - t0
+    files = list(summary.pop("files", []))
+    record = provenance(task.parameters, runner=task.runner, runner_version=version, seed=task.seed,
+                        key=key, wall_seconds=wall, summary=summary,
+                        file_sha256={n: _sha256(cache_dir / n) for n in files}, complete=True)
+    atomic_write_json(cache_dir / f"{key}.json", record)
+    # return what a later cached read returns (JSON-normalised: NaN -> None, numpy -> Python)
+    return dict(json.loads(to_json(record)), cached=False)
+
+
+def executor_for(scheduler: str | None = None, max_workers: int | None = None) -> cf.Executor:
+    """A local process pool (all cores by default), or a Dask cluster's executor at ``scheduler``.
+
+    ``scheduler`` is a Dask scheduler address such as ``tcp://10.0.0.5:8786``; see README
+    ("Running a campaign on a cluster") for starting a scheduler and workers, also under SLURM.
+    """
+    if scheduler:
+        return DaskExecutor(scheduler)
+    return cf.ProcessPoolExecutor(max_workers=max_workers or os.cpu_count() or 1)
+
+
+class DaskExecutor(cf.Executor):
+    """``Client(address).get_executor()`` that also closes its client on ``shutdown``."""
+
+    def __init__(self, address: str):
+        from distributed import Client
+
+        self._client = Client(address)
+        self._executor = self._client.get_executor(pure=False)
+
+    def submit(self, fn, /, *args, **kwargs):
+        return self._executor.submit(fn, *args, **kwargs)
+
+    def shutdown(self, wait=True, *, cancel_futures=False):
+        try:
+            self._executor.shutdown(wait=wait)
+        finally:
+            self._client.close()
+
+
+def run_sweep(tasks: Sequence[Task], cache_dir: str | os.PathLike, executor: cf.Executor | None = None,
+              description: str = "sweep", on_error: str = "raise") -> list[dict]:
+    """Run every task (skipping valid cache entries) and return the records in task order.
+
+    With ``executor=None`` a local process pool over all cores is used and shut down afterwards.
+    A task that raises is reported with its parameters after the others finish: re-raised
+    (``on_error="raise"``) or returned as ``{"failed": True, "error": ..., "parameters": ...,
+    "seed": ...}`` in its place (``on_error="report"``).
+    """
+    if on_error not in ("raise", "report"):
+        raise ValueError(f"on_error must be 'raise' or 'report', got {on_error!r}")
+    cache_dir = Path(cache_dir)
+    records: list[dict | None] = [None] * len(tasks)
+    pending = []
+    for i, task in enumerate(tasks):
+        cached = load_valid(cache_dir, task.key())
+        if cached is not None:
+            records[i] = dict(cached, cached=True)
+        else:
+            pending.append(i)
+    own = executor is None
+    pool = executor_for() if own else executor
+    errors: list[tuple[Task, BaseException]] = []
+    try:
+        futures = {pool.submit(run_task, tasks[i], cache_dir): i for i in pending}
+        bar = progress(total=len(tasks), initial=len(tasks) - len(pending), desc=description, unit="pt")
+        for fut in cf.as_completed(futures):
+            i = futures[fut]
+            try:
+                records[i] = fut.result()
+            except Exception as exc:  # noqa: BLE001 - collect, report (and re-raise) below
+                errors.append((tasks[i], exc))
+                records[i] = {"failed": True, "error": f"{type(exc).__name__}: {exc}",
+                              "parameters": tasks[i].parameters, "seed": tasks[i].seed}
+            bar.update(1)
+        bar.close()
+    finally:
+        if own:
+            pool.shutdown()
+    if errors and on_error == "raise":
+        task, exc = errors[0]
+        raise RuntimeError(f"{len(errors)} state point(s) failed; first: {task.parameters} "
+                           f"seed {task.seed}: {type(exc).__name__}: {exc}") from exc
+    return records  # type: ignore[return-value]
+
+
+def simulate_point(parameters: dict, seed: int, out_stem: Path) -> dict:
+    """Runner ``"simulate"``: one event-driven simulation, written as ``<stem>.sim.npz/.sim.json``."""
+    from microrheology.simulator import SimulationParameters, simulate
+
+    stem = Path(str(out_stem) + ".sim")
+    result = simulate(SimulationParameters(**parameters, seed=seed), out=stem, show_progress=False)
+    summary = {k: v for k, v in result.summary.items() if k != "provenance"}
+    summary["files"] = [stem.name + ".npz", stem.name + ".json"]
+    return summary
+
+
+def tasks_from_grid(runner: str, base: dict, vary: dict[str, Iterable], seeds: Iterable[int]) -> list[Task]:
+    """The Cartesian product of ``vary`` over ``base`` parameters, one task per seed."""
+    import itertools
+
+    names = list(vary)
+    out = []
+    for values in itertools.product(*(list(vary[n]) for n in names)):
+        params = dict(base, **dict(zip(names, values)))
+        out.extend(Task(runner, params, int(s)) for s in seeds)
+    return out

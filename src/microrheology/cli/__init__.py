@@ -1,0 +1,52 @@
+"""Command-line entry point: ``python -m microrheology SUBCOMMAND ...``.
+
+Each subcommand lives in its own module of this folder, which defines ``register(subparsers)``
+(adds its parser and sets ``func``): ``simulate`` (one event-driven run), ``mct`` (the
+schematic-MCT friction curve, ``mct-friction``) and ``campaign``. They parse, call the package and
+print; nothing else.
+
+Errors in user input are reported as one line on stderr with exit code 2.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+SUBCOMMAND_MODULES = (
+    "microrheology.cli.mct",
+    "microrheology.cli.simulate",
+    "microrheology.cli.campaign",
+)
+
+
+class UsageError(ValueError):
+    """Bad command-line input; printed as one line, exit code 2."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="python -m microrheology",
+        description="Active microrheology of driven granular particles.",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name in SUBCOMMAND_MODULES:
+        importlib.import_module(name).register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if getattr(args, "func", None) is None:
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args) or 0)
+    except ValueError as exc:  # bad input: one line, exit 2
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

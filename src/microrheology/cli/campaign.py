@@ -1,0 +1,106 @@
+"""``python -m microrheology campaign``: run the simulation campaign and write its tables.
+
+    python -m microrheology campaign                 # full campaign into data/campaign/
+    python -m microrheology campaign --quick         # reduced version into data/quick/
+    python -m microrheology campaign --sweep friction --workers 2
+    python -m microrheology campaign --scheduler tcp://HOST:8786   # on a Dask cluster
+    python -m microrheology campaign --status        # what is cached, what is left (runs nothing)
+
+Every state point is cached by content key (parameters + seed + simulator version) under
+``<folder>/runs/``; a rerun skips what is there, a killed campaign resumes, a corrupt or partial
+entry is redone. After the runs, ``friction.csv`` and ``correlators.csv`` are rewritten from the
+cache and ``data/SHA256SUMS`` is refreshed (full campaign only).
+"""
+from __future__ import annotations
+
+import time
+
+
+def register(subparsers) -> None:
+    from microrheology.campaign.plan import SWEEP_NAMES
+
+    p = subparsers.add_parser("campaign", help="run the simulation campaign (Figs. 2, 3)",
+                              description=__doc__, formatter_class=_raw())
+    p.add_argument("--quick", action="store_true", help="reduced campaign into data/quick/ (minutes)")
+    p.add_argument("--sweep", action="append", choices=SWEEP_NAMES,
+                   help="run only these sweeps (repeatable; default all)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler address, e.g. tcp://host:8786")
+    p.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
+    p.add_argument("--tables-only", action="store_true", help="only rebuild the tables from the cache")
+    p.add_argument("--status", action="store_true",
+                   help="print, per sweep and unfinished state point, the runs cached and planned, "
+                        "the friction error so far and the CPU hours left (estimated); runs and "
+                        "writes nothing")
+    p.add_argument("--prune", action="store_true",
+                   help="delete cache entries that no state point of the current plan uses "
+                        "(e.g. made by an older simulator version); listed otherwise")
+    p.set_defaults(func=run)
+
+
+def _raw():
+    import argparse
+
+    return argparse.RawDescriptionHelpFormatter
+
+
+def run(args) -> int:
+    import os
+
+    from microrheology import paths
+    from microrheology.campaign import plan as sweeps, tables, tasks as runs
+
+    if args.workers is not None and args.workers < 1:
+        raise ValueError(f"workers must be >= 1, got {args.workers}")
+    cache = paths.QUICK_CACHE if args.quick else paths.FULL_CACHE
+    folder = cache.parent
+    plan = sweeps.plan(quick=args.quick)
+    if args.status:
+        keys = {t.key() for tasks in plan.values() for t in tasks}  # a task in two sweeps counts once
+        found = [r for k in sorted(keys) if (r := runs.load_valid(cache, k)) is not None]
+        print(sweeps.status_report(plan, found, args.workers or os.cpu_count() or 1))
+        return 0
+    names = args.sweep or list(plan)
+    t0 = time.perf_counter()
+    records, failed = [], []
+    executor = None if args.tables_only else runs.executor_for(args.scheduler, args.workers)
+    try:
+        for name in names:
+            tasks = plan[name]
+            if args.tables_only:
+                found = [runs.load_valid(cache, t.key()) for t in tasks]
+                records += [r for r in found if r is not None]
+                print(f"{name}: {sum(r is not None for r in found)}/{len(tasks)} state points cached")
+                continue
+            done = runs.run_sweep(tasks, cache, executor=executor, description=name, on_error="report")
+            failed += [r for r in done if r.get("failed")]
+            done = [r for r in done if not r.get("failed")]
+            print(f"{name}: {len(done)} state points ({sum(not r['cached'] for r in done)} run now)", flush=True)
+            records += done
+    finally:
+        if executor is not None:
+            executor.shutdown()
+    stale = tables.stale_entries(cache, plan)
+    if stale and args.prune:
+        for f in stale:
+            f.unlink()
+        print(f"pruned {len(stale)} stale cache file(s) from {cache}")
+    elif stale:
+        print(f"{len(stale)} cache file(s) in {cache} belong to no state point of the current plan "
+              f"(older simulator version or plan); --prune deletes them")
+    if args.sweep:  # the tables cover every cached state point of the plan, not only the swept ones
+        swept = {r["key"] for r in records}
+        records += [r for name in plan if name not in names for t in plan[name]
+                    if (r := runs.load_valid(cache, t.key())) is not None and r["key"] not in swept]
+    if records:
+        settings = sweeps.QUICK if args.quick else sweeps.FULL
+        for path in tables.write_tables(records, folder, cache, settings.particles):
+            print(f"wrote {path}")
+    if not args.quick:
+        print(f"wrote {tables.write_checksums(paths.DATA_DIR)}")
+    print(f"campaign: {time.perf_counter() - t0:.0f} s wall")
+    for r in failed:
+        print(f"FAILED: {r['parameters']} seed {r['seed']}: {r['error']}")
+    if failed:
+        print(f"campaign: {len(failed)} state point(s) failed; the tables hold the others")
+        return 1
+    return 0

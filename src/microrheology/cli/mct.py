@@ -1,0 +1,120 @@
+"""``python -m microrheology mct-friction``: the schematic-MCT friction curve at any state point.
+
+The friction of the paper's schematic mode-coupling model (Sec. II A, Eq. 6), not of the simulator.
+``friction-curve`` is the old name of this subcommand, kept as a deprecated alias.
+
+Writes force, friction zeta/zeta0, velocity v = F/zeta and status ("ok" or "diverged@t=...") for
+each force; a divergent point is marked, not fatal. Units: zeta0 = Omega = 1 (paper units).
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import math
+import sys
+
+import numpy as np
+
+
+def parse_forces(text: str) -> np.ndarray:
+    """'lo:hi:n' (n log-spaced forces, lo, hi > 0) or a comma-separated list of forces."""
+    if ":" in text:
+        parts = text.split(":")
+        if len(parts) != 3:
+            raise ValueError(f"--forces must be LO:HI:N or a comma list, got {text!r}")
+        try:
+            lo, hi, n = float(parts[0]), float(parts[1]), int(parts[2])
+        except ValueError:
+            raise ValueError(f"--forces LO:HI:N needs numbers and an integer N, got {text!r}") from None
+        if not (math.isfinite(lo) and math.isfinite(hi)) or lo <= 0 or hi < lo or not 1 <= n <= 100000:
+            raise ValueError(f"--forces LO:HI:N needs 0 < LO <= HI (finite) and 1 <= N <= 100000, got {text!r}")
+        return np.logspace(math.log10(lo), math.log10(hi), n)
+    try:
+        values = np.array([float(x) for x in text.split(",") if x.strip()])
+    except ValueError:
+        raise ValueError(f"--forces must be LO:HI:N or a comma list of numbers, got {text!r}") from None
+    if values.size == 0 or not np.all(np.isfinite(values)):
+        raise ValueError(f"--forces needs at least one finite force, got {text!r}")
+    return values
+
+
+def register(subparsers) -> None:
+    from microrheology.mct.equations import CLOSURES, FORMULATIONS
+
+    for name, deprecated in (("mct-friction", False), ("friction-curve", True)):
+        help_ = ("schematic-MCT friction zeta/zeta0 and velocity versus force (the MCT model, not the simulator)"
+                 if not deprecated else "deprecated alias of mct-friction")
+        p = subparsers.add_parser(name, help=help_, description=__doc__.split("\n")[0])
+        p.add_argument("--sigma", type=float, required=True, help="host distance to the transition (> -1; < 0 liquid)")
+        p.add_argument("--v-a", type=float, required=True, dest="v_a", help="probe-host coupling v_A >= 0")
+        p.add_argument("--closure", required=True, choices=sorted(CLOSURES),
+                       help="linear: nu_s = 1 + F; quadratic: nu_s = 1 + F^2")
+        p.add_argument("--formulation", default="printed", choices=sorted(FORMULATIONS),
+                       help="probe equation variant (default: printed)")
+        p.add_argument("--forces", default="1e-2:1e4:61", help="LO:HI:N log-spaced, or a comma list")
+        p.add_argument("--csv", metavar="PATH", help="write the table here (default: stdout)")
+        p.add_argument("--plot", metavar="PATH", help="also save a log-log plot (PDF/PNG)")
+        p.set_defaults(func=run, deprecated_name=name if deprecated else None)
+
+
+def run(args: argparse.Namespace) -> int:
+    from microrheology.mct import friction_curve, solve_host
+    from microrheology.mct.equations import check_real
+
+    if getattr(args, "deprecated_name", None):
+        print(f"{args.deprecated_name}: deprecated name, use 'mct-friction'", file=sys.stderr)
+
+    check_real("sigma", args.sigma, lo=-1.0)
+    check_real("v_A", args.v_a, lo=0.0)
+    forces = parse_forces(args.forces)
+    if args.closure == "linear" and np.any(forces < 0):
+        raise ValueError("forces must be >= 0 for closure 'linear' (nu_s = 1 + F)")
+    host = solve_host(args.sigma)
+    zeta, t_div = friction_curve(args.sigma, args.v_a, forces, args.closure, args.formulation,
+                                 host=host, return_status=True)
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["force", "friction", "velocity", "status"])
+    for F, z, td in zip(forces, zeta, t_div):
+        if np.isnan(td):
+            w.writerow([f"{F:.8g}", f"{z:.10g}", f"{F / z:.10g}", "ok"])
+        else:
+            w.writerow([f"{F:.8g}", "nan", "nan", f"diverged@t={td:.4g}"])
+    text = buf.getvalue()
+    if args.csv:
+        from microrheology.provenance import atomic_write_text
+        atomic_write_text(args.csv, text)
+    else:
+        sys.stdout.write(text)
+    n_div = int(np.isnan(zeta).sum())
+    if n_div:
+        print(f"mct-friction: {n_div} of {forces.size} forces diverged (marked in the table)",
+              file=sys.stderr)
+    if args.plot:
+        _plot(args, forces, zeta)
+    return 0
+
+
+def _plot(args, forces, zeta) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    from microrheology.plotting import figure
+    from microrheology.provenance import atomic_write_bytes
+
+    fig = figure(2.6)
+    ax = fig.add_subplot(111)
+    ok = np.isfinite(zeta)
+    ax.loglog(forces[ok], zeta[ok], "o-", ms=2)
+    if (~ok).any():
+        ax.plot(forces[~ok], np.full((~ok).sum(), np.nanmin(zeta) if ok.any() else 1.0), "rx",
+                label="diverged")
+        ax.legend(frameon=False)
+    ax.set_xlabel("$F_{ex}$")
+    ax.set_ylabel(r"$\zeta/\zeta_0$")
+    ax.set_title(f"sigma={args.sigma:g}, v_A={args.v_a:g}, {args.closure}, {args.formulation}",
+                 fontsize=7)
+    out = io.BytesIO()
+    fmt = "png" if str(args.plot).lower().endswith(".png") else "pdf"
+    fig.savefig(out, format=fmt)
+    atomic_write_bytes(args.plot, out.getvalue())

@@ -1,0 +1,22 @@
+"""Where things live in the repository: one place for every folder the package reads or writes.
+
+The package is installed in editable mode from ``src/``, so the repository root is two levels above
+this file. ``MICRORHEOLOGY_CALIBRATION_DIR`` overrides the calibration folder (tests use it).
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+DATA_DIR = REPO_ROOT / "data"
+#: the campaign's cached runs (committed) and the QUICK campaign's (git-ignored)
+FULL_CACHE = DATA_DIR / "campaign" / "runs"
+QUICK_CACHE = DATA_DIR / "quick" / "runs"
+FIGURE_DIR = REPO_ROOT / "paper" / "figures"
+GENERATED_DIR = REPO_ROOT / "paper" / "generated"
+
+
+def calibration_dir() -> Path:
+    """The driving-temperature calibrations (``simulator.calibration``), committed under data/."""
+    return Path(os.environ.get("MICRORHEOLOGY_CALIBRATION_DIR", DATA_DIR / "calibration"))

@@ -1,0 +1,60 @@
+"""The one flight of a particle between events: straight in y, parabolic in x under the constant
+acceleration AX (the pull on the intruder, 0 for the host; see ``forcing``).
+
+    x(t) = x + (v_x + AX dt/2) dt,   v_x(t) = v_x + AX dt,   y(t) = y + v_y dt,   dt = t - PT
+
+Every position and velocity at a time other than PT is computed with ``flight_x`` / ``flight_v``
+(``update``, the pair times, the samples, ``events.positions_at``), so the pull enters the motion
+in one place.
+"""
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from .layout import AX, PT, VX, VY, X, Y
+
+INF = math.inf
+
+
+@njit(cache=True, inline="always")
+def flight_x(x, v, a, dt):
+    """Coordinate along the force after dt on the flight from x with velocity v, acceleration a."""
+    return x + (v + 0.5 * a * dt) * dt
+
+
+@njit(cache=True, inline="always")
+def flight_v(v, a, dt):
+    """Velocity along the force after dt."""
+    return v + a * dt
+
+
+@njit(cache=True, inline="always")
+def update(i, t, P):
+    """Advance particle i along its flight to time t."""
+    dt = t - P[i, PT]
+    if dt != 0.0:
+        ax = P[i, AX]
+        P[i, X] = flight_x(P[i, X], P[i, VX], ax, dt)
+        P[i, Y] += P[i, VY] * dt
+        P[i, VX] = flight_v(P[i, VX], ax, dt)
+        P[i, PT] = t
+
+
+@njit(cache=True, inline="always")
+def _reach(d, v, a):
+    """First t >= 0 with v t + a t^2/2 = d (d >= 0), inf if never; any signs of v and a."""
+    if d <= 0.0:
+        return 0.0
+    disc = v * v + 2.0 * a * d
+    if disc < 0.0:                  # decelerates and turns before reaching d
+        return INF
+    s = v + math.sqrt(disc)         # 2 d / s: the smaller positive root, without cancellation
+    return 2.0 * d / s if s > 0.0 else INF
+
+
+@njit(cache=True, inline="always")
+def exit_time(x, v, a, lo, hi):
+    """Time until x + v t + a t^2/2 leaves [lo, hi] (through either end), inf if never."""
+    return min(_reach(hi - x, v, a), _reach(x - lo, -v, -a))

@@ -1,0 +1,97 @@
+"""Memory layout of the simulator state: every quantity lives in a few numpy arrays.
+
+The numba kernels address columns by the integer constants below, so a checkpoint is the
+set of arrays plus the RNG state (see ``run.py``). Units: R_s = m_s = 1, and T = 1 at
+F_ex = 0 defines the unit of time.
+
+``P`` (float64, N x NP): one row per particle
+    X, Y      position at the particle's own time PT (lazy update), wrapped into [0, L) at every
+              neighbour-list rebuild (so at most SKIN outside it)
+    VX, VY    velocity at PT
+    PT        time of the last update of this particle
+    AX        constant acceleration along +x (F_ex / m_0 for the intruder, else 0)
+    R, M      radius at full size and mass
+    LASTC     time of the last collision (TC model)
+    KNEXT     time of the next kick (inf without driving)
+    EVT       time of the scheduled event (the heap key)
+    KDEC, KNOI, KDRI   kick coefficients: v <- v KDEC + KDRI e_x + KNOI xi
+    NCX, NCY  centre of the particle's neighbourhood (a square of half side SKIN that it stays in
+              until its next neighbour-list rebuild)
+``I`` (int64, N x NI): one row per particle
+    COUNT     number of velocity changes (collisions and kicks): validity counter
+    CELL, NXT, PRV     cell of the neighbourhood centre and doubly linked cell list
+    EVTYPE, PARTNER, PCOUNT   scheduled event: type, partner, partner's COUNT at prediction time
+    NN        number of neighbours, listed in NB[i, :NN]
+    IMX, IMY  periodic image counters (unwrapped position = X + IMX L)
+``par`` (float64) scalar parameters and running accumulators, ``ipar`` (int64) integers and
+counters, ``NB`` (int32, N x MAXNB) the symmetric neighbour lists (``neighbours.py``),
+``rng`` (uint64[4]) xoshiro256** state; ``H`` (int64, 2 x N) and ``HK`` (float64, N) the
+4-ary heap of event times (``heap.py``): HK[k] key in slot k, H[0, k] its particle, H[1, i] the
+slot of i.
+
+Sample buffer (float64, SAMPLE_CAPACITY x NSCOL), filled by ``events.advance`` every SDT:
+    S_T time, S_X S_Y the intruder's unwrapped position, S_KHOST host kinetic energy, S_KINT its
+    time integral, S_NCOLL collisions so far, S_VX S_VY the intruder's velocity.
+Block rows (``Run.obs["blocks"]``, one per block of ``block_time``): B_VX B_VY the intruder's
+mean velocity, B_TEMP the host kinetic energy averaged over the block, B_RATE collisions per
+time unit, B_KHOST the host kinetic energy at the block end, B_NCOLL collisions since the start.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+# --- P columns
+X, Y, VX, VY, PT, AX, R, M, LASTC, KNEXT, EVT, KDEC, KNOI, KDRI, NCX, NCY = range(16)
+NP = 16  # 128-byte rows, the hot columns X..R (pair tests) in one cache line
+# --- I columns
+COUNT, CELL, NXT, PRV, EVTYPE, PARTNER, PCOUNT, NN, IMX, IMY = range(10)
+NI = 16  # padded to 128-byte rows
+
+# --- event types
+EV_NONE, EV_COLL, EV_NBR, EV_KICK = 0, 1, 2, 3
+
+# --- par entries (float64)
+(L_, CS, EPS, TC, KDT, SREF, TREF, GROW, TNOW, NEXTS, SDT,
+ VIRIAL, ELOST, EKICK, KHOST, KINT, TKL, MAXOV, MINB, SKIN) = range(20)
+NPAR = 20
+# --- ipar entries (int64)
+(NCELL, INTR, KINTR, NSAMP, NCOLL, NKICK, NREBUILD, NINVAL, NTC, NEVENT,
+ NCOLL_INTR, KHOSTN, NFLOOR) = range(13)
+NIPAR = 13
+
+# --- sample buffer columns
+S_T, S_X, S_Y, S_KHOST, S_KINT, S_NCOLL, S_VX, S_VY = range(8)
+NSCOL = 8
+# --- block columns
+B_VX, B_VY, B_TEMP, B_RATE, B_KHOST, B_NCOLL = range(6)
+NBCOL = 6
+
+
+#: neighbourhood half side SKIN (units R_s) of a dense fluid, also the default of a state built by
+#: hand; ``run.neighbour_skin`` widens it for dilute gases
+SKIN_DENSE = 0.3
+
+
+def allocate(n: int, ncell: int, max_neighbours: int | None = None) -> dict[str, np.ndarray]:
+    """Zeroed state arrays for ``n`` particles, ``ncell`` x ``ncell`` cells and neighbour lists of
+    ``max_neighbours`` entries (default: n - 1, always enough)."""
+    maxnb = max(1, n - 1) if max_neighbours is None else max(1, min(int(max_neighbours), n - 1))
+    P = np.zeros((n, NP))
+    I = np.zeros((n, NI), dtype=np.int64)
+    P[:, KNEXT] = np.inf
+    P[:, EVT] = np.inf
+    P[:, LASTC] = -np.inf
+    P[:, KDEC] = 1.0
+    par = np.zeros(NPAR)
+    par[SKIN] = SKIN_DENSE
+    return {
+        "P": P,
+        "I": I,
+        "head": -np.ones(ncell * ncell, dtype=np.int64),
+        "NB": np.zeros((n, maxnb), dtype=np.int32),
+        "par": par,
+        "ipar": np.zeros(NIPAR, dtype=np.int64),
+        "rng": np.zeros(4, dtype=np.uint64),
+        "H": np.zeros((2, n), dtype=np.int64),
+        "HK": np.full(n, np.inf),
+    }

@@ -1,0 +1,94 @@
+"""Initial configurations: random sequential insertion at low density, then Lubachevsky-Stillinger
+growth inside the event machinery (``run`` drives it) up to the target packing fraction.
+
+During growth every radius is R_i s(t), s(t) = s_ref + gamma (t - t_ref), and collisions push
+the pair apart faster than their contact distance grows (``collisions.collision_impulse`` with
+B = (R_i + R_j) gamma); velocities are rescaled to T = 1 between growth chunks.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .rng import uniform
+
+#: packing fraction of the random sequential insertion that starts the growth
+INSERTION_PACKING = 0.35
+
+
+@njit(cache=True)
+def random_insertion(radii, L, rng, max_trials):
+    """Non-overlapping random positions for disks of the given radii (largest first) in a box L.
+
+    Returns (positions, ok); ok is False when some disk found no place in max_trials trials.
+    """
+    n = radii.shape[0]
+    order = np.argsort(-radii)
+    rmax_host = 0.0
+    for k in range(1, n):
+        rmax_host = max(rmax_host, radii[order[k]])
+    if n == 1:
+        rmax_host = radii[0]
+    nc = max(1, int(L / (2.0 * rmax_host)))
+    cs = L / nc
+    head = -np.ones(nc * nc, dtype=np.int64)
+    nxt = -np.ones(n, dtype=np.int64)
+    pos = np.zeros((n, 2))
+    big = order[0]
+    for k in range(n):
+        i = order[k]
+        placed = False
+        for _ in range(max_trials):
+            x = uniform(rng) * L
+            y = uniform(rng) * L
+            ok = True
+            if k > 0:
+                dx = x - pos[big, 0]
+                dy = y - pos[big, 1]
+                dx -= L * np.rint(dx / L)
+                dy -= L * np.rint(dy / L)
+                if dx * dx + dy * dy < (radii[i] + radii[big]) ** 2:
+                    ok = False
+            cx = min(int(x / cs), nc - 1)
+            cy = min(int(y / cs), nc - 1)
+            w = min(3, nc)
+            k0 = -1 if nc >= 3 else 0
+            for oy in range(w):
+                if not ok:
+                    break
+                for ox in range(w):
+                    j = head[((cy + k0 + oy) % nc) * nc + (cx + k0 + ox) % nc]
+                    while j >= 0:
+                        dx = x - pos[j, 0]
+                        dy = y - pos[j, 1]
+                        dx -= L * np.rint(dx / L)
+                        dy -= L * np.rint(dy / L)
+                        if dx * dx + dy * dy < (radii[i] + radii[j]) ** 2:
+                            ok = False
+                            break
+                        j = nxt[j]
+                    if not ok:
+                        break
+            if ok:
+                pos[i, 0] = x
+                pos[i, 1] = y
+                if k > 0:  # the largest disk is checked explicitly, not through the grid
+                    c = cy * nc + cx
+                    nxt[i] = head[c]
+                    head[c] = i
+                placed = True
+                break
+        if not placed:
+            return pos, False
+    return pos, True
+
+
+def max_packing_fraction(small_fraction: float) -> float:
+    """Largest packing fraction accepted: below random close packing of the composition.
+
+    Bidisperse disks (size ratio 1.25) jam near phi_J ~ 0.84; monodisperse disks crystallise from
+    phi ~ 0.70, so a monodisperse fluid is accepted only up to 0.70.
+    """
+    return 0.70 if small_fraction in (0.0, 1.0) else 0.83

@@ -1,0 +1,116 @@
+"""``SimulationParameters``: every input of one run, with its units, default and allowed range.
+
+Units: R_s = m_s = 1, T = 1 at F_ex = 0 (``driving_temperature="auto"``), zeta0 in m_s per time
+unit. ``to_dict()`` is what the campaign's content keys hash: a new field must not change it for
+the runs already cached (see README, "The simulation campaign").
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .packing import max_packing_fraction
+
+
+@dataclass(frozen=True)
+class SimulationParameters:
+    """All inputs of one run (units: R_s = m_s = 1, T = 1 at F_ex = 0, zeta0 in units of m_s/time).
+
+    tc: TC-model time (Luding & McNamara 1998): a collision is elastic if either partner collided
+        less than tc ago. Default 1e-5, ~1/3000 of the mean free time at phi = 0.8, T = 1
+        (omega ~ 30): at eps = 0.9 it touches ~7e-4 of the collisions (chance coincidences, the
+        fraction scales with tc and T does not move measurably between tc = 1e-4 and 1e-6); at
+        eps = 0.1 it touches a quarter of them, inside the long-lasting contacts it exists for.
+        The number of collisions it touched is reported (``tc_collisions``, ``tc_fraction``).
+    min_bounce: resting-contact floor (units R_s). A host disk that the pulled intruder pushes
+        ahead of it is, in exact hard-disk dynamics with eps < 1, an inelastic collapse (infinitely
+        many collisions, then a lasting contact); in floating point it ends in zero-time collisions
+        with a normal velocity at round-off. Every collision of a pair that the force drives
+        together (normal rate a_n > 0) therefore leaves with a normal velocity of at least
+        sqrt(2 a_n min_bounce): the pair separates by min_bounce before it returns. The mean
+        momentum flow through such a bouncing contact is the exact contact force mu a_n for any
+        floor; the floor adds a little energy (<= mu a_n w_min / 4 per time unit per contact) and
+        costs sqrt(a_n / (8 min_bounce)) collisions per time unit per contact (1.2e4 at F = 5000).
+        The collisions it raised are counted (``floor_collisions``). 0 switches it off (not
+        recommended with a pulling force and eps < 1: see SimulationStuckError).
+    equilibration: time with the full dynamics before measuring; the grown packing at phi = 0.8
+        needs ~30 time units before the host temperature settles (1.5 percent low after 4).
+    kick_interval: OU kick period dt; zeta0 dt/m_s = 0.02 and dt ~ 2/3 of the mean free time at phi = 0.8
+        by default; convergence is tested by halving it.
+    """
+
+    packing_fraction: float = 0.8
+    restitution: float = 0.9
+    bare_friction: float = 1.0
+    driving_temperature: float | str = "auto"
+    pulling_force: float = 0.0
+    particles: int = 1000
+    small_fraction: float = 0.5
+    intruder: bool = True
+    duration: float = 100.0
+    equilibration: float = 50.0
+    seed: int = 0
+    kick_interval: float = 0.02
+    tc: float = 1e-5
+    min_bounce: float = 1e-6
+    sample_interval: float = 0.01
+    block_time: float = 0.5
+    max_lag: float | None = None
+    origin_stride: int = 10
+    growth_rate: float = 0.005
+    growth_chunk: float = 2.0
+
+    def validate(self) -> None:
+        def finite(name, lo, hi, lo_open=False, hi_open=False):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise ValueError(f"{name} must be a finite number in {_rng(lo, hi, lo_open, hi_open)}, got {v!r}")
+            if (v < lo or (lo_open and v == lo)) or (v > hi or (hi_open and v == hi)):
+                raise ValueError(f"{name} must be in {_rng(lo, hi, lo_open, hi_open)}, got {v!r}")
+
+        finite("small_fraction", 0.0, 1.0)
+        phimax = max_packing_fraction(self.small_fraction)
+        finite("packing_fraction", 0.0, phimax, lo_open=True)
+        finite("restitution", 0.0, 1.0)
+        finite("bare_friction", 0.0, math.inf, hi_open=True)
+        finite("pulling_force", -math.inf, math.inf, lo_open=True, hi_open=True)  # sign: +x or -x
+        finite("duration", 0.0, math.inf, lo_open=True, hi_open=True)
+        finite("equilibration", 0.0, math.inf, hi_open=True)
+        finite("kick_interval", 0.0, math.inf, lo_open=True, hi_open=True)
+        finite("tc", 0.0, math.inf, hi_open=True)
+        finite("min_bounce", 0.0, 1e-3)
+        finite("sample_interval", 0.0, math.inf, lo_open=True, hi_open=True)
+        finite("block_time", 0.0, math.inf, lo_open=True, hi_open=True)
+        finite("growth_rate", 0.0, math.inf, lo_open=True, hi_open=True)
+        finite("growth_chunk", 0.0, math.inf, lo_open=True, hi_open=True)
+        if isinstance(self.particles, bool) or not isinstance(self.particles, (int, np.integer)) or self.particles < 1:
+            raise ValueError(f"particles must be an integer >= 1, got {self.particles!r}")
+        if not isinstance(self.seed, (int, np.integer)) or isinstance(self.seed, bool) or self.seed < 0:
+            raise ValueError(f"seed must be an integer >= 0, got {self.seed!r}")
+        if not isinstance(self.origin_stride, (int, np.integer)) or self.origin_stride < 1:
+            raise ValueError(f"origin_stride must be an integer >= 1, got {self.origin_stride!r}")
+        if self.max_lag is not None:
+            finite("max_lag", 0.0, math.inf, lo_open=True, hi_open=True)
+        td = self.driving_temperature
+        if isinstance(td, str):
+            if td != "auto":
+                raise ValueError(f"driving_temperature must be 'auto' or a number > 0, got {td!r}")
+        else:
+            finite("driving_temperature", 0.0, math.inf, lo_open=True, hi_open=True)
+        if not self.intruder and self.particles < 2:
+            raise ValueError("particles must be >= 2 without an intruder")
+        if self.block_time < self.sample_interval:
+            raise ValueError("block_time must be >= sample_interval")
+        if self.duration < 10 * self.sample_interval:
+            raise ValueError(f"duration must be >= 10 sample intervals ({10 * self.sample_interval}), got {self.duration}")
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+
+def _rng(lo, hi, lo_open, hi_open):
+    return f"{'(' if lo_open else '['}{lo}, {hi}{')' if hi_open else ']'}"

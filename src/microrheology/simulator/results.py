@@ -1,0 +1,132 @@
+"""What a finished run reports: the summary (friction, temperature, counts, checks) and the arrays
+(correlator, MSD, block series, final configuration), from the run's state and accumulators.
+
+Friction zeta = F_ex / <v_x>, the paper's definition, with <v_x> the intruder's mean velocity
+(total displacement / time) and its batch-means error over the blocks (``layout.B_*``).
+"""
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from microrheology.system import R_SMALL
+
+from . import layout as S
+from .events import positions_at
+from .layout import B_KHOST, B_NCOLL, B_RATE, B_TEMP, B_VX, B_VY, S_KINT, S_T, S_X, S_Y
+from .observables import batch_means
+
+
+def reduce(run) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
+    """(summary, arrays) of the finished ``run.Run``."""
+    p, st, o = run.p, run.st, run.obs
+    P, I, par, ipar = st["P"], st["I"], st["par"], st["ipar"]
+    intr = int(ipar[S.INTR])
+    n = P.shape[0]
+    nhost = n - (1 if intr >= 0 else 0)
+    first, last = o["first"], o["last"]
+    tau = last[S_T] - first[S_T]
+    temp = (last[S_KINT] - first[S_KINT]) / (tau * nhost) if nhost else math.nan
+    par0, ipar0 = o["par0"], o["ipar0"]
+    ncoll = int(ipar[S.NCOLL] - ipar0[S.NCOLL])
+    t_end = run.t_meas0 + p.duration
+    virial = par[S.VIRIAL] - par0[S.VIRIAL]
+    z = 1.0 + virial / (2.0 * p.duration * n * temp) if nhost else math.nan
+    rate = 2.0 * ncoll / (n * p.duration)
+    blocks = o["blocks"]
+    if intr >= 0:
+        v = (last[S_X] - first[S_X]) / tau
+        _, verr = batch_means(blocks[:, B_VX])
+        vy = (last[S_Y] - first[S_Y]) / tau
+    else:
+        v = verr = vy = math.nan
+    if intr >= 0 and p.pulling_force != 0 and v * p.pulling_force > 0:  # F and <v> along the same way
+        fr = p.pulling_force / v
+        frerr = p.pulling_force * verr / v**2
+    else:
+        fr = frerr = math.nan
+    vs = o["vsums"]
+    if intr >= 0 and vs[4] > 0:
+        vmx, vmy = vs[0] / vs[4], vs[2] / vs[4]
+        summary_intr = {"intruder_vx_mean_sampled": vmx, "intruder_vx_variance": vs[1] / vs[4] - vmx**2,
+                        "intruder_vy_variance": vs[3] / vs[4] - vmy**2}
+    else:
+        summary_intr = {"intruder_vx_mean_sampled": math.nan, "intruder_vx_variance": math.nan,
+                        "intruder_vy_variance": math.nan}
+    pos, vel = positions_at(t_end, P, I, par[S.L_], True)
+    m = P[:, S.M]
+    mom = (m[:, None] * vel).sum(0)
+    energy = 0.5 * np.sum(m[:, None] * vel**2)
+    psi6 = o["psi6"]
+    max_ov = max(float(par[S.MAXOV]), float(o["overlap_scan"]), 0.0) / R_SMALL
+    cnt = np.maximum(o["ccount"], 1)
+    phis = (o["cre"] + 1j * o["cim"]) / cnt[:, None]
+    msd = o["msd"] / cnt[:, None]
+    summary = {
+        "particles": n,
+        "host_particles": nhost,
+        "box_side": float(par[S.L_]),
+        "cells_per_side": int(ipar[S.NCELL]),
+        "neighbour_skin": float(par[S.SKIN]),
+        "driving_temperature": run.td,
+        "simulated_time": float(p.duration),
+        "equilibration_time": float(p.equilibration),
+        "growth_time": float(run.t_growth),
+        "collisions": ncoll,
+        "collisions_total": int(ipar[S.NCOLL]),
+        "intruder_collisions": int(ipar[S.NCOLL_INTR] - ipar0[S.NCOLL_INTR]),
+        "kicks": int(ipar[S.NKICK] - ipar0[S.NKICK]),
+        "events": int(ipar[S.NEVENT] - ipar0[S.NEVENT]),
+        "events_total": int(ipar[S.NEVENT]),
+        "invalid_events": int(ipar[S.NINVAL] - ipar0[S.NINVAL]),
+        "neighbour_rebuilds": int(ipar[S.NREBUILD] - ipar0[S.NREBUILD]),
+        "tc_collisions": int(ipar[S.NTC] - ipar0[S.NTC]),
+        "tc_fraction": (ipar[S.NTC] - ipar0[S.NTC]) / ncoll if ncoll else 0.0,
+        "floor_collisions": int(ipar[S.NFLOOR] - ipar0[S.NFLOOR]),
+        "temperature": temp,
+        "temperature_error": batch_means(blocks[:, B_TEMP] / max(nhost, 1))[1] if nhost and blocks.size else math.nan,
+        "compressibility_factor": z,
+        "collision_rate_per_particle": rate,
+        "intruder_velocity": v,
+        "intruder_velocity_error": verr,
+        "intruder_velocity_perpendicular": vy,
+        "friction": fr,
+        "friction_error": frerr,
+        "max_overlap": max_ov,
+        "psi6": float(psi6[:, 0].mean()) if psi6.size else math.nan,
+        "psi6_local": float(psi6[:, 1].mean()) if psi6.size else math.nan,
+        "energy_dissipated": float(par[S.ELOST] - par0[S.ELOST]),
+        "energy_injected_by_kicks": float(par[S.EKICK] - par0[S.EKICK]),
+        "momentum_start": o["momentum0"].tolist(),
+        "momentum_end": mom.tolist(),
+        "energy_start": float(o["energy0"]),
+        "energy_end": float(energy),
+        "q_vectors": o["qv"].tolist(),
+        "wall_seconds": run.wall,
+        **summary_intr,
+    }
+    summary["measurement_wall_seconds"] = run.wall_meas
+    summary["collisions_per_second"] = ncoll / run.wall_meas if run.wall_meas > 0 else math.nan
+    summary["events_per_second"] = summary["events"] / run.wall_meas if run.wall_meas > 0 else math.nan
+    arrays = {
+        "lag_times": o["lags"] * p.sample_interval,
+        "q_vectors": o["qv"],
+        "phi_s": phis,
+        "msd_mean_dx": msd[:, 0],
+        "msd_dx2": msd[:, 1],
+        "msd_dy2": msd[:, 2],
+        "block_times": run.t_meas0 + p.block_time * np.arange(1, blocks.shape[0] + 1),
+        "block_intruder_vx": blocks[:, B_VX],
+        "block_intruder_vy": blocks[:, B_VY],
+        "block_host_temperature": blocks[:, B_TEMP] / max(nhost, 1),
+        "block_collision_rate": blocks[:, B_RATE],
+        "block_host_temperature_instant": blocks[:, B_KHOST] / max(nhost, 1),
+        "block_collisions": blocks[:, B_NCOLL],
+        "psi6_samples": psi6,
+        "final_positions": pos,
+        "final_velocities": vel,
+        "radii": P[:, S.R],
+    }
+    return summary, arrays

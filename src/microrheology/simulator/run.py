@@ -1,0 +1,447 @@
+"""A run of the event-driven simulator: set-up, the stage machine, checkpoints and ``simulate``.
+
+Model (paper Eq. 1, Sec. II B): 2D periodic square box; host = the paper's bidisperse smooth hard
+disks (``system``; fraction ``small_fraction`` small); optional intruder, pulled along x by ``pulling_force`` (negative: along -x); normal restitution ``restitution`` with
+the TC model; bare friction ``bare_friction`` and random driving at ``driving_temperature``
+on every particle (exact OU kicks every ``kick_interval``, see ``forcing``). Units: R_s = m_s = 1,
+time such that the host temperature is T = 1 at F_ex = 0 (``driving_temperature="auto"``).
+
+Stages: random insertion at phi = 0.35, Lubachevsky-Stillinger growth to the target phi
+(elastic, velocities rescaled to T = 1 every ``growth_chunk``), Maxwellian T = 1, then
+``equilibration`` with the full dynamics (driving, force), then ``duration`` of measurement.
+The run is cut into fixed chunks; a checkpoint (all state arrays + RNG + accumulators) can be
+written at any chunk end, and resuming from it gives bit-identical output.
+"""
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import math
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from microrheology.provenance import atomic_save_npz, atomic_write_json, progress, provenance
+from microrheology.system import R_INTRUDER, box_side, composition
+
+from . import calibration, layout as S
+from .cells import cell_geometry
+from .events import advance_state, positions_at, reorder_state, synchronise_state, worst_overlap
+from .forcing import intruder_acceleration, kick_coefficients
+from .layout import NSCOL, S_KHOST, S_KINT, S_NCOLL, S_T, S_VX, S_VY, S_X, S_Y
+from .neighbours import max_neighbours
+from .observables import accumulate, hexatic_order, log_lags, q_vectors
+from .packing import INSERTION_PACKING, random_insertion
+from .parameters import SimulationParameters
+from .results import reduce
+from .rng import normals, seed_state, uniform
+
+SAMPLE_CAPACITY = 20000
+#: neighbourhood half side h (units R_s) of the neighbour lists, an engine setting, not a model
+#: parameter (results change only through round-off): h = max(SKIN_DENSE, SKIN_FREE x free
+#: spacing), the free spacing 1/sqrt(n) - 2 <R> between the host disks (n = number density), so
+#: dense fluids get short lists and dilute gases, whose disks fly far, rare rebuilds.
+SKIN_DENSE = S.SKIN_DENSE
+SKIN_FREE = 0.5
+# events per compiled call; between calls the run checks that simulated time advances (a Zeno
+# cascade at a grazing contact would otherwise hang silently, see SimulationStuckError)
+MAX_EVENTS_PER_CALL = 1 << 24
+#: events per particle between two renumberings in spatial order (``events.reorder``, ~0.85 us per
+#: particle, the cost of ~1.3 collisions): at phi = 0.8 a disk moves less than its cage size in
+#: 500 events, so memory order decays slowly; 50 (before) spent 3 percent of the run on it
+REORDER_EVENTS = 500
+#: layout of the checkpointed state arrays, part of the checkpoint key: a checkpoint written by an
+#: engine with another layout is not resumed but started afresh (2: neighbour lists ``NB``)
+CHECKPOINT_FORMAT = 2
+
+
+class SimulationStuckError(ArithmeticError):
+    """The event loop processed MAX_EVENTS_PER_CALL events without simulated time advancing.
+
+    Seen (before the resting-contact floor ``min_bounce`` existed) at eps = 0.1, phi = 0.8 with a
+    pulled intruder: the accelerated intruder and a host disk at a grazing contact that the force
+    drives into overlap, normal relative velocity ~1e-16, re-predicted to collide after zero time,
+    forever (the TC model cannot help: an elastic collision reverses a ~1e-16 velocity). With
+    ``min_bounce > 0`` this is not expected; the check stays as a guard against hangs.
+    """
+
+
+
+def _hash(d: dict) -> str:
+    return hashlib.sha256(json.dumps(d, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+
+def neighbour_skin(radii: np.ndarray, L: float) -> float:
+    """Neighbourhood half side h for this composition and box (see SKIN_DENSE), at most
+    0.45 (L/2 - largest contact distance), so that the minimum image of two neighbourhood
+    centres is the image in which their disks can touch."""
+    n = radii.size / L**2
+    free = max(0.0, 1.0 / math.sqrt(n) - 2.0 * float(np.mean(radii)))
+    h = max(SKIN_DENSE, SKIN_FREE * free)
+    top = float(np.sum(np.sort(radii)[-2:])) if radii.size >= 2 else 2.0 * float(radii.max())
+    return min(h, 0.45 * (0.5 * L - top))
+
+
+def initial_state(p: SimulationParameters) -> dict[str, np.ndarray]:
+    """Random insertion at low density, Maxwellian velocities at T = 1, growth set up (not run)."""
+    radii, masses, intr = composition(p)
+    n = radii.size
+    L = box_side(p, radii)
+    host = radii if intr < 0 else radii[1:]
+    hmax = host.max() if host.size else radii.max()
+    if n > 1 and L <= 2 * (2 * radii.max()):
+        raise ValueError(f"particles: {p.particles} disks give a box L = {L:.3g} smaller than twice the largest "
+                         "contact distance; use more particles")
+    phi0 = min(p.packing_fraction, INSERTION_PACKING)
+    s0 = math.sqrt(phi0 / p.packing_fraction)
+    skin = neighbour_skin(radii, L)
+    ncell, cs = cell_geometry(L, 2 * hmax + 2 * skin)
+    maxnb = max_neighbours(float(radii.max()), float(radii.max()), float(radii.min()), skin, s0)
+    st = S.allocate(n, ncell, maxnb)
+    P, I, par, ipar = st["P"], st["I"], st["par"], st["ipar"]
+    st["rng"][:] = seed_state(p.seed)
+    pos, ok = random_insertion(radii * s0, L, st["rng"], 100000)
+    if not ok:
+        raise ValueError("packing_fraction: random insertion failed")
+    P[:, S.X] = pos[:, 0]
+    P[:, S.Y] = pos[:, 1]
+    P[:, S.R] = radii
+    P[:, S.M] = masses
+    vel = np.empty((n, 2))
+    for i in range(n):  # Maxwellian from the numba RNG (deterministic, checkpointable)
+        vel[i] = normals(st["rng"])
+    vel /= np.sqrt(masses)[:, None]
+    P[:, S.VX] = vel[:, 0]
+    P[:, S.VY] = vel[:, 1]
+    _rescale(P, intr, 1.0)
+    par[S.L_] = L
+    par[S.CS] = cs
+    par[S.SKIN] = skin
+    par[S.EPS] = 1.0
+    par[S.KDT] = p.kick_interval
+    par[S.SREF] = s0
+    par[S.GROW] = p.growth_rate if s0 < 1.0 else 0.0
+    par[S.NEXTS] = math.inf
+    par[S.SDT] = p.sample_interval
+    par[S.MAXOV] = -math.inf
+    ipar[S.NCELL] = ncell
+    ipar[S.INTR] = intr
+    ipar[S.KINTR] = int(math.ceil((R_INTRUDER + hmax + 2 * skin) / cs)) if intr >= 0 else 1
+    ipar[S.KHOSTN] = int(math.ceil((2 * hmax + 2 * skin) / cs))
+    synchronise_state(st, 0.0)
+    return st
+
+
+
+
+def _rescale(P, intr, T):
+    """Remove the total momentum (N > 1) and rescale velocities to kinetic temperature T."""
+    n = P.shape[0]
+    m = P[:, S.M]
+    if n > 1:
+        vcm = (m[:, None] * P[:, S.VX:S.VY + 1]).sum(0) / m.sum()
+        P[:, S.VX:S.VY + 1] -= vcm
+    k = 0.5 * np.sum(m * (P[:, S.VX] ** 2 + P[:, S.VY] ** 2))
+    if k > 0:
+        P[:, S.VX:S.VY + 1] *= math.sqrt(T * n / k)
+
+
+def _host_kinetic(P, intr):
+    k = 0.5 * P[:, S.M] * (P[:, S.VX] ** 2 + P[:, S.VY] ** 2)
+    if intr >= 0:
+        k[intr] = 0.0
+    return float(k.sum())
+
+
+def start_dynamics(p: SimulationParameters, st: dict, driving_temperature: float) -> None:
+    """After growth: shift time to 0, switch on restitution, TC, driving and the pulling force."""
+    P, I, par, ipar = st["P"], st["I"], st["par"], st["ipar"]
+    t = par[S.TNOW]
+    synchronise_state(st, t)
+    P[:, S.PT] = 0.0
+    par[S.SREF], par[S.GROW], par[S.TREF] = 1.0, 0.0, 0.0
+    intr = ipar[S.INTR]
+    _rescale(P, intr, 1.0)
+    par[S.EPS] = p.restitution
+    par[S.TC] = p.tc
+    par[S.MINB] = p.min_bounce
+    ax = intruder_acceleration(P.shape[0], intr, p.pulling_force)
+    P[:, S.AX] = ax
+    P[:, S.LASTC] = -math.inf
+    if p.bare_friction > 0:
+        dec, noi, dri = kick_coefficients(P[:, S.M], p.bare_friction, driving_temperature, p.kick_interval, ax)
+        P[:, S.KDEC], P[:, S.KNOI], P[:, S.KDRI] = dec, noi, dri
+        P[:, S.KNEXT] = np.array([uniform(st["rng"]) for _ in range(P.shape[0])]) * p.kick_interval
+    else:
+        P[:, S.KNEXT] = math.inf
+    par[S.KHOST] = _host_kinetic(P, intr)
+    par[S.KINT] = 0.0
+    par[S.TKL] = 0.0
+    synchronise_state(st, 0.0)
+
+
+
+
+# ---------------------------------------------------------------- the run
+class Run:
+    """State machine over the stages growth -> equilibration -> measurement -> done."""
+
+    def __init__(self, p: SimulationParameters, driving_temperature: float | None):
+        self.p = p
+        self.td = driving_temperature
+        self.st = initial_state(p)
+        par = self.st["par"]
+        s0 = par[S.SREF]
+        self.t_growth = (1.0 - s0) / p.growth_rate if par[S.GROW] > 0 else 0.0
+        self.n_growth = max(1, int(math.ceil(self.t_growth / p.growth_chunk))) if self.t_growth > 0 else 0
+        self.n_eq = max(1, int(math.ceil(p.equilibration / 5.0))) if p.equilibration > 0 else 0
+        nmin = int(math.ceil(p.duration / (p.sample_interval * (SAMPLE_CAPACITY - 10))))
+        self.n_meas = max(nmin, min(100, max(1, int(p.duration / p.block_time))))
+        self.stage = 0          # 0 growth, 1 equilibration, 2 measurement, 3 done
+        self.chunk = 0
+        self.wall = 0.0
+        self.wall_meas = 0.0
+        self.last_reorder = -1
+        self.obs: dict[str, np.ndarray] = {}
+        if self.n_growth == 0:
+            self._begin_equilibration()
+
+    # -- stage transitions
+    def _begin_equilibration(self):
+        start_dynamics(self.p, self.st, self.td if self.td is not None else 1.0)
+        self.stage, self.chunk = 1, 0
+        if self.n_eq == 0:
+            self._begin_measurement()
+
+    def _begin_measurement(self):
+        p, st = self.p, self.st
+        par, ipar = st["par"], st["ipar"]
+        t0 = par[S.TNOW]
+        par[S.NEXTS] = t0
+        self.t_meas0 = t0
+        nl = max(1, int(round((p.max_lag if p.max_lag else min(p.duration / 5, 1000.0)) / p.sample_interval)))
+        lags = log_lags(nl)
+        qv = q_vectors()
+        pos, vel = positions_at(t0, st["P"], st["I"], par[S.L_], True)
+        m = st["P"][:, S.M]
+        self.obs = {
+            "t_meas0": np.array(t0),
+            "lags": lags,
+            "qv": qv,
+            "hist": np.zeros((nl + 1, 2)),
+            "cre": np.zeros((lags.size, qv.shape[0])),
+            "cim": np.zeros((lags.size, qv.shape[0])),
+            "ccount": np.zeros(lags.size),
+            "msd": np.zeros((lags.size, 3)),
+            "nsamples": np.array(0, dtype=np.int64),
+            "first": np.full(NSCOL, np.nan),
+            "last": np.full(NSCOL, np.nan),
+            "block_start": np.full(NSCOL, np.nan),
+            "blocks": np.zeros((0, 6)),
+            "vsums": np.zeros(5),
+            "par0": par.copy(),
+            "ipar0": ipar.copy(),
+            "momentum0": (m[:, None] * vel).sum(0),
+            "energy0": np.array(0.5 * np.sum(m[:, None] * vel**2)),
+            "psi6": np.zeros((0, 2)),
+            "overlap_scan": np.array(-math.inf),
+        }
+        self.stage, self.chunk = 2, 0
+
+    # -- one chunk
+    def step(self) -> None:
+        p, st = self.p, self.st
+        P, I, head, par, ipar, rng = st["P"], st["I"], st["head"], st["par"], st["ipar"], st["rng"]
+        H, HK = st["H"], st["HK"]
+        t0w = time.perf_counter()
+        buf = np.zeros((SAMPLE_CAPACITY, NSCOL))
+        if self.stage == 0:
+            k = self.chunk + 1
+            t_stop = self.t_growth * k / self.n_growth
+            self._advance(t_stop, buf)
+            if k == self.n_growth:
+                self.wall += time.perf_counter() - t0w
+                self._begin_equilibration()
+                return
+            synchronise_state(st, t_stop)
+            _rescale(P, ipar[S.INTR], 1.0)
+            synchronise_state(st, t_stop)
+            self.chunk = k
+        elif self.stage == 1:
+            k = self.chunk + 1
+            self._maybe_reorder()
+            self._advance(p.equilibration * k / self.n_eq, buf)
+            self.chunk = k
+            if k == self.n_eq:
+                self._begin_measurement()
+        elif self.stage == 2:
+            k = self.chunk + 1
+            t_stop = self.t_meas0 + p.duration * k / self.n_meas
+            tw = time.perf_counter()
+            self._maybe_reorder()
+            self._advance(t_stop, buf, measure=True)
+            self.wall_meas += time.perf_counter() - tw
+            ov = worst_overlap(t_stop, P, I, head, par, ipar)
+            self.obs["overlap_scan"] = np.array(max(float(self.obs["overlap_scan"]), ov))
+            pos, _ = positions_at(t_stop, P, I, par[S.L_], False)
+            if P.shape[0] - (1 if ipar[S.INTR] >= 0 else 0) >= 2:
+                g, loc = hexatic_order(pos, P[:, S.R], par[S.L_], ipar[S.INTR], 1.4)
+                self.obs["psi6"] = np.vstack([self.obs["psi6"], [[g, loc]]])
+            self.chunk = k
+            if k == self.n_meas:
+                self.stage = 3
+        self.wall += time.perf_counter() - t0w
+
+    def _maybe_reorder(self):
+        """Renumber particles cell by cell (memory locality) once REORDER_EVENTS N events have passed since the last time."""
+        st = self.st
+        ne = int(st["ipar"][S.NEVENT])
+        if self.last_reorder < 0 or ne - self.last_reorder >= REORDER_EVENTS * st["P"].shape[0]:
+            reorder_state(st)
+            self.last_reorder = ne
+
+    def _advance(self, t_stop, buf, measure=False):
+        st = self.st
+        while True:
+            t_before = float(st["par"][S.TNOW])
+            code = advance_state(st, t_stop, MAX_EVENTS_PER_CALL, buf)
+            if code != 0 and float(st["par"][S.TNOW]) <= t_before:
+                raise SimulationStuckError(
+                    f"simulated time stuck at t = {t_before!r} after {MAX_EVENTS_PER_CALL} events "
+                    f"(restitution = {self.p.restitution}, pulling_force = {self.p.pulling_force}, "
+                    f"seed = {self.p.seed}): a zero-time collision cascade")
+            ns = int(st["ipar"][S.NSAMP])
+            if measure and ns:
+                self._consume(buf, ns)
+            if code == 0:
+                return
+
+    def _consume(self, buf, ns):
+        o = self.obs
+        s0 = int(o["nsamples"])
+        accumulate(buf, ns, s0, o["hist"], o["lags"], self.p.origin_stride, o["qv"], o["cre"], o["cim"],
+                   o["ccount"], o["msd"])
+        if s0 == 0:
+            o["first"] = buf[0].copy()
+            o["block_start"] = buf[0].copy()
+        o["last"] = buf[ns - 1].copy()
+        bs = max(1, int(round(self.p.block_time / self.p.sample_interval)))
+        idx = np.nonzero(((s0 + np.arange(ns)) % bs) == 0)[0]
+        rows = []
+        for k in idx:
+            if s0 + k == 0:
+                continue
+            a, b = o["block_start"], buf[k]
+            dt = b[S_T] - a[S_T]
+            rows.append([(b[S_X] - a[S_X]) / dt, (b[S_Y] - a[S_Y]) / dt, (b[S_KINT] - a[S_KINT]) / dt,
+                         (b[S_NCOLL] - a[S_NCOLL]) / dt, b[S_KHOST], b[S_NCOLL] - o["first"][S_NCOLL]])
+            o["block_start"] = buf[k].copy()
+        if rows:
+            o["blocks"] = np.vstack([o["blocks"], rows])
+        o["nsamples"] = np.array(s0 + ns, dtype=np.int64)
+        vx, vy = buf[:ns, S_VX], buf[:ns, S_VY]
+        o["vsums"] = o["vsums"] + np.array([vx.sum(), (vx * vx).sum(), vy.sum(), (vy * vy).sum(), ns])
+
+    # -- checkpoint
+    def state_arrays(self) -> dict[str, np.ndarray]:
+        d = {f"st_{k}": v for k, v in self.st.items()}
+        d.update({f"obs_{k}": v for k, v in self.obs.items()})
+        d["run_stage"] = np.array(self.stage)
+        d["run_chunk"] = np.array(self.chunk)
+        d["run_wall"] = np.array(self.wall)
+        d["run_wall_meas"] = np.array(self.wall_meas)
+        d["run_last_reorder"] = np.array(self.last_reorder)
+        d["run_meas0"] = np.array(getattr(self, "t_meas0", np.nan))
+        return d
+
+    def load(self, d) -> None:
+        for k in list(self.st):
+            self.st[k] = np.array(d[f"st_{k}"])
+        self.obs = {k[4:]: np.array(d[k]) for k in d.files if k.startswith("obs_")}
+        self.stage = int(d["run_stage"])
+        self.chunk = int(d["run_chunk"])
+        self.wall = float(d["run_wall"])
+        self.wall_meas = float(d["run_wall_meas"])
+        self.last_reorder = int(d["run_last_reorder"])
+        self.t_meas0 = float(d["run_meas0"])
+
+    def total_chunks(self):
+        return self.n_growth + self.n_eq + self.n_meas
+
+    def chunks_done(self):
+        return [0, self.n_growth, self.n_growth + self.n_eq, self.total_chunks()][self.stage] + (
+            self.chunk if self.stage < 3 else 0)
+
+    # -- results
+    def results(self) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
+        """(summary, arrays) of a finished run (``results.reduce``)."""
+        return reduce(self)
+
+
+def resolve_driving_temperature(p: SimulationParameters) -> float | None:
+    if p.bare_friction == 0.0:
+        return None
+    if p.driving_temperature == "auto":
+        return calibration.calibrated_driving_temperature(p, _host_summary)
+    return float(p.driving_temperature)
+
+
+@dataclass
+class SimulationResult:
+    summary: dict[str, Any]
+    arrays: dict[str, np.ndarray]
+
+
+def simulate(params: SimulationParameters | None = None, out: str | os.PathLike | None = None,
+             checkpoint_seconds: float = 60.0, show_progress: bool = True, **kwargs) -> SimulationResult:
+    """Run one simulation; with ``out``, write OUT.npz + OUT.json atomically (checkpoint OUT.checkpoint.npz).
+
+    A checkpoint left by an interrupted run with the same parameters is resumed; the output is then
+    bit-identical to an uninterrupted run (wall times aside).
+    """
+    p = params if params is not None else SimulationParameters(**kwargs)
+    if params is not None and kwargs:
+        p = dataclasses.replace(p, **kwargs)
+    p.validate()
+    td = resolve_driving_temperature(p)
+    run = Run(p, td)
+    key = _hash({"params": p.to_dict(), "td": td, "format": CHECKPOINT_FORMAT})
+    ck = Path(str(out) + ".checkpoint.npz") if out is not None else None
+    if ck is not None and ck.exists():
+        with np.load(ck) as d:
+            if str(d["key"]) == key:
+                run.load(d)
+    checkpoint_seconds = float(os.environ.get("MICRORHEOLOGY_CHECKPOINT_SECONDS", checkpoint_seconds))
+    last_ck = time.perf_counter()
+    bar = progress(total=run.total_chunks(), initial=run.chunks_done(), desc="simulate", unit="chunk",
+                   **({} if show_progress else {"disable": True}))
+    while run.stage < 3:
+        run.step()
+        bar.update(1)
+        if ck is not None and (time.perf_counter() - last_ck >= checkpoint_seconds or checkpoint_seconds <= 0):
+            atomic_save_npz(ck, key=np.array(key), **run.state_arrays())
+            checkpoint_seconds = float(os.environ.get("MICRORHEOLOGY_CHECKPOINT_SECONDS", checkpoint_seconds))
+    last_ck = time.perf_counter()
+    bar.close()
+    summary, arrays = run.results()
+    summary["provenance"] = provenance(p.to_dict(), seed=p.seed, driving_temperature=td,
+                                       wall_seconds=summary["wall_seconds"], events=summary["events_total"],
+                                       collisions=summary["collisions_total"],
+                                       tc_collisions=summary["tc_collisions"], max_overlap=summary["max_overlap"])
+    if out is not None:
+        out = Path(out)
+        atomic_save_npz(out.with_name(out.name + ".npz"), **arrays)
+        atomic_write_json(out.with_name(out.name + ".json"), summary)
+        if ck is not None and ck.exists():
+            ck.unlink()
+    return SimulationResult(summary, arrays)
+
+
+def _host_summary(q: SimulationParameters) -> dict[str, Any]:
+    """Summary of a quiet run: what the calibration measures its host temperatures with."""
+    return simulate(q, show_progress=False).summary

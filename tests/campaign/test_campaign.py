@@ -1,0 +1,247 @@
+"""Campaign runner: content-keyed cache, skip / resume / redo, local pool and a real Dask cluster."""
+import json
+
+import numpy as np
+import pytest
+
+from microrheology import paths
+from microrheology.campaign import plan as campaign_plan, tables
+from microrheology.campaign import tasks as campaign
+from microrheology.paths import DATA_DIR, REPO_ROOT
+from microrheology.simulator import SIMULATOR_VERSION, version
+
+
+def _tiny(force=5.0, seed=1, **kw):
+    params = dict(packing_fraction=0.3, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
+                  pulling_force=force, particles=30, duration=2.0, equilibration=0.5)
+    params.update(kw)
+    return campaign.Task("simulate", params, seed)
+
+
+def test_key_depends_on_parameters_seed_and_version(monkeypatch):
+    a, b = _tiny(), _tiny()
+    assert a.key() == b.key()
+    assert _tiny(force=6.0).key() != a.key()
+    assert _tiny(seed=2).key() != a.key()
+    before = a.key()
+    monkeypatch.setattr(version, "SIMULATOR_VERSION", SIMULATOR_VERSION + "-changed")
+    assert a.key() != before  # a new simulator version invalidates every cached run
+
+
+def test_unknown_runner():
+    with pytest.raises(ValueError, match="runner"):
+        campaign.Task("nope", {}, 0).key()
+
+
+def test_run_skip_and_redo_corrupt_entries(tmp_path):
+    task = _tiny()
+    first = campaign.run_task(task, tmp_path)
+    assert first["cached"] is False and first["complete"] is True
+    assert np.isfinite(first["summary"]["intruder_velocity"])
+    again = campaign.run_task(task, tmp_path)
+    assert again["cached"] is True and again["summary"] == first["summary"]
+    key = task.key()
+    # a truncated array file is detected (hash mismatch) and the point is redone, identically
+    npz = tmp_path / f"{key}.sim.npz"
+    npz.write_bytes(npz.read_bytes()[:100])
+    assert campaign.load_valid(tmp_path, key) is None
+    redone = campaign.run_task(task, tmp_path)
+    assert redone["cached"] is False
+    assert redone["summary"]["intruder_velocity"] == first["summary"]["intruder_velocity"]
+    # a partial record (killed before completion) is redone too
+    rec = json.loads((tmp_path / f"{key}.json").read_text())
+    rec["complete"] = False
+    (tmp_path / f"{key}.json").write_text(json.dumps(rec))
+    assert campaign.load_valid(tmp_path, key) is None
+    (tmp_path / f"{key}.json").write_text("{not json")
+    assert campaign.load_valid(tmp_path, key) is None
+
+
+def test_sweep_on_local_pool_resumes(tmp_path):
+    tasks = [_tiny(force=f) for f in (2.0, 20.0)]
+    campaign.run_task(tasks[0], tmp_path)  # as if a killed campaign had finished the first point
+    records = campaign.run_sweep(tasks, tmp_path, executor=None)
+    assert [r["cached"] for r in records] == [True, False]
+    assert [r["parameters"]["pulling_force"] for r in records] == [2.0, 20.0]
+    rows = tables.friction_rows(records)
+    assert [r["force"] for r in rows] == [2.0, 20.0]
+    assert all(np.isfinite(r["friction"]) or r["intruder_velocity"] <= 0 for r in rows)
+
+
+def test_sweep_on_a_real_dask_cluster(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        executor = campaign.executor_for(cluster.scheduler_address)
+        try:
+            tasks = [_tiny(force=f, seed=s) for f in (3.0, 30.0) for s in (1, 2)]
+            records = campaign.run_sweep(tasks, tmp_path, executor=executor)
+        finally:
+            executor.shutdown()
+    assert len(records) == 4 and not any(r["cached"] for r in records)
+    local = campaign.run_task(tasks[0], tmp_path / "local")  # same task on this process: same result
+    assert local["summary"]["intruder_velocity"] == records[0]["summary"]["intruder_velocity"]
+
+
+def test_failing_point_is_reported_with_its_parameters(tmp_path):
+    bad = _tiny(packing_fraction=0.99)  # above what the composition can pack
+    with pytest.raises(RuntimeError, match="packing_fraction"):
+        campaign.run_sweep([bad], tmp_path, executor=None)
+
+
+def test_combine_velocity_uses_the_larger_error():
+    v, e = tables.combine_velocity([1.0, 1.1, 0.9], [0.001, 0.001, 0.001])
+    assert v == pytest.approx(1.0)
+    assert e == pytest.approx(0.1 / np.sqrt(3))
+    v, e = tables.combine_velocity([1.0, 1.0], [0.3, 0.4])
+    assert e == pytest.approx(0.25)
+
+
+def test_failing_point_can_be_reported_in_place(tmp_path):
+    good, bad = _tiny(), _tiny(packing_fraction=0.99)
+    records = campaign.run_sweep([good, bad], tmp_path, executor=None, on_error="report")
+    assert records[0]["complete"] is True
+    assert records[1]["failed"] is True and "packing_fraction" in records[1]["error"]
+
+
+def test_stale_entries_are_the_files_of_no_planned_task(tmp_path, monkeypatch):
+    from microrheology.campaign.tables import stale_entries
+
+    kept, old = _tiny(), _tiny(force=7.0)
+    for t in (kept, old):
+        for suffix in (".json", ".sim.json", ".sim.npz"):
+            (tmp_path / f"{t.key()}{suffix}").write_text("x")
+    plan = {"friction": [kept]}
+    assert [f.name for f in stale_entries(tmp_path, plan)] == sorted(
+        f"{old.key()}{s}" for s in (".json", ".sim.json", ".sim.npz"))
+    # a new simulator version makes every entry stale
+    monkeypatch.setattr(version, "SIMULATOR_VERSION", SIMULATOR_VERSION + "-next")
+    assert len(stale_entries(tmp_path, plan)) == 6
+
+
+def test_combine_velocity_weights_runs_by_their_time():
+    # a 3x longer run counts 3x: the total displacement over the total time
+    v, e = tables.combine_velocity([1.0, 2.0], [0.3, 0.1], [100.0, 300.0])
+    assert v == pytest.approx(1.75)
+    assert e == pytest.approx(np.hypot(0.25 * 0.3, 0.75 * 0.1))
+    # equal times reproduce the plain mean, also with the scatter term
+    assert tables.combine_velocity([1.0, 1.1, 0.9], [0.001] * 3, [5.0] * 3) == pytest.approx(
+        tables.combine_velocity([1.0, 1.1, 0.9], [0.001] * 3))
+
+
+def test_correlator_rows_average_runs_on_one_lag_grid(tmp_path):
+    """Runs of different length (different lag grids) are not mixed: the grid with most time wins."""
+    def rec(key, lags, value, time):
+        qv = np.array([[np.pi, 0.0]])
+        np.savez(tmp_path / f"{key}.sim.npz", lag_times=np.array(lags), q_vectors=qv,
+                 phi_s=np.full((len(lags), 1), value, dtype=complex))
+        return {"key": key, "seed": 0, "summary": {"simulated_time": time},
+                "parameters": {"packing_fraction": 0.8, "restitution": 0.9, "pulling_force": 5.0, "particles": 10}}
+
+    records = [rec("a", [0.1, 1.0], 0.5, 600.0), rec("b", [0.1, 1.0], 0.7, 600.0),
+               rec("c", [0.1, 1.0, 10.0], 0.2, 4000.0)]
+    rows = tables.correlator_rows(records, tmp_path)
+    assert [r["time"] for r in rows] == [0.1, 1.0, 10.0]
+    assert all(r["re_phi_s"] == pytest.approx(0.2) and r["seeds"] == 1 for r in rows)
+    rows = tables.correlator_rows(records[:2], tmp_path)
+    assert [r["re_phi_s"] for r in rows] == pytest.approx([0.6, 0.6])
+
+
+def test_running_one_sweep_keeps_the_other_sweeps_in_the_tables(tmp_path, monkeypatch):
+    """``campaign --sweep X`` used to rewrite friction.csv from X's runs alone, dropping every other row."""
+    import argparse
+
+    from microrheology.cli import campaign as campaign_cli
+
+    plan = {"friction": [_tiny(force=5.0)], "small_force": [_tiny(force=7.0)]}
+    monkeypatch.setattr(campaign_plan, "plan", lambda quick=False: plan)
+    monkeypatch.setattr(paths, "QUICK_CACHE", tmp_path / "quick" / "runs")
+    for name in ("friction", "small_force"):
+        args = argparse.Namespace(quick=True, sweep=[name], scheduler=None, workers=1, tables_only=False,
+                                  prune=False, status=False)
+        assert campaign_cli.run(args) == 0
+    rows = tables.read_table(tmp_path / "quick" / "friction.csv")
+    assert sorted(r["force"] for r in rows) == [5.0, 7.0]
+
+
+def test_correlator_table_uses_the_friction_sweeps_particle_number(tmp_path):
+    """The small-box check (N = 250) must not replace the N = 1000 correlators (it used to: smallest N)."""
+    from microrheology.cli import campaign as campaign_cli
+
+    def rec(key, n, value):
+        np.savez(tmp_path / f"{key}.sim.npz", lag_times=np.array([0.1, 1.0]), q_vectors=np.array([[np.pi, 0.0]]),
+                 phi_s=np.full((2, 1), value, dtype=complex))
+        return {"key": key, "seed": 0, "summary": {"simulated_time": 100.0},
+                "parameters": {"packing_fraction": 0.8, "restitution": 0.9, "bare_friction": 1.0,
+                               "pulling_force": 0.0, "particles": n}}
+
+    records = [rec("small", 250, 0.3), rec("main", 1000, 0.6)]
+    tables.write_tables(records, tmp_path, tmp_path, particles=1000)
+    rows = tables.read_table(tmp_path / "correlators.csv")
+    assert {r["particles"] for r in rows} == {1000}
+    assert all(r["re_phi_s"] == pytest.approx(0.6) for r in rows)
+
+
+def test_sweep_names_cover_the_plan_and_the_core_is_a_part_of_it():
+    for quick in (False, True):
+        assert tuple(campaign_plan.plan(quick=quick)) == campaign_plan.SWEEP_NAMES
+    assert set(campaign_plan.CORE_SWEEPS) < set(campaign_plan.SWEEP_NAMES)
+
+
+def test_make_data_passes_the_selected_sweeps_to_the_campaign():
+    import shutil
+    import subprocess
+    from pathlib import Path
+
+    if shutil.which("make") is None:
+        pytest.skip("make not installed")
+    root = REPO_ROOT
+    out = subprocess.run(["make", "-n", "-C", str(root), "data", "SWEEPS=friction density"],
+                         capture_output=True, text=True, check=True).stdout
+    line = next(s for s in out.replace("\\\n", " ").splitlines() if "microrheology campaign" in s)
+    assert line.split().count("--sweep") == 2 and "friction" in line and "density" in line
+    out = subprocess.run(["make", "-n", "-C", str(root), "data"], capture_output=True, text=True, check=True).stdout
+    assert "--sweep" not in out
+
+
+def test_plan_status_counts_runs_and_prices_the_missing_ones():
+    """Missing runs cost their length times the seconds per time unit of the cached runs of the same
+    sweep and restitution, else of the whole sweep; with nothing cached the estimate is nan."""
+    a1, a2, a3 = _tiny(force=5.0, seed=1), _tiny(force=5.0, seed=2), _tiny(force=5.0, seed=1, restitution=0.7)
+    b1 = _tiny(force=7.0)
+    a4 = _tiny(force=5.0, seed=3, duration=8.0)  # 8.5 time units instead of 2.5
+    plan = {"a": [a1, a2, a4, a3], "b": [b1]}
+    records = [{"key": a1.key(), "wall_seconds": 36.0, "parameters": a1.parameters},
+               {"key": "not-planned", "wall_seconds": 1e6, "parameters": b1.parameters}]
+    rows = campaign_plan.plan_status(plan, records)
+    assert [(r["sweep"], r["restitution"], r["planned"], r["cached"]) for r in rows] == [
+        ("a", 0.9, 3, 1), ("a", 0.7, 1, 0), ("b", 0.9, 1, 0)]
+    rate = 36.0 / 2.5  # wall seconds per time unit of the one cached run
+    assert rows[0]["cpu_hours"] == pytest.approx(36.0 / 3600)
+    assert rows[0]["cpu_hours_left"] == pytest.approx((2.5 + 8.5) * rate / 3600)
+    assert rows[1]["cpu_hours_left"] == pytest.approx(2.5 * rate / 3600)  # whole-sweep fallback
+    assert np.isnan(rows[2]["cpu_hours_left"]) and rows[2]["cpu_hours"] == 0.0
+
+
+def test_status_reports_progress_and_writes_nothing(tmp_path, monkeypatch, capsys):
+    import argparse
+
+    from microrheology.cli import campaign as campaign_cli
+
+    # 20 time units: long enough for a batch-means error (a 2-unit run has none)
+    plan = {"friction": [_tiny(force=50.0, seed=s, duration=20.0) for s in (1, 2)]}
+    monkeypatch.setattr(campaign_plan, "plan", lambda quick=False: plan)
+    cache = tmp_path / "quick" / "runs"
+    monkeypatch.setattr(paths, "QUICK_CACHE", cache)
+    done = campaign.run_task(plan["friction"][0], cache)
+    args = argparse.Namespace(quick=True, sweep=None, scheduler=None, workers=2, tables_only=False,
+                              prune=False, status=True)
+    assert campaign_cli.run(args) == 0
+    out = capsys.readouterr().out
+    assert "phi 0.3 eps 0.9 zeta0 1 F 50 N 30: 1/2 runs" in out
+    row = tables.friction_rows([done])[0]
+    assert np.isfinite(row["friction_error"])
+    assert f"error {100 * row['friction_error'] / row['friction']:.1f} %" in out
+    left = done["wall_seconds"] / 3600  # the missing run has the cached one's length
+    assert f"{left:.2f} CPU h left" in out and f"(~{left / 2:.2f} h wall on 2 worker(s))" in out
+    assert sorted(p.name for p in (tmp_path / "quick").iterdir()) == ["runs"]  # no tables written

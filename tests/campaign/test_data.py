@@ -1,0 +1,76 @@
+"""Committed simulation data: checksums, provenance, and agreement with the current simulator."""
+import hashlib
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from microrheology import paths
+from microrheology.campaign import plan as campaign_plan, tables
+from microrheology.campaign import tasks as campaign
+from microrheology.paths import DATA_DIR, REPO_ROOT
+
+DATA = DATA_DIR
+SUMS = DATA / "SHA256SUMS"
+
+
+def _committed_files():
+    return sorted(p for p in DATA.rglob("*") if p.is_file() and p.relative_to(DATA).parts[0] != "quick"
+                  and p.name != "SHA256SUMS" and not p.name.startswith("."))
+
+
+def test_checksums_cover_and_match_every_data_file():
+    files = _committed_files()
+    if not files:
+        pytest.skip("no committed data yet")
+    assert SUMS.exists(), "data/ has files but no data/SHA256SUMS (python -m microrheology campaign --tables-only)"
+    listed = {}
+    for line in SUMS.read_text().splitlines():
+        digest, name = line.split(None, 1)
+        listed[name.strip()] = digest
+    names = {p.relative_to(DATA).as_posix() for p in files}
+    assert names == set(listed), f"unlisted: {sorted(names - set(listed))[:5]}, missing: {sorted(set(listed) - names)[:5]}"
+    bad = [n for n in names if hashlib.sha256((DATA / n).read_bytes()).hexdigest() != listed[n]]
+    assert not bad, f"checksum mismatch: {bad[:5]}"
+
+
+def test_every_cached_run_is_complete_with_provenance():
+    runs = sorted((DATA / "campaign" / "runs").glob("*.json"))
+    records = [p for p in runs if not p.name.endswith(".sim.json")]
+    if not records:
+        pytest.skip("no campaign runs committed yet")
+    for p in records:
+        rec = json.loads(p.read_text())
+        assert campaign.load_valid(p.parent, rec["key"]) is not None, p.name
+        for field in ("parameters", "seed", "package_version", "git", "wall_seconds", "runner_version"):
+            assert field in rec, (p.name, field)
+        assert rec["summary"]["max_overlap"] < 1e-9
+
+
+def test_friction_table_matches_the_cached_runs():
+    table = DATA / "campaign" / "friction.csv"
+    if not table.exists():
+        pytest.skip("no friction table committed yet")
+    runs = DATA / "campaign" / "runs"
+    records = [json.loads(p.read_text()) for p in runs.glob("*.json") if not p.name.endswith(".sim.json")]
+    records = [r for r in records if r["parameters"]["pulling_force"] > 0]
+    expected = tables.rows_to_csv(tables.friction_rows(records), tables.FRICTION_COLUMNS)
+    assert table.read_text() == expected
+
+
+def test_resimulating_a_committed_state_point_agrees_within_errors():
+    """Re-run one committed point (eps = 0.9, F = 250, N = 1000) at reduced length with a new seed."""
+    table = DATA / "campaign" / "friction.csv"
+    if not table.exists():
+        pytest.skip("no friction table committed yet")
+    rows = tables.select(tables.read_table(table), packing_fraction=0.8, restitution=0.9, bare_friction=1.0,
+                         force=250.0, particles=1000)
+    assert rows, "the committed table lacks the reference point eps=0.9, F=250, N=1000"
+    ref = rows[0]
+    from microrheology.simulator import SimulationParameters, simulate
+
+    s = simulate(SimulationParameters(packing_fraction=0.8, restitution=0.9, pulling_force=250.0, particles=1000,
+                                      duration=30.0, equilibration=20.0, seed=9001), show_progress=False).summary
+    combined = math.hypot(ref["friction_error"], s["friction_error"])
+    assert abs(s["friction"] - ref["friction"]) < 4 * combined, (s["friction"], s["friction_error"], ref)

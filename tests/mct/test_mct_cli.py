@@ -1,0 +1,67 @@
+"""The mct-friction subcommand (schematic MCT): table, divergence marking, bad input (exit code 2)."""
+import csv
+
+import numpy as np
+import pytest
+
+from microrheology.cli import main
+from microrheology.mct import friction_curve
+from microrheology.cli.mct import parse_forces
+
+
+def test_csv_matches_api_and_marks_divergence(tmp_path, capsys):
+    out = tmp_path / "curve.csv"
+    plot = tmp_path / "curve.png"
+    rc = main(["mct-friction", "--sigma", "-0.05", "--v-a", "200", "--closure", "quadratic",
+               "--forces", "0.01,1,100", "--csv", str(out), "--plot", str(plot)])
+    assert rc == 0
+    rows = list(csv.DictReader(out.open()))
+    assert [r["status"].split("@")[0] for r in rows] == ["ok", "diverged", "ok"]
+    z = friction_curve(-0.05, 200.0, [0.01, 100.0], "quadratic")
+    assert float(rows[0]["friction"]) == pytest.approx(z[0], rel=1e-9)
+    assert float(rows[2]["velocity"]) == pytest.approx(100.0 / z[1], rel=1e-9)
+    assert plot.stat().st_size > 1000
+    assert "1 of 3 forces diverged" in capsys.readouterr().err
+
+
+def test_default_formulation_and_stdout(capsys):
+    rc = main(["mct-friction", "--sigma", "-0.3", "--v-a", "5", "--closure", "linear",
+               "--formulation", "real-prefactor-abs", "--forces", "1e-2:1e2:3"])
+    assert rc == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert lines[0] == "force,friction,velocity,status" and len(lines) == 4
+
+
+def test_parse_forces():
+    assert np.allclose(parse_forces("1e-2:1e4:61")[[0, 30, 60]], [1e-2, 10.0, 1e4])
+    assert np.allclose(parse_forces("0,1.5"), [0.0, 1.5])
+
+
+@pytest.mark.parametrize("argv", [
+    ["--sigma", "-0.1", "--v-a", "-1", "--closure", "linear"],
+    ["--sigma", "nan", "--v-a", "1", "--closure", "linear"],
+    ["--sigma", "-0.1", "--v-a", "1", "--closure", "linear", "--forces", "1:0:3"],
+    ["--sigma", "-0.1", "--v-a", "1", "--closure", "linear", "--forces", "a,b"],
+    ["--sigma", "-0.1", "--v-a", "1", "--closure", "linear", "--forces=-1,2"],
+])
+def test_bad_input_exit_code_2(argv, capsys):
+    assert main(["mct-friction", *argv]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error:") and len(err.strip().splitlines()) == 1
+
+
+def test_unknown_closure_rejected_by_argparse():
+    with pytest.raises(SystemExit) as e:
+        main(["mct-friction", "--sigma", "-0.1", "--v-a", "1", "--closure", "cubic"])
+    assert e.value.code == 2
+
+
+def test_old_name_friction_curve_still_works_and_says_it_is_deprecated(capsys):
+    argv = ["--sigma", "-0.3", "--v-a", "5", "--closure", "linear", "--formulation", "real-prefactor-abs",
+            "--forces", "1e-2:1e2:3"]
+    assert main(["friction-curve", *argv]) == 0
+    old = capsys.readouterr()
+    assert "deprecated" in old.err and "mct-friction" in old.err
+    assert main(["mct-friction", *argv]) == 0
+    new = capsys.readouterr()
+    assert new.out == old.out and "deprecated" not in new.err

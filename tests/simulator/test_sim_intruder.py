@@ -1,0 +1,87 @@
+"""The pulled intruder: kick-interval convergence of the friction, dilute limit vs Boltzmann drag,
+calibrated driving (T = 1 at F = 0), fluid host at phi = 0.8.
+
+Boltzmann drag (physics.md Sec. 2, derived there): a fast intruder (speed V, radius R_0, mass M)
+in a dilute host feels F_coll = kappa V^2, kappa = (4/3)(1 + eps) sum_a n_a mu_a (R_0 + R_a);
+with bare friction F = zeta0 V + kappa V^2, so zeta/zeta0 = [1 + sqrt(1 + 4 kappa F/zeta0^2)]/2.
+Enskog: n_a -> n_a g_0a (Jenkins-Mancini contact values).
+"""
+import math
+
+import pytest
+
+from microrheology.simulator import SimulationParameters, simulate
+from microrheology.system import box_side, composition
+
+
+def run(**kw):
+    base = dict(packing_fraction=0.8, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
+                pulling_force=5000.0, particles=300, duration=10.0, equilibration=3.0, seed=7)
+    base.update(kw)
+    return simulate(SimulationParameters(**base), show_progress=False).summary
+
+
+def boltzmann_friction(p: SimulationParameters, enskog: bool = False) -> float:
+    radii, masses, intr = composition(p)
+    area = box_side(p, radii) ** 2
+    host_r, host_m = radii[1:], masses[1:]
+    phi = p.packing_fraction
+    kappa = 0.0
+    for ra, ma in ((1.0, 1.0), (1.25, 25 / 16)):
+        n_a = (host_r == ra).sum() / area
+        mu = 4.0 * ma / (4.0 + ma)
+        g = 1.0
+        if enskog:  # Jenkins-Mancini g_0a with the intruder as a third species
+            sig = 2 * radii
+            mean_s, mean_s2 = sig.mean(), (sig**2).mean()
+            s0a = 2.0 + ra
+            g = 1 / (1 - phi) + 9 / 16 * phi / (1 - phi) ** 2 * (4.0 * 2 * ra / s0a) * mean_s / mean_s2
+        kappa += n_a * g * mu * (2.0 + ra)
+    kappa *= 4 / 3 * (1 + p.restitution)
+    return (1 + math.sqrt(1 + 4 * kappa * p.pulling_force / p.bare_friction**2)) / 2 * p.bare_friction
+
+
+def test_kick_interval_halving_at_large_force():
+    """F = 5000 at phi = 0.8: halving dt does not move the friction beyond its error bar."""
+    a = run(kick_interval=0.02)
+    b = run(kick_interval=0.01)
+    for s in (a, b):
+        assert s["max_overlap"] < 1e-9
+        assert s["intruder_collisions"] > 1000
+        assert s["friction_error"] < 0.05 * s["friction"]
+    diff = abs(a["friction"] - b["friction"])
+    assert diff < 2 * math.hypot(a["friction_error"], b["friction_error"]), (a["friction"], b["friction"])
+
+
+def test_dilute_intruder_against_boltzmann_drag():
+    """phi = 0.02, F = 1000 (V ~ 150 >> host thermal speed): zeta within 10 percent of the Boltzmann drag.
+
+    Measured (N = 2000, 200 time units, 4 seeds): phi = 0.02: zeta/zeta_B = 0.95, 0.96, 0.96, 1.03;
+    phi = 0.05: 0.77-0.96. The intruder's collision rate is ~10 percent below n 2 sigma V at its
+    measured speed (no collisions are missed: brute-force overlap checks every 0.002 find none): a
+    finite-box effect (the intruder sweeps the periodic box faster than the frictional host refills its
+    track); with N = 16000 at phi = 0.02 the ratio is 1.00-1.04 (slow validation). Short runs scatter by
+    more than their batch-means error bars, hence 200 time units and a 10 percent criterion here.
+    """
+    p = SimulationParameters(packing_fraction=0.02, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
+                             pulling_force=1000.0, particles=2000, duration=200.0, equilibration=5.0, seed=3)
+    s = simulate(p, show_progress=False).summary
+    zb = boltzmann_friction(p)
+    assert s["max_overlap"] < 1e-9
+    assert s["intruder_collisions"] > 100
+    assert abs(s["friction"] / zb - 1) < 0.10, (s["friction"], s["friction_error"], zb)
+
+
+def test_auto_driving_gives_unit_temperature_at_phi_08():
+    """eps = 0.9, phi = 0.8, T_dr from the (cached) calibration: host T = 1 within 2 percent; host is a fluid.
+
+    The grown packing relaxes slowly at phi = 0.8: after 4 time units T is still ~1.5 percent low,
+    after 30 it is 1.00 with a packing-to-packing spread of 0.7 percent at N = 1000 (1.7 at N = 500).
+    """
+    s = run(driving_temperature="auto", pulling_force=0.0, particles=1000, duration=10.0, equilibration=30.0,
+            seed=21)
+    assert s["temperature"] == pytest.approx(1.0, rel=0.02)
+    assert s["driving_temperature"] > 1.0
+    assert s["psi6"] < 0.2            # global hexatic order of a fluid: O(1/sqrt(N)); crystal ~ 1
+    assert s["psi6_local"] < 0.8      # local |psi6_j|: hexagonal crystal ~ 0.95
+    assert s["max_overlap"] < 1e-9

@@ -1,0 +1,101 @@
+"""The package's shape: no import cycles (function-level imports included), notebooks stay thin."""
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+from microrheology.paths import REPO_ROOT
+
+PACKAGE = REPO_ROOT / "src" / "microrheology"
+
+
+def module_name(path: Path, package: Path = PACKAGE) -> str:
+    parts = path.relative_to(package.parent).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def import_graph(package: Path = PACKAGE) -> dict[str, set[str]]:
+    """module -> the package modules it imports anywhere in its source (top level or inside functions)."""
+    files = {module_name(f, package): f for f in package.rglob("*.py")}
+    graph: dict[str, set[str]] = {m: set() for m in files}
+    for mod, f in files.items():
+        is_pkg = f.name == "__init__.py"
+        for node in ast.walk(ast.parse(f.read_text())):
+            targets = []
+            if isinstance(node, ast.Import):
+                targets = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom):
+                if node.level:
+                    base = mod.split(".")[: len(mod.split(".")) - node.level + (1 if is_pkg else 0)]
+                    stem = ".".join(base + ([node.module] if node.module else []))
+                else:
+                    stem = node.module or ""
+                # "from pkg import sub" imports the submodule sub when there is one
+                targets = [f"{stem}.{a.name}" if f"{stem}.{a.name}" in files else stem for a in node.names]
+            for t in targets:
+                while t and t not in files:  # a.b.c where a.b is the module
+                    t = t.rpartition(".")[0]
+                if t and t != mod:
+                    graph[mod].add(t)
+    return graph
+
+
+def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """Strongly connected components with more than one module (Tarjan)."""
+    index, low, stack, on, out, counter = {}, {}, [], set(), [], [0]
+
+    def visit(v):
+        index[v] = low[v] = counter[0]
+        counter[0] += 1
+        stack.append(v)
+        on.add(v)
+        for w in graph.get(v, ()):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(sorted(comp))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return out
+
+
+def test_cycle_finder_finds_a_cycle():
+    assert cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+    assert cycles({"a": {"b"}, "b": set()}) == []
+
+
+def test_graph_sees_function_level_and_relative_imports(tmp_path):
+    pkg = tmp_path / "pkg"
+    (pkg / "sub").mkdir(parents=True)
+    (pkg / "__init__.py").write_text("")
+    (pkg / "sub" / "__init__.py").write_text("")
+    (pkg / "sub" / "a.py").write_text("def f():\n    from .b import g\n")
+    (pkg / "sub" / "b.py").write_text("from pkg.sub import a\n")
+    g = import_graph(pkg)
+    assert g["pkg.sub.a"] == {"pkg.sub.b"} and g["pkg.sub.b"] == {"pkg.sub.a"}
+    assert cycles(g) == [["pkg.sub.a", "pkg.sub.b"]]
+
+
+def test_package_has_no_import_cycle():
+    graph = import_graph()
+    assert "microrheology.simulator.run" in graph
+    assert cycles(graph) == []
+
+
+def test_notebooks_are_thin():
+    long = {f.name: n for f in (REPO_ROOT / "analysis").glob("*.py")
+            if (n := len(f.read_text().splitlines())) > 150}
+    assert not long, f"notebooks over 150 lines (logic belongs in src/): {long}"
