@@ -25,6 +25,7 @@ import numpy as np
 
 from microrheology import kinetic
 from microrheology.plotting import figure, save_figure, write_generated
+from microrheology.system import HOST_MASSES, HOST_RADII, M_INTRUDER, R_INTRUDER
 
 MASS, FREE_PATH = 4.0, 1.0
 BARE_FRICTIONS = [0.1, 1.0, 10.0, 50.0]
@@ -93,9 +94,8 @@ write_generated("kinetic_numbers.tex", "\n".join([
 # %%
 n_total = 1e-3
 dens = [n_total / 2, n_total / 2]
-radii, masses = [1.0, 1.25], [1.0, 25 / 16]
-l0_mix = kinetic.free_path(dens, 2.0, radii)
-kappa_mix = kinetic.boltzmann_kappa(dens, radii, masses, 2.0, 4.0, restitution=0.9)
-prefactor_ratio = np.sqrt(kappa_mix / (2 * 4.0 / l0_mix))
+l0_mix = kinetic.free_path(dens, R_INTRUDER, HOST_RADII)
+kappa_mix = kinetic.boltzmann_kappa(dens, HOST_RADII, HOST_MASSES, R_INTRUDER, M_INTRUDER, restitution=0.9)
+prefactor_ratio = np.sqrt(kappa_mix / (2 * M_INTRUDER / l0_mix))
 print(f"sqrt(kappa) / sqrt(2M/l0) = {prefactor_ratio:.3f}")
 write_generated("kinetic_boltzmann.tex", rf"\newcommand{{\KTprefactorRatio}}{{{prefactor_ratio:.3f}}}" + "\n")

@@ -1,4 +1,4 @@
-"""Where the simulator's time goes: cost of its kernels one by one (issue 4, performance).
+"""Where the simulator's time goes: cost of its kernels one by one.
 
 Elastic hard disks at phi = 0.8 (N = 4096, no intruder, no driving), after a fast growth:
   * ``predict``      one particle's next-event prediction (its neighbour list + pair times)
@@ -7,13 +7,8 @@ Elastic hard disks at phi = 0.8 (N = 4096, no intruder, no driving), after a fas
   * ``heap_update``  one heap repair with an unchanged key
   * ``advance``      the event loop itself, per event and per collision
 Numbers are wall-clock nanoseconds per call on one core (numba-compiled, warm). They show which
-part a speed-up has to attack. History (N = 4096): with 3 x 3 cell lists (up to commit 330c54b) a
-prediction walked 11.45 disks and cost 354 ns, an event 0.83 us; neighbour lists: 170 ns, 0.51 us;
-without the reference counting of array arguments (commit 7d83330; perf had shown 30 percent of a
-run in NRT_incref/NRT_decref): 145 ns, 0.37 us. Software prefetch in the loop (commit c3951f1)
-changes nothing measurable at N = 4096 and helps at N = 65536 (bench_simulation: elastic 0.87-0.99
--> 1.23-1.47 M events/s, driven 1.10-1.47 -> 1.92-1.99, A/B alternated three times on one warm
-machine). The VM scatters by +-10 percent, occasionally 2x.
+part a speed-up has to attack (their history: the report's simulation section).
+The VM scatters by +-10 percent, occasionally 2x.
 Usage: python benchmarks/bench_event_costs.py [N]
 """
 from __future__ import annotations
@@ -28,9 +23,11 @@ import numpy as np  # noqa: E402
 from numba import njit  # noqa: E402
 
 from microrheology.simulator import layout as S  # noqa: E402
-from microrheology.events import advance, heap_update, predict, synchronise  # noqa: E402
+from microrheology.simulator.events import advance, predict, synchronise  # noqa: E402
+from microrheology.simulator.heap import heap_update  # noqa: E402
 from microrheology.simulator.neighbours import rebuild  # noqa: E402
-from microrheology.simulation import Run, SimulationParameters  # noqa: E402
+from microrheology.simulator import SimulationParameters  # noqa: E402
+from microrheology.simulator.run import Run  # noqa: E402
 
 
 @njit(cache=True)

@@ -1,4 +1,4 @@
-"""Benchmark of the machine's memory latency against the simulator's state size (issue 4).
+"""Benchmark of the machine's memory latency against the simulator's state size.
 
 Why: the event loop's events/s fall ~2x from N = 1000 to 65536 at phi = 0.8 although its work per
 event is O(log N). Each event touches the rows of a random particle, its partner and their

@@ -1,4 +1,4 @@
-"""Benchmark of the event-driven simulator (issue 4): collisions/s and events/s on one core.
+"""Benchmark of the event-driven simulator: collisions/s and events/s on one core.
 
 phi = 0.8, N = 1000, 4096, 16384, 65536; elastic NVE (eps = 1, no friction, no driving) and
 driven eps = 0.9 (zeta0 = 1, T_dr from the cached calibration or the Enskog estimate, kicks
@@ -17,7 +17,7 @@ import sys
 
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
-from microrheology.simulation import SimulationParameters, simulate  # noqa: E402
+from microrheology.simulator import SimulationParameters, simulate  # noqa: E402
 
 
 def driving_temperature() -> float:

@@ -1,4 +1,4 @@
-"""Paired A/B timing of the event loop: this checkout's ``events.advance`` against other versions.
+"""Paired A/B timing of the event loop: this checkout's ``simulator.events.advance`` against other versions.
 
 This VM's speed drifts by +-15 percent within minutes (once 2x), so two benchmark runs of whole
 simulations cannot resolve a 10 percent change. Here every version advances *the same state* (one
@@ -6,7 +6,8 @@ grown packing, copied before each call) over the same span of simulated time, in
 order, several rounds; the versions must end in bit-identical states (a speed change must not
 change the physics), and the ratio to this checkout is taken round by round, so the slow drift
 cancels. Usage (each VERSION a copy of ``src/microrheology`` with a changed event loop, e.g. from
-``git worktree add /tmp/try HEAD``):
+``git worktree add /tmp/try HEAD``; a version in the flat layout before the ``simulator/`` folder,
+with ``events.py`` at the top, works too):
 
     .venv/bin/python tools/ab_event_loop.py [--rounds 8] [--collisions 1e6] \\
         --version /tmp/try/src/microrheology [--version ...] 65536:e 65536:d
@@ -30,9 +31,10 @@ os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 
-import microrheology.events as this  # noqa: E402
+import microrheology.simulator.events as this  # noqa: E402
+from microrheology.simulator import SimulationParameters  # noqa: E402
 from microrheology.simulator import layout as S  # noqa: E402
-from microrheology.simulation import Run, SimulationParameters  # noqa: E402
+from microrheology.simulator.run import Run  # noqa: E402
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "benchmarks"))
 from bench_simulation import driving_temperature  # noqa: E402  (the benchmark's T_dr at eps = 0.9)
@@ -73,10 +75,13 @@ def main() -> int:
     sys.path.insert(0, tmp)
     versions = [("this", this)]
     for k, path in enumerate(args.version):
-        if not os.path.isfile(os.path.join(path, "events.py")):
-            ap.error(f"--version {path}: no events.py there (give the package folder src/microrheology)")
+        sub = next((s for s in ("simulator.events", "events")
+                    if os.path.isfile(os.path.join(path, *s.split(".")) + ".py")), None)
+        if sub is None:
+            ap.error(f"--version {path}: no simulator/events.py or events.py there "
+                     "(give the package folder src/microrheology)")
         shutil.copytree(path, os.path.join(tmp, f"abv{k}"), ignore=shutil.ignore_patterns("__pycache__"))
-        versions.append((path, importlib.import_module(f"abv{k}.events")))
+        versions.append((path, importlib.import_module(f"abv{k}.{sub}")))
     td = driving_temperature()
     buf = np.zeros((200000, 8))
     for case in args.cases:

@@ -245,3 +245,20 @@ def test_status_reports_progress_and_writes_nothing(tmp_path, monkeypatch, capsy
     left = done["wall_seconds"] / 3600  # the missing run has the cached one's length
     assert f"{left:.2f} CPU h left" in out and f"(~{left / 2:.2f} h wall on 2 worker(s))" in out
     assert sorted(p.name for p in (tmp_path / "quick").iterdir()) == ["runs"]  # no tables written
+
+
+def test_partner_temperature_column_is_empty_for_old_runs_and_weighted_by_collisions():
+    def rec(seed, partner=None, hits=0):
+        s = {"intruder_velocity": 1.0, "intruder_velocity_error": 0.01, "simulated_time": 10.0,
+             "temperature": 2.0, "driving_temperature": 1.5, "tc_fraction": 0.0, "max_overlap": 0.0,
+             "intruder_collisions": hits}
+        if partner is not None:
+            s["collision_partner_temperature"] = partner
+        return {"seed": seed, "summary": s, "parameters": {"packing_fraction": 0.8, "restitution": 0.9,
+                "bare_friction": 1.0, "pulling_force": 10.0, "particles": 100}}
+
+    assert tables.friction_rows([rec(1), rec(2)])[0]["collision_partner_temperature"] is None
+    row = tables.friction_rows([rec(1), rec(2, 1.0, 100), rec(3, 2.0, 300)])[0]
+    assert row["collision_partner_temperature"] == pytest.approx((100 * 1.0 + 300 * 2.0) / 400)
+    text = tables.rows_to_csv(tables.friction_rows([rec(1)]), tables.FRICTION_COLUMNS)
+    assert text.splitlines()[1].endswith(",")  # empty cell, not 'nan'

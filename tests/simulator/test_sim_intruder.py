@@ -85,3 +85,21 @@ def test_auto_driving_gives_unit_temperature_at_phi_08():
     assert s["psi6"] < 0.2            # global hexatic order of a fluid: O(1/sqrt(N)); crystal ~ 1
     assert s["psi6_local"] < 0.8      # local |psi6_j|: hexagonal crystal ~ 0.95
     assert s["max_overlap"] < 1e-9
+
+
+def test_collision_partner_temperature_in_equilibrium_is_the_collision_weighted_value():
+    """Elastic equilibrium, monodisperse host (m = 1) and the intruder (M = 4) at rest on average:
+    a partner is sampled per collision, i.e. weighted by the relative speed |V - v| (2D hard
+    disks; the equilibrium contact distribution is Maxwellian). With v = -(mu/m) u + eta
+    (u = V - v, eta independent of u), <m |v|^2 |u|> / (2 <|u|>) gives exactly
+    T_partner = T (m + 3 M / 2) / (m + M) = 1.4 T, not T: a check of the sampling, not of physics."""
+    p = SimulationParameters(packing_fraction=0.5, restitution=1.0, bare_friction=0.0, pulling_force=0.0,
+                             particles=300, small_fraction=1.0, duration=3000.0, equilibration=20.0, seed=11)
+    s = simulate(p, show_progress=False).summary
+    m, big_m = 1.0, 4.0
+    expected = s["temperature"] * (m + 1.5 * big_m) / (m + big_m)
+    print(f"partner T = {s['collision_partner_temperature']:.4f}, expected {expected:.4f}, "
+          f"host T = {s['temperature']:.4f}, {s['intruder_collisions']} intruder collisions")
+    assert s["intruder_collisions"] > 5000
+    assert s["collision_partner_temperature"] == pytest.approx(expected, rel=0.04)
+    assert abs(s["collision_partner_velocity"]) < 0.05

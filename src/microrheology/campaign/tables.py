@@ -25,7 +25,8 @@ FRICTION_COLUMNS = ["packing_fraction", "restitution", "bare_friction", "force",
                     "intruder_velocity", "intruder_velocity_error", "temperature", "driving_temperature",
                     "particles",
                     "simulated_time", "seeds", "tc_fraction", "max_overlap",
-                    "host_velocity", "friction_host_frame", "friction_host_frame_error"]
+                    "host_velocity", "friction_host_frame", "friction_host_frame_error",
+                    "collision_partner_temperature"]
 
 
 def _group(records: Iterable[dict], keys: Sequence[str]) -> dict[tuple, list[dict]]:
@@ -77,8 +78,21 @@ def friction_rows(records: Iterable[dict]) -> list[dict]:
             "max_overlap": float(max(x["max_overlap"] for x in s)),
             "host_velocity": drift.host_velocity(force, v, n, z0),
             "friction_host_frame": zh, "friction_host_frame_error": dzh,
+            "collision_partner_temperature": _partner_temperature(s),
         })
     return rows
+
+
+def _partner_temperature(summaries: Sequence[dict]) -> float | None:
+    """Mean collision-partner temperature over the runs that measured it, weighted by their intruder
+    collisions; None (an empty cell) where no run did (runs made before the observable existed)."""
+    have = [(x["collision_partner_temperature"], x["intruder_collisions"]) for x in summaries
+            if x.get("collision_partner_temperature") is not None
+            and math.isfinite(x["collision_partner_temperature"])]
+    if not have:
+        return None
+    w = np.array([c for _, c in have], float)
+    return float(np.sum(w * np.array([v for v, _ in have])) / np.sum(w))
 
 
 def rows_to_csv(rows: Sequence[dict], columns: Sequence[str]) -> str:

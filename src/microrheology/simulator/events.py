@@ -43,8 +43,8 @@ from .layout import (AX, CELL, COUNT, CS, EKICK, ELOST, EPS, EV_COLL, EV_KICK, E
                      EV_NONE, EVT, EVTYPE, GROW, IMX, IMY, INTR, KDEC, KDRI, KDT,
                      KHOST, KHOSTN, KINT, KINTR, KNEXT, KNOI, L_, LASTC, M, MAXOV, MINB, NCELL, NCOLL,
                      NCOLL_INTR, NCX, NCY, NEVENT, NFLOOR, NEXTS, NINVAL, NKICK, NN, NREBUILD, NSAMP, NTC,
-                     NXT, PARTNER, PCOUNT, PT, R, S_KHOST, S_KINT, S_NCOLL, S_T, S_VX, S_VY, S_X, S_Y, SDT,
-                     SKIN, SREF, TC, TKL, TNOW, TREF, VIRIAL, VX, VY, X, Y)
+                     NXT, PARTNER, PCOUNT, PSM, PSMV2, PSMVX, PSMVY, PT, R, S_KHOST, S_KINT, S_NCOLL, S_T,
+                     S_VX, S_VY, S_X, S_Y, SDT, SKIN, SREF, TC, TKL, TNOW, TREF, VIRIAL, VX, VY, X, Y)
 from .neighbours import build_all, rebuild
 from .prefetch import prefetch_row
 from .rng import normal_pair
@@ -109,6 +109,19 @@ def _host_energy_change(t, dk, par):
 
 
 @njit(cache=True, inline="always")
+def _partner_sample(k, P, par):
+    """Add the intruder's collision partner k, just before the collision, to the partner sums
+    (mass, momentum, twice the kinetic energy): the host the intruder actually meets."""
+    m = P[k, M]
+    vx = P[k, VX]
+    vy = P[k, VY]
+    par[PSM] += m
+    par[PSMVX] += m * vx
+    par[PSMVY] += m * vy
+    par[PSMV2] += m * (vx * vx + vy * vy)
+
+
+@njit(cache=True, inline="always")
 def _collide(i, j, t, P, I, par, ipar):
     L = par[L_]
     update(i, t, P)
@@ -139,6 +152,10 @@ def _collide(i, j, t, P, I, par, ipar):
         ipar[NFLOOR] += 1
     mu = mi * mj / (mi + mj)
     intr = ipar[INTR]
+    if i == intr:
+        _partner_sample(j, P, par)
+    elif j == intr:
+        _partner_sample(i, P, par)
     k0 = 0.0
     if i != intr:
         k0 += 0.5 * mi * (P[i, VX] ** 2 + P[i, VY] ** 2)

@@ -23,8 +23,9 @@ F_ex = 0 defines the unit of time.
     EVTYPE, PARTNER, PCOUNT   scheduled event: type, partner, partner's COUNT at prediction time
     NN        number of neighbours, listed in NB[i, :NN]
     IMX, IMY  periodic image counters (unwrapped position = X + IMX L)
-``par`` (float64) scalar parameters and running accumulators, ``ipar`` (int64) integers and
-counters, ``NB`` (int32, N x MAXNB) the symmetric neighbour lists (``neighbours.py``),
+``par`` (float64) scalar parameters and running accumulators (among them, over the intruder's
+collision partners just before each collision: PSM sum of m, PSMVX and PSMVY of m v, PSMV2 of
+m |v|^2), ``ipar`` (int64) integers and counters, ``NB`` (int32, N x MAXNB) the symmetric neighbour lists (``neighbours.py``),
 ``rng`` (uint64[4]) xoshiro256** state; ``H`` (int64, 2 x N) and ``HK`` (float64, N) the
 4-ary heap of event times (``heap.py``): HK[k] key in slot k, H[0, k] its particle, H[1, i] the
 slot of i.
@@ -52,8 +53,9 @@ EV_NONE, EV_COLL, EV_NBR, EV_KICK = 0, 1, 2, 3
 
 # --- par entries (float64)
 (L_, CS, EPS, TC, KDT, SREF, TREF, GROW, TNOW, NEXTS, SDT,
- VIRIAL, ELOST, EKICK, KHOST, KINT, TKL, MAXOV, MINB, SKIN) = range(20)
-NPAR = 20
+ VIRIAL, ELOST, EKICK, KHOST, KINT, TKL, MAXOV, MINB, SKIN,
+ PSM, PSMVX, PSMVY, PSMV2) = range(24)
+NPAR = 24
 # --- ipar entries (int64)
 (NCELL, INTR, KINTR, NSAMP, NCOLL, NKICK, NREBUILD, NINVAL, NTC, NEVENT,
  NCOLL_INTR, KHOSTN, NFLOOR) = range(13)

@@ -3,6 +3,12 @@
 
 Friction zeta = F_ex / <v_x>, the paper's definition, with <v_x> the intruder's mean velocity
 (total displacement / time) and its batch-means error over the blocks (``layout.B_*``).
+``temperature`` is the whole host's; ``collision_partner_temperature`` that of the disks the
+intruder hits, just before it hits them (mass-weighted velocity variance per degree of freedom
+over its collisions, about their mean velocity ``collision_partner_velocity``): in a periodic
+box heated by the pull the two differ when the intruder's hot wake cools before it comes round.
+Partners are sampled per collision, so faster disks count a little more (by their share of the
+relative speed; negligible for an intruder much faster than the host).
 """
 from __future__ import annotations
 
@@ -47,6 +53,15 @@ def reduce(run) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
         frerr = p.pulling_force * verr / v**2
     else:
         fr = frerr = math.nan
+    # the host the intruder meets: its collision partners just before impact, mass-weighted,
+    # temperature per degree of freedom about their mean velocity
+    n_meet = int(ipar[S.NCOLL_INTR] - ipar0[S.NCOLL_INTR])
+    sm, smx, smy, sv2 = (float(par[k] - par0[k]) for k in (S.PSM, S.PSMVX, S.PSMVY, S.PSMV2))
+    if intr >= 0 and n_meet >= 2 and sm > 0:
+        partner_t = (sv2 - (smx * smx + smy * smy) / sm) / (2.0 * n_meet)
+        partner_v = smx / sm
+    else:
+        partner_t = partner_v = math.nan
     vs = o["vsums"]
     if intr >= 0 and vs[4] > 0:
         vmx, vmy = vs[0] / vs[4], vs[2] / vs[4]
@@ -86,6 +101,8 @@ def reduce(run) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
         "tc_fraction": (ipar[S.NTC] - ipar0[S.NTC]) / ncoll if ncoll else 0.0,
         "floor_collisions": int(ipar[S.NFLOOR] - ipar0[S.NFLOOR]),
         "temperature": temp,
+        "collision_partner_temperature": partner_t,
+        "collision_partner_velocity": partner_v,
         "temperature_error": batch_means(blocks[:, B_TEMP] / max(nhost, 1))[1] if nhost and blocks.size else math.nan,
         "compressibility_factor": z,
         "collision_rate_per_particle": rate,

@@ -56,8 +56,9 @@ MAX_EVENTS_PER_CALL = 1 << 24
 #: 500 events, so memory order decays slowly; 50 (before) spent 3 percent of the run on it
 REORDER_EVENTS = 500
 #: layout of the checkpointed state arrays, part of the checkpoint key: a checkpoint written by an
-#: engine with another layout is not resumed but started afresh (2: neighbour lists ``NB``)
-CHECKPOINT_FORMAT = 2
+#: engine with another layout is not resumed but started afresh (2: neighbour lists ``NB``;
+#: 3: collision-partner sums in ``par``)
+CHECKPOINT_FORMAT = 3
 
 
 class SimulationStuckError(ArithmeticError):
