@@ -1,0 +1,131 @@
+"""Large forces in the thermodynamic limit: friction against box size, its N -> infinity limit, the
+local exponent d ln zeta / d ln F, and the hard-disk scaling of a heated host.
+
+The pulled intruder heats the periodic host: the pull injects F v per time unit, which the bare
+friction and the inelastic collisions of N disks remove, so the box-average temperature rises
+by an amount ~ F v / N (at fixed F). The friction at finite N is therefore taken as a smooth
+function of x = 1/N (or of the excess temperature of the host the intruder meets, T_partner - 1)
+and extrapolated linearly to x = 0: ``extrapolate`` is a weighted straight-line fit with its
+intercept's error, its chi^2, and the z-score of the largest box against the intercept (the
+check that the largest box already agrees with the limit within the errors).
+
+Hard disks have no energy scale: a host at temperature T is the host at T = 1 with time rescaled
+by sqrt(T) and forces by T, so without bare friction and driving zeta(F; T) = sqrt(T) zeta(F/T; 1).
+``heated_host_scaling`` maps runs onto that form, ``collapse_spread`` measures how far runs at
+different N fall on one curve. Units: R_s = m_s = 1, T = 1 at F = 0.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Extrapolation:
+    """Weighted straight line y = intercept + slope x through points (x, y +- dy)."""
+
+    intercept: float
+    intercept_error: float
+    slope: float
+    slope_error: float
+    chi2: float
+    dof: int
+    #: (y - intercept) / sqrt(dy^2 + intercept_error^2) at the smallest x (the largest box)
+    z_smallest_x: float
+
+    @property
+    def consistent(self) -> bool:
+        """The point nearest the limit agrees with the intercept within two standard errors."""
+        return abs(self.z_smallest_x) <= 2.0
+
+
+def _as_arrays(*cols, names):
+    out = [np.asarray(c, dtype=float) for c in cols]
+    n = out[0].size
+    for name, a in zip(names, out):
+        if a.ndim != 1 or a.size != n:
+            raise ValueError(f"{name} must be a 1-d sequence of the same length as {names[0]}")
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"{name} must be finite, got {a.tolist()}")
+    return out
+
+
+def extrapolate(x: Sequence[float], y: Sequence[float], dy: Sequence[float]) -> Extrapolation:
+    """Weighted least-squares line through (x, y +- dy), extrapolated to x = 0.
+
+    Needs >= 2 points with dy > 0. With 2 points the line is exact (chi^2 = 0, dof = 0) and the
+    errors are the propagated point errors. The intercept error is the fit's (not rescaled by
+    chi^2/dof: a bad chi^2 is reported, not hidden).
+    """
+    x, y, dy = _as_arrays(x, y, dy, names=("x", "y", "dy"))
+    if x.size < 2:
+        raise ValueError(f"x needs at least 2 points, got {x.size}")
+    if np.any(dy <= 0):
+        raise ValueError(f"dy must be > 0, got {dy.tolist()}")
+    if np.ptp(x) == 0:
+        raise ValueError("x must take at least two different values")
+    w = 1.0 / dy**2
+    a = np.array([[w.sum(), (w * x).sum()], [(w * x).sum(), (w * x * x).sum()]])
+    b = np.array([(w * y).sum(), (w * x * y).sum()])
+    cov = np.linalg.inv(a)
+    c0, c1 = cov @ b
+    chi2 = float(np.sum(w * (y - c0 - c1 * x) ** 2))
+    k = int(np.argmin(x))
+    e0 = math.sqrt(cov[0, 0])
+    z = float((y[k] - c0) / math.sqrt(dy[k] ** 2 + e0**2))
+    return Extrapolation(float(c0), e0, float(c1), math.sqrt(cov[1, 1]), chi2, x.size - 2, z)
+
+
+def local_exponent(force: Sequence[float], friction: Sequence[float],
+                   error: Sequence[float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """d ln zeta / d ln F between neighbouring forces: (geometric-mean force, exponent, error).
+
+    Forces must increase strictly; the points are independent, so the error of
+    (ln z2 - ln z1) / (ln F2 - ln F1) is sqrt((e1/z1)^2 + (e2/z2)^2) / ln(F2/F1).
+    """
+    f, z, e = _as_arrays(force, friction, error, names=("force", "friction", "error"))
+    if f.size < 2:
+        raise ValueError(f"force needs at least 2 points, got {f.size}")
+    if np.any(f <= 0) or np.any(z <= 0) or np.any(e < 0):
+        raise ValueError("force and friction must be > 0 and error >= 0")
+    if np.any(np.diff(f) <= 0):
+        raise ValueError(f"force must increase strictly, got {f.tolist()}")
+    dl = np.diff(np.log(f))
+    slope = np.diff(np.log(z)) / dl
+    err = np.sqrt((e[:-1] / z[:-1]) ** 2 + (e[1:] / z[1:]) ** 2) / dl
+    return np.sqrt(f[:-1] * f[1:]), slope, err
+
+
+def heated_host_scaling(force, friction, temperature) -> tuple[np.ndarray, np.ndarray]:
+    """(F / T, zeta / sqrt(T)): the run mapped onto a host at T = 1 (exact for hard disks without
+    bare friction and driving; see the module docstring)."""
+    f, z, t = _as_arrays(np.atleast_1d(force), np.atleast_1d(friction), np.atleast_1d(temperature),
+                         names=("force", "friction", "temperature"))
+    if np.any(t <= 0):
+        raise ValueError(f"temperature must be > 0, got {t.tolist()}")
+    return f / t, z / np.sqrt(t)
+
+
+def collapse_spread(curves: Sequence[tuple[Sequence[float], Sequence[float]]]) -> float:
+    """How far curves (x_k, y_k) fall on one: rms over the x where two or more curves overlap of the
+    relative deviation of each curve (log-log interpolation) from their mean. 0 for a perfect collapse."""
+    logs = []
+    for x, y in curves:
+        x, y = _as_arrays(x, y, names=("x", "y"))
+        if np.any(x <= 0) or np.any(y <= 0):
+            raise ValueError("collapse_spread needs x, y > 0")
+        order = np.argsort(x)
+        logs.append((np.log(x[order]), np.log(y[order])))
+    grid = np.unique(np.concatenate([lx for lx, _ in logs]))
+    dev = []
+    for g in grid:
+        vals = [np.interp(g, lx, ly) for lx, ly in logs if lx[0] <= g <= lx[-1]]
+        if len(vals) >= 2:
+            vals = np.array(vals)
+            dev.extend(np.exp(vals - vals.mean()) - 1.0)
+    if not dev:
+        raise ValueError("the curves do not overlap in x")
+    return float(np.sqrt(np.mean(np.square(dev))))

@@ -1,0 +1,69 @@
+"""Reduction of the large-force sweep (microrheology.large_force) on synthetic data with a known answer."""
+import numpy as np
+import pytest
+
+from microrheology import large_force as lf
+
+
+def test_extrapolation_recovers_the_limit_and_its_error():
+    rng = np.random.default_rng(3)
+    n = np.array([1000.0, 4000.0, 16000.0, 64000.0])
+    truth, b = 100.0, 2.0e4  # zeta(N) = 100 + 2e4 / N
+    dy = np.array([0.5, 0.5, 0.6, 0.8])
+    hits, z = 0, []
+    for _ in range(400):
+        y = truth + b / n + rng.normal(0, dy)
+        e = lf.extrapolate(1 / n, y, dy)
+        hits += abs(e.intercept - truth) <= e.intercept_error
+        z.append(e.z_smallest_x)
+    assert 0.60 < hits / 400 < 0.76  # a 1-sigma interval holds the truth ~68 % of the time
+    exact = lf.extrapolate(1 / n, truth + b / n, dy)
+    assert exact.intercept == pytest.approx(truth) and exact.slope == pytest.approx(b)
+    assert exact.chi2 == pytest.approx(0, abs=1e-12) and exact.dof == 2 and exact.consistent
+
+
+def test_two_points_give_the_exact_line_with_propagated_errors():
+    e = lf.extrapolate([0.25, 1.0], [12.0, 15.0], [0.1, 0.2])
+    assert e.intercept == pytest.approx(11.0) and e.slope == pytest.approx(4.0) and e.dof == 0
+    # intercept = (4 y1 - y2)/3: error sqrt(16 * 0.01 + 0.04)/3
+    assert e.intercept_error == pytest.approx(np.sqrt(16 * 0.01 + 0.04) / 3)
+
+
+def test_largest_box_far_from_the_limit_is_flagged():
+    e = lf.extrapolate([1e-3, 2.5e-4, 6.25e-5], [130.0, 110.0, 104.0], [0.3, 0.3, 0.3])
+    assert not e.consistent and e.z_smallest_x > 2
+
+
+def test_local_exponent_of_power_laws_and_the_kinetic_crossover():
+    f = np.logspace(2, 4.3, 7)
+    x, s, err = lf.local_exponent(f, 3.0 * f**0.5, 0.01 * 3.0 * f**0.5)
+    assert np.allclose(s, 0.5) and np.allclose(x, np.sqrt(f[:-1] * f[1:]))
+    assert np.allclose(err, np.sqrt(2) * 0.01 / np.diff(np.log(f)))
+    # zeta = [1 + sqrt(1 + 4 kappa F)]/2 (Boltzmann drag + bare friction) tends to 1/2 from below
+    zb = 0.5 * (1 + np.sqrt(1 + 4 * 0.05 * f))
+    _, s, _ = lf.local_exponent(f, zb, 0 * zb)
+    assert np.all(np.diff(s) > 0) and np.all(s < 0.5) and s[-1] > 0.48
+
+
+def test_heated_host_scaling_collapses_an_exactly_scaled_family():
+    def zeta_t1(f):
+        return 4.0 * f**0.45
+    curves = []
+    for t in (1.0, 3.0, 10.0):
+        f = np.array([250.0, 1000.0, 5000.0, 20000.0])
+        z = np.sqrt(t) * zeta_t1(f / t)  # exact hard-disk scaling
+        curves.append(lf.heated_host_scaling(f, z, np.full(f.size, t)))
+    assert lf.collapse_spread(curves) == pytest.approx(0.0, abs=1e-12)
+    raw = [(c[0] * 1.0, c[1] * k) for c, k in zip(curves, (1.0, 1.1, 1.2))]
+    assert lf.collapse_spread(raw) > 0.05
+
+
+def test_bad_input_is_refused_with_the_parameter_named():
+    with pytest.raises(ValueError, match="dy"):
+        lf.extrapolate([1, 2], [1, 2], [0.1, 0])
+    with pytest.raises(ValueError, match="force must increase"):
+        lf.local_exponent([2, 1], [1, 1], [0, 0])
+    with pytest.raises(ValueError, match="temperature"):
+        lf.heated_host_scaling([1.0], [1.0], [-1.0])
+    with pytest.raises(ValueError, match="x"):
+        lf.extrapolate([1.0, float("nan")], [1, 2], [1, 1])
