@@ -261,4 +261,4 @@ def test_partner_temperature_column_is_empty_for_old_runs_and_weighted_by_collis
     row = tables.friction_rows([rec(1), rec(2, 1.0, 100), rec(3, 2.0, 300)])[0]
     assert row["collision_partner_temperature"] == pytest.approx((100 * 1.0 + 300 * 2.0) / 400)
     text = tables.rows_to_csv(tables.friction_rows([rec(1)]), tables.FRICTION_COLUMNS)
-    assert text.splitlines()[1].endswith(",")  # empty cell, not 'nan'
+    assert text.splitlines()[1].endswith(",,")  # empty cells, not 'nan'

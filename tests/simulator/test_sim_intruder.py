@@ -8,6 +8,7 @@ Enskog: n_a -> n_a g_0a (Jenkins-Mancini contact values).
 """
 import math
 
+import numpy as np
 import pytest
 
 from microrheology.simulator import SimulationParameters, simulate
@@ -103,3 +104,22 @@ def test_collision_partner_temperature_in_equilibrium_is_the_collision_weighted_
     assert s["intruder_collisions"] > 5000
     assert s["collision_partner_temperature"] == pytest.approx(expected, rel=0.04)
     assert abs(s["collision_partner_velocity"]) < 0.05
+    # a snapshot window samples disks, not collisions: the host temperature itself
+    print(f"ahead T = {s['ahead_temperature']:.4f} from {s['ahead_samples']} samples")
+    assert s["ahead_samples"] > 1000
+    assert s["ahead_temperature"] == pytest.approx(s["temperature"], rel=0.08)
+
+
+def test_ahead_window_selects_the_disks_in_front_along_the_pull_with_periodic_images():
+    from microrheology.simulator.run import AHEAD_START, ahead_sums
+
+    L = 100.0
+    pos = np.array([[1.0, 50.0],                    # intruder, near the box edge
+                    [1.0 + AHEAD_START + 1, 50.0],  # ahead for F > 0
+                    [99.0 - AHEAD_START, 52.0],     # ahead for F < 0 (behind for F > 0)
+                    [1.0 + AHEAD_START + 1, 70.0],  # too far to the side
+                    [1.0 + 2.0, 50.0]])             # the pushed layer, too close
+    vel = np.array([[9.0, 0.0], [1.0, 2.0], [3.0, 0.0], [5.0, 5.0], [7.0, 7.0]])
+    m = np.array([4.0, 1.0, 2.0, 1.0, 1.0])
+    assert ahead_sums(pos, vel, m, 0, L, 10.0).tolist() == [1, 1.0, 1.0, 2.0, 5.0]
+    assert ahead_sums(pos, vel, m, 0, L, -10.0).tolist() == [1, 2.0, 6.0, 0.0, 18.0]

@@ -24,15 +24,15 @@ CSV tables. Units: R_s = m_s = 1, T = 1 at F = 0, time in R_s sqrt(m_s/T).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Iterable
 
 from microrheology.campaign.tables import POINT_KEYS, friction_rows
 from microrheology.campaign.tasks import Task
 
-SWEEP_NAMES = ("friction", "finite_size", "density", "bare_friction", "small_force", "small_box")
-#: the campaign proper (Figs. 2, 3, the claims); ``small_force`` (5 percent error bars at small F)
-#: and ``small_box`` are extensions. ``make data SWEEPS="..."`` runs a selection.
+SWEEP_NAMES = ("friction", "finite_size", "density", "bare_friction", "small_force", "small_box", "large_force")
+#: the campaign proper (Figs. 2, 3, the claims); ``small_force`` (5 percent error bars at small F),
+#: ``small_box`` and ``large_force`` (the large-force limit in bigger boxes) are extensions. ``make data SWEEPS="..."`` runs a selection.
 CORE_SWEEPS = ("friction", "finite_size", "density", "bare_friction")
 RESTITUTIONS = (0.9, 0.7, 0.1)
 FORCES = (0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 250.0, 500.0, 1000.0, 2000.0, 5000.0)
@@ -86,6 +86,43 @@ QUICK = SweepSettings(particles=256, duration=20.0, slow_duration=20.0, equilibr
                       finite_size_forces=(250.0,))
 
 
+@dataclass(frozen=True)
+class LargeForceSettings:
+    """The large-force limit in growing boxes: phi = 0.8, zeta0 = 1, one run per (eps, F, N)."""
+
+    restitutions: tuple[float, ...] = (0.9, 0.1)
+    forces: tuple[float, ...] = (250.0, 500.0, 1000.0, 2000.0, 5000.0, 10000.0, 20000.0)
+    sizes: tuple[int, ...] = (1000, 4000, 16000)
+    #: the largest box, at a few forces and restitutions only (cost)
+    huge: int = 64000
+    huge_forces: tuple[float, ...] = (1000.0, 5000.0, 20000.0)
+    huge_restitutions: tuple[float, ...] = (0.9,)
+    equilibration: float = 15.0
+    seed: int = 301
+    #: measured time per run for a 1 percent friction error, from the N = 1000 errors (which do not
+    #: depend on N: 1.6 % after 10 time units at N = 16000, F = 5000): F = 250, 500, >= 1000
+    durations: dict = field(default_factory=lambda: {0.9: (300.0, 100.0, 50.0), 0.1: (350.0, 110.0, 55.0)})
+
+    def duration(self, eps: float, force: float) -> float:
+        d = self.durations[eps]
+        return d[0] if force < 500.0 else d[1] if force < 1000.0 else d[2]
+
+
+LARGE_FORCE = LargeForceSettings()
+LARGE_FORCE_QUICK = LargeForceSettings(restitutions=(0.9,), forces=(1000.0, 5000.0), sizes=(256, 1024),
+                                       huge=0, huge_forces=(), equilibration=5.0,
+                                       durations={0.9: (10.0, 10.0, 10.0)})
+
+
+def large_force_tasks(s: LargeForceSettings) -> list[Task]:
+    """The large_force sweep, about cheapest first: a time unit at eps = 0.1 costs ~6 times one at
+    eps = 0.9 (long-lasting contacts), so the order is by N times that factor, then by force."""
+    points = [(eps, f, n) for eps in s.restitutions for n in s.sizes for f in s.forces]
+    points += [(eps, f, s.huge) for eps in s.huge_restitutions for f in s.huge_forces if s.huge]
+    points.sort(key=lambda p: (p[2] * (6 if p[0] < 0.5 else 1), p[1]))
+    return [_task(0.8, eps, f, n, s.duration(eps, f), s.equilibration, s.seed) for eps, f, n in points]
+
+
 def _task(phi, eps, force, n, duration, equilibration, seed, bare_friction=1.0) -> Task:
     """A simulation task with *every* simulator parameter spelled out (defaults included), so a
     later change of a default cannot silently reuse runs made with the old one."""
@@ -129,7 +166,8 @@ def plan(quick: bool = False) -> dict[str, list[Task]]:
         _task(0.8, eps, SMALL_BOX_FORCE, SMALL_BOX_PARTICLES, SMALL_FORCE_RUN, s.equilibration, 200 + k)
         for eps, count in SMALL_BOX_RUNS.items() for k in range(1, count + 1)]
     sweeps = {"friction": friction, "finite_size": finite_size, "density": density,
-              "bare_friction": bare_friction, "small_force": small_force, "small_box": small_box}
+              "bare_friction": bare_friction, "small_force": small_force, "small_box": small_box,
+              "large_force": large_force_tasks(LARGE_FORCE_QUICK if quick else LARGE_FORCE)}
     assert tuple(sweeps) == SWEEP_NAMES
     return sweeps
 

@@ -26,7 +26,7 @@ FRICTION_COLUMNS = ["packing_fraction", "restitution", "bare_friction", "force",
                     "particles",
                     "simulated_time", "seeds", "tc_fraction", "max_overlap",
                     "host_velocity", "friction_host_frame", "friction_host_frame_error",
-                    "collision_partner_temperature"]
+                    "collision_partner_temperature", "ahead_temperature"]
 
 
 def _group(records: Iterable[dict], keys: Sequence[str]) -> dict[tuple, list[dict]]:
@@ -78,17 +78,17 @@ def friction_rows(records: Iterable[dict]) -> list[dict]:
             "max_overlap": float(max(x["max_overlap"] for x in s)),
             "host_velocity": drift.host_velocity(force, v, n, z0),
             "friction_host_frame": zh, "friction_host_frame_error": dzh,
-            "collision_partner_temperature": _partner_temperature(s),
+            "collision_partner_temperature": _weighted_mean(s, "collision_partner_temperature",
+                                                            "intruder_collisions"),
+            "ahead_temperature": _weighted_mean(s, "ahead_temperature", "ahead_samples"),
         })
     return rows
 
 
-def _partner_temperature(summaries: Sequence[dict]) -> float | None:
-    """Mean collision-partner temperature over the runs that measured it, weighted by their intruder
-    collisions; None (an empty cell) where no run did (runs made before the observable existed)."""
-    have = [(x["collision_partner_temperature"], x["intruder_collisions"]) for x in summaries
-            if x.get("collision_partner_temperature") is not None
-            and math.isfinite(x["collision_partner_temperature"])]
+def _weighted_mean(summaries: Sequence[dict], key: str, weight: str) -> float | None:
+    """Mean of ``key`` over the runs that measured it, weighted by their ``weight`` (a sample count);
+    None (an empty cell) where no run did (runs made before the observable existed)."""
+    have = [(x[key], x[weight]) for x in summaries if x.get(key) is not None and math.isfinite(x[key])]
     if not have:
         return None
     w = np.array([c for _, c in have], float)

@@ -8,7 +8,10 @@ intruder hits, just before it hits them (mass-weighted velocity variance per deg
 over its collisions, about their mean velocity ``collision_partner_velocity``): in a periodic
 box heated by the pull the two differ when the intruder's hot wake cools before it comes round.
 Partners are sampled per collision, so faster disks count a little more (by their share of the
-relative speed; negligible for an intruder much faster than the host).
+relative speed; negligible for an intruder much faster than the host), and they include the
+disks the intruder itself has just set moving: in a dense host it mostly hits the layer it
+pushes. ``ahead_temperature`` is that of the host disks in a window ahead of the intruder, beyond
+that layer (``run.ahead_sums``, at every chunk end): the host it is about to meet.
 """
 from __future__ import annotations
 
@@ -62,6 +65,12 @@ def reduce(run) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
         partner_v = smx / sm
     else:
         partner_t = partner_v = math.nan
+    ahead = o["ahead"]
+    if intr >= 0 and ahead[0] >= 2 and ahead[1] > 0:
+        ahead_t = (ahead[4] - (ahead[2] ** 2 + ahead[3] ** 2) / ahead[1]) / (2.0 * ahead[0])
+        ahead_v = ahead[2] / ahead[1]
+    else:
+        ahead_t = ahead_v = math.nan
     vs = o["vsums"]
     if intr >= 0 and vs[4] > 0:
         vmx, vmy = vs[0] / vs[4], vs[2] / vs[4]
@@ -103,6 +112,9 @@ def reduce(run) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
         "temperature": temp,
         "collision_partner_temperature": partner_t,
         "collision_partner_velocity": partner_v,
+        "ahead_temperature": float(ahead_t),
+        "ahead_velocity": float(ahead_v),
+        "ahead_samples": int(ahead[0]),
         "temperature_error": batch_means(blocks[:, B_TEMP] / max(nhost, 1))[1] if nhost and blocks.size else math.nan,
         "compressibility_factor": z,
         "collision_rate_per_particle": rate,

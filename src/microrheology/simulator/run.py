@@ -188,6 +188,25 @@ def start_dynamics(p: SimulationParameters, st: dict, driving_temperature: float
 
 
 
+#: the window "ahead" of the intruder (units R_s, along the pull): host disks with
+#: AHEAD_START <= dx <= AHEAD_START + AHEAD_LENGTH and |dy| <= AHEAD_HALF_WIDTH, beyond the disks
+#: it pushes (contact at dx ~ 3), at most L/2 - 1 ahead
+AHEAD_START, AHEAD_LENGTH, AHEAD_HALF_WIDTH = 8.0, 16.0, 8.0
+
+
+def ahead_sums(pos, vel, mass, intr: int, L: float, force: float) -> np.ndarray:
+    """(count, sum m, sum m v_x, sum m v_y, sum m |v|^2) of the host disks in the window ahead of the
+    intruder: the host it is about to meet, sampled at the chunk ends."""
+    d = pos - pos[intr]
+    d -= L * np.rint(d / L)
+    along = d[:, 0] * (1.0 if force >= 0 else -1.0)
+    far = min(AHEAD_START + AHEAD_LENGTH, 0.5 * L - 1.0)
+    sel = (along >= AHEAD_START) & (along <= far) & (np.abs(d[:, 1]) <= AHEAD_HALF_WIDTH)
+    sel[intr] = False
+    m, v = mass[sel], vel[sel]
+    return np.array([sel.sum(), m.sum(), (m * v[:, 0]).sum(), (m * v[:, 1]).sum(), (m * (v**2).sum(1)).sum()])
+
+
 # ---------------------------------------------------------------- the run
 class Run:
     """State machine over the stages growth -> equilibration -> measurement -> done."""
@@ -251,6 +270,7 @@ class Run:
             "energy0": np.array(0.5 * np.sum(m[:, None] * vel**2)),
             "psi6": np.zeros((0, 2)),
             "overlap_scan": np.array(-math.inf),
+            "ahead": np.zeros(5),
         }
         self.stage, self.chunk = 2, 0
 
@@ -289,7 +309,10 @@ class Run:
             self.wall_meas += time.perf_counter() - tw
             ov = worst_overlap(t_stop, P, I, head, par, ipar)
             self.obs["overlap_scan"] = np.array(max(float(self.obs["overlap_scan"]), ov))
-            pos, _ = positions_at(t_stop, P, I, par[S.L_], False)
+            pos, vel = positions_at(t_stop, P, I, par[S.L_], False)
+            if ipar[S.INTR] >= 0:
+                self.obs["ahead"] = self.obs["ahead"] + ahead_sums(pos, vel, P[:, S.M], int(ipar[S.INTR]),
+                                                                   par[S.L_], p.pulling_force)
             if P.shape[0] - (1 if ipar[S.INTR] >= 0 else 0) >= 2:
                 g, loc = hexatic_order(pos, P[:, S.R], par[S.L_], ipar[S.INTR], 1.4)
                 self.obs["psi6"] = np.vstack([self.obs["psi6"], [[g, loc]]])
