@@ -158,7 +158,7 @@ def test_running_one_sweep_keeps_the_other_sweeps_in_the_tables(tmp_path, monkey
     monkeypatch.setattr(paths, "QUICK_CACHE", tmp_path / "quick" / "runs")
     for name in ("friction", "small_force"):
         args = argparse.Namespace(quick=True, sweep=[name], scheduler=None, workers=1, tables_only=False,
-                                  prune=False, status=False)
+                                  accept_changed=False, prune=False, status=False)
         assert campaign_cli.run(args) == 0
     rows = tables.read_table(tmp_path / "quick" / "friction.csv")
     assert sorted(r["force"] for r in rows) == [5.0, 7.0]
@@ -235,7 +235,7 @@ def test_status_reports_progress_and_writes_nothing(tmp_path, monkeypatch, capsy
     monkeypatch.setattr(paths, "QUICK_CACHE", cache)
     done = campaign.run_task(plan["friction"][0], cache)
     args = argparse.Namespace(quick=True, sweep=None, scheduler=None, workers=2, tables_only=False,
-                              prune=False, status=True)
+                              accept_changed=False, prune=False, status=True)
     assert campaign_cli.run(args) == 0
     out = capsys.readouterr().out
     assert "phi 0.3 eps 0.9 zeta0 1 F 50 N 30: 1/2 runs" in out
@@ -262,3 +262,65 @@ def test_partner_temperature_column_is_empty_for_old_runs_and_weighted_by_collis
     assert row["collision_partner_temperature"] == pytest.approx((100 * 1.0 + 300 * 2.0) / 400)
     text = tables.rows_to_csv(tables.friction_rows([rec(1)]), tables.FRICTION_COLUMNS)
     assert text.splitlines()[1].endswith(",,")  # empty cells, not 'nan'
+
+
+def test_a_hand_edited_record_is_refused_and_names_its_file(tmp_path):
+    """Finding: multiplying intruder_velocity by 10 in a record went into friction.csv unnoticed."""
+    task = _tiny()
+    rec = campaign.run_task(task, tmp_path)
+    from microrheology.simulator.version import engine_fingerprint
+    assert rec["engine_fingerprint"] == engine_fingerprint() and len(rec["content_sha256"]) == 64
+    assert campaign.check_record(tmp_path, rec["key"]) == (campaign.load_valid(tmp_path, rec["key"]), None)
+    path = tmp_path / f"{rec['key']}.json"
+    data = json.loads(path.read_text())
+    data["summary"]["intruder_velocity"] *= 10
+    path.write_text(json.dumps(data))
+    record, why = campaign.check_record(tmp_path, rec["key"])
+    assert record is None and "content_sha256" in why
+
+
+def test_checksums_refuse_to_bless_a_changed_input_and_skip_checkpoints(tmp_path):
+    runs = tmp_path / "campaign" / "runs"
+    runs.mkdir(parents=True)
+    (runs / "a.json").write_text("{}")
+    (tmp_path / "campaign" / "friction.csv").write_text("x\n")
+    tables.write_checksums(tmp_path)
+    (runs / "b.sim.checkpoint.npz").write_bytes(b"partial")  # a killed run's checkpoint
+    (runs / "c.json").write_text("{}")                        # a new run
+    (tmp_path / "campaign" / "friction.csv").write_text("y\n")  # an output: rewritten anyway
+    assert tables.changed_inputs(tmp_path) == []
+    tables.write_checksums(tmp_path)
+    listed = (tmp_path / "SHA256SUMS").read_text()
+    assert "c.json" in listed and "checkpoint" not in listed
+    (runs / "a.json").write_text('{"edited": 1}')
+    assert tables.changed_inputs(tmp_path) == ["campaign/runs/a.json"]
+    with pytest.raises(ValueError, match="a.json"):
+        tables.write_checksums(tmp_path)
+    before = (tmp_path / "SHA256SUMS").read_text()
+    assert before == listed  # not rewritten
+    tables.write_checksums(tmp_path, accept_changed=True)
+    assert tables.changed_inputs(tmp_path) == []
+
+
+def test_tables_only_refuses_an_edited_record_before_writing_any_table(tmp_path, monkeypatch):
+    import argparse
+
+    from microrheology.cli import campaign as campaign_cli
+
+    plan = {"friction": [_tiny(force=5.0)]}
+    monkeypatch.setattr(campaign_plan, "plan", lambda quick=False: plan)
+    cache = tmp_path / "campaign" / "runs"
+    monkeypatch.setattr(paths, "FULL_CACHE", cache)
+    monkeypatch.setattr(paths, "DATA_DIR", tmp_path)
+    rec = campaign.run_task(plan["friction"][0], cache)
+    args = argparse.Namespace(quick=False, sweep=None, scheduler=None, workers=1, tables_only=True,
+                              accept_changed=False, prune=False, status=False)
+    assert campaign_cli.run(args) == 0
+    table = (tmp_path / "campaign" / "friction.csv").read_text()
+    path = cache / f"{rec['key']}.json"
+    data = json.loads(path.read_text())
+    data["summary"]["intruder_velocity"] *= 10
+    path.write_text(json.dumps(data))
+    with pytest.raises(ValueError, match=rec["key"]):
+        campaign_cli.run(args)
+    assert (tmp_path / "campaign" / "friction.csv").read_text() == table

@@ -167,14 +167,51 @@ def write_tables(records: list[dict], folder: Path, cache: Path, particles: int)
     return out
 
 
-def write_checksums(data_dir: Path) -> Path:
-    """``data/SHA256SUMS`` over every committed data file (the quick cache excluded)."""
-    lines = []
+def _committed_files(data_dir: Path) -> list[Path]:
+    """Every committed data file under ``data_dir``: not the quick cache, checkpoints of runs in
+    progress, temporary files or SHA256SUMS itself."""
+    out = []
     for f in sorted(data_dir.rglob("*")):
         rel = f.relative_to(data_dir)
-        if not f.is_file() or rel.parts[0] == "quick" or f.name == "SHA256SUMS" or f.name.startswith("."):
+        if (not f.is_file() or rel.parts[0] == "quick" or f.name == "SHA256SUMS" or f.name.startswith(".")
+                or f.name.endswith(".checkpoint.npz") or f.name.endswith(".tmp")):
             continue
-        lines.append(f"{hashlib.sha256(f.read_bytes()).hexdigest()}  {rel.as_posix()}")
+        out.append(f)
+    return out
+
+
+def _listed_sums(data_dir: Path) -> dict[str, str]:
+    sums = data_dir / "SHA256SUMS"
+    if not sums.exists():
+        return {}
+    return {name: digest for digest, name in (line.split(None, 1) for line in sums.read_text().splitlines() if line)}
+
+
+def changed_inputs(data_dir: Path) -> list[str]:
+    """Cached runs and calibrations (the inputs of the tables) whose content differs from
+    data/SHA256SUMS: hand-edited or corrupted. New files (not yet listed) and deleted ones
+    (pruned) are not changes; the tables themselves are outputs and are rewritten."""
+    listed = _listed_sums(data_dir)
+    out = []
+    for f in _committed_files(data_dir):
+        rel = f.relative_to(data_dir).as_posix()
+        if rel.split("/")[0] == "campaign" and "/runs/" not in f"/{rel}":
+            continue  # friction.csv, correlators.csv: outputs
+        if rel in listed and hashlib.sha256(f.read_bytes()).hexdigest() != listed[rel]:
+            out.append(rel)
+    return out
+
+
+def write_checksums(data_dir: Path, accept_changed: bool = False) -> Path:
+    """``data/SHA256SUMS`` over every committed data file. Refuses (ValueError naming the file) to
+    bless an input that changed since the last SHA256SUMS, unless ``accept_changed``."""
+    changed = changed_inputs(data_dir)
+    if changed and not accept_changed:
+        raise ValueError(f"{data_dir / changed[0]} (and {len(changed) - 1} more) changed since "
+                         f"{data_dir / 'SHA256SUMS'} was written; restore it (git checkout) or accept the "
+                         "change explicitly (campaign --accept-changed)")
+    lines = [f"{hashlib.sha256(f.read_bytes()).hexdigest()}  {f.relative_to(data_dir).as_posix()}"
+             for f in _committed_files(data_dir)]
     return atomic_write_text(data_dir / "SHA256SUMS", "\n".join(lines) + "\n")
 
 

@@ -30,10 +30,12 @@ from typing import Any, Iterable, Sequence
 
 from microrheology.provenance import atomic_write_json, progress, provenance, to_json
 
-#: runner name -> ("module:function", "module:VERSION_CONSTANT"); the version is part of every key
-RUNNERS: dict[str, tuple[str, str]] = {
+#: runner name -> ("module:function", "module:VERSION_CONSTANT", "module:fingerprint function");
+#: the version is part of every key, the fingerprint of the code is recorded in every record
+RUNNERS: dict[str, tuple[str, str, str]] = {
     "simulate": ("microrheology.campaign.tasks:simulate_point",
-                 "microrheology.simulator.version:SIMULATOR_VERSION"),
+                 "microrheology.simulator.version:SIMULATOR_VERSION",
+                 "microrheology.simulator.version:engine_fingerprint"),
 }
 
 
@@ -80,20 +82,40 @@ def _sha256(path: Path) -> str:
     return h.hexdigest()
 
 
-def load_valid(cache_dir: Path, key: str) -> dict | None:
-    """The cached record of ``key`` if it is complete and intact, else None."""
+def content_hash(record: dict) -> str:
+    """SHA-256 of a record's content (canonical JSON of everything but the hash itself): a record
+    edited by hand no longer matches its ``content_sha256``."""
+    body = {k: v for k, v in record.items() if k not in ("content_sha256", "cached")}
+    return hashlib.sha256(json.dumps(body, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
+
+
+def check_record(cache_dir: Path, key: str) -> tuple[dict | None, str | None]:
+    """(record, None) if the cache entry of ``key`` is complete and intact, else (None, why).
+
+    Intact: the JSON parses, names ``key``, says complete, its array files match their recorded
+    hashes and, for records that carry one, it matches its ``content_sha256`` (records made before
+    that existed are covered by data/SHA256SUMS, see ``tables.changed_inputs``)."""
     path = Path(cache_dir) / f"{key}.json"
+    if not path.exists():
+        return None, "missing"
     try:
         record = json.loads(path.read_text())
-    except (OSError, ValueError):
-        return None
+    except (OSError, ValueError) as exc:
+        return None, f"unreadable ({type(exc).__name__})"
     if record.get("key") != key or record.get("complete") is not True:
-        return None
+        return None, "incomplete or another key"
+    if "content_sha256" in record and record["content_sha256"] != content_hash(record):
+        return None, "content does not match its content_sha256 (edited after it was written)"
     for name, digest in record.get("file_sha256", {}).items():
         f = Path(cache_dir) / name
         if not f.is_file() or _sha256(f) != digest:
-            return None
-    return record
+            return None, f"{name} missing or does not match its recorded SHA-256"
+    return record, None
+
+
+def load_valid(cache_dir: Path, key: str) -> dict | None:
+    """The cached record of ``key`` if it is complete and intact (``check_record``), else None."""
+    return check_record(cache_dir, key)[0]
 
 
 def run_task(task: Task, cache_dir: str | os.PathLike) -> dict:
@@ -112,10 +134,13 @@ def run_task(task: Task, cache_dir: str | os.PathLike) -> dict:
     files = list(summary.pop("files", []))
     record = provenance(task.parameters, runner=task.runner, runner_version=version, seed=task.seed,
                         key=key, wall_seconds=wall, summary=summary,
-                        file_sha256={n: _sha256(cache_dir / n) for n in files}, complete=True)
+                        file_sha256={n: _sha256(cache_dir / n) for n in files}, complete=True,
+                        engine_fingerprint=_resolve(RUNNERS[task.runner][2])())
+    # JSON-normalised (NaN -> None, numpy -> Python), as a later read sees it, then hashed
+    record = json.loads(to_json(record))
+    record["content_sha256"] = content_hash(record)
     atomic_write_json(cache_dir / f"{key}.json", record)
-    # return what a later cached read returns (JSON-normalised: NaN -> None, numpy -> Python)
-    return dict(json.loads(to_json(record)), cached=False)
+    return dict(record, cached=False)
 
 
 def executor_for(scheduler: str | None = None, max_workers: int | None = None) -> cf.Executor:

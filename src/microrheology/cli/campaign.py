@@ -34,6 +34,9 @@ def register(subparsers) -> None:
     p.add_argument("--prune", action="store_true",
                    help="delete cache entries that no state point of the current plan uses "
                         "(e.g. made by an older simulator version); listed otherwise")
+    p.add_argument("--accept-changed", action="store_true",
+                   help="accept cached runs or calibrations that differ from data/SHA256SUMS into the "
+                        "tables and the checksums (default: refuse, naming the file)")
     p.set_defaults(func=run)
 
 
@@ -67,7 +70,12 @@ def run(args) -> int:
         for name in names:
             tasks = plan[name]
             if args.tables_only:
-                found = [runs.load_valid(cache, t.key()) for t in tasks]
+                checked = [(t.key(), *runs.check_record(cache, t.key())) for t in tasks]
+                refused = [(k, why) for k, r, why in checked if r is None and why != "missing"]
+                if refused:  # a damaged or hand-edited record is not silently left out of the tables
+                    k, why = refused[0]
+                    raise ValueError(f"{cache / (k + '.json')}: {why} ({len(refused)} refused in {name})")
+                found = [r for _, r, _ in checked]
                 records += [r for r in found if r is not None]
                 print(f"{name}: {sum(r is not None for r in found)}/{len(tasks)} state points cached")
                 continue
@@ -91,12 +99,20 @@ def run(args) -> int:
         swept = {r["key"] for r in records}
         records += [r for name in plan if name not in names for t in plan[name]
                     if (r := runs.load_valid(cache, t.key())) is not None and r["key"] not in swept]
+    if not args.quick and not args.accept_changed:
+        changed = tables.changed_inputs(paths.DATA_DIR)
+        if changed:  # checked before the tables are written, so a changed record cannot poison them
+            raise ValueError(f"{paths.DATA_DIR / changed[0]} (and {len(changed) - 1} more) changed since "
+                             "data/SHA256SUMS was written; restore it (git checkout) or accept the change "
+                             "with --accept-changed")
     if records:
         settings = sweeps.QUICK if args.quick else sweeps.FULL
         for path in tables.write_tables(records, folder, cache, settings.particles):
             print(f"wrote {path}")
     if not args.quick:
-        print(f"wrote {tables.write_checksums(paths.DATA_DIR)}")
+        print(f"wrote {tables.write_checksums(paths.DATA_DIR, accept_changed=args.accept_changed)}")
+        if args.accept_changed:
+            print("campaign: --accept-changed: changed inputs were accepted into data/SHA256SUMS")
     print(f"campaign: {time.perf_counter() - t0:.0f} s wall")
     for r in failed:
         print(f"FAILED: {r['parameters']} seed {r['seed']}: {r['error']}")

@@ -40,6 +40,7 @@ from .packing import INSERTION_PACKING, random_insertion
 from .parameters import SimulationParameters
 from .results import reduce
 from .rng import normals, seed_state, uniform
+from .version import SIMULATOR_VERSION, engine_fingerprint
 
 SAMPLE_CAPACITY = 20000
 #: neighbourhood half side h (units R_s) of the neighbour lists, an engine setting, not a model
@@ -456,7 +457,8 @@ def simulate(params: SimulationParameters | None = None, out: str | os.PathLike 
     summary["provenance"] = provenance(p.to_dict(), seed=p.seed, driving_temperature=td,
                                        wall_seconds=summary["wall_seconds"], events=summary["events_total"],
                                        collisions=summary["collisions_total"],
-                                       tc_collisions=summary["tc_collisions"], max_overlap=summary["max_overlap"])
+                                       tc_collisions=summary["tc_collisions"], max_overlap=summary["max_overlap"],
+                                       simulator_version=SIMULATOR_VERSION, engine_fingerprint=engine_fingerprint())
     if out is not None:
         out = Path(out)
         atomic_save_npz(out.with_name(out.name + ".npz"), **arrays)
