@@ -17,7 +17,7 @@
 # N = 1000 host particles (`data/campaign/friction.csv`, made by `make data`), error bars one
 # standard error (batch means within runs, combined over seeds). Curves: the schematic model with
 # nu_s = 1 + F^2 in the formulation the report justifies (`real-prefactor-abs`), at the (v_A, sigma)
-# fitted to these friction data (solid, `fit.fit_friction`, weighted in log zeta) and at the paper's
+# fitted to these friction data (solid, `report.claims.friction_fit`, weighted in log zeta) and at the paper's
 # printed values (dotted). The fits to the correlators (`fit.campaign_fits`) are compared in the
 # report.
 
@@ -27,12 +27,12 @@ from pathlib import Path
 import numpy as np
 
 from microrheology import fit, mct
-from microrheology.campaign import tables
+from microrheology.campaign import plan as campaign_plan, tables
 from microrheology.paths import DATA_DIR
 from microrheology.plotting import figure, placeholder_figure, save_figure, write_generated
+from microrheology.report import claims
 
 FRICTION = DATA_DIR / "campaign" / "friction.csv"
-MIN_FORCES_FOR_FIT = 6  # a (v_A, sigma) fit needs the plateau/thinning regime, not only large forces
 CORRELATORS = DATA_DIR / "campaign" / "correlators.csv"
 missing = [str(p.relative_to(DATA_DIR.parent)) for p in (FRICTION, CORRELATORS) if not p.exists()]
 if missing:
@@ -51,21 +51,17 @@ if not missing:
     lines = []
     friction_fits = {}
     for eps, c in colors.items():
-        if not tables.select(rows, packing_fraction=0.8, restitution=eps, bare_friction=1.0, particles=1000):
+        main = plan.main_sweep(rows, eps)
+        if not main:
             print(f"no campaign data for eps = {eps} yet")
             continue
-        sel = [r for r in tables.select(rows, packing_fraction=0.8, restitution=eps, bare_friction=1.0,
-                                        particles=1000) if np.isfinite(r["friction"]) and r["friction"] > 0]
-        F = np.array([r["force"] for r in sel])
-        z = np.array([r["friction"] for r in sel])
-        dz = np.array([r["friction_error"] for r in sel])
+        F, z, dz = claims.friction_points(main)
         ax.errorbar(F, z, yerr=np.minimum(dz, 0.95 * z), fmt="o", color=c, ms=3, capsize=1.5,
                     label=rf"$\varepsilon={eps}$")
-        if len(sel) >= MIN_FORCES_FOR_FIT:
-            ff = fit.fit_friction(F, z, dz, p0=fit.PAPER_PARAMETERS[eps])
+        if (ff := claims.friction_fit(main, eps)) is not None:
             friction_fits[eps] = ff
         else:
-            print(f"eps = {eps}: only {len(sel)} forces simulated so far, no friction fit")
+            print(f"eps = {eps}: only {len(F)} forces simulated so far, no friction fit")
         for (v_A, sigma), ls in ((((ff.v_A, ff.sigma), "-"),) if eps in friction_fits else ()) + (
                 (fit.PAPER_PARAMETERS[eps], ":"),):
             curve = mct.converged_friction_curve(sigma, v_A, forces_model, "quadratic",

@@ -22,7 +22,7 @@
 # %%
 import numpy as np
 
-from microrheology.campaign import plan, tables
+from microrheology.campaign import plan as campaign_plan, tables
 from microrheology.paths import DATA_DIR
 from microrheology.plotting import figure, placeholder_figure, save_figure
 
@@ -37,8 +37,7 @@ if FRICTION.exists():
     fig = figure(2.8)
     ax = fig.add_subplot(111)
     for eps, c in {0.9: "C0", 0.7: "C1", 0.1: "C2"}.items():
-        sel = [r for r in tables.select(rows, packing_fraction=0.8, restitution=eps, bare_friction=1.0,
-                                        particles=1000) if r["friction"] > 0]
+        sel = [r for r in plan.main_sweep(rows, eps) if r["friction"] > 0]
         F = np.array([r["force"] for r in sel])
         z, dz = np.array([r["friction"] for r in sel]), np.array([r["friction_error"] for r in sel])
         zh = np.array([r["friction_host_frame"] for r in sel])

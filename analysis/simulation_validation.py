@@ -11,23 +11,19 @@
 
 # %%
 import json
-import math
-from pathlib import Path
 
 import numpy as np
 
 from microrheology.paths import calibration_dir
 from microrheology.plotting import figure, save_figure, write_generated
+from microrheology.report import latex
+from microrheology.report.references import (boltzmann_collision_rate, boltzmann_drag, cooling_slope,
+                                             cooling_temperature, henderson, virial_collision_rate)
 from microrheology.simulator import SimulationParameters, simulate
-from microrheology.system import box_side, composition
 
 
 def run(**kw):
     return simulate(SimulationParameters(**kw), show_progress=False)
-
-
-def henderson(phi):
-    return (1 + phi**2 / 8) / (1 - phi) ** 2
 
 
 # %% Henderson EOS and the exact virial identity
@@ -36,7 +32,7 @@ for phi in (0.3, 0.4, 0.5, 0.6):
     s = run(packing_fraction=phi, restitution=1.0, bare_friction=0.0, particles=400, small_fraction=1.0,
             intruder=False, duration=45.0 / phi, equilibration=5.0, seed=1).summary
     z = s["compressibility_factor"]
-    omega_v = 4 / math.sqrt(math.pi) * (z - 1) * math.sqrt(s["temperature"]) / 2
+    omega_v = virial_collision_rate(z, s["temperature"])
     rows.append(dict(phi=phi, z=z, zh=henderson(phi), omega=s["collision_rate_per_particle"], omega_v=omega_v,
                      de=abs(s["energy_end"] / s["energy_start"] - 1), ov=s["max_overlap"], psi6=s["psi6"]))
     print(rows[-1])
@@ -49,7 +45,7 @@ c = 2 * r.arrays["block_collisions"] / n_c
 T = r.arrays["block_host_temperature_instant"]
 sel = c <= 8.0
 slope = np.polyfit(c[sel], np.log(T[sel]), 1)[0]
-slope_exact = -(1 - eps_c**2) / 2
+slope_exact = cooling_slope(eps_c)
 print("cooling slope", slope, slope_exact)
 
 # %% free particle (exact OU kicks; dt = 1 would show the 0.5 percent splitting bias without the correction)
@@ -68,31 +64,18 @@ print({dt: (s["friction"], s["friction_error"]) for dt, s in halving.items()})
 pd = SimulationParameters(packing_fraction=0.02, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
                           pulling_force=1000.0, particles=2000, duration=200.0, equilibration=5.0, seed=3)
 dil = simulate(pd, show_progress=False).summary
-radii, masses, _ = composition(pd)
-area = box_side(pd, radii) ** 2
-kappa = 4 / 3 * (1 + pd.restitution) * sum(
-    (radii[1:] == ra).sum() / area * (4 * ma / (4 + ma)) * (2 + ra) for ra, ma in ((1.0, 1.0), (1.25, 25 / 16)))
-zeta_b = (1 + math.sqrt(1 + 4 * kappa * pd.pulling_force)) / 2
-v_meas = pd.pulling_force / dil["friction"]
-rate_b = sum((radii[1:] == ra).sum() / area * 2 * (2 + ra) for ra in (1.0, 1.25)) * v_meas
+zeta_b = boltzmann_drag(pd)
+rate_b = boltzmann_collision_rate(pd, pd.pulling_force / dil["friction"])
 rate_meas = dil["intruder_collisions"] / pd.duration
 print("dilute", dil["friction"], dil["friction_error"], zeta_b, rate_meas, rate_b)
 
 # %% dilute intruder: finite-size scan (the deficit shrinks with the box)
-def zeta_boltzmann(p):
-    r_, m_, _ = composition(p)
-    a_ = box_side(p, r_) ** 2
-    k_ = 4 / 3 * (1 + p.restitution) * sum(
-        (r_[1:] == ra).sum() / a_ * (4 * ma / (4 + ma)) * (2 + ra) for ra, ma in ((1.0, 1.0), (1.25, 25 / 16)))
-    return (1 + math.sqrt(1 + 4 * k_ * p.pulling_force)) / 2
-
-
 scan = {}
 for n_ in (1000, 4000, 16000):
     q_ = SimulationParameters(packing_fraction=0.02, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
                               pulling_force=1000.0, particles=n_, duration=60.0, equilibration=5.0, seed=2)
     s_ = simulate(q_, show_progress=False).summary
-    scan[n_] = (s_["friction"] / zeta_boltzmann(q_), s_["friction_error"] / zeta_boltzmann(q_), s_["temperature"])
+    scan[n_] = (s_["friction"] / boltzmann_drag(q_), s_["friction_error"] / boltzmann_drag(q_), s_["temperature"])
 print("dilute scan", scan)
 
 # %% calibrations at phi = 0.8
@@ -113,7 +96,7 @@ ax1.set_ylabel(r"$Z = P/(nT)$")
 ax1.legend(frameon=False)
 ax2 = fig.add_subplot(122)
 ax2.semilogy(c, T, ".", ms=2, label=r"EDMD, $\varepsilon=0.9$, $\varphi=0.05$")
-ax2.semilogy(c, np.exp(slope_exact * c), "k-", lw=1, label=r"$e^{-(1-\varepsilon^2)c/2}$")
+ax2.semilogy(c, cooling_temperature(c, eps_c), "k-", lw=1, label=r"$e^{-(1-\varepsilon^2)c/2}$")
 ax2.set_xlabel("collisions per particle $c$")
 ax2.set_ylabel("$T/T_0$")
 ax2.legend(frameon=False)
@@ -137,22 +120,15 @@ macros = {
     "SimVirialMaxDev": f"{100 * max(abs(q['omega'] / q['omega_v'] - 1) for q in rows):.2f}",
     "SimEnergyDrift": f"{max(q['de'] for q in rows):.0e}",
     "SimMaxOverlap": f"{max([q['ov'] for q in rows] + [s_['max_overlap'] for s_ in (halving[0.02], halving[0.01], dil)]):.0e}",
-    "SimCoolingSlope": fmt(slope, 4),
-    "SimCoolingExact": fmt(slope_exact, 4),
+    "SimCoolingSlope": fmt(slope, 4), "SimCoolingExact": fmt(slope_exact, 4),
     "SimCoolingDev": f"{100 * (slope / slope_exact - 1):+.1f}",
-    "SimFreeVelocity": fmt(free["intruder_velocity"], 2),
-    "SimFreeVelocityErr": fmt(free["intruder_velocity_error"], 2),
+    "SimFreeVelocity": fmt(free["intruder_velocity"], 2), "SimFreeVelocityErr": fmt(free["intruder_velocity_error"], 2),
     "SimFreeVarY": fmt(free["intruder_vy_variance"], 3),
-    "SimHalvingZetaA": fmt(halving[0.02]["friction"], 1),
-    "SimHalvingErrA": fmt(halving[0.02]["friction_error"], 1),
-    "SimHalvingZetaB": fmt(halving[0.01]["friction"], 1),
-    "SimHalvingErrB": fmt(halving[0.01]["friction_error"], 1),
-    "SimDiluteZeta": fmt(dil["friction"], 2),
-    "SimDiluteErr": fmt(dil["friction_error"], 2),
-    "SimDiluteBoltzmann": fmt(zeta_b, 2),
-    "SimDiluteRatio": fmt(dil["friction"] / zeta_b, 3),
-    "SimDiluteHostT": fmt(dil["temperature"], 1),
-    "SimDiluteRateRatio": fmt(rate_meas / rate_b, 3),
+    "SimHalvingZetaA": fmt(halving[0.02]["friction"], 1), "SimHalvingErrA": fmt(halving[0.02]["friction_error"], 1),
+    "SimHalvingZetaB": fmt(halving[0.01]["friction"], 1), "SimHalvingErrB": fmt(halving[0.01]["friction_error"], 1),
+    "SimDiluteZeta": fmt(dil["friction"], 2), "SimDiluteErr": fmt(dil["friction_error"], 2),
+    "SimDiluteBoltzmann": fmt(zeta_b, 2), "SimDiluteRatio": fmt(dil["friction"] / zeta_b, 3),
+    "SimDiluteHostT": fmt(dil["temperature"], 1), "SimDiluteRateRatio": fmt(rate_meas / rate_b, 3),
     "SimScanRatioA": fmt(scan[1000][0], 3), "SimScanErrA": fmt(scan[1000][1], 3), "SimScanTA": fmt(scan[1000][2], 0),
     "SimScanRatioB": fmt(scan[4000][0], 3), "SimScanErrB": fmt(scan[4000][1], 3), "SimScanTB": fmt(scan[4000][2], 0),
     "SimScanRatioC": fmt(scan[16000][0], 3), "SimScanErrC": fmt(scan[16000][1], 3), "SimScanTC": fmt(scan[16000][2], 0),
@@ -168,7 +144,6 @@ for eps, name in ((0.9, "A"), (0.7, "B"), (0.1, "C")):
     macros[f"SimPsiSix{name}"] = fmt(cc["psi6"], 3)
     macros[f"SimPsiSixLocal{name}"] = fmt(cc["psi6_local"], 3)
     macros[f"SimTcFraction{name}"] = f"{cc['tc_fraction']:.2g}"
-text = "% generated by analysis/simulation_validation.py\n" + "".join(
-    f"\\newcommand{{\\{k}}}{{{v}}}\n" for k, v in macros.items())
+text = latex.macros(macros, "% generated by analysis/simulation_validation.py\n")
 write_generated("simulation_numbers.tex", text)
 print(text)

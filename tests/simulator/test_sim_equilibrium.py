@@ -9,6 +9,7 @@ import math
 import numpy as np
 import pytest
 
+from microrheology.report.references import henderson
 from microrheology.simulator import SimulationParameters, simulate
 
 
@@ -16,10 +17,6 @@ def nve(phi, n=400, duration=40.0, seed=1):
     return simulate(SimulationParameters(packing_fraction=phi, restitution=1.0, bare_friction=0.0, particles=n,
                                          small_fraction=1.0, intruder=False, duration=duration,
                                          equilibration=5.0, seed=seed), show_progress=False).summary
-
-
-def henderson(phi):
-    return (1 + phi**2 / 8) / (1 - phi) ** 2
 
 
 @pytest.fixture(scope="module")

@@ -11,8 +11,8 @@ import math
 import numpy as np
 import pytest
 
+from microrheology.report.references import boltzmann_drag as boltzmann_friction
 from microrheology.simulator import SimulationParameters, simulate
-from microrheology.system import box_side, composition
 
 
 def run(**kw):
@@ -20,26 +20,6 @@ def run(**kw):
                 pulling_force=5000.0, particles=300, duration=10.0, equilibration=3.0, seed=7)
     base.update(kw)
     return simulate(SimulationParameters(**base), show_progress=False).summary
-
-
-def boltzmann_friction(p: SimulationParameters, enskog: bool = False) -> float:
-    radii, masses, intr = composition(p)
-    area = box_side(p, radii) ** 2
-    host_r, host_m = radii[1:], masses[1:]
-    phi = p.packing_fraction
-    kappa = 0.0
-    for ra, ma in ((1.0, 1.0), (1.25, 25 / 16)):
-        n_a = (host_r == ra).sum() / area
-        mu = 4.0 * ma / (4.0 + ma)
-        g = 1.0
-        if enskog:  # Jenkins-Mancini g_0a with the intruder as a third species
-            sig = 2 * radii
-            mean_s, mean_s2 = sig.mean(), (sig**2).mean()
-            s0a = 2.0 + ra
-            g = 1 / (1 - phi) + 9 / 16 * phi / (1 - phi) ** 2 * (4.0 * 2 * ra / s0a) * mean_s / mean_s2
-        kappa += n_a * g * mu * (2.0 + ra)
-    kappa *= 4 / 3 * (1 + p.restitution)
-    return (1 + math.sqrt(1 + 4 * kappa * p.pulling_force / p.bare_friction**2)) / 2 * p.bare_friction
 
 
 def test_kick_interval_halving_at_large_force():

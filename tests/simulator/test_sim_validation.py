@@ -4,15 +4,10 @@ import math
 import numpy as np
 import pytest
 
+from microrheology.report.references import boltzmann_drag as boltzmann_friction, henderson
 from microrheology.simulator import SimulationParameters, simulate
 
-from test_sim_intruder import boltzmann_friction
-
 pytestmark = pytest.mark.slow
-
-
-def henderson(phi):
-    return (1 + phi**2 / 8) / (1 - phi) ** 2
 
 
 @pytest.mark.parametrize("phi", [0.3, 0.4, 0.5, 0.6])

@@ -173,6 +173,25 @@ def plan(quick: bool = False) -> dict[str, list[Task]]:
 
 
 
+def main_sweep(rows: Iterable[dict], restitution: float | None = None) -> list[dict]:
+    """The main sweep of Fig. 3 (phi = 0.8, zeta0 = 1, N = ``FULL.particles``), sorted by force.
+
+    ``rows`` are friction-table rows, or run records (``tasks.load_valid``), matched on their
+    ``parameters`` (force ``pulling_force``); ``restitution`` keeps one eps only (all if None)."""
+    match = {"packing_fraction": 0.8, "bare_friction": 1.0, "particles": FULL.particles}
+    if restitution is not None:
+        match["restitution"] = restitution
+
+    def params(r):
+        return r.get("parameters", r)
+
+    def force(r):
+        return r["parameters"]["pulling_force"] if "parameters" in r else r["force"]
+
+    sel = [r for r in rows if all(math.isclose(float(params(r)[k]), float(v)) for k, v in match.items())]
+    return sorted(sel, key=force)
+
+
 def plan_status(plan: dict[str, list[Task]], records: Iterable[dict]) -> list[dict]:
     """How far the campaign ``plan`` is, per sweep and state point (phi, eps, zeta0, F, N).
 

@@ -1,0 +1,171 @@
+"""The claims table's checks on small synthetic campaigns with known answers."""
+import json
+import math
+
+import numpy as np
+import pytest
+
+from microrheology import drift, paths
+from microrheology.campaign import plan as campaign_plan, tables
+from microrheology.campaign import tasks as campaign_tasks
+from microrheology.report import claims
+
+FORCES = (1.0, 2.0, 5.0, 10.0, 50.0, 500.0, 1000.0, 5000.0)
+
+
+def zeta_model(force):  # plateau, then sqrt(F)
+    return 100.0 + 10.0 * math.sqrt(force)
+
+
+def record(eps, force, seed, *, n=1000, v=None, rel_err=0.01, t=100.0, wall=10.0, phi=0.8, z0=1.0):
+    v = force / zeta_model(force) if v is None else v
+    params = dict(packing_fraction=phi, restitution=eps, bare_friction=z0, pulling_force=force, particles=n,
+                  duration=t, equilibration=10.0)
+    summary = dict(intruder_velocity=v, intruder_velocity_error=rel_err * v, simulated_time=t, collisions=1000,
+                   collision_rate_per_particle=2.0 if eps == 0.9 else 6.0, tc_fraction=0.25, floor_collisions=10,
+                   intruder_vy_variance=0.25, temperature=1.0 + force / 1000, driving_temperature=1.5,
+                   max_overlap=0.0)
+    return dict(key=f"{eps}-{force}-{n}-{seed}", seed=seed, parameters=params, summary=summary, wall_seconds=wall)
+
+
+def synthetic_campaign(data_dir):
+    """Main sweep at three eps (two seeds per force), and a small box at F = 5 whose friction is
+    the drift model's prediction from N = 1000; calibration files in ``data_dir``."""
+    recs = [record(eps, f, s) for eps in claims.RESTITUTIONS for f in FORCES for s in (1, 2)]
+    main = claims.main_by_restitution(tables.friction_rows(recs))
+    for eps in claims.RESTITUTIONS:
+        ref = tables.select(main[eps], force=campaign_plan.SMALL_BOX_FORCE)[0]
+        zeta, _ = drift.lab_friction(ref["friction_host_frame"], ref["friction_host_frame_error"],
+                                     campaign_plan.SMALL_BOX_FORCE, campaign_plan.SMALL_BOX_PARTICLES)
+        recs += [record(eps, campaign_plan.SMALL_BOX_FORCE, 200 + s, n=campaign_plan.SMALL_BOX_PARTICLES,
+                        v=campaign_plan.SMALL_BOX_FORCE / zeta) for s in (1, 2)]
+    (data_dir / "calibration").mkdir(exist_ok=True)
+    for eps, rate in ((0.9, 2.0), (0.1, 5.0)):
+        (data_dir / "calibration" / f"phi0.8_eps{eps:g}_zeta1_xs0.5_dt0.02_tc1e-05.json").write_text(
+            json.dumps({"iterations": [{"collision_rate_per_particle": rate}]}))
+    table = tables.friction_rows(recs)
+    return claims.Campaign(table, claims.main_by_restitution(table), {}, recs)
+
+
+def test_main_sweep_picks_rows_and_records():
+    recs = [record(0.9, 5.0, 1), record(0.9, 1.0, 1), record(0.9, 1.0, 1, n=250), record(0.7, 1.0, 1),
+            record(0.9, 1.0, 1, z0=2.0), record(0.9, 1.0, 1, phi=0.5)]
+    assert [r["parameters"]["pulling_force"] for r in campaign_plan.main_sweep(recs)] == [1.0, 1.0, 5.0]
+    assert [r["parameters"]["pulling_force"] for r in campaign_plan.main_sweep(recs, 0.9)] == [1.0, 5.0]
+    rows = tables.friction_rows(recs)
+    assert [(r["restitution"], r["force"]) for r in campaign_plan.main_sweep(rows)] == [(0.7, 1.0), (0.9, 1.0), (0.9, 5.0)]
+    assert campaign_plan.main_sweep(rows, 0.1) == []
+
+
+def test_campaign_records_are_the_plans_valid_entries(tmp_path):
+    keys = [t.key() for t in campaign_plan.plan()["friction"][:3]]
+    for k in keys[:2] + ["not-planned"]:
+        (tmp_path / f"{k}.json").write_text(json.dumps({"key": k, "complete": True}))
+    (tmp_path / f"{keys[2]}.json").write_text(json.dumps({"key": keys[2], "complete": False}))
+    assert [r["key"] for r in claims.campaign_records(tmp_path)] == keys[:2]
+    assert campaign_tasks.load_valid(tmp_path, "not-planned") is not None  # valid, but no task of the plan
+
+
+def test_large_force_exponent():
+    F = np.array([100.0, 500.0, 1000.0, 2000.0, 5000.0])
+    z = 3.0 * F**0.5
+    slope, err = claims.large_force_exponent(F, z, 0.01 * z)
+    assert slope == pytest.approx(0.5, abs=1e-12)
+    assert err == pytest.approx(0.01 / np.std(np.log(F[1:])) / 2, rel=1e-9)  # chi2 < 1: unscaled
+    assert claims.large_force_exponent(F[:3], z[:3], 0.01 * z[:3]) is None  # two points from 500 on
+
+
+def test_friction_points_and_fit_needs_six_forces():
+    rows = [dict(force=f, friction=z, friction_error=0.1) for f, z in ((1.0, 2.0), (2.0, math.nan), (3.0, -1.0))]
+    F, z, dz = claims.friction_points(rows)
+    assert F.tolist() == [1.0] and z.tolist() == [2.0] and dz.tolist() == [0.1]
+    assert claims.friction_fit(rows * 5, 0.9) is None
+
+
+def test_friction_curve_rows(tmp_path):
+    camp = synthetic_campaign(tmp_path)
+    collapse = claims.collapse_row(camp.main)
+    assert collapse[2] == "max spread 0\\%" and collapse[3] == "yes"  # identical curves
+    minimum = claims.minimum_row(camp.main)  # zeta grows with F: minimum at the smallest force
+    assert minimum[2] == ", ".join(f"$\\varepsilon={e}$: $F_{{min}}=1$" for e in claims.RESTITUTIONS)
+    assert minimum[3] == "yes"
+    plateau = claims.plateau_row(camp.main)
+    assert plateau[3] == "no"  # zeta(1) and zeta(2) differ by ~7 standard errors at every eps
+    expo = claims.exponent_rows(camp.main)
+    assert len(expo) == 2 and expo[0][3] == "no"  # 100 + 10 sqrt(F): slope ~0.4 over 500-5000
+    assert claims.density_rows(camp.table) == [] and claims.bare_friction_rows(camp.table) == []
+
+
+def test_drift_model_reproduced_exactly(tmp_path):
+    camp = synthetic_campaign(tmp_path)
+    comps = claims.drift_comparisons(camp.table)
+    assert [(d["eps"], d["n_other"]) for d in comps] == [(e, campaign_plan.SMALL_BOX_PARTICLES) for e in claims.RESTITUTIONS]
+    pooled, resid = claims.drift_residuals(comps)
+    assert pooled == pytest.approx(0.0, abs=1e-9) and max(map(abs, resid)) < 1e-12
+    rows = claims.drift_rows(comps)
+    assert [r[3] for r in rows] == ["no", "yes"]  # the small box's friction differs; the model holds
+    numbers = claims.drift_numbers(camp.main, comps)
+    assert numbers["DriftPooledSigma"] in ("0.0", "-0.0") and numbers["DriftShareNineFifty"] != "--"
+    share = 1 / 999 * (zeta_model(5.0) - 1)  # u/v = (F/zeta0 - v)/(N_h v) = (zeta/zeta0 - 1)/N_h
+    assert numbers["DriftShareNineFive"] == f"{100 * share:.0f}"
+    assert claims.drift_table(comps).count("\\\\\n") == 3 and claims.drift_table([]) == "no finite-size data\n"
+
+
+def test_campaign_numbers(tmp_path):
+    camp = synthetic_campaign(tmp_path)
+    n = claims.campaign_numbers(camp, tmp_path)
+    assert n["CampRuns"] == len(camp.records) == 54
+    assert n["CampCpuHours"] == f"{54 * 10 / 3600:.2f}" and n["CampSimTime"] == "5.4e+03"
+    assert n["CampMissing"] == "0.9, 0.7, 0.1"  # no correlator fits
+    assert n["CampCollRatioLow"] == "3" and n["CampCollForceLow"] == "1" and n["CampCollForceHigh"] == "5000"
+    assert n["CampCollRatioZero"] == "2.5" and n["CampTcLow"] == "0.25" and n["CampFloorFraction"] == "0.01"
+    assert n["CampErrLarge"] == "0.7" and n["CampOverFive"] == "none"  # two runs of 1 % each
+
+
+def test_small_force_budget(tmp_path):
+    camp = synthetic_campaign(tmp_path)
+    rows, more = claims.small_force_budget(camp)
+    assert len(rows) == 3 * 5  # F = 1 ... 50 at three eps
+    # 1 percent error after 200 time units: already below 5 percent, nothing more to run
+    assert more == 0.0 and all(r.endswith(" & 0\\\\") for r in rows)
+    # a point at 10 percent on its own runs (>= OWN_ERROR_RUNS) needs 4x its time
+    point = dict(force=5.0, friction=100.0, friction_error=10.0, simulated_time=1000.0)
+    runs = [record(0.9, 5.0, 100 + k, t=100.0, wall=36.0) for k in range(claims.OWN_ERROR_RUNS)]
+    rows, more = claims.small_force_budget(claims.Campaign([], {0.9: [point]}, {}, runs))
+    assert more == pytest.approx(3000.0 * 0.36 / 3600)
+    assert rows[0] == "0.9 & 5 & 10 & 100 & 10.0 & $1\\times10^{3}$ & $4\\times10^{3}$ & -- & 0.3\\\\"
+    nums = claims.small_force_numbers(camp, 1.234)
+    assert nums["CampFiveMoreHours"] == "1.2" and nums["CampExtraRuns"] == 6  # small box seeds 201, 202
+    # sigma_v^2 T at F = 2 over F = 5: (0.01 v)^2 ratio
+    assert nums["CampNoiseRatioNine"] == f"{(2 / zeta_model(2)) ** 2 / (5 / zeta_model(5)) ** 2:.2f}"
+
+
+def test_campaign_cost_accounting():
+    plan = {"friction": campaign_plan.plan()["friction"][:4], "density": campaign_plan.plan()["density"][:2]}
+    done = plan["friction"][:2]
+    recs = [dict(key=t.key(), parameters=t.parameters, wall_seconds=3600.0) for t in done]
+    table, numbers = claims.campaign_cost(recs, plan, workers=2)
+    length = lambda t: t.parameters["duration"] + t.parameters["equilibration"]  # noqa: E731
+    left = sum(length(t) for t in plan["friction"][2:]) * 7200.0 / sum(length(t) for t in done) / 3600
+    assert f"\\texttt{{friction}} & 4 & 2 & 2.00 & {left:.3g}\\\\" in table
+    assert "\\texttt{density} & 2 & 0 & 0.00 & nan\\\\" in table  # no cached run to go by
+    assert numbers["CampCoreWallHours"] == "nan" and numbers["CampAllWallHours"] == "nan"
+
+
+def test_error_check(tmp_path):
+    recs = [record(0.9, 1.0, s, v=0.01 * (1 + 0.1 * (-1) ** s)) for s in range(10)]  # scatter 10 %, error 1 %
+    recs += [record(0.9, f, s, v=1.0 + 0.02 * s) for f in (50.0, 100.0) for s in (1, 2)]
+    text = claims.error_check(recs)
+    v = np.array([0.009, 0.011] * 5)
+    ratio = np.std(v, ddof=1) / np.sqrt(np.mean((0.01 * v) ** 2))
+    assert f"0.9 & 1 & 1000 & 10 & 100 & {ratio:.2f} $\\pm$ {ratio / 3 / math.sqrt(2):.2f}\\\\" in text
+    assert "2 each, 2 points" in text
+
+
+def test_verdict_counts_and_table():
+    rows = [("A", "c1", "1", "yes", ""), ("B", "c&2", "2", "open", "n"), ("B", "c3", "3", "yes", "")]
+    assert claims.verdict_counts(rows) == dict(ClaimsYes=2, ClaimsNo=0, ClaimsPartly=0, ClaimsOpen=1, ClaimsNote=0)
+    text = claims.claims_table(rows)
+    assert text.startswith("\\begin{longtable}") and "B & c&2 & 2 & \\textbf{open} & n\\\\" in text
+    assert claims.shorten("a; b; c", width=4) == "a; b; \\ldots"
+    assert claims.shorten("a; b", width=80) == "a; b"
