@@ -195,29 +195,37 @@ def main_sweep(rows: Iterable[dict], restitution: float | None = None) -> list[d
 def plan_status(plan: dict[str, list[Task]], records: Iterable[dict]) -> list[dict]:
     """How far the campaign ``plan`` is, per sweep and state point (phi, eps, zeta0, F, N).
 
-    ``records`` are cached run records (``campaign.load_valid``; any with a ``key``). Each row:
+    ``records`` are cached run records (``tasks.load_valid``; any with a ``key``). Each row:
     ``sweep``, the state point's parameters, ``planned`` and ``cached`` runs, ``cpu_hours`` spent
-    (the runs' wall seconds) and ``cpu_hours_left``, an estimate: a missing run costs its length
-    (duration + equilibration, time units) times the wall seconds per time unit of the cached runs
-    of the same sweep and restitution, else of the whole sweep, else nan (nothing to go by).
-    Rows in plan order."""
+    (the runs' wall seconds) and ``cpu_hours_left``, an estimate: a missing run costs its size,
+    N (duration + equilibration) particle-time units, times the wall seconds per particle-time
+    unit of the cached runs most like it: of the same sweep, restitution and force, else the same
+    sweep and restitution, else the same sweep, else the same restitution in any sweep of the
+    plan, else nan (nothing to go by). Rows in plan order."""
     by_key = {r["key"]: r for r in records}
 
-    def length(p):
-        return p["duration"] + p["equilibration"]
+    def size(p):
+        return p["particles"] * (p["duration"] + p["equilibration"])
 
-    def seconds_per_time(runs):
-        return sum(r["wall_seconds"] for r in runs) / sum(length(r["parameters"]) for r in runs)
+    cached = [(name, by_key[t.key()]) for name, ts in plan.items() for t in ts if t.key() in by_key]
+
+    def rate(name, p):
+        def like(sweep, eps, force):
+            return [r for s, r in cached if (sweep is None or s == sweep)
+                    and (eps is None or r["parameters"]["restitution"] == eps)
+                    and (force is None or r["parameters"]["pulling_force"] == force)]
+        eps, force = p["restitution"], p["pulling_force"]
+        for runs in (like(name, eps, force), like(name, eps, None), like(name, None, None),
+                     like(None, eps, None)):
+            if runs:
+                return sum(r["wall_seconds"] for r in runs) / sum(size(r["parameters"]) for r in runs)
+        return math.nan
 
     rows = []
     for name, tasks in plan.items():
-        found = [(t, by_key.get(t.key())) for t in tasks]
-        done = [r for _, r in found if r is not None]
-        rate = {eps: seconds_per_time([r for r in done if r["parameters"]["restitution"] == eps])
-                for eps in {r["parameters"]["restitution"] for r in done}}
-        sweep_rate = seconds_per_time(done) if done else math.nan
         points: dict[tuple, dict] = {}
-        for t, record in found:
+        for t in tasks:
+            record = by_key.get(t.key())
             point = tuple(t.parameters[k] for k in POINT_KEYS)
             row = points.setdefault(point, dict(zip(POINT_KEYS, point), sweep=name, planned=0, cached=0,
                                                 cpu_hours=0.0, cpu_hours_left=0.0))
@@ -226,8 +234,7 @@ def plan_status(plan: dict[str, list[Task]], records: Iterable[dict]) -> list[di
                 row["cached"] += 1
                 row["cpu_hours"] += record["wall_seconds"] / 3600
             else:
-                row["cpu_hours_left"] += (length(t.parameters) * rate.get(t.parameters["restitution"], sweep_rate)
-                                          / 3600)
+                row["cpu_hours_left"] += size(t.parameters) * rate(name, t.parameters) / 3600
         rows += points.values()
     return rows
 
