@@ -158,7 +158,7 @@ def test_running_one_sweep_keeps_the_other_sweeps_in_the_tables(tmp_path, monkey
     monkeypatch.setattr(paths, "QUICK_CACHE", tmp_path / "quick" / "runs")
     for name in ("friction", "small_force"):
         args = argparse.Namespace(quick=True, sweep=[name], scheduler=None, workers=1, tables_only=False,
-                                  accept_changed=False, prune=False, status=False)
+                                  accept_changed=False, prune=False, status=False, verify=False, sample=None)
         assert campaign_cli.run(args) == 0
     rows = tables.read_table(tmp_path / "quick" / "friction.csv")
     assert sorted(r["force"] for r in rows) == [5.0, 7.0]
@@ -241,7 +241,7 @@ def test_status_reports_progress_and_writes_nothing(tmp_path, monkeypatch, capsy
     monkeypatch.setattr(paths, "QUICK_CACHE", cache)
     done = campaign.run_task(plan["friction"][0], cache)
     args = argparse.Namespace(quick=True, sweep=None, scheduler=None, workers=2, tables_only=False,
-                              accept_changed=False, prune=False, status=True)
+                              accept_changed=False, prune=False, status=True, verify=False, sample=None)
     assert campaign_cli.run(args) == 0
     out = capsys.readouterr().out
     assert "phi 0.3 eps 0.9 zeta0 1 F 50 N 30: 1/2 runs" in out
@@ -320,7 +320,7 @@ def test_tables_only_refuses_an_edited_record_before_writing_any_table(tmp_path,
     monkeypatch.setattr(paths, "DATA_DIR", tmp_path)
     rec = campaign.run_task(plan["friction"][0], cache)
     args = argparse.Namespace(quick=False, sweep=None, scheduler=None, workers=1, tables_only=True,
-                              accept_changed=False, prune=False, status=False)
+                              accept_changed=False, prune=False, status=False, verify=False, sample=None)
     assert campaign_cli.run(args) == 0
     table = (tmp_path / "campaign" / "friction.csv").read_text()
     path = cache / f"{rec['key']}.json"
@@ -330,3 +330,19 @@ def test_tables_only_refuses_an_edited_record_before_writing_any_table(tmp_path,
     with pytest.raises(ValueError, match=rec["key"]):
         campaign_cli.run(args)
     assert (tmp_path / "campaign" / "friction.csv").read_text() == table
+
+
+def test_verify_resimulates_bit_identically_and_catches_a_changed_result(tmp_path):
+    from microrheology.campaign import verify
+
+    rec = campaign.run_task(_tiny(force=50.0, duration=20.0), tmp_path)
+    v = verify.verify_record(rec, tmp_path)
+    assert v["verdict"] == "bit-identical" and v["current_engine"]
+    forged = json.loads(json.dumps(rec))
+    forged["summary"]["friction"] *= 1.5  # a result the current engine does not make
+    assert verify.verify_record(forged, tmp_path)["verdict"] == "differs"
+    forged["engine_fingerprint"] = "an-older-engine"
+    old = verify.verify_record(forged, tmp_path)
+    assert old["verdict"] == "inconsistent" and old["z"] < -3
+    assert [r["records"] for r in verify.audit([rec, forged])] == [1, 1]
+    assert [r["wall_seconds"] for r in verify.choose([{"wall_seconds": 3}, {"wall_seconds": 1}], None)] == [1, 3]

@@ -34,6 +34,11 @@ def register(subparsers) -> None:
     p.add_argument("--prune", action="store_true",
                    help="delete cache entries that no state point of the current plan uses "
                         "(e.g. made by an older simulator version); listed otherwise")
+    p.add_argument("--verify", action="store_true",
+                   help="re-simulate cached runs with their own parameters and seed and compare: runs of "
+                        "the current engine must be bit-identical, older ones consistent (z of the friction)")
+    p.add_argument("--sample", type=int, metavar="K", default=None,
+                   help="with --verify: K runs drawn at random (run cheapest first) instead of all")
     p.add_argument("--accept-changed", action="store_true",
                    help="accept cached runs or calibrations that differ from data/SHA256SUMS into the "
                         "tables and the checksums (default: refuse, naming the file)")
@@ -57,6 +62,8 @@ def run(args) -> int:
     cache = paths.QUICK_CACHE if args.quick else paths.FULL_CACHE
     folder = cache.parent
     plan = sweeps.plan(quick=args.quick)
+    if args.verify:
+        return _verify(plan, cache, args.sample)
     if args.status:
         keys = {t.key() for tasks in plan.values() for t in tasks}  # a task in two sweeps counts once
         found = [r for k in sorted(keys) if (r := runs.load_valid(cache, k)) is not None]
@@ -120,3 +127,22 @@ def run(args) -> int:
         print(f"campaign: {len(failed)} state point(s) failed; the tables hold the others")
         return 1
     return 0
+
+
+def _verify(plan: dict, cache, sample) -> int:
+    from microrheology.campaign import tasks as runs, verify
+
+    keys = dict.fromkeys(t.key() for tasks in plan.values() for t in tasks)
+    records = [r for k in keys if (r := runs.load_valid(cache, k)) is not None]
+    for row in verify.audit(records):
+        print(f"engine {row['engine']:<16} dirty tree {str(row['dirty']):<5} {row['records']:>5} records")
+    chosen = verify.choose(records, sample)
+    print(f"verify: re-simulating {len(chosen)} of {len(records)} records, cheapest first", flush=True)
+    bad = 0
+    for r in chosen:
+        v = verify.verify_record(r, cache)
+        bad += v["verdict"] in ("differs", "inconsistent")
+        print(f"{v['key']}: {v['verdict']} (z = {v['z']:+.2f}, engine {v['engine']}, "
+              f"{v['wall_seconds']:.0f} s)", flush=True)
+    print(f"verify: {len(chosen) - bad} of {len(chosen)} ok")
+    return 1 if bad else 0
