@@ -27,15 +27,19 @@ import numpy as np
 from microrheology import fit
 from microrheology.paths import DATA_DIR
 from microrheology.plotting import figure, placeholder_figure, save_figure, write_generated
+from microrheology.report import latex
 
 CORRELATORS = DATA_DIR / "campaign" / "correlators.csv"
 EPS, FORCES = 0.9, (1.0, 250.0)
+FITS = (("two-parameter", "Two"), ("time-scale", "Scaled"), ("perpendicular", "Perp"))
+NUMBERS = latex.MacroFile(tuple(f"CorrFit{k}{q}" for _, k in FITS
+                                for q in ("VA", "Sigma", "Scale", "RmsOne", "RmsTwoFifty")))
 have_data = CORRELATORS.exists()
 if not have_data:
     print("missing campaign data (run `make data`): data/campaign/correlators.csv")
     for name in ("fig2_correlators", "report_correlators"):
         placeholder_figure(name, "Fig. 2 (intruder correlators)", "no campaign data: make data")
-    write_generated("fig2_numbers.tex", "% no campaign data\n")
+    write_generated("fig2_numbers.tex", NUMBERS.placeholder())
 
 # %%
 if have_data:
@@ -81,13 +85,11 @@ if have_data:
         a.set_xlabel(r"$t$")
     save_figure(fig, "report_correlators")
 
-    lines = []
-    for name, k in (("two-parameter", "Two"), ("time-scale", "Scaled"), ("perpendicular", "Perp")):
+    values = {}
+    for name, k in FITS:
         f = fits[name]
-        lines += [rf"\newcommand{{\CorrFit{k}VA}}{{{f.v_A:.3g}}}",
-                  rf"\newcommand{{\CorrFit{k}Sigma}}{{{f.sigma:.3g}}}",
-                  rf"\newcommand{{\CorrFit{k}Scale}}{{{f.time_scale:.3g}}}",
-                  rf"\newcommand{{\CorrFit{k}RmsOne}}{{{f.rms_by_force[1.0]:.3f}}}",
-                  rf"\newcommand{{\CorrFit{k}RmsTwoFifty}}{{{f.rms_by_force[250.0]:.3f}}}"]
+        values.update({f"CorrFit{k}VA": f"{f.v_A:.3g}", f"CorrFit{k}Sigma": f"{f.sigma:.3g}",
+                       f"CorrFit{k}Scale": f"{f.time_scale:.3g}", f"CorrFit{k}RmsOne": f"{f.rms_by_force[1.0]:.3f}",
+                       f"CorrFit{k}RmsTwoFifty": f"{f.rms_by_force[250.0]:.3f}"})
         print(name, f.as_dict())
-    write_generated("fig2_numbers.tex", "\n".join(lines) + "\n")
+    write_generated("fig2_numbers.tex", NUMBERS.text(values))

@@ -1,5 +1,5 @@
 # depends: data/campaign/friction.csv data/campaign/correlators.csv
-# outputs: paper/figures/fig3_friction_fit.pdf paper/generated/fig3_numbers.tex
+# outputs: paper/figures/fig3_friction_fit.pdf paper/generated/fig3_numbers.tex paper/generated/fig3_fits.tex
 # ---
 # jupyter:
 #   jupytext:
@@ -30,9 +30,11 @@ from microrheology import fit, mct
 from microrheology.campaign import plan as campaign_plan, tables
 from microrheology.paths import DATA_DIR
 from microrheology.plotting import figure, placeholder_figure, save_figure, write_generated
-from microrheology.report import claims
+from microrheology.report import claims, latex
 
 FRICTION = DATA_DIR / "campaign" / "friction.csv"
+EPS_WORDS = {0.9: "Nine", 0.7: "Seven", 0.1: "One"}
+FIT_MACROS = latex.MacroFile(tuple(f"FigThree{q}{w}" for w in EPS_WORDS.values() for q in ("VA", "Sigma")))
 CORRELATORS = DATA_DIR / "campaign" / "correlators.csv"
 missing = [str(p.relative_to(DATA_DIR.parent)) for p in (FRICTION, CORRELATORS) if not p.exists()]
 if missing:
@@ -40,6 +42,7 @@ if missing:
     placeholder_figure("fig3_friction_fit", "Fig. 3 (friction, simulation vs model)",
                        "no campaign data: make data")
     write_generated("fig3_numbers.tex", "% no campaign data\n")
+    write_generated("fig3_fits.tex", FIT_MACROS.placeholder())
 
 # %%
 if not missing:
@@ -51,7 +54,7 @@ if not missing:
     lines = []
     friction_fits = {}
     for eps, c in colors.items():
-        main = plan.main_sweep(rows, eps)
+        main = campaign_plan.main_sweep(rows, eps)
         if not main:
             print(f"no campaign data for eps = {eps} yet")
             continue
@@ -82,3 +85,7 @@ if not missing:
                 for eps, ff in friction_fits.items()]
     write_generated("fig3_numbers.tex", "% friction fits used in Fig. 3 (eps & v_A & sigma & chi2/dof & paper)\n"
                     + "\n".join(rows_tex) + "\n")
+    # the fitted parameters of the solid curves, quoted in the caption of Fig. 3 (main.tex)
+    write_generated("fig3_fits.tex", FIT_MACROS.text({f"FigThree{q}{word}": (
+        f"{getattr(friction_fits[eps], attr):.3g}" if eps in friction_fits else "--")
+        for eps, word in EPS_WORDS.items() for q, attr in (("VA", "v_A"), ("Sigma", "sigma"))}))

@@ -67,3 +67,16 @@ def test_bad_input_is_refused_with_the_parameter_named():
         lf.heated_host_scaling([1.0], [1.0], [-1.0])
     with pytest.raises(ValueError, match="x"):
         lf.extrapolate([1.0, float("nan")], [1, 2], [1, 1])
+
+
+def test_limit_table_groups_by_force_and_extrapolates_where_two_sizes_exist():
+    def row(f, n, z, eps=0.9):
+        return {"packing_fraction": 0.8, "restitution": eps, "bare_friction": 1.0, "force": f, "particles": n,
+                "friction": z, "friction_error": 0.01 * z, "temperature": 1.0 + 1e3 / n, "ahead_temperature": 1.0}
+    rows = [row(1000.0, n, 60.0 + 4e3 / n) for n in (1000, 4000, 16000)]
+    rows += [row(5000.0, 1000, 120.0), row(5000.0, 250, 90.0), row(1000.0, 1000, 1.0, eps=0.1)]
+    table = lf.limit_table(rows, 0.9)
+    assert [t["force"] for t in table] == [1000.0, 5000.0]
+    assert table[0]["sizes"] == [1000, 4000, 16000]
+    assert table[0]["limit"].intercept == pytest.approx(60.0) and table[1]["limit"] is None
+    assert table[1]["sizes"] == [1000]  # N = 250 is below min_particles

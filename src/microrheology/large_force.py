@@ -129,3 +129,26 @@ def collapse_spread(curves: Sequence[tuple[Sequence[float], Sequence[float]]]) -
     if not dev:
         raise ValueError("the curves do not overlap in x")
     return float(np.sqrt(np.mean(np.square(dev))))
+
+
+def limit_table(rows: Sequence[dict], restitution: float, packing_fraction: float = 0.8,
+                bare_friction: float = 1.0, min_particles: int = 1000) -> list[dict]:
+    """Per force, the friction at each box size N >= ``min_particles`` (friction-table rows) and its
+    N -> infinity limit from ``extrapolate`` in x = 1/N (None where fewer than two sizes are cached).
+
+    Each entry: ``force``, ``sizes`` (sorted N), ``friction`` and ``error`` at those N,
+    ``temperature`` and ``ahead_temperature`` there, and ``limit`` (an ``Extrapolation`` or None)."""
+    sel = [r for r in rows if math.isclose(r["packing_fraction"], packing_fraction)
+           and math.isclose(r["restitution"], restitution) and math.isclose(r["bare_friction"], bare_friction)
+           and r["particles"] >= min_particles and r["friction"] > 0 and r["friction_error"] > 0]
+    out = []
+    for force in sorted({r["force"] for r in sel}):
+        here = sorted((r for r in sel if r["force"] == force), key=lambda r: r["particles"])
+        n = np.array([r["particles"] for r in here], float)
+        z = np.array([r["friction"] for r in here])
+        e = np.array([r["friction_error"] for r in here])
+        out.append({"force": force, "sizes": n.astype(int).tolist(), "friction": z, "error": e,
+                    "temperature": np.array([r["temperature"] for r in here]),
+                    "ahead_temperature": np.array([r.get("ahead_temperature", math.nan) for r in here], float),
+                    "limit": extrapolate(1.0 / n, z, e) if n.size >= 2 else None})
+    return out
