@@ -74,3 +74,19 @@ def test_resimulating_a_committed_state_point_agrees_within_errors():
                                       duration=30.0, equilibration=20.0, seed=9001), show_progress=False).summary
     combined = math.hypot(ref["friction_error"], s["friction_error"])
     assert abs(s["friction"] - ref["friction"]) < 4 * combined, (s["friction"], s["friction_error"], ref)
+
+
+@pytest.mark.slow
+def test_the_cheapest_committed_run_resimulates_with_its_own_seed():
+    """A committed record re-simulated with its own parameters and seed (not a new seed): bit-identical
+    if the current engine made it, else statistically consistent (campaign --verify)."""
+    from microrheology.campaign import verify
+
+    keys = dict.fromkeys(t.key() for ts in campaign_plan.plan().values() for t in ts)
+    records = [r for k in keys if (r := campaign.load_valid(paths.FULL_CACHE, k)) is not None]
+    cheapest = verify.choose(records, None)[0]
+    v = verify.verify_record(cheapest, paths.FULL_CACHE)
+    print(v)
+    assert v["verdict"] in ("bit-identical", "consistent")
+    if v["current_engine"]:
+        assert v["verdict"] == "bit-identical"
