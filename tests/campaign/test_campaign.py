@@ -262,3 +262,32 @@ def test_partner_temperature_column_is_empty_for_old_runs_and_weighted_by_collis
     assert row["collision_partner_temperature"] == pytest.approx((100 * 1.0 + 300 * 2.0) / 400)
     text = tables.rows_to_csv(tables.friction_rows([rec(1)]), tables.FRICTION_COLUMNS)
     assert text.splitlines()[1].endswith(",,")  # empty cells, not 'nan'
+
+
+def test_prune_only_deletes_stale_files_and_dry_run_lists_them(tmp_path, monkeypatch, capsys):
+    """``--prune`` used to run the whole missing campaign (hours) before deleting anything."""
+    import argparse
+
+    from microrheology.cli import campaign as campaign_cli
+
+    planned, old = _tiny(force=5.0), _tiny(force=7.0)
+    monkeypatch.setattr(campaign_plan, "plan", lambda quick=False: {"friction": [planned]})
+    cache = tmp_path / "quick" / "runs"
+    monkeypatch.setattr(paths, "QUICK_CACHE", cache)
+    cache.mkdir(parents=True)
+    stale = cache / f"{old.key()}.json"
+    stale.write_text("{}")
+    monkeypatch.setattr(campaign, "run_sweep", lambda *a, **k: pytest.fail("--prune must not simulate"))
+    monkeypatch.setattr(campaign, "executor_for", lambda *a, **k: pytest.fail("--prune must not start a pool"))
+
+    def args(**kw):
+        return argparse.Namespace(**dict(dict(quick=True, sweep=None, scheduler=None, workers=1, tables_only=False,
+                                              prune=True, status=False, dry_run=False), **kw))
+
+    assert campaign_cli.run(args(dry_run=True)) == 0
+    assert stale.exists() and f"would delete {stale}" in capsys.readouterr().out
+    assert campaign_cli.run(args()) == 0
+    assert not stale.exists()
+    assert sorted(p.name for p in (tmp_path / "quick").iterdir()) == ["runs"]  # no tables written
+    with pytest.raises(ValueError, match="--prune"):
+        campaign_cli.run(args(prune=False, dry_run=True))

@@ -5,6 +5,7 @@
     python -m microrheology campaign --sweep friction --workers 2
     python -m microrheology campaign --scheduler tcp://HOST:8786   # on a Dask cluster
     python -m microrheology campaign --status        # what is cached, what is left (runs nothing)
+    python -m microrheology campaign --prune --dry-run   # list stale cache files; --prune deletes them
 
 Every state point is cached by content key (parameters + seed + simulator version) under
 ``<folder>/runs/``; a rerun skips what is there, a killed campaign resumes, a corrupt or partial
@@ -32,8 +33,10 @@ def register(subparsers) -> None:
                         "the friction error so far and the CPU hours left (estimated); runs and "
                         "writes nothing")
     p.add_argument("--prune", action="store_true",
-                   help="delete cache entries that no state point of the current plan uses "
-                        "(e.g. made by an older simulator version); listed otherwise")
+                   help="only delete the cache entries that no state point of the current plan uses "
+                        "(e.g. made by an older simulator version); runs nothing, writes no table")
+    p.add_argument("--dry-run", action="store_true",
+                   help="with --prune: list the files --prune would delete, delete nothing")
     p.set_defaults(func=run)
 
 
@@ -54,6 +57,17 @@ def run(args) -> int:
     cache = paths.QUICK_CACHE if args.quick else paths.FULL_CACHE
     folder = cache.parent
     plan = sweeps.plan(quick=args.quick)
+    dry_run = getattr(args, "dry_run", False)
+    if dry_run and not args.prune:
+        raise ValueError("--dry-run only goes with --prune")
+    if args.prune:  # housekeeping only: no simulation, no table rewrite (a campaign can take hours)
+        stale = tables.stale_entries(cache, plan)
+        for f in stale:
+            print(f"{'would delete' if dry_run else 'deleting'} {f}")
+            if not dry_run:
+                f.unlink()
+        print(f"{'would prune' if dry_run else 'pruned'} {len(stale)} stale cache file(s) from {cache}")
+        return 0
     if args.status:
         keys = {t.key() for tasks in plan.values() for t in tasks}  # a task in two sweeps counts once
         found = [r for k in sorted(keys) if (r := runs.load_valid(cache, k)) is not None]
@@ -80,13 +94,9 @@ def run(args) -> int:
         if executor is not None:
             executor.shutdown()
     stale = tables.stale_entries(cache, plan)
-    if stale and args.prune:
-        for f in stale:
-            f.unlink()
-        print(f"pruned {len(stale)} stale cache file(s) from {cache}")
-    elif stale:
+    if stale:
         print(f"{len(stale)} cache file(s) in {cache} belong to no state point of the current plan "
-              f"(older simulator version or plan); --prune deletes them")
+              f"(older simulator version or plan); --prune deletes them (--prune --dry-run lists them)")
     if args.sweep:  # the tables cover every cached state point of the plan, not only the swept ones
         swept = {r["key"] for r in records}
         records += [r for name in plan if name not in names for t in plan[name]
