@@ -23,6 +23,8 @@ import hashlib
 import importlib
 import json
 import os
+import sys
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -124,18 +126,57 @@ def executor_for(scheduler: str | None = None, max_workers: int | None = None) -
     ``scheduler`` is a Dask scheduler address such as ``tcp://10.0.0.5:8786``; see README
     ("Running a campaign on a cluster") for starting a scheduler and workers, also under SLURM.
     """
-    if scheduler:
+    if scheduler is not None:
         return DaskExecutor(scheduler)
-    return cf.ProcessPoolExecutor(max_workers=max_workers or os.cpu_count() or 1)
+    return cf.ProcessPoolExecutor(max_workers=max_workers or os.cpu_count() or 1,
+                                  initializer=die_with_parent, initargs=(os.getpid(),))
+
+
+def die_with_parent(parent_pid: int, poll_seconds: float = 1.0) -> None:
+    """Pool initializer: the worker ends when the process that started the pool dies.
+
+    Without it a ``kill -9`` of the campaign left its workers computing their tasks for hours.
+    Linux: the kernel sends SIGKILL on the parent's death (prctl PR_SET_PDEATHSIG; note it fires
+    when the *thread* that started the workers ends, the one that first submits, the main thread
+    in the campaign). Everywhere: a daemon thread polls ``os.getppid()`` as a fallback (it can wait
+    for a compiled kernel call to return, which holds the GIL).
+    """
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+            import signal
+
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(1, int(signal.SIGKILL), 0, 0, 0)  # 1 = PR_SET_PDEATHSIG
+        except (OSError, AttributeError):
+            pass
+    if os.getppid() != parent_pid:  # the parent died before the signal was armed
+        os._exit(1)
+
+    def watch():
+        while os.getppid() == parent_pid:
+            time.sleep(poll_seconds)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="die-with-parent", daemon=True).start()
 
 
 class DaskExecutor(cf.Executor):
     """``Client(address).get_executor()`` that also closes its client on ``shutdown``."""
 
+    #: seconds to wait for the scheduler (Dask's default 30 s ended in a 57-line traceback)
+    CONNECT_TIMEOUT = 3.0
+
     def __init__(self, address: str):
         from distributed import Client
 
-        self._client = Client(address)
+        if not isinstance(address, str) or not address.strip():
+            raise ValueError(f"scheduler must be a Dask scheduler address such as tcp://host:8786, got {address!r}")
+        try:
+            self._client = Client(address, timeout=self.CONNECT_TIMEOUT)
+        except (OSError, TimeoutError) as exc:
+            raise ValueError(f"scheduler: cannot connect to {address} within {self.CONNECT_TIMEOUT:g} s "
+                             f"({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''})") from None
         self._executor = self._client.get_executor(pure=False)
 
     def submit(self, fn, /, *args, **kwargs):
@@ -149,8 +190,11 @@ class DaskExecutor(cf.Executor):
 
 
 def run_sweep(tasks: Sequence[Task], cache_dir: str | os.PathLike, executor: cf.Executor | None = None,
-              description: str = "sweep", on_error: str = "raise") -> list[dict]:
+              description: str = "sweep", on_error: str = "raise", log_runs: bool = False) -> list[dict]:
     """Run every task (skipping valid cache entries) and return the records in task order.
+
+    ``log_runs``: print one line per finished run to stdout, flushed (state point, wall seconds,
+    runs done / total, ETA), so that a campaign in a log file is not silent for hours.
 
     With ``executor=None`` a local process pool over all cores is used and shut down afterwards.
     A task that raises is reported with its parameters after the others finish: re-raised
@@ -174,7 +218,8 @@ def run_sweep(tasks: Sequence[Task], cache_dir: str | os.PathLike, executor: cf.
     try:
         futures = {pool.submit(run_task, tasks[i], cache_dir): i for i in pending}
         bar = progress(total=len(tasks), initial=len(tasks) - len(pending), desc=description, unit="pt")
-        for fut in cf.as_completed(futures):
+        t_start = time.perf_counter()
+        for n_done, fut in enumerate(cf.as_completed(futures), start=1):
             i = futures[fut]
             try:
                 records[i] = fut.result()
@@ -182,6 +227,10 @@ def run_sweep(tasks: Sequence[Task], cache_dir: str | os.PathLike, executor: cf.
                 errors.append((tasks[i], exc))
                 records[i] = {"failed": True, "error": f"{type(exc).__name__}: {exc}",
                               "parameters": tasks[i].parameters, "seed": tasks[i].seed}
+            if log_runs:
+                bar.write(run_line(description, tasks[i], records[i], n_done, len(pending),
+                                   time.perf_counter() - t_start), file=sys.stdout)
+                sys.stdout.flush()
             bar.update(1)
         bar.close()
     finally:
@@ -192,6 +241,18 @@ def run_sweep(tasks: Sequence[Task], cache_dir: str | os.PathLike, executor: cf.
         raise RuntimeError(f"{len(errors)} state point(s) failed; first: {task.parameters} "
                            f"seed {task.seed}: {type(exc).__name__}: {exc}") from exc
     return records  # type: ignore[return-value]
+
+
+def run_line(sweep: str, task: Task, record: dict, done: int, total: int, elapsed: float) -> str:
+    """One progress line: state point, wall seconds, runs done / total of this sweep, ETA."""
+    p = task.parameters
+    point = " ".join(f"{short} {p[k]:g}" for k, short in (("packing_fraction", "phi"), ("restitution", "eps"),
+                                                           ("bare_friction", "zeta0"), ("pulling_force", "F"),
+                                                           ("particles", "N")) if isinstance(p.get(k), (int, float)))
+    wall = "FAILED" if record.get("failed") else f"{record.get('wall_seconds', float('nan')):.0f} s"
+    eta = elapsed / done * (total - done)
+    eta_text = f"{eta / 3600:.1f} h" if eta >= 3600 else f"{eta / 60:.0f} min" if eta >= 60 else f"{eta:.0f} s"
+    return f"{sweep}: {point} seed {task.seed}: {wall}, {done}/{total} runs done, ETA {eta_text}"
 
 
 def simulate_point(parameters: dict, seed: int, out_stem: Path) -> dict:

@@ -85,7 +85,8 @@ def run(args) -> int:
                 records += [r for r in found if r is not None]
                 print(f"{name}: {sum(r is not None for r in found)}/{len(tasks)} state points cached")
                 continue
-            done = runs.run_sweep(tasks, cache, executor=executor, description=name, on_error="report")
+            done = runs.run_sweep(tasks, cache, executor=executor, description=name, on_error="report",
+                                  log_runs=True)
             failed += [r for r in done if r.get("failed")]
             done = [r for r in done if not r.get("failed")]
             print(f"{name}: {len(done)} state points ({sum(not r['cached'] for r in done)} run now)", flush=True)
