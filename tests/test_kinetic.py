@@ -161,3 +161,14 @@ def test_solver_converges_far_outside_the_accuracy_range():
     y = np.logspace(-12, 14, 3001)
     ratio = kinetic.friction(y)
     assert np.all(np.isfinite(ratio)) and np.all(np.diff(ratio) > 0)
+
+
+@pytest.mark.parametrize("bad", ["abc", ["1", "x"], object()])
+def test_a_non_number_is_named_as_given(bad):
+    """kinetic.friction("abc") used to say "got NaN"."""
+    with pytest.raises(ValueError, match=r"force must be a number.*got "):
+        kinetic.friction(bad)
+    with pytest.raises(ValueError, match="'abc'"):
+        kinetic.friction(1.0, bare_friction="abc")
+    with pytest.raises(ValueError, match="None"):
+        kinetic.friction(None)

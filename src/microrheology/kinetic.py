@@ -52,10 +52,21 @@ __all__ = [
 
 
 # ----------------------------------------------------------------------------- input checks
+def _as_numbers(name: str, value) -> np.ndarray:
+    """``value`` as a float array; a string or other non-number is named as given (numpy turned
+    "abc" into an error about NaN)."""
+    if isinstance(value, (str, bytes)) or (isinstance(value, np.ndarray) and value.dtype.kind in "USO"):
+        raise ValueError(f"{name} must be a number (or an array of numbers), got {value!r}")
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number (or an array of numbers), got {value!r}") from None
+
+
 def _check_nonnegative(name: str, value, *, allow_zero: bool = True) -> np.ndarray:
-    arr = np.asarray(value, dtype=float)
+    arr = _as_numbers(name, value)
     if np.any(np.isnan(arr)):
-        raise ValueError(f"{name} must be a number, got NaN")
+        raise ValueError(f"{name} must be a number, got {value!r}")
     bad = arr < 0 if allow_zero else arr <= 0
     if np.any(bad):
         rng = "[0, inf)" if allow_zero else "(0, inf)"
@@ -66,9 +77,9 @@ def _check_nonnegative(name: str, value, *, allow_zero: bool = True) -> np.ndarr
 
 
 def _check_force(force) -> np.ndarray:
-    arr = np.asarray(force, dtype=float)
+    arr = _as_numbers("force", force)
     if np.any(np.isnan(arr)):
-        raise ValueError("force must be a number, got NaN")
+        raise ValueError(f"force must be a number, got {force!r}")
     if np.any(np.isinf(arr)):
         raise ValueError("force must be finite, got inf")
     return arr
