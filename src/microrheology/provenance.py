@@ -53,6 +53,27 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
     return path
 
 
+def check_writable(path: str | os.PathLike, name: str) -> Path:
+    """``path`` checked before a long computation writes it (atomically, through a temporary file
+    in its folder): non-empty, not an existing directory, its folder exists and takes a new file.
+    Raises ValueError naming the option ``name``."""
+    text = os.fspath(path)
+    if not str(text).strip():
+        raise ValueError(f"{name} must be a non-empty path, got {text!r}")
+    p = Path(text)
+    if p.is_dir():
+        raise ValueError(f"{name} must be a file path, not an existing directory: {text}")
+    if not p.parent.is_dir():
+        raise ValueError(f"{name}: folder {p.parent} does not exist")
+    try:  # os.access says yes to root and on read-only file systems: try it
+        fd, tmp = tempfile.mkstemp(dir=p.parent, prefix=f".{p.name}.", suffix=".probe")
+        os.close(fd)
+        os.unlink(tmp)
+    except OSError as exc:
+        raise ValueError(f"{name}: cannot write into folder {p.parent} ({exc.strerror or exc})") from None
+    return p
+
+
 def atomic_write_text(path: str | os.PathLike, text: str) -> Path:
     return atomic_write_bytes(path, text.encode("utf-8"))
 

@@ -13,7 +13,7 @@ def test_csv_matches_api_and_marks_divergence(tmp_path, capsys):
     out = tmp_path / "curve.csv"
     plot = tmp_path / "curve.png"
     rc = main(["mct-friction", "--sigma", "-0.05", "--v-a", "200", "--closure", "quadratic",
-               "--forces", "0.01,1,100", "--csv", str(out), "--plot", str(plot)])
+               "--formulation", "printed", "--forces", "0.01,1,100", "--csv", str(out), "--plot", str(plot)])
     assert rc == 0
     rows = list(csv.DictReader(out.open()))
     assert [r["status"].split("@")[0] for r in rows] == ["ok", "diverged", "ok"]
@@ -43,6 +43,11 @@ def test_parse_forces():
     ["--sigma", "-0.1", "--v-a", "1", "--closure", "linear", "--forces", "1:0:3"],
     ["--sigma", "-0.1", "--v-a", "1", "--closure", "linear", "--forces", "a,b"],
     ["--sigma", "-0.1", "--v-a", "1", "--closure", "linear", "--forces=-1,2"],
+    # overflow-prone inputs used to end in ZeroDivisionError / ArithmeticError tracebacks
+    ["--sigma", "1e300", "--v-a", "1", "--closure", "linear"],
+    ["--sigma", "-0.1", "--v-a", "1e300", "--closure", "linear"],
+    ["--sigma", "-0.1", "--v-a", "1", "--closure", "quadratic", "--forces", "1e300"],
+    ["--sigma", "-0.1", "--v-a", "1", "--closure", "linear", "--csv", "/proc/nonexistent/x.csv"],
 ])
 def test_bad_input_exit_code_2(argv, capsys):
     assert main(["mct-friction", *argv]) == 2
@@ -65,3 +70,36 @@ def test_old_name_friction_curve_still_works_and_says_it_is_deprecated(capsys):
     assert main(["mct-friction", *argv]) == 0
     new = capsys.readouterr()
     assert new.out == old.out and "deprecated" not in new.err
+
+
+def test_default_formulation_is_the_one_fig1_uses(capsys):
+    """The default used to be "printed", which diverges at 19 of the 61 Fig. 1 forces."""
+    assert main(["mct-friction", "--sigma", "-0.05", "--v-a", "200", "--closure", "quadratic",
+                 "--forces", "0.01,100"]) == 0
+    rows = capsys.readouterr().out.strip().splitlines()[1:]
+    z = friction_curve(-0.05, 200.0, [0.01, 100.0], "quadratic", "real-prefactor-abs")
+    assert [float(r.split(",")[1]) for r in rows] == pytest.approx(z, rel=1e-9)
+
+
+def test_unwritable_plot_is_refused_before_anything_is_computed_or_written(tmp_path, capsys, monkeypatch):
+    """The CSV used to be written, and then the plot failed."""
+    import microrheology.mct as mct
+
+    monkeypatch.setattr(mct, "solve_host", lambda *a, **k: pytest.fail("computed before checking --plot"))
+    out = tmp_path / "curve.csv"
+    for plot in ("/proc/nonexistent/curve.png", str(tmp_path)):
+        assert main(["mct-friction", "--sigma", "-0.05", "--v-a", "200", "--closure", "quadratic",
+                     "--csv", str(out), "--plot", plot]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith("error: --plot") and len(err.strip().splitlines()) == 1
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("call", [
+    lambda: __import__("microrheology.mct", fromlist=["solve_host"]).solve_host(1e300),
+    lambda: __import__("microrheology.mct", fromlist=["solve_probe"]).solve_probe(-0.05, 1e300, 1.0, "linear"),
+    lambda: __import__("microrheology.mct", fromlist=["solve_probe"]).solve_probe(-0.05, 200.0, 1e300, "quadratic"),
+])
+def test_api_refuses_overflow_prone_inputs_with_the_range(call):
+    with pytest.raises(ValueError, match=r"(sigma|v_A|force) must lie in \[-?[0-9.e+]+, [0-9.e+]+\]"):
+        call()

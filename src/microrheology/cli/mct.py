@@ -46,13 +46,15 @@ def register(subparsers) -> None:
         help_ = ("schematic-MCT friction zeta/zeta0 and velocity versus force (the MCT model, not the simulator)"
                  if not deprecated else "deprecated alias of mct-friction")
         p = subparsers.add_parser(name, help=help_, description=__doc__.split("\n")[0])
-        p.add_argument("--sigma", type=float, required=True, help="host distance to the transition (> -1; < 0 liquid)")
-        p.add_argument("--v-a", type=float, required=True, dest="v_a", help="probe-host coupling v_A >= 0")
+        p.add_argument("--sigma", type=float, required=True,
+                       help="host distance to the transition, in [-1, 10] (< 0 liquid)")
+        p.add_argument("--v-a", type=float, required=True, dest="v_a", help="probe-host coupling v_A in [0, 1e6]")
         p.add_argument("--closure", required=True, choices=sorted(CLOSURES),
                        help="linear: nu_s = 1 + F; quadratic: nu_s = 1 + F^2")
-        p.add_argument("--formulation", default="printed", choices=sorted(FORMULATIONS),
-                       help="probe equation variant (default: printed)")
-        p.add_argument("--forces", default="1e-2:1e4:61", help="LO:HI:N log-spaced, or a comma list")
+        p.add_argument("--formulation", default="real-prefactor-abs", choices=sorted(FORMULATIONS),
+                       help="probe equation variant (default: real-prefactor-abs, the one Fig. 1 uses; "
+                            "'printed' is the paper's Eq. 2 literally, which diverges at many forces)")
+        p.add_argument("--forces", default="1e-2:1e4:61", help="LO:HI:N log-spaced, or a comma list (|F| <= 1e8)")
         p.add_argument("--csv", metavar="PATH", help="write the table here (default: stdout)")
         p.add_argument("--plot", metavar="PATH", help="also save a log-log plot (PDF/PNG)")
         p.set_defaults(func=run, deprecated_name=name if deprecated else None)
@@ -65,11 +67,19 @@ def run(args: argparse.Namespace) -> int:
     if getattr(args, "deprecated_name", None):
         print(f"{args.deprecated_name}: deprecated name, use 'mct-friction'", file=sys.stderr)
 
-    check_real("sigma", args.sigma, lo=-1.0)
-    check_real("v_A", args.v_a, lo=0.0)
+    from microrheology.mct.equations import FORCE_MAX, V_A_MAX, check_sigma
+    from microrheology.provenance import check_writable
+
+    check_sigma(args.sigma)
+    check_real("v_A", args.v_a, lo=0.0, hi=V_A_MAX)
     forces = parse_forces(args.forces)
     if args.closure == "linear" and np.any(forces < 0):
         raise ValueError("forces must be >= 0 for closure 'linear' (nu_s = 1 + F)")
+    if np.any(np.abs(forces) > FORCE_MAX):
+        raise ValueError(f"forces must lie in [-{FORCE_MAX:g}, {FORCE_MAX:g}], got {args.forces!r}")
+    for option in ("csv", "plot"):  # both before computing (the CSV used to be written, then the plot failed)
+        if getattr(args, option):
+            check_writable(getattr(args, option), f"--{option}")
     host = solve_host(args.sigma)
     zeta, t_div = friction_curve(args.sigma, args.v_a, forces, args.closure, args.formulation,
                                  host=host, return_status=True)

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from microrheology.mct import solver
-from microrheology.mct.equations import ProbeEquation, check_real, couplings
+from microrheology.mct.equations import ProbeEquation, check_real, check_sigma, couplings
 from microrheology.mct.friction import friction_integral
 
 BLOCK_SIZE = 512  # points per block; friction converged to < 1e-4 relative (tests, report)
@@ -91,7 +91,7 @@ def _validate_grid(block_size, h0, t_max):
 
 def solve_host(sigma: float, *, block_size: int = BLOCK_SIZE, t_max: float | None = None,
                h0: float = H0_HOST) -> HostSolution:
-    """Solve the F12 host at distance sigma (> -1) from the transition (sigma < 0: liquid).
+    """Solve the F12 host at distance sigma in [-1, SIGMA_MAX = 10] from the transition (sigma < 0: liquid).
 
     t_max=None runs until TAU_FACTOR * tau_alpha (tau_alpha: phi(tau_alpha) = 0.1) in the liquid
     (sigma < 0), and to T_MAX_GLASS for sigma >= 0. Units: t in 1/Omega.
@@ -144,14 +144,14 @@ def solve_probe(sigma: float, v_A: float, force: float, closure: str, formulatio
                 bound: float = DIVERGENCE_BOUND) -> ProbeSolution:
     """Solve the probe correlator phi_s(t) (complex) and its friction.
 
-    sigma: host state (> -1); v_A >= 0: probe-host coupling; force: F_ex (>= 0 for 'linear');
+    sigma: host state in [-1, 10]; v_A in [0, 1e6]: probe-host coupling; force: F_ex, |F| <= 1e8 (>= 0 for 'linear');
     closure: 'linear' (nu_s = 1 + F) or 'quadratic' (nu_s = 1 + F^2); formulation: see
     ``equations.FORMULATIONS``. host: a precomputed ``solve_host(sigma)`` to reuse (fits, curves).
     h0: first probe step (default from the parameters, ``probe_h0``); it must be h0_host / 2^k.
     Raises DivergenceError if |phi_s| exceeds ``bound`` or becomes non-finite.
     """
     eq = ProbeEquation.build(force, v_A, closure, formulation)
-    sigma = check_real("sigma", sigma, lo=-1.0)
+    sigma = check_sigma(sigma)
     if host is None:
         host = solve_host(sigma, block_size=BLOCK_SIZE if block_size is None else block_size,
                           t_max=t_max)

@@ -27,6 +27,15 @@ EXPONENT_A = 0.3239622576  # critical exponent, Gamma(1-a)^2/Gamma(1-2a) = lambd
 EXPONENT_B = 0.6289380793  # von Schweidler exponent, Gamma(1+b)^2/Gamma(1+2b) = lambda
 GAMMA = 1.0 / (2.0 * EXPONENT_A) + 1.0 / (2.0 * EXPONENT_B)  # tau_alpha ~ |sigma|^-gamma
 
+# --- input ranges: the model is used near the transition (|sigma| << 1, Fig. 1: sigma = -0.05,
+# v_A = 200, 1e-2 <= F <= 1e4); far outside, the coefficients overflow in the solver (sigma,
+# v_A or F ~ 1e300 ended in ZeroDivisionError / ArithmeticError). The bounds leave orders of
+# magnitude of room and keep every coefficient (v1, v2 ~ 30, v_A, nu_s = 1 + F^2 <= 1e16) and
+# the step sizes (~1/nu_s) well inside float64.
+SIGMA_MAX = 10.0   # couplings 11x their critical values: deep in the glass
+V_A_MAX = 1e6      # 5000x the Fig. 1 coupling
+FORCE_MAX = 1e8    # 1e4x the largest Fig. 1 force; |F| for both closures
+
 
 # --- closures: the probe damping nu_s(F) ---------------------------------------------------------
 def _nu_linear(force: float) -> float:
@@ -95,9 +104,14 @@ def check_real(name: str, value, *, lo=-math.inf, hi=math.inf, lo_open=False) ->
     return x
 
 
+def check_sigma(sigma) -> float:
+    """sigma in [-1, SIGMA_MAX] (see the input ranges above)."""
+    return check_real("sigma", sigma, lo=-1.0, hi=SIGMA_MAX)
+
+
 def couplings(sigma: float) -> tuple[float, float]:
     """(v1, v2) of the F12 state point at distance sigma (couplings scaled by 1 + sigma)."""
-    sigma = check_real("sigma", sigma, lo=-1.0)
+    sigma = check_sigma(sigma)
     return V1C * (1.0 + sigma), V2C * (1.0 + sigma)
 
 
@@ -118,8 +132,8 @@ class ProbeEquation:
     def build(cls, force, v_A, closure, formulation) -> "ProbeEquation":
         check_closure(closure)
         form = check_formulation(formulation)
-        force = check_real("force", force)
-        v_A = check_real("v_A", v_A, lo=0.0)
+        force = check_real("force", force, lo=-FORCE_MAX, hi=FORCE_MAX)
+        v_A = check_real("v_A", v_A, lo=0.0, hi=V_A_MAX)
         nu = CLOSURES[closure](force)
         return cls(force, v_A, closure, formulation, nu, complex(1.0, -force), form.prefactor(force),
                    form.kernel)
