@@ -11,7 +11,12 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
+
+#: what an argument that starts with '-' must look like to be a value, not an option: argparse's
+#: own pattern takes -5 and -0.5 but not -1e3 or -inf ("expected one argument")
+NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$", re.IGNORECASE)
 
 SUBCOMMAND_MODULES = (
     "microrheology.cli.mct",
@@ -32,6 +37,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in SUBCOMMAND_MODULES:
         importlib.import_module(name).register(sub)
+    for p in sub.choices.values():  # argparse internals (3.8-3.13); a value can always be written --opt=-5
+        p._negative_number_matcher = NEGATIVE_NUMBER
     return parser
 
 

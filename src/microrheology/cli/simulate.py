@@ -17,20 +17,30 @@ def _driving(text: str):
 
 
 def register(subparsers) -> None:
-    p = subparsers.add_parser("simulate", help="event-driven simulation of the driven granular fluid with a pulled intruder")
+    p = subparsers.add_parser(
+        "simulate", help="event-driven simulation of the driven granular fluid with a pulled intruder",
+        description="One event-driven run of the paper's Eq. (1): bidisperse inelastic hard disks with bare "
+                    "friction and random driving, an intruder pulled by a constant force. Prints the summary "
+                    "(or one JSON line); with --out also writes OUT.npz and OUT.json, checkpointing to "
+                    "OUT.checkpoint.npz, which a rerun resumes. Units: R_s = m_s = 1, T = 1 at F_ex = 0. "
+                    "Inputs are checked before anything is computed (exit code 2).")
     p.add_argument("--packing-fraction", type=float, required=True, help="phi, every disk counted")
     p.add_argument("--restitution", type=float, required=True, help="normal restitution eps in [0, 1]")
     p.add_argument("--bare-friction", type=float, required=True, help="zeta0 >= 0 (0: no friction, no driving)")
     p.add_argument("--driving-temperature", type=str, default="auto", help="'auto' (T = 1 at F = 0) or T_dr")
-    p.add_argument("--pulling-force", type=float, default=0.0, help="F_ex on the intruder along +x (negative: along -x)")
+    p.add_argument("--pulling-force", type=float, default=0.0,
+                   help="F_ex on the intruder along +x (negative: along -x, e.g. -5 or --pulling-force=-5)")
     p.add_argument("--particles", type=int, default=1000, help="number of disks, intruder included")
     p.add_argument("--small-fraction", type=float, default=0.5, help="fraction of small host disks")
     p.add_argument("--no-intruder", action="store_true", help="host only")
     p.add_argument("--duration", type=float, default=100.0, help="measured time")
     p.add_argument("--equilibration", type=float, default=50.0, help="time before measuring")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=int, default=0,
+                   help="random seed, an integer in [0, 2**64): same seed and parameters, same run")
     p.add_argument("--kick-interval", type=float, default=None, help="OU kick period (default 0.02)")
     p.add_argument("--out", type=str, default=None, help="write OUT.npz and OUT.json (checkpoint OUT.checkpoint.npz)")
+    p.add_argument("--restart", action="store_true",
+                   help="discard OUT.checkpoint.npz (e.g. a truncated one) instead of resuming from it")
     p.add_argument("--json", action="store_true", help="print the summary as one JSON line (last line of stdout)")
     p.set_defaults(func=run)
 
@@ -56,7 +66,7 @@ def run(args) -> int:
         driving_temperature=_driving(args.driving_temperature), pulling_force=args.pulling_force,
         particles=args.particles, small_fraction=args.small_fraction, intruder=not args.no_intruder,
         duration=args.duration, equilibration=args.equilibration, seed=args.seed, **kw)
-    result = simulate(params, out=args.out)
+    result = simulate(params, out=args.out, restart=getattr(args, "restart", False))
     s = result.summary
     if args.json:
         record = {k: s[k] for k in KEYS} | {k: v for k, v in s.items() if k not in KEYS and k != "provenance"}

@@ -13,7 +13,15 @@ from typing import Any
 
 import numpy as np
 
+from microrheology.system import box_side, composition
+
 from .packing import max_packing_fraction
+
+#: at most this many samples (duration / sample_interval): 1e8 samples take hours of correlation
+#: work; the campaign's longest runs use ~1e7
+MAX_SAMPLES = 10**8
+#: at most this many lags (max_lag / sample_interval) in the lag histogram (16 bytes each: 160 MB)
+MAX_LAGS = 10**7
 
 
 @dataclass(frozen=True)
@@ -89,8 +97,14 @@ class SimulationParameters:
         finite("growth_chunk", 0.0, math.inf, lo_open=True, hi_open=True)
         if isinstance(self.particles, bool) or not isinstance(self.particles, (int, np.integer)) or self.particles < 1:
             raise ValueError(f"particles must be an integer >= 1, got {self.particles!r}")
-        if not isinstance(self.seed, (int, np.integer)) or isinstance(self.seed, bool) or self.seed < 0:
-            raise ValueError(f"seed must be an integer >= 0, got {self.seed!r}")
+        nmin = min_particles(self)
+        if self.particles < nmin:  # the upper end is the machine's memory (run.check_memory)
+            raise ValueError(f"particles must be >= {nmin} at packing_fraction {self.packing_fraction} "
+                             f"{'with' if self.intruder else 'without'} the intruder (a smaller box is narrower "
+                             f"than twice the largest contact distance), got {self.particles!r}")
+        if (not isinstance(self.seed, (int, np.integer)) or isinstance(self.seed, bool) or self.seed < 0
+                or self.seed >= 2**64):  # the RNG seeds from 64 bits: 2**64 would be seed 0 again
+            raise ValueError(f"seed must be an integer in [0, 2**64), got {self.seed!r}")
         if not isinstance(self.origin_stride, (int, np.integer)) or self.origin_stride < 1:
             raise ValueError(f"origin_stride must be an integer >= 1, got {self.origin_stride!r}")
         if self.max_lag is not None:
@@ -107,9 +121,30 @@ class SimulationParameters:
             raise ValueError("block_time must be >= sample_interval")
         if self.duration < 10 * self.sample_interval:
             raise ValueError(f"duration must be >= 10 sample intervals ({10 * self.sample_interval}), got {self.duration}")
+        if self.duration / self.sample_interval > MAX_SAMPLES:
+            raise ValueError(f"sample_interval must be >= duration / {MAX_SAMPLES:.0e} = "
+                             f"{self.duration / MAX_SAMPLES:.3g} (at most {MAX_SAMPLES:.0e} samples), "
+                             f"got {self.sample_interval!r}")
+        lag = self.max_lag if self.max_lag else min(self.duration / 5, 1000.0)  # as Run measures it
+        if lag / self.sample_interval > MAX_LAGS:
+            raise ValueError(f"max_lag / sample_interval must be <= {MAX_LAGS:.0e} (lag histogram of "
+                             f"16 bytes per lag), got {lag!r} / {self.sample_interval!r}")
 
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
+
+
+def min_particles(p: SimulationParameters) -> int:
+    """Smallest number of disks whose box side L exceeds twice the largest contact distance (the
+    periodic cells and neighbour lists need it; a lone intruder in a smaller box is a zero-time
+    collision cascade with its images). 1 in a dilute box, 11 at phi = 0.8 with the intruder."""
+    n = 1 if p.intruder else 2
+    while True:
+        q = dataclasses.replace(p, particles=n)
+        radii = composition(q)[0]
+        if box_side(q, radii) > 2 * (2 * radii.max()):
+            return n
+        n += 1
 
 
 def _rng(lo, hi, lo_open, hi_open):

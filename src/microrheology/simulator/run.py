@@ -20,14 +20,15 @@ import json
 import math
 import os
 import time
+import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from microrheology.provenance import atomic_save_npz, atomic_write_json, progress, provenance
-from microrheology.system import R_INTRUDER, box_side, composition
+from microrheology.provenance import atomic_save_npz, atomic_write_json, check_writable, progress, provenance
+from microrheology.system import R_BIG, R_INTRUDER, R_SMALL, box_side, composition
 
 from . import calibration, layout as S
 from .cells import cell_geometry
@@ -81,11 +82,53 @@ def neighbour_skin(radii: np.ndarray, L: float) -> float:
     """Neighbourhood half side h for this composition and box (see SKIN_DENSE), at most
     0.45 (L/2 - largest contact distance), so that the minimum image of two neighbourhood
     centres is the image in which their disks can touch."""
-    n = radii.size / L**2
-    free = max(0.0, 1.0 / math.sqrt(n) - 2.0 * float(np.mean(radii)))
-    h = max(SKIN_DENSE, SKIN_FREE * free)
     top = float(np.sum(np.sort(radii)[-2:])) if radii.size >= 2 else 2.0 * float(radii.max())
-    return min(h, 0.45 * (0.5 * L - top))
+    return min(_free_skin(radii.size, float(np.mean(radii)), L), 0.45 * (0.5 * L - top))
+
+
+def _free_skin(count: int, mean_radius: float, L: float) -> float:
+    free = max(0.0, 1.0 / math.sqrt(count / L**2) - 2.0 * mean_radius)
+    return max(SKIN_DENSE, SKIN_FREE * free)
+
+
+def memory_estimate(p: SimulationParameters) -> int:
+    """Bytes a run of ``p`` needs at its peak, computed from the particle counts alone (nothing of
+    size N is allocated): the arrays of ``layout.allocate`` sized as ``initial_state`` sizes them
+    (P and I rows of 128 bytes, neighbour lists of ``max_neighbours`` int32, heap). An upper bound:
+    at phi = 0.8 it is 740 bytes per particle, and a run of N = 2e5 (with checkpoints) peaked at
+    550 bytes per particle above the interpreter's own memory (the neighbour lists are never full)."""
+    n = int(p.particles)
+    nhost = n - (1 if p.intruder else 0)
+    nsmall = int(round(p.small_fraction * nhost))
+    counts = {R_SMALL: nsmall, R_BIG: nhost - nsmall, R_INTRUDER: 1 if p.intruder else 0}
+    present = [r for r, c in counts.items() if c > 0]
+    sum_r2 = sum(c * r * r for r, c in counts.items())
+    L = math.sqrt(math.pi * sum_r2 / p.packing_fraction)
+    skin = _free_skin(n, sum(c * r for r, c in counts.items()) / n, L)  # no cap: an upper bound
+    s0 = math.sqrt(min(p.packing_fraction, INSERTION_PACKING) / p.packing_fraction)
+    hmax = max([r for r in present if r != R_INTRUDER] or present)
+    ncell, _ = cell_geometry(L, 2 * hmax + 2 * skin)
+    maxnb = max(1, min(max_neighbours(max(present), max(present), min(present), skin, s0), n - 1))
+    state = n * (S.NP * 8 + S.NI * 8 + 4 * maxnb + 2 * 8 + 8) + ncell * ncell * 8
+    return int(state)
+
+
+def check_memory(p: SimulationParameters) -> None:
+    """Refuse a run that cannot fit into this machine's available memory (instead of an
+    allocation traceback, perhaps after a calibration)."""
+    import psutil
+
+    need, have = memory_estimate(p), psutil.virtual_memory().available
+    if need > have:
+        fit = int(p.particles * have / need)
+        raise ValueError(f"particles: {p.particles} disks need about {need / 2**30:.3g} GiB, more than the "
+                         f"{have / 2**30:.3g} GiB available on this machine; use at most about {fit}")
+
+
+def check_out(out: str | os.PathLike | None) -> Path | None:
+    """``out``, checked before a run: a non-empty stem (OUT.npz, OUT.json and OUT.checkpoint.npz
+    are written beside it), not an existing directory, in an existing writable folder."""
+    return None if out is None else check_writable(out, "out")
 
 
 def initial_state(p: SimulationParameters) -> dict[str, np.ndarray]:
@@ -95,7 +138,7 @@ def initial_state(p: SimulationParameters) -> dict[str, np.ndarray]:
     L = box_side(p, radii)
     host = radii if intr < 0 else radii[1:]
     hmax = host.max() if host.size else radii.max()
-    if n > 1 and L <= 2 * (2 * radii.max()):
+    if L <= 2 * (2 * radii.max()):  # also a lone intruder (parameters.min_particles)
         raise ValueError(f"particles: {p.particles} disks give a box L = {L:.3g} smaller than twice the largest "
                          "contact distance; use more particles")
     phi0 = min(p.packing_fraction, INSERTION_PACKING)
@@ -386,7 +429,7 @@ class Run:
     def load(self, d) -> None:
         for k in list(self.st):
             self.st[k] = np.array(d[f"st_{k}"])
-        self.obs = {k[4:]: np.array(d[k]) for k in d.files if k.startswith("obs_")}
+        self.obs = {k[4:]: np.array(d[k]) for k in d if k.startswith("obs_")}
         self.stage = int(d["run_stage"])
         self.chunk = int(d["run_chunk"])
         self.wall = float(d["run_wall"])
@@ -422,24 +465,28 @@ class SimulationResult:
 
 
 def simulate(params: SimulationParameters | None = None, out: str | os.PathLike | None = None,
-             checkpoint_seconds: float = 60.0, show_progress: bool = True, **kwargs) -> SimulationResult:
+             checkpoint_seconds: float = 60.0, show_progress: bool = True, restart: bool = False,
+             **kwargs) -> SimulationResult:
     """Run one simulation; with ``out``, write OUT.npz + OUT.json atomically (checkpoint OUT.checkpoint.npz).
 
     A checkpoint left by an interrupted run with the same parameters is resumed; the output is then
-    bit-identical to an uninterrupted run (wall times aside).
+    bit-identical to an uninterrupted run (wall times aside). ``restart=True`` discards it (an
+    unreadable checkpoint is an error naming the file, not silently replaced). The parameters,
+    ``out`` and the memory the run needs are checked before anything is computed.
     """
     p = params if params is not None else SimulationParameters(**kwargs)
     if params is not None and kwargs:
         p = dataclasses.replace(p, **kwargs)
     p.validate()
+    check_memory(p)
+    out = check_out(out)
+    ck = Path(str(out) + ".checkpoint.npz") if out is not None else None
+    saved = _read_checkpoint(ck, restart)
     td = resolve_driving_temperature(p)
     run = Run(p, td)
     key = _hash({"params": p.to_dict(), "td": td, "format": CHECKPOINT_FORMAT})
-    ck = Path(str(out) + ".checkpoint.npz") if out is not None else None
-    if ck is not None and ck.exists():
-        with np.load(ck) as d:
-            if str(d["key"]) == key:
-                run.load(d)
+    if saved is not None and str(saved["key"]) == key:
+        run.load(saved)
     checkpoint_seconds = float(os.environ.get("MICRORHEOLOGY_CHECKPOINT_SECONDS", checkpoint_seconds))
     last_ck = time.perf_counter()
     bar = progress(total=run.total_chunks(), initial=run.chunks_done(), desc="simulate", unit="chunk",
@@ -464,6 +511,25 @@ def simulate(params: SimulationParameters | None = None, out: str | os.PathLike 
         if ck is not None and ck.exists():
             ck.unlink()
     return SimulationResult(summary, arrays)
+
+
+def _read_checkpoint(ck: Path | None, restart: bool) -> dict[str, np.ndarray] | None:
+    """The arrays of checkpoint ``ck`` (None if there is none, or ``restart``: then it is deleted),
+    read in full before the run starts, so that a truncated file is one line naming it, not a
+    BadZipFile / EOFError traceback at every rerun."""
+    if ck is None or not ck.exists():
+        return None
+    if restart:
+        ck.unlink()
+        return None
+    try:
+        with np.load(ck) as d:
+            saved = {k: np.array(d[k]) for k in d.files}
+        saved["key"]  # a checkpoint without its key is unreadable too (KeyError)
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
+        raise ValueError(f"checkpoint {ck} is unreadable ({type(exc).__name__}); delete it, or rerun with "
+                         "--restart (simulate(..., restart=True)) to start afresh") from None
+    return saved
 
 
 def _host_summary(q: SimulationParameters) -> dict[str, Any]:
