@@ -37,6 +37,7 @@ $(VENV_STAMP): environment.txt pyproject.toml
 tex:
 	@bash tools/ensure_tex.sh
 
+# fails on placeholder figures unless PLACEHOLDERS=ok (a draft build), see tools/run_notebooks.py
 figures: $(VENV_STAMP)
 	$(PY) tools/run_notebooks.py
 

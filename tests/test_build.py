@@ -100,3 +100,51 @@ def test_memory_benchmark_prints_latencies_and_the_state_size():
     per = float(re.search(r"state at phi = 0.8: (\d+) bytes per particle", out).group(1))
     assert 256 + 24 < per < 2000
     assert "N = 65536" in out
+
+
+@pytest.fixture()
+def fake_repo(runner, monkeypatch):
+    """The runner on a tiny fake repository: one notebook folder, no campaign tables."""
+    mod, root = runner
+    monkeypatch.setattr(mod, "ANALYSIS", root / "analysis")
+    monkeypatch.setattr(mod, "BUILD", root / "build" / "notebooks")
+    monkeypatch.setattr(mod, "STAMPS", root / "build" / "stamps")
+    monkeypatch.delenv("PLACEHOLDERS", raising=False)
+    monkeypatch.delenv("MICRORHEOLOGY_PLACEHOLDER_LOG", raising=False)
+    monkeypatch.setattr("sys.argv", ["run_notebooks.py"])
+    return mod, root
+
+
+def test_missing_tables_are_rebuilt_from_cached_runs_before_the_notebooks_run(fake_repo, monkeypatch):
+    """make paper drew "make data" placeholders while `campaign --tables-only` (2 s) was the fix."""
+    import sys
+
+    mod, root = fake_repo
+    write = ("import pathlib; [pathlib.Path(f).write_text('x') for f in "
+             "('data/campaign/friction.csv', 'data/campaign/correlators.csv')]")
+    monkeypatch.setattr(mod, "TABLES_COMMAND", [sys.executable, "-c", write])
+    assert mod.main() == 0 and not (root / "data" / "campaign" / "friction.csv").exists()  # no runs: nothing
+    (root / "data" / "campaign" / "runs").mkdir(parents=True)
+    (root / "data" / "campaign" / "runs" / "abc.json").write_text("{}")
+    assert mod.main() == 0
+    assert (root / "data" / "campaign" / "friction.csv").exists()
+
+
+def test_a_placeholder_figure_fails_the_build_with_its_fix_unless_a_draft(fake_repo, monkeypatch, capsys):
+    """make paper with a table missing exited 0, the PDF showing placeholders."""
+    mod, root = fake_repo
+    (root / "analysis" / "figx.py").write_text(
+        "# %%\n"
+        "from pathlib import Path\n"
+        "import microrheology.plotting as plotting\n"
+        f"plotting.FIGURE_DIR = Path({str(root / 'figures')!r})\n"
+        "plotting.placeholder_figure('figx', 'Fig. X', 'no campaign data: make data')\n")
+    assert mod.main() == 1
+    err = capsys.readouterr().err
+    assert "1 placeholder figure(s)" in err and "figx (Fig. X) by figx.py" in err and "fix: make data" in err
+    assert (root / "figures" / "figx.pdf").exists()
+    assert mod.main() == 1  # still failing when the notebook is up to date and skipped
+    capsys.readouterr()
+    monkeypatch.setenv("PLACEHOLDERS", "ok")
+    assert mod.main() == 0
+    assert "accepted, a draft build" in capsys.readouterr().out

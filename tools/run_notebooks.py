@@ -11,6 +11,11 @@ the one recorded at its last successful run, or when one of its ``outputs`` is m
 Content hashes, not mtimes: git checkouts do not preserve mtimes.
 
 Executed notebooks are kept as ``build/notebooks/NAME.ipynb`` (git-ignored).
+
+Missing campaign tables are rebuilt first from the cached runs (``campaign --tables-only``, seconds)
+when there are any. A notebook that draws a placeholder figure (``plotting.placeholder_figure``
+records it in ``build/placeholders/NAME.txt``) fails the build at the end, with a summary naming
+each placeholder and the command that fixes it; ``PLACEHOLDERS=ok`` accepts them (a draft).
 Usage: python tools/run_notebooks.py [--force] [NAME ...]
 """
 from __future__ import annotations
@@ -18,6 +23,7 @@ from __future__ import annotations
 import argparse
 import hashlib
 import os
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -26,6 +32,44 @@ ROOT = Path(__file__).resolve().parents[1]
 ANALYSIS = ROOT / "analysis"
 BUILD = ROOT / "build" / "notebooks"
 STAMPS = ROOT / "build" / "stamps"
+TABLES = ("data/campaign/friction.csv", "data/campaign/correlators.csv")
+CACHED_RUNS = "data/campaign/runs"
+TABLES_COMMAND = [sys.executable, "-m", "microrheology", "campaign", "--tables-only"]
+
+
+def missing_tables() -> list[str]:
+    return [t for t in TABLES if not (ROOT / t).exists()]
+
+
+def cached_runs() -> bool:
+    return any((ROOT / CACHED_RUNS).glob("*.json"))
+
+
+def ensure_tables() -> None:
+    """Rebuild missing campaign tables from the cached runs (2 s), instead of drawing placeholders
+    whose text says "make data" (hours)."""
+    missing = missing_tables()
+    if missing and cached_runs():
+        print(f"notebooks: {', '.join(missing)} missing; rebuilding from {CACHED_RUNS}: "
+              f"{' '.join(['python', *TABLES_COMMAND[1:]])}", flush=True)
+        subprocess.run(TABLES_COMMAND, cwd=ROOT, check=True)
+
+
+def placeholder_file(nb: Path) -> Path:
+    return ROOT / "build" / "placeholders" / f"{nb.stem}.txt"
+
+
+def placeholder_summary(notebooks: list[Path]) -> list[str]:
+    """One line per placeholder figure the notebooks drew (at their last run), with its fix."""
+    fix = ("python -m microrheology campaign --tables-only" if missing_tables() and cached_runs()
+           else "make data (the campaign; QUICK=1 for a reduced one), then make paper")
+    lines = []
+    for nb in notebooks:
+        f = placeholder_file(nb)
+        for row in (f.read_text().splitlines() if f.exists() else []):
+            name, label, issue = (row.split("\t") + ["", "", ""])[:3]
+            lines.append(f"  {name} ({label}) by {nb.name}: {issue}; fix: {fix}")
+    return lines
 
 
 def header_list(text: str, key: str) -> list[str]:
@@ -78,6 +122,7 @@ def main() -> int:
     if args.names:
         notebooks = [nb for nb in notebooks if nb.stem in args.names]
     STAMPS.mkdir(parents=True, exist_ok=True)
+    ensure_tables()
     ran = 0
     for nb in notebooks:
         text = nb.read_text()
@@ -90,6 +135,9 @@ def main() -> int:
         reason = "forced" if args.force else (f"missing {missing[0].relative_to(ROOT)}" if missing else "changed")
         print(f"notebook {nb.name}: executing ({reason}) ...", flush=True)
         t0 = time.perf_counter()
+        record = placeholder_file(nb)  # what this run draws, read by placeholder_summary
+        record.unlink(missing_ok=True)
+        os.environ["MICRORHEOLOGY_PLACEHOLDER_LOG"] = str(record)  # inherited by the kernel
         try:
             execute(nb)
         except Exception as exc:  # noqa: BLE001 - report which notebook failed, then fail
@@ -104,6 +152,16 @@ def main() -> int:
         print(f"notebook {nb.name}: done in {time.perf_counter() - t0:.1f} s", flush=True)
     if ran == 0:
         print("notebooks: all up to date")
+    placeholders = placeholder_summary(notebooks)
+    if placeholders:
+        draft = os.environ.get("PLACEHOLDERS") == "ok"
+        print(f"notebooks: {len(placeholders)} placeholder figure(s)" +
+              (" (PLACEHOLDERS=ok: accepted, a draft build):" if draft else
+               " in the paper; fix them, or build a draft with PLACEHOLDERS=ok:"),
+              file=sys.stdout if draft else sys.stderr)
+        print("\n".join(placeholders), file=sys.stdout if draft else sys.stderr)
+        if not draft:
+            return 1
     return 0
 
 

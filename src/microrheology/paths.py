@@ -20,3 +20,10 @@ GENERATED_DIR = REPO_ROOT / "paper" / "generated"
 def calibration_dir() -> Path:
     """The driving-temperature calibrations (``simulator.calibration``), committed under data/."""
     return Path(os.environ.get("MICRORHEOLOGY_CALIBRATION_DIR", DATA_DIR / "calibration"))
+
+
+def placeholder_log() -> Path:
+    """Where ``plotting.placeholder_figure`` records each placeholder it draws (one line each), so
+    that ``tools/run_notebooks.py`` can fail a build that has them; the runner sets
+    ``MICRORHEOLOGY_PLACEHOLDER_LOG`` to one file per notebook."""
+    return Path(os.environ.get("MICRORHEOLOGY_PLACEHOLDER_LOG", REPO_ROOT / "build" / "placeholders.txt"))

@@ -57,7 +57,16 @@ def write_generated(name: str, text: str) -> Path:
 
 
 def placeholder_figure(name: str, label: str, issue: str) -> Path:
-    """A clearly labelled placeholder, for a figure whose computation has not landed yet."""
+    """A clearly labelled placeholder, for a figure whose computation has not landed yet.
+
+    Each one is also recorded as a line ``name<TAB>label<TAB>issue`` in ``paths.placeholder_log()``:
+    the notebook runner fails ``make paper`` on them (unless PLACEHOLDERS=ok, a draft build)."""
+    from microrheology.paths import placeholder_log
+
+    log = placeholder_log()
+    log.parent.mkdir(parents=True, exist_ok=True)
+    with open(log, "a") as fh:
+        fh.write("\t".join(" ".join(str(x).split()) for x in (name, label, issue)) + "\n")
     fig = figure(2.0)
     ax = fig.add_subplot(111)
     ax.set_axis_off()
