@@ -346,3 +346,33 @@ def test_verify_resimulates_bit_identically_and_catches_a_changed_result(tmp_pat
     assert old["verdict"] == "inconsistent" and old["z"] < -3
     assert [r["records"] for r in verify.audit([rec, forged])] == [1, 1]
     assert [r["wall_seconds"] for r in verify.choose([{"wall_seconds": 3}, {"wall_seconds": 1}], None)] == [1, 3]
+
+
+def test_prune_only_deletes_stale_files_and_dry_run_lists_them(tmp_path, monkeypatch, capsys):
+    """``--prune`` used to run the whole missing campaign (hours) before deleting anything."""
+    import argparse
+
+    from microrheology.cli import campaign as campaign_cli
+
+    planned, old = _tiny(force=5.0), _tiny(force=7.0)
+    monkeypatch.setattr(campaign_plan, "plan", lambda quick=False: {"friction": [planned]})
+    cache = tmp_path / "quick" / "runs"
+    monkeypatch.setattr(paths, "QUICK_CACHE", cache)
+    cache.mkdir(parents=True)
+    stale = cache / f"{old.key()}.json"
+    stale.write_text("{}")
+    monkeypatch.setattr(campaign, "run_sweep", lambda *a, **k: pytest.fail("--prune must not simulate"))
+    monkeypatch.setattr(campaign, "executor_for", lambda *a, **k: pytest.fail("--prune must not start a pool"))
+
+    def args(**kw):
+        return argparse.Namespace(**dict(dict(quick=True, sweep=None, scheduler=None, workers=1, tables_only=False,
+                                              prune=True, status=False, dry_run=False, verify=False, sample=None,
+                                              accept_changed=False), **kw))
+
+    assert campaign_cli.run(args(dry_run=True)) == 0
+    assert stale.exists() and f"would delete {stale}" in capsys.readouterr().out
+    assert campaign_cli.run(args()) == 0
+    assert not stale.exists()
+    assert sorted(p.name for p in (tmp_path / "quick").iterdir()) == ["runs"]  # no tables written
+    with pytest.raises(ValueError, match="--prune"):
+        campaign_cli.run(args(prune=False, dry_run=True))
