@@ -32,9 +32,9 @@ from typing import Any, Iterable, Sequence
 
 from microrheology.provenance import atomic_write_json, progress, provenance, to_json
 
-#: runner name -> ("module:function", "module:VERSION_CONSTANT", "module:fingerprint function");
-#: the version is part of every key, the fingerprint of the code is recorded in every record
-RUNNERS: dict[str, tuple[str, str, str]] = {
+#: runner name -> ("module:function", "module:VERSION_CONSTANT"[, "module:fingerprint function"]);
+#: the version is part of every key, the fingerprint of the code (if given) is recorded in every record
+RUNNERS: dict[str, tuple[str, ...]] = {
     "simulate": ("microrheology.campaign.tasks:simulate_point",
                  "microrheology.simulator.version:SIMULATOR_VERSION",
                  "microrheology.simulator.version:engine_fingerprint"),
@@ -50,6 +50,12 @@ def runner_version(name: str) -> str:
     """Version of a runner's code (e.g. ``simulator.SIMULATOR_VERSION``): bump it when results change."""
     _check_runner(name)
     return str(_resolve(RUNNERS[name][1]))
+
+
+def _engine_fingerprint(name: str) -> str | None:
+    """The fingerprint of a runner's code, if its RUNNERS entry names a fingerprint function."""
+    entry = RUNNERS[name]
+    return str(_resolve(entry[2])()) if len(entry) > 2 else None
 
 
 def _check_runner(name: str) -> None:
@@ -137,7 +143,7 @@ def run_task(task: Task, cache_dir: str | os.PathLike) -> dict:
     record = provenance(task.parameters, runner=task.runner, runner_version=version, seed=task.seed,
                         key=key, wall_seconds=wall, summary=summary,
                         file_sha256={n: _sha256(cache_dir / n) for n in files}, complete=True,
-                        engine_fingerprint=_resolve(RUNNERS[task.runner][2])())
+                        engine_fingerprint=_engine_fingerprint(task.runner))
     # JSON-normalised (NaN -> None, numpy -> Python), as a later read sees it, then hashed
     record = json.loads(to_json(record))
     record["content_sha256"] = content_hash(record)
