@@ -36,7 +36,7 @@ from microrheology.system import HOST_RADII, M_INTRUDER, R_INTRUDER, host_number
 
 FRICTION = DATA_DIR / "campaign" / "friction.csv"
 NUMBERS = latex.MacroFile(("LFRuns", "LFSizes", "LFLimits", "LFConsistent", "LFExpTop", "LFExpTopErr",
-                           "LFAheadTop", "LFTempTop"))
+                           "LFAheadTop", "LFTempTop", "LFSpreadRaw", "LFSpreadBox", "LFSpreadAhead"))
 rows = tables.read_table(FRICTION) if FRICTION.exists() else []
 table = {eps: lf.limit_table(rows, eps) for eps in (0.9, 0.1)}
 big = [t for eps in table for t in table[eps] if max(t["sizes"]) > 1000]
@@ -73,7 +73,7 @@ if big:
         ax.set_ylabel(r"$\zeta$")
         ax.text(0.03, 0.9, rf"$\varepsilon={eps}$", transform=ax.transAxes)
         if k == 0:
-            ax.legend(frameon=False, fontsize=5.5, loc="lower right")
+            ax.legend(frameon=False, fontsize=5.5, loc="upper left", bbox_to_anchor=(0.0, 0.88))
     ax.set_xlabel(r"$F_{ex}$")
     save_figure(fig, "report_large_force")
 
@@ -111,10 +111,11 @@ if big:
         for t in table[eps]:
             at = "; ".join(f"{n}: {latex.value_error(z, e)}" for n, z, e in zip(t["sizes"], t["friction"], t["error"]))
             L = t["limit"]
-            limits += L is not None
-            consistent += bool(L and L.consistent)
-            lim = (f"{latex.value_error(L.intercept, L.intercept_error)} & {L.chi2:.1f}/{L.dof} & {L.z_smallest_x:+.1f}"
-                   if L else "-- & -- & --")
+            tested = L is not None and L.dof >= 1  # two sizes fix the line exactly: nothing to test
+            limits += tested
+            consistent += bool(tested and L.consistent)
+            lim = (f"{latex.value_error(L.intercept, L.intercept_error)} & "
+                   + (f"{L.chi2:.1f}/{L.dof} & {L.z_smallest_x:+.1f}" if tested else "-- & --") if L else "-- & -- & --")
             lines.append(rf"{eps} & {t['force']:g} & {at} & {lim}\\")
     write_generated("large_force_table.tex", latex.longtable(
         "llp{5.2cm}lll", r"$\varepsilon$ & $F_{ex}$ & $N$: $\zeta$ & $\zeta_\infty$ & $\chi^2$/dof & $z$", lines))
@@ -124,8 +125,19 @@ if big:
            for t in table[0.9] if largest in t["sizes"]]
     _, s, e = lf.local_exponent(*map(np.array, zip(*pts))) if len(pts) >= 2 else ([np.nan], [np.nan], [np.nan])
     i = top["sizes"].index(largest)
+
+    def spread(temperature):  # eps = 0.9 runs of each N mapped onto T = 1 (hard-disk scaling)
+        curves = []
+        for n in MARK:
+            sel = [(t["force"], t["friction"][k], temperature(t, k)) for t in table[0.9]
+                   for k, s in enumerate(t["sizes"]) if s == n and np.isfinite(temperature(t, k))]
+            if len(sel) >= 2:
+                curves.append(lf.heated_host_scaling(*map(np.array, zip(*sel))))
+        return f"{100 * lf.collapse_spread(curves):.0f}" if len(curves) >= 2 else "--"
     write_generated("large_force_numbers.tex", NUMBERS.text({
         "LFRuns": sum(len(t["sizes"]) for eps in table for t in table[eps]),
         "LFSizes": ", ".join(str(n) for n in sorted({n for eps in table for t in table[eps] for n in t["sizes"]})),
         "LFLimits": limits, "LFConsistent": consistent, "LFExpTop": f"{s[-1]:.2f}", "LFExpTopErr": f"{e[-1]:.2f}",
-        "LFAheadTop": f"{top['ahead_temperature'][i]:.3g}", "LFTempTop": f"{top['temperature'][i]:.3g}"}))
+        "LFAheadTop": f"{top['ahead_temperature'][i]:.3g}", "LFTempTop": f"{top['temperature'][i]:.3g}",
+        "LFSpreadRaw": spread(lambda t, k: 1.0), "LFSpreadBox": spread(lambda t, k: t["temperature"][k]),
+        "LFSpreadAhead": spread(lambda t, k: t["ahead_temperature"][k])}))

@@ -74,7 +74,8 @@ def test_limit_table_groups_by_force_and_extrapolates_where_two_sizes_exist():
         return {"packing_fraction": 0.8, "restitution": eps, "bare_friction": 1.0, "force": f, "particles": n,
                 "friction": z, "friction_error": 0.01 * z, "temperature": 1.0 + 1e3 / n, "ahead_temperature": 1.0}
     rows = [row(1000.0, n, 60.0 + 4e3 / n) for n in (1000, 4000, 16000)]
-    rows += [row(5000.0, 1000, 120.0), row(5000.0, 250, 90.0), row(1000.0, 1000, 1.0, eps=0.1)]
+    rows += [row(5000.0, 1000, 120.0), row(5000.0, 250, 90.0), row(1000.0, 1000, 1.0, eps=0.1),
+             row(100.0, 1000, 70.0), row(100.0, 4000, 65.0)]  # below min_force
     table = lf.limit_table(rows, 0.9)
     assert [t["force"] for t in table] == [1000.0, 5000.0]
     assert table[0]["sizes"] == [1000, 4000, 16000]

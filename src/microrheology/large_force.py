@@ -38,7 +38,8 @@ class Extrapolation:
 
     @property
     def consistent(self) -> bool:
-        """The point nearest the limit agrees with the intercept within two standard errors."""
+        """The point nearest the limit agrees with the intercept within two standard errors (a test
+        of the straight line only with three or more points, dof >= 1)."""
         return abs(self.z_smallest_x) <= 2.0
 
 
@@ -132,15 +133,17 @@ def collapse_spread(curves: Sequence[tuple[Sequence[float], Sequence[float]]]) -
 
 
 def limit_table(rows: Sequence[dict], restitution: float, packing_fraction: float = 0.8,
-                bare_friction: float = 1.0, min_particles: int = 1000) -> list[dict]:
-    """Per force, the friction at each box size N >= ``min_particles`` (friction-table rows) and its
-    N -> infinity limit from ``extrapolate`` in x = 1/N (None where fewer than two sizes are cached).
+                bare_friction: float = 1.0, min_particles: int = 1000, min_force: float = 250.0) -> list[dict]:
+    """Per force F >= ``min_force``, the friction at each box size N >= ``min_particles``
+    (friction-table rows) and its N -> infinity limit from ``extrapolate`` in x = 1/N (None where
+    fewer than two sizes are cached; with two the line is exact and says nothing about its form).
 
     Each entry: ``force``, ``sizes`` (sorted N), ``friction`` and ``error`` at those N,
     ``temperature`` and ``ahead_temperature`` there, and ``limit`` (an ``Extrapolation`` or None)."""
     sel = [r for r in rows if math.isclose(r["packing_fraction"], packing_fraction)
            and math.isclose(r["restitution"], restitution) and math.isclose(r["bare_friction"], bare_friction)
-           and r["particles"] >= min_particles and r["friction"] > 0 and r["friction_error"] > 0]
+           and r["particles"] >= min_particles and r["force"] >= min_force
+           and r["friction"] > 0 and r["friction_error"] > 0]
     out = []
     for force in sorted({r["force"] for r in sel}):
         here = sorted((r for r in sel if r["force"] == force), key=lambda r: r["particles"])
