@@ -148,8 +148,12 @@ def test_campaign_cost_accounting():
     length = lambda t: t.parameters["duration"] + t.parameters["equilibration"]  # noqa: E731
     left = sum(length(t) for t in plan["friction"][2:]) * 7200.0 / sum(length(t) for t in done) / 3600
     assert f"\\texttt{{friction}} & 4 & 2 & 2.00 & {left:.3g}\\\\" in table
-    assert "\\texttt{density} & 2 & 0 & 0.00 & nan\\\\" in table  # no cached run to go by
-    assert numbers["CampCoreWallHours"] == "nan" and numbers["CampAllWallHours"] == "nan"
+    # density has no cached run of its own: priced per particle-time unit from the cached runs of
+    # the same restitution in the other sweep (same N here, so in time units)
+    left_d = sum(length(t) for t in plan["density"]) * 7200.0 / sum(length(t) for t in done) / 3600
+    assert f"\\texttt{{density}} & 2 & 0 & 0.00 & {left_d:.3g}\\\\" in table
+    assert numbers["CampCoreWallHours"] == f"{(2 + left + left_d) / 2:.2g}"
+    assert numbers["CampAllWallHours"] == f"{(2 + left + left_d) / 2:.3g}"
 
 
 def test_error_check(tmp_path):
