@@ -173,3 +173,13 @@ def test_verdict_counts_and_table():
     assert text.startswith("\\begin{longtable}") and "B & c&2 & 2 & \\textbf{open} & n\\\\" in text
     assert claims.shorten("a; b; c", width=4) == "a; b; \\ldots"
     assert claims.shorten("a; b", width=80) == "a; b"
+
+
+def test_finite_size_row_lists_temperatures_in_the_order_of_its_label():
+    """'N = 4000 vs 1000': the friction change and the temperatures both in that order (the
+    temperatures used to come N = 1000 first)."""
+    def row(n, z, t):
+        return {"packing_fraction": 0.8, "restitution": 0.9, "bare_friction": 1.0, "force": 5000.0,
+                "particles": n, "friction": z, "temperature": t}
+    (_, label, text, _, _), = claims.finite_size_rows([row(1000, 120.0, 33.4), row(4000, 108.0, 10.4)])
+    assert "N=4000$ vs $1000" in label and "-10\\%, $T$=10.4 vs 33.4" in text

@@ -335,7 +335,7 @@ def finite_size_rows(table) -> list:
     if not fs:
         return []
     return [("Ours", r"finite size: $N=4000$ vs $1000$ ($\varepsilon=0.9$)",
-             "; ".join(f"$F={F:g}$: {100 * d:+.0f}\\%, $T$={t1:.3g} vs {t4:.3g}" for F, d, t1, t4 in fs),
+             "; ".join(f"$F={F:g}$: {100 * d:+.0f}\\%, $T$={t4:.3g} vs {t1:.3g}" for F, d, t1, t4 in fs),
              "note", "the intruder heats the host: $T$ at $F_{ex}=0$ is 1, not at large $F_{ex}$")]
 
 
