@@ -207,25 +207,28 @@ def plan_status(plan: dict[str, list[Task]], records: Iterable[dict]) -> list[di
     def size(p):
         return p["particles"] * (p["duration"] + p["equilibration"])
 
-    cached = [(name, by_key[t.key()]) for name, ts in plan.items() for t in ts if t.key() in by_key]
+    found = {name: [(t, by_key.get(t.key())) for t in ts] for name, ts in plan.items()}  # one key per task
+    cached = [(name, r) for name, pairs in found.items() for _, r in pairs if r is not None]
+    rates: dict[tuple, float] = {}
 
-    def rate(name, p):
-        def like(sweep, eps, force):
-            return [r for s, r in cached if (sweep is None or s == sweep)
-                    and (eps is None or r["parameters"]["restitution"] == eps)
-                    and (force is None or r["parameters"]["pulling_force"] == force)]
-        eps, force = p["restitution"], p["pulling_force"]
-        for runs in (like(name, eps, force), like(name, eps, None), like(name, None, None),
-                     like(None, eps, None)):
-            if runs:
-                return sum(r["wall_seconds"] for r in runs) / sum(size(r["parameters"]) for r in runs)
-        return math.nan
+    def rate(name, eps, force):
+        """Seconds per particle-time unit of the cached runs most like (sweep, eps, force)."""
+        if (name, eps, force) not in rates:
+            rates[name, eps, force] = math.nan
+            for sweep, e, f in ((name, eps, force), (name, eps, None), (name, None, None), (None, eps, None)):
+                runs = [r for s, r in cached if (sweep is None or s == sweep)
+                        and (e is None or r["parameters"]["restitution"] == e)
+                        and (f is None or r["parameters"]["pulling_force"] == f)]
+                if runs:
+                    rates[name, eps, force] = (sum(r["wall_seconds"] for r in runs)
+                                               / sum(size(r["parameters"]) for r in runs))
+                    break
+        return rates[name, eps, force]
 
     rows = []
-    for name, tasks in plan.items():
+    for name, pairs in found.items():
         points: dict[tuple, dict] = {}
-        for t in tasks:
-            record = by_key.get(t.key())
+        for t, record in pairs:
             point = tuple(t.parameters[k] for k in POINT_KEYS)
             row = points.setdefault(point, dict(zip(POINT_KEYS, point), sweep=name, planned=0, cached=0,
                                                 cpu_hours=0.0, cpu_hours_left=0.0))
@@ -234,7 +237,8 @@ def plan_status(plan: dict[str, list[Task]], records: Iterable[dict]) -> list[di
                 row["cached"] += 1
                 row["cpu_hours"] += record["wall_seconds"] / 3600
             else:
-                row["cpu_hours_left"] += size(t.parameters) * rate(name, t.parameters) / 3600
+                row["cpu_hours_left"] += (size(t.parameters) * rate(name, t.parameters["restitution"],
+                                                                    t.parameters["pulling_force"]) / 3600)
         rows += points.values()
     return rows
 
