@@ -187,19 +187,39 @@ def _listed_sums(data_dir: Path) -> dict[str, str]:
     return {name: digest for digest, name in (line.split(None, 1) for line in sums.read_text().splitlines() if line)}
 
 
+def _replacement(record_path: Path, listed_digest: str) -> dict | None:
+    """The record at ``record_path`` if it is an intact replacement (``verify --replace``) of the
+    file whose listed SHA-256 is ``listed_digest``, else None."""
+    from microrheology.campaign.tasks import check_record
+
+    record, _ = check_record(record_path.parent, record_path.name[:-len(".json")])
+    if record is None or (record.get("replaces") or {}).get("json_sha256") != listed_digest:
+        return None
+    return record
+
+
 def changed_inputs(data_dir: Path) -> list[str]:
     """Cached runs and calibrations (the inputs of the tables) whose content differs from
     data/SHA256SUMS: hand-edited or corrupted. New files (not yet listed) and deleted ones
-    (pruned) are not changes; the tables themselves are outputs and are rewritten."""
+    (pruned) are not changes; the tables themselves are outputs and are rewritten.
+
+    A record replaced by ``campaign --verify --replace`` is not a change either: the new record
+    names the SHA-256 of the file it replaced (``replaces.json_sha256``, which must be the listed
+    one), is intact (its content hash and array hashes hold), and vouches for its array files."""
     listed = _listed_sums(data_dir)
-    out = []
+    changed = []
     for f in _committed_files(data_dir):
         rel = f.relative_to(data_dir).as_posix()
         if rel.split("/")[0] == "campaign" and "/runs/" not in f"/{rel}":
             continue  # friction.csv, correlators.csv: outputs
         if rel in listed and hashlib.sha256(f.read_bytes()).hexdigest() != listed[rel]:
-            out.append(rel)
-    return out
+            changed.append(rel)
+    vouched: set[str] = set()
+    for rel in changed:
+        if rel.endswith(".json") and not rel.endswith(".sim.json") and (rec := _replacement(data_dir / rel, listed[rel])) is not None:
+            folder = rel.rsplit("/", 1)[0]
+            vouched |= {rel} | {f"{folder}/{name}" for name in rec.get("file_sha256", {})}
+    return [rel for rel in changed if rel not in vouched]
 
 
 def write_checksums(data_dir: Path, accept_changed: bool = False) -> Path:

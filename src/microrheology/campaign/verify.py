@@ -7,9 +7,24 @@ another engine (older code, or from before fingerprints were recorded) is compar
 the z-score of the friction, (zeta_new - zeta_old) / sqrt(err_new^2 + err_old^2), is consistent
 within |z| <= 3. Verdicts: ``bit-identical``, ``consistent``, ``inconsistent``, and
 ``differs`` (current engine, not bit-identical: a bug, or a change that needed a version bump).
+
+Replacement (``replace=True``, ``campaign --verify --replace``): a record that the current code
+cannot reproduce bit for bit (made by an older engine, or from a tree with uncommitted changes) is
+replaced, under the same content key, by the re-simulated one, made by the current engine from a
+clean tree. The new record says what it replaced in ``"replaces"``: the old JSON file's SHA-256,
+its git commit and dirty flag, engine, friction and error, and the verdict and z of the
+comparison. The array file is written first, the JSON last (both atomically), so a kill between
+the two leaves an entry that fails its hash check and is redone, never a mixed one.
+
+Every verdict is kept in ``verification.csv`` beside the cache (one row per key, the latest
+wins): the report's provenance audit counts records by engine, tree and verdict from it.
 """
 from __future__ import annotations
 
+import csv
+import hashlib
+import io
+import json
 import math
 import random
 import tempfile
@@ -17,16 +32,29 @@ from pathlib import Path
 
 import numpy as np
 
-from microrheology.campaign.tasks import Task, run_task
+from microrheology.campaign.tasks import Task, content_hash, run_task
+from microrheology.provenance import atomic_write_bytes, atomic_write_json, atomic_write_text
 from microrheology.simulator.version import engine_fingerprint
+
+#: columns of verification.csv, one row per verified key
+VERIFICATION_COLUMNS = ("key", "engine", "dirty", "verdict", "z", "wall_seconds", "replaced",
+                        "verified_at_commit")
 
 #: summary entries compared for bit-identity (the dynamics; wall times and new observables aside)
 DYNAMICAL = ("collisions", "events", "kicks", "tc_collisions", "floor_collisions", "intruder_velocity",
              "intruder_velocity_error", "temperature", "friction", "friction_error")
 
 
-def choose(records: list[dict], sample: int | None, seed: int = 0) -> list[dict]:
-    """All records, or ``sample`` of them drawn at random (reproducibly), cheapest first."""
+def reproducible(record: dict) -> bool:
+    """Whether a record says it was made from a clean tree (dirty records cannot be rebuilt)."""
+    return (record.get("git") or {}).get("dirty") is False
+
+
+def choose(records: list[dict], sample: int | None, seed: int = 0, dirty_only: bool = False) -> list[dict]:
+    """All records (or only those made from a dirty tree), or ``sample`` of them drawn at random
+    (reproducibly), cheapest first."""
+    if dirty_only:
+        records = [r for r in records if (r.get("git") or {}).get("dirty") is True]
     if sample is not None:
         if sample < 1:
             raise ValueError(f"sample must be >= 1, got {sample}")
@@ -41,12 +69,18 @@ def _same_arrays(a: Path, b: Path) -> bool:
             for k in x.files)
 
 
-def verify_record(record: dict, cache_dir: Path) -> dict:
-    """Re-simulate one cached record in a temporary folder and compare (see the module docstring)."""
+def verify_record(record: dict, cache_dir: Path, replace: bool = False) -> dict:
+    """Re-simulate one cached record in a temporary folder and compare (see the module docstring);
+    with ``replace``, install the new record in place of one that is not bit-identical."""
+    cache_dir = Path(cache_dir)
     task = Task(record["runner"], record["parameters"], record["seed"])
+    if task.key() != record["key"]:
+        raise ValueError(f"record {record['key']} does not match the key of its own parameters "
+                         f"({task.key()}): made at another runner version, cannot be verified")
     with tempfile.TemporaryDirectory(prefix="verify_") as tmp:
         new = run_task(task, tmp)
-        same = _same_arrays(Path(cache_dir) / f"{record['key']}.sim.npz", Path(tmp) / f"{new['key']}.sim.npz")
+        same = _same_arrays(cache_dir / f"{record['key']}.sim.npz", Path(tmp) / f"{new['key']}.sim.npz")
+        new_files = {name: (Path(tmp) / name).read_bytes() for name in new.get("file_sha256", {})}
     old_s, new_s = record["summary"], new["summary"]
     same = same and all(old_s.get(k) == new_s.get(k) for k in DYNAMICAL)
     z0, e0, z1, e1 = (old_s.get("friction"), old_s.get("friction_error"), new_s.get("friction"),
@@ -62,9 +96,57 @@ def verify_record(record: dict, cache_dir: Path) -> dict:
         verdict = "consistent"
     else:
         verdict = "inconsistent"
-    return {"key": record["key"], "engine": record.get("engine_fingerprint") or "unrecorded",
-            "current_engine": current, "dirty": (record.get("git") or {}).get("dirty"),
-            "wall_seconds": new["wall_seconds"], "z": z, "verdict": verdict}
+    result = {"key": record["key"], "engine": record.get("engine_fingerprint") or "unrecorded",
+              "current_engine": current, "dirty": (record.get("git") or {}).get("dirty"),
+              "wall_seconds": new["wall_seconds"], "z": z, "verdict": verdict, "replaced": False,
+              "verified_at_commit": (new.get("git") or {}).get("commit")}
+    if replace and verdict != "bit-identical":
+        _install(record, new, new_files, cache_dir, result)
+        result["replaced"] = True
+    return result
+
+
+def _install(old: dict, new: dict, files: dict[str, bytes], cache_dir: Path, result: dict) -> None:
+    if not reproducible(new):
+        raise ValueError("replace: the re-simulation was made from a tree with uncommitted changes in "
+                         "src/ (or outside git); commit first, a replacement must be reproducible")
+    old_json = cache_dir / f"{old['key']}.json"
+    record = {k: v for k, v in new.items() if k not in ("cached", "content_sha256")}
+    record["replaces"] = {
+        "json_sha256": hashlib.sha256(old_json.read_bytes()).hexdigest(),
+        "git": old.get("git"), "engine_fingerprint": old.get("engine_fingerprint"),
+        "friction": old["summary"].get("friction"), "friction_error": old["summary"].get("friction_error"),
+        "verdict": result["verdict"], "z": result["z"] if math.isfinite(result["z"]) else None,
+    }
+    record = json.loads(json.dumps(record))
+    record["content_sha256"] = content_hash(record)
+    for name, data in files.items():  # arrays first: the old JSON no longer matches them -> redone if killed
+        atomic_write_bytes(cache_dir / name, data)
+    atomic_write_json(old_json, record)
+
+
+def read_verification(path: Path) -> dict[str, dict]:
+    """key -> the latest verification row (``verification.csv``), {} if there is none."""
+    path = Path(path)
+    if not path.exists():
+        return {}
+    return {row["key"]: row for row in csv.DictReader(io.StringIO(path.read_text()))}
+
+
+def write_verification(path: Path, results: list[dict]) -> Path:
+    """Merge verdicts into ``verification.csv`` (one row per key, the newest wins), atomically."""
+    rows = read_verification(path)
+    for r in results:
+        row = {c: r.get(c) for c in VERIFICATION_COLUMNS}
+        row["z"] = "" if r.get("z") is None or not math.isfinite(r["z"]) else f"{r['z']:.3f}"
+        row["wall_seconds"] = f"{r['wall_seconds']:.1f}"
+        rows[r["key"]] = {k: "" if v is None else str(v) for k, v in row.items()}
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=VERIFICATION_COLUMNS, lineterminator="\n")
+    w.writeheader()
+    for k in sorted(rows):
+        w.writerow(rows[k])
+    return atomic_write_text(path, buf.getvalue())
 
 
 def audit(records: list[dict]) -> list[dict]:

@@ -6,6 +6,8 @@
     python -m microrheology campaign --scheduler tcp://HOST:8786   # on a Dask cluster
     python -m microrheology campaign --status        # what is cached, what is left (runs nothing)
     python -m microrheology campaign --prune --dry-run   # list stale cache files; --prune deletes them
+    python -m microrheology campaign --verify --sample 5  # re-simulate 5 cached runs and compare
+    python -m microrheology campaign --verify --dirty --replace   # rebuild the dirty-tree runs
 
 Every state point is cached by content key (parameters + seed + simulator version) under
 ``<folder>/runs/``; a rerun skips what is there, a killed campaign resumes, a corrupt or partial
@@ -42,6 +44,12 @@ def register(subparsers) -> None:
                         "the current engine must be bit-identical, older ones consistent (z of the friction)")
     p.add_argument("--sample", type=int, metavar="K", default=None,
                    help="with --verify: K runs drawn at random (run cheapest first) instead of all")
+    p.add_argument("--dirty", action="store_true",
+                   help="with --verify: only the runs whose record says src/ had uncommitted changes")
+    p.add_argument("--replace", action="store_true",
+                   help="with --verify: replace every run that is not bit-identical by its re-simulation "
+                        "(current engine, clean tree; the new record names what it replaced), then "
+                        "rebuild the tables; needs a clean src/")
     p.add_argument("--accept-changed", action="store_true",
                    help="accept cached runs or calibrations that differ from data/SHA256SUMS into the "
                         "tables and the checksums (default: refuse, naming the file)")
@@ -65,8 +73,14 @@ def run(args) -> int:
     cache = paths.QUICK_CACHE if args.quick else paths.FULL_CACHE
     folder = cache.parent
     plan = sweeps.plan(quick=args.quick)
+    replace, dirty = getattr(args, "replace", False), getattr(args, "dirty", False)
+    if (replace or dirty or args.sample is not None) and not args.verify:
+        raise ValueError("--sample, --dirty and --replace only go with --verify")
     if args.verify:
-        return _verify(plan, cache, args.sample)
+        code = _verify(plan, cache, args.sample, dirty, replace, args.workers)
+        if not replace:
+            return code
+        args.tables_only = True  # the replaced runs go into the tables and SHA256SUMS
     dry_run = getattr(args, "dry_run", False)
     if dry_run and not args.prune:
         raise ValueError("--dry-run only goes with --prune")
@@ -140,20 +154,47 @@ def run(args) -> int:
     return 0
 
 
-def _verify(plan: dict, cache, sample) -> int:
-    from microrheology.campaign import tasks as runs, verify
+def _verify(plan: dict, cache, sample, dirty: bool = False, replace: bool = False,
+            workers: int | None = None) -> int:
+    import concurrent.futures as cf
 
+    from microrheology.campaign import tasks as runs, verify
+    from microrheology.provenance import git_commit
+
+    if replace and git_commit()["dirty"] is not False:
+        raise ValueError("--replace needs a clean src/ in a git checkout (a replacement must be "
+                         "reproducible): commit or stash first")
     keys = dict.fromkeys(t.key() for tasks in plan.values() for t in tasks)
     records = [r for k in keys if (r := runs.load_valid(cache, k)) is not None]
     for row in verify.audit(records):
         print(f"engine {row['engine']:<16} dirty tree {str(row['dirty']):<5} {row['records']:>5} records")
-    chosen = verify.choose(records, sample)
-    print(f"verify: re-simulating {len(chosen)} of {len(records)} records, cheapest first", flush=True)
-    bad = 0
-    for r in chosen:
-        v = verify.verify_record(r, cache)
-        bad += v["verdict"] in ("differs", "inconsistent")
-        print(f"{v['key']}: {v['verdict']} (z = {v['z']:+.2f}, engine {v['engine']}, "
-              f"{v['wall_seconds']:.0f} s)", flush=True)
-    print(f"verify: {len(chosen) - bad} of {len(chosen)} ok")
+    chosen = verify.choose(records, sample, dirty_only=dirty)
+    total = sum(r["wall_seconds"] for r in chosen)
+    print(f"verify: re-simulating {len(chosen)} of {len(records)} records, cheapest first "
+          f"(they took {total / 3600:.2f} CPU h when made)", flush=True)
+    log = cache.parent / "verification.csv"
+    bad, done_cost, t0 = 0, 0.0, time.perf_counter()
+    executor = runs.executor_for(None, workers) if len(chosen) > 1 and workers != 1 else None
+    try:
+        if executor is None:
+            results = (verify.verify_record(r, cache, replace) for r in chosen)
+        else:
+            futures = {executor.submit(verify.verify_record, r, cache, replace): r for r in chosen}
+            results = (f.result() for f in cf.as_completed(futures))
+        cost = {r["key"]: r["wall_seconds"] for r in chosen}
+        for i, v in enumerate(results, 1):
+            verify.write_verification(log, [v])  # after every run: a killed verify loses nothing
+            bad += v["verdict"] in ("differs", "inconsistent")
+            done_cost += cost[v["key"]]
+            elapsed = time.perf_counter() - t0
+            eta = elapsed * (total - done_cost) / done_cost if done_cost > 0 else 0.0
+            print(f"[{i}/{len(chosen)}] {v['key']}: {v['verdict']} (z = {v['z']:+.2f}, engine {v['engine']}, "
+                  f"{v['wall_seconds']:.0f} s{', replaced' if v['replaced'] else ''}; ETA {eta / 60:.0f} min)",
+                  flush=True)
+    finally:
+        if executor is not None:
+            executor.shutdown()
+    print(f"verify: {len(chosen) - bad} of {len(chosen)} ok; verdicts in {log}")
+    if replace:  # an inconsistent old run is replaced too: the new one is the reproducible one
+        return 0
     return 1 if bad else 0
