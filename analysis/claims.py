@@ -1,5 +1,5 @@
-# depends: data/campaign/friction.csv data/campaign/correlators.csv data/campaign/runs/*.json data/calibration/*.json
-# outputs: paper/generated/claims_table.tex paper/generated/claims_numbers.tex paper/generated/campaign_numbers.tex paper/generated/fits_table.tex paper/generated/small_force_budget.tex paper/generated/small_force_numbers.tex paper/generated/drift_table.tex paper/generated/drift_numbers.tex paper/generated/campaign_cost.tex paper/generated/campaign_cost_numbers.tex paper/generated/error_check.tex
+# depends: data/campaign/friction.csv data/campaign/correlators.csv data/campaign/verification.csv data/campaign/runs/*.json data/calibration/*.json
+# outputs: paper/generated/claims_table.tex paper/generated/claims_numbers.tex paper/generated/campaign_numbers.tex paper/generated/fits_table.tex paper/generated/small_force_budget.tex paper/generated/small_force_numbers.tex paper/generated/drift_table.tex paper/generated/drift_numbers.tex paper/generated/campaign_cost.tex paper/generated/campaign_cost_numbers.tex paper/generated/error_check.tex paper/generated/provenance_audit.tex paper/generated/provenance_audit_numbers.tex
 # ---
 # jupyter:
 #   jupytext:
@@ -20,8 +20,9 @@
 # The checks themselves are `microrheology.report.claims`.
 
 # %%
+from microrheology.campaign import verify
 from microrheology.plotting import write_generated
-from microrheology.report import claims, latex
+from microrheology.report import audit, claims, latex
 
 FRICTION, CORRELATORS = claims.campaign_paths()
 HAVE_DATA = FRICTION.exists() and CORRELATORS.exists()
@@ -76,8 +77,12 @@ if HAVE_DATA:
         "error_check.tex": claims.error_check(camp.records),
         "fits_table.tex": claims.fits_table(camp),
     }
+    verification = verify.read_verification(FRICTION.parent / "verification.csv")
+    texts["provenance_audit.tex"] = audit.audit_table(audit.audit_rows(camp.records, verification))
+    texts["provenance_audit_numbers.tex"] = audit.AUDIT_NUMBERS.text(audit.audit_numbers(camp.records, verification))
 else:
-    texts = claims.PLACEHOLDERS
+    texts = dict(claims.PLACEHOLDERS, **{"provenance_audit.tex": latex.NO_DATA,
+                                         "provenance_audit_numbers.tex": audit.AUDIT_NUMBERS.placeholder()})
 for name, text in texts.items():
     write_generated(name, text)
 

@@ -148,3 +148,14 @@ def test_a_placeholder_figure_fails_the_build_with_its_fix_unless_a_draft(fake_r
     monkeypatch.setenv("PLACEHOLDERS", "ok")
     assert mod.main() == 0
     assert "accepted, a draft build" in capsys.readouterr().out
+
+
+def test_notebooks_run_without_kernel_warnings(fake_repo, capfd):
+    """make paper printed eight `[IPKernelApp] WARNING | Kernel is running over TCP without
+    encryption` lines (ipykernel >= 7.3): the runner now talks to its kernel over IPC sockets."""
+    mod, root = fake_repo
+    (root / "analysis" / "quiet.py").write_text("# %%\nprint('ran', 6 * 7)\n")
+    assert mod.main() == 0
+    out = capfd.readouterr()
+    assert "IPKernelApp" not in out.err + out.out, out.err
+    assert "ran 42" in (root / "build" / "notebooks" / "quiet.ipynb").read_text()

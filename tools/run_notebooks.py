@@ -25,6 +25,7 @@ import hashlib
 import os
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -99,15 +100,23 @@ def content_key(nb: Path) -> str:
 def execute(nb: Path) -> None:
     import jupytext
     import nbformat
+    from jupyter_client.manager import KernelManager
     from nbconvert.preprocessors import ExecutePreprocessor
 
     notebook = jupytext.read(nb)
     ep = ExecutePreprocessor(timeout=3600, kernel_name="python3")
-    try:
-        ep.preprocess(notebook, {"metadata": {"path": str(ANALYSIS)}})
-    finally:
-        BUILD.mkdir(parents=True, exist_ok=True)
-        nbformat.write(notebook, BUILD / f"{nb.stem}.ipynb")
+    # IPC (unix sockets) rather than loopback TCP: the kernel is local, and ipykernel >= 7.3 warns
+    # on every start over unencrypted TCP. The socket path must be absolute (the relative default
+    # resolves against two different working directories) and short (socket paths are capped).
+    with tempfile.TemporaryDirectory(prefix="nbk-") as sockets:
+        km = KernelManager(kernel_name="python3", transport="ipc", ip=os.path.join(sockets, "k"))
+        try:
+            ep.preprocess(notebook, {"metadata": {"path": str(ANALYSIS)}}, km=km)
+        finally:
+            if km.has_kernel:  # a kernel manager passed in is the caller's to shut down
+                km.shutdown_kernel()
+            BUILD.mkdir(parents=True, exist_ok=True)
+            nbformat.write(notebook, BUILD / f"{nb.stem}.ipynb")
 
 
 def main() -> int:
