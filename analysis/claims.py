@@ -1,14 +1,21 @@
-# depends: data/campaign/friction.csv data/campaign/correlators.csv data/campaign/verification.csv data/campaign/runs/*.json data/calibration/*.json
-# outputs: paper/generated/claims_table.tex paper/generated/claims_numbers.tex paper/generated/campaign_numbers.tex paper/generated/fits_table.tex paper/generated/small_force_budget.tex paper/generated/small_force_numbers.tex paper/generated/drift_table.tex paper/generated/drift_numbers.tex paper/generated/campaign_cost.tex paper/generated/campaign_cost_numbers.tex paper/generated/error_check.tex paper/generated/provenance_audit.tex paper/generated/provenance_audit_numbers.tex
 # ---
 # jupyter:
 #   jupytext:
-#     formats: py:percent
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.7
 #   kernelspec:
 #     display_name: Python 3
 #     language: python
 #     name: python3
 # ---
+
+# %%
+# depends: data/campaign/friction.csv data/campaign/correlators.csv data/campaign/verification.csv data/campaign/runs/*.json data/calibration/*.json
+# outputs: paper/generated/claims_table.tex paper/generated/claims_numbers.tex paper/generated/campaign_numbers.tex paper/generated/fits_table.tex paper/generated/small_force_budget.tex paper/generated/small_force_numbers.tex paper/generated/drift_table.tex paper/generated/drift_numbers.tex paper/generated/campaign_cost.tex paper/generated/campaign_cost_numbers.tex paper/generated/error_check.tex paper/generated/provenance_audit.tex paper/generated/provenance_audit_numbers.tex
 
 # %% [markdown]
 # # The claims table

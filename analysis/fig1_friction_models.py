@@ -1,4 +1,21 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.7
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %%
 # outputs: paper/figures/fig1_friction_models.pdf paper/generated/fig1_numbers.tex
+
 # %% [markdown]
 # # Fig. 1: friction and velocity of the schematic model, nu_s = 1 + F and nu_s = 1 + F^2
 #

@@ -1,14 +1,21 @@
-# depends: data/campaign/correlators.csv
-# outputs: paper/figures/fig2_correlators.pdf paper/figures/report_correlators.pdf paper/generated/fig2_numbers.tex
 # ---
 # jupyter:
 #   jupytext:
-#     formats: py:percent
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.7
 #   kernelspec:
 #     display_name: Python 3
 #     language: python
 #     name: python3
 # ---
+
+# %%
+# depends: data/campaign/correlators.csv
+# outputs: paper/figures/fig2_correlators.pdf paper/figures/report_correlators.pdf paper/generated/fig2_numbers.tex
 
 # %% [markdown]
 # # Fig. 2: the intruder's density correlator, simulation vs schematic model

@@ -1,14 +1,21 @@
-# depends: data/campaign/friction.csv data/campaign/correlators.csv
-# outputs: paper/figures/fig3_friction_fit.pdf paper/generated/fig3_numbers.tex paper/generated/fig3_fits.tex
 # ---
 # jupyter:
 #   jupytext:
-#     formats: py:percent
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.7
 #   kernelspec:
 #     display_name: Python 3
 #     language: python
 #     name: python3
 # ---
+
+# %%
+# depends: data/campaign/friction.csv data/campaign/correlators.csv
+# outputs: paper/figures/fig3_friction_fit.pdf paper/generated/fig3_numbers.tex paper/generated/fig3_fits.tex
 
 # %% [markdown]
 # # Fig. 3: friction of the intruder, simulation vs schematic model

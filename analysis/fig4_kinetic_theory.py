@@ -1,13 +1,20 @@
-# outputs: paper/figures/fig4_kinetic_theory.pdf paper/generated/kinetic_numbers.tex paper/generated/kinetic_boltzmann.tex
 # ---
 # jupyter:
 #   jupytext:
-#     formats: py:percent
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.7
 #   kernelspec:
 #     display_name: Python 3
 #     language: python
 #     name: python3
 # ---
+
+# %%
+# outputs: paper/figures/fig4_kinetic_theory.pdf paper/generated/kinetic_numbers.tex paper/generated/kinetic_boltzmann.tex
 
 # %% [markdown]
 # # Fig. 4: friction at large forces in the low-density limit

@@ -1,4 +1,21 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.7
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %%
 # outputs: paper/figures/mct_stability_map.pdf paper/figures/mct_formulations.pdf paper/generated/mct_numbers.tex paper/generated/mct_claims.tex paper/generated/mct_accuracy.tex paper/generated/mct_va_dependence.tex
+
 # %% [markdown]
 # # The probe equation: printed formulation versus variants
 #

@@ -1,14 +1,21 @@
-# depends: data/campaign/friction.csv
-# outputs: paper/figures/report_large_force.pdf paper/figures/report_large_force_exponent.pdf paper/generated/large_force_table.tex paper/generated/large_force_numbers.tex
 # ---
 # jupyter:
 #   jupytext:
-#     formats: py:percent
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.7
 #   kernelspec:
 #     display_name: Python 3
 #     language: python
 #     name: python3
 # ---
+
+# %%
+# depends: data/campaign/friction.csv
+# outputs: paper/figures/report_large_force.pdf paper/figures/report_large_force_exponent.pdf paper/generated/large_force_table.tex paper/generated/large_force_numbers.tex
 
 # %% [markdown]
 # # Report figures: large forces in growing boxes

@@ -1,5 +1,22 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.7
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %%
 # depends: data/calibration/*.json
 # outputs: paper/figures/simulation_validation.pdf paper/generated/simulation_numbers.tex paper/generated/simulation_henderson.tex
+
 # %% [markdown]
 # # Validation of the event-driven simulator (report section "Event-driven simulation")
 #
@@ -53,7 +70,7 @@ free = run(packing_fraction=0.01, bare_friction=1.0, driving_temperature=1.5, pu
            duration=20000.0, equilibration=20.0, kick_interval=1.0, block_time=10.0, seed=2).summary
 print("free particle", free["intruder_velocity"], free["intruder_velocity_error"], free["intruder_vy_variance"])
 
-# %% intruder friction at F = 5000: kick interval halved
+# %% intruder friction at halved F = 5000: interval kick
 halving = {}
 for dt in (0.02, 0.01):
     halving[dt] = run(packing_fraction=0.8, restitution=0.9, driving_temperature=1.0, pulling_force=5000.0,
@@ -78,7 +95,7 @@ for n_ in (1000, 4000, 16000):
     scan[n_] = (s_["friction"] / boltzmann_drag(q_), s_["friction_error"] / boltzmann_drag(q_), s_["temperature"])
 print("dilute scan", scan)
 
-# %% calibrations at phi = 0.8
+# %% calibrations at phi=0.8
 cal = {}
 for eps in (0.9, 0.7, 0.1):
     f = calibration_dir() / f"phi0.8_eps{eps:g}_zeta1_xs0.5_dt0.02_tc1e-05.json"
@@ -107,13 +124,10 @@ def fmt(x, d=3):
     return f"{x:.{d}f}"
 
 
-tab = ["\\begin{tabular}{lllllll}", "\\toprule",
-       "$\\varphi$ & $Z$ & Henderson & dev. & $\\omega$ & $\\omega_{\\rm virial}$ & dev. \\\\", "\\midrule"]
-for q in rows:
-    tab.append(f"{q['phi']:.1f} & {fmt(q['z'])} & {fmt(q['zh'])} & {100 * (q['z'] / q['zh'] - 1):+.2f}\\% & "
-               f"{fmt(q['omega'])} & {fmt(q['omega_v'])} & {100 * (q['omega'] / q['omega_v'] - 1):+.2f}\\% \\\\")
-tab += ["\\bottomrule", "\\end{tabular}", ""]
-write_generated("simulation_henderson.tex", "\n".join(tab))
+tab = [f"{q['phi']:.1f} & {fmt(q['z'])} & {fmt(q['zh'])} & {100 * (q['z'] / q['zh'] - 1):+.2f}\\% & "
+       f"{fmt(q['omega'])} & {fmt(q['omega_v'])} & {100 * (q['omega'] / q['omega_v'] - 1):+.2f}\\% \\\\" for q in rows]
+write_generated("simulation_henderson.tex", latex.booktabs(
+    "lllllll", r"$\varphi$ & $Z$ & Henderson & dev. & $\omega$ & $\omega_{\rm virial}$ & dev.", tab))
 
 macros = {
     "SimHendersonMaxDev": f"{100 * max(abs(q['z'] / q['zh'] - 1) for q in rows):.1f}",

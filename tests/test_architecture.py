@@ -95,7 +95,16 @@ def test_package_has_no_import_cycle():
     assert cycles(graph) == []
 
 
+def _script_lines(text: str) -> int:
+    """Lines of a notebook after jupytext's YAML header (metadata a Jupyter save rewrites)."""
+    lines = text.splitlines()
+    if lines and lines[0] == "# ---":
+        lines = lines[lines.index("# ---", 1) + 1:]
+    return len(lines)
+
+
 def test_notebooks_are_thin():
+    assert _script_lines("# ---\n# jupyter:\n# ---\nx = 1\ny = 2\n") == 2
     long = {f.name: n for f in (REPO_ROOT / "analysis").glob("*.py")
-            if (n := len(f.read_text().splitlines())) > 150}
+            if (n := _script_lines(f.read_text())) > 150}
     assert not long, f"notebooks over 150 lines (logic belongs in src/): {long}"
