@@ -376,3 +376,21 @@ def test_prune_only_deletes_stale_files_and_dry_run_lists_them(tmp_path, monkeyp
     assert sorted(p.name for p in (tmp_path / "quick").iterdir()) == ["runs"]  # no tables written
     with pytest.raises(ValueError, match="--prune"):
         campaign_cli.run(args(prune=False, dry_run=True))
+
+
+def test_large_force_drops_only_the_listed_points_and_keeps_every_cached_one():
+    """The re-plan to the ~4 CPU h budget removes tasks; no remaining task's key changes, and no
+    run already in data/ belongs to a dropped point (it would become stale)."""
+    full = campaign_plan.LargeForceSettings(dropped=())
+    cut = campaign_plan.LARGE_FORCE
+    keys_full = {t.key(): t for t in campaign_plan.large_force_tasks(full)}
+    keys_cut = {t.key() for t in campaign_plan.large_force_tasks(cut)}
+    assert keys_cut < set(keys_full)
+    gone = [keys_full[k].parameters for k in set(keys_full) - keys_cut]
+    assert all(any(p["restitution"] == e and p["particles"] == n and p["pulling_force"] >= f
+                   for e, n, f in cut.dropped) for p in gone)
+    points = {(p["restitution"], p["particles"], p["pulling_force"]) for p in gone}
+    assert (0.1, 16000, 250.0) in points and (0.1, 4000, 5000.0) in points and (0.1, 4000, 2000.0) not in points
+    assert (0.9, 64000, 20000.0) in points and (0.9, 64000, 5000.0) not in points
+    cached = [k for k in set(keys_full) - keys_cut if (paths.FULL_CACHE / f"{k}.json").exists()]
+    assert cached == []

@@ -102,6 +102,12 @@ class LargeForceSettings:
     #: measured time per run for a 1 percent friction error, from the N = 1000 errors (which do not
     #: depend on N: 1.6 % after 10 time units at N = 16000, F = 5000): F = 250, 500, >= 1000
     durations: dict = field(default_factory=lambda: {0.9: (300.0, 100.0, 50.0), 0.1: (350.0, 110.0, 55.0)})
+    #: (eps, N, F_from): the points at that eps and N with F >= F_from are left out, to keep the
+    #: sweep near the issue's ~4 CPU h. Measured with 31 runs cached (2.53 CPU h), the 14 others
+    #: were estimated at 13.4 CPU h; kept: eps 0.9 complete to N = 16000 plus N = 64000 at F = 1000
+    #: and 5000 (the N -> infinity test, 1.94 CPU h). Dropped: eps 0.1 at N = 16000 (7.6 CPU h, a
+    #: time unit costs ~6x eps 0.9's) and at N = 4000 from F = 5000 (1.65), N = 64000 at F = 20000 (2.2).
+    dropped: tuple = ((0.1, 16000, 0.0), (0.1, 4000, 5000.0), (0.9, 64000, 20000.0))
 
     def duration(self, eps: float, force: float) -> float:
         d = self.durations[eps]
@@ -110,7 +116,7 @@ class LargeForceSettings:
 
 LARGE_FORCE = LargeForceSettings()
 LARGE_FORCE_QUICK = LargeForceSettings(restitutions=(0.9,), forces=(1000.0, 5000.0), sizes=(256, 1024),
-                                       huge=0, huge_forces=(), equilibration=5.0,
+                                       huge=0, huge_forces=(), equilibration=5.0, dropped=(),
                                        durations={0.9: (10.0, 10.0, 10.0)})
 
 
@@ -119,6 +125,8 @@ def large_force_tasks(s: LargeForceSettings) -> list[Task]:
     eps = 0.9 (long-lasting contacts), so the order is by N times that factor, then by force."""
     points = [(eps, f, n) for eps in s.restitutions for n in s.sizes for f in s.forces]
     points += [(eps, f, s.huge) for eps in s.huge_restitutions for f in s.huge_forces if s.huge]
+    points = [(eps, f, n) for eps, f, n in points
+              if not any(eps == e and n == m and f >= f0 for e, m, f0 in s.dropped)]
     points.sort(key=lambda p: (p[2] * (6 if p[0] < 0.5 else 1), p[1]))
     return [_task(0.8, eps, f, n, s.duration(eps, f), s.equilibration, s.seed) for eps, f, n in points]
 
