@@ -26,6 +26,7 @@ import numpy as np
 from scipy import optimize
 
 from microrheology import mct
+from microrheology.campaign.point import PACKING_FRACTION
 
 SIGMA_BOUNDS = (-0.9, -1e-5)
 V_A_BOUNDS = (1.0, 1e4)
@@ -214,7 +215,7 @@ Q_ALONG_FORCE = (math.pi, 0.0)  # |q| = 2 pi / (2 R_s), along F: the correlator 
 
 
 def load_correlators(path, restitution: float, forces=(1.0, 250.0), q=Q_ALONG_FORCE,
-                     packing_fraction: float = 0.8, bare_friction: float | None = None):
+                     packing_fraction: float = PACKING_FRACTION, bare_friction: float | None = None):
     """``{F: (times, Re phi_s, Im phi_s)}`` from a ``correlators.csv`` of the campaign."""
     import csv
 

@@ -27,6 +27,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Iterable
 
+from microrheology.campaign.point import BARE_FRICTION, PACKING_FRACTION
 from microrheology.campaign.tables import POINT_KEYS, friction_rows
 from microrheology.campaign.tasks import Task
 
@@ -128,10 +129,10 @@ def large_force_tasks(s: LargeForceSettings) -> list[Task]:
     points = [(eps, f, n) for eps, f, n in points
               if not any(eps == e and n == m and f >= f0 for e, m, f0 in s.dropped)]
     points.sort(key=lambda p: (p[2] * (6 if p[0] < 0.5 else 1), p[1]))
-    return [_task(0.8, eps, f, n, s.duration(eps, f), s.equilibration, s.seed) for eps, f, n in points]
+    return [_task(PACKING_FRACTION, eps, f, n, s.duration(eps, f), s.equilibration, s.seed) for eps, f, n in points]
 
 
-def _task(phi, eps, force, n, duration, equilibration, seed, bare_friction=1.0) -> Task:
+def _task(phi, eps, force, n, duration, equilibration, seed, bare_friction=BARE_FRICTION) -> Task:
     """A simulation task with *every* simulator parameter spelled out (defaults included), so a
     later change of a default cannot silently reuse runs made with the old one."""
     from microrheology.simulator import SimulationParameters
@@ -152,26 +153,26 @@ def plan(quick: bool = False) -> dict[str, list[Task]]:
     def dur(force):
         return s.slow_duration if force < SLOW_FORCE else s.duration
 
-    friction = [_task(0.8, eps, f, s.particles, dur(f), s.equilibration, seed)
+    friction = [_task(PACKING_FRACTION, eps, f, s.particles, dur(f), s.equilibration, seed)
                 for eps in s.restitutions if eps not in STRONGLY_INELASTIC
                 for f in s.forces for seed in s.seeds]
     # eps = 0.1: long-lasting contacts make a time unit about ten times more expensive in
     # collisions than at eps = 0.9 (TC fraction 0.24 ... 0.57; report): shorter runs
-    friction += [_task(0.8, eps, f, s.particles, dur(f) / STRONGLY_INELASTIC_SHORTEN,
+    friction += [_task(PACKING_FRACTION, eps, f, s.particles, dur(f) / STRONGLY_INELASTIC_SHORTEN,
                        s.equilibration / STRONGLY_INELASTIC_SHORTEN, seed)
                  for eps in s.restitutions if eps in STRONGLY_INELASTIC for f in s.forces for seed in s.seeds]
     # 4x the particles for a quarter of the time: the same cost per run
-    finite_size = [_task(0.8, 0.9, f, 4 * s.particles, s.duration / 4, s.equilibration, seed)
+    finite_size = [_task(PACKING_FRACTION, 0.9, f, 4 * s.particles, s.duration / 4, s.equilibration, seed)
                    for f in s.finite_size_forces for seed in s.seeds]
     density = [_task(phi, 0.9, f, s.particles, s.duration, s.equilibration, seed)
                for phi in s.densities for f in s.density_forces for seed in s.seeds]
-    bare_friction = [_task(0.8, 0.9, f, s.particles, s.duration, s.equilibration, seed, z0)
+    bare_friction = [_task(PACKING_FRACTION, 0.9, f, s.particles, s.duration, s.equilibration, seed, z0)
                      for z0 in s.bare_frictions for f in s.large_forces for seed in s.seeds]
     small_force = [] if quick else [
-        _task(0.8, eps, f, s.particles, SMALL_FORCE_RUN, s.equilibration, 100 + k)
+        _task(PACKING_FRACTION, eps, f, s.particles, SMALL_FORCE_RUN, s.equilibration, 100 + k)
         for (eps, f), count in SMALL_FORCE_EXTRA.items() for k in range(1, count + 1)]
     small_box = [] if quick else [
-        _task(0.8, eps, SMALL_BOX_FORCE, SMALL_BOX_PARTICLES, SMALL_FORCE_RUN, s.equilibration, 200 + k)
+        _task(PACKING_FRACTION, eps, SMALL_BOX_FORCE, SMALL_BOX_PARTICLES, SMALL_FORCE_RUN, s.equilibration, 200 + k)
         for eps, count in SMALL_BOX_RUNS.items() for k in range(1, count + 1)]
     sweeps = {"friction": friction, "finite_size": finite_size, "density": density,
               "bare_friction": bare_friction, "small_force": small_force, "small_box": small_box,
@@ -186,7 +187,7 @@ def main_sweep(rows: Iterable[dict], restitution: float | None = None) -> list[d
 
     ``rows`` are friction-table rows, or run records (``tasks.load_valid``), matched on their
     ``parameters`` (force ``pulling_force``); ``restitution`` keeps one eps only (all if None)."""
-    match = {"packing_fraction": 0.8, "bare_friction": 1.0, "particles": FULL.particles}
+    match = {"packing_fraction": PACKING_FRACTION, "bare_friction": BARE_FRICTION, "particles": FULL.particles}
     if restitution is not None:
         match["restitution"] = restitution
 

@@ -16,6 +16,7 @@ from typing import Iterable, Sequence
 import numpy as np
 
 from microrheology import drift
+from microrheology.campaign.point import BARE_FRICTION, PACKING_FRACTION
 from microrheology.provenance import atomic_write_text
 
 
@@ -160,8 +161,8 @@ def write_tables(records: list[dict], folder: Path, cache: Path, particles: int)
     the friction sweep's N) in ``folder``."""
     friction = [r for r in records if r["parameters"].get("pulling_force", 0) > 0]
     out = [atomic_write_text(folder / "friction.csv", rows_to_csv(friction_rows(friction), FRICTION_COLUMNS))]
-    corr = [r for r in records if r["parameters"]["packing_fraction"] == 0.8
-            and r["parameters"]["bare_friction"] == 1.0 and r["parameters"]["particles"] == particles]
+    corr = [r for r in records if r["parameters"]["packing_fraction"] == PACKING_FRACTION
+            and r["parameters"]["bare_friction"] == BARE_FRICTION and r["parameters"]["particles"] == particles]
     out.append(atomic_write_text(folder / "correlators.csv",
                                  rows_to_csv(correlator_rows(corr, cache), CORRELATOR_COLUMNS)))
     return out

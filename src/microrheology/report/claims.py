@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from microrheology import fit, kinetic, large_force, paths
-from microrheology.campaign import plan as campaign_plan, tables
+from microrheology.campaign import plan as campaign_plan, point, tables
 from microrheology.campaign import tasks as campaign_tasks
 from microrheology import drift as drift_model
 from microrheology.mct import fig1_claims as evidence
@@ -326,7 +326,7 @@ def density_rows(table) -> list:
     """The large-force exponent at lower packing fractions (eps = 0.9)."""
     dens = {}
     for phi in (0.5, 0.2, 0.05):
-        sel = [r for r in tables.select(table, packing_fraction=phi, restitution=0.9, bare_friction=1.0)
+        sel = [r for r in tables.select(table, packing_fraction=phi, restitution=0.9, bare_friction=point.BARE_FRICTION)
                if np.isfinite(r["friction"])]
         if len(sel) >= 2:
             F, z = np.array([r["force"] for r in sel]), np.array([r["friction"] for r in sel])
@@ -345,7 +345,7 @@ def bare_friction_rows(table) -> list:
     zdep = []
     for z0 in (0.5, 2.0):
         for F in (1000.0, 5000.0):
-            a = tables.select(table, packing_fraction=0.8, restitution=0.9, bare_friction=z0, force=F)
+            a = tables.select(table, packing_fraction=point.PACKING_FRACTION, restitution=0.9, bare_friction=z0, force=F)
             b = tables.select(campaign_plan.main_sweep(table, 0.9), force=F)
             if a and b:
                 zdep.append((z0, F, (a[0]["friction"] - b[0]["friction"]) / b[0]["friction"],
@@ -364,7 +364,7 @@ def finite_size_rows(table) -> list:
     fs = []
     for F in (250.0, 5000.0):
         a = tables.select(campaign_plan.main_sweep(table, 0.9), force=F)
-        b = tables.select(table, packing_fraction=0.8, restitution=0.9, bare_friction=1.0, force=F, particles=4000)
+        b = tables.select(table, packing_fraction=point.PACKING_FRACTION, restitution=0.9, bare_friction=point.BARE_FRICTION, force=F, particles=4000)
         if a and b:
             fs.append((F, b[0]["friction"] / a[0]["friction"] - 1, a[0]["temperature"], b[0]["temperature"]))
     if not fs:
@@ -388,7 +388,7 @@ def drift_comparisons(table) -> list[dict]:
     out = []
     for eps, F, n_other in pairs:
         a = tables.select(campaign_plan.main_sweep(table, eps), force=F)
-        b = tables.select(table, packing_fraction=0.8, restitution=eps, bare_friction=1.0, force=F, particles=n_other)
+        b = tables.select(table, packing_fraction=point.PACKING_FRACTION, restitution=eps, bare_friction=point.BARE_FRICTION, force=F, particles=n_other)
         if a and b and a[0]["friction_host_frame"] > 0 and b[0]["friction"] > 0:
             zh, dzh = a[0]["friction_host_frame"], a[0]["friction_host_frame_error"]
             pred, dpred = drift_model.lab_friction(zh, dzh, F, n_other, 1.0)
@@ -503,7 +503,7 @@ def low_density_rows(table) -> list:
     (50:50 host of radii 1, 1.25; intruder radius 2, mass 4)."""
     rows = []
     for phi in (0.05, 0.2):
-        sel = [r for r in tables.select(table, packing_fraction=phi, restitution=0.9, bare_friction=1.0)
+        sel = [r for r in tables.select(table, packing_fraction=phi, restitution=0.9, bare_friction=point.BARE_FRICTION)
                if np.isfinite(r["friction"])]
         if not sel:
             continue
@@ -544,7 +544,7 @@ def campaign_numbers(c: Campaign, data_dir: Path = DATA_DIR) -> dict:
 
     def tc_frac(eps, force):
         v = [r["summary"]["tc_fraction"] for r in recs if r["parameters"]["restitution"] == eps
-             and r["parameters"]["pulling_force"] == force and r["parameters"]["packing_fraction"] == 0.8]
+             and r["parameters"]["pulling_force"] == force and r["parameters"]["packing_fraction"] == point.PACKING_FRACTION]
         return float(np.mean(v)) if v else math.nan
 
     big_err = max((r["friction_error"] / r["friction"] for rs in main.values() for r in rs
@@ -626,7 +626,7 @@ def small_force_numbers(c: Campaign, more_hours: float) -> dict:
         r = [x for x in c.main.get(eps, []) if x["force"] == force]
         return r[0]["intruder_velocity_error"] ** 2 * r[0]["simulated_time"] if r else math.nan
 
-    extra = sum(1 for r in c.records if r["seed"] > 100 and r["parameters"]["packing_fraction"] == 0.8)
+    extra = sum(1 for r in c.records if r["seed"] > 100 and r["parameters"]["packing_fraction"] == point.PACKING_FRACTION)
     return {"CampExtraRuns": extra, "CampFiveMoreHours": f"{more_hours:.2g}",
             **{f"CampNoiseRatio{name}": f"{noise(eps, 2.0) / noise(eps, 5.0):.2f}" for eps, name in EPS_NAMES.items()}}
 
