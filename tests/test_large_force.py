@@ -1,4 +1,7 @@
 """Reduction of the large-force sweep (microrheology.large_force) on synthetic data with a known answer."""
+
+import math
+
 import numpy as np
 import pytest
 
@@ -81,3 +84,55 @@ def test_limit_table_groups_by_force_and_extrapolates_where_two_sizes_exist():
     assert table[0]["sizes"] == [1000, 4000, 16000]
     assert table[0]["limit"].intercept == pytest.approx(60.0) and table[1]["limit"] is None
     assert table[1]["sizes"] == [1000]  # N = 250 is below min_particles
+
+
+def test_heating_bound_algebra():
+    # <1/m> = 0.5 / 1 + 0.5 / (25/16) = 0.82
+    assert lf.mean_inverse_host_mass() == pytest.approx(0.82)
+    assert lf.mean_inverse_host_mass(1.0) == 1.0
+    # a free intruder (zeta = zeta0) puts nothing into the host
+    assert lf.heating_bound(100.0, 2.0, 2.0, 1000) == pytest.approx(0.0, abs=1e-12)
+    # V = 10, F - zeta0 V = 90: 900 / (2 * 1 * 1000 * 0.82)
+    assert lf.heating_bound(100.0, 10.0, 1.0, 1000) == pytest.approx(900 / 1640)
+    n = lf.size_for_heating(100.0, 10.0, 1.0, 0.1)
+    assert lf.heating_bound(100.0, 10.0, 1.0, n) == pytest.approx(0.1)
+    for bad in (dict(bare_friction=0.0), dict(host_particles=0)):
+        kw = dict(force=1.0, friction=2.0, bare_friction=1.0, host_particles=10) | bad
+        with pytest.raises(ValueError):
+            lf.heating_bound(**kw)
+
+
+def test_every_committed_run_is_below_its_heating_bound():
+    """The energy balance is an upper bound on the box's excess temperature (inelastic collisions
+    and the intruder's own thermal motion only remove heat). Measured: the committed runs heat
+    the host by 0.1-0.9 of the bound, the dilute ones most."""
+    from microrheology.campaign import tables
+    from microrheology.paths import DATA_DIR
+
+    path = DATA_DIR / "campaign" / "friction.csv"
+    if not path.exists():
+        pytest.skip("no friction table")
+    rows = [r for r in tables.read_table(path) if r["force"] >= 250 and r["restitution"] <= 1.0]
+    assert len(rows) > 20
+    for r in rows:
+        # the bound with the friction at its lower 3-sigma end (V, and the bound, larger)
+        z = max(r["friction"] - 3 * r["friction_error"], 1.0001 * r["bare_friction"])
+        bound = lf.heating_bound(r["force"], z, r["bare_friction"], r["particles"] - 1)
+        assert r["temperature"] - r["driving_temperature"] <= bound, r
+
+
+def test_host_size_plan_prices_the_size_and_length_a_cold_host_needs():
+    row = dict(packing_fraction=0.05, restitution=0.9, bare_friction=1.0, force=100.0, friction=10.0,
+               friction_error=0.4, simulated_time=200.0, particles=1000)
+    rec = lambda wall, n: {"wall_seconds": wall, "parameters": dict(  # noqa: E731
+        packing_fraction=0.05, restitution=0.9, bare_friction=1.0, pulling_force=100.0, particles=n,
+        duration=200.0, equilibration=50.0)}
+    other = dict(rec(99.0, 1000), parameters=dict(rec(99.0, 1000)["parameters"], pulling_force=5.0))
+    records = [rec(2.5, 1000), rec(7.5, 1000), rec(30.0, 4000), other]
+    # rates 1e-5, 3e-5, 3e-5 per disk and time unit: median 3e-5; the other force is not used
+    assert lf.cost_per_particle_time(records, pulling_force=100.0) == pytest.approx(3e-5)
+    (plan,) = lf.host_size_plan([row], records, excess=0.1, target_error=0.01)
+    assert plan["size"] == pytest.approx(900 / (2 * 0.1 * 0.82))
+    assert plan["duration"] == pytest.approx(200.0 * 16)  # 4 % -> 1 %: 16 times longer
+    assert plan["cpu_hours"] == pytest.approx(3e-5 * plan["size"] * plan["duration"] / 3600)
+    assert math.isnan(lf.cost_per_particle_time(records, pulling_force=7.0))

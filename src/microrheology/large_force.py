@@ -12,7 +12,18 @@ check that the largest box already agrees with the limit within the errors).
 Hard disks have no energy scale: a host at temperature T is the host at T = 1 with time rescaled
 by sqrt(T) and forces by T, so without bare friction and driving zeta(F; T) = sqrt(T) zeta(F/T; 1).
 ``heated_host_scaling`` maps runs onto that form, ``collapse_spread`` measures how far runs at
-different N fall on one curve. Units: R_s = m_s = 1, T = 1 at F = 0.
+different N fall on one curve.
+
+How hot the box gets, from the energy balance (``heating_bound``): in a steady state the pull
+injects F V (V = <v> = F / zeta); the intruder's own bare friction takes zeta0 V^2 (m dv = -zeta0 v
+dt) plus (2 zeta0 / M)(T_I - T_dr) for its thermal motion, the inelastic collisions take Q >= 0,
+and each host disk i removes (2 zeta0 / m_i)(T_i - T_dr) (2D, exact for the OU driving). So
+    sum_i (2 zeta0 / m_i)(T_i - T_dr) = V (F - zeta0 V) - (2 zeta0 / M)(T_I - T_dr) - Q,
+and with equal species temperatures T, T_I >= T_dr and Q >= 0:
+    T - T_dr <= V (F - zeta0 V) / (2 zeta0 N_host <1/m>),
+with equality for an elastic host and a cold intruder. ``size_for_heating`` inverts it: the
+number of host disks that keeps the box within a given excess temperature. Units: R_s = m_s = 1,
+T = 1 at F = 0.
 """
 from __future__ import annotations
 
@@ -21,6 +32,8 @@ from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
+
+from microrheology.system import HOST_MASSES, SMALL_FRACTION
 
 
 @dataclass(frozen=True)
@@ -154,4 +167,70 @@ def limit_table(rows: Sequence[dict], restitution: float, packing_fraction: floa
                     "temperature": np.array([r["temperature"] for r in here]),
                     "ahead_temperature": np.array([r.get("ahead_temperature", math.nan) for r in here], float),
                     "limit": extrapolate(1.0 / n, z, e) if n.size >= 2 else None})
+    return out
+
+
+def mean_inverse_host_mass(small_fraction: float = SMALL_FRACTION) -> float:
+    """<1/m> over the host disks (small and big in the ratio ``small_fraction``)."""
+    if not 0.0 <= small_fraction <= 1.0:
+        raise ValueError(f"small_fraction must be in [0, 1], got {small_fraction}")
+    return small_fraction / HOST_MASSES[0] + (1.0 - small_fraction) / HOST_MASSES[1]
+
+
+def _heating_power(force, friction, bare_friction):
+    f, z = np.asarray(force, dtype=float), np.asarray(friction, dtype=float)
+    if bare_friction <= 0:
+        raise ValueError(f"bare_friction must be > 0 (it removes the heat), got {bare_friction}")
+    if np.any(z <= 0):
+        raise ValueError("friction must be > 0")
+    v = f / z
+    return v * (f - bare_friction * v)
+
+
+def heating_bound(force, friction, bare_friction: float, host_particles,
+                  small_fraction: float = SMALL_FRACTION):
+    """Upper bound on the box's excess temperature T - T_dr for an intruder pulled by ``force``
+    at friction ``friction`` = F / <v> (module docstring: equality for an elastic host and a cold
+    intruder, equal species temperatures assumed)."""
+    n = np.asarray(host_particles, dtype=float)
+    if np.any(n < 1):
+        raise ValueError("host_particles must be >= 1")
+    return _heating_power(force, friction, bare_friction) / (2.0 * bare_friction * n
+                                                             * mean_inverse_host_mass(small_fraction))
+
+
+def size_for_heating(force, friction, bare_friction: float, excess: float,
+                     small_fraction: float = SMALL_FRACTION):
+    """Host disks that keep the bound on T - T_dr at or below ``excess`` (e.g. 0.1 for a host
+    within 10 % of T = 1): the inverse of ``heating_bound``."""
+    if excess <= 0:
+        raise ValueError(f"excess must be > 0, got {excess}")
+    return _heating_power(force, friction, bare_friction) / (2.0 * bare_friction * excess
+                                                             * mean_inverse_host_mass(small_fraction))
+
+
+def cost_per_particle_time(records: Sequence[dict], **match) -> float:
+    """Median CPU seconds per disk and time unit (duration + equilibration) of the run records whose
+    parameters equal ``match`` (e.g. packing_fraction=0.05, pulling_force=250.0); NaN if none."""
+    rates = [r["wall_seconds"] / (p["particles"] * (p["duration"] + p["equilibration"]))
+             for r in records if all((p := r["parameters"]).get(k) == v for k, v in match.items())]
+    return float(np.median(rates)) if rates else math.nan
+
+
+def host_size_plan(rows: Sequence[dict], records: Sequence[dict], excess: float = 0.1,
+                   target_error: float = 0.01) -> list[dict]:
+    """For each friction-table row (one state point): the host size that keeps the heating bound
+    within ``excess``, the run length for a relative friction error ``target_error`` (errors fall
+    as 1/sqrt(time) and do not depend on N) and what one such run costs, priced at the median
+    cost per disk and time unit of the committed runs at the same phi, eps, F and zeta0."""
+    out = []
+    for r in rows:
+        size = float(size_for_heating(r["force"], r["friction"], r["bare_friction"], excess))
+        duration = r["simulated_time"] * (r["friction_error"] / r["friction"] / target_error) ** 2
+        rate = cost_per_particle_time(records, packing_fraction=r["packing_fraction"],
+                                      restitution=r["restitution"], pulling_force=r["force"],
+                                      bare_friction=r["bare_friction"])
+        out.append({"packing_fraction": r["packing_fraction"], "restitution": r["restitution"],
+                    "force": r["force"], "friction": r["friction"], "particles": r["particles"],
+                    "size": size, "duration": duration, "cpu_hours": rate * size * duration / 3600})
     return out

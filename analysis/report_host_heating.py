@@ -1,0 +1,76 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.7
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %%
+# depends: data/campaign/friction.csv data/campaign/runs/*.json
+# outputs: paper/generated/host_heating_table.tex paper/generated/host_heating_numbers.tex
+
+# %% [markdown]
+# # How large a box keeps the host at T = 1? (report section "Large forces")
+#
+# The energy balance (`microrheology.large_force`, module docstring) bounds the box's excess
+# temperature by V (F - zeta0 V) / (2 zeta0 N <1/m>). First a check of the bound on every
+# committed run with F >= 250 (the ratio measured / bound must be <= 1; it is largest in the dilute
+# hosts, where the collisions lose least). Then, for the dilute hosts of the `density` sweep
+# (phi = 0.05, 0.2, eps = 0.9, N = 1000), the number of disks that keeps the bound within 10 % of
+# T = 1, the run length for a 1 % friction error, and what such a run costs at the committed
+# runs' cost per disk and time unit.
+
+# %%
+import numpy as np
+
+from microrheology import large_force as lf
+from microrheology.paths import DATA_DIR
+from microrheology.plotting import write_generated
+from microrheology.campaign import tables
+from microrheology.report import claims, latex
+
+FRICTION = DATA_DIR / "campaign" / "friction.csv"
+NUMBERS = latex.MacroFile(("HHDiluteRatioLow", "HHDiluteRatioHigh", "HHMaxRatio", "HHAffordableForce",
+                           "HHAffordableSize", "HHAffordableHours"))
+rows = [r for r in tables.read_table(FRICTION) if r["force"] >= 250] if FRICTION.exists() else []
+
+# %%
+if rows:
+    ratio = {(r["packing_fraction"], r["restitution"], r["force"], r["particles"], r["bare_friction"]):
+             (r["temperature"] - r["driving_temperature"])
+             / lf.heating_bound(r["force"], r["friction"], r["bare_friction"], r["particles"] - 1) for r in rows}
+    dilute = [v for k, v in ratio.items() if k[0] <= 0.2]
+    print("largest ratio measured/bound:", max(ratio.values()), "dilute:", min(dilute), max(dilute))
+
+# %%
+if rows:
+    records = claims.campaign_records()
+    points = [r for r in rows if r["packing_fraction"] in (0.05, 0.2) and r["restitution"] == 0.9
+              and r["particles"] == 1000 and r["bare_friction"] == 1.0]
+    plan = lf.host_size_plan(points, records, excess=0.1, target_error=0.01)
+    lines = [f"{p['packing_fraction']:g} & {p['force']:g} & {p['friction']:.3g} & ${latex.sci(p['size'])}$ & "
+             f"{p['duration']:.0f} & {latex.sig(p['cpu_hours'], 2)}\\\\" for p in plan]
+    write_generated("host_heating_table.tex", latex.booktabs(
+        "llllll", r"$\varphi$ & $F_{ex}$ & $\zeta$ ($N=1000$) & $N$ for $T\le1.1$ & time units for 1\% & CPU h",
+        lines))
+    cheap = [p for p in plan if p["cpu_hours"] <= 2.0]
+    top = max(cheap, key=lambda p: (p["force"], -p["size"])) if cheap else None
+    write_generated("host_heating_numbers.tex", NUMBERS.text({
+        "HHDiluteRatioLow": f"{min(dilute):.2f}", "HHDiluteRatioHigh": f"{max(dilute):.2f}",
+        "HHMaxRatio": f"{max(ratio.values()):.2f}",
+        "HHAffordableForce": f"{top['force']:g}" if top else "none",
+        "HHAffordableSize": rf"\ensuremath{{{latex.sci(top['size'])}}}" if top else "--",
+        "HHAffordableHours": latex.sig(top["cpu_hours"], 2) if top else "--"}))
+    for p in plan:
+        print(p)
+else:
+    write_generated("host_heating_table.tex", latex.NO_DATA)
+    write_generated("host_heating_numbers.tex", NUMBERS.placeholder())
