@@ -138,3 +138,15 @@ def test_verification_log_merges_by_key(tmp_path):
     rows = verify.read_verification(log)
     assert sorted(rows) == ["a", "b"]
     assert rows["a"]["verdict"] == "inconsistent" and rows["a"]["z"] == "-4.000" and rows["b"]["z"] == ""
+
+
+def test_compare_falls_back_to_the_velocity_where_the_friction_is_undefined():
+    """Four small-force runs (mean velocity <= 0 in the new run: friction None) came out
+    'inconsistent' with z = NaN; their velocities agree."""
+    old = {"friction": 35.4, "friction_error": 25.8, "intruder_velocity": 0.028, "intruder_velocity_error": 0.02}
+    new = {"friction": None, "friction_error": None, "intruder_velocity": -0.012, "intruder_velocity_error": 0.019}
+    z, what = verify.compare(old, new)
+    assert what == "intruder_velocity" and z == pytest.approx((-0.012 - 0.028) / (0.02**2 + 0.019**2) ** 0.5)
+    z, what = verify.compare(dict(old, friction=30.0, friction_error=3.0), dict(new, friction=36.0, friction_error=4.0))
+    assert what == "friction" and z == pytest.approx(6.0 / 5.0)
+    assert verify.compare({}, {})[1] == "none"

@@ -5,7 +5,7 @@ A record made by the current engine (same ``engine_fingerprint``) must come out 
 every array of its ``.sim.npz`` and every dynamical number of its summary. A record made by
 another engine (older code, or from before fingerprints were recorded) is compared statistically:
 the z-score of the friction, (zeta_new - zeta_old) / sqrt(err_new^2 + err_old^2), is consistent
-within |z| <= 3. Verdicts: ``bit-identical``, ``consistent``, ``inconsistent``, and
+within |z| <= 3 (of the intruder velocity where the friction F/<v> is undefined: ``compare``). Verdicts: ``bit-identical``, ``consistent``, ``inconsistent``, and
 ``differs`` (current engine, not bit-identical: a bug, or a change that needed a version bump).
 
 Replacement (``replace=True``, ``campaign --verify --replace``): a record that the current code
@@ -37,12 +37,29 @@ from microrheology.provenance import atomic_write_bytes, atomic_write_json, atom
 from microrheology.simulator.version import engine_fingerprint
 
 #: columns of verification.csv, one row per verified key
-VERIFICATION_COLUMNS = ("key", "engine", "dirty", "verdict", "z", "wall_seconds", "replaced",
+VERIFICATION_COLUMNS = ("key", "engine", "dirty", "verdict", "z", "compared", "wall_seconds", "replaced",
                         "verified_at_commit")
 
 #: summary entries compared for bit-identity (the dynamics; wall times and new observables aside)
 DYNAMICAL = ("collisions", "events", "kicks", "tc_collisions", "floor_collisions", "intruder_velocity",
              "intruder_velocity_error", "temperature", "friction", "friction_error")
+
+
+def _z(old: dict, new: dict, value: str, error: str) -> float:
+    x0, e0, x1, e1 = old.get(value), old.get(error), new.get(value), new.get(error)
+    if not all(isinstance(x, (int, float)) and math.isfinite(x) for x in (x0, e0, x1, e1)) or e0 + e1 <= 0:
+        return math.nan
+    return (x1 - x0) / math.hypot(e0, e1)
+
+
+def compare(old_summary: dict, new_summary: dict) -> tuple[float, str]:
+    """(z, quantity): the z-score of the friction, or, where the friction F/<v> is undefined in
+    either run (a small force whose mean velocity came out <= 0), of the intruder velocity."""
+    for value in ("friction", "intruder_velocity"):
+        z = _z(old_summary, new_summary, value, value + "_error")
+        if math.isfinite(z):
+            return z, value
+    return math.nan, "none"
 
 
 def reproducible(record: dict) -> bool:
@@ -83,10 +100,8 @@ def verify_record(record: dict, cache_dir: Path, replace: bool = False) -> dict:
         new_files = {name: (Path(tmp) / name).read_bytes() for name in new.get("file_sha256", {})}
     old_s, new_s = record["summary"], new["summary"]
     same = same and all(old_s.get(k) == new_s.get(k) for k in DYNAMICAL)
-    z0, e0, z1, e1 = (old_s.get("friction"), old_s.get("friction_error"), new_s.get("friction"),
-                      new_s.get("friction_error"))
-    finite = all(x is not None and math.isfinite(x) for x in (z0, e0, z1, e1)) and (e0 > 0 or e1 > 0)
-    z = (z1 - z0) / math.hypot(e0, e1) if finite else math.nan
+    z, compared = compare(old_s, new_s)
+    finite = math.isfinite(z)
     current = record.get("engine_fingerprint") == engine_fingerprint()
     if same:
         verdict = "bit-identical"
@@ -98,7 +113,7 @@ def verify_record(record: dict, cache_dir: Path, replace: bool = False) -> dict:
         verdict = "inconsistent"
     result = {"key": record["key"], "engine": record.get("engine_fingerprint") or "unrecorded",
               "current_engine": current, "dirty": (record.get("git") or {}).get("dirty"),
-              "wall_seconds": new["wall_seconds"], "z": z, "verdict": verdict, "replaced": False,
+              "wall_seconds": new["wall_seconds"], "z": z, "verdict": verdict, "compared": compared, "replaced": False,
               "verified_at_commit": (new.get("git") or {}).get("commit")}
     if replace and verdict != "bit-identical":
         _install(record, new, new_files, cache_dir, result)
@@ -115,8 +130,9 @@ def _install(old: dict, new: dict, files: dict[str, bytes], cache_dir: Path, res
     record["replaces"] = {
         "json_sha256": hashlib.sha256(old_json.read_bytes()).hexdigest(),
         "git": old.get("git"), "engine_fingerprint": old.get("engine_fingerprint"),
-        "friction": old["summary"].get("friction"), "friction_error": old["summary"].get("friction_error"),
-        "verdict": result["verdict"], "z": result["z"] if math.isfinite(result["z"]) else None,
+        **{k: old["summary"].get(k) for k in ("friction", "friction_error", "intruder_velocity",
+                                               "intruder_velocity_error")},
+        "compared": result["compared"], "verdict": result["verdict"], "z": result["z"] if math.isfinite(result["z"]) else None,
     }
     record = json.loads(json.dumps(record))
     record["content_sha256"] = content_hash(record)
