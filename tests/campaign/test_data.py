@@ -77,9 +77,6 @@ def test_resimulating_a_committed_state_point_agrees_within_errors():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="the cheapest committed run (540531df8bf67517390c, phi 0.05, dirty tree, "
-                   "engine not recorded) re-simulates at z = -3.2: the 120 dirty-tree records await "
-                   "re-simulation (issue 15); remove this mark when they are replaced")
 def test_the_cheapest_committed_run_resimulates_with_its_own_seed():
     """A committed record re-simulated with its own parameters and seed (not a new seed): bit-identical
     if the current engine made it, else statistically consistent (campaign --verify)."""
