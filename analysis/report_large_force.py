@@ -22,8 +22,9 @@
 #
 # The pulled intruder heats the periodic host by ~F v / N, so the friction at N = 1000 is that of
 # a hot host. The `large_force` sweep repeats the large forces at N = 1000, 4000, 16000 (64000 at
-# a few forces); `microrheology.large_force` extrapolates zeta linearly in 1/N to N -> infinity
-# where two or more sizes are cached, and gives the local exponent d ln zeta / d ln F. Curves:
+# a few forces); `microrheology.large_force` extrapolates zeta to N -> infinity in 1/N, T - 1 and
+# sqrt(T) - 1, calls the limit justified where two of them fit and agree, and gives the local
+# exponent d ln zeta / d ln F. Curves:
 # the paper's kinetic theory (free path at phi = 0.8) and the Enskog drag on a cold host at
 # phi = 0.8 (``report.references``; both are low-density theories, shown for scale).
 # Temperatures: the box average and the host in a window ahead of the intruder.
@@ -43,7 +44,8 @@ from microrheology.system import HOST_RADII, M_INTRUDER, R_INTRUDER, host_number
 
 FRICTION = DATA_DIR / "campaign" / "friction.csv"
 NUMBERS = latex.MacroFile(("LFRuns", "LFSizes", "LFLimits", "LFConsistent", "LFExpTop", "LFExpTopErr",
-                           "LFAheadTop", "LFTempTop", "LFSpreadRaw", "LFSpreadBox", "LFSpreadAhead"))
+                           "LFAheadTop", "LFTempTop", "LFSpreadRaw", "LFSpreadBox", "LFSpreadAhead", "LFJustified",
+                           "LFJustifiedTop"))
 rows = tables.read_table(FRICTION) if FRICTION.exists() else []
 table = {eps: lf.limit_table(rows, eps) for eps in (0.9, 0.1)}
 big = [t for eps in table for t in table[eps] if max(t["sizes"]) > 1000]
@@ -69,10 +71,11 @@ if big:
             if pts:
                 f, z, e = map(np.array, zip(*pts))
                 ax.errorbar(f, z, e, fmt=m, ms=3, mfc="none", label=f"$N={n}$")
-        lim = [(t["force"], t["limit"].intercept, t["limit"].intercept_error) for t in table[eps] if t["limit"]]
-        if lim:
-            f, z, e = map(np.array, zip(*lim))
-            ax.errorbar(f, z, e, fmt="k*-", ms=5, lw=0.8, label=r"$N\to\infty$ (linear in $1/N$)")
+        for key, fmt, lab in (("limit", "k*:", r"linear in $1/N$"), ("justified", "k*-", "justified limit")):
+            lim = [(t["force"], t[key].intercept, t[key].intercept_error) for t in table[eps] if t[key]]
+            if lim:
+                ax.errorbar(*map(np.array, zip(*lim)), fmt=fmt, ms=5, lw=0.8, mfc="none" if key == "limit" else "k",
+                            label=rf"$N\to\infty$, {lab}")
         ax.loglog(forces, [boltzmann_drag(SimulationParameters(packing_fraction=0.8, restitution=eps,
                                                                pulling_force=F), enskog=True) for F in forces],
                   "C3--", lw=0.8, label="Enskog drag, cold host")
@@ -96,10 +99,10 @@ if big:
                 x, s, e = lf.local_exponent(*map(np.array, zip(*pts)))
                 ax.errorbar(x, s, e, fmt=m, color=c, ms=3, mfc="none", lw=0.6,
                             label=rf"$\varepsilon={eps}$, $N={n}$")
-        lim = [(t["force"], t["limit"].intercept, t["limit"].intercept_error) for t in table[eps] if t["limit"]]
+        lim = [(t["force"], t["justified"].intercept, t["justified"].intercept_error) for t in table[eps] if t["justified"]]
         if len(lim) >= 2:
             x, s, e = lf.local_exponent(*map(np.array, zip(*lim)))
-            ax.errorbar(x, s, e, fmt="*-", color=c, ms=5, lw=0.9, label=rf"$\varepsilon={eps}$, $N\to\infty$")
+            ax.errorbar(x, s, e, fmt="*-", color=c, ms=5, lw=0.9, label=rf"$\varepsilon={eps}$, justified limit")
     ax.axhline(0.5, color="0.5", ls="--", lw=0.8)
     ax.set_xscale("log")
     ax.set_xlabel(r"$F_{ex}$")
@@ -108,8 +111,8 @@ if big:
     save_figure(fig, "report_large_force_exponent")
 
 # %% [markdown]
-# Table: friction at each N, the limit with its error, chi^2 and the z-score of the largest box
-# against the limit; numbers quoted in the report.
+# Table: friction at each N, the 1/N limit with its error, chi^2 and the z-score of the largest box
+# against it, and whether the limit is justified (`large_force.justified_limit`); numbers quoted in the report.
 
 # %%
 if big:
@@ -121,11 +124,12 @@ if big:
             tested = L is not None and L.dof >= 1  # two sizes fix the line exactly: nothing to test
             limits += tested
             consistent += bool(tested and L.consistent)
+            chi2 = "/".join(f"{f.chi2:.1f}" for f in t["forms"].values() if f is not None)
             lim = (f"{latex.value_error(L.intercept, L.intercept_error)} & "
-                   + (f"{L.chi2:.1f}/{L.dof} & {L.z_smallest_x:+.1f}" if tested else "-- & --") if L else "-- & -- & --")
-            lines.append(rf"{eps} & {t['force']:g} & {at} & {lim}\\")
+                   + (f"{chi2} ({L.dof}) & {L.z_smallest_x:+.1f}" if tested else "-- & --") if L else "-- & -- & --")
+            lines.append(rf"{eps} & {t['force']:g} & {at} & {lim} & {'yes' if t['justified'] else 'no'}\\")
     write_generated("large_force_table.tex", latex.longtable(
-        "llp{5.2cm}lll", r"$\varepsilon$ & $F_{ex}$ & $N$: $\zeta$ & $\zeta_\infty$ & $\chi^2$/dof & $z$", lines))
+        "llp{5.2cm}llll", r"$\varepsilon$ & $F_{ex}$ & $N$: $\zeta$ & $\zeta_\infty$ ($1/N$) & $\chi^2$ ($1/N$, $T-1$, $\sqrt T-1$; dof) & $z$ & just.", lines))
     top = max((t for t in table[0.9]), key=lambda t: (max(t["sizes"]), t["force"]))
     largest = max(top["sizes"])
     pts = [(t["force"], t["friction"][t["sizes"].index(largest)], t["error"][t["sizes"].index(largest)])
@@ -147,4 +151,6 @@ if big:
         "LFLimits": limits, "LFConsistent": consistent, "LFExpTop": f"{s[-1]:.2f}", "LFExpTopErr": f"{e[-1]:.2f}",
         "LFAheadTop": f"{top['ahead_temperature'][i]:.3g}", "LFTempTop": f"{top['temperature'][i]:.3g}",
         "LFSpreadRaw": spread(lambda t, k: 1.0), "LFSpreadBox": spread(lambda t, k: t["temperature"][k]),
-        "LFSpreadAhead": spread(lambda t, k: t["ahead_temperature"][k])}))
+        "LFSpreadAhead": spread(lambda t, k: t["ahead_temperature"][k]),
+        "LFJustified": sum(bool(t["justified"]) for eps in table for t in table[eps]),
+        "LFJustifiedTop": f"{max([t['force'] for t in table[0.9] if t['justified']] or [0]):g}"}))

@@ -136,3 +136,28 @@ def test_host_size_plan_prices_the_size_and_length_a_cold_host_needs():
     assert plan["duration"] == pytest.approx(200.0 * 16)  # 4 % -> 1 %: 16 times longer
     assert plan["cpu_hours"] == pytest.approx(3e-5 * plan["size"] * plan["duration"] / 3600)
     assert math.isnan(lf.cost_per_particle_time(records, pulling_force=7.0))
+
+
+def _entry(f, sizes, z, t, rel=0.002):
+    z = np.asarray(z, float)
+    return {"force": f, "sizes": list(sizes), "friction": z, "error": rel * z, "temperature": np.asarray(t, float)}
+
+
+def test_a_limit_is_justified_only_where_two_forms_pass_and_agree():
+    n = np.array([1000, 4000, 16000], float)
+    heat = 1.0 + 2e3 / n  # box heating ~ 1/N: 1/N and T-1 are the same variable, sqrt(T)-1 nearly
+    e = _entry(500.0, n, 50.0 + 1e4 / n, heat)
+    forms = lf.form_limits(e)
+    assert set(forms) == set(lf.LIMIT_FORMS)
+    assert forms["1/N"].intercept == pytest.approx(50.0) and forms["T-1"].intercept == pytest.approx(50.0)
+    assert lf.justified_limit(forms).intercept == pytest.approx(50.0)
+    # friction falling like ln N: no form of the correction fits, no limit
+    bad = _entry(5000.0, n, 200.0 - 8.5 * np.log(n), heat)
+    assert lf.justified_limit(lf.form_limits(bad)) is None
+    # two sizes: every line is exact, nothing is tested
+    two = _entry(500.0, n[:2], 50.0 + 1e4 / n[:2], heat[:2])
+    assert lf.justified_limit(lf.form_limits(two)) is None
+    # a constant temperature: T-1 says nothing (None), 1/N alone is not enough
+    flat = _entry(500.0, n, 50.0 + 1e4 / n, np.ones(3))
+    f = lf.form_limits(flat)
+    assert f["T-1"] is None and lf.justified_limit(f) is None

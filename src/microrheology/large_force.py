@@ -152,7 +152,9 @@ def limit_table(rows: Sequence[dict], restitution: float, packing_fraction: floa
     fewer than two sizes are cached; with two the line is exact and says nothing about its form).
 
     Each entry: ``force``, ``sizes`` (sorted N), ``friction`` and ``error`` at those N,
-    ``temperature`` and ``ahead_temperature`` there, and ``limit`` (an ``Extrapolation`` or None)."""
+    ``temperature`` and ``ahead_temperature`` there, ``limit`` (the 1/N ``Extrapolation`` or None),
+    ``forms`` (the limit in each of ``LIMIT_FORMS``) and ``justified`` (``justified_limit``: the
+    limit only where the data support it, else None)."""
     sel = [r for r in rows if math.isclose(r["packing_fraction"], packing_fraction)
            and math.isclose(r["restitution"], restitution) and math.isclose(r["bare_friction"], bare_friction)
            and r["particles"] >= min_particles and r["force"] >= min_force
@@ -167,7 +169,41 @@ def limit_table(rows: Sequence[dict], restitution: float, packing_fraction: floa
                     "temperature": np.array([r["temperature"] for r in here]),
                     "ahead_temperature": np.array([r.get("ahead_temperature", math.nan) for r in here], float),
                     "limit": extrapolate(1.0 / n, z, e) if n.size >= 2 else None})
+        out[-1]["forms"] = form_limits(out[-1])
+        out[-1]["justified"] = justified_limit(out[-1]["forms"])
     return out
+
+
+#: finite-size variables tried for the N -> infinity limit, each -> 0 there: the heating of the box
+#: falls as 1/N; the box temperature T -> 1 (T = 1 at F = 0); hard-disk scaling zeta ~ sqrt(T)
+LIMIT_FORMS = ("1/N", "T-1", "sqrt(T)-1")
+
+
+def form_limits(entry: dict) -> dict:
+    """``extrapolate`` of an entry of ``limit_table`` in each of ``LIMIT_FORMS`` (None where fewer
+    than two sizes, or the variable takes one value only)."""
+    n, t = np.asarray(entry["sizes"], float), np.asarray(entry["temperature"], float)
+    xs = {"1/N": 1.0 / n, "T-1": t - 1.0, "sqrt(T)-1": np.sqrt(np.clip(t, 0.0, None)) - 1.0}
+    return {name: (extrapolate(xs[name], entry["friction"], entry["error"])
+                   if n.size >= 2 and np.all(np.isfinite(xs[name])) and np.ptp(xs[name]) > 0 else None)
+            for name in LIMIT_FORMS}
+
+
+def justified_limit(forms: dict, p_min: float = 0.01) -> Extrapolation | None:
+    """The N -> infinity limit the data justify, or None: at least two of the forms are tested
+    (dof >= 1, i.e. three or more sizes) and pass their chi^2 test at level ``p_min``, and their
+    limits agree pairwise within two combined standard errors. Returned: the 1/N line if it
+    passes, else the first passing form."""
+    from scipy import stats
+
+    ok = {k: f for k, f in forms.items() if f is not None and f.dof >= 1 and stats.chi2.sf(f.chi2, f.dof) >= p_min}
+    if len(ok) < 2:
+        return None
+    fits = list(ok.values())
+    if any(abs(a.intercept - b.intercept) > 2.0 * math.hypot(a.intercept_error, b.intercept_error)
+           for i, a in enumerate(fits) for b in fits[i + 1:]):
+        return None
+    return ok.get("1/N", fits[0])
 
 
 def mean_inverse_host_mass(small_fraction: float = SMALL_FRACTION) -> float:

@@ -185,20 +185,29 @@ def test_finite_size_row_lists_temperatures_in_the_order_of_its_label():
     assert "N=4000$ vs $1000" in label and "-10\\%, $T$=10.4 vs 33.4" in text
 
 
-def test_large_force_rows_judge_the_limit_of_the_large_box_sweep():
-    """zeta(N) = sqrt(kappa F) + b/N exactly: the limit is the square-root law, every local exponent
-    of it is 1/2, so the law holds and the onset is the smallest force."""
+def test_large_force_rows_judge_the_justified_limit_of_the_large_box_sweep():
+    """zeta(N) = sqrt(kappa F) + b/N exactly, the box heated by ~F/N: the limit is the square-root
+    law and is justified (1/N and T - 1 fit and agree), every local exponent is 1/2, so the law
+    holds and the onset is the smallest force."""
     def row(f, n, z):
         return {"packing_fraction": 0.8, "restitution": 0.9, "bare_friction": 1.0, "force": f, "particles": n,
-                "friction": z, "friction_error": 0.002 * z, "temperature": 1.0, "ahead_temperature": 1.0}
+                "friction": z, "friction_error": 0.002 * z, "temperature": 1.0 + 1e-3 * f / n,
+                "ahead_temperature": 1.0}
     forces = (250.0, 1000.0, 5000.0, 20000.0)
-    table = [row(f, n, np.sqrt(0.6 * f) + 3e3 / n) for f in forces for n in (1000, 4000, 16000)]
+    sizes = (1000, 4000, 16000)
+    table = [row(f, n, np.sqrt(0.6 * f) + 3e3 / n) for f in forces for n in sizes]
     law, onset, open_ = claims.large_force_rows(table)
     assert law[3] == "yes" and "0.50$\\pm$" in law[2] and "$N\\le16000$" in law[2]
     assert "$F\\gtrsim250$" in onset[2] and open_[3] == "open"
     # a limit that still bends (local exponent 0.2 + 0.1 log10(F/250): 0.23 ... 0.36) fails both
     bent = [row(f, n, 2.0 * f**0.2 * (f / 250.0) ** (0.05 * np.log10(f / 250.0)) + 3e3 / n)
-            for f in forces for n in (1000, 4000)]
+            for f in forces for n in sizes]
     law, onset, _ = claims.large_force_rows(bent)
     assert law[3] == "no" and "none up to $F=20000$" in onset[2]
+    # no limit is justified at the two largest forces (friction falling like ln N there): open
+    cut = [r if r["force"] < 5000 else dict(r, friction=300.0 - 9.0 * np.log(r["particles"])) for r in table]
+    law, _, _ = claims.large_force_rows(cut)
+    assert law[3] == "open" and "none justified at $F=5000$--20000" in law[2]
     assert claims.large_force_rows([row(5000.0, 1000, 100.0)])[0][3] == "open"
+    two = [r for r in table if r["particles"] < 16000]  # two sizes test nothing
+    assert claims.large_force_rows(two)[0][3] == "open"

@@ -289,34 +289,46 @@ def exponent_rows(main: dict) -> list:
 
 def large_force_rows(table) -> list:
     """The large-force claims on the N -> infinity limit of the ``large_force`` sweep (phi 0.8,
-    zeta0 1): the exponent between the two largest forces with a limit, and the force above which
-    every local exponent of the limit is within 0.05 of 1/2. Density and zeta0 are open: the sweep
-    has neither in large boxes yet."""
-    law, onset = [], []
+    zeta0 1), where the data justify one (``large_force.justified_limit``: three or more sizes, two
+    forms of the finite-size correction pass their chi^2 test and agree): the local exponent
+    between the two largest such forces, and the force above which every local exponent of the
+    limit is within 0.05 of 1/2. The verdict on the law is open while the justified limits stop
+    below the largest force cached. Density and zeta0 are open: the sweep has neither in large
+    boxes yet."""
+    law, onset, missing = [], [], []
     for eps in (0.9, 0.1):
-        lim = [(t["force"], t["limit"].intercept, t["limit"].intercept_error, max(t["sizes"]))
-               for t in large_force.limit_table(table, eps) if t["limit"] is not None]
+        entries = large_force.limit_table(table, eps)
+        lim = [(t["force"], t["justified"].intercept, t["justified"].intercept_error, max(t["sizes"]))
+               for t in entries if t["justified"] is not None]
         if len(lim) < 2:
+            missing.append(eps)
             continue
         F, z, dz, nmax = map(np.array, zip(*lim))
         x, s, e = large_force.local_exponent(F, z, dz)
-        law.append((eps, s[-1], e[-1], x[-1], int(nmax.max())))
+        beyond = [t["force"] for t in entries if t["force"] > F[-1]]
+        law.append((eps, s[-1], e[-1], x[-1], int(nmax.max()), (min(beyond), max(beyond)) if beyond else None))
         close = np.abs(s - 0.5) <= 0.05
         tail = next((k for k in range(len(s)) if close[k:].all()), None)
         onset.append((eps, None if tail is None else F[tail], F[-1], s))
+    label = r"$\zeta\propto\sqrt{F_{ex}}$ for $N\to\infty$ (Sec.~\ref{sec:large-force})"
     if not law:
-        return [("Sim", r"$\zeta\propto\sqrt{F_{ex}}$ for $N\to\infty$ (Sec.~\ref{sec:large-force})",
-                 "no two box sizes cached yet", "open", "\\texttt{make data SWEEPS=large\\_force}")]
-    rows = [("Sim", r"$\zeta\propto\sqrt{F_{ex}}$ for $N\to\infty$ (Sec.~\ref{sec:large-force})",
-             "; ".join(f"$\\varepsilon={eps}$: {a:.2f}$\\pm${b:.2f} at $F\\approx{f:.0f}$ ($N\\le{n}$)"
-                       for eps, a, b, f, n in law),
-             yesno(all(abs(a - 0.5) < max(2 * b, 0.05) for _, a, b, _, _ in law)),
-             "local exponent of the $1/N$ limit between its two largest forces; yes if within $2\\sigma$ "
-             "(or 0.05) of 1/2"),
+        return [("Sim", label, "no limit justified by the sizes cached yet", "open",
+                 "\\texttt{make data SWEEPS=large\\_force}; a limit needs three sizes and two forms of "
+                 "the finite-size correction that fit and agree")]
+    near = all(abs(a - 0.5) < max(2 * b, 0.05) for _, a, b, *_ in law)
+    verdict = "open" if any(top is not None for *_, top in law) else yesno(near)
+    detail = "; ".join(
+        f"$\\varepsilon={eps}$: {a:.2f}$\\pm${b:.2f} at $F\\approx{f:.0f}$ ($N\\le{n}$"
+        + (f"; none justified at $F={top[0]:g}$--{top[1]:g}" if top is not None else "") + ")"
+        for eps, a, b, f, n, top in law) + "".join(
+        f"; $\\varepsilon={eps}$: no limit justified (fewer than three sizes or no fitting form)" for eps in missing)
+    rows = [("Sim", label, detail, verdict,
+             "local exponent of the justified limit between its two largest forces; yes if within $2\\sigma$ "
+             "(or 0.05) of 1/2; open while the limits stop below the largest force"),
             ("Ours", r"force above which $d\ln\zeta/d\ln F$ of the limit is within 0.05 of 1/2",
              "; ".join(f"$\\varepsilon={eps}$: " + (f"$F\\gtrsim{f0:g}$" if f0 is not None else
                        f"none up to $F={fmax:g}$ (" + ", ".join(f"{v:.2f}" for v in s) + ")")
-                       for eps, f0, fmax, s in onset), "note", "rising with $F$ where none is reached"),
+                       for eps, f0, fmax, s in onset), "note", "on the justified limits only"),
             ("Sim", r"\ldots independent of packing fraction and of $\zeta_0$, $N\to\infty$",
              "not in the large-box sweep yet", "open", "the dilute hosts and other $\\zeta_0$ need large boxes too")]
     return rows
