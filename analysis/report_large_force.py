@@ -14,7 +14,7 @@
 # ---
 
 # %%
-# depends: data/campaign/friction.csv
+# depends: data/campaign/friction.csv data/campaign/runs/*.json
 # outputs: paper/figures/report_large_force.pdf paper/figures/report_large_force_exponent.pdf paper/generated/large_force_table.tex paper/generated/large_force_numbers.tex
 
 # %% [markdown]
@@ -34,9 +34,9 @@ import numpy as np
 
 from microrheology import kinetic
 from microrheology import large_force as lf
-from microrheology.paths import DATA_DIR
+from microrheology.paths import DATA_DIR, FULL_CACHE
 from microrheology.plotting import figure, placeholder_figure, save_figure, write_generated
-from microrheology.campaign import tables
+from microrheology.campaign import plan as campaign_plan, tables
 from microrheology.report import latex
 from microrheology.report.references import boltzmann_drag
 from microrheology.simulator import SimulationParameters
@@ -45,7 +45,7 @@ from microrheology.system import HOST_RADII, M_INTRUDER, R_INTRUDER, host_number
 FRICTION = DATA_DIR / "campaign" / "friction.csv"
 NUMBERS = latex.MacroFile(("LFRuns", "LFSizes", "LFLimits", "LFConsistent", "LFExpTop", "LFExpTopErr",
                            "LFAheadTop", "LFTempTop", "LFSpreadRaw", "LFSpreadBox", "LFSpreadAhead", "LFJustified",
-                           "LFJustifiedTop"))
+                           "LFJustifiedTop", "LFMegabytes"))
 rows = tables.read_table(FRICTION) if FRICTION.exists() else []
 table = {eps: lf.limit_table(rows, eps) for eps in (0.9, 0.1)}
 big = [t for eps in table for t in table[eps] if max(t["sizes"]) > 1000]
@@ -153,4 +153,5 @@ if big:
         "LFSpreadRaw": spread(lambda t, k: 1.0), "LFSpreadBox": spread(lambda t, k: t["temperature"][k]),
         "LFSpreadAhead": spread(lambda t, k: t["ahead_temperature"][k]),
         "LFJustified": sum(bool(t["justified"]) for eps in table for t in table[eps]),
-        "LFJustifiedTop": f"{max([t['force'] for t in table[0.9] if t['justified']] or [0]):g}"}))
+        "LFJustifiedTop": f"{max([t['force'] for t in table[0.9] if t['justified']] or [0]):g}",
+        "LFMegabytes": f"{sum(f.stat().st_size for t in campaign_plan.plan()['large_force'] for f in FULL_CACHE.glob(t.key() + '.*')) / 1e6:.1f}"}))
