@@ -150,3 +150,10 @@ def test_compare_falls_back_to_the_velocity_where_the_friction_is_undefined():
     z, what = verify.compare(dict(old, friction=30.0, friction_error=3.0), dict(new, friction=36.0, friction_error=4.0))
     assert what == "friction" and z == pytest.approx(6.0 / 5.0)
     assert verify.compare({}, {})[1] == "none"
+
+
+def test_choose_filters_before_sampling():
+    recs = [{"wall_seconds": w, "git": {"dirty": d}} for w, d in ((5, False), (50, True), (500, False), (1, True))]
+    assert [r["wall_seconds"] for r in verify.choose(recs, None, dirty_only=True)] == [1, 50]
+    assert [r["wall_seconds"] for r in verify.choose(recs, None, max_seconds=60)] == [1, 5, 50]
+    assert all(r["wall_seconds"] <= 60 for r in verify.choose(recs, 2, max_seconds=60))

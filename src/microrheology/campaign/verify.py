@@ -67,11 +67,14 @@ def reproducible(record: dict) -> bool:
     return (record.get("git") or {}).get("dirty") is False
 
 
-def choose(records: list[dict], sample: int | None, seed: int = 0, dirty_only: bool = False) -> list[dict]:
-    """All records (or only those made from a dirty tree), or ``sample`` of them drawn at random
-    (reproducibly), cheapest first."""
+def choose(records: list[dict], sample: int | None, seed: int = 0, dirty_only: bool = False,
+           max_seconds: float | None = None) -> list[dict]:
+    """All records (or only those made from a dirty tree, or those that took at most
+    ``max_seconds`` to make), or ``sample`` of them drawn at random (reproducibly), cheapest first."""
     if dirty_only:
         records = [r for r in records if (r.get("git") or {}).get("dirty") is True]
+    if max_seconds is not None:
+        records = [r for r in records if r["wall_seconds"] <= max_seconds]
     if sample is not None:
         if sample < 1:
             raise ValueError(f"sample must be >= 1, got {sample}")

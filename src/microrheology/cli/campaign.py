@@ -44,6 +44,8 @@ def register(subparsers) -> None:
                         "the current engine must be bit-identical, older ones consistent (z of the friction)")
     p.add_argument("--sample", type=int, metavar="K", default=None,
                    help="with --verify: K runs drawn at random (run cheapest first) instead of all")
+    p.add_argument("--max-seconds", type=float, metavar="S", default=None,
+                   help="with --verify: only runs that took at most S seconds to make (drawn from before --sample)")
     p.add_argument("--dirty", action="store_true",
                    help="with --verify: only the runs whose record says src/ had uncommitted changes")
     p.add_argument("--replace", action="store_true",
@@ -74,10 +76,11 @@ def run(args) -> int:
     folder = cache.parent
     plan = sweeps.plan(quick=args.quick)
     replace, dirty = getattr(args, "replace", False), getattr(args, "dirty", False)
-    if (replace or dirty or args.sample is not None) and not args.verify:
-        raise ValueError("--sample, --dirty and --replace only go with --verify")
+    max_seconds = getattr(args, "max_seconds", None)
+    if (replace or dirty or args.sample is not None or max_seconds is not None) and not args.verify:
+        raise ValueError("--sample, --max-seconds, --dirty and --replace only go with --verify")
     if args.verify:
-        code = _verify(plan, cache, args.sample, dirty, replace, args.workers)
+        code = _verify(plan, cache, args.sample, dirty, replace, args.workers, max_seconds)
         if not replace:
             return code
         args.tables_only = True  # the replaced runs go into the tables and SHA256SUMS
@@ -155,7 +158,7 @@ def run(args) -> int:
 
 
 def _verify(plan: dict, cache, sample, dirty: bool = False, replace: bool = False,
-            workers: int | None = None) -> int:
+            workers: int | None = None, max_seconds: float | None = None) -> int:
     import concurrent.futures as cf
 
     from microrheology.campaign import tasks as runs, verify
@@ -168,7 +171,7 @@ def _verify(plan: dict, cache, sample, dirty: bool = False, replace: bool = Fals
     records = [r for k in keys if (r := runs.load_valid(cache, k)) is not None]
     for row in verify.audit(records):
         print(f"engine {row['engine']:<16} dirty tree {str(row['dirty']):<5} {row['records']:>5} records")
-    chosen = verify.choose(records, sample, dirty_only=dirty)
+    chosen = verify.choose(records, sample, dirty_only=dirty, max_seconds=max_seconds)
     total = sum(r["wall_seconds"] for r in chosen)
     print(f"verify: re-simulating {len(chosen)} of {len(records)} records, cheapest first "
           f"(they took {total / 3600:.2f} CPU h when made)", flush=True)
