@@ -191,9 +191,9 @@ def _verify(plan: dict, cache, sample, dirty: bool = False, replace: bool = Fals
             done_cost += cost[v["key"]]
             elapsed = time.perf_counter() - t0
             eta = elapsed * (total - done_cost) / done_cost if done_cost > 0 else 0.0
-            print(f"[{i}/{len(chosen)}] {v['key']}: {v['verdict']} (z = {v['z']:+.2f} of the {v['compared']}, engine {v['engine']}, "
-                  f"{v['wall_seconds']:.0f} s{', replaced' if v['replaced'] else ''}; ETA {eta / 60:.0f} min)",
-                  flush=True)
+            print(f"[{i}/{len(chosen)}] {v['key']}: {v['verdict']} (z = {v['z']:+.2f} of the {v['compared']}, "
+                  f"engine {v['engine']}, {v['wall_seconds']:.0f} s{', replaced' if v['replaced'] else ''}; "
+                  f"ETA {eta / 60:.0f} min)", flush=True)
     finally:
         if executor is not None:
             executor.shutdown()
