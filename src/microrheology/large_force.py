@@ -167,10 +167,10 @@ def limit_table(rows: Sequence[dict], restitution: float, packing_fraction: floa
         e = np.array([r["friction_error"] for r in here])
         out.append({"force": force, "sizes": n.astype(int).tolist(), "friction": z, "error": e,
                     "temperature": np.array([r["temperature"] for r in here]),
-                    "ahead_temperature": np.array([r.get("ahead_temperature", math.nan) for r in here], float),
-                    "limit": extrapolate(1.0 / n, z, e) if n.size >= 2 else None})
-        out[-1]["forms"] = form_limits(out[-1])
-        out[-1]["justified"] = justified_limit(out[-1]["forms"])
+                    "ahead_temperature": np.array([r.get("ahead_temperature", math.nan) for r in here], float)})
+        forms = out[-1]["forms"] = form_limits(out[-1])
+        out[-1]["limit"] = forms["1/N"]  # None below two sizes
+        out[-1]["justified"] = justified_limit(forms)
     return out
 
 

@@ -32,8 +32,9 @@ from pathlib import Path
 
 import numpy as np
 
+from microrheology.campaign.tables import rows_to_csv
 from microrheology.campaign.tasks import Task, content_hash, run_task
-from microrheology.provenance import atomic_write_bytes, atomic_write_json, atomic_write_text
+from microrheology.provenance import atomic_write_bytes, atomic_write_json, atomic_write_text, to_json
 from microrheology.simulator.version import engine_fingerprint
 
 #: columns of verification.csv, one row per verified key
@@ -135,9 +136,9 @@ def _install(old: dict, new: dict, files: dict[str, bytes], cache_dir: Path, res
         "git": old.get("git"), "engine_fingerprint": old.get("engine_fingerprint"),
         **{k: old["summary"].get(k) for k in ("friction", "friction_error", "intruder_velocity",
                                                "intruder_velocity_error")},
-        "compared": result["compared"], "verdict": result["verdict"], "z": result["z"] if math.isfinite(result["z"]) else None,
+        "compared": result["compared"], "verdict": result["verdict"], "z": result["z"],
     }
-    record = json.loads(json.dumps(record))
+    record = json.loads(to_json(record))  # JSON-normalised (NaN -> None) as run_task does, then hashed
     record["content_sha256"] = content_hash(record)
     for name, data in files.items():  # arrays first: the old JSON no longer matches them -> redone if killed
         atomic_write_bytes(cache_dir / name, data)
@@ -160,12 +161,7 @@ def write_verification(path: Path, results: list[dict]) -> Path:
         row["z"] = "" if r.get("z") is None or not math.isfinite(r["z"]) else f"{r['z']:.3f}"
         row["wall_seconds"] = f"{r['wall_seconds']:.1f}"
         rows[r["key"]] = {k: "" if v is None else str(v) for k, v in row.items()}
-    buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=VERIFICATION_COLUMNS, lineterminator="\n")
-    w.writeheader()
-    for k in sorted(rows):
-        w.writerow(rows[k])
-    return atomic_write_text(path, buf.getvalue())
+    return atomic_write_text(path, rows_to_csv([rows[k] for k in sorted(rows)], VERIFICATION_COLUMNS))
 
 
 def audit(records: list[dict]) -> list[dict]:
