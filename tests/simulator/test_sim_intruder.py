@@ -103,3 +103,39 @@ def test_ahead_window_selects_the_disks_in_front_along_the_pull_with_periodic_im
     m = np.array([4.0, 1.0, 2.0, 1.0, 1.0])
     assert ahead_sums(pos, vel, m, 0, L, 10.0).tolist() == [1, 1.0, 1.0, 2.0, 5.0]
     assert ahead_sums(pos, vel, m, 0, L, -10.0).tolist() == [1, 2.0, 6.0, 0.0, 18.0]
+
+
+def test_fresh_partner_rule_counts_a_disk_again_only_after_fresh_dt():
+    """``events._partner_sample``: every hit enters the partner sums; a hit enters the fresh sums if
+    the disk was never hit, or last hit at least FRESH_DT ago; every hit restamps the disk (stamp
+    resolution 1/1024, rounded so that a disk is never fresh early)."""
+    from microrheology.simulator import layout as S
+    from microrheology.simulator.events import _partner_sample
+
+    st = S.allocate(2, 1)
+    P, I, par, ipar = st["P"], st["I"], st["par"], st["ipar"]
+    P[1, S.M], P[1, S.VX], P[1, S.VY] = 2.0, 3.0, -1.0
+    par[S.FRESH_DT] = 10.0
+    for t, fresh in [(0.3, True), (10.2999, False), (20.4, True), (25.0, False), (34.99, False), (45.0, True)]:
+        before = int(ipar[S.NFRESH])
+        _partner_sample(1, t, P, I, par, ipar)
+        assert int(ipar[S.NFRESH]) - before == int(fresh), t
+    assert par[S.PSM] == 12.0 and par[S.PSMV2] == 6 * 2.0 * 10.0
+    assert par[S.FSM] == 6.0 and par[S.FSMVX] == 3 * 6.0 and par[S.FSMVY] == -3 * 2.0
+    assert par[S.FSMV2] == 3 * 20.0
+
+
+def test_fresh_partners_in_a_dilute_host_exclude_the_rehits_and_are_still_hot():
+    """A fast intruder in a dilute host hits again many disks it has just set moving (they fly
+    ahead of it and slow down under the bare friction): the fresh partners exclude those, so they
+    are fewer and cooler than all partners. They are still far hotter than the host (measured
+    here: host T 2.3, partners 52, fresh partners 34, 86 % of the hits fresh; at N = 16000 the host
+    is at 1.3 and the fresh partners at 47): disks set moving by the intruder's recoils, which
+    no box size removes (report, dilute hosts)."""
+    s = run(packing_fraction=0.05, pulling_force=250.0, particles=4000, duration=40.0, equilibration=5.0)
+    print({k: s[k] for k in ("temperature", "collision_partner_temperature", "fresh_partner_temperature",
+                             "fresh_partner_fraction", "intruder_collisions")})
+    assert s["intruder_collisions"] > 100
+    assert 0.5 < s["fresh_partner_fraction"] < 1.0
+    assert s["fresh_partner_temperature"] < s["collision_partner_temperature"]
+    assert s["fresh_partner_temperature"] > 5 * s["temperature"]

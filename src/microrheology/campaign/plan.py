@@ -15,6 +15,9 @@ Sweeps (each a list of ``tasks.Task``):
                  for 5 percent error bars there (``SMALL_FORCE_EXTRA``; full campaign only).
 * ``small_box``  N = 250 instead of 1000 at F = 5 (all eps): the N dependence of the small-force
                  friction (``SMALL_BOX_RUNS``; full campaign only).
+* ``large_force`` phi = 0.8, eps 0.9 and 0.1, F = 250 ... 20000 at N = 1000 ... 64000 (``LARGE_FORCE``).
+* ``dilute_host`` phi = 0.05 and 0.2, eps = 0.9, F = 250 ... 20000 at N = 4000 ... 64000 (with the
+                 density sweep's N = 1000): the dilute hosts in boxes that cool to T = 1 (``DILUTE_HOST``).
 
 ``plan(quick=False)`` returns the sweeps; ``quick=True`` is a reduced version (smaller N, shorter
 runs, fewer forces) that runs in minutes and goes into a separate cache folder.
@@ -31,9 +34,10 @@ from microrheology.campaign.point import BARE_FRICTION, PACKING_FRACTION
 from microrheology.campaign.tables import POINT_KEYS, friction_rows
 from microrheology.campaign.tasks import Task
 
-SWEEP_NAMES = ("friction", "finite_size", "density", "bare_friction", "small_force", "small_box", "large_force")
+SWEEP_NAMES = ("friction", "finite_size", "density", "bare_friction", "small_force", "small_box", "large_force",
+               "dilute_host")
 #: the campaign proper (Figs. 2, 3, the claims); ``small_force`` (5 percent error bars at small F),
-#: ``small_box`` and ``large_force`` (the large-force limit in bigger boxes) are extensions. ``make data SWEEPS="..."`` runs a selection.
+#: ``small_box``, ``large_force`` and ``dilute_host`` (the large-force limit in bigger boxes) are extensions. ``make data SWEEPS="..."`` runs a selection.
 CORE_SWEEPS = ("friction", "finite_size", "density", "bare_friction")
 RESTITUTIONS = (0.9, 0.7, 0.1)
 FORCES = (0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 250.0, 500.0, 1000.0, 2000.0, 5000.0)
@@ -132,6 +136,39 @@ def large_force_tasks(s: LargeForceSettings) -> list[Task]:
     return [_task(PACKING_FRACTION, eps, f, n, s.duration(eps, f), s.equilibration, s.seed) for eps, f, n in points]
 
 
+@dataclass(frozen=True)
+class DiluteHostSettings:
+    """The dilute hosts of the density sweep (N = 1000, where the pull heats the box to T ~ 6 ... 600)
+    in boxes of 4, 16 and 64 times the disks: eps = 0.9, zeta0 = 1, one run per (phi, F, N).
+
+    Measured before planning (N = 1000 ... 16000, 20-60 time units, phi = 0.05): ~4e-5 CPU s per
+    disk and time unit (the driving kicks dominate), relative friction errors of ~3 % after 60 time
+    units at F = 250 and ~6 % after 20 at F = 5000, so ~2 % after ``durations``; the whole sweep
+    ~1 CPU h. The heating bound puts N = 64000 within ~10 % of T = 1 at F = 250 only."""
+
+    packing_fractions: tuple[float, ...] = (0.05, 0.2)
+    forces: tuple[float, ...] = (250.0, 1000.0, 5000.0, 20000.0)
+    sizes: tuple[int, ...] = (4000, 16000, 64000)
+    restitution: float = 0.9
+    equilibration: float = 10.0
+    seed: int = 401
+    #: simulated time per run: F = 250, F >= 1000
+    durations: tuple[float, float] = (200.0, 120.0)
+
+
+DILUTE_HOST = DiluteHostSettings()
+DILUTE_HOST_QUICK = DiluteHostSettings(packing_fractions=(0.05,), forces=(1000.0,), sizes=(1024,),
+                                       equilibration=3.0, durations=(10.0, 10.0))
+
+
+def dilute_host_tasks(s: DiluteHostSettings) -> list[Task]:
+    """The dilute_host sweep, smallest boxes first (a killed sweep has the complete N series of the
+    cheap sizes)."""
+    return [_task(phi, s.restitution, f, n, s.durations[0] if f < 1000.0 else s.durations[1],
+                  s.equilibration, s.seed)
+            for n in s.sizes for phi in s.packing_fractions for f in s.forces]
+
+
 def _task(phi, eps, force, n, duration, equilibration, seed, bare_friction=BARE_FRICTION) -> Task:
     """A simulation task with *every* simulator parameter spelled out (defaults included), so a
     later change of a default cannot silently reuse runs made with the old one."""
@@ -176,7 +213,8 @@ def plan(quick: bool = False) -> dict[str, list[Task]]:
         for eps, count in SMALL_BOX_RUNS.items() for k in range(1, count + 1)]
     sweeps = {"friction": friction, "finite_size": finite_size, "density": density,
               "bare_friction": bare_friction, "small_force": small_force, "small_box": small_box,
-              "large_force": large_force_tasks(LARGE_FORCE_QUICK if quick else LARGE_FORCE)}
+              "large_force": large_force_tasks(LARGE_FORCE_QUICK if quick else LARGE_FORCE),
+              "dilute_host": dilute_host_tasks(DILUTE_HOST_QUICK if quick else DILUTE_HOST)}
     assert tuple(sweeps) == SWEEP_NAMES
     return sweeps
 

@@ -27,7 +27,8 @@ FRICTION_COLUMNS = ["packing_fraction", "restitution", "bare_friction", "force",
                     "particles",
                     "simulated_time", "seeds", "tc_fraction", "max_overlap",
                     "host_velocity", "friction_host_frame", "friction_host_frame_error",
-                    "collision_partner_temperature", "ahead_temperature"]
+                    "collision_partner_temperature", "ahead_temperature", "fresh_partner_temperature",
+                    "fresh_partner_fraction"]
 
 
 def _group(records: Iterable[dict], keys: Sequence[str]) -> dict[tuple, list[dict]]:
@@ -82,6 +83,8 @@ def friction_rows(records: Iterable[dict]) -> list[dict]:
             "collision_partner_temperature": _weighted_mean(s, "collision_partner_temperature",
                                                             "intruder_collisions"),
             "ahead_temperature": _weighted_mean(s, "ahead_temperature", "ahead_samples"),
+            "fresh_partner_temperature": _weighted_mean(s, "fresh_partner_temperature", "fresh_partner_collisions"),
+            "fresh_partner_fraction": _weighted_mean(s, "fresh_partner_fraction", "intruder_collisions"),
         })
     return rows
 

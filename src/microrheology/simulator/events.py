@@ -23,7 +23,8 @@ Invariants
   * the heap key of particle i is P[i, EVT] (copied into the contiguous heap arrays H, HK,
     ``heap``); the heap has exactly N entries.
 Collisions are predicted in ``predict`` (pair times from ``collisions``) and carried out in
-``_collide``. Global sampling (intruder position, host kinetic energy) is interleaved at times
+``_collide``, which also samples the intruder's partners just before impact (all of them, and
+the "fresh" ones it has not hit within FRESH_DT, by the LASTI stamps). Global sampling (intruder position, host kinetic energy) is interleaved at times
 NEXTS, NEXTS + SDT, ... into a caller-provided buffer (columns ``layout.S_*``). ``advance`` returns to Python at t_stop or when the
 event budget or the sample buffer is exhausted; Python then updates progress, writes
 checkpoints, and post-processes the samples.
@@ -39,12 +40,13 @@ from .cells import build_cells, stencil
 from .collisions import collision_impulse, quadratic_time, quartic_time
 from .flights import exit_time, flight_v, flight_x, update
 from .heap import heap_build, heap_update
-from .layout import (AX, CELL, COUNT, CS, EKICK, ELOST, EPS, EV_COLL, EV_KICK, EV_NBR,
-                     EV_NONE, EVT, EVTYPE, GROW, IMX, IMY, INTR, KDEC, KDRI, KDT,
-                     KHOST, KHOSTN, KINT, KINTR, KNEXT, KNOI, L_, LASTC, M, MAXOV, MINB, NCELL, NCOLL,
-                     NCOLL_INTR, NCX, NCY, NEVENT, NFLOOR, NEXTS, NINVAL, NKICK, NN, NREBUILD, NSAMP, NTC,
-                     NXT, PARTNER, PCOUNT, PSM, PSMV2, PSMVX, PSMVY, PT, R, S_KHOST, S_KINT, S_NCOLL, S_T,
-                     S_VX, S_VY, S_X, S_Y, SDT, SKIN, SREF, TC, TKL, TNOW, TREF, VIRIAL, VX, VY, X, Y)
+from .layout import (AX, CELL, COUNT, CS, EKICK, ELOST, EPS, EVT, EVTYPE, EV_COLL, EV_KICK, EV_NBR, EV_NONE,
+                     FRESH_DT, FSM, FSMV2, FSMVX, FSMVY, GROW, IMX, IMY, INTR, KDEC, KDRI, KDT, KHOST,
+                     KHOSTN, KINT, KINTR, KNEXT, KNOI, LASTC, LASTI, L_, M, MAXOV, MINB, NCELL, NCOLL,
+                     NCOLL_INTR, NCX, NCY, NEVENT, NEXTS, NFLOOR, NFRESH, NINVAL, NKICK, NN, NREBUILD, NSAMP,
+                     NTC, NXT, PARTNER, PCOUNT, PSM, PSMV2, PSMVX, PSMVY, PT, R, SDT, SKIN, SREF,
+                     STAMPS_PER_TIME, S_KHOST, S_KINT, S_NCOLL, S_T, S_VX, S_VY, S_X, S_Y, TC, TKL, TNOW,
+                     TREF, VIRIAL, VX, VY, X, Y)
 from .neighbours import build_all, rebuild
 from .prefetch import prefetch_row
 from .rng import normal_pair
@@ -109,9 +111,11 @@ def _host_energy_change(t, dk, par):
 
 
 @njit(cache=True, inline="always")
-def _partner_sample(k, P, par):
-    """Add the intruder's collision partner k, just before the collision, to the partner sums
-    (mass, momentum, twice the kinetic energy): the host the intruder actually meets."""
+def _partner_sample(k, t, P, I, par, ipar):
+    """Add the intruder's collision partner k, just before the collision at time t, to the partner
+    sums (mass, momentum, twice the kinetic energy): the host the intruder actually meets; and to
+    the fresh-partner sums if the intruder has not hit k within the last FRESH_DT (a host the
+    intruder itself has not set moving). Then stamp k (rounded up: never fresh early)."""
     m = P[k, M]
     vx = P[k, VX]
     vy = P[k, VY]
@@ -119,6 +123,14 @@ def _partner_sample(k, P, par):
     par[PSMVX] += m * vx
     par[PSMVY] += m * vy
     par[PSMV2] += m * (vx * vx + vy * vy)
+    stamp = I[k, LASTI]
+    if stamp == 0 or t - (stamp - 1) / STAMPS_PER_TIME >= par[FRESH_DT]:
+        ipar[NFRESH] += 1
+        par[FSM] += m
+        par[FSMVX] += m * vx
+        par[FSMVY] += m * vy
+        par[FSMV2] += m * (vx * vx + vy * vy)
+    I[k, LASTI] = 1 + np.int64(math.ceil(t * STAMPS_PER_TIME))
 
 
 @njit(cache=True, inline="always")
@@ -153,9 +165,9 @@ def _collide(i, j, t, P, I, par, ipar):
     mu = mi * mj / (mi + mj)
     intr = ipar[INTR]
     if i == intr:
-        _partner_sample(j, P, par)
+        _partner_sample(j, t, P, I, par, ipar)
     elif j == intr:
-        _partner_sample(i, P, par)
+        _partner_sample(i, t, P, I, par, ipar)
     k0 = 0.0
     if i != intr:
         k0 += 0.5 * mi * (P[i, VX] ** 2 + P[i, VY] ** 2)

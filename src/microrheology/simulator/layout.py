@@ -23,9 +23,13 @@ F_ex = 0 defines the unit of time.
     EVTYPE, PARTNER, PCOUNT   scheduled event: type, partner, partner's COUNT at prediction time
     NN        number of neighbours, listed in NB[i, :NN]
     IMX, IMY  periodic image counters (unwrapped position = X + IMX L)
+    LASTI     when the particle last collided with the intruder: 1 + ceil(t * STAMPS_PER_TIME),
+              0 = not since the dynamics started (``events._partner_sample``)
 ``par`` (float64) scalar parameters and running accumulators (among them, over the intruder's
 collision partners just before each collision: PSM sum of m, PSMVX and PSMVY of m v, PSMV2 of
-m |v|^2), ``ipar`` (int64) integers and counters, ``NB`` (int32, N x MAXNB) the symmetric neighbour lists (``neighbours.py``),
+m |v|^2; FSM, FSMVX, FSMVY, FSMV2 the same over the "fresh" partners only, those the intruder has
+not hit within the last FRESH_DT time units, counted in ipar[NFRESH]), ``ipar`` (int64) integers
+and counters, ``NB`` (int32, N x MAXNB) the symmetric neighbour lists (``neighbours.py``),
 ``rng`` (uint64[4]) xoshiro256** state; ``H`` (int64, 2 x N) and ``HK`` (float64, N) the
 4-ary heap of event times (``heap.py``): HK[k] key in slot k, H[0, k] its particle, H[1, i] the
 slot of i.
@@ -45,7 +49,7 @@ import numpy as np
 X, Y, VX, VY, PT, AX, R, M, LASTC, KNEXT, EVT, KDEC, KNOI, KDRI, NCX, NCY = range(16)
 NP = 16  # 128-byte rows, the hot columns X..R (pair tests) in one cache line
 # --- I columns
-COUNT, CELL, NXT, PRV, EVTYPE, PARTNER, PCOUNT, NN, IMX, IMY = range(10)
+COUNT, CELL, NXT, PRV, EVTYPE, PARTNER, PCOUNT, NN, IMX, IMY, LASTI = range(11)
 NI = 16  # padded to 128-byte rows
 
 # --- event types
@@ -54,12 +58,14 @@ EV_NONE, EV_COLL, EV_NBR, EV_KICK = 0, 1, 2, 3
 # --- par entries (float64)
 (L_, CS, EPS, TC, KDT, SREF, TREF, GROW, TNOW, NEXTS, SDT,
  VIRIAL, ELOST, EKICK, KHOST, KINT, TKL, MAXOV, MINB, SKIN,
- PSM, PSMVX, PSMVY, PSMV2) = range(24)
-NPAR = 24
+ PSM, PSMVX, PSMVY, PSMV2, FRESH_DT, FSM, FSMVX, FSMVY, FSMV2) = range(29)
+NPAR = 29
 # --- ipar entries (int64)
 (NCELL, INTR, KINTR, NSAMP, NCOLL, NKICK, NREBUILD, NINVAL, NTC, NEVENT,
- NCOLL_INTR, KHOSTN, NFLOOR) = range(13)
-NIPAR = 13
+ NCOLL_INTR, KHOSTN, NFLOOR, NFRESH) = range(14)
+NIPAR = 14
+#: resolution of the LASTI time stamps (1/1024 of a time unit)
+STAMPS_PER_TIME = 1024.0
 
 # --- sample buffer columns
 S_T, S_X, S_Y, S_KHOST, S_KINT, S_NCOLL, S_VX, S_VY = range(8)

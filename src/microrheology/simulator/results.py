@@ -10,7 +10,10 @@ box heated by the pull the two differ when the intruder's hot wake cools before 
 Partners are sampled per collision, so faster disks count a little more (by their share of the
 relative speed; negligible for an intruder much faster than the host), and they include the
 disks the intruder itself has just set moving: in a dense host it mostly hits the layer it
-pushes. ``ahead_temperature`` is that of the host disks in a window ahead of the intruder, beyond
+pushes. ``fresh_partner_temperature`` is the same over the partners the intruder has not hit
+within the last ``run.FRESH_RELAXATIONS`` relaxation times (``fresh_partner_fraction`` of its
+collisions): the host beyond its own recoils, which a box too short for its wake to cool heats.
+``ahead_temperature`` is that of the host disks in a window ahead of the intruder, beyond
 that layer (``run.ahead_sums``, at every chunk end): the host it is about to meet.
 """
 from __future__ import annotations
@@ -65,6 +68,13 @@ def reduce(run) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
         partner_v = smx / sm
     else:
         partner_t = partner_v = math.nan
+    n_fresh = int(ipar[S.NFRESH] - ipar0[S.NFRESH])
+    fm, fmx, fmy, fv2 = (float(par[k] - par0[k]) for k in (S.FSM, S.FSMVX, S.FSMVY, S.FSMV2))
+    if intr >= 0 and n_fresh >= 2 and fm > 0:
+        fresh_t = (fv2 - (fmx * fmx + fmy * fmy) / fm) / (2.0 * n_fresh)
+        fresh_v = fmx / fm
+    else:
+        fresh_t = fresh_v = math.nan
     ahead = o["ahead"]
     if intr >= 0 and ahead[0] >= 2 and ahead[1] > 0:
         ahead_t = (ahead[4] - (ahead[2] ** 2 + ahead[3] ** 2) / ahead[1]) / (2.0 * ahead[0])
@@ -112,6 +122,10 @@ def reduce(run) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
         "temperature": temp,
         "collision_partner_temperature": partner_t,
         "collision_partner_velocity": partner_v,
+        "fresh_partner_temperature": fresh_t,
+        "fresh_partner_velocity": fresh_v,
+        "fresh_partner_collisions": n_fresh,
+        "fresh_partner_fraction": n_fresh / n_meet if n_meet else math.nan,
         "ahead_temperature": float(ahead_t),
         "ahead_velocity": float(ahead_v),
         "ahead_samples": int(ahead[0]),

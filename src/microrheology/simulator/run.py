@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from microrheology.provenance import atomic_save_npz, atomic_write_json, check_writable, progress, provenance
-from microrheology.system import R_BIG, R_INTRUDER, R_SMALL, box_side, composition
+from microrheology.system import M_BIG, R_BIG, R_INTRUDER, R_SMALL, box_side, composition
 
 from . import calibration, layout as S
 from .cells import cell_geometry
@@ -59,8 +59,8 @@ MAX_EVENTS_PER_CALL = 1 << 24
 REORDER_EVENTS = 500
 #: layout of the checkpointed state arrays, part of the checkpoint key: a checkpoint written by an
 #: engine with another layout is not resumed but started afresh (2: neighbour lists ``NB``;
-#: 3: collision-partner sums in ``par``)
-CHECKPOINT_FORMAT = 3
+#: 3: collision-partner sums in ``par``; 4: fresh-partner sums and the LASTI stamps)
+CHECKPOINT_FORMAT = 4
 
 
 class SimulationStuckError(ArithmeticError):
@@ -218,6 +218,8 @@ def start_dynamics(p: SimulationParameters, st: dict, driving_temperature: float
     ax = intruder_acceleration(P.shape[0], intr, p.pulling_force)
     P[:, S.AX] = ax
     P[:, S.LASTC] = -math.inf
+    I[:, S.LASTI] = 0
+    par[S.FRESH_DT] = fresh_time(p.bare_friction)
     if p.bare_friction > 0:
         dec, noi, dri = kick_coefficients(P[:, S.M], p.bare_friction, driving_temperature, p.kick_interval, ax)
         P[:, S.KDEC], P[:, S.KNOI], P[:, S.KDRI] = dec, noi, dri
@@ -236,6 +238,18 @@ def start_dynamics(p: SimulationParameters, st: dict, driving_temperature: float
 #: AHEAD_START <= dx <= AHEAD_START + AHEAD_LENGTH and |dy| <= AHEAD_HALF_WIDTH, beyond the disks
 #: it pushes (contact at dx ~ 3), at most L/2 - 1 ahead
 AHEAD_START, AHEAD_LENGTH, AHEAD_HALF_WIDTH = 8.0, 16.0, 8.0
+
+
+#: a collision partner is "fresh" if the intruder has not hit it within the last
+#: FRESH_RELAXATIONS velocity relaxation times m_b / zeta0 of the heavier host disk: by then the
+#: bare friction has taken all but e^-16 ~ 1e-7 of the kinetic energy it gave it (free flight)
+FRESH_RELAXATIONS = 8.0
+
+
+def fresh_time(bare_friction: float) -> float:
+    """FRESH_DT: the time after which a disk the intruder hit counts as fresh again (inf without
+    bare friction: then a disk is fresh only at its first hit)."""
+    return FRESH_RELAXATIONS * M_BIG / bare_friction if bare_friction > 0 else math.inf
 
 
 def ahead_sums(pos, vel, mass, intr: int, L: float, force: float) -> np.ndarray:
