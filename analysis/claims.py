@@ -57,6 +57,7 @@ if HAVE_DATA:
     rows += claims.correlator_fit_rows(camp.fits)
     rows += [claims.collapse_row(camp.main), claims.minimum_row(camp.main), claims.plateau_row(camp.main)]
     rows += claims.exponent_rows(camp.main) + claims.large_force_rows(camp.table) + claims.density_rows(camp.table)
+    rows += claims.dilute_host_rows(camp.table)
     rows += claims.bare_friction_rows(camp.table) + claims.finite_size_rows(camp.table)
     rows += claims.drift_rows(drift)
     rows += claims.small_force_rows(camp.main, camp.records) + claims.low_density_rows(camp.table)

@@ -84,6 +84,24 @@ def test_limit_table_groups_by_force_and_extrapolates_where_two_sizes_exist():
     assert table[0]["sizes"] == [1000, 4000, 16000]
     assert table[0]["limit"].intercept == pytest.approx(60.0) and table[1]["limit"] is None
     assert table[1]["sizes"] == [1000]  # N = 250 is below min_particles
+    # partner temperatures: carried per size, NaN where the row has none (runs before the observable)
+    assert np.isnan(table[0]["fresh_partner_temperature"]).all()
+    rows[0]["fresh_partner_temperature"] = 3.0
+    assert lf.limit_table(rows, 0.9)[0]["fresh_partner_temperature"][0] == 3.0
+    # another packing fraction is another table
+    assert lf.limit_table(rows, 0.9, packing_fraction=0.05) == []
+
+
+def test_best_estimate_is_the_justified_limit_else_the_largest_box():
+    n = np.array([1000, 4000, 16000], float)
+    good = _entry(500.0, n, 50.0 + 1e4 / n, 1.0 + 2e3 / n)
+    good["justified"] = lf.justified_limit(lf.form_limits(good))
+    value, error, what = lf.best_estimate(good)
+    assert what == "limit" and value == pytest.approx(50.0) and error == good["justified"].intercept_error
+    bad = _entry(5000.0, n, 200.0 - 8.5 * np.log(n), 1.0 + 2e3 / n)
+    bad["justified"] = None
+    assert lf.best_estimate(bad) == (pytest.approx(200.0 - 8.5 * np.log(16000)), pytest.approx(bad["error"][2]),
+                                     "N=16000")
 
 
 def test_heating_bound_algebra():

@@ -152,7 +152,8 @@ def limit_table(rows: Sequence[dict], restitution: float, packing_fraction: floa
     fewer than two sizes are cached; with two the line is exact and says nothing about its form).
 
     Each entry: ``force``, ``sizes`` (sorted N), ``friction`` and ``error`` at those N,
-    ``temperature`` and ``ahead_temperature`` there, ``limit`` (the 1/N ``Extrapolation`` or None),
+    ``temperature``, ``ahead_temperature``, ``collision_partner_temperature`` and
+    ``fresh_partner_temperature`` there (NaN where a run did not measure it), ``limit`` (the 1/N ``Extrapolation`` or None),
     ``forms`` (the limit in each of ``LIMIT_FORMS``) and ``justified`` (``justified_limit``: the
     limit only where the data support it, else None)."""
     sel = [r for r in rows if math.isclose(r["packing_fraction"], packing_fraction)
@@ -167,11 +168,23 @@ def limit_table(rows: Sequence[dict], restitution: float, packing_fraction: floa
         e = np.array([r["friction_error"] for r in here])
         out.append({"force": force, "sizes": n.astype(int).tolist(), "friction": z, "error": e,
                     "temperature": np.array([r["temperature"] for r in here]),
-                    "ahead_temperature": np.array([r.get("ahead_temperature", math.nan) for r in here], float)})
+                    **{k: np.array([math.nan if r.get(k) is None else r[k] for r in here], float)
+                       for k in ("ahead_temperature", "collision_partner_temperature", "fresh_partner_temperature")}})
         forms = out[-1]["forms"] = form_limits(out[-1])
         out[-1]["limit"] = forms["1/N"]  # None below two sizes
         out[-1]["justified"] = justified_limit(forms)
     return out
+
+
+def best_estimate(entry: dict) -> tuple[float, float, str]:
+    """(value, error, what) for the friction of an entry of ``limit_table`` in a large host: the
+    justified N -> infinity limit (what = "limit"), else the largest box cached (what = "N=...";
+    no extrapolation the data do not support)."""
+    lim = entry.get("justified")
+    if lim is not None:
+        return lim.intercept, lim.intercept_error, "limit"
+    k = int(np.argmax(entry["sizes"]))
+    return float(entry["friction"][k]), float(entry["error"][k]), f"N={int(entry['sizes'][k])}"
 
 
 #: finite-size variables tried for the N -> infinity limit, each -> 0 there: the heating of the box

@@ -75,3 +75,16 @@ def test_collision_rate_is_density_times_cross_section_times_speed():
     n, r, _ = references.host_species(p)
     assert references.boltzmann_collision_rate(p, 3.0) == pytest.approx(
         3.0 * sum(na * 2 * (2.0 + ra) for na, ra in zip(n, r)), rel=1e-14)
+
+
+def test_kinetic_theory_friction_uses_the_box_free_path_and_the_intruder_mass():
+    """The paper's theory at large force tends to its ballistic law sqrt(2 M F / l0), with l0 from
+    the box's host densities and M = 4; the three cold-host theories come in a fixed order."""
+    p = dilute(pulling_force=1e7)
+    n, r, _ = references.host_species(p)
+    l0 = 1.0 / sum(na * 2 * (2.0 + ra) for na, ra in zip(n, r))
+    assert references.kinetic_theory_friction(p) == pytest.approx(math.sqrt(2 * 4.0 * 1e7 / l0), rel=1e-3)
+    theories = references.cold_host_frictions(dilute())
+    assert list(theories) == ["kinetic theory", "Boltzmann", "Enskog"]
+    assert theories["Boltzmann"] == references.boltzmann_drag(dilute())
+    assert theories["Boltzmann"] < theories["Enskog"]

@@ -211,3 +211,28 @@ def test_large_force_rows_judge_the_justified_limit_of_the_large_box_sweep():
     assert claims.large_force_rows([row(5000.0, 1000, 100.0)])[0][3] == "open"
     two = [r for r in table if r["particles"] < 16000]  # two sizes test nothing
     assert claims.large_force_rows(two)[0][3] == "open"
+
+
+def test_dilute_host_rows_judge_the_density_independence_on_justified_limits():
+    """Synthetic dilute and dense hosts whose limits are exactly sqrt(kappa F) (+ b/N, heating
+    ~ F/N): every phi has justified limits with exponent 1/2, so the law is density independent;
+    without the dense host's large boxes the verdict is open; the comparison row quotes the
+    justified limit and the three cold-host theories."""
+    def row(phi, f, n, z):
+        return {"packing_fraction": phi, "restitution": 0.9, "bare_friction": 1.0, "force": f, "particles": n,
+                "friction": z, "friction_error": 0.002 * z, "temperature": 1.0 + 1e-3 * f / n}
+    forces, sizes = (250.0, 1000.0, 5000.0, 20000.0), (1000, 4000, 16000)
+    kappa = {0.05: 0.1, 0.2: 0.4, 0.8: 2.0}
+    table = [row(phi, f, n, np.sqrt(k * f) + 3e3 / n) for phi, k in kappa.items() for f in forces for n in sizes]
+    law, *compare = claims.dilute_host_rows(table)
+    assert law[3] == "yes" and law[2].count("0.50$\\pm$") == 3
+    assert len(compare) == 2 and "$F=250$: " + f"{np.sqrt(0.1 * 250):.3g}" in compare[0][2]
+    assert "(limit) vs " in compare[0][2] and compare[0][3] == "note"
+    dense_small = [r for r in table if r["packing_fraction"] < 0.5 or r["particles"] == 1000]
+    assert claims.dilute_host_rows(dense_small)[0][3] == "open"
+    # a dilute limit bending away from 1/2 (exponent 0.3): no
+    bent = [dict(r, friction=r["friction"] if r["packing_fraction"] > 0.5 else 2 * r["force"] ** 0.3 + 3e3 / r["particles"])
+            for r in table]
+    assert claims.dilute_host_rows(bent)[0][3] == "no"
+    # only N = 1000 at the dilute densities: nothing to say beyond the N = 1000 rows
+    assert claims.dilute_host_rows([r for r in table if r["particles"] == 1000 or r["packing_fraction"] > 0.5]) == []

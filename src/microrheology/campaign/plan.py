@@ -18,6 +18,8 @@ Sweeps (each a list of ``tasks.Task``):
 * ``large_force`` phi = 0.8, eps 0.9 and 0.1, F = 250 ... 20000 at N = 1000 ... 64000 (``LARGE_FORCE``).
 * ``dilute_host`` phi = 0.05 and 0.2, eps = 0.9, F = 250 ... 20000 at N = 4000 ... 64000 (with the
                  density sweep's N = 1000): the dilute hosts in boxes that cool to T = 1 (``DILUTE_HOST``).
+* ``bare_friction_large`` the ``bare_friction`` points (zeta0 = 0.5, 2; F = 1000, 5000) at N = 4000
+                 and 16000: zeta0 independence for N -> infinity (``BARE_FRICTION_LARGE``).
 
 ``plan(quick=False)`` returns the sweeps; ``quick=True`` is a reduced version (smaller N, shorter
 runs, fewer forces) that runs in minutes and goes into a separate cache folder.
@@ -35,9 +37,10 @@ from microrheology.campaign.tables import POINT_KEYS, friction_rows
 from microrheology.campaign.tasks import Task
 
 SWEEP_NAMES = ("friction", "finite_size", "density", "bare_friction", "small_force", "small_box", "large_force",
-               "dilute_host")
+               "dilute_host", "bare_friction_large")
 #: the campaign proper (Figs. 2, 3, the claims); ``small_force`` (5 percent error bars at small F),
-#: ``small_box``, ``large_force`` and ``dilute_host`` (the large-force limit in bigger boxes) are extensions. ``make data SWEEPS="..."`` runs a selection.
+#: ``small_box``, ``large_force``, ``dilute_host`` and ``bare_friction_large`` (the large-force limit in
+#: bigger boxes) are extensions. ``make data SWEEPS="..."`` runs a selection.
 CORE_SWEEPS = ("friction", "finite_size", "density", "bare_friction")
 RESTITUTIONS = (0.9, 0.7, 0.1)
 FORCES = (0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 250.0, 500.0, 1000.0, 2000.0, 5000.0)
@@ -169,6 +172,20 @@ def dilute_host_tasks(s: DiluteHostSettings) -> list[Task]:
             for n in s.sizes for phi in s.packing_fractions for f in s.forces]
 
 
+#: (zeta0 values, forces, sizes, duration, equilibration, seed): the bare_friction sweep's points in
+#: the large_force sweep's boxes and run lengths (its N = 4000 and 16000 runs at zeta0 = 1, F = 1000
+#: and 5000 took ~110-660 CPU s for 0.5-0.8 % friction errors; ~0.8 CPU h for the 8 runs)
+BARE_FRICTION_LARGE = ((0.5, 2.0), (1000.0, 5000.0), (4000, 16000), 50.0, 15.0, 501)
+BARE_FRICTION_LARGE_QUICK = ((2.0,), (1000.0,), (1024,), 10.0, 5.0, 501)
+
+
+def bare_friction_large_tasks(spec: tuple) -> list[Task]:
+    """The bare_friction_large sweep, smallest boxes first."""
+    z0s, forces, sizes, duration, equilibration, seed = spec
+    return [_task(PACKING_FRACTION, 0.9, f, n, duration, equilibration, seed, z0)
+            for n in sizes for z0 in z0s for f in forces]
+
+
 def _task(phi, eps, force, n, duration, equilibration, seed, bare_friction=BARE_FRICTION) -> Task:
     """A simulation task with *every* simulator parameter spelled out (defaults included), so a
     later change of a default cannot silently reuse runs made with the old one."""
@@ -214,7 +231,8 @@ def plan(quick: bool = False) -> dict[str, list[Task]]:
     sweeps = {"friction": friction, "finite_size": finite_size, "density": density,
               "bare_friction": bare_friction, "small_force": small_force, "small_box": small_box,
               "large_force": large_force_tasks(LARGE_FORCE_QUICK if quick else LARGE_FORCE),
-              "dilute_host": dilute_host_tasks(DILUTE_HOST_QUICK if quick else DILUTE_HOST)}
+              "dilute_host": dilute_host_tasks(DILUTE_HOST_QUICK if quick else DILUTE_HOST),
+              "bare_friction_large": bare_friction_large_tasks(BARE_FRICTION_LARGE_QUICK if quick else BARE_FRICTION_LARGE)}
     assert tuple(sweeps) == SWEEP_NAMES
     return sweeps
 
@@ -247,8 +265,9 @@ def plan_status(plan: dict[str, list[Task]], records: Iterable[dict]) -> list[di
     (the runs' wall seconds) and ``cpu_hours_left``, an estimate: a missing run costs its size,
     N (duration + equilibration) particle-time units, times the wall seconds per particle-time
     unit of the cached runs most like it: of the same sweep, restitution and force, else the same
-    sweep and restitution, else the same sweep, else the same restitution in any sweep of the
-    plan, else nan (nothing to go by). Rows in plan order."""
+    sweep and restitution, else the same sweep, else (in any sweep of the plan) the same packing
+    fraction, restitution and force, else the same packing fraction and restitution, else the same
+    restitution, else nan (nothing to go by). Rows in plan order."""
     by_key = {r["key"]: r for r in records}
 
     def size(p):
@@ -258,19 +277,21 @@ def plan_status(plan: dict[str, list[Task]], records: Iterable[dict]) -> list[di
     cached = [(name, r) for name, pairs in found.items() for _, r in pairs if r is not None]
     rates: dict[tuple, float] = {}
 
-    def rate(name, eps, force):
-        """Seconds per particle-time unit of the cached runs most like (sweep, eps, force)."""
-        if (name, eps, force) not in rates:
-            rates[name, eps, force] = math.nan
-            for sweep, e, f in ((name, eps, force), (name, eps, None), (name, None, None), (None, eps, None)):
+    def rate(name, phi, eps, force):
+        """Seconds per particle-time unit of the cached runs most like (sweep, phi, eps, force)."""
+        if (name, phi, eps, force) not in rates:
+            rates[name, phi, eps, force] = math.nan
+            for sweep, ph, e, f in ((name, None, eps, force), (name, None, eps, None), (name, None, None, None),
+                                    (None, phi, eps, force), (None, phi, eps, None), (None, None, eps, None)):
                 runs = [r for s, r in cached if (sweep is None or s == sweep)
+                        and (ph is None or r["parameters"]["packing_fraction"] == ph)
                         and (e is None or r["parameters"]["restitution"] == e)
                         and (f is None or r["parameters"]["pulling_force"] == f)]
                 if runs:
-                    rates[name, eps, force] = (sum(r["wall_seconds"] for r in runs)
-                                               / sum(size(r["parameters"]) for r in runs))
+                    rates[name, phi, eps, force] = (sum(r["wall_seconds"] for r in runs)
+                                                    / sum(size(r["parameters"]) for r in runs))
                     break
-        return rates[name, eps, force]
+        return rates[name, phi, eps, force]
 
     rows = []
     for name, pairs in found.items():
@@ -284,7 +305,8 @@ def plan_status(plan: dict[str, list[Task]], records: Iterable[dict]) -> list[di
                 row["cached"] += 1
                 row["cpu_hours"] += record["wall_seconds"] / 3600
             else:
-                row["cpu_hours_left"] += (size(t.parameters) * rate(name, t.parameters["restitution"],
+                row["cpu_hours_left"] += (size(t.parameters) * rate(name, t.parameters["packing_fraction"],
+                                                                    t.parameters["restitution"],
                                                                     t.parameters["pulling_force"]) / 3600)
         rows += points.values()
     return rows
@@ -297,13 +319,14 @@ def status_report(plan: dict, records: list[dict], workers: int) -> str:
     status = plan_status(plan, records)
     table = {tuple(r[k] for k in ("packing_fraction", "restitution", "bare_friction", "force", "particles")): r
              for r in friction_rows([r for r in records if r["parameters"]["pulling_force"] > 0])}
-    lines = [f"{'sweep':<14}{'planned':>8}{'cached':>8}{'CPU h':>9}{'CPU h left':>12}"]
+    w = max([14] + [len(name) + 1 for name in plan])
+    lines = [f"{'sweep':<{w}}{'planned':>8}{'cached':>8}{'CPU h':>9}{'CPU h left':>12}"]
     for name in plan:
         rows = [r for r in status if r["sweep"] == name]
-        lines.append(f"{name:<14}{sum(r['planned'] for r in rows):>8}{sum(r['cached'] for r in rows):>8}"
+        lines.append(f"{name:<{w}}{sum(r['planned'] for r in rows):>8}{sum(r['cached'] for r in rows):>8}"
                      f"{sum(r['cpu_hours'] for r in rows):>9.2f}{sum(r['cpu_hours_left'] for r in rows):>12.2f}")
     left = sum(r["cpu_hours_left"] for r in status)
-    lines.append(f"{'all':<14}{sum(r['planned'] for r in status):>8}{sum(r['cached'] for r in status):>8}"
+    lines.append(f"{'all':<{w}}{sum(r['planned'] for r in status):>8}{sum(r['cached'] for r in status):>8}"
                  f"{sum(r['cpu_hours'] for r in status):>9.2f}{left:>12.2f}"
                  f"   (~{left / workers:.2f} h wall on {workers} worker(s))")
     todo = [r for r in status if r["cached"] < r["planned"]]
@@ -314,7 +337,7 @@ def status_report(plan: dict, records: list[dict], workers: int) -> str:
         row = table.get(point)
         err = (f"{100 * row['friction_error'] / row['friction']:.1f} %"
                if row and row["friction"] > 0 and math.isfinite(row["friction_error"]) else "n/a")
-        lines.append(f"  {r['sweep']:<12} phi {point[0]:g} eps {point[1]:g} zeta0 {point[2]:g} F {point[3]:g}"
+        lines.append(f"  {r['sweep']:<{w - 2}} phi {point[0]:g} eps {point[1]:g} zeta0 {point[2]:g} F {point[3]:g}"
                      f" N {point[4]}: {r['cached']}/{r['planned']} runs, error {err},"
                      f" {r['cpu_hours_left']:.2f} CPU h left")
     return "\n".join(lines)

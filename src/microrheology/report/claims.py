@@ -21,7 +21,8 @@ from microrheology.campaign import tasks as campaign_tasks
 from microrheology import drift as drift_model
 from microrheology.mct import fig1_claims as evidence
 from microrheology.paths import DATA_DIR
-from microrheology.report import latex
+from microrheology.report import latex, references
+from microrheology.simulator import SimulationParameters
 from microrheology.system import M_INTRUDER
 
 RESTITUTIONS = (0.9, 0.7, 0.1)
@@ -287,6 +288,20 @@ def exponent_rows(main: dict) -> list:
     return rows
 
 
+def justified_exponents(entries: list[dict]):
+    """Local exponents of the justified N -> infinity limits of a ``large_force.limit_table``:
+    (their forces, the mid forces, exponents, errors, the largest N used, (lowest, highest) force
+    above the last justified one or None), or None below two justified limits."""
+    lim = [(t["force"], t["justified"].intercept, t["justified"].intercept_error, max(t["sizes"]))
+           for t in entries if t["justified"] is not None]
+    if len(lim) < 2:
+        return None
+    F, z, dz, nmax = map(np.array, zip(*lim))
+    x, s, e = large_force.local_exponent(F, z, dz)
+    beyond = [t["force"] for t in entries if t["force"] > F[-1]]
+    return F, x, s, e, int(nmax.max()), (min(beyond), max(beyond)) if beyond else None
+
+
 def large_force_rows(table) -> list:
     """The large-force claims on the N -> infinity limit of the ``large_force`` sweep (phi 0.8,
     zeta0 1), where the data justify one (``large_force.justified_limit``: three or more sizes, two
@@ -297,16 +312,12 @@ def large_force_rows(table) -> list:
     boxes yet."""
     law, onset, missing = [], [], []
     for eps in (0.9, 0.1):
-        entries = large_force.limit_table(table, eps)
-        lim = [(t["force"], t["justified"].intercept, t["justified"].intercept_error, max(t["sizes"]))
-               for t in entries if t["justified"] is not None]
-        if len(lim) < 2:
+        ex = justified_exponents(large_force.limit_table(table, eps))
+        if ex is None:
             missing.append(eps)
             continue
-        F, z, dz, nmax = map(np.array, zip(*lim))
-        x, s, e = large_force.local_exponent(F, z, dz)
-        beyond = [t["force"] for t in entries if t["force"] > F[-1]]
-        law.append((eps, s[-1], e[-1], x[-1], int(nmax.max()), (min(beyond), max(beyond)) if beyond else None))
+        F, x, s, e, nmax, beyond = ex
+        law.append((eps, s[-1], e[-1], x[-1], nmax, beyond))
         close = np.abs(s - 0.5) <= 0.05
         tail = next((k for k in range(len(s)) if close[k:].all()), None)
         onset.append((eps, None if tail is None else F[tail], F[-1], s))
@@ -329,23 +340,63 @@ def large_force_rows(table) -> list:
              "; ".join(f"$\\varepsilon={eps}$: " + (f"$F\\gtrsim{f0:g}$" if f0 is not None else
                        f"none up to $F={fmax:g}$ (" + ", ".join(f"{v:.2f}" for v in s) + ")")
                        for eps, f0, fmax, s in onset), "note", "on the justified limits only"),
-            ("Sim", r"\ldots independent of packing fraction and of $\zeta_0$, $N\to\infty$",
-             "not in the large-box sweep yet", "open", "the dilute hosts and other $\\zeta_0$ need large boxes too")]
+            ("Sim", r"\ldots independent of $\zeta_0$, $N\to\infty$",
+             "no large boxes at $\\zeta_0\\ne1$ yet", "open", "the $\\zeta_0=0.5$, 2 runs are at $N=1000$ only")]
+    return rows
+
+
+DILUTE_PACKING_FRACTIONS = (0.05, 0.2)
+
+
+def dilute_host_rows(table) -> list:
+    """The dilute hosts in growing boxes (sweeps ``density`` at N = 1000 and ``dilute_host``): the
+    large-force law's exponent on the justified N -> infinity limits at phi = 0.05, 0.2 and 0.8
+    (the paper: independent of packing fraction), and per phi the friction a reader can quote for
+    N -> infinity (``large_force.best_estimate``) against the paper's kinetic theory and the
+    Boltzmann and Enskog drag on a cold host (``references.cold_host_frictions``)."""
+    per_phi = {phi: large_force.limit_table(table, 0.9, packing_fraction=phi)
+               for phi in DILUTE_PACKING_FRACTIONS + (point.PACKING_FRACTION,)}
+    if not any(max(t["sizes"]) > campaign_plan.FULL.particles for phi in DILUTE_PACKING_FRACTIONS
+               for t in per_phi[phi]):
+        return []
+    have = {phi: (ex[2][-1], ex[3][-1], ex[1][-1]) for phi, entries in per_phi.items()
+            if (ex := justified_exponents(entries)) is not None}
+    detail = "; ".join(f"$\\varphi={phi:g}$: " + (f"{have[phi][0]:.2f}$\\pm${have[phi][1]:.2f} at $F\\approx{have[phi][2]:.0f}$"
+                                               if phi in have else "no limit justified") for phi in per_phi)
+    verdict = "open" if len(have) < len(per_phi) else yesno(all(abs(a - 0.5) < max(2 * b, 0.05) for a, b, _ in have.values()))
+    rows = [("Sim", r"the large-force law is independent of packing fraction, $N\to\infty$", detail, verdict,
+             "local exponent of the justified limit between its two largest forces, $\\varepsilon=0.9$; yes if "
+             "within $2\\sigma$ (or 0.05) of 1/2 at every $\\varphi$; open where fewer than two limits are justified")]
+    for phi in DILUTE_PACKING_FRACTIONS:
+        parts = []
+        for t in per_phi[phi]:
+            if max(t["sizes"]) <= campaign_plan.FULL.particles:
+                continue
+            value, error, what = large_force.best_estimate(t)
+            p = SimulationParameters(packing_fraction=phi, restitution=0.9, bare_friction=point.BARE_FRICTION,
+                                     pulling_force=t["force"], particles=max(t["sizes"]))
+            theory = " / ".join(f"{v:.3g}" for v in references.cold_host_frictions(p).values())
+            parts.append(f"$F={t['force']:g}$: {value:.3g}$\\pm${error:.2g} ({what}) vs {theory}")
+        if parts:
+            rows.append(("Ours", rf"$\varphi={phi:g}$, large boxes: $\zeta$ vs kinetic theory / Boltzmann / Enskog",
+                         "; ".join(parts), "note",
+                         "simulated: the justified $N\\to\\infty$ limit (limit), else the largest box; theories"
+                         " for a cold host (Sec.~\\ref{sec:large-force})"))
     return rows
 
 
 def density_rows(table) -> list:
-    """The large-force exponent at lower packing fractions (eps = 0.9)."""
+    """The large-force exponent at lower packing fractions (eps = 0.9, the density sweep's N = 1000)."""
     dens = {}
     for phi in (0.5, 0.2, 0.05):
-        sel = [r for r in tables.select(table, packing_fraction=phi, restitution=0.9, bare_friction=point.BARE_FRICTION)
-               if np.isfinite(r["friction"])]
+        sel = [r for r in tables.select(table, packing_fraction=phi, restitution=0.9, bare_friction=point.BARE_FRICTION,
+                                        particles=campaign_plan.FULL.particles) if np.isfinite(r["friction"])]
         if len(sel) >= 2:
             F, z = np.array([r["force"] for r in sel]), np.array([r["friction"] for r in sel])
             dens[phi] = float(np.polyfit(np.log(F), np.log(z), 1)[0])
     if not dens:
         return []
-    return [("Sim", r"the large-force law is independent of packing fraction",
+    return [("Sim", r"the large-force law is independent of packing fraction ($N=1000$)",
              ", ".join(f"$\\varphi={p:g}$: {e:.2f}" for p, e in dens.items()),
              yesno(all(abs(e - 0.5) < 0.1 for e in dens.values())),
              "log-log slope over $F=250\\ldots5000$, $\\varepsilon=0.9$; yes if within 0.1 of 1/2")]
@@ -511,12 +562,13 @@ def small_force_rows(main: dict, records) -> list:
 
 
 def low_density_rows(table) -> list:
-    """Largest simulated force at phi = 0.05, 0.2 against kinetic theory, Boltzmann and Enskog drag
-    (50:50 host of radii 1, 1.25; intruder radius 2, mass 4)."""
+    """Largest simulated force at phi = 0.05, 0.2 and N = 1000 against kinetic theory, Boltzmann and
+    Enskog drag (50:50 host of radii 1, 1.25; intruder radius 2, mass 4; ``dilute_host_rows`` for
+    the large boxes)."""
     rows = []
     for phi in (0.05, 0.2):
-        sel = [r for r in tables.select(table, packing_fraction=phi, restitution=0.9, bare_friction=point.BARE_FRICTION)
-               if np.isfinite(r["friction"])]
+        sel = [r for r in tables.select(table, packing_fraction=phi, restitution=0.9, bare_friction=point.BARE_FRICTION,
+                                        particles=campaign_plan.FULL.particles) if np.isfinite(r["friction"])]
         if not sel:
             continue
         n = 1.0 / (np.pi * (0.5 * 1.0 + 0.5 * 1.5625) / phi)  # phi / mean disk area
@@ -529,7 +581,7 @@ def low_density_rows(table) -> list:
         kt = kinetic.friction(r["force"], 1.0, 4.0, l0)
         bz = kinetic.boltzmann_friction(r["force"], kap, 1.0)
         en = kinetic.boltzmann_friction(r["force"], kap_e, 1.0)
-        rows.append(("Ours", rf"$\varphi={phi:g}$, $F={r['force']:g}$: simulated $\zeta$ vs kinetic theory / Boltzmann / Enskog",
+        rows.append(("Ours", rf"$\varphi={phi:g}$, $F={r['force']:g}$, $N=1000$: simulated $\zeta$ vs kinetic theory / Boltzmann / Enskog",
                      f"{r['friction']:.3g} vs {kt:.3g} / {bz:.3g} / {en:.3g}", "note",
                      f"sim/KT {r['friction'] / kt:.2f}, sim/Boltzmann {r['friction'] / bz:.2f}, sim/Enskog {r['friction'] / en:.2f};"
                      f" host $T$={r['temperature']:.3g} (not cold: the intruder heats the $N=1000$ box)"))

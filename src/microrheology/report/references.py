@@ -78,3 +78,18 @@ def virial_collision_rate(compressibility, temperature, mass: float = 1.0, diame
     """Collision rate per particle of elastic monodisperse disks from the exact virial identity:
     omega = (4/sqrt(pi)) (Z - 1) sqrt(T/m)/sigma, independent of any model of g(sigma)."""
     return 4 / math.sqrt(math.pi) * (compressibility - 1) * math.sqrt(temperature / mass) / diameter
+
+
+def kinetic_theory_friction(p: SimulationParameters) -> float:
+    """The paper's kinetic theory (``kinetic.friction``) for the intruder of ``p``: its mass, and the
+    free path 1 / sum_a n_a 2 (R_0 + R_a) in the host of ``p``."""
+    radii, masses, intr = composition(p)
+    n, r, _ = host_species(p)
+    return float(kinetic.friction(p.pulling_force, p.bare_friction, masses[intr], kinetic.free_path(n, radii[intr], r)))
+
+
+def cold_host_frictions(p: SimulationParameters) -> dict[str, float]:
+    """The three low-density theories of a fast intruder in a cold host, for the state point ``p``:
+    the paper's kinetic theory, the Boltzmann drag and the Enskog drag (in this order)."""
+    return {"kinetic theory": kinetic_theory_friction(p), "Boltzmann": boltzmann_drag(p),
+            "Enskog": boltzmann_drag(p, enskog=True)}

@@ -1,0 +1,130 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.7
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %%
+# depends: data/campaign/friction.csv data/campaign/runs/*.json
+# outputs: paper/figures/report_dilute_host.pdf paper/generated/dilute_host_table.tex paper/generated/dilute_host_numbers.tex
+
+# %% [markdown]
+# # Dilute hosts in growing boxes (report section "Large forces")
+#
+# At phi = 0.05 and 0.2 the `density` sweep's N = 1000 boxes heat to T ~ 6 ... 600 under the
+# pull. The `dilute_host` sweep repeats eps = 0.9, F = 250 ... 20000 at N = 4000, 16000 and
+# 64000; `microrheology.large_force` gives the N -> infinity limit where the data justify one
+# (else the largest box stands for it, `best_estimate`), and the three low-density theories of
+# a fast intruder in a cold host (`report.references.cold_host_frictions`: the paper's kinetic
+# theory, the Boltzmann and the Enskog drag) are drawn for the far-field host at T = 1.
+# Temperatures per run: the box average, the intruder's collision partners, and its "fresh"
+# partners (not hit by it within 8 m_b / zeta0).
+
+# %%
+import numpy as np
+
+from microrheology import large_force as lf
+from microrheology.campaign import plan as campaign_plan, tables
+from microrheology.paths import DATA_DIR, FULL_CACHE
+from microrheology.plotting import figure, placeholder_figure, save_figure, write_generated
+from microrheology.report import claims, latex
+from microrheology.report.references import cold_host_frictions
+from microrheology.simulator import SimulationParameters
+
+FRICTION = DATA_DIR / "campaign" / "friction.csv"
+PHIS = claims.DILUTE_PACKING_FRACTIONS
+NUMBERS = latex.MacroFile(("DHRuns", "DHSizes", "DHJustified", "DHTempLow", "DHTempHigh", "DHFreshLow",
+                           "DHFreshHigh", "DHEnskogLow", "DHEnskogHigh", "DHKineticLow", "DHKineticHigh",
+                           "DHCpuHours", "DHMegabytes"))
+rows = tables.read_table(FRICTION) if FRICTION.exists() else []
+table = {phi: lf.limit_table(rows, 0.9, packing_fraction=phi) for phi in PHIS}
+big = [t for phi in PHIS for t in table[phi] if max(t["sizes"]) > campaign_plan.FULL.particles]
+if not big:
+    print("no dilute-host runs beyond N = 1000 yet (make data SWEEPS=dilute_host)")
+    placeholder_figure("report_dilute_host", "dilute hosts vs N", "make data SWEEPS=dilute_host")
+    write_generated("dilute_host_table.tex", "no dilute-host data\n")
+    write_generated("dilute_host_numbers.tex", NUMBERS.placeholder())
+
+
+def theories(phi, forces, n=64000):
+    """The cold-host theories at each force (the box's densities at N = n)."""
+    out = [cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=0.9, pulling_force=f,
+                                                    particles=n)) for f in forces]
+    return {k: np.array([o[k] for o in out]) for k in out[0]}
+
+
+# %%
+MARK = {1000: "o", 4000: "s", 16000: "^", 64000: "D"}
+if big:
+    fig = figure(4.6)
+    forces = np.logspace(np.log10(200), np.log10(25000), 50)
+    for k, phi in enumerate(PHIS):
+        ax = fig.add_subplot(2, 1, k + 1)
+        for n, m in MARK.items():
+            pts = [(t["force"], t["friction"][i], t["error"][i]) for t in table[phi]
+                   for i, s in enumerate(t["sizes"]) if s == n]
+            if pts:
+                ax.errorbar(*map(np.array, zip(*pts)), fmt=m, ms=3, mfc="none", label=f"$N={n}$")
+        best = [(t["force"], *lf.best_estimate(t)) for t in table[phi] if len(t["sizes"]) >= 2]
+        for kind, fmt, lab in ((True, "k*", r"$N\to\infty$ (justified)"), (False, "kx", "largest box (no limit)")):
+            sel = [(f, v, e) for f, v, e, what in best if (what == "limit") == kind]
+            if sel:
+                ax.errorbar(*map(np.array, zip(*sel)), fmt=fmt, ms=5, label=lab)
+        th = theories(phi, forces)
+        for (name, curve), style in zip(th.items(), ("C7:", "C0--", "C3-")):
+            ax.loglog(forces, curve, style, lw=0.8, label=f"{name}, cold host")
+        ax.set_ylabel(r"$\zeta$")
+        ax.text(0.97, 0.06, rf"$\varphi={phi:g}$", transform=ax.transAxes, ha="right")
+        if k == 0:
+            ax.legend(frameon=False, fontsize=5.5, loc="upper left")
+    ax.set_xlabel(r"$F_{ex}$")
+    save_figure(fig, "report_dilute_host")
+
+# %% [markdown]
+# Table: per (phi, F, N) the friction, the box temperature, the partner and fresh-partner
+# temperatures, the fresh share of the intruder's collisions; per (phi, F) the estimate for
+# N -> infinity and its ratio to the Enskog drag and to the paper's kinetic theory.
+
+# %%
+if big:
+    lines, enskog, kt, fresh, temps = [], [], [], [], []
+    for phi in PHIS:
+        for t in table[phi]:
+            th = {k: v[0] for k, v in theories(phi, [t["force"]], max(t["sizes"])).items()}
+            value, error, what = lf.best_estimate(t)
+            enskog.append(value / th["Enskog"])
+            kt.append(value / th["kinetic theory"])
+            k = int(np.argmax(t["sizes"]))
+            fresh.append(t["fresh_partner_temperature"][k])
+            temps.append(t["temperature"][k])
+            per_n = "; ".join(f"{n}: {latex.value_error(z, e)}, {T:.3g}, {tp:.3g}, {tf:.3g}"
+                              for n, z, e, T, tp, tf in zip(t["sizes"], t["friction"], t["error"], t["temperature"],
+                                                            t["collision_partner_temperature"],
+                                                            t["fresh_partner_temperature"]))
+            lines.append(rf"{phi:g} & {t['force']:g} & {per_n} & {latex.value_error(value, error)} ({what}) & "
+                         rf"{value / th['Enskog']:.2f} & {value / th['kinetic theory']:.2f}\\")
+    write_generated("dilute_host_table.tex", latex.longtable(
+        "llp{6.4cm}lll", r"$\varphi$ & $F_{ex}$ & $N$: $\zeta$, $T$, $T_{\rm partner}$, $T_{\rm fresh}$ & "
+        r"$\zeta_\infty$ & /Enskog & /KT", lines))
+    keys = {t.key() for t in campaign_plan.plan()["dilute_host"]}
+    records = [r for r in claims.campaign_records() if r["key"] in keys]
+    fresh = [x for x in fresh if np.isfinite(x)]
+    write_generated("dilute_host_numbers.tex", NUMBERS.text({
+        "DHRuns": len(records), "DHSizes": ", ".join(str(n) for n in sorted({n for t in big for n in t["sizes"]})),
+        "DHJustified": sum(bool(t["justified"]) for phi in PHIS for t in table[phi]),
+        "DHTempLow": f"{min(temps):.3g}", "DHTempHigh": f"{max(temps):.3g}",
+        "DHFreshLow": f"{min(fresh):.3g}" if fresh else "--", "DHFreshHigh": f"{max(fresh):.3g}" if fresh else "--",
+        "DHEnskogLow": f"{min(enskog):.2f}", "DHEnskogHigh": f"{max(enskog):.2f}",
+        "DHKineticLow": f"{min(kt):.2f}", "DHKineticHigh": f"{max(kt):.2f}",
+        "DHCpuHours": f"{sum(r['wall_seconds'] for r in records) / 3600:.2f}",
+        "DHMegabytes": f"{sum(f.stat().st_size for k in keys for f in FULL_CACHE.glob(k + '.*')) / 1e6:.1f}"}))
+    print(lines)
