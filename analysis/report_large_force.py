@@ -37,7 +37,7 @@ from microrheology import large_force as lf
 from microrheology.paths import DATA_DIR, FULL_CACHE
 from microrheology.plotting import figure, placeholder_figure, save_figure, write_generated
 from microrheology.campaign import plan as campaign_plan, tables
-from microrheology.report import latex
+from microrheology.report import claims, latex
 from microrheology.report.references import boltzmann_drag
 from microrheology.simulator import SimulationParameters
 from microrheology.system import HOST_RADII, M_INTRUDER, R_INTRUDER, host_number_densities
@@ -45,8 +45,9 @@ from microrheology.system import HOST_RADII, M_INTRUDER, R_INTRUDER, host_number
 FRICTION = DATA_DIR / "campaign" / "friction.csv"
 NUMBERS = latex.MacroFile(("LFRuns", "LFSizes", "LFLimits", "LFConsistent", "LFExpTop", "LFExpTopErr",
                            "LFAheadTop", "LFTempTop", "LFSpreadRaw", "LFSpreadBox", "LFSpreadAhead", "LFJustified",
-                           "LFJustifiedTop", "LFMegabytes"))
+                           "LFJustifiedTop", "LFMegabytes", "LFSetUpShare"))
 rows = tables.read_table(FRICTION) if FRICTION.exists() else []
+lf_keys = {t.key() for t in campaign_plan.plan()["large_force"]}
 table = {eps: lf.limit_table(rows, eps) for eps in (0.9, 0.1)}
 big = [t for eps in table for t in table[eps] if max(t["sizes"]) > 1000]
 if not big:
@@ -154,4 +155,5 @@ if big:
         "LFSpreadAhead": spread(lambda t, k: t["ahead_temperature"][k]),
         "LFJustified": sum(bool(t["justified"]) for eps in table for t in table[eps]),
         "LFJustifiedTop": f"{max([t['force'] for t in table[0.9] if t['justified']] or [0]):g}",
-        "LFMegabytes": f"{sum(f.stat().st_size for t in campaign_plan.plan()['large_force'] for f in FULL_CACHE.glob(t.key() + '.*')) / 1e6:.1f}"}))
+        "LFMegabytes": f"{sum(f.stat().st_size for t in campaign_plan.plan()['large_force'] for f in FULL_CACHE.glob(t.key() + '.*')) / 1e6:.1f}",
+        "LFSetUpShare": f"{100 * lf.set_up_share([r for r in claims.campaign_records() if r['key'] in lf_keys]):.0f}"}))

@@ -179,3 +179,13 @@ def test_a_limit_is_justified_only_where_two_forms_pass_and_agree():
     flat = _entry(500.0, n, 50.0 + 1e4 / n, np.ones(3))
     f = lf.form_limits(flat)
     assert f["T-1"] is None and lf.justified_limit(f) is None
+
+
+def test_set_up_share_prices_the_equilibration_at_the_measurement_rate():
+    def rec(wall, meas, eq, dur):
+        return {"wall_seconds": wall + 1.0, "summary": {"wall_seconds": wall, "measurement_wall_seconds": meas},
+                "parameters": {"equilibration": eq, "duration": dur}}
+    # 100 s: 60 measuring 50 time units, 12 for 10 time units of equilibration, 28 before
+    assert lf.set_up_share([rec(99.0, 60.0, 10.0, 50.0)]) == pytest.approx(27.0 / 100.0)
+    assert lf.set_up_share([rec(99.0, 60.0, 10.0, 50.0), rec(9.0, 8.0, 0.0, 10.0)]) == pytest.approx(28.0 / 110.0)
+    assert math.isnan(lf.set_up_share([]))

@@ -62,7 +62,7 @@ def main() -> int:
         rel = path.relative_to(ROOT).as_posix()
         old = predecessor(rel, old_info["json_sha256"])
         z, compared = verify.compare(old["summary"], rec["summary"])
-        verdict = "consistent" if math.isfinite(z) and abs(z) <= 3.0 else "inconsistent"
+        verdict = verify.statistical_verdict(z)
         print(f"{rec['key']}: was {old_info['verdict']} (z {old_info.get('z')}), now {verdict} "
               f"(z = {z:+.2f} of the {compared})")
         old_info.update({k: old["summary"].get(k) for k in ("intruder_velocity", "intruder_velocity_error")})

@@ -258,6 +258,18 @@ def size_for_heating(force, friction, bare_friction: float, excess: float,
                                                              * mean_inverse_host_mass(small_fraction))
 
 
+def set_up_share(records: Sequence[dict]) -> float:
+    """Share of the runs' CPU time spent before the equilibration (growth of the packing and
+    set-up): wall - measurement wall x (1 + equilibration / duration), the equilibration priced at
+    the measurement's rate; NaN without records."""
+    total = sum(r["wall_seconds"] for r in records)
+    if not records or total <= 0:
+        return math.nan
+    before = sum(r["summary"]["wall_seconds"] - r["summary"]["measurement_wall_seconds"]
+                 * (1.0 + r["parameters"]["equilibration"] / r["parameters"]["duration"]) for r in records)
+    return before / total
+
+
 def cost_per_particle_time(records: Sequence[dict], **match) -> float:
     """Median CPU seconds per disk and time unit (duration + equilibration) of the run records whose
     parameters equal ``match`` (e.g. packing_fraction=0.05, pulling_force=250.0); NaN if none."""

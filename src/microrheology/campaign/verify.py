@@ -63,9 +63,24 @@ def compare(old_summary: dict, new_summary: dict) -> tuple[float, str]:
     return math.nan, "none"
 
 
+#: largest |z| at which a re-simulation by another engine is consistent with its record
+Z_CONSISTENT = 3.0
+
+
+def statistical_verdict(z: float) -> str:
+    """``consistent`` if |z| <= Z_CONSISTENT, else ``inconsistent`` (also for an undefined z)."""
+    return "consistent" if math.isfinite(z) and abs(z) <= Z_CONSISTENT else "inconsistent"
+
+
+def dirty_flag(git: dict | None) -> bool | None:
+    """What a record's ``git`` entry says of src/: True (uncommitted changes), False (clean) or
+    None (not recorded, or outside git)."""
+    return (git or {}).get("dirty")
+
+
 def reproducible(record: dict) -> bool:
     """Whether a record says it was made from a clean tree (dirty records cannot be rebuilt)."""
-    return (record.get("git") or {}).get("dirty") is False
+    return dirty_flag(record.get("git")) is False
 
 
 def choose(records: list[dict], sample: int | None, seed: int = 0, dirty_only: bool = False,
@@ -73,7 +88,7 @@ def choose(records: list[dict], sample: int | None, seed: int = 0, dirty_only: b
     """All records (or only those made from a dirty tree, or those that took at most
     ``max_seconds`` to make), or ``sample`` of them drawn at random (reproducibly), cheapest first."""
     if dirty_only:
-        records = [r for r in records if (r.get("git") or {}).get("dirty") is True]
+        records = [r for r in records if dirty_flag(r.get("git")) is True]
     if max_seconds is not None:
         records = [r for r in records if r["wall_seconds"] <= max_seconds]
     if sample is not None:
@@ -105,18 +120,10 @@ def verify_record(record: dict, cache_dir: Path, replace: bool = False) -> dict:
     old_s, new_s = record["summary"], new["summary"]
     same = same and all(old_s.get(k) == new_s.get(k) for k in DYNAMICAL)
     z, compared = compare(old_s, new_s)
-    finite = math.isfinite(z)
     current = record.get("engine_fingerprint") == engine_fingerprint()
-    if same:
-        verdict = "bit-identical"
-    elif current:
-        verdict = "differs"
-    elif finite and abs(z) <= 3.0:
-        verdict = "consistent"
-    else:
-        verdict = "inconsistent"
+    verdict = "bit-identical" if same else "differs" if current else statistical_verdict(z)
     result = {"key": record["key"], "engine": record.get("engine_fingerprint") or "unrecorded",
-              "current_engine": current, "dirty": (record.get("git") or {}).get("dirty"),
+              "current_engine": current, "dirty": dirty_flag(record.get("git")),
               "wall_seconds": new["wall_seconds"], "z": z, "verdict": verdict, "compared": compared, "replaced": False,
               "verified_at_commit": (new.get("git") or {}).get("commit")}
     if replace and verdict != "bit-identical":
@@ -168,6 +175,6 @@ def audit(records: list[dict]) -> list[dict]:
     """Records counted by engine fingerprint and clean / dirty tree: the provenance audit."""
     groups: dict[tuple, int] = {}
     for r in records:
-        k = (r.get("engine_fingerprint") or "unrecorded", (r.get("git") or {}).get("dirty"))
+        k = (r.get("engine_fingerprint") or "unrecorded", dirty_flag(r.get("git")))
         groups[k] = groups.get(k, 0) + 1
     return [{"engine": e, "dirty": d, "records": n} for (e, d), n in sorted(groups.items(), key=str)]

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 
+from microrheology.campaign import verify
 from microrheology.report import latex
 
 AUDIT_NUMBERS = latex.MacroFile(
@@ -24,8 +25,7 @@ def _engine(record: dict) -> str:
 
 
 def _tree(git: dict | None) -> str:
-    dirty = (git or {}).get("dirty")
-    return {True: "dirty", False: "clean"}.get(dirty, "unknown")
+    return {True: "dirty", False: "clean"}.get(verify.dirty_flag(git), "unknown")
 
 
 def audit_rows(records: list[dict], verification: dict[str, dict]) -> list[dict]:
