@@ -37,14 +37,14 @@ from microrheology.campaign import plan as campaign_plan, tables
 from microrheology.paths import DATA_DIR, FULL_CACHE
 from microrheology.plotting import figure, placeholder_figure, save_figure, write_generated
 from microrheology.report import claims, latex
-from microrheology.report.references import cold_host_frictions
+from microrheology.report.references import cold_host_frictions, collision_rate_ratio
 from microrheology.simulator import SimulationParameters
 
 FRICTION = DATA_DIR / "campaign" / "friction.csv"
 PHIS = claims.DILUTE_PACKING_FRACTIONS
 NUMBERS = latex.MacroFile(("DHRuns", "DHSizes", "DHJustified", "DHTempLow", "DHTempHigh", "DHFreshLow",
                            "DHFreshHigh", "DHEnskogLow", "DHEnskogHigh", "DHKineticLow", "DHKineticHigh",
-                           "DHCpuHours", "DHMegabytes"))
+                           "DHRateLow", "DHRateHigh", "DHCpuHours", "DHMegabytes"))
 rows = tables.read_table(FRICTION) if FRICTION.exists() else []
 table = {phi: lf.limit_table(rows, 0.9, packing_fraction=phi) for phi in PHIS}
 big = [t for phi in PHIS for t in table[phi] if max(t["sizes"]) > campaign_plan.FULL.particles]
@@ -90,13 +90,22 @@ if big:
     save_figure(fig, "report_dilute_host")
 
 # %% [markdown]
-# Table: per (phi, F, N) the friction, the box temperature, the partner and fresh-partner
-# temperatures, the fresh share of the intruder's collisions; per (phi, F) the estimate for
+# Table: per (phi, F, N) the friction, the box temperature, the fresh partners' temperature, the
+# intruder's collision rate over the Boltzmann rate n 2 (R_0 + R) V of an undisturbed host
+# (`references.collision_rate_ratio`, run records); on the largest box's line the estimate for
 # N -> infinity and its ratio to the Enskog drag and to the paper's kinetic theory.
 
 # %%
 if big:
-    lines, enskog, kt, fresh, temps = [], [], [], [], []
+    keys = {t.key() for t in campaign_plan.plan()["dilute_host"]}
+    records = claims.campaign_records()
+    meet = {}
+    for r in records:
+        p = r["parameters"]
+        if p["packing_fraction"] in PHIS and p["restitution"] == 0.9 and p["bare_friction"] == 1.0:
+            meet.setdefault((p["packing_fraction"], p["pulling_force"], p["particles"]), []).append(
+                collision_rate_ratio(p, r["summary"]))
+    lines, enskog, kt, fresh, temps, ratios = [], [], [], [], [], []
     for phi in PHIS:
         for t in table[phi]:
             th = {k: v[0] for k, v in theories(phi, [t["force"]], max(t["sizes"])).items()}
@@ -106,17 +115,18 @@ if big:
             k = int(np.argmax(t["sizes"]))
             fresh.append(t["fresh_partner_temperature"][k])
             temps.append(t["temperature"][k])
-            per_n = "; ".join(f"{n}: {latex.value_error(z, e)}, {T:.3g}, {tp:.3g}, {tf:.3g}"
-                              for n, z, e, T, tp, tf in zip(t["sizes"], t["friction"], t["error"], t["temperature"],
-                                                            t["collision_partner_temperature"],
-                                                            t["fresh_partner_temperature"]))
-            lines.append(rf"{phi:g} & {t['force']:g} & {per_n} & {latex.value_error(value, error)} ({what}) & "
-                         rf"{value / th['Enskog']:.2f} & {value / th['kinetic theory']:.2f}\\")
+            for i, n in enumerate(t["sizes"]):
+                ratio = float(np.mean(meet.get((phi, t["force"], n), [np.nan])))
+                ratios.append(ratio)
+                tail = (rf"{latex.value_error(value, error)} ({what}) & {value / th['Enskog']:.2f} & "
+                        rf"{value / th['kinetic theory']:.2f}" if i == k else "& &")
+                lines.append(rf"{phi:g} & {t['force']:g} & {n} & {latex.value_error(t['friction'][i], t['error'][i])} & "
+                             rf"{t['temperature'][i]:.3g} & {t['fresh_partner_temperature'][i]:.3g} & {ratio:.2f} & "
+                             rf"{tail}\\")
     write_generated("dilute_host_table.tex", latex.longtable(
-        "llp{6.4cm}lll", r"$\varphi$ & $F_{ex}$ & $N$: $\zeta$, $T$, $T_{\rm partner}$, $T_{\rm fresh}$ & "
+        "llllllllll", r"$\varphi$ & $F_{ex}$ & $N$ & $\zeta$ & $T$ & $T_{\rm fresh}$ & $\nu/\nu_B$ & "
         r"$\zeta_\infty$ & /Enskog & /KT", lines))
-    keys = {t.key() for t in campaign_plan.plan()["dilute_host"]}
-    records = [r for r in claims.campaign_records() if r["key"] in keys]
+    records = [r for r in records if r["key"] in keys]
     fresh = [x for x in fresh if np.isfinite(x)]
     write_generated("dilute_host_numbers.tex", NUMBERS.text({
         "DHRuns": len(records), "DHSizes": ", ".join(str(n) for n in sorted({n for t in big for n in t["sizes"]})),
@@ -125,6 +135,7 @@ if big:
         "DHFreshLow": f"{min(fresh):.3g}" if fresh else "--", "DHFreshHigh": f"{max(fresh):.3g}" if fresh else "--",
         "DHEnskogLow": f"{min(enskog):.2f}", "DHEnskogHigh": f"{max(enskog):.2f}",
         "DHKineticLow": f"{min(kt):.2f}", "DHKineticHigh": f"{max(kt):.2f}",
+        "DHRateLow": f"{np.nanmin(ratios):.2f}", "DHRateHigh": f"{np.nanmax(ratios):.2f}",
         "DHCpuHours": f"{sum(r['wall_seconds'] for r in records) / 3600:.2f}",
         "DHMegabytes": f"{sum(f.stat().st_size for k in keys for f in FULL_CACHE.glob(k + '.*')) / 1e6:.1f}"}))
-    print(lines)
+    print("\n".join(lines))

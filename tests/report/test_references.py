@@ -88,3 +88,12 @@ def test_kinetic_theory_friction_uses_the_box_free_path_and_the_intruder_mass():
     assert list(theories) == ["kinetic theory", "Boltzmann", "Enskog"]
     assert theories["Boltzmann"] == references.boltzmann_drag(dilute())
     assert theories["Boltzmann"] < theories["Enskog"]
+
+
+def test_collision_rate_ratio_is_one_for_the_boltzmann_count():
+    p = dilute()
+    params = {**p.to_dict(), "seed": 5}
+    rate = references.boltzmann_collision_rate(p, 40.0)
+    summary = {"intruder_velocity": 40.0, "intruder_collisions": round(rate * 100.0), "simulated_time": 100.0}
+    assert references.collision_rate_ratio(params, summary) == pytest.approx(1.0, abs=1.0 / (rate * 100))
+    assert math.isnan(references.collision_rate_ratio(params, dict(summary, intruder_velocity=-1.0)))

@@ -236,3 +236,26 @@ def test_dilute_host_rows_judge_the_density_independence_on_justified_limits():
     assert claims.dilute_host_rows(bent)[0][3] == "no"
     # only N = 1000 at the dilute densities: nothing to say beyond the N = 1000 rows
     assert claims.dilute_host_rows([r for r in table if r["particles"] == 1000 or r["packing_fraction"] > 0.5]) == []
+
+
+def test_bare_friction_limit_row_compares_justified_limits_at_each_zeta0():
+    def row(z0, f, n, z):
+        return {"packing_fraction": 0.8, "restitution": 0.9, "bare_friction": z0, "force": f, "particles": n,
+                "friction": z, "friction_error": 0.002 * z, "temperature": 1.0 + 1e-3 * f / (z0 * n)}
+    sizes = (1000, 4000, 16000)
+
+    def table(scale):  # the limit at zeta0 = 0.5, 2 is `scale` times the one at zeta0 = 1
+        return [row(z0, f, n, np.sqrt(0.6 * f) * (1.0 if z0 == 1.0 else scale) + 3e3 / (z0 * n))
+                for z0 in (0.5, 1.0, 2.0) for f in (1000.0, 5000.0) for n in sizes]
+    same = claims.bare_friction_limit_row(table(1.0))
+    assert same[3] == "yes" and same[2].count("0$\\pm$0\\%") == 4
+    assert claims.bare_friction_limit_row(table(1.2))[3] == "no"
+    # the zeta0 = 2 boxes at N = 1000 only: nothing to compare there; at zeta0 = 0.5 fine
+    only = [r for r in table(1.0) if r["bare_friction"] != 2.0 or r["particles"] == 1000]
+    assert claims.bare_friction_limit_row(only)[3] == "yes" and "zeta_0=2" not in claims.bare_friction_limit_row(only)[2]
+    # a limit that is not justified (ln N at zeta0 = 0.5, F = 5000): open
+    bent = [dict(r, friction=200.0 - 9.0 * np.log(r["particles"])) if (r["bare_friction"], r["force"]) == (0.5, 5000.0)
+            else r for r in table(1.0)]
+    row_ = claims.bare_friction_limit_row(bent)
+    assert row_[3] == "open" and "no justified limit" in row_[2]
+    assert claims.bare_friction_limit_row([r for r in table(1.0) if r["bare_friction"] == 1.0])[3] == "open"

@@ -340,9 +340,40 @@ def large_force_rows(table) -> list:
              "; ".join(f"$\\varepsilon={eps}$: " + (f"$F\\gtrsim{f0:g}$" if f0 is not None else
                        f"none up to $F={fmax:g}$ (" + ", ".join(f"{v:.2f}" for v in s) + ")")
                        for eps, f0, fmax, s in onset), "note", "on the justified limits only"),
-            ("Sim", r"\ldots independent of $\zeta_0$, $N\to\infty$",
-             "no large boxes at $\\zeta_0\\ne1$ yet", "open", "the $\\zeta_0=0.5$, 2 runs are at $N=1000$ only")]
+            bare_friction_limit_row(table)]
     return rows
+
+
+def bare_friction_limit_row(table, bare_frictions=(0.5, 2.0)) -> tuple:
+    """zeta at zeta0 = 0.5, 2 against zeta0 = 1 for N -> infinity (sweeps ``bare_friction`` at
+    N = 1000, ``bare_friction_large`` and ``large_force``), on justified limits only: yes if every
+    relative difference is within 10 % (the N = 1000 row's criterion), open where a limit is not
+    justified on either side."""
+    label = r"\ldots independent of $\zeta_0$, $N\to\infty$"
+    ref = {t["force"]: t for t in large_force.limit_table(table, 0.9)}
+    parts, diffs, missing = [], [], False
+    for z0 in bare_frictions:
+        for t in large_force.limit_table(table, 0.9, bare_friction=z0):
+            r = ref.get(t["force"])
+            if r is None or len(t["sizes"]) < 2:
+                continue
+            if t["justified"] is None or r["justified"] is None:
+                missing = True
+                parts.append(f"$\\zeta_0={z0:g}$, $F={t['force']:g}$: no justified limit"
+                             + ("" if t["justified"] is None else " at $\\zeta_0=1$"))
+                continue
+            a, b = t["justified"], r["justified"]
+            d = a.intercept / b.intercept - 1
+            err = abs(a.intercept / b.intercept) * math.hypot(a.intercept_error / a.intercept,
+                                                                b.intercept_error / b.intercept)
+            diffs.append(d)
+            parts.append(f"$\\zeta_0={z0:g}$, $F={t['force']:g}$: {100 * d:+.0f}$\\pm${100 * err:.0f}\\%")
+    if not parts:
+        return ("Sim", label, "no large boxes at $\\zeta_0\\ne1$ yet", "open",
+                "\\texttt{make data SWEEPS=bare\\_friction\\_large}")
+    verdict = "open" if missing or not diffs else yesno(all(abs(d) < 0.1 for d in diffs))
+    return ("Sim", label, "; ".join(parts), verdict,
+            "justified limits relative to $\\zeta_0=1$; yes if within 10\\%; open where a limit is not justified")
 
 
 DILUTE_PACKING_FRACTIONS = (0.05, 0.2)
@@ -408,7 +439,8 @@ def bare_friction_rows(table) -> list:
     zdep = []
     for z0 in (0.5, 2.0):
         for F in (1000.0, 5000.0):
-            a = tables.select(table, packing_fraction=point.PACKING_FRACTION, restitution=0.9, bare_friction=z0, force=F)
+            a = tables.select(table, packing_fraction=point.PACKING_FRACTION, restitution=0.9, bare_friction=z0, force=F,
+                              particles=campaign_plan.FULL.particles)
             b = tables.select(campaign_plan.main_sweep(table, 0.9), force=F)
             if a and b:
                 zdep.append((z0, F, (a[0]["friction"] - b[0]["friction"]) / b[0]["friction"],

@@ -93,3 +93,14 @@ def cold_host_frictions(p: SimulationParameters) -> dict[str, float]:
     the paper's kinetic theory, the Boltzmann drag and the Enskog drag (in this order)."""
     return {"kinetic theory": kinetic_theory_friction(p), "Boltzmann": boltzmann_drag(p),
             "Enskog": boltzmann_drag(p, enskog=True)}
+
+
+def collision_rate_ratio(parameters: dict, summary: dict) -> float:
+    """A run's intruder collisions per time unit over ``boltzmann_collision_rate`` at its measured
+    speed: 1 for an intruder meeting an undisturbed cold host; below 1 where the host ahead is
+    already moving with it (disks it knocked forward, a track it cleared on a previous lap)."""
+    p = SimulationParameters(**{k: v for k, v in parameters.items() if k != "seed"})
+    v = summary["intruder_velocity"]
+    if not (math.isfinite(v) and v > 0):
+        return math.nan
+    return summary["intruder_collisions"] / summary["simulated_time"] / boltzmann_collision_rate(p, v)
