@@ -189,3 +189,22 @@ def test_set_up_share_prices_the_equilibration_at_the_measurement_rate():
     assert lf.set_up_share([rec(99.0, 60.0, 10.0, 50.0)]) == pytest.approx(27.0 / 100.0)
     assert lf.set_up_share([rec(99.0, 60.0, 10.0, 50.0), rec(9.0, 8.0, 0.0, 10.0)]) == pytest.approx(28.0 / 110.0)
     assert math.isnan(lf.set_up_share([]))
+
+
+def test_exponent_bounds_start_at_the_largest_justified_limit_and_need_a_falling_friction():
+    n = np.array([1000, 4000, 16000], float)
+    heat = 1.0 + 2e3 / n
+    a = _entry(500.0, n, 50.0 + 1e4 / n, heat)
+    b = _entry(1000.0, n, 60.0 + 1e4 / n, heat)
+    c = _entry(5000.0, n, 200.0 - 8.5 * np.log(n), heat)      # falls like ln N: no limit, a bound
+    d = _entry(10000.0, n, np.array([150.0, 160.0, 140.0]), heat)  # not monotone, no limit: nothing
+    for e in (a, b, c, d):
+        e["justified"] = lf.justified_limit(lf.form_limits(e))
+    assert a["justified"] and b["justified"] and not c["justified"] and not d["justified"]
+    (bound,) = lf.exponent_bounds([a, b, c, d])
+    z = 200.0 - 8.5 * np.log(16000)
+    assert bound["force"] == 5000.0 and bound["from_force"] == 1000.0 and bound["size"] == 16000
+    assert bound["bound"] == pytest.approx(math.log(z / b["justified"].intercept) / math.log(5.0))
+    assert bound["error"] == pytest.approx(math.hypot(0.002, b["justified"].intercept_error / b["justified"].intercept)
+                                           / math.log(5.0))
+    assert lf.exponent_bounds([c, d]) == []

@@ -187,6 +187,33 @@ def best_estimate(entry: dict) -> tuple[float, float, str]:
     return float(entry["friction"][k]), float(entry["error"][k]), f"N={int(entry['sizes'][k])}"
 
 
+def exponent_bounds(entries: Sequence[dict]) -> list[dict]:
+    """Upper bounds on the N -> infinity exponent beyond the justified limits of a ``limit_table``.
+
+    Where the friction falls with N at every step cached (two sizes or more) and no limit is
+    justified, the limit lies below the largest box if the fall goes on (the box heating only
+    shrinks with N); then ln(zeta_largest(F) / zeta_inf(F_j)) / ln(F / F_j), from the largest
+    justified force F_j, bounds the mean exponent between F_j and F from above. One dict per such
+    force: ``force``, ``from_force`` (F_j), ``size`` (the largest N), ``bound`` and ``error``
+    (propagated); [] without a justified limit."""
+    base = [t for t in entries if t.get("justified") is not None]
+    if not base:
+        return []
+    ref = max(base, key=lambda t: t["force"])
+    z0, e0 = ref["justified"].intercept, ref["justified"].intercept_error
+    out = []
+    for t in entries:
+        z = np.asarray(t["friction"], float)
+        if t["force"] <= ref["force"] or t.get("justified") is not None or z.size < 2 or np.any(np.diff(z) >= 0):
+            continue
+        k = int(np.argmax(t["sizes"]))
+        dl = math.log(t["force"] / ref["force"])
+        out.append({"force": t["force"], "from_force": ref["force"], "size": int(t["sizes"][k]),
+                    "bound": math.log(z[k] / z0) / dl,
+                    "error": math.hypot(t["error"][k] / z[k], e0 / z0) / dl})
+    return out
+
+
 #: finite-size variables tried for the N -> infinity limit, each -> 0 there: the heating of the box
 #: falls as 1/N; the box temperature T -> 1 (T = 1 at F = 0); hard-disk scaling zeta ~ sqrt(T)
 LIMIT_FORMS = ("1/N", "T-1", "sqrt(T)-1")

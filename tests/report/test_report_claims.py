@@ -196,18 +196,25 @@ def test_large_force_rows_judge_the_justified_limit_of_the_large_box_sweep():
     forces = (250.0, 1000.0, 5000.0, 20000.0)
     sizes = (1000, 4000, 16000)
     table = [row(f, n, np.sqrt(0.6 * f) + 3e3 / n) for f in forces for n in sizes]
-    law, onset, open_ = claims.large_force_rows(table)
+    law, onset, bound, open_ = claims.large_force_rows(table)
     assert law[3] == "yes" and "0.50$\\pm$" in law[2] and "$N\\le16000$" in law[2]
     assert "$F\\gtrsim250$" in onset[2] and open_[3] == "open"
+    assert bound[3] == "open"  # every limit justified: nothing to bound
     # a limit that still bends (local exponent 0.2 + 0.1 log10(F/250): 0.23 ... 0.36) fails both
     bent = [row(f, n, 2.0 * f**0.2 * (f / 250.0) ** (0.05 * np.log10(f / 250.0)) + 3e3 / n)
             for f in forces for n in sizes]
-    law, onset, _ = claims.large_force_rows(bent)
+    law, onset, _, _ = claims.large_force_rows(bent)
     assert law[3] == "no" and "none up to $F=20000$" in onset[2]
     # no limit is justified at the two largest forces (friction falling like ln N there): open
     cut = [r if r["force"] < 5000 else dict(r, friction=300.0 - 9.0 * np.log(r["particles"])) for r in table]
-    law, _, _ = claims.large_force_rows(cut)
+    law, _, bound, _ = claims.large_force_rows(cut)
     assert law[3] == "open" and "none justified at $F=5000$--20000" in law[2]
+    assert bound[3] == "open" and "$F=1000\\to5000$" in bound[2]  # a bound, but far above 1/2
+    # beyond F = 1000 the friction grows as F^0.3 and falls slowly with N: bounds ~0.3, the law fails
+    slow = [r if r["force"] < 5000 else dict(r, friction=np.sqrt(600.0) * (r["force"] / 1000) ** 0.3
+                                               + 20.0 - 2.0 * np.log(r["particles"])) for r in table]
+    _, _, bound, _ = claims.large_force_rows(slow)
+    assert bound[3] == "no" and bound[2].count("$<$0.3") == 2
     assert claims.large_force_rows([row(5000.0, 1000, 100.0)])[0][3] == "open"
     two = [r for r in table if r["particles"] < 16000]  # two sizes test nothing
     assert claims.large_force_rows(two)[0][3] == "open"

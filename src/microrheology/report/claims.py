@@ -340,8 +340,28 @@ def large_force_rows(table) -> list:
              "; ".join(f"$\\varepsilon={eps}$: " + (f"$F\\gtrsim{f0:g}$" if f0 is not None else
                        f"none up to $F={fmax:g}$ (" + ", ".join(f"{v:.2f}" for v in s) + ")")
                        for eps, f0, fmax, s in onset), "note", "on the justified limits only"),
+            exponent_bound_row(table),
             bare_friction_limit_row(table)]
     return rows
+
+
+def exponent_bound_row(table) -> tuple:
+    """Beyond the justified limits (eps = 0.9): where the friction still falls with N, the limit is
+    below the largest box, which bounds the N -> infinity exponent from above
+    (``large_force.exponent_bounds``): no if every bound is below 0.45 by two standard errors,
+    open otherwise or without bounds."""
+    label = r"\ldots beyond the justified limits: upper bound on the exponent for $N\to\infty$"
+    bounds = large_force.exponent_bounds(large_force.limit_table(table, 0.9))
+    if not bounds:
+        return ("Ours", label, "no force beyond the justified limits with a friction falling in $N$", "open",
+                "needs a justified limit and larger forces in several boxes")
+    detail = "; ".join(f"$F={b['from_force']:g}\\to{b['force']:g}$: $<${b['bound']:.2f}$\\pm${b['error']:.2f}"
+                       f" ($N={b['size']}$)" for b in bounds)
+    verdict = "no" if all(b["bound"] + 2 * b["error"] < 0.45 for b in bounds) else "open"
+    return ("Ours", label, detail, verdict,
+            "$\\varepsilon=0.9$; mean exponent from the largest justified limit to the largest box, where"
+            " $\\zeta$ falls with $N$ at every step: an upper bound if the fall goes on (the heating only"
+            " shrinks with $N$); no if every bound $+2\\sigma<0.45$")
 
 
 def bare_friction_limit_row(table, bare_frictions=(0.5, 2.0)) -> tuple:
@@ -407,6 +427,7 @@ def dilute_host_rows(table) -> list:
             p = SimulationParameters(packing_fraction=phi, restitution=0.9, bare_friction=point.BARE_FRICTION,
                                      pulling_force=t["force"], particles=max(t["sizes"]))
             theory = " / ".join(f"{v:.3g}" for v in references.cold_host_frictions(p).values())
+            what = what if what == "limit" else f"${what}$"
             parts.append(f"$F={t['force']:g}$: {value:.3g}$\\pm${error:.2g} ({what}) vs {theory}")
         if parts:
             rows.append(("Ours", rf"$\varphi={phi:g}$, large boxes: $\zeta$ vs kinetic theory / Boltzmann / Enskog",
