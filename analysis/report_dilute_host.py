@@ -110,6 +110,7 @@ if big:
         for t in table[phi]:
             th = {k: v[0] for k, v in theories(phi, [t["force"]], max(t["sizes"])).items()}
             value, error, what = lf.best_estimate(t)
+            what = what if what == "limit" else f"${what}$"
             enskog.append(value / th["Enskog"])
             kt.append(value / th["kinetic theory"])
             k = int(np.argmax(t["sizes"]))
@@ -121,7 +122,7 @@ if big:
                 tail = (rf"{latex.value_error(value, error)} ({what}) & {value / th['Enskog']:.2f} & "
                         rf"{value / th['kinetic theory']:.2f}" if i == k else "& &")
                 lines.append(rf"{phi:g} & {t['force']:g} & {n} & {latex.value_error(t['friction'][i], t['error'][i])} & "
-                             rf"{t['temperature'][i]:.3g} & {t['fresh_partner_temperature'][i]:.3g} & {ratio:.2f} & "
+                             rf"{latex.sig(t['temperature'][i])} & {latex.sig(t['fresh_partner_temperature'][i])} & {latex.sig(ratio, 2)} & "
                              rf"{tail}\\")
     write_generated("dilute_host_table.tex", latex.longtable(
         "llllllllll", r"$\varphi$ & $F_{ex}$ & $N$ & $\zeta$ & $T$ & $T_{\rm fresh}$ & $\nu/\nu_B$ & "
@@ -131,8 +132,8 @@ if big:
     write_generated("dilute_host_numbers.tex", NUMBERS.text({
         "DHRuns": len(records), "DHSizes": ", ".join(str(n) for n in sorted({n for t in big for n in t["sizes"]})),
         "DHJustified": sum(bool(t["justified"]) for phi in PHIS for t in table[phi]),
-        "DHTempLow": f"{min(temps):.3g}", "DHTempHigh": f"{max(temps):.3g}",
-        "DHFreshLow": f"{min(fresh):.3g}" if fresh else "--", "DHFreshHigh": f"{max(fresh):.3g}" if fresh else "--",
+        "DHTempLow": latex.sig(min(temps)), "DHTempHigh": latex.sig(max(temps)),
+        "DHFreshLow": latex.sig(min(fresh)) if fresh else "--", "DHFreshHigh": latex.sig(max(fresh)) if fresh else "--",
         "DHEnskogLow": f"{min(enskog):.2f}", "DHEnskogHigh": f"{max(enskog):.2f}",
         "DHKineticLow": f"{min(kt):.2f}", "DHKineticHigh": f"{max(kt):.2f}",
         "DHRateLow": f"{np.nanmin(ratios):.2f}", "DHRateHigh": f"{np.nanmax(ratios):.2f}",

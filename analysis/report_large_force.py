@@ -24,10 +24,9 @@
 # a hot host. The `large_force` sweep repeats the large forces at N = 1000, 4000, 16000 (64000 at
 # a few forces); `microrheology.large_force` extrapolates zeta to N -> infinity in 1/N, T - 1 and
 # sqrt(T) - 1, calls the limit justified where two of them fit and agree, and gives the local
-# exponent d ln zeta / d ln F. Curves:
-# the paper's kinetic theory (free path at phi = 0.8) and the Enskog drag on a cold host at
-# phi = 0.8 (``report.references``; both are low-density theories, shown for scale).
-# Temperatures: the box average and the host in a window ahead of the intruder.
+# exponent d ln zeta / d ln F. Curves: the paper's kinetic theory (free path at phi = 0.8) and the
+# Enskog drag on a cold host at phi = 0.8 (``report.references``; both low-density theories, for
+# scale). Temperatures: the box average and the host in a window ahead of the intruder.
 
 # %%
 import numpy as np
@@ -45,7 +44,8 @@ from microrheology.system import HOST_RADII, M_INTRUDER, R_INTRUDER, host_number
 FRICTION = DATA_DIR / "campaign" / "friction.csv"
 NUMBERS = latex.MacroFile(("LFRuns", "LFSizes", "LFLimits", "LFConsistent", "LFExpTop", "LFExpTopErr",
                            "LFAheadTop", "LFTempTop", "LFSpreadRaw", "LFSpreadBox", "LFSpreadAhead", "LFJustified",
-                           "LFJustifiedTop", "LFMegabytes", "LFSetUpShare"))
+                           "LFJustifiedTop", "LFMegabytes", "LFSetUpShare",
+                           "LFLnForce", "LFLnSizes", "LFLnSlope", "LFLnSlopeErr", "LFLnChi"))
 rows = tables.read_table(FRICTION) if FRICTION.exists() else []
 lf_keys = {t.key() for t in campaign_plan.plan()["large_force"]}
 table = {eps: lf.limit_table(rows, eps) for eps in (0.9, 0.1)}
@@ -112,8 +112,8 @@ if big:
     save_figure(fig, "report_large_force_exponent")
 
 # %% [markdown]
-# Table: friction at each N, the 1/N limit with its error, chi^2 and the z-score of the largest box
-# against it, and whether the limit is justified (`large_force.justified_limit`); numbers quoted in the report.
+# Table: friction at each N, the 1/N limit with its error, chi^2 and the z-score of the largest box against it,
+# whether the limit is justified (`large_force.justified_limit`); numbers quoted in the report.
 
 # %%
 if big:
@@ -146,6 +146,10 @@ if big:
             if len(sel) >= 2:
                 curves.append(lf.heated_host_scaling(*map(np.array, zip(*sel))))
         return f"{100 * lf.collapse_spread(curves):.0f}" if len(curves) >= 2 else "--"
+    ln, fit = lf.log_size_fit(table[0.9]) or (None, None)  # the force with no limit and most sizes, vs ln N
+    ln_numbers = ({"LFLnForce": f"{ln['force']:g}", "LFLnSizes": ", ".join(map(str, ln["sizes"])),
+                   "LFLnSlope": f"{fit.slope:.1f}", "LFLnSlopeErr": f"{fit.slope_error:.1f}", "LFLnChi": f"{fit.chi2:.1f}/{fit.dof}"}
+                  if fit else dict.fromkeys(NUMBERS.names[-5:], "--"))
     write_generated("large_force_numbers.tex", NUMBERS.text({
         "LFRuns": sum(len(t["sizes"]) for eps in table for t in table[eps]),
         "LFSizes": ", ".join(str(n) for n in sorted({n for eps in table for t in table[eps] for n in t["sizes"]})),
@@ -156,4 +160,5 @@ if big:
         "LFJustified": sum(bool(t["justified"]) for eps in table for t in table[eps]),
         "LFJustifiedTop": f"{max([t['force'] for t in table[0.9] if t['justified']] or [0]):g}",
         "LFMegabytes": f"{sum(f.stat().st_size for t in campaign_plan.plan()['large_force'] for f in FULL_CACHE.glob(t.key() + '.*')) / 1e6:.1f}",
-        "LFSetUpShare": f"{100 * lf.set_up_share([r for r in claims.campaign_records() if r['key'] in lf_keys]):.0f}"}))
+        "LFSetUpShare": f"{100 * lf.set_up_share([r for r in claims.campaign_records() if r['key'] in lf_keys]):.0f}",
+        **ln_numbers}))

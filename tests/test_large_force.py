@@ -208,3 +208,13 @@ def test_exponent_bounds_start_at_the_largest_justified_limit_and_need_a_falling
     assert bound["error"] == pytest.approx(math.hypot(0.002, b["justified"].intercept_error / b["justified"].intercept)
                                            / math.log(5.0))
     assert lf.exponent_bounds([c, d]) == []
+
+
+def test_log_size_fit_takes_the_open_force_with_most_sizes():
+    n = np.array([1000, 4000, 16000, 64000], float)
+    a = dict(_entry(5000.0, n, 200.0 - 8.5 * np.log(n), 1.0 + 2e3 / n), justified=None)
+    b = dict(_entry(10000.0, n[:3], 300.0 - 9.0 * np.log(n[:3]), 1.0 + 2e3 / n[:3]), justified=None)
+    c = dict(_entry(1000.0, n, 60.0 + 1e4 / n, 1.0 + 2e3 / n), justified=object())  # has a limit
+    t, fit = lf.log_size_fit([c, b, a])
+    assert t is a and fit.slope == pytest.approx(-8.5) and fit.chi2 == pytest.approx(0.0, abs=1e-9) and fit.dof == 2
+    assert lf.log_size_fit([c]) is None

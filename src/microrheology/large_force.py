@@ -214,6 +214,17 @@ def exponent_bounds(entries: Sequence[dict]) -> list[dict]:
     return out
 
 
+def log_size_fit(entries: Sequence[dict]) -> tuple[dict, Extrapolation] | None:
+    """The entry of a ``limit_table`` without a justified limit that has the most sizes, and the
+    straight line of its friction against ln N (``extrapolate`` with x = ln N: ``slope`` is
+    d zeta / d ln N; the intercept means nothing here); None if no such entry has two sizes."""
+    open_ = [t for t in entries if t.get("justified") is None and len(t["sizes"]) >= 2]
+    if not open_:
+        return None
+    t = max(open_, key=lambda t: (len(t["sizes"]), t["force"]))
+    return t, extrapolate(np.log(np.asarray(t["sizes"], float)), t["friction"], t["error"])
+
+
 #: finite-size variables tried for the N -> infinity limit, each -> 0 there: the heating of the box
 #: falls as 1/N; the box temperature T -> 1 (T = 1 at F = 0); hard-disk scaling zeta ~ sqrt(T)
 LIMIT_FORMS = ("1/N", "T-1", "sqrt(T)-1")
