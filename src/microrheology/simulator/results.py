@@ -12,7 +12,8 @@ relative speed; negligible for an intruder much faster than the host), and they 
 disks the intruder itself has just set moving: in a dense host it mostly hits the layer it
 pushes. ``fresh_partner_temperature`` is the same over the partners the intruder has not hit
 within the last ``run.FRESH_RELAXATIONS`` relaxation times (``fresh_partner_fraction`` of its
-collisions): the host beyond its own recoils, which a box too short for its wake to cool heats.
+collisions): without the disks it hit itself, but with those its recoils set moving (in a dilute
+host these keep the fresh partners hot in every box; report, dilute hosts).
 ``ahead_temperature`` is that of the host disks in a window ahead of the intruder, beyond
 that layer (``run.ahead_sums``, at every chunk end): the host it is about to meet.
 """
