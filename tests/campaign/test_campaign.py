@@ -403,3 +403,16 @@ def test_large_force_drops_only_the_listed_points_and_keeps_every_cached_one():
     assert (0.9, 64000, 20000.0) in points and (0.9, 64000, 5000.0) not in points
     cached = [k for k in set(keys_full) - keys_cut if (paths.FULL_CACHE / f"{k}.json").exists()]
     assert cached == []
+
+
+def test_dilute_host_keeps_the_keys_of_the_full_size_plan_and_every_cached_run():
+    """The largest dilute box at two forces only: a subset of the plan with N = 64000 at every
+    force (no key changed), and none of the cached runs belongs to the points left out."""
+    import dataclasses
+
+    full = campaign_plan.dilute_host_tasks(dataclasses.replace(campaign_plan.DILUTE_HOST, sizes=(4000, 16000, 64000),
+                                                               huge=0))
+    cut = campaign_plan.dilute_host_tasks(campaign_plan.DILUTE_HOST)
+    assert {t.key() for t in cut} < {t.key() for t in full} and len(cut) == len(full) - 4
+    gone = {t.key() for t in full} - {t.key() for t in cut}
+    assert not [k for k in gone if (paths.FULL_CACHE / f"{k}.json").exists()]

@@ -16,8 +16,8 @@ Sweeps (each a list of ``tasks.Task``):
 * ``small_box``  N = 250 instead of 1000 at F = 5 (all eps): the N dependence of the small-force
                  friction (``SMALL_BOX_RUNS``; full campaign only).
 * ``large_force`` phi = 0.8, eps 0.9 and 0.1, F = 250 ... 20000 at N = 1000 ... 64000 (``LARGE_FORCE``).
-* ``dilute_host`` phi = 0.05 and 0.2, eps = 0.9, F = 250 ... 20000 at N = 4000 ... 64000 (with the
-                 density sweep's N = 1000): the dilute hosts in boxes that cool to T = 1 (``DILUTE_HOST``).
+* ``dilute_host`` phi = 0.05 and 0.2, eps = 0.9, F = 250 ... 20000 at N = 4000, 16000 and at
+                 F = 250, 1000 N = 64000 (with the density sweep's N = 1000): the dilute hosts in boxes that cool to T = 1 (``DILUTE_HOST``).
 * ``bare_friction_large`` the ``bare_friction`` points (zeta0 = 0.5, 2; F = 1000, 5000) at N = 4000
                  and 16000: zeta0 independence for N -> infinity (``BARE_FRICTION_LARGE``).
 
@@ -147,11 +147,16 @@ class DiluteHostSettings:
     Measured before planning (N = 1000 ... 16000, 20-60 time units, phi = 0.05): ~4e-5 CPU s per
     disk and time unit (the driving kicks dominate), relative friction errors of ~3 % after 60 time
     units at F = 250 and ~6 % after 20 at F = 5000, so ~2 % after ``durations``; the whole sweep
-    ~1 CPU h. The heating bound puts N = 64000 within ~10 % of T = 1 at F = 250 only."""
+    ~1 CPU h. The heating bound puts N = 64000 within ~10 % of T = 1 at F = 250 only. Measured with
+    the 16 runs up to N = 16000 cached: the errors came out at 2-9 %, and an N = 64000 run costs
+    ~0.2 CPU h, so the largest box is kept at F = 250 and 1000 only (``huge_forces``), where the
+    box nears T = 1; F = 5000, 20000 at N = 64000 (~0.8 CPU h) were left out for time."""
 
     packing_fractions: tuple[float, ...] = (0.05, 0.2)
     forces: tuple[float, ...] = (250.0, 1000.0, 5000.0, 20000.0)
-    sizes: tuple[int, ...] = (4000, 16000, 64000)
+    sizes: tuple[int, ...] = (4000, 16000)
+    huge: int = 64000
+    huge_forces: tuple[float, ...] = (250.0, 1000.0)
     restitution: float = 0.9
     equilibration: float = 10.0
     seed: int = 401
@@ -160,16 +165,17 @@ class DiluteHostSettings:
 
 
 DILUTE_HOST = DiluteHostSettings()
-DILUTE_HOST_QUICK = DiluteHostSettings(packing_fractions=(0.05,), forces=(1000.0,), sizes=(1024,),
-                                       equilibration=3.0, durations=(10.0, 10.0))
+DILUTE_HOST_QUICK = DiluteHostSettings(packing_fractions=(0.05,), forces=(1000.0,), sizes=(1024,), huge=0,
+                                       huge_forces=(), equilibration=3.0, durations=(10.0, 10.0))
 
 
 def dilute_host_tasks(s: DiluteHostSettings) -> list[Task]:
     """The dilute_host sweep, smallest boxes first (a killed sweep has the complete N series of the
     cheap sizes)."""
+    points = [(n, phi, f) for n in s.sizes for phi in s.packing_fractions for f in s.forces]
+    points += [(s.huge, phi, f) for phi in s.packing_fractions for f in s.huge_forces if s.huge]
     return [_task(phi, s.restitution, f, n, s.durations[0] if f < 1000.0 else s.durations[1],
-                  s.equilibration, s.seed)
-            for n in s.sizes for phi in s.packing_fractions for f in s.forces]
+                  s.equilibration, s.seed) for n, phi, f in points]
 
 
 #: (zeta0 values, forces, sizes, duration, equilibration, seed): the bare_friction sweep's points in
