@@ -44,7 +44,7 @@ FRICTION = DATA_DIR / "campaign" / "friction.csv"
 PHIS = claims.DILUTE_PACKING_FRACTIONS
 NUMBERS = latex.MacroFile(("DHRuns", "DHSizes", "DHJustified", "DHTempLow", "DHTempHigh", "DHFreshLow",
                            "DHFreshHigh", "DHEnskogLow", "DHEnskogHigh", "DHKineticLow", "DHKineticHigh",
-                           "DHRateLow", "DHRateHigh", "DHCpuHours", "DHMegabytes"))
+                           "DHRateLow", "DHRateHigh", "DHUndisturbed", "DHCpuHours", "DHMegabytes"))
 rows = tables.read_table(FRICTION) if FRICTION.exists() else []
 table = {phi: lf.limit_table(rows, 0.9, packing_fraction=phi) for phi in PHIS}
 big = [t for phi in PHIS for t in table[phi] if max(t["sizes"]) > campaign_plan.FULL.particles]
@@ -105,7 +105,7 @@ if big:
         if p["packing_fraction"] in PHIS and p["restitution"] == 0.9 and p["bare_friction"] == 1.0:
             meet.setdefault((p["packing_fraction"], p["pulling_force"], p["particles"]), []).append(
                 collision_rate_ratio(p, r["summary"]))
-    lines, enskog, kt, fresh, temps, ratios = [], [], [], [], [], []
+    lines, enskog, kt, fresh, temps, ratios, undisturbed = [], [], [], [], [], [], []
     for phi in PHIS:
         for t in table[phi]:
             th = {k: v[0] for k, v in theories(phi, [t["force"]], max(t["sizes"])).items()}
@@ -119,6 +119,9 @@ if big:
             for i, n in enumerate(t["sizes"]):
                 ratio = float(np.mean(meet.get((phi, t["force"], n), [np.nan])))
                 ratios.append(ratio)
+                if i == k and ratio >= 0.9:  # the largest box meets an undisturbed host's rate
+                    undisturbed.append(rf"$\varphi={phi:g}$, $F_{{ex}}={t['force']:g}$: "
+                                       rf"{value / th['Boltzmann']:.2f}, {value / th['Enskog']:.2f}")
                 tail = (rf"{latex.value_error(value, error)} ({what}) & {value / th['Enskog']:.2f} & "
                         rf"{value / th['kinetic theory']:.2f}" if i == k else "& &")
                 lines.append(rf"{phi:g} & {t['force']:g} & {n} & {latex.value_error(t['friction'][i], t['error'][i])} & "
@@ -137,6 +140,7 @@ if big:
         "DHEnskogLow": f"{min(enskog):.2f}", "DHEnskogHigh": f"{max(enskog):.2f}",
         "DHKineticLow": f"{min(kt):.2f}", "DHKineticHigh": f"{max(kt):.2f}",
         "DHRateLow": f"{np.nanmin(ratios):.2f}", "DHRateHigh": f"{np.nanmax(ratios):.2f}",
+        "DHUndisturbed": "; ".join(undisturbed) or "none",
         "DHCpuHours": f"{sum(r['wall_seconds'] for r in records) / 3600:.2f}",
         "DHMegabytes": f"{sum(f.stat().st_size for k in keys for f in FULL_CACHE.glob(k + '.*')) / 1e6:.1f}"}))
     print("\n".join(lines))
