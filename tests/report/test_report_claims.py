@@ -266,3 +266,17 @@ def test_bare_friction_limit_row_compares_justified_limits_at_each_zeta0():
     row_ = claims.bare_friction_limit_row(bent)
     assert row_[3] == "open" and "no justified limit" in row_[2]
     assert claims.bare_friction_limit_row([r for r in table(1.0) if r["bare_friction"] == 1.0])[3] == "open"
+
+
+def test_one_decisive_difference_answers_no_even_with_limits_missing():
+    """zeta0 = 2 20 % above zeta0 = 1 where both limits are justified, zeta0 = 0.5 with no limit
+    at F = 5000: the claim is refuted, not open."""
+    def row(z0, f, n, z):
+        return {"packing_fraction": 0.8, "restitution": 0.9, "bare_friction": z0, "force": f, "particles": n,
+                "friction": z, "friction_error": 0.002 * z, "temperature": 1.0 + 1e-3 * f / (z0 * n)}
+    rows = [row(z0, f, n, np.sqrt(0.6 * f) * (1.2 if z0 == 2.0 else 1.0) + 3e3 / (z0 * n))
+            for z0 in (0.5, 1.0, 2.0) for f in (1000.0, 5000.0) for n in (1000, 4000, 16000)]
+    rows = [dict(r, friction=200.0 - 9.0 * np.log(r["particles"])) if (r["bare_friction"], r["force"]) == (0.5, 5000.0)
+            else r for r in rows]
+    verdict = claims.bare_friction_limit_row(rows)
+    assert verdict[3] == "no" and "no justified limit" in verdict[2] and "+20$\\pm$" in verdict[2]

@@ -386,14 +386,18 @@ def bare_friction_limit_row(table, bare_frictions=(0.5, 2.0)) -> tuple:
             d = a.intercept / b.intercept - 1
             err = abs(a.intercept / b.intercept) * math.hypot(a.intercept_error / a.intercept,
                                                                 b.intercept_error / b.intercept)
-            diffs.append(d)
+            diffs.append((d, err))
             parts.append(f"$\\zeta_0={z0:g}$, $F={t['force']:g}$: {100 * d:+.0f}$\\pm${100 * err:.0f}\\%")
     if not parts:
         return ("Sim", label, "no large boxes at $\\zeta_0\\ne1$ yet", "open",
                 "\\texttt{make data SWEEPS=bare\\_friction\\_large}")
-    verdict = "open" if missing or not diffs else yesno(all(abs(d) < 0.1 for d in diffs))
+    if any(abs(d) > 0.1 + 2 * e for d, e in diffs):
+        verdict = "no"
+    else:
+        verdict = "open" if missing or not diffs else yesno(all(abs(d) < 0.1 for d, _ in diffs))
     return ("Sim", label, "; ".join(parts), verdict,
-            "justified limits relative to $\\zeta_0=1$; yes if within 10\\%; open where a limit is not justified")
+            "justified limits relative to $\\zeta_0=1$; no if one differs by more than 10\\% (by $2\\sigma$),"
+            " yes if all are justified and within 10\\%; open otherwise")
 
 
 DILUTE_PACKING_FRACTIONS = (0.05, 0.2)
@@ -410,14 +414,27 @@ def dilute_host_rows(table) -> list:
     if not any(max(t["sizes"]) > campaign_plan.FULL.particles for phi in DILUTE_PACKING_FRACTIONS
                for t in per_phi[phi]):
         return []
-    have = {phi: (ex[2][-1], ex[3][-1], ex[1][-1]) for phi, entries in per_phi.items()
-            if (ex := justified_exponents(entries)) is not None}
-    detail = "; ".join(f"$\\varphi={phi:g}$: " + (f"{have[phi][0]:.2f}$\\pm${have[phi][1]:.2f} at $F\\approx{have[phi][2]:.0f}$"
-                                               if phi in have else "no limit justified") for phi in per_phi)
-    verdict = "open" if len(have) < len(per_phi) else yesno(all(abs(a - 0.5) < max(2 * b, 0.05) for a, b, _ in have.values()))
+    lim = {phi: {t["force"]: t["justified"] for t in entries if t["justified"] is not None}
+           for phi, entries in per_phi.items()}
+    two = {phi: limits for phi, limits in lim.items() if len(limits) >= 2}
+    common = sorted(set.intersection(*(set(limits) for limits in two.values()))) if len(two) >= 2 else []
+    expo = {}
+    if len(common) >= 2:  # the mean exponent over the widest force range justified at every such phi
+        f0, f1 = common[0], common[-1]
+        for phi, limits in two.items():
+            a, b, dl = limits[f0], limits[f1], math.log(f1 / f0)
+            expo[phi] = (math.log(b.intercept / a.intercept) / dl,
+                         math.hypot(a.intercept_error / a.intercept, b.intercept_error / b.intercept) / dl)
+    differ = any(abs(expo[p][0] - expo[q][0]) > max(2 * math.hypot(expo[p][1], expo[q][1]), 0.05)
+                 for p in expo for q in expo if p < q)
+    verdict = "no" if differ else "yes" if len(expo) == len(per_phi) else "open"
+    detail = ((f"$F={common[0]:g}\\to{common[-1]:g}$: " if expo else "")
+              + "; ".join(f"$\\varphi={phi:g}$: " + (f"{expo[phi][0]:.2f}$\\pm${expo[phi][1]:.2f}" if phi in expo
+                                                    else "no justified limits at two common forces") for phi in per_phi))
     rows = [("Sim", r"the large-force law is independent of packing fraction, $N\to\infty$", detail, verdict,
-             "local exponent of the justified limit between its two largest forces, $\\varepsilon=0.9$; yes if "
-             "within $2\\sigma$ (or 0.05) of 1/2 at every $\\varphi$; open where fewer than two limits are justified")]
+             "mean exponent between the smallest and largest force where every $\\varphi$ with two justified"
+             " limits has one, $\\varepsilon=0.9$; no if two $\\varphi$ differ by more than $2\\sigma$ (and 0.05),"
+             " yes if all three agree; open otherwise")]
     for phi in DILUTE_PACKING_FRACTIONS:
         parts = []
         for t in per_phi[phi]:
