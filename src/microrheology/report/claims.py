@@ -379,8 +379,11 @@ def bare_friction_limit_row(table, bare_frictions=(0.5, 2.0)) -> tuple:
                 continue
             if t["justified"] is None or r["justified"] is None:
                 missing = True
+                n = max(t["sizes"])
+                same = (f", $N={n}$: {100 * (t['friction'][-1] / r['friction'][r['sizes'].index(n)] - 1):+.1f}\\%"
+                        if n in r["sizes"] else "")
                 parts.append(f"$\\zeta_0={z0:g}$, $F={t['force']:g}$: no justified limit"
-                             + ("" if t["justified"] is None else " at $\\zeta_0=1$"))
+                             + ("" if t["justified"] is None else " at $\\zeta_0=1$") + same)
                 continue
             a, b = t["justified"], r["justified"]
             d = a.intercept / b.intercept - 1
