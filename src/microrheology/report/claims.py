@@ -453,7 +453,8 @@ def dilute_host_rows(table) -> list:
             rows.append(("Ours", rf"$\varphi={phi:g}$, large boxes: $\zeta$ vs kinetic theory / Boltzmann / Enskog",
                          "; ".join(parts), "note",
                          "simulated: the justified $N\\to\\infty$ limit (limit), else the largest box; theories"
-                         " for a cold host (Sec.~\\ref{sec:large-force})"))
+                         " for a cold host; where the intruder still meets its own track ($\\nu/\\nu_B<0.9$,"
+                         " Sec.~\\ref{sec:large-force}) the value is the track's"))
     return rows
 
 
