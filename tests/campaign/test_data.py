@@ -90,3 +90,18 @@ def test_the_cheapest_committed_run_resimulates_with_its_own_seed():
     assert v["verdict"] in ("bit-identical", "consistent")
     if v["current_engine"]:
         assert v["verdict"] == "bit-identical"
+
+
+def test_a_record_of_an_aliased_earlier_engine_is_held_to_bit_identity():
+    """The cheapest committed record whose (source-text) fingerprint is an alias in golden.json: the
+    current engine counts as its engine and re-simulates it bit for bit (~10 s)."""
+    from microrheology.campaign import verify
+    from microrheology.simulator import golden
+
+    aliases = golden.committed()["aliases"]
+    keys = dict.fromkeys(t.key() for ts in campaign_plan.plan().values() for t in ts)
+    records = [r for k in keys if (r := campaign.load_valid(paths.FULL_CACHE, k)) is not None
+               and r.get("engine_fingerprint") in aliases]
+    assert records, "no committed record of an aliased engine"
+    v = verify.verify_record(verify.choose(records, None)[0], paths.FULL_CACHE)
+    assert v["current_engine"] and v["verdict"] == "bit-identical", v

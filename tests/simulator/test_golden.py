@@ -1,62 +1,114 @@
-"""The golden trajectory: a short fixed-seed run whose dynamics are pinned by a committed hash.
+"""The golden runs: short fixed-seed runs whose outputs pin what the engine computes (``simulator.golden``).
 
 Any change to what the simulator computes (a collision rule, a flight, the kicks, the RNG, the
-event order) changes the hash and fails this test. That is the moment to decide: a change that
-is meant to change the results bumps ``SIMULATOR_VERSION`` (simulator/version.py, which re-keys
-the campaign cache) and rewrites the golden hash in the same commit:
+event order, a round-off) moves a digest and fails this test. That is the moment to decide: write
+the new digests in the same commit (and bump ``SIMULATOR_VERSION`` if the results change beyond
+round-off, which re-keys the campaign cache; README, "Version policy"):
 
     PYTHONPATH=src .venv/bin/python tests/simulator/test_golden.py --write
 
-A change that is not meant to (a refactor, a speed-up, a new observable) must leave it alone.
-Only dynamical quantities enter the hash, so new observables do not move it.
+A change that is not meant to (a refactor, a speed-up, a new observable, a comment) must leave them alone.
 """
 from __future__ import annotations
 
-import hashlib
 import json
+import os
+import shutil
+import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
+import pytest
 
-from microrheology.simulator import SIMULATOR_VERSION, SimulationParameters, simulate
-
-GOLDEN = Path(__file__).with_name("golden.json")
-#: driven, inelastic, pulled (parabolic flights, quartic times, floor), TC model, growth: every part
-PARAMETERS = dict(packing_fraction=0.7, restitution=0.5, bare_friction=1.0, driving_temperature=1.0,
-                  pulling_force=200.0, particles=64, duration=4.0, equilibration=1.0, seed=20261215)
-ARRAYS = ("final_positions", "final_velocities", "block_intruder_vx", "block_collisions", "phi_s")
-SUMMARY = ("collisions", "events", "kicks", "tc_collisions", "floor_collisions", "intruder_velocity",
-           "temperature")
+from microrheology.simulator import SIMULATOR_VERSION, golden
+from microrheology.simulator.packing import INSERTION_PACKING
+from microrheology.simulator.parameters import SimulationParameters
+from microrheology.simulator.run import engine_fingerprint, golden_digests, run_to_end
 
 
-def trajectory_hash() -> tuple[str, dict]:
-    result = simulate(SimulationParameters(**PARAMETERS), show_progress=False)
-    h = hashlib.sha256()
-    for name in ARRAYS:
-        a = np.ascontiguousarray(result.arrays[name])
-        h.update(name.encode() + str(a.dtype).encode() + str(a.shape).encode() + a.tobytes())
-    numbers = {k: result.summary[k] for k in SUMMARY}
-    h.update(json.dumps({k: float(v).hex() for k, v in numbers.items()}, sort_keys=True).encode())
-    return h.hexdigest(), numbers
+@pytest.fixture(scope="module")
+def digests():
+    return golden_digests()
 
 
-def test_golden_trajectory_is_unchanged():
-    golden = json.loads(GOLDEN.read_text())
-    digest, numbers = trajectory_hash()
-    assert golden["parameters"] == PARAMETERS, "the golden run's parameters changed: rewrite golden.json"
-    assert golden["simulator_version"] == SIMULATOR_VERSION, (
-        f"SIMULATOR_VERSION is {SIMULATOR_VERSION!r} but the golden hash is of version "
-        f"{golden['simulator_version']!r}: rewrite it with --write in the same commit as the bump")
-    assert digest == golden["sha256"], (
-        f"the dynamics changed (golden {golden['numbers']}, now {numbers}): bump SIMULATOR_VERSION and "
-        "rewrite the golden hash together (see the module docstring), or undo the change")
+def test_golden_runs_are_unchanged(digests):
+    data = golden.committed()
+    assert data["simulator_version"] == SIMULATOR_VERSION, (
+        f"SIMULATOR_VERSION is {SIMULATOR_VERSION!r} but the golden digests are of version "
+        f"{data['simulator_version']!r}: rewrite them with --write in the same commit as the bump")
+    assert {k: tuple(v["parameters"].items()) for k, v in data["runs"].items()} == {
+        k: tuple(kw.items()) for k, (kw, _) in golden.GOLDEN_RUNS.items()}, \
+        "the golden runs' parameters changed: rewrite golden.json"
+    moved = {k: data["runs"][k]["numbers"] for k in digests if digests[k] != data["runs"][k]["sha256"]}
+    assert not moved, (f"the engine's outputs changed in the golden runs {sorted(moved)} (committed numbers "
+                       f"{moved}): rewrite golden.json (and bump SIMULATOR_VERSION if the results change), "
+                       "or undo the change")
+
+
+def test_resumed_run_gives_the_uninterrupted_digest(digests):
+    assert digests["pulled_inelastic_resumed"] == digests["pulled_inelastic"]
+
+
+def test_fingerprint_is_the_hash_of_the_golden_outputs(digests):
+    assert engine_fingerprint() == golden.fingerprint_of(digests) == golden.committed_fingerprint()
+    changed = dict(digests, elastic_free="0" * 64)
+    assert golden.fingerprint_of(changed) != golden.fingerprint_of(digests)
+    with pytest.raises(ValueError, match="missing"):
+        golden.fingerprint_of({k: v for k, v in digests.items() if k != "dense_host"})
+
+
+def test_golden_runs_cover_the_branches():
+    """The runs take the branches the docstring promises (counters of the run itself)."""
+    seen = {}
+    for name, (kw, _) in golden.GOLDEN_RUNS.items():
+        s, _ = run_to_end(SimulationParameters(**kw))
+        seen[name] = s
+    assert any(s["tc_collisions"] > 0 for s in seen.values())
+    assert any(s["floor_collisions"] > 0 for s in seen.values())
+    assert seen["collapse_tc"]["tc_fraction"] > 0.1
+    assert seen["elastic_free"]["kicks"] == 0 and seen["elastic_free"]["energy_dissipated"] == 0.0
+    assert seen["pulled_backwards"]["intruder_velocity"] < 0 < seen["pulled_inelastic"]["intruder_velocity"]
+    assert seen["dilute_pulled"]["neighbour_rebuilds"] > seen["dilute_pulled"]["collisions"]
+    grown = [n for n, (kw, _) in golden.GOLDEN_RUNS.items() if kw["packing_fraction"] > INSERTION_PACKING]
+    assert all(seen[n]["growth_time"] > 0 for n in grown) and seen["dilute_pulled"]["growth_time"] == 0
+
+
+def test_aliases_name_earlier_engines_with_todays_outputs():
+    data = golden.committed()
+    today = {k: v["sha256"] for k, v in data["runs"].items()}
+    for fp, alias in data.get("aliases", {}).items():
+        assert alias["runs"] == {k: today[k] for k in alias["runs"]}, f"alias {fp} has other golden outputs"
+        assert golden.canonical_fingerprint(fp) == golden.fingerprint_of(today)
+    assert golden.canonical_fingerprint("not-an-alias") == "not-an-alias"
+    assert golden.canonical_fingerprint(None) is None
+
+
+@pytest.mark.slow
+def test_comment_only_edit_keeps_the_fingerprint(tmp_path):
+    """A copy of the package with a comment added to the event loop (so every kernel recompiles, in
+    a fresh cache) computes the same fingerprint."""
+    src = Path(golden.__file__).resolve().parents[2]
+    shutil.copytree(src, tmp_path / "src", ignore=shutil.ignore_patterns("__pycache__"))
+    events = tmp_path / "src" / "microrheology" / "simulator" / "events.py"
+    events.write_text("# a comment that changes the source text, not what it computes\n" + events.read_text())
+    env = dict(os.environ, PYTHONPATH=str(tmp_path / "src"), MICRORHEOLOGY_NUMBA_CACHE=str(tmp_path / "numba"))
+    out = subprocess.run([sys.executable, "-c", "from microrheology.simulator.run import engine_fingerprint as f; "
+                          "print(f())"], env=env, capture_output=True, text=True, check=True)
+    assert out.stdout.strip().splitlines()[-1] == engine_fingerprint()
 
 
 if __name__ == "__main__":
     if sys.argv[1:] != ["--write"]:
-        sys.exit("usage: test_golden.py --write   (after bumping SIMULATOR_VERSION)")
-    digest, numbers = trajectory_hash()
-    GOLDEN.write_text(json.dumps({"simulator_version": SIMULATOR_VERSION, "parameters": PARAMETERS,
-                                  "sha256": digest, "numbers": numbers}, indent=2) + "\n")
-    print(f"wrote {GOLDEN}: {digest}")
+        sys.exit("usage: test_golden.py --write   (after a change that moves the golden outputs)")
+    old = golden.committed() if golden.GOLDEN_FILE.exists() else {}
+    runs = {}
+    for name, (kw, resume) in golden.GOLDEN_RUNS.items():
+        s, a = run_to_end(SimulationParameters(**kw), resume)
+        runs[name] = {"parameters": kw, "resume_after_chunks": resume, "sha256": golden.digest(s, a),
+                      "numbers": {k: s[k] for k in golden.DYNAMICAL}}
+    today = {k: v["sha256"] for k, v in runs.items()}
+    # an alias stays only while its engine's outputs are today's (else its records are verified statistically)
+    aliases = {fp: a for fp, a in old.get("aliases", {}).items() if all(today.get(k) == d for k, d in a["runs"].items())}
+    data = {"simulator_version": SIMULATOR_VERSION, "runs": runs, "aliases": aliases}
+    golden.GOLDEN_FILE.write_text(json.dumps(data, indent=2, allow_nan=True) + "\n")
+    print(f"wrote {golden.GOLDEN_FILE}: fingerprint {golden.fingerprint_of({k: v['sha256'] for k, v in runs.items()})}")

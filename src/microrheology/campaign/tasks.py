@@ -37,7 +37,7 @@ from microrheology.provenance import atomic_write_json, progress, provenance, to
 RUNNERS: dict[str, tuple[str, ...]] = {
     "simulate": ("microrheology.campaign.tasks:simulate_point",
                  "microrheology.simulator.version:SIMULATOR_VERSION",
-                 "microrheology.simulator.version:engine_fingerprint"),
+                 "microrheology.simulator.run:engine_fingerprint"),
 }
 
 

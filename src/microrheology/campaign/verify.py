@@ -1,8 +1,10 @@
 """Re-simulating cached runs with their own parameters and seed: is the committed campaign what the
 code makes?
 
-A record made by the current engine (same ``engine_fingerprint``) must come out bit-identical:
-every array of its ``.sim.npz`` and every dynamical number of its summary. A record made by
+A record made by the current engine (same golden fingerprint, ``simulator.golden``: its own, or an
+earlier engine's listed as an alias because its golden runs gave today's outputs) must come out
+bit-identical: every array of its ``.sim.npz`` and every dynamical number of its summary (a newer
+engine may add arrays and summary keys: new observables). A record made by
 another engine (older code, or from before fingerprints were recorded) is compared statistically:
 the z-score of the friction, (zeta_new - zeta_old) / sqrt(err_new^2 + err_old^2), is consistent
 within |z| <= 3 (of the intruder velocity where the friction F/<v> is undefined: ``compare``). Verdicts: ``bit-identical``, ``consistent``, ``inconsistent``, and
@@ -35,15 +37,12 @@ import numpy as np
 from microrheology.campaign.tables import rows_to_csv
 from microrheology.campaign.tasks import Task, content_hash, run_task
 from microrheology.provenance import atomic_write_bytes, atomic_write_json, atomic_write_text, to_json
-from microrheology.simulator.version import engine_fingerprint
+from microrheology.simulator.golden import DYNAMICAL, canonical_fingerprint
+from microrheology.simulator.run import engine_fingerprint
 
 #: columns of verification.csv, one row per verified key
 VERIFICATION_COLUMNS = ("key", "engine", "dirty", "verdict", "z", "compared", "wall_seconds", "replaced",
                         "verified_at_commit")
-
-#: summary entries compared for bit-identity (the dynamics; wall times and new observables aside)
-DYNAMICAL = ("collisions", "events", "kicks", "tc_collisions", "floor_collisions", "intruder_velocity",
-             "intruder_velocity_error", "temperature", "friction", "friction_error")
 
 
 def _z(old: dict, new: dict, value: str, error: str) -> float:
@@ -98,9 +97,11 @@ def choose(records: list[dict], sample: int | None, seed: int = 0, dirty_only: b
     return sorted(records, key=lambda r: r["wall_seconds"])
 
 
-def _same_arrays(a: Path, b: Path) -> bool:
-    with np.load(a) as x, np.load(b) as y:
-        return sorted(x.files) == sorted(y.files) and all(
+def _same_arrays(old: Path, new: Path) -> bool:
+    """Every array of the old file is in the new one, bit for bit (a newer engine may add arrays:
+    new observables)."""
+    with np.load(old) as x, np.load(new) as y:
+        return set(x.files) <= set(y.files) and all(
             x[k].shape == y[k].shape and x[k].dtype == y[k].dtype and x[k].tobytes() == y[k].tobytes()
             for k in x.files)
 
@@ -120,7 +121,7 @@ def verify_record(record: dict, cache_dir: Path, replace: bool = False) -> dict:
     old_s, new_s = record["summary"], new["summary"]
     same = same and all(old_s.get(k) == new_s.get(k) for k in DYNAMICAL)
     z, compared = compare(old_s, new_s)
-    current = record.get("engine_fingerprint") == engine_fingerprint()
+    current = canonical_fingerprint(record.get("engine_fingerprint")) == engine_fingerprint()
     verdict = "bit-identical" if same else "differs" if current else statistical_verdict(z)
     result = {"key": record["key"], "engine": record.get("engine_fingerprint") or "unrecorded",
               "current_engine": current, "dirty": dirty_flag(record.get("git")),

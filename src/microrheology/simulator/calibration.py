@@ -56,7 +56,8 @@ def calibration_key(p) -> dict:
             "kick_interval": float(p.kick_interval), "tc": float(p.tc)}
 
 
-def _calibration_file(key: dict):
+def calibration_file(key: dict):
+    """The calibration file of a host state point (``calibration_key``) in the calibration folder."""
     name = "phi{packing_fraction:g}_eps{restitution:g}_zeta{bare_friction:g}_xs{small_fraction:g}" \
            "_dt{kick_interval:g}_tc{tc:g}.json".format(**key)
     return calibration_dir() / name
@@ -73,7 +74,7 @@ def calibrated_driving_temperature(p, host_summary, refresh: bool = False) -> fl
     run-to-run scatter of T from packing to packing, ~1 percent, exceeds the in-run error).
     """
     key = calibration_key(p)
-    path = _calibration_file(key)
+    path = calibration_file(key)
     if path.exists() and not refresh:
         rec = json.loads(path.read_text())
         if rec.get("key") == key:

@@ -7,8 +7,6 @@ B = (R_i + R_j) gamma); velocities are rescaled to T = 1 between growth chunks.
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numba import njit
 

@@ -15,7 +15,9 @@ written at any chunk end, and resuming from it gives bit-identical output.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import hashlib
+import io
 import json
 import math
 import os
@@ -30,7 +32,7 @@ import numpy as np
 from microrheology.provenance import atomic_save_npz, atomic_write_json, check_writable, progress, provenance
 from microrheology.system import M_BIG, R_BIG, R_INTRUDER, R_SMALL, box_side, composition
 
-from . import calibration, layout as S
+from . import calibration, golden, layout as S
 from .cells import cell_geometry
 from .events import advance_state, positions_at, reorder_state, synchronise_state, worst_overlap
 from .forcing import intruder_acceleration, kick_coefficients
@@ -41,7 +43,7 @@ from .packing import INSERTION_PACKING, random_insertion
 from .parameters import SimulationParameters
 from .results import reduce
 from .rng import normals, seed_state, uniform
-from .version import SIMULATOR_VERSION, engine_fingerprint
+from .version import SIMULATOR_VERSION
 
 SAMPLE_CAPACITY = 20000
 #: neighbourhood half side h (units R_s) of the neighbour lists, an engine setting, not a model
@@ -148,7 +150,7 @@ def initial_state(p: SimulationParameters) -> dict[str, np.ndarray]:
     ncell, cs = cell_geometry(L, 2 * hmax + 2 * skin)
     maxnb = max_neighbours(float(radii.max()), float(radii.max()), float(radii.min()), skin, s0)
     st = S.allocate(n, ncell, maxnb)
-    P, I, par, ipar = st["P"], st["I"], st["par"], st["ipar"]
+    P, par, ipar = st["P"], st["par"], st["ipar"]
     st["rng"][:] = seed_state(p.seed)
     pos, ok = random_insertion(radii * s0, L, st["rng"], 100000)
     if not ok:
@@ -335,8 +337,7 @@ class Run:
     # -- one chunk
     def step(self) -> None:
         p, st = self.p, self.st
-        P, I, head, par, ipar, rng = st["P"], st["I"], st["head"], st["par"], st["ipar"], st["rng"]
-        H, HK = st["H"], st["HK"]
+        P, I, head, par, ipar = st["P"], st["I"], st["head"], st["par"], st["ipar"]
         t0w = time.perf_counter()
         buf = np.zeros((SAMPLE_CAPACITY, NSCOL))
         if self.stage == 0:
@@ -551,3 +552,53 @@ def _read_checkpoint(ck: Path | None, restart: bool) -> dict[str, np.ndarray] | 
 def _host_summary(q: SimulationParameters) -> dict[str, Any]:
     """Summary of a quiet run: what the calibration measures its host temperatures with."""
     return simulate(q, show_progress=False).summary
+
+
+# ---------------------------------------------------------------- the engine fingerprint (``golden``)
+def run_to_end(p: SimulationParameters, resume_after: int | None = None) -> tuple[dict, dict]:
+    """(summary, arrays) of ``p`` run in memory, without provenance or files; with ``resume_after``,
+    checkpointed after that many chunks (through an in-memory .npz, as ``simulate`` writes it) and
+    resumed in a new ``Run``."""
+    p.validate()
+    td = resolve_driving_temperature(p)
+    run = Run(p, td)
+    while run.stage < 3:
+        if resume_after is not None and run.chunks_done() == resume_after:
+            buf = io.BytesIO()
+            np.savez(buf, **run.state_arrays())
+            buf.seek(0)
+            with np.load(buf) as d:
+                saved = {k: np.array(d[k]) for k in d.files}
+            run = Run(p, td)
+            run.load(saved)
+            resume_after = None
+        run.step()
+    return run.results()
+
+
+def golden_digests() -> dict[str, str]:
+    """The digest of every golden run (``golden.GOLDEN_RUNS``), run now."""
+    return {name: golden.digest(*run_to_end(SimulationParameters(**kw), resume))
+            for name, (kw, resume) in golden.GOLDEN_RUNS.items()}
+
+
+@functools.lru_cache(maxsize=1)
+def engine_fingerprint() -> str:
+    """The fingerprint of this engine: the hash of its golden digests (``golden``), computed once
+    per source tree (a few seconds) and kept in the source-keyed numba cache folder."""
+    import numba
+
+    cache = Path(numba.config.CACHE_DIR) / "engine_fingerprint.json" if numba.config.CACHE_DIR else None
+    if cache is not None and cache.is_file():
+        try:
+            return str(json.loads(cache.read_text())["fingerprint"])
+        except (OSError, ValueError, KeyError):
+            pass
+    digests = golden_digests()
+    fp = golden.fingerprint_of(digests)
+    if cache is not None:
+        try:
+            atomic_write_json(cache, {"fingerprint": fp, "digests": digests})
+        except OSError:
+            pass
+    return fp
