@@ -23,9 +23,9 @@ from microrheology.simulator import SimulationParameters, simulate  # noqa: E402
 def driving_temperature() -> float:
     import json
 
-    from microrheology.simulator.calibration import _calibration_file, calibration_key, enskog_driving_temperature
+    from microrheology.simulator.calibration import calibration_file, calibration_key, enskog_driving_temperature
     p = SimulationParameters(packing_fraction=0.8, restitution=0.9)
-    f = _calibration_file(calibration_key(p))
+    f = calibration_file(calibration_key(p))
     if f.exists():
         return float(json.loads(f.read_text())["driving_temperature"])
     return float(enskog_driving_temperature(0.8, 0.9, 1.0, 0.5))

@@ -109,6 +109,11 @@ if __name__ == "__main__":
     today = {k: v["sha256"] for k, v in runs.items()}
     # an alias stays only while its engine's outputs are today's (else its records are verified statistically)
     aliases = {fp: a for fp, a in old.get("aliases", {}).items() if all(today.get(k) == d for k, d in a["runs"].items())}
+    if old:  # the previous engine is an alias if a new golden run is all that changed
+        before = {k: v["sha256"] for k, v in old["runs"].items()}
+        if all(today.get(k) == d for k, d in before.items()) and set(before) != set(today):
+            aliases[golden.hash_digests(before)] = {
+                "commit": "the golden runs before " + ", ".join(sorted(set(today) - set(before))), "runs": before}
     data = {"simulator_version": SIMULATOR_VERSION, "runs": runs, "aliases": aliases}
     golden.GOLDEN_FILE.write_text(json.dumps(data, indent=2, allow_nan=True) + "\n")
     print(f"wrote {golden.GOLDEN_FILE}: fingerprint {golden.fingerprint_of({k: v['sha256'] for k, v in runs.items()})}")

@@ -58,7 +58,7 @@ def test_quartic_matches_brute_force(a):
         if np.hypot(*dr) < 3.3:
             continue
         dv = rng.normal(size=2) * 3
-        t = quartic_time(dr[0], dr[1], dv[0], dv[1], a, 3.25, tmax)
+        t = quartic_time(dr[0], dr[1], dv[0], dv[1], a, 0.0, 3.25, tmax)
         tb = brute_first_contact(dr, dv, a, 3.25, tmax)
         if math.isinf(tb):
             assert math.isinf(t)
@@ -72,7 +72,7 @@ def test_quartic_recollision_after_bounce():
     """Intruder just bounced back off a disk in front of it: the force brings it back."""
     sigma = 3.25
     # touching, intruder (i) behind host j: dr = r_i - r_j = (-sigma, 0), receding dv_x = -1
-    t = quartic_time(-sigma, 0.0, -1.0, 0.0, 4.0, sigma, 10.0)
+    t = quartic_time(-sigma, 0.0, -1.0, 0.0, 4.0, 0.0, sigma, 10.0)
     # x_rel(t) = -sigma - t + 2 t^2 returns to -sigma at t = 0.5
     assert t == pytest.approx(0.5, rel=1e-12)
 
@@ -83,9 +83,9 @@ def test_quartic_pressed_contact_at_rest_collides_now():
     min_bounce = 0 the intruder then passed into the host disk unseen."""
     sigma = 3.25
     for overlap in (1e-15, 0.0):
-        assert quartic_time(-sigma + overlap, 0.0, 0.0, 0.0, 0.25, sigma, 10.0) == 0.0
+        assert quartic_time(-sigma + overlap, 0.0, 0.0, 0.0, 0.25, 0.0, sigma, 10.0) == 0.0
     # the same contact that the force pulls apart, or at rest without force: no collision
-    assert math.isinf(quartic_time(-sigma + 1e-15, 0.0, 0.0, 0.0, -0.25, sigma, 10.0))
+    assert math.isinf(quartic_time(-sigma + 1e-15, 0.0, 0.0, 0.0, -0.25, 0.0, sigma, 10.0))
     assert math.isinf(quadratic_time(-sigma + 1e-15, 0.0, 0.0, 0.0, sigma, 0.0, 10.0))
 
 
@@ -190,7 +190,7 @@ def test_pair_time_horizon_pruning_never_drops_a_collision_before_the_horizon():
         dv = P[0, [S.VX, S.VY]] - P[1, [S.VX, S.VY]]
         exact = quadratic_time(dr[0], dr[1], dv[0], dv[1], 2.25, 0.0)
         horizon = rng.uniform(0.0, 2.0)
-        got = _pair_time(0, 1, 0.0, horizon, P, L, 1.0 / L, 1.0, 0.0)
+        got = _pair_time(0, 1, 0.0, horizon, P, L, 1.0 / L, 1.0, 0.0, 0.0, -1)
         if exact <= horizon:
             assert got == exact
             kept += 1
@@ -211,8 +211,30 @@ def test_quartic_time_compiles_inside_a_loop_without_the_nrt():
 
     @njit(_nrt=False)
     def first_use(a):
-        return fresh(3.0, 0.1, -1.0, 0.0, a, 2.0, 10.0)
+        return fresh(3.0, 0.1, -1.0, 0.0, a, 0.0, 2.0, 10.0)
 
     t = first_use(-0.5)
     assert 0.0 < t < 10.0
-    assert t == collisions.quartic_time(3.0, 0.1, -1.0, 0.0, -0.5, 2.0, 10.0)
+    assert t == collisions.quartic_time(3.0, 0.1, -1.0, 0.0, -0.5, 0.0, 2.0, 10.0)
+
+
+@pytest.mark.parametrize("angle", [0.3, 1.2, 2.5, -0.8])
+def test_quartic_with_a_tilted_acceleration_is_the_rotated_axial_one(angle):
+    """A pair with relative acceleration a (cos t, sin t) meets when the same pair rotated by -t
+    (acceleration a e_x) meets: the quartic's coefficients are rotation invariant."""
+    rng = np.random.default_rng(5)
+    c, s = math.cos(angle), math.sin(angle)
+    found = 0
+    for _ in range(300):
+        dr = rng.uniform(-8, 8, 2)
+        if np.hypot(*dr) < 3.3:
+            continue
+        dv = rng.normal(size=2) * 3
+        rot = lambda v: (c * v[0] + s * v[1], -s * v[0] + c * v[1])  # noqa: E731 - rotate by -angle
+        t_axial = quartic_time(*rot(dr), *rot(dv), 25.0, 0.0, 3.25, 2.0)
+        t_tilted = quartic_time(dr[0], dr[1], dv[0], dv[1], 25.0 * c, 25.0 * s, 3.25, 2.0)
+        assert math.isinf(t_axial) == math.isinf(t_tilted)
+        if not math.isinf(t_axial):
+            found += 1
+            assert t_tilted == pytest.approx(t_axial, rel=1e-9, abs=1e-12)
+    assert found > 10

@@ -185,3 +185,45 @@ def test_momentum_balance_fixes_the_summed_velocity():
     force = 20.0
     d = [_total_velocity(force, s) - _total_velocity(0.0, s) for s in (1, 2, 3)]
     assert np.mean(d) == pytest.approx(force / 1.0, rel=1e-3), d
+
+
+def test_free_particle_pulled_along_a_tilted_direction():
+    """Pulled along e_F = (1, s)/sqrt(1 + s^2): <v . e_F> = F/zeta0, the mean velocity across the
+    pull vanishes within its error, and the friction is F/<v . e_F>."""
+    s_golden = (math.sqrt(5.0) - 1.0) / 2.0
+    p = SimulationParameters(packing_fraction=0.01, restitution=0.9, bare_friction=1.0, driving_temperature=1.5,
+                             pulling_force=3.0, particles=1, duration=20000.0, equilibration=20.0,
+                             block_time=10.0, seed=2, pull_slope=s_golden)
+    s = simulate(p, show_progress=False).summary
+    v, err = s["intruder_velocity"], s["intruder_velocity_error"]
+    assert abs(v - 3.0) < 4 * err and err < 0.1, (v, err)
+    assert abs(s["intruder_velocity_perpendicular"]) < 4 * err
+    assert s["friction"] == pytest.approx(3.0 / v)
+
+
+def test_tilted_pull_enters_the_parameters_only_when_not_along_x():
+    base = SimulationParameters(pulling_force=5.0)
+    assert "pull_slope" not in base.to_dict()
+    assert SimulationParameters(pulling_force=5.0, pull_slope=0.5).to_dict()["pull_slope"] == 0.5
+    with pytest.raises(ValueError, match="pull_slope"):
+        SimulationParameters(pull_slope=float("nan")).validate()
+    with pytest.raises(ValueError, match="pull_slope"):
+        SimulationParameters(pull_slope=1e7).validate()
+
+
+def test_dense_tilted_run_pulls_along_e_f():
+    """phi = 0.5, F = 200 along the golden slope: the intruder moves along e_F, not along x, and the
+    run is bit-reproducible."""
+    s_golden = (math.sqrt(5.0) - 1.0) / 2.0
+    p = SimulationParameters(packing_fraction=0.5, restitution=0.9, driving_temperature=1.0, pulling_force=200.0,
+                             particles=200, duration=10.0, equilibration=2.0, seed=4, pull_slope=s_golden)
+    a = simulate(p, show_progress=False)
+    b = simulate(p, show_progress=False)
+    s = a.summary
+    assert s["max_overlap"] < 1e-9 and s["intruder_collisions"] > 100
+    assert s["intruder_velocity"] > 10 * s["intruder_velocity_error"]
+    assert abs(s["intruder_velocity_perpendicular"]) < 0.1 * s["intruder_velocity"]
+    # the block velocities point along e_F: v_y / v_x ~ s
+    vx, vy = a.arrays["block_intruder_vx"].mean(), a.arrays["block_intruder_vy"].mean()
+    assert vy / vx == pytest.approx(s_golden, rel=0.1)
+    assert np.array_equal(a.arrays["final_positions"], b.arrays["final_positions"])

@@ -53,7 +53,7 @@ def _check_complete(st, t):
     pairs = 0
     for i in range(n):
         for j in range(i + 1, n):
-            dt = _pair_time(i, j, t, math.inf, P, L, 1.0 / L, sfac, par[S.GROW])
+            dt = _pair_time(i, j, t, math.inf, P, L, 1.0 / L, sfac, par[S.GROW], P[i, S.AY], int(st["ipar"][S.INTR]))
             if dt < math.inf:
                 pairs += 1
                 worst = min(worst, t + dt - min(P[i, S.EVT], P[j, S.EVT]))

@@ -5,8 +5,9 @@ packing is grown (Lubachevsky-Stillinger); otherwise sigma = R_i + R_j.
 
 * Straight flights (both hosts): |dr + dv t|^2 = (A + B t)^2 is a quadratic, solved in the
   cancellation-free form t = c / (-b + sqrt(b^2 - a c)).
-* Intruder pairs with the pulling force: the relative acceleration a e_x makes
-  f(t) = |dr + dv t + a t^2 e_x / 2|^2 - sigma^2 a quartic. Its smallest positive root in
+* Intruder pairs with the pulling force: the relative acceleration a = (ax, ay) makes
+  f(t) = |dr + dv t + a t^2 / 2|^2 - sigma^2 a quartic (ay = 0 unless the pull is tilted; the
+  coefficients are then those of a e_x bit for bit). Its smallest positive root in
   [0, T] is found robustly: the roots of f'' (a quadratic) split [0, T] into pieces where f'
   is monotone, the roots of f' (bracketed, safeguarded Newton) split those into pieces where f
   is monotone, and the first piece where f goes from > 0 to <= 0 holds the collision, found by
@@ -101,20 +102,20 @@ def _cubic_root(d0, d1, d2, d3, lo, hi, glo):
 
 
 @njit(cache=True)
-def quartic_horizon(drx, dry, dvx, dvy, a, sigma):
-    """A time after which |dr + dv t + a t^2/2| > sigma for sure (a != 0)."""
+def quartic_horizon(drx, dry, dvx, dvy, ax, ay, sigma):
+    """A time after which |dr + dv t + a t^2/2| > sigma for sure (a = (ax, ay) != 0)."""
     r = math.sqrt(drx * drx + dry * dry) + sigma
     v = math.sqrt(dvx * dvx + dvy * dvy)
-    aa = abs(a)
+    aa = abs(ax) if ay == 0.0 else math.sqrt(ax * ax + ay * ay)
     return (v + math.sqrt(v * v + 2.0 * aa * r)) / aa * 1.000001 + 1e-12
 
 
 @njit(cache=True)
-def quartic_time(drx, dry, dvx, dvy, a, sigma, tmax):
-    """First t in [0, tmax] with |dr + dv t + (a t^2/2) e_x| = sigma (approaching), else inf."""
-    c4 = 0.25 * a * a
-    c3 = a * dvx
-    c2 = dvx * dvx + dvy * dvy + a * drx
+def quartic_time(drx, dry, dvx, dvy, ax, ay, sigma, tmax):
+    """First t in [0, tmax] with |dr + dv t + a t^2/2| = sigma (approaching), a = (ax, ay), else inf."""
+    c4 = 0.25 * ax * ax + 0.25 * ay * ay
+    c3 = ax * dvx + ay * dvy
+    c2 = dvx * dvx + dvy * dvy + ax * drx + ay * dry
     c1 = 2.0 * (drx * dvx + dry * dvy)
     c0 = drx * drx + dry * dry - sigma * sigma
     # approaching at t = 0: the first non-zero derivative of f = |dr(t)|^2 - sigma^2 is negative
@@ -122,7 +123,7 @@ def quartic_time(drx, dry, dvx, dvy, a, sigma, tmax):
     approaching = c1 < 0.0 or (c1 == 0.0 and (c2 < 0.0 or (c2 == 0.0 and c3 < 0.0)))
     if c0 <= 0.0 and approaching:
         return 0.0
-    T = min(tmax, quartic_horizon(drx, dry, dvx, dvy, a, sigma))
+    T = min(tmax, quartic_horizon(drx, dry, dvx, dvy, ax, ay, sigma))
     if not (T > 0.0):
         return INF
     # breakpoints: roots of f'' = 12 c4 t^2 + 6 c3 t + 2 c2 (f' monotone between them); scalars,

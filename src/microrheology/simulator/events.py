@@ -17,7 +17,8 @@ Invariants
   * a prediction tests exactly the particle's neighbours NB[i, :NN[i]]; the lists are symmetric,
     so every pair that can collide is covered by the prediction of at least one of the two;
   * positions and velocities are stored at the particle's own time PT and moved along their
-    flight (``flights``); only the intruder has AX != 0 (parabolic flights, quartic collision times);
+    flight (``flights``); only the intruder has (AX, AY) != 0 (parabolic flights, quartic
+    collision times; AY != 0 only for a tilted pull);
   * predictions never look beyond the particle's current earliest event (its kick or exit):
     the trajectory is re-predicted there anyway;
   * the heap key of particle i is P[i, EVT] (copied into the contiguous heap arrays H, HK,
@@ -40,8 +41,8 @@ from .cells import build_cells, stencil
 from .collisions import collision_impulse, quadratic_time, quartic_time
 from .flights import exit_time, flight_v, flight_x, update
 from .heap import heap_build, heap_update
-from .layout import (AX, CELL, COUNT, CS, EKICK, ELOST, EPS, EVT, EVTYPE, EV_COLL, EV_KICK, EV_NBR, EV_NONE,
-                     FRESH_DT, FSM, FSMV2, FSMVX, FSMVY, GROW, IMX, IMY, INTR, KDEC, KDRI, KDT, KHOST,
+from .layout import (AX, AY, CELL, COUNT, CS, EKICK, ELOST, EPS, EVT, EVTYPE, EV_COLL, EV_KICK, EV_NBR, EV_NONE,
+                     FRESH_DT, FSM, FSMV2, FSMVX, FSMVY, GROW, IMX, IMY, INTR, KDEC, KDRIX, KDRIY, KDT, KHOST,
                      KHOSTN, KINT, KINTR, KNEXT, KNOI, LASTC, LASTI, L_, M, MAXOV, MINB, NCELL, NCOLL,
                      NCOLL_INTR, NCX, NCY, NEVENT, NEXTS, NFLOOR, NFRESH, NINVAL, NKICK, NN, NREBUILD, NSAMP,
                      NTC, NXT, PARTNER, PCOUNT, PSM, PSMV2, PSMVX, PSMVY, PT, R, SDT, SKIN, SREF,
@@ -55,21 +56,30 @@ INF = math.inf
 
 
 @njit(cache=True, inline="always")
-def _pair_time(i, j, t, horizon, P, L, invL, sfac, grow):
-    """Time from t until i and j touch (inf if not before t + horizon); sfac = s(t), grow = ds/dt."""
+def _pair_time(i, j, t, horizon, P, L, invL, sfac, grow, ayi, intr):
+    """Time from t until i and j touch (inf if not before t + horizon); sfac = s(t), grow = ds/dt;
+    ayi = P[i, AY]. Only the intruder ``intr`` can have AY != 0, so j's AY (outside the first
+    cache line of its row) is read only for it."""
     dtj = t - P[j, PT]
     axj = P[j, AX]
     drx = P[i, X] - flight_x(P[j, X], P[j, VX], axj, dtj)
-    dry = P[i, Y] - (P[j, Y] + P[j, VY] * dtj)
+    if j == intr and P[j, AY] != 0.0:  # the intruder pulled along a tilted direction
+        ayj = P[j, AY]
+        dry = P[i, Y] - flight_x(P[j, Y], P[j, VY], ayj, dtj)
+        dvy = P[i, VY] - flight_v(P[j, VY], ayj, dtj)
+    else:                               # a straight flight in y (the same numbers as with AY = 0)
+        ayj = 0.0
+        dry = P[i, Y] - (P[j, Y] + P[j, VY] * dtj)
+        dvy = P[i, VY] - P[j, VY]
     drx -= L * np.rint(drx * invL)
     dry -= L * np.rint(dry * invL)
     dvx = P[i, VX] - flight_v(P[j, VX], axj, dtj)
-    dvy = P[i, VY] - P[j, VY]
     s0 = P[i, R] + P[j, R]
-    a = P[i, AX] - axj
-    if a == 0.0:
+    ax = P[i, AX] - axj
+    ay = ayi - ayj
+    if ax == 0.0 and ay == 0.0:
         return quadratic_time(drx, dry, dvx, dvy, s0 * sfac, s0 * grow, horizon)
-    return quartic_time(drx, dry, dvx, dvy, a, s0 * sfac, horizon)
+    return quartic_time(drx, dry, dvx, dvy, ax, ay, s0 * sfac, horizon)
 
 
 @njit(cache=True, inline="always")
@@ -80,7 +90,7 @@ def predict(i, t, P, I, NB, par, ipar):
     bpart = -1
     h = par[SKIN]
     te = min(exit_time(P[i, X], P[i, VX], P[i, AX], P[i, NCX] - h, P[i, NCX] + h),
-             exit_time(P[i, Y], P[i, VY], 0.0, P[i, NCY] - h, P[i, NCY] + h))
+             exit_time(P[i, Y], P[i, VY], P[i, AY], P[i, NCY] - h, P[i, NCY] + h))
     if t + te < best:
         best = t + te
         btype = EV_NBR
@@ -88,9 +98,11 @@ def predict(i, t, P, I, NB, par, ipar):
     invL = 1.0 / L
     grow = par[GROW]
     sfac = par[SREF] + grow * (t - par[TREF])
+    ayi = P[i, AY]
+    intr = ipar[INTR]
     for k in range(I[i, NN]):
         j = NB[i, k]
-        dt = _pair_time(i, j, t, best - t, P, L, invL, sfac, grow)
+        dt = _pair_time(i, j, t, best - t, P, L, invL, sfac, grow, ayi, intr)
         if t + dt < best:
             best = t + dt
             btype = EV_COLL
@@ -157,7 +169,7 @@ def _collide(i, j, t, P, I, par, ipar):
     mi = P[i, M]
     mj = P[j, M]
     # resting-contact floor: the pulling force drives the pair together at the normal rate an > 0
-    an = -(P[i, AX] - P[j, AX]) * nx
+    an = -((P[i, AX] - P[j, AX]) * nx + (P[i, AY] - P[j, AY]) * ny)
     w_min = math.sqrt(2.0 * an * par[MINB]) if an > 0.0 else 0.0
     du, lost, floored = collision_impulse(nx, ny, un, (P[i, R] + P[j, R]) * par[GROW], eps, mi, mj, w_min)
     if floored:
@@ -207,10 +219,13 @@ def _kick(i, t, P, I, par, ipar, rng):
     xi, eta = normal_pair(rng)
     m = P[i, M]
     k0 = 0.5 * m * (P[i, VX] ** 2 + P[i, VY] ** 2)
-    P[i, VX] = P[i, VX] * P[i, KDEC] + P[i, KDRI] + P[i, KNOI] * xi
-    P[i, VY] = P[i, VY] * P[i, KDEC] + P[i, KNOI] * eta
+    intr = i == ipar[INTR]
+    drx = par[KDRIX] if intr else 0.0  # the pulled intruder's drift correction (``forcing``)
+    dry = par[KDRIY] if intr else 0.0
+    P[i, VX] = P[i, VX] * P[i, KDEC] + drx + P[i, KNOI] * xi
+    P[i, VY] = P[i, VY] * P[i, KDEC] + dry + P[i, KNOI] * eta
     k1 = 0.5 * m * (P[i, VX] ** 2 + P[i, VY] ** 2)
-    if i != ipar[INTR]:
+    if not intr:
         _host_energy_change(t, k1 - k0, par)
     par[EKICK] += k1 - k0
     P[i, KNEXT] += par[KDT]
@@ -229,9 +244,9 @@ def _sample(ts, P, I, par, ipar, buf, ns):
         dt = ts - P[k, PT]
         L = par[L_]
         buf[ns, S_X] = flight_x(P[k, X], P[k, VX], P[k, AX], dt) + L * I[k, IMX]
-        buf[ns, S_Y] = P[k, Y] + P[k, VY] * dt + L * I[k, IMY]
+        buf[ns, S_Y] = flight_x(P[k, Y], P[k, VY], P[k, AY], dt) + L * I[k, IMY]
         buf[ns, S_VX] = flight_v(P[k, VX], P[k, AX], dt)
-        buf[ns, S_VY] = P[k, VY]
+        buf[ns, S_VY] = flight_v(P[k, VY], P[k, AY], dt)
 
 
 # ---------------------------------------------------------------- the loop
@@ -352,9 +367,9 @@ def positions_at(t, P, I, L, unwrapped):
     for i in range(n):
         dt = t - P[i, PT]
         pos[i, 0] = flight_x(P[i, X], P[i, VX], P[i, AX], dt)
-        pos[i, 1] = P[i, Y] + P[i, VY] * dt
+        pos[i, 1] = flight_x(P[i, Y], P[i, VY], P[i, AY], dt)
         vel[i, 0] = flight_v(P[i, VX], P[i, AX], dt)
-        vel[i, 1] = P[i, VY]
+        vel[i, 1] = flight_v(P[i, VY], P[i, AY], dt)
         if unwrapped:
             pos[i, 0] += L * I[i, IMX]
             pos[i, 1] += L * I[i, IMY]

@@ -1,7 +1,9 @@
-"""The one flight of a particle between events: straight in y, parabolic in x under the constant
-acceleration AX (the pull on the intruder, 0 for the host; see ``forcing``).
+"""The one flight of a particle between events: parabolic under the constant acceleration (AX, AY)
+(the pull on the intruder, 0 for the host; AY = 0 unless the pull is tilted; see ``forcing``).
 
-    x(t) = x + (v_x + AX dt/2) dt,   v_x(t) = v_x + AX dt,   y(t) = y + v_y dt,   dt = t - PT
+    x(t) = x + (v_x + AX dt/2) dt,   v_x(t) = v_x + AX dt,   the same in y with AY,   dt = t - PT
+
+For AY = 0 the y flight is y + v_y dt bit for bit (v_y + 0.0 = v_y).
 
 Every position and velocity at a time other than PT is computed with ``flight_x`` / ``flight_v``
 (``update``, the pair times, the samples, ``events.positions_at``), so the pull enters the motion
@@ -13,20 +15,20 @@ import math
 
 from numba import njit
 
-from .layout import AX, PT, VX, VY, X, Y
+from .layout import AX, AY, PT, VX, VY, X, Y
 
 INF = math.inf
 
 
 @njit(cache=True, inline="always")
 def flight_x(x, v, a, dt):
-    """Coordinate along the force after dt on the flight from x with velocity v, acceleration a."""
+    """One coordinate after dt on the flight from x with velocity v, acceleration a (x or y)."""
     return x + (v + 0.5 * a * dt) * dt
 
 
 @njit(cache=True, inline="always")
 def flight_v(v, a, dt):
-    """Velocity along the force after dt."""
+    """One velocity component after dt."""
     return v + a * dt
 
 
@@ -37,8 +39,13 @@ def update(i, t, P):
     if dt != 0.0:
         ax = P[i, AX]
         P[i, X] = flight_x(P[i, X], P[i, VX], ax, dt)
-        P[i, Y] += P[i, VY] * dt
         P[i, VX] = flight_v(P[i, VX], ax, dt)
+        ay = P[i, AY]
+        if ay != 0.0:
+            P[i, Y] = flight_x(P[i, Y], P[i, VY], ay, dt)
+            P[i, VY] = flight_v(P[i, VY], ay, dt)
+        else:
+            P[i, Y] += P[i, VY] * dt
         P[i, PT] = t
 
 

@@ -2,8 +2,10 @@
 
 ``GOLDEN_RUNS`` are short fixed-seed runs that together take every branch of the engine: elastic and
 inelastic collisions, the TC rule, the resting-contact floor, dense and dilute hosts (rare and
-frequent neighbour-list rebuilds), with and without bare friction, driving and the pull, the
-packing growth, spatial renumbering, and a run interrupted by a checkpoint and resumed. The
+frequent neighbour-list rebuilds), with and without bare friction, driving and the pull (along x,
+-x and a tilted direction), the packing growth, spatial renumbering, and a run interrupted by a
+checkpoint and resumed. A golden run added for a new branch changes the fingerprint; the previous
+one is then an alias (its runs' digests are unchanged), written by ``test_golden.py --write``. The
 *digest* of a run is the SHA-256 of its dynamical outputs (``GOLDEN_ARRAYS``, ``DYNAMICAL``); new
 observables add arrays and summary keys but do not enter it.
 
@@ -55,6 +57,10 @@ GOLDEN_RUNS: dict[str, tuple[dict, int | None]] = {
     # strongly inelastic, dense, pulled: long-lasting contacts, the TC rule on a quarter of the collisions
     "collapse_tc": (dict(packing_fraction=0.8, restitution=0.1, bare_friction=1.0, driving_temperature=2.0,
                          pulling_force=50.0, particles=100, duration=2.0, equilibration=0.5, seed=14), None),
+    # pulled along a tilted direction (golden slope): AY != 0, 2D relative accelerations in the quartic
+    "pulled_tilted": (dict(packing_fraction=0.7, restitution=0.5, bare_friction=1.0, driving_temperature=1.0,
+                           pulling_force=200.0, particles=64, duration=3.0, equilibration=0.5, seed=16,
+                           pull_slope=0.6180339887498949), None),
     # pulled against -x, no bare friction (no kicks): the sign of the pull, a free-flying host
     "pulled_backwards": (dict(packing_fraction=0.5, restitution=0.8, bare_friction=0.0, pulling_force=-300.0,
                               particles=64, duration=2.0, equilibration=0.3, seed=15), None),
@@ -85,13 +91,17 @@ def digest(summary: dict, arrays: dict) -> str:
     return h.hexdigest()
 
 
+def hash_digests(digests: dict[str, str]) -> str:
+    """16 hex digits of the SHA-256 of a set of golden digests (name -> digest)."""
+    return hashlib.sha256(json.dumps(digests, sort_keys=True).encode()).hexdigest()[:16]
+
+
 def fingerprint_of(digests: dict[str, str]) -> str:
-    """The engine fingerprint (16 hex digits) of a full set of golden digests."""
+    """The engine fingerprint of a full set of golden digests (one for every ``GOLDEN_RUNS`` entry)."""
     missing = sorted(set(GOLDEN_RUNS) - set(digests))
     if missing:
         raise ValueError(f"digests: the golden runs {missing} are missing")
-    payload = json.dumps({k: digests[k] for k in sorted(GOLDEN_RUNS)}, sort_keys=True)
-    return hashlib.sha256(payload.encode()).hexdigest()[:16]
+    return hash_digests({k: digests[k] for k in GOLDEN_RUNS})
 
 
 def committed() -> dict:

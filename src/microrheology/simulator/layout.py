@@ -9,12 +9,15 @@ F_ex = 0 defines the unit of time.
               neighbour-list rebuild (so at most SKIN outside it)
     VX, VY    velocity at PT
     PT        time of the last update of this particle
-    AX        constant acceleration along +x (F_ex / m_0 for the intruder, else 0)
+    AX        constant acceleration along x (F_ex e_F,x / m_0 for the intruder, else 0)
     R, M      radius at full size and mass
     LASTC     time of the last collision (TC model)
     KNEXT     time of the next kick (inf without driving)
     EVT       time of the scheduled event (the heap key)
-    KDEC, KNOI, KDRI   kick coefficients: v <- v KDEC + KDRI e_x + KNOI xi
+    KDEC, KNOI         kick coefficients: v <- v KDEC + KNOI xi (+ par[KDRIX, KDRIY] for the intruder)
+    AY        constant acceleration along y (F_ex e_F,y / m_0 for the intruder pulled along a tilted
+              direction e_F, else 0; outside the first cache line: pair tests read it only for
+              the intruder, ``events._pair_time``)
     NCX, NCY  centre of the particle's neighbourhood (a square of half side SKIN that it stays in
               until its next neighbour-list rebuild)
 ``I`` (int64, N x NI): one row per particle
@@ -28,7 +31,8 @@ F_ex = 0 defines the unit of time.
 ``par`` (float64) scalar parameters and running accumulators (among them, over the intruder's
 collision partners just before each collision: PSM sum of m, PSMVX and PSMVY of m v, PSMV2 of
 m |v|^2; FSM, FSMVX, FSMVY, FSMV2 the same over the "fresh" partners only, those the intruder has
-not hit within the last FRESH_DT time units, counted in ipar[NFRESH]), ``ipar`` (int64) integers
+not hit within the last FRESH_DT time units, counted in ipar[NFRESH]; KDRIX, KDRIY the drift
+correction of the intruder's kick, ``forcing.kick_coefficients``), ``ipar`` (int64) integers
 and counters, ``NB`` (int32, N x MAXNB) the symmetric neighbour lists (``neighbours.py``),
 ``rng`` (uint64[4]) xoshiro256** state; ``H`` (int64, 2 x N) and ``HK`` (float64, N) the
 4-ary heap of event times (``heap.py``): HK[k] key in slot k, H[0, k] its particle, H[1, i] the
@@ -46,7 +50,7 @@ from __future__ import annotations
 import numpy as np
 
 # --- P columns
-X, Y, VX, VY, PT, AX, R, M, LASTC, KNEXT, EVT, KDEC, KNOI, KDRI, NCX, NCY = range(16)
+X, Y, VX, VY, PT, AX, R, M, LASTC, KNEXT, EVT, KDEC, KNOI, AY, NCX, NCY = range(16)
 NP = 16  # 128-byte rows, the hot columns X..R (pair tests) in one cache line
 # --- I columns
 COUNT, CELL, NXT, PRV, EVTYPE, PARTNER, PCOUNT, NN, IMX, IMY, LASTI = range(11)
@@ -58,8 +62,8 @@ EV_NONE, EV_COLL, EV_NBR, EV_KICK = 0, 1, 2, 3
 # --- par entries (float64)
 (L_, CS, EPS, TC, KDT, SREF, TREF, GROW, TNOW, NEXTS, SDT,
  VIRIAL, ELOST, EKICK, KHOST, KINT, TKL, MAXOV, MINB, SKIN,
- PSM, PSMVX, PSMVY, PSMV2, FRESH_DT, FSM, FSMVX, FSMVY, FSMV2) = range(29)
-NPAR = 29
+ PSM, PSMVX, PSMVY, PSMV2, FRESH_DT, FSM, FSMVX, FSMVY, FSMV2, KDRIX, KDRIY) = range(31)
+NPAR = 31
 # --- ipar entries (int64)
 (NCELL, INTR, KINTR, NSAMP, NCOLL, NKICK, NREBUILD, NINVAL, NTC, NEVENT,
  NCOLL_INTR, KHOSTN, NFLOOR, NFRESH) = range(14)

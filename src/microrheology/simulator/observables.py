@@ -86,6 +86,39 @@ def batch_means(series: np.ndarray, nbatch: tuple[int, ...] = (10, 20, 40)) -> t
     return float(series.mean()), (max(errs) if errs else math.nan)
 
 
+#: a run is stationary if its two halves' mean velocities agree within this many standard errors
+Z_STATIONARY = 3.0
+
+
+def halves(series: np.ndarray) -> tuple[float, float, float, float, float]:
+    """(mean, error) of the first and the second half of a block series (batch means) and the
+    z-score of their difference, (m2 - m1) / sqrt(e1^2 + e2^2): the stationarity statistic (nan
+    where a half has fewer than 2 blocks)."""
+    series = np.asarray(series, dtype=float)
+    h = series.size // 2
+    m1, e1 = batch_means(series[:h])
+    m2, e2 = batch_means(series[h:])
+    z = (m2 - m1) / math.hypot(e1, e2) if h >= 2 and math.hypot(e1, e2) > 0 else math.nan
+    return m1, e1, m2, e2, z
+
+
+def trend(times: np.ndarray, series: np.ndarray, nbatch: int = 10) -> tuple[float, float]:
+    """(slope, error) of a straight line through the ``nbatch`` batch means of a block series
+    against their mean times (least squares; error from the scatter about the line, so the
+    correlation inside a batch is absorbed as in ``batch_means``). nan with fewer than 3 batches."""
+    t, y = np.asarray(times, dtype=float), np.asarray(series, dtype=float)
+    m = t.size // nbatch
+    if nbatch < 3 or m < 1:
+        return math.nan, math.nan
+    tb = t[: nbatch * m].reshape(nbatch, m).mean(axis=1)
+    yb = y[: nbatch * m].reshape(nbatch, m).mean(axis=1)
+    dt = tb - tb.mean()
+    sxx = float(np.sum(dt * dt))
+    slope = float(np.sum(dt * (yb - yb.mean())) / sxx)
+    resid = yb - yb.mean() - slope * dt
+    return slope, float(math.sqrt(np.sum(resid * resid) / (nbatch - 2) / sxx))
+
+
 @njit(cache=True)
 def hexatic_order(pos, radii, L, skip, cutoff):
     """(|<psi6_j>|, <|psi6_j|>) over disks j != skip; neighbours: distance < cutoff (R_i + R_j)."""

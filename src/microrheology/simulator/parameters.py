@@ -22,6 +22,10 @@ from .packing import max_packing_fraction
 MAX_SAMPLES = 10**8
 #: at most this many lags (max_lag / sample_interval) in the lag histogram (16 bytes each: 160 MB)
 MAX_LAGS = 10**7
+#: |pull_slope| at most this: beyond, the pull is along y within 1e-6 rad (pull along x and swap axes)
+MAX_PULL_SLOPE = 1e6
+#: fields that ``to_dict`` leaves out while they have these defaults (added after runs were cached)
+OPTIONAL_DEFAULTS = {"pull_slope": 0.0}
 
 
 @dataclass(frozen=True)
@@ -49,6 +53,11 @@ class SimulationParameters:
         needs ~30 time units before the host temperature settles (1.5 percent low after 4).
     kick_interval: OU kick period dt; zeta0 dt/m_s = 0.02 and dt ~ 2/3 of the mean free time at phi = 0.8
         by default; convergence is tested by halving it.
+    pull_slope: direction of the pull, e_F = (1, s)/sqrt(1 + s^2) (``pulling_force`` < 0 pulls along
+        -e_F). 0 (default) pulls along x, which brings the intruder back onto its own path every
+        lap L/V; a badly approximable slope such as ``track.GOLDEN_SLOPE`` keeps the path away
+        from its earlier laps for ~L/w laps (w the track width; ``track``). Enters ``to_dict``
+        (and so the campaign's content keys) only when it is not 0.
     """
 
     packing_fraction: float = 0.8
@@ -71,6 +80,7 @@ class SimulationParameters:
     origin_stride: int = 10
     growth_rate: float = 0.005
     growth_chunk: float = 2.0
+    pull_slope: float = 0.0
 
     def validate(self) -> None:
         def finite(name, lo, hi, lo_open=False, hi_open=False):
@@ -85,7 +95,8 @@ class SimulationParameters:
         finite("packing_fraction", 0.0, phimax, lo_open=True)
         finite("restitution", 0.0, 1.0)
         finite("bare_friction", 0.0, math.inf, hi_open=True)
-        finite("pulling_force", -math.inf, math.inf, lo_open=True, hi_open=True)  # sign: +x or -x
+        finite("pulling_force", -math.inf, math.inf, lo_open=True, hi_open=True)  # sign: +e_F or -e_F
+        finite("pull_slope", -MAX_PULL_SLOPE, MAX_PULL_SLOPE)
         finite("duration", 0.0, math.inf, lo_open=True, hi_open=True)
         finite("equilibration", 0.0, math.inf, hi_open=True)
         finite("kick_interval", 0.0, math.inf, lo_open=True, hi_open=True)
@@ -131,7 +142,13 @@ class SimulationParameters:
                              f"16 bytes per lag), got {lag!r} / {self.sample_interval!r}")
 
     def to_dict(self) -> dict[str, Any]:
-        return dataclasses.asdict(self)
+        """Every field, except those added after the campaign began while they keep their default
+        (``OPTIONAL_DEFAULTS``): the content keys of the runs cached before stay what they were."""
+        d = dataclasses.asdict(self)
+        for name, default in OPTIONAL_DEFAULTS.items():
+            if d[name] == default:
+                del d[name]
+        return d
 
 
 def min_particles(p: SimulationParameters) -> int:

@@ -1,8 +1,10 @@
 """What a finished run reports: the summary (friction, temperature, counts, checks) and the arrays
 (correlator, MSD, block series, final configuration), from the run's state and accumulators.
 
-Friction zeta = F_ex / <v_x>, the paper's definition, with <v_x> the intruder's mean velocity
-(total displacement / time) and its batch-means error over the blocks (``layout.B_*``).
+Friction zeta = F_ex / <v . e_F>, the paper's definition, with <v . e_F> the intruder's mean velocity
+along the pull (total displacement / time; e_F = e_x unless ``pull_slope`` tilts it) and its
+batch-means error over the blocks (``layout.B_*``); ``intruder_velocity_perpendicular`` is the
+mean velocity across the pull (zero within its error in a steady state).
 ``temperature`` is the whole host's; ``collision_partner_temperature`` that of the disks the
 intruder hits, just before it hits them (mass-weighted velocity variance per degree of freedom
 over its collisions, about their mean velocity ``collision_partner_velocity``): in a periodic
@@ -28,8 +30,38 @@ from microrheology.system import R_SMALL
 
 from . import layout as S
 from .events import positions_at
+from .forcing import pull_direction
 from .layout import B_KHOST, B_NCOLL, B_RATE, B_TEMP, B_VX, B_VY, S_KINT, S_T, S_X, S_Y
-from .observables import batch_means
+from .observables import Z_STATIONARY, batch_means, halves, trend
+
+
+def sums_temperature(count, sm, smx, smy, sv2, ex=1.0, ey=0.0) -> tuple[float, float]:
+    """(temperature, mean velocity along e_F = (ex, ey)) of ``count`` samples of disks from the sums
+    of m, m v_x, m v_y and m |v|^2: the mass-weighted velocity variance per degree of freedom about
+    the mean velocity (2D). (nan, nan) with fewer than 2 samples or no mass."""
+    if count < 2 or not sm > 0:
+        return math.nan, math.nan
+    return (sv2 - (smx * smx + smy * smy) / sm) / (2.0 * count), (smx * ex + smy * ey) / sm
+
+
+def stationarity_summary(force: float, times: np.ndarray, v_along: np.ndarray) -> dict[str, float]:
+    """Is the run stationary? The mean velocity along the pull in its two halves (``observables.halves``)
+    as frictions F / v, their z-score (stationary if |z| <= ``observables.Z_STATIONARY``) and the
+    linear trend of the velocity over the run relative to its mean (``observables.trend``)."""
+    m1, e1, m2, e2, z = halves(v_along)
+    slope, slope_err = trend(times, v_along)
+    span = float(times[-1] - times[0]) if times.size > 1 else math.nan
+    mean = float(np.mean(v_along)) if v_along.size else math.nan
+
+    def friction(v):
+        return force / v if force != 0 and v * force > 0 else math.nan
+
+    return {"friction_first_half": friction(m1), "friction_second_half": friction(m2),
+            "velocity_first_half": m1, "velocity_first_half_error": e1,
+            "velocity_second_half": m2, "velocity_second_half_error": e2,
+            "stationarity_z": z, "stationary": bool(math.isfinite(z) and abs(z) <= Z_STATIONARY),
+            "velocity_trend_over_run": slope * span / mean if mean else math.nan,
+            "velocity_trend_z": slope / slope_err if slope_err and slope_err > 0 else math.nan}
 
 
 def reduce(run) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
@@ -49,10 +81,12 @@ def reduce(run) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
     z = 1.0 + virial / (2.0 * p.duration * n * temp) if nhost else math.nan
     rate = 2.0 * ncoll / (n * p.duration)
     blocks = o["blocks"]
-    if intr >= 0:
-        v = (last[S_X] - first[S_X]) / tau
-        _, verr = batch_means(blocks[:, B_VX])
-        vy = (last[S_Y] - first[S_Y]) / tau
+    ex, ey = pull_direction(p.pull_slope)
+    if intr >= 0:  # along and across the pull e_F (x and y bit for bit when e_F = e_x)
+        dx, dy = last[S_X] - first[S_X], last[S_Y] - first[S_Y]
+        v = (dx * ex + dy * ey) / tau
+        _, verr = batch_means(blocks[:, B_VX] * ex + blocks[:, B_VY] * ey)
+        vy = (-dx * ey + dy * ex) / tau
     else:
         v = verr = vy = math.nan
     if intr >= 0 and p.pulling_force != 0 and v * p.pulling_force > 0:  # F and <v> along the same way
@@ -60,28 +94,19 @@ def reduce(run) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
         frerr = p.pulling_force * verr / v**2
     else:
         fr = frerr = math.nan
+    stationarity = stationarity_summary(p.pulling_force, run.t_meas0 + p.block_time * np.arange(1, blocks.shape[0] + 1),
+                                        blocks[:, B_VX] * ex + blocks[:, B_VY] * ey) if intr >= 0 else {}
     # the host the intruder meets: its collision partners just before impact, mass-weighted,
     # temperature per degree of freedom about their mean velocity
     n_meet = int(ipar[S.NCOLL_INTR] - ipar0[S.NCOLL_INTR])
-    sm, smx, smy, sv2 = (float(par[k] - par0[k]) for k in (S.PSM, S.PSMVX, S.PSMVY, S.PSMV2))
-    if intr >= 0 and n_meet >= 2 and sm > 0:
-        partner_t = (sv2 - (smx * smx + smy * smy) / sm) / (2.0 * n_meet)
-        partner_v = smx / sm
-    else:
-        partner_t = partner_v = math.nan
+    sums = [float(par[k] - par0[k]) for k in (S.PSM, S.PSMVX, S.PSMVY, S.PSMV2)]
+    partner_t, partner_v = sums_temperature(n_meet, *sums, ex, ey) if intr >= 0 else (math.nan, math.nan)
     n_fresh = int(ipar[S.NFRESH] - ipar0[S.NFRESH])
-    fm, fmx, fmy, fv2 = (float(par[k] - par0[k]) for k in (S.FSM, S.FSMVX, S.FSMVY, S.FSMV2))
-    if intr >= 0 and n_fresh >= 2 and fm > 0:
-        fresh_t = (fv2 - (fmx * fmx + fmy * fmy) / fm) / (2.0 * n_fresh)
-        fresh_v = fmx / fm
-    else:
-        fresh_t = fresh_v = math.nan
+    sums = [float(par[k] - par0[k]) for k in (S.FSM, S.FSMVX, S.FSMVY, S.FSMV2)]
+    fresh_t, fresh_v = sums_temperature(n_fresh, *sums, ex, ey) if intr >= 0 else (math.nan, math.nan)
     ahead = o["ahead"]
-    if intr >= 0 and ahead[0] >= 2 and ahead[1] > 0:
-        ahead_t = (ahead[4] - (ahead[2] ** 2 + ahead[3] ** 2) / ahead[1]) / (2.0 * ahead[0])
-        ahead_v = ahead[2] / ahead[1]
-    else:
-        ahead_t = ahead_v = math.nan
+    ahead_t, ahead_v = (sums_temperature(ahead[0], *ahead[1:], ex, ey) if intr >= 0
+                        else (math.nan, math.nan))
     vs = o["vsums"]
     if intr >= 0 and vs[4] > 0:
         vmx, vmy = vs[0] / vs[4], vs[2] / vs[4]
@@ -150,6 +175,7 @@ def reduce(run) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
         "q_vectors": o["qv"].tolist(),
         "wall_seconds": run.wall,
         **summary_intr,
+        **stationarity,
     }
     summary["measurement_wall_seconds"] = run.wall_meas
     summary["collisions_per_second"] = ncoll / run.wall_meas if run.wall_meas > 0 else math.nan

@@ -1,7 +1,8 @@
 """A run of the event-driven simulator: set-up, the stage machine, checkpoints and ``simulate``.
 
 Model (paper Eq. 1, Sec. II B): 2D periodic square box; host = the paper's bidisperse smooth hard
-disks (``system``; fraction ``small_fraction`` small); optional intruder, pulled along x by ``pulling_force`` (negative: along -x); normal restitution ``restitution`` with
+disks (``system``; fraction ``small_fraction`` small); optional intruder, pulled along x by ``pulling_force`` (negative: along -x), or along a tilted
+direction (``pull_slope``); normal restitution ``restitution`` with
 the TC model; bare friction ``bare_friction`` and random driving at ``driving_temperature``
 on every particle (exact OU kicks every ``kick_interval``, see ``forcing``). Units: R_s = m_s = 1,
 time such that the host temperature is T = 1 at F_ex = 0 (``driving_temperature="auto"``).
@@ -35,7 +36,7 @@ from microrheology.system import M_BIG, R_BIG, R_INTRUDER, R_SMALL, box_side, co
 from . import calibration, golden, layout as S
 from .cells import cell_geometry
 from .events import advance_state, positions_at, reorder_state, synchronise_state, worst_overlap
-from .forcing import intruder_acceleration, kick_coefficients
+from .forcing import intruder_acceleration, kick_coefficients, pull_direction
 from .layout import NSCOL, S_KHOST, S_KINT, S_NCOLL, S_T, S_VX, S_VY, S_X, S_Y
 from .neighbours import max_neighbours
 from .observables import accumulate, hexatic_order, log_lags, q_vectors
@@ -61,8 +62,9 @@ MAX_EVENTS_PER_CALL = 1 << 24
 REORDER_EVENTS = 500
 #: layout of the checkpointed state arrays, part of the checkpoint key: a checkpoint written by an
 #: engine with another layout is not resumed but started afresh (2: neighbour lists ``NB``;
-#: 3: collision-partner sums in ``par``; 4: fresh-partner sums and the LASTI stamps)
-CHECKPOINT_FORMAT = 4
+#: 3: collision-partner sums in ``par``; 4: fresh-partner sums and the LASTI stamps; 5: AY in
+#: place of the kick drift column, which moved to par)
+CHECKPOINT_FORMAT = 5
 
 
 class SimulationStuckError(ArithmeticError):
@@ -217,14 +219,18 @@ def start_dynamics(p: SimulationParameters, st: dict, driving_temperature: float
     par[S.EPS] = p.restitution
     par[S.TC] = p.tc
     par[S.MINB] = p.min_bounce
-    ax = intruder_acceleration(P.shape[0], intr, p.pulling_force)
+    ax, ay = intruder_acceleration(P.shape[0], intr, p.pulling_force, p.pull_slope)
     P[:, S.AX] = ax
+    P[:, S.AY] = ay
     P[:, S.LASTC] = -math.inf
     I[:, S.LASTI] = 0
     par[S.FRESH_DT] = fresh_time(p.bare_friction)
     if p.bare_friction > 0:
-        dec, noi, dri = kick_coefficients(P[:, S.M], p.bare_friction, driving_temperature, p.kick_interval, ax)
-        P[:, S.KDEC], P[:, S.KNOI], P[:, S.KDRI] = dec, noi, dri
+        dec, noi, drx = kick_coefficients(P[:, S.M], p.bare_friction, driving_temperature, p.kick_interval, ax)
+        dry = kick_coefficients(P[:, S.M], p.bare_friction, driving_temperature, p.kick_interval, ay)[2]
+        P[:, S.KDEC], P[:, S.KNOI] = dec, noi
+        if intr >= 0:  # only the intruder's drift is non-zero
+            par[S.KDRIX], par[S.KDRIY] = drx[intr], dry[intr]
         P[:, S.KNEXT] = np.array([uniform(st["rng"]) for _ in range(P.shape[0])]) * p.kick_interval
     else:
         P[:, S.KNEXT] = math.inf
@@ -254,14 +260,16 @@ def fresh_time(bare_friction: float) -> float:
     return FRESH_RELAXATIONS * M_BIG / bare_friction if bare_friction > 0 else math.inf
 
 
-def ahead_sums(pos, vel, mass, intr: int, L: float, force: float) -> np.ndarray:
+def ahead_sums(pos, vel, mass, intr: int, L: float, force: float, pull_slope: float = 0.0) -> np.ndarray:
     """(count, sum m, sum m v_x, sum m v_y, sum m |v|^2) of the host disks in the window ahead of the
-    intruder: the host it is about to meet, sampled at the chunk ends."""
+    intruder (along the pull e_F): the host it is about to meet, sampled at the chunk ends."""
     d = pos - pos[intr]
     d -= L * np.rint(d / L)
-    along = d[:, 0] * (1.0 if force >= 0 else -1.0)
+    ex, ey = pull_direction(pull_slope)
+    along = (d[:, 0] * ex + d[:, 1] * ey) * (1.0 if force >= 0 else -1.0)
+    across = -d[:, 0] * ey + d[:, 1] * ex
     far = min(AHEAD_START + AHEAD_LENGTH, 0.5 * L - 1.0)
-    sel = (along >= AHEAD_START) & (along <= far) & (np.abs(d[:, 1]) <= AHEAD_HALF_WIDTH)
+    sel = (along >= AHEAD_START) & (along <= far) & (np.abs(across) <= AHEAD_HALF_WIDTH)
     sel[intr] = False
     m, v = mass[sel], vel[sel]
     return np.array([sel.sum(), m.sum(), (m * v[:, 0]).sum(), (m * v[:, 1]).sum(), (m * (v**2).sum(1)).sum()])
@@ -371,7 +379,7 @@ class Run:
             pos, vel = positions_at(t_stop, P, I, par[S.L_], False)
             if ipar[S.INTR] >= 0:
                 self.obs["ahead"] = self.obs["ahead"] + ahead_sums(pos, vel, P[:, S.M], int(ipar[S.INTR]),
-                                                                   par[S.L_], p.pulling_force)
+                                                                   par[S.L_], p.pulling_force, p.pull_slope)
             if P.shape[0] - (1 if ipar[S.INTR] >= 0 else 0) >= 2:
                 g, loc = hexatic_order(pos, P[:, S.R], par[S.L_], ipar[S.INTR], 1.4)
                 self.obs["psi6"] = np.vstack([self.obs["psi6"], [[g, loc]]])
