@@ -276,7 +276,8 @@ def test_partner_temperature_column_is_empty_for_old_runs_and_weighted_by_collis
     row = tables.friction_rows([rec(1), rec(2, 1.0, 100), rec(3, 2.0, 300)])[0]
     assert row["collision_partner_temperature"] == pytest.approx((100 * 1.0 + 300 * 2.0) / 400)
     text = tables.rows_to_csv(tables.friction_rows([rec(1)]), tables.FRICTION_COLUMNS)
-    assert text.splitlines()[1].endswith(",,")  # empty cells, not 'nan'
+    row = dict(zip(text.splitlines()[0].split(","), text.splitlines()[1].split(",")))
+    assert row["collision_partner_temperature"] == row["fresh_partner_temperature"] == ""  # empty, not 'nan'
 
 
 def test_a_hand_edited_record_is_refused_and_names_its_file(tmp_path):
@@ -416,3 +417,25 @@ def test_dilute_host_keeps_the_keys_of_the_full_size_plan_and_every_cached_run()
     assert {t.key() for t in cut} < {t.key() for t in full} and len(cut) == len(full) - 4
     gone = {t.key() for t in full} - {t.key() for t in cut}
     assert not [k for k in gone if (paths.FULL_CACHE / f"{k}.json").exists()]
+
+
+def test_stationarity_columns_and_switch_on_runs_stay_out_of_the_friction_table():
+    """A run whose halves differ by more than Z_STATIONARY errors makes its point non-stationary;
+    a switch-on run (equilibration 0) is not a steady state and does not enter friction.csv; a tilted
+    run is its own state point."""
+    def rec(key, seed, z, eq=15.0, slope=None):
+        p = {"packing_fraction": 0.8, "restitution": 0.9, "bare_friction": 1.0, "pulling_force": 100.0,
+             "particles": 1000, "equilibration": eq}
+        if slope is not None:
+            p["pull_slope"] = slope
+        s = {"intruder_velocity": 2.0, "intruder_velocity_error": 0.1, "simulated_time": 50.0, "temperature": 1.0,
+             "driving_temperature": 1.2, "tc_fraction": 0.0, "max_overlap": 0.0, "intruder_velocity_perpendicular": 0.0,
+             "stationarity_z": z, "stationary": abs(z) <= 3.0}
+        return {"key": key, "seed": seed, "parameters": p, "summary": s}
+
+    records = tables.with_stationarity([rec("a", 1, 0.5), rec("b", 2, -4.0), rec("c", 3, 0.1, eq=0.0),
+                                        rec("d", 1, 1.0, slope=0.618)], None)
+    rows = tables.friction_rows(records)
+    assert [(r["pull_slope"], r["seeds"], r["stationary"], r["stationarity_z"]) for r in rows] == [
+        (0.0, "1 2", False, -4.0), (0.618, "1", True, 1.0)]
+    assert [r["key"] for r in tables.run_rows(records)] == ["a", "b", "c", "d"]

@@ -54,9 +54,11 @@ def test_friction_table_matches_the_cached_runs():
         pytest.skip("no friction table committed yet")
     runs = DATA / "campaign" / "runs"
     records = [json.loads(p.read_text()) for p in runs.glob("*.json") if not p.name.endswith(".sim.json")]
-    records = [r for r in records if r["parameters"]["pulling_force"] > 0]
+    records = tables.with_stationarity([r for r in records if r["parameters"]["pulling_force"] > 0], runs)
     expected = tables.rows_to_csv(tables.friction_rows(records), tables.FRICTION_COLUMNS)
     assert table.read_text() == expected
+    assert (DATA / "campaign" / "runs.csv").read_text() == tables.rows_to_csv(tables.run_rows(records),
+                                                                              tables.RUN_COLUMNS)
 
 
 def test_resimulating_a_committed_state_point_agrees_within_errors():

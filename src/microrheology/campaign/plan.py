@@ -33,11 +33,11 @@ from dataclasses import dataclass, field
 from typing import Iterable
 
 from microrheology.campaign.point import BARE_FRICTION, PACKING_FRACTION
-from microrheology.campaign.tables import POINT_KEYS, friction_rows
+from microrheology.campaign.tables import POINT_KEYS, friction_rows, point_of
 from microrheology.campaign.tasks import Task
 
 SWEEP_NAMES = ("friction", "finite_size", "density", "bare_friction", "small_force", "small_box", "large_force",
-               "dilute_host", "bare_friction_large")
+               "dilute_host", "bare_friction_large", "track")
 #: the campaign proper (Figs. 2, 3, the claims); ``small_force`` (5 percent error bars at small F),
 #: ``small_box``, ``large_force``, ``dilute_host`` and ``bare_friction_large`` (the large-force limit in
 #: bigger boxes) are extensions. ``make data SWEEPS="..."`` runs a selection.
@@ -192,15 +192,77 @@ def bare_friction_large_tasks(spec: tuple) -> list[Task]:
             for n in sizes for z0 in z0s for f in forces]
 
 
-def _task(phi, eps, force, n, duration, equilibration, seed, bare_friction=BARE_FRICTION) -> Task:
-    """A simulation task with *every* simulator parameter spelled out (defaults included), so a
-    later change of a default cannot silently reuse runs made with the old one."""
+@dataclass(frozen=True)
+class TrackPoint:
+    """One run of the track sweep: a host (phi, eps, zeta0), force F, N disks, measured ``duration``
+    after ``equilibration`` (0: a switch-on run, measured from the moment the pull starts), pulled
+    along the golden slope (``tilted``) or along x, with ``seed``."""
+
+    phi: float
+    eps: float
+    zeta0: float
+    force: float
+    particles: int
+    duration: float
+    equilibration: float
+    seed: int
+    tilted: bool = True
+
+
+#: block length of the track sweep's runs (the intruder's path at the block ends, laps of ~1-10 time units)
+TRACK_BLOCK_TIME = 0.1
+
+
+def _track_points(quick: bool) -> list[TrackPoint]:
+    """The track sweep (issue 22): the large-force friction without the intruder's own track.
+
+    Dense host (phi 0.8, eps 0.9, zeta0 1) pulled along the golden slope at F = 1000, 5000, 20000 in
+    N = 4000, 16000 and (F <= 5000) 64000 disks, F = 2000, 10000 at N = 16000; along x at N = 64000,
+    F = 5000 for 200 time units (the control); switch-on runs (no equilibration: the pull starts in
+    the host at T = 1) along x and tilted at N = 16000 (3 seeds) and 64000 (2 seeds); eps = 0.1 at
+    N = 4000, 16000; dilute hosts (phi 0.05, 0.2) and zeta0 = 0.5, 2 at N = 16000. Run lengths for
+    ~1 % friction errors from the large_force runs (F >= 5000: 0.5 % after 50 time units at
+    N = 16000, 1.0 % after 200 at N = 64000); cheapest first within each group."""
+    if quick:
+        return [TrackPoint(0.8, 0.9, 1.0, 1000.0, 256, 10.0, 3.0, 601),
+                TrackPoint(0.8, 0.9, 1.0, 1000.0, 256, 10.0, 3.0, 601, tilted=False),
+                TrackPoint(0.8, 0.9, 1.0, 1000.0, 256, 5.0, 0.0, 611)]
+    dense = [TrackPoint(0.8, 0.9, 1.0, f, n, 50.0, 15.0, 601)
+             for n, f in ((4000, 1000.0), (4000, 5000.0), (16000, 1000.0), (16000, 2000.0), (16000, 5000.0),
+                          (16000, 10000.0))]
+    dense += [TrackPoint(0.8, 0.9, 1.0, 1000.0, 64000, 70.0, 20.0, 601)]
+    axial = [TrackPoint(0.8, 0.9, 1.0, 5000.0, 64000, 200.0, 15.0, 601, tilted=False)]
+    switch_on = [TrackPoint(0.8, 0.9, 1.0, 5000.0, 16000, 15.0, 0.0, s, tilted=t) for t in (False, True)
+                 for s in (611, 612, 613)]
+    switch_on += [TrackPoint(0.8, 0.9, 1.0, 5000.0, 64000, 30.0, 0.0, s, tilted=t) for t in (False, True)
+                  for s in (621, 622)]
+    others = [TrackPoint(phi, 0.9, 1.0, f, 16000, 60.0, 10.0, 601) for phi in (0.05, 0.2) for f in (1000.0, 5000.0)]
+    others += [TrackPoint(0.8, 0.9, z0, 5000.0, 16000, 50.0, 15.0, 601) for z0 in (0.5, 2.0)]
+    inelastic = [TrackPoint(0.8, 0.1, 1.0, f, n, 25.0, 8.0, 601) for n in (4000, 16000) for f in (1000.0, 5000.0)]
+    heavy = [TrackPoint(0.8, 0.9, 1.0, 20000.0, n, 40.0, 10.0, 601) for n in (4000, 16000)]
+    heavy += [TrackPoint(0.8, 0.1, 1.0, 20000.0, n, 20.0, 8.0, 601) for n in (4000, 16000)]
+    return dense + axial + switch_on + others + inelastic + heavy
+
+
+def track_tasks(quick: bool = False) -> list[Task]:
+    """The track sweep's tasks (``_track_points``); a run along x has no ``pull_slope`` in its key."""
+    from microrheology.track import GOLDEN_SLOPE
+
+    return [_task(t.phi, t.eps, t.force, t.particles, t.duration, t.equilibration, t.seed, t.zeta0,
+                  block_time=TRACK_BLOCK_TIME, **({"pull_slope": GOLDEN_SLOPE} if t.tilted else {}))
+            for t in _track_points(quick)]
+
+
+def _task(phi, eps, force, n, duration, equilibration, seed, bare_friction=BARE_FRICTION, **extra) -> Task:
+    """A simulation task with *every* simulator parameter spelled out (defaults included, except
+    the optional ones at their defaults, ``SimulationParameters.to_dict``), so a later change of a
+    default cannot silently reuse runs made with the old one. ``extra``: other simulator parameters."""
     from microrheology.simulator import SimulationParameters
 
     p = SimulationParameters(packing_fraction=float(phi), restitution=float(eps),
                              bare_friction=float(bare_friction), driving_temperature="auto",
                              pulling_force=float(force), particles=int(n), duration=float(duration),
-                             equilibration=float(equilibration))
+                             equilibration=float(equilibration), **extra)
     params = p.to_dict()
     params.pop("seed")
     return Task("simulate", params, int(seed))
@@ -238,7 +300,8 @@ def plan(quick: bool = False) -> dict[str, list[Task]]:
               "bare_friction": bare_friction, "small_force": small_force, "small_box": small_box,
               "large_force": large_force_tasks(LARGE_FORCE_QUICK if quick else LARGE_FORCE),
               "dilute_host": dilute_host_tasks(DILUTE_HOST_QUICK if quick else DILUTE_HOST),
-              "bare_friction_large": bare_friction_large_tasks(BARE_FRICTION_LARGE_QUICK if quick else BARE_FRICTION_LARGE)}
+              "bare_friction_large": bare_friction_large_tasks(BARE_FRICTION_LARGE_QUICK if quick else BARE_FRICTION_LARGE),
+              "track": track_tasks(quick)}
     assert tuple(sweeps) == SWEEP_NAMES
     return sweeps
 
@@ -303,7 +366,7 @@ def plan_status(plan: dict[str, list[Task]], records: Iterable[dict]) -> list[di
     for name, pairs in found.items():
         points: dict[tuple, dict] = {}
         for t, record in pairs:
-            point = tuple(t.parameters[k] for k in POINT_KEYS)
+            point = point_of(t.parameters)
             row = points.setdefault(point, dict(zip(POINT_KEYS, point), sweep=name, planned=0, cached=0,
                                                 cpu_hours=0.0, cpu_hours_left=0.0))
             row["planned"] += 1
@@ -323,7 +386,8 @@ def status_report(plan: dict, records: list[dict], workers: int) -> str:
     then every unfinished state point with its friction error so far (all cached runs of the point,
     any sweep, as in friction.csv)."""
     status = plan_status(plan, records)
-    table = {tuple(r[k] for k in ("packing_fraction", "restitution", "bare_friction", "force", "particles")): r
+    table = {tuple(r[k] for k in ("packing_fraction", "restitution", "bare_friction", "force", "particles",
+                                  "pull_slope")): r
              for r in friction_rows([r for r in records if r["parameters"]["pulling_force"] > 0])}
     w = max([14] + [len(name) + 1 for name in plan])
     lines = [f"{'sweep':<{w}}{'planned':>8}{'cached':>8}{'CPU h':>9}{'CPU h left':>12}"]
@@ -344,6 +408,6 @@ def status_report(plan: dict, records: list[dict], workers: int) -> str:
         err = (f"{100 * row['friction_error'] / row['friction']:.1f} %"
                if row and row["friction"] > 0 and math.isfinite(row["friction_error"]) else "n/a")
         lines.append(f"  {r['sweep']:<{w - 2}} phi {point[0]:g} eps {point[1]:g} zeta0 {point[2]:g} F {point[3]:g}"
-                     f" N {point[4]}: {r['cached']}/{r['planned']} runs, error {err},"
+                     f" N {point[4]}{' tilted' if point[5] else ''}: {r['cached']}/{r['planned']} runs, error {err},"
                      f" {r['cpu_hours_left']:.2f} CPU h left")
     return "\n".join(lines)

@@ -1,5 +1,6 @@
-"""The committed campaign tables: ``friction.csv`` (Fig. 3) and ``correlators.csv`` (Fig. 2), reduced
-from the cached runs, read back, and the checksums of everything under data/.
+"""The committed campaign tables: ``friction.csv`` (Fig. 3), ``correlators.csv`` (Fig. 2) and ``runs.csv``
+(one row per run: its stationarity), reduced from the cached runs, read back, and the checksums of
+everything under data/.
 
 friction.csv has one row per state point (phi, eps, zeta0, F, N): the lab friction F/<v> (the
 paper's definition), the host's mean drift and the friction relative to it (``drift``).
@@ -20,23 +21,71 @@ from microrheology.campaign.point import BARE_FRICTION, PACKING_FRACTION
 from microrheology.provenance import atomic_write_text
 
 
-#: the parameters that name a state point (one row of friction.csv)
-POINT_KEYS = ("packing_fraction", "restitution", "bare_friction", "pulling_force", "particles")
+#: the parameters that name a state point (one row of friction.csv); pull_slope is 0 (along x) in
+#: the records made before the tilted pull existed
+POINT_KEYS = ("packing_fraction", "restitution", "bare_friction", "pulling_force", "particles", "pull_slope")
+POINT_DEFAULTS = {"pull_slope": 0.0}
+
+
+def point_of(parameters: dict) -> tuple:
+    """The state point (``POINT_KEYS``) of a run's parameters."""
+    return tuple(parameters.get(k, POINT_DEFAULTS.get(k)) for k in POINT_KEYS)
+
+
+def steady_state(record: dict) -> bool:
+    """A run measured after an equilibration (every run but the switch-on runs of the track sweep,
+    which measure from the moment the pull starts and so never enter friction.csv)."""
+    return record["parameters"].get("equilibration", math.inf) > 0
 FRICTION_COLUMNS = ["packing_fraction", "restitution", "bare_friction", "force", "friction", "friction_error",
                     "intruder_velocity", "intruder_velocity_error", "temperature", "driving_temperature",
                     "particles",
                     "simulated_time", "seeds", "tc_fraction", "max_overlap",
                     "host_velocity", "friction_host_frame", "friction_host_frame_error",
                     "collision_partner_temperature", "ahead_temperature", "fresh_partner_temperature",
-                    "fresh_partner_fraction"]
+                    "fresh_partner_fraction", "pull_slope", "intruder_velocity_perpendicular",
+                    "stationarity_z", "stationary"]
+#: one row per cached run (runs.csv): its state point, seed, friction and stationarity
+RUN_COLUMNS = ["key", "packing_fraction", "restitution", "bare_friction", "force", "particles", "pull_slope",
+               "seed", "equilibration", "simulated_time", "friction", "friction_error", "friction_first_half",
+               "friction_second_half", "stationarity_z", "stationary", "velocity_trend_over_run",
+               "velocity_trend_z", "intruder_velocity_perpendicular", "intruder_velocity_error", "temperature",
+               "box_side", "wall_seconds"]
 
 
 def _group(records: Iterable[dict], keys: Sequence[str]) -> dict[tuple, list[dict]]:
     groups: dict[tuple, list[dict]] = {}
     for r in records:
         p = r["parameters"]
-        groups.setdefault(tuple(p[k] for k in keys), []).append(r)
+        groups.setdefault(tuple(p.get(k, POINT_DEFAULTS.get(k)) for k in keys), []).append(r)
     return groups
+
+
+STATIONARITY_KEYS = ("friction_first_half", "friction_second_half", "velocity_first_half",
+                     "velocity_first_half_error", "velocity_second_half", "velocity_second_half_error",
+                     "stationarity_z", "stationary", "velocity_trend_over_run", "velocity_trend_z")
+
+
+def stationarity(record: dict, cache_dir: Path | None) -> dict:
+    """The run's stationarity (``simulator.results.stationarity_summary``): from its summary, or, for
+    runs made before the summary had it, from its stored block series (the velocity along the pull)."""
+    s = record["summary"]
+    if "stationarity_z" in s:
+        return {k: s[k] for k in STATIONARITY_KEYS}
+    if cache_dir is None:
+        return {}
+    from microrheology.simulator.forcing import pull_direction
+    from microrheology.simulator.results import stationarity_summary
+
+    p = record["parameters"]
+    ex, ey = pull_direction(p.get("pull_slope", 0.0))
+    with np.load(Path(cache_dir) / f"{record['key']}.sim.npz") as d:
+        t, vx, vy = d["block_times"], d["block_intruder_vx"], d["block_intruder_vy"]
+    return stationarity_summary(p["pulling_force"], t, vx * ex + vy * ey)
+
+
+def with_stationarity(records: Iterable[dict], cache_dir: Path | None) -> list[dict]:
+    """The records, each with its ``stationarity`` entry (``stationarity``)."""
+    return [dict(r, stationarity=stationarity(r, cache_dir)) for r in records]
 
 
 def combine_velocity(velocities: Sequence[float], errors: Sequence[float],
@@ -58,10 +107,13 @@ def combine_velocity(velocities: Sequence[float], errors: Sequence[float],
 
 
 def friction_rows(records: Iterable[dict]) -> list[dict]:
-    """One row per (phi, eps, F, N): friction zeta = F/<v> with its error, seeds combined, and the
-    host's mean drift u with the friction F/(<v> - u) relative to it (``microrheology.drift``)."""
+    """One row per state point (phi, eps, zeta0, F, N, pull slope) of the steady-state runs: friction
+    zeta = F/<v> with its error, seeds combined, the host's mean drift u with the friction
+    F/(<v> - u) relative to it (``microrheology.drift``), and, where the records carry it
+    (``with_stationarity``), the largest |z| of their halves (signed) and whether every run is stationary."""
     rows = []
-    for (phi, eps, z0, force, n), group in sorted(_group(records, POINT_KEYS).items()):
+    records = [r for r in records if steady_state(r)]
+    for (phi, eps, z0, force, n, slope), group in sorted(_group(records, POINT_KEYS).items()):
         s = [g["summary"] for g in group]
         v, verr = combine_velocity([x["intruder_velocity"] for x in s],
                                    [x["intruder_velocity_error"] for x in s],
@@ -85,7 +137,34 @@ def friction_rows(records: Iterable[dict]) -> list[dict]:
             "ahead_temperature": _weighted_mean(s, "ahead_temperature", "ahead_samples"),
             "fresh_partner_temperature": _weighted_mean(s, "fresh_partner_temperature", "fresh_partner_collisions"),
             "fresh_partner_fraction": _weighted_mean(s, "fresh_partner_fraction", "intruder_collisions"),
+            "pull_slope": slope,
+            "intruder_velocity_perpendicular": _weighted_mean(s, "intruder_velocity_perpendicular", "simulated_time"),
+            **_stationarity_columns(group),
         })
+    return rows
+
+
+def _stationarity_columns(group: Sequence[dict]) -> dict:
+    zs = [g["stationarity"]["stationarity_z"] for g in group if (g.get("stationarity") or {}).get("stationarity_z") is not None]
+    zs = [z for z in zs if math.isfinite(z)]
+    if len(zs) < len(group):  # a run without a stationarity test: the point is not known to be stationary
+        return {"stationarity_z": max(zs, key=abs) if zs else None, "stationary": None}
+    z = max(zs, key=abs)
+    return {"stationarity_z": z, "stationary": all(g["stationarity"]["stationary"] for g in group)}
+
+
+def run_rows(records: Iterable[dict]) -> list[dict]:
+    """One row per run (``RUN_COLUMNS``), sorted by state point and seed; records with ``stationarity``."""
+    rows = []
+    for r in sorted(records, key=lambda r: (point_of(r["parameters"]), r["seed"], r["key"])):
+        p, s = r["parameters"], r["summary"]
+        phi, eps, z0, force, n, slope = point_of(p)
+        rows.append({"key": r["key"], "packing_fraction": phi, "restitution": eps, "bare_friction": z0,
+                     "force": force, "particles": n, "pull_slope": slope, "seed": r["seed"],
+                     "equilibration": p["equilibration"], "simulated_time": s["simulated_time"],
+                     **{k: s.get(k) for k in ("friction", "friction_error", "intruder_velocity_perpendicular",
+                                              "intruder_velocity_error", "temperature", "box_side")},
+                     **(r.get("stationarity") or {}), "wall_seconds": r["wall_seconds"]})
     return rows
 
 
@@ -162,10 +241,12 @@ def select(rows: Sequence[dict], **match) -> list[dict]:
 def write_tables(records: list[dict], folder: Path, cache: Path, particles: int) -> list[Path]:
     """friction.csv (every cached run) and correlators.csv (phi = 0.8, zeta0 = 1, N = ``particles``,
     the friction sweep's N) in ``folder``."""
-    friction = [r for r in records if r["parameters"].get("pulling_force", 0) > 0]
-    out = [atomic_write_text(folder / "friction.csv", rows_to_csv(friction_rows(friction), FRICTION_COLUMNS))]
+    friction = with_stationarity([r for r in records if r["parameters"].get("pulling_force", 0) > 0], cache)
+    out = [atomic_write_text(folder / "friction.csv", rows_to_csv(friction_rows(friction), FRICTION_COLUMNS)),
+           atomic_write_text(folder / "runs.csv", rows_to_csv(run_rows(friction), RUN_COLUMNS))]
     corr = [r for r in records if r["parameters"]["packing_fraction"] == PACKING_FRACTION
-            and r["parameters"]["bare_friction"] == BARE_FRICTION and r["parameters"]["particles"] == particles]
+            and r["parameters"]["bare_friction"] == BARE_FRICTION and r["parameters"]["particles"] == particles
+            and steady_state(r) and "pull_slope" not in r["parameters"]]
     out.append(atomic_write_text(folder / "correlators.csv",
                                  rows_to_csv(correlator_rows(corr, cache), CORRELATOR_COLUMNS)))
     return out

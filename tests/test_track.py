@@ -1,0 +1,64 @@
+"""The track geometry on exact cases: three-distance theorem, laps before a straight path comes back,
+the measured first approach of a sampled path, laps of a block series."""
+import math
+
+import numpy as np
+import pytest
+
+from microrheology import track
+from microrheology.simulator.forcing import pull_direction
+
+
+@pytest.mark.parametrize("laps", [2, 7, 13, 100, 377, 1000])
+def test_three_distance_theorem(laps):
+    gaps = track.lap_gaps(track.GOLDEN_SLOPE, laps)
+    sizes = np.unique(np.round(gaps, 9))
+    assert gaps.size == laps and gaps.sum() == pytest.approx(1.0)
+    assert sizes.size <= 3
+    if sizes.size == 3:  # the largest gap is the sum of the other two
+        assert sizes[2] == pytest.approx(sizes[0] + sizes[1], abs=1e-8)
+    # the golden slope keeps the smallest gap ~ 1/(sqrt 5 k): within a factor 2 of it
+    assert 0.5 / (math.sqrt(5) * laps) < gaps[0] < 2.0 / (math.sqrt(5) * laps) or laps <= 2
+
+
+def test_axial_pull_comes_back_every_lap_and_the_golden_pull_much_later():
+    L, w = 567.0, 10.0
+    assert track.laps_before_approach(0.0, w, L) == 1
+    assert track.approach_distance(0.0, w, L) == L
+    m = track.laps_before_approach(track.GOLDEN_SLOPE, w, L)
+    ex, _ = pull_direction(track.GOLDEN_SLOPE)
+    brute = next(k for k in range(1, 10**5) if abs(k * track.GOLDEN_SLOPE - round(k * track.GOLDEN_SLOPE)) * L * ex < w)
+    assert m == brute
+    # ~ L cos(theta) / (sqrt 5 w): a Fibonacci number near it
+    assert 0.3 < m / (L * ex / (math.sqrt(5) * w)) < 3.0
+    assert track.approach_distance(track.GOLDEN_SLOPE, w, L) == pytest.approx(m * L / ex)
+
+
+def test_first_approach_of_straight_paths():
+    L, w = 200.0, 6.0
+    # along x: the path meets its own start (image) after one lap, less the width
+    s = np.linspace(0.0, 3 * L, 3001)
+    axial = np.column_stack([s, np.full_like(s, 50.0)])
+    d = track.first_approach(axial, L, w)
+    assert L - w - 1.0 <= d <= L
+    # tilted golden path: about the straight-path prediction
+    ex, ey = pull_direction(track.GOLDEN_SLOPE)
+    s = np.linspace(0.0, 60 * L, 20001)
+    tilted = np.column_stack([s * ex, s * ey])
+    expected = track.approach_distance(track.GOLDEN_SLOPE, w, L)
+    assert expected > 5 * L
+    assert track.first_approach(tilted, L, w) == pytest.approx(expected, rel=0.1)
+    # a path that never comes back within the sampled length
+    assert math.isinf(track.first_approach(axial[:500], L, w))
+
+
+def test_path_from_blocks_is_the_exact_displacement_and_laps_average_the_blocks():
+    vx = np.array([1.0, 2.0, 3.0, 4.0])
+    path = track.path_from_blocks(vx, np.zeros(4), 0.5)
+    assert path[-1].tolist() == [5.0, 0.0] and path.shape == (5, 2)
+    t = 0.1 * np.arange(1, 101)          # block ends of 100 blocks of 0.1
+    y = np.repeat([1.0, 2.0, 3.0, 4.0], 25)
+    starts, means = track.lap_means(t, y, 2.5)
+    assert means.tolist() == [1.0, 2.0, 3.0, 4.0]
+    assert starts == pytest.approx([0.0, 2.5, 5.0, 7.5])
+    assert track.lap_time(100.0, 50.0) == 2.0 and track.lap_time(100.0, 50.0, 1.0) == pytest.approx(2 * math.sqrt(2))
