@@ -431,7 +431,7 @@ def test_stationarity_columns_and_switch_on_runs_stay_out_of_the_friction_table(
         s = {"intruder_velocity": 2.0, "intruder_velocity_error": 0.1, "simulated_time": 50.0, "temperature": 1.0,
              "driving_temperature": 1.2, "tc_fraction": 0.0, "max_overlap": 0.0, "intruder_velocity_perpendicular": 0.0,
              "stationarity_z": z, "stationary": abs(z) <= 3.0}
-        return {"key": key, "seed": seed, "parameters": p, "summary": s}
+        return {"key": key, "seed": seed, "parameters": p, "summary": s, "wall_seconds": 1.0}
 
     records = tables.with_stationarity([rec("a", 1, 0.5), rec("b", 2, -4.0), rec("c", 3, 0.1, eq=0.0),
                                         rec("d", 1, 1.0, slope=0.618)], None)

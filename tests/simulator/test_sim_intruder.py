@@ -91,7 +91,7 @@ def test_collision_partner_temperature_in_equilibrium_is_the_collision_weighted_
 
 
 def test_ahead_window_selects_the_disks_in_front_along_the_pull_with_periodic_images():
-    from microrheology.simulator.run import AHEAD_START, ahead_sums
+    from microrheology.simulator.measurements.ahead import AHEAD_START, ahead_sums
 
     L = 100.0
     pos = np.array([[1.0, 50.0],                    # intruder, near the box edge

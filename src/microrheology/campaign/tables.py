@@ -19,6 +19,9 @@ import numpy as np
 from microrheology import drift
 from microrheology.campaign.point import BARE_FRICTION, PACKING_FRACTION
 from microrheology.provenance import atomic_write_text
+from microrheology.simulator import measurements
+from microrheology.simulator.forcing import pull_direction
+from microrheology.simulator.measurements.motion import STATIONARITY_KEYS, stationarity_summary
 
 
 #: the parameters that name a state point (one row of friction.csv); pull_slope is 0 (along x) in
@@ -36,14 +39,13 @@ def steady_state(record: dict) -> bool:
     """A run measured after an equilibration (every run but the switch-on runs of the track sweep,
     which measure from the moment the pull starts and so never enter friction.csv)."""
     return record["parameters"].get("equilibration", math.inf) > 0
-FRICTION_COLUMNS = ["packing_fraction", "restitution", "bare_friction", "force", "friction", "friction_error",
-                    "intruder_velocity", "intruder_velocity_error", "temperature", "driving_temperature",
-                    "particles",
-                    "simulated_time", "seeds", "tc_fraction", "max_overlap",
-                    "host_velocity", "friction_host_frame", "friction_host_frame_error",
-                    "collision_partner_temperature", "ahead_temperature", "fresh_partner_temperature",
-                    "fresh_partner_fraction", "pull_slope", "intruder_velocity_perpendicular",
-                    "stationarity_z", "stationary"]
+#: friction.csv: the state point, the friction combined over its runs and the host's drift; then the
+#: columns the measurements declare (``simulator.measurements``: stationarity, partners, ...)
+BASE_COLUMNS = ["packing_fraction", "restitution", "bare_friction", "force", "friction", "friction_error",
+                "intruder_velocity", "intruder_velocity_error", "temperature", "driving_temperature",
+                "particles", "simulated_time", "seeds", "tc_fraction", "max_overlap",
+                "host_velocity", "friction_host_frame", "friction_host_frame_error", "pull_slope"]
+FRICTION_COLUMNS = BASE_COLUMNS + [c.name for c in measurements.columns()]
 #: one row per cached run (runs.csv): its state point, seed, friction and stationarity
 RUN_COLUMNS = ["key", "packing_fraction", "restitution", "bare_friction", "force", "particles", "pull_slope",
                "seed", "equilibration", "simulated_time", "friction", "friction_error", "friction_first_half",
@@ -60,22 +62,15 @@ def _group(records: Iterable[dict], keys: Sequence[str]) -> dict[tuple, list[dic
     return groups
 
 
-STATIONARITY_KEYS = ("friction_first_half", "friction_second_half", "velocity_first_half",
-                     "velocity_first_half_error", "velocity_second_half", "velocity_second_half_error",
-                     "stationarity_z", "stationary", "velocity_trend_over_run", "velocity_trend_z")
-
-
 def stationarity(record: dict, cache_dir: Path | None) -> dict:
-    """The run's stationarity (``simulator.results.stationarity_summary``): from its summary, or, for
-    runs made before the summary had it, from its stored block series (the velocity along the pull)."""
+    """The run's stationarity (``simulator.measurements.motion.stationarity_summary``): from its
+    summary, or, for runs made before the summary had it, from its stored block series (the
+    velocity along the pull); {} without a cache to read them from."""
     s = record["summary"]
     if "stationarity_z" in s:
-        return {k: s[k] for k in STATIONARITY_KEYS}
+        return {k: s.get(k) for k in STATIONARITY_KEYS}
     if cache_dir is None:
         return {}
-    from microrheology.simulator.forcing import pull_direction
-    from microrheology.simulator.results import stationarity_summary
-
     p = record["parameters"]
     ex, ey = pull_direction(p.get("pull_slope", 0.0))
     with np.load(Path(cache_dir) / f"{record['key']}.sim.npz") as d:
@@ -84,8 +79,8 @@ def stationarity(record: dict, cache_dir: Path | None) -> dict:
 
 
 def with_stationarity(records: Iterable[dict], cache_dir: Path | None) -> list[dict]:
-    """The records, each with its ``stationarity`` entry (``stationarity``)."""
-    return [dict(r, stationarity=stationarity(r, cache_dir)) for r in records]
+    """The records, each summary completed with the run's stationarity (``stationarity``)."""
+    return [dict(r, summary={**stationarity(r, cache_dir), **r["summary"]}) for r in records]
 
 
 def combine_velocity(velocities: Sequence[float], errors: Sequence[float],
@@ -109,8 +104,8 @@ def combine_velocity(velocities: Sequence[float], errors: Sequence[float],
 def friction_rows(records: Iterable[dict]) -> list[dict]:
     """One row per state point (phi, eps, zeta0, F, N, pull slope) of the steady-state runs: friction
     zeta = F/<v> with its error, seeds combined, the host's mean drift u with the friction
-    F/(<v> - u) relative to it (``microrheology.drift``), and, where the records carry it
-    (``with_stationarity``), the largest |z| of their halves (signed) and whether every run is stationary."""
+    F/(<v> - u) relative to it (``microrheology.drift``), and the measurements' columns
+    (``simulator.measurements``; the stationarity columns need ``with_stationarity`` for old runs)."""
     rows = []
     records = [r for r in records if steady_state(r)]
     for (phi, eps, z0, force, n, slope), group in sorted(_group(records, POINT_KEYS).items()):
@@ -132,25 +127,10 @@ def friction_rows(records: Iterable[dict]) -> list[dict]:
             "max_overlap": float(max(x["max_overlap"] for x in s)),
             "host_velocity": drift.host_velocity(force, v, n, z0),
             "friction_host_frame": zh, "friction_host_frame_error": dzh,
-            "collision_partner_temperature": _weighted_mean(s, "collision_partner_temperature",
-                                                            "intruder_collisions"),
-            "ahead_temperature": _weighted_mean(s, "ahead_temperature", "ahead_samples"),
-            "fresh_partner_temperature": _weighted_mean(s, "fresh_partner_temperature", "fresh_partner_collisions"),
-            "fresh_partner_fraction": _weighted_mean(s, "fresh_partner_fraction", "intruder_collisions"),
             "pull_slope": slope,
-            "intruder_velocity_perpendicular": _weighted_mean(s, "intruder_velocity_perpendicular", "simulated_time"),
-            **_stationarity_columns(group),
+            **{c.name: c.aggregate(s) for c in measurements.columns()},
         })
     return rows
-
-
-def _stationarity_columns(group: Sequence[dict]) -> dict:
-    zs = [g["stationarity"]["stationarity_z"] for g in group if (g.get("stationarity") or {}).get("stationarity_z") is not None]
-    zs = [z for z in zs if math.isfinite(z)]
-    if len(zs) < len(group):  # a run without a stationarity test: the point is not known to be stationary
-        return {"stationarity_z": max(zs, key=abs) if zs else None, "stationary": None}
-    z = max(zs, key=abs)
-    return {"stationarity_z": z, "stationary": all(g["stationarity"]["stationary"] for g in group)}
 
 
 def run_rows(records: Iterable[dict]) -> list[dict]:
@@ -164,18 +144,8 @@ def run_rows(records: Iterable[dict]) -> list[dict]:
                      "equilibration": p["equilibration"], "simulated_time": s["simulated_time"],
                      **{k: s.get(k) for k in ("friction", "friction_error", "intruder_velocity_perpendicular",
                                               "intruder_velocity_error", "temperature", "box_side")},
-                     **(r.get("stationarity") or {}), "wall_seconds": r["wall_seconds"]})
+                     **{k: s.get(k) for k in STATIONARITY_KEYS}, "wall_seconds": r["wall_seconds"]})
     return rows
-
-
-def _weighted_mean(summaries: Sequence[dict], key: str, weight: str) -> float | None:
-    """Mean of ``key`` over the runs that measured it, weighted by their ``weight`` (a sample count);
-    None (an empty cell) where no run did (runs made before the observable existed)."""
-    have = [(x[key], x[weight]) for x in summaries if x.get(key) is not None and math.isfinite(x[key])]
-    if not have:
-        return None
-    w = np.array([c for _, c in have], float)
-    return float(np.sum(w * np.array([v for v, _ in have])) / np.sum(w))
 
 
 def rows_to_csv(rows: Sequence[dict], columns: Sequence[str]) -> str:

@@ -33,13 +33,12 @@ import numpy as np
 from microrheology.provenance import atomic_save_npz, atomic_write_json, check_writable, progress, provenance
 from microrheology.system import M_BIG, R_BIG, R_INTRUDER, R_SMALL, box_side, composition
 
-from . import calibration, golden, layout as S
+from . import calibration, golden, layout as S, measurements
 from .cells import cell_geometry
-from .events import advance_state, positions_at, reorder_state, synchronise_state, worst_overlap
-from .forcing import intruder_acceleration, kick_coefficients, pull_direction
-from .layout import NSCOL, S_KHOST, S_KINT, S_NCOLL, S_T, S_VX, S_VY, S_X, S_Y
+from .events import advance_state, positions_at, reorder_state, synchronise_state
+from .forcing import intruder_acceleration, kick_coefficients
+from .layout import NSCOL
 from .neighbours import max_neighbours
-from .observables import accumulate, hexatic_order, log_lags, q_vectors
 from .packing import INSERTION_PACKING, random_insertion
 from .parameters import SimulationParameters
 from .results import reduce
@@ -242,12 +241,6 @@ def start_dynamics(p: SimulationParameters, st: dict, driving_temperature: float
 
 
 
-#: the window "ahead" of the intruder (units R_s, along the pull): host disks with
-#: AHEAD_START <= dx <= AHEAD_START + AHEAD_LENGTH and |dy| <= AHEAD_HALF_WIDTH, beyond the disks
-#: it pushes (contact at dx ~ 3), at most L/2 - 1 ahead
-AHEAD_START, AHEAD_LENGTH, AHEAD_HALF_WIDTH = 8.0, 16.0, 8.0
-
-
 #: a collision partner is "fresh" if the intruder has not hit it within the last
 #: FRESH_RELAXATIONS velocity relaxation times m_b / zeta0 of the heavier host disk: by then the
 #: bare friction has taken all but e^-16 ~ 1e-7 of the kinetic energy it gave it (free flight)
@@ -258,21 +251,6 @@ def fresh_time(bare_friction: float) -> float:
     """FRESH_DT: the time after which a disk the intruder hit counts as fresh again (inf without
     bare friction: then a disk is fresh only at its first hit)."""
     return FRESH_RELAXATIONS * M_BIG / bare_friction if bare_friction > 0 else math.inf
-
-
-def ahead_sums(pos, vel, mass, intr: int, L: float, force: float, pull_slope: float = 0.0) -> np.ndarray:
-    """(count, sum m, sum m v_x, sum m v_y, sum m |v|^2) of the host disks in the window ahead of the
-    intruder (along the pull e_F): the host it is about to meet, sampled at the chunk ends."""
-    d = pos - pos[intr]
-    d -= L * np.rint(d / L)
-    ex, ey = pull_direction(pull_slope)
-    along = (d[:, 0] * ex + d[:, 1] * ey) * (1.0 if force >= 0 else -1.0)
-    across = -d[:, 0] * ey + d[:, 1] * ex
-    far = min(AHEAD_START + AHEAD_LENGTH, 0.5 * L - 1.0)
-    sel = (along >= AHEAD_START) & (along <= far) & (np.abs(across) <= AHEAD_HALF_WIDTH)
-    sel[intr] = False
-    m, v = mass[sel], vel[sel]
-    return np.array([sel.sum(), m.sum(), (m * v[:, 0]).sum(), (m * v[:, 1]).sum(), (m * (v**2).sum(1)).sum()])
 
 
 # ---------------------------------------------------------------- the run
@@ -295,6 +273,7 @@ class Run:
         self.wall = 0.0
         self.wall_meas = 0.0
         self.last_reorder = -1
+        self.measurements = measurements.active(p)
         self.obs: dict[str, np.ndarray] = {}
         if self.n_growth == 0:
             self._begin_equilibration()
@@ -307,45 +286,24 @@ class Run:
             self._begin_measurement()
 
     def _begin_measurement(self):
-        p, st = self.p, self.st
+        st = self.st
         par, ipar = st["par"], st["ipar"]
         t0 = par[S.TNOW]
         par[S.NEXTS] = t0
         self.t_meas0 = t0
-        nl = max(1, int(round((p.max_lag if p.max_lag else min(p.duration / 5, 1000.0)) / p.sample_interval)))
-        lags = log_lags(nl)
-        qv = q_vectors()
         pos, vel = positions_at(t0, st["P"], st["I"], par[S.L_], True)
         m = st["P"][:, S.M]
-        self.obs = {
-            "t_meas0": np.array(t0),
-            "lags": lags,
-            "qv": qv,
-            "hist": np.zeros((nl + 1, 2)),
-            "cre": np.zeros((lags.size, qv.shape[0])),
-            "cim": np.zeros((lags.size, qv.shape[0])),
-            "ccount": np.zeros(lags.size),
-            "msd": np.zeros((lags.size, 3)),
-            "nsamples": np.array(0, dtype=np.int64),
-            "first": np.full(NSCOL, np.nan),
-            "last": np.full(NSCOL, np.nan),
-            "block_start": np.full(NSCOL, np.nan),
-            "blocks": np.zeros((0, 6)),
-            "vsums": np.zeros(5),
-            "par0": par.copy(),
-            "ipar0": ipar.copy(),
-            "momentum0": (m[:, None] * vel).sum(0),
-            "energy0": np.array(0.5 * np.sum(m[:, None] * vel**2)),
-            "psi6": np.zeros((0, 2)),
-            "overlap_scan": np.array(-math.inf),
-            "ahead": np.zeros(5),
-        }
+        self.obs = {"t_meas0": np.array(t0), "nsamples": np.array(0, dtype=np.int64), "par0": par.copy(),
+                    "ipar0": ipar.copy(), "momentum0": (m[:, None] * vel).sum(0),
+                    "energy0": np.array(0.5 * np.sum(m[:, None] * vel**2))}
+        for meas in self.measurements:
+            self.obs.update(meas.begin(self, t0, pos, vel))
         self.stage, self.chunk = 2, 0
 
     # -- one chunk
     def step(self) -> None:
         p, st = self.p, self.st
-        P, I, head, par, ipar = st["P"], st["I"], st["head"], st["par"], st["ipar"]
+        P, I, par, ipar = st["P"], st["I"], st["par"], st["ipar"]
         t0w = time.perf_counter()
         buf = np.zeros((SAMPLE_CAPACITY, NSCOL))
         if self.stage == 0:
@@ -374,15 +332,9 @@ class Run:
             self._maybe_reorder()
             self._advance(t_stop, buf, measure=True)
             self.wall_meas += time.perf_counter() - tw
-            ov = worst_overlap(t_stop, P, I, head, par, ipar)
-            self.obs["overlap_scan"] = np.array(max(float(self.obs["overlap_scan"]), ov))
             pos, vel = positions_at(t_stop, P, I, par[S.L_], False)
-            if ipar[S.INTR] >= 0:
-                self.obs["ahead"] = self.obs["ahead"] + ahead_sums(pos, vel, P[:, S.M], int(ipar[S.INTR]),
-                                                                   par[S.L_], p.pulling_force, p.pull_slope)
-            if P.shape[0] - (1 if ipar[S.INTR] >= 0 else 0) >= 2:
-                g, loc = hexatic_order(pos, P[:, S.R], par[S.L_], ipar[S.INTR], 1.4)
-                self.obs["psi6"] = np.vstack([self.obs["psi6"], [[g, loc]]])
+            for meas in self.measurements:
+                meas.chunk_end(self, t_stop, pos, vel)
             self.chunk = k
             if k == self.n_meas:
                 self.stage = 3
@@ -413,30 +365,9 @@ class Run:
                 return
 
     def _consume(self, buf, ns):
-        o = self.obs
-        s0 = int(o["nsamples"])
-        accumulate(buf, ns, s0, o["hist"], o["lags"], self.p.origin_stride, o["qv"], o["cre"], o["cim"],
-                   o["ccount"], o["msd"])
-        if s0 == 0:
-            o["first"] = buf[0].copy()
-            o["block_start"] = buf[0].copy()
-        o["last"] = buf[ns - 1].copy()
-        bs = max(1, int(round(self.p.block_time / self.p.sample_interval)))
-        idx = np.nonzero(((s0 + np.arange(ns)) % bs) == 0)[0]
-        rows = []
-        for k in idx:
-            if s0 + k == 0:
-                continue
-            a, b = o["block_start"], buf[k]
-            dt = b[S_T] - a[S_T]
-            rows.append([(b[S_X] - a[S_X]) / dt, (b[S_Y] - a[S_Y]) / dt, (b[S_KINT] - a[S_KINT]) / dt,
-                         (b[S_NCOLL] - a[S_NCOLL]) / dt, b[S_KHOST], b[S_NCOLL] - o["first"][S_NCOLL]])
-            o["block_start"] = buf[k].copy()
-        if rows:
-            o["blocks"] = np.vstack([o["blocks"], rows])
-        o["nsamples"] = np.array(s0 + ns, dtype=np.int64)
-        vx, vy = buf[:ns, S_VX], buf[:ns, S_VY]
-        o["vsums"] = o["vsums"] + np.array([vx.sum(), (vx * vx).sum(), vy.sum(), (vy * vy).sum(), ns])
+        for meas in self.measurements:
+            meas.samples(self, buf, ns)
+        self.obs["nsamples"] = np.array(int(self.obs["nsamples"]) + ns, dtype=np.int64)
 
     # -- checkpoint
     def state_arrays(self) -> dict[str, np.ndarray]:

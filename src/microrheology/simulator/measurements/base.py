@@ -1,0 +1,57 @@
+"""The interface of a measurement (``measurements``) and the column aggregations it declares."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Callable, Sequence
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Column:
+    """A friction.csv column: ``name`` and how the summaries of a state point's runs combine into it."""
+
+    name: str
+    aggregate: Callable[[Sequence[dict]], Any]
+
+
+def weighted_mean(key: str, weight: str) -> Callable[[Sequence[dict]], float | None]:
+    """Mean of ``key`` over the runs that measured it, weighted by their ``weight`` (a sample count or
+    the simulated time); None (an empty cell) where no run did (runs made before the observable)."""
+
+    def aggregate(summaries: Sequence[dict]) -> float | None:
+        have = [(x[key], x[weight]) for x in summaries if x.get(key) is not None and math.isfinite(x[key])]
+        if not have:
+            return None
+        w = np.array([c for _, c in have], float)
+        return float(np.sum(w * np.array([v for v, _ in have])) / np.sum(w))
+
+    return aggregate
+
+
+class Measurement:
+    """One observable of a run (see the package docstring). Subclasses override what they use."""
+
+    #: entries of ``Run.obs`` this measurement owns
+    keys: tuple[str, ...] = ()
+    #: its friction.csv columns
+    columns: tuple[Column, ...] = ()
+
+    def enabled(self, p) -> bool:
+        """Whether a run of parameters ``p`` makes this measurement."""
+        return True
+
+    def begin(self, run, t0: float, pos: np.ndarray, vel: np.ndarray) -> dict[str, np.ndarray]:
+        """Its initial ``Run.obs`` entries at the start of the measurement (unwrapped positions at t0)."""
+        return {}
+
+    def samples(self, run, buf: np.ndarray, ns: int) -> None:
+        """Take the event loop's samples buf[:ns] (the run's first sample has index run.obs["nsamples"])."""
+
+    def chunk_end(self, run, t: float, pos: np.ndarray, vel: np.ndarray) -> None:
+        """Take the configuration at the end of a measurement chunk (positions wrapped into the box)."""
+
+    def reduce(self, run) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
+        """Its summary entries and arrays of the finished run."""
+        return {}, {}
