@@ -62,3 +62,29 @@ def test_path_from_blocks_is_the_exact_displacement_and_laps_average_the_blocks(
     assert means.tolist() == [1.0, 2.0, 3.0, 4.0]
     assert starts == pytest.approx([0.0, 2.5, 5.0, 7.5])
     assert track.lap_time(100.0, 50.0) == 2.0 and track.lap_time(100.0, 50.0, 1.0) == pytest.approx(2 * math.sqrt(2))
+
+
+def _ou_modes(rates, n, dt, rng):
+    """Complex OU series (time x 2 directions x modes) with unit variance and the given decay rates."""
+    out = np.empty((n, 2, len(rates)), dtype=complex)
+    a = np.exp(-np.asarray(rates) * dt)
+    x = (rng.normal(size=(2, len(rates))) + 1j * rng.normal(size=(2, len(rates)))) / math.sqrt(2)
+    for t in range(n):
+        out[t] = x
+        noise = (rng.normal(size=x.shape) + 1j * rng.normal(size=x.shape)) / math.sqrt(2)
+        x = a * x + np.sqrt(1 - a * a) * noise
+    return out
+
+
+def test_viscosity_from_synthetic_transverse_currents():
+    """OU modes with rates a + nu k^2 (a = 0.8, nu = 20): the fit returns nu and a within its errors."""
+    rng = np.random.default_rng(1)
+    k = 2 * np.pi * np.arange(1, 7) / 142.0
+    true = 0.8 + 20.0 * k**2
+    series = _ou_modes(true, 40000, 0.05, rng)
+    rates, errors = track.decay_rates(series, 0.05)
+    assert np.all(np.abs(rates - true) < 4 * errors + 0.02 * true)
+    nu, dnu, a, da, fit = track.kinematic_viscosity(k, rates, errors)
+    assert abs(nu - 20.0) < 4 * dnu and dnu < 3.0
+    assert abs(a - 0.8) < 4 * da
+    assert track.brinkman_length(20.0, 1.28, 1.0) == pytest.approx(math.sqrt(25.6))

@@ -109,3 +109,68 @@ def lap_means(times: Sequence[float], series: Sequence[float], lap: float) -> tu
     n = int((t[-1] - start) // lap) if t.size else 0
     means = np.array([y[idx == k].mean() for k in range(n) if np.any(idx == k)])
     return start + lap * np.arange(means.size), means
+
+
+def map_fields(sums: np.ndarray, samples: int, bin_area: float) -> dict[str, np.ndarray]:
+    """The host fields of a map (``simulator.measurements.maps``: per bin the sums over ``samples``
+    configurations of count, m, m v_1, m v_2, m |v|^2, |psi6|): number density, mass-weighted
+    mean velocity (v_1, v_2), temperature (velocity variance per degree of freedom about that mean,
+    mass-weighted) and local order <|psi6_j|>; nan where a bin saw no disk."""
+    s = np.asarray(sums, dtype=float)
+    if s.shape[-1] != 6 or samples < 1:
+        raise ValueError("sums must have 6 channels and samples must be >= 1")
+    n, m, p1, p2, k2, psi = (s[..., c] for c in range(6))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        v1, v2 = p1 / m, p2 / m
+        return {"density": n / (samples * bin_area), "velocity_1": v1, "velocity_2": v2,
+                "temperature": (k2 - (p1 * p1 + p2 * p2) / m) / (2.0 * n), "psi6": psi / n}
+
+
+def current_autocorrelation(series: np.ndarray, max_lag: int) -> np.ndarray:
+    """Normalised autocorrelation Re <j(t) j*(0)> / <|j|^2> of each mode of a transverse-current
+    series (time x directions x modes, complex), averaged over the directions: (max_lag + 1, modes)."""
+    j = np.asarray(series)
+    if j.ndim != 3 or j.shape[0] <= max_lag:
+        raise ValueError(f"series must be (time > max_lag = {max_lag}, directions, modes), got {j.shape}")
+    n = j.shape[0]
+    c = np.array([np.mean((j[lag:] * np.conj(j[: n - lag])).real, axis=0) for lag in range(max_lag + 1)])
+    return (c / c[0]).mean(axis=1)
+
+
+def decay_rates(series: np.ndarray, interval: float, fit_below: float = 0.3, blocks: int = 8) -> tuple[np.ndarray, np.ndarray]:
+    """(rate, error) per mode: the slope of -ln C(t) (``current_autocorrelation``) over the lags
+    where C >= ``fit_below``, in ``blocks`` independent pieces of the series (error: their
+    standard error). For C = exp(-Gamma t) the rate is Gamma."""
+    j = np.asarray(series)
+    size = j.shape[0] // blocks
+    rates = []
+    for b in range(blocks):
+        part = j[b * size:(b + 1) * size]
+        max_lag = max(4, min(size // 10, int(5.0 / interval)))
+        c = current_autocorrelation(part, max_lag)
+        row = []
+        for m in range(c.shape[1]):
+            keep = np.nonzero(c[:, m] < fit_below)[0]
+            last = keep[0] if keep.size else c.shape[0]
+            t = interval * np.arange(last)
+            y = -np.log(np.clip(c[:last, m], 1e-300, None))
+            row.append(float(np.sum(t * y) / np.sum(t * t)) if last >= 3 else math.nan)  # line through 0
+        rates.append(row)
+    r = np.array(rates)
+    return np.nanmean(r, axis=0), np.nanstd(r, axis=0, ddof=1) / np.sqrt(np.sum(np.isfinite(r), axis=0))
+
+
+def kinematic_viscosity(wave_numbers: Sequence[float], rates: Sequence[float], errors: Sequence[float]):
+    """The straight line rate = a + nu k^2 through the modes (``large_force.extrapolate`` in x = k^2):
+    (nu, its error, a, its error, the fit). a should be ~zeta0/<m> (the bare friction's rate)."""
+    from microrheology.large_force import extrapolate
+
+    k2 = np.asarray(wave_numbers, float) ** 2
+    fit = extrapolate(k2, rates, errors)
+    return fit.slope, fit.slope_error, fit.intercept, fit.intercept_error, fit
+
+
+def brinkman_length(nu: float, mean_mass: float, bare_friction: float) -> float:
+    """l_B = sqrt(eta / (n zeta0)) = sqrt(nu <m> / zeta0) (eta = nu n <m>): the range of the flow the
+    pulled intruder drives before the bare friction screens it (physics notes Sec. 6)."""
+    return math.sqrt(nu * mean_mass / bare_friction)

@@ -207,6 +207,8 @@ class TrackPoint:
     equilibration: float
     seed: int
     tilted: bool = True
+    measure: tuple[str, ...] = ()
+    intruder: bool = True
 
 
 #: block length of the track sweep's runs (the intruder's path at the block ends, laps of ~1-10 time units)
@@ -222,7 +224,9 @@ def _track_points(quick: bool) -> list[TrackPoint]:
     the host at T = 1) along x and tilted at N = 16000 (3 seeds) and 64000 (2 seeds); eps = 0.1 at
     N = 4000, 16000; dilute hosts (phi 0.05, 0.2) and zeta0 = 0.5, 2 at N = 16000. Run lengths for
     ~1 % friction errors from the large_force runs (F >= 5000: 0.5 % after 50 time units at
-    N = 16000, 1.0 % after 200 at N = 64000); cheapest first within each group."""
+    N = 16000, 1.0 % after 200 at N = 64000); cheapest first within each group. The N = 64000,
+    F = 5000 pair (tilted, two seeds) and an along-x run there carry maps of the host; one host-only
+    run at F = 0 (N = 4000, 1000 time units) records the transverse current for the viscosity."""
     if quick:
         return [TrackPoint(0.8, 0.9, 1.0, 1000.0, 256, 10.0, 3.0, 601),
                 TrackPoint(0.8, 0.9, 1.0, 1000.0, 256, 10.0, 3.0, 601, tilted=False),
@@ -236,12 +240,18 @@ def _track_points(quick: bool) -> list[TrackPoint]:
                  for s in (611, 612, 613)]
     switch_on += [TrackPoint(0.8, 0.9, 1.0, 5000.0, 64000, 30.0, 0.0, s, tilted=t) for t in (False, True)
                   for s in (621, 622)]
+    # the decisive box, tilted, with maps of the host (two seeds), and its along-x twin with maps
+    decisive = [TrackPoint(0.8, 0.9, 1.0, 5000.0, 64000, 100.0, 20.0, s, measure=("maps",)) for s in (601, 602)]
+    decisive += [TrackPoint(0.8, 0.9, 1.0, 5000.0, 64000, 40.0, 15.0, 631, tilted=False, measure=("maps",))]
+    # the host's viscosity: its transverse current at F = 0, no intruder
+    viscosity = [TrackPoint(0.8, 0.9, 1.0, 0.0, 4000, 1000.0, 30.0, 641, tilted=False, intruder=False,
+                            measure=("transverse_current",))]
     others = [TrackPoint(phi, 0.9, 1.0, f, 16000, 60.0, 10.0, 601) for phi in (0.05, 0.2) for f in (1000.0, 5000.0)]
     others += [TrackPoint(0.8, 0.9, z0, 5000.0, 16000, 50.0, 15.0, 601) for z0 in (0.5, 2.0)]
     inelastic = [TrackPoint(0.8, 0.1, 1.0, f, n, 25.0, 8.0, 601) for n in (4000, 16000) for f in (1000.0, 5000.0)]
     heavy = [TrackPoint(0.8, 0.9, 1.0, 20000.0, n, 40.0, 10.0, 601) for n in (4000, 16000)]
     heavy += [TrackPoint(0.8, 0.1, 1.0, 20000.0, n, 20.0, 8.0, 601) for n in (4000, 16000)]
-    return dense + axial + switch_on + others + inelastic + heavy
+    return dense + axial + switch_on + decisive + viscosity + others + inelastic + heavy
 
 
 def track_tasks(quick: bool = False) -> list[Task]:
@@ -249,7 +259,8 @@ def track_tasks(quick: bool = False) -> list[Task]:
     from microrheology.track import GOLDEN_SLOPE
 
     return [_task(t.phi, t.eps, t.force, t.particles, t.duration, t.equilibration, t.seed, t.zeta0,
-                  block_time=TRACK_BLOCK_TIME, **({"pull_slope": GOLDEN_SLOPE} if t.tilted else {}))
+                  block_time=TRACK_BLOCK_TIME, measure=t.measure, intruder=t.intruder,
+                  **({"pull_slope": GOLDEN_SLOPE} if t.tilted else {}))
             for t in _track_points(quick)]
 
 

@@ -120,8 +120,9 @@ def trend(times: np.ndarray, series: np.ndarray, nbatch: int = 10) -> tuple[floa
 
 
 @njit(cache=True)
-def hexatic_order(pos, radii, L, skip, cutoff):
-    """(|<psi6_j>|, <|psi6_j|>) over disks j != skip; neighbours: distance < cutoff (R_i + R_j)."""
+def local_psi6(pos, radii, L, skip, cutoff):
+    """psi6_j = <exp(6 i theta_jk)> over the neighbours k of each disk j != skip (distance < cutoff
+    (R_j + R_k)), as (real, imaginary) arrays; 0 for the disk ``skip`` and for disks without neighbours."""
     n = pos.shape[0]
     rmax = radii.max() if skip < 0 else 0.0
     for i in range(n):
@@ -142,10 +143,8 @@ def hexatic_order(pos, radii, L, skip, cutoff):
         cell[i] = c
         nxt[i] = head[c]
         head[c] = i
-    sre = 0.0
-    sim = 0.0
-    sabs = 0.0
-    cnt = 0
+    out_re = np.zeros(n)
+    out_im = np.zeros(n)
     w = min(3, nc)
     k0 = -1 if nc >= 3 else 0
     for i in range(n):
@@ -174,9 +173,25 @@ def hexatic_order(pos, radii, L, skip, cutoff):
         if nn > 0:
             re /= nn
             im /= nn
-        sre += re
-        sim += im
-        sabs += math.sqrt(re * re + im * im)
+        out_re[i] = re
+        out_im[i] = im
+    return out_re, out_im
+
+
+@njit(cache=True)
+def hexatic_order(pos, radii, L, skip, cutoff):
+    """(|<psi6_j>|, <|psi6_j|>) over disks j != skip (``local_psi6``)."""
+    re, im = local_psi6(pos, radii, L, skip, cutoff)
+    sre = 0.0
+    sim = 0.0
+    sabs = 0.0
+    cnt = 0
+    for i in range(pos.shape[0]):
+        if i == skip:
+            continue
+        sre += re[i]
+        sim += im[i]
+        sabs += math.sqrt(re[i] * re[i] + im[i] * im[i])
         cnt += 1
     if cnt == 0:
         return math.nan, math.nan

@@ -25,7 +25,7 @@ MAX_LAGS = 10**7
 #: |pull_slope| at most this: beyond, the pull is along y within 1e-6 rad (pull along x and swap axes)
 MAX_PULL_SLOPE = 1e6
 #: fields that ``to_dict`` leaves out while they have these defaults (added after runs were cached)
-OPTIONAL_DEFAULTS = {"pull_slope": 0.0}
+OPTIONAL_DEFAULTS = {"pull_slope": 0.0, "measure": ()}
 
 
 @dataclass(frozen=True)
@@ -58,6 +58,11 @@ class SimulationParameters:
         lap L/V; a badly approximable slope such as ``track.GOLDEN_SLOPE`` keeps the path away
         from its earlier laps for ~L/w laps (w the track width; ``track``). Enters ``to_dict``
         (and so the campaign's content keys) only when it is not 0.
+    measure: names of optional measurements to make besides the standard ones
+        (``measurements.OPTIONAL``: "maps", the time-averaged host fields around the intruder and
+        over the box; "transverse_current", the host's transverse momentum current for its
+        viscosity). Each probes the configuration at its own interval, which leaves the dynamics
+        unchanged bit for bit. In ``to_dict`` only when not empty.
     """
 
     packing_fraction: float = 0.8
@@ -81,6 +86,7 @@ class SimulationParameters:
     growth_rate: float = 0.005
     growth_chunk: float = 2.0
     pull_slope: float = 0.0
+    measure: tuple = ()
 
     def validate(self) -> None:
         def finite(name, lo, hi, lo_open=False, hi_open=False):
@@ -126,6 +132,13 @@ class SimulationParameters:
                 raise ValueError(f"driving_temperature must be 'auto' or a number > 0, got {td!r}")
         else:
             finite("driving_temperature", 0.0, math.inf, lo_open=True, hi_open=True)
+        from .measurements import OPTIONAL
+
+        if (not isinstance(self.measure, (tuple, list)) or not all(isinstance(m, str) for m in self.measure)
+                or not set(self.measure) <= set(OPTIONAL)):
+            raise ValueError(f"measure must be a sequence of names from {sorted(OPTIONAL)}, got {self.measure!r}")
+        if not isinstance(self.intruder, bool):
+            raise ValueError(f"intruder must be True or False, got {self.intruder!r}")
         if not self.intruder and self.particles < 2:
             raise ValueError("particles must be >= 2 without an intruder")
         if self.block_time < self.sample_interval:
@@ -145,8 +158,9 @@ class SimulationParameters:
         """Every field, except those added after the campaign began while they keep their default
         (``OPTIONAL_DEFAULTS``): the content keys of the runs cached before stay what they were."""
         d = dataclasses.asdict(self)
+        d["measure"] = sorted(d["measure"])  # JSON-ready and order-free
         for name, default in OPTIONAL_DEFAULTS.items():
-            if d[name] == default:
+            if d[name] == default or (isinstance(default, tuple) and not d[name]):
                 del d[name]
         return d
 

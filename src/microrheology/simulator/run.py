@@ -330,6 +330,11 @@ class Run:
             t_stop = self.t_meas0 + p.duration * k / self.n_meas
             tw = time.perf_counter()
             self._maybe_reorder()
+            t_prev = self.t_meas0 + p.duration * (k - 1) / self.n_meas
+            for t_probe, meas in self._probes(t_prev, t_stop):
+                self._advance(t_probe, buf, measure=True)
+                pos, vel = positions_at(t_probe, P, I, par[S.L_], False)
+                meas.probe(self, t_probe, pos, vel)
             self._advance(t_stop, buf, measure=True)
             self.wall_meas += time.perf_counter() - tw
             pos, vel = positions_at(t_stop, P, I, par[S.L_], False)
@@ -339,6 +344,17 @@ class Run:
             if k == self.n_meas:
                 self.stage = 3
         self.wall += time.perf_counter() - t0w
+
+    def _probes(self, t_prev: float, t_stop: float) -> list[tuple[float, object]]:
+        """(time, measurement) of every probe in (t_prev, t_stop], in time order: t_meas0 + j interval."""
+        out = []
+        for meas in self.measurements:
+            iv = meas.interval(self.p)
+            if iv:
+                j0 = int(math.floor((t_prev - self.t_meas0) / iv)) + 1
+                j1 = int(math.floor((t_stop - self.t_meas0) / iv + 1e-9))
+                out += [(self.t_meas0 + j * iv, meas) for j in range(j0, j1 + 1) if self.t_meas0 + j * iv <= t_stop]
+        return sorted(out, key=lambda x: x[0])
 
     def _maybe_reorder(self):
         """Renumber particles cell by cell (memory locality) once REORDER_EVENTS N events have passed since the last time."""

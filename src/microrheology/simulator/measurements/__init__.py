@@ -8,7 +8,8 @@ A *measurement* (``Measurement``) declares in one module everything of one obser
   * ``chunk_end``: what it does with the configuration at the end of each measurement chunk;
   * ``reduce``: its summary entries and arrays when the run is done;
   * ``columns``: its columns of friction.csv, each with how the runs of a state point combine.
-``enabled(p)`` leaves out a measurement a run did not ask for (the maps).
+An ``optional`` measurement is made only when the run names it in ``SimulationParameters.measure``
+(the maps, the transverse current).
 
 Where numba forces a shape, the unit keeps it: an observable accumulated per collision inside the
 event loop (the collision partners) has its slots in ``layout`` (par entries) and its kernel in
@@ -22,6 +23,8 @@ from __future__ import annotations
 from .base import Column, Measurement, weighted_mean
 from .ahead import Ahead
 from .correlator import Correlator
+from .current import TransverseCurrent
+from .maps import Maps
 from .motion import Motion
 from .order import Order
 from .overlap import Overlap
@@ -30,7 +33,11 @@ from .sampled_velocity import SampledVelocity
 
 #: every measurement, in the order of the summary and of the friction.csv columns they declare
 REGISTRY: tuple[Measurement, ...] = (Motion(), Correlator(), SampledVelocity(), Partners(), Ahead(), Order(),
-                                     Overlap())
+                                     Overlap(), Maps(), TransverseCurrent())
+
+
+#: the names of the optional measurements (``SimulationParameters.measure``)
+OPTIONAL = tuple(m.name for m in REGISTRY if m.optional)
 
 
 def active(p) -> list[Measurement]:
@@ -43,4 +50,4 @@ def columns() -> list[Column]:
     return [c for m in REGISTRY for c in m.columns]
 
 
-__all__ = ["Column", "Measurement", "REGISTRY", "active", "columns", "weighted_mean"]
+__all__ = ["Column", "Measurement", "OPTIONAL", "REGISTRY", "active", "columns", "weighted_mean"]

@@ -33,6 +33,9 @@ def weighted_mean(key: str, weight: str) -> Callable[[Sequence[dict]], float | N
 class Measurement:
     """One observable of a run (see the package docstring). Subclasses override what they use."""
 
+    #: its name; an ``optional`` one is made only when a run asks for it (``SimulationParameters.measure``)
+    name: str = ""
+    optional: bool = False
     #: entries of ``Run.obs`` this measurement owns
     keys: tuple[str, ...] = ()
     #: its friction.csv columns
@@ -40,7 +43,7 @@ class Measurement:
 
     def enabled(self, p) -> bool:
         """Whether a run of parameters ``p`` makes this measurement."""
-        return True
+        return not self.optional or self.name in p.measure
 
     def begin(self, run, t0: float, pos: np.ndarray, vel: np.ndarray) -> dict[str, np.ndarray]:
         """Its initial ``Run.obs`` entries at the start of the measurement (unwrapped positions at t0)."""
@@ -51,6 +54,14 @@ class Measurement:
 
     def chunk_end(self, run, t: float, pos: np.ndarray, vel: np.ndarray) -> None:
         """Take the configuration at the end of a measurement chunk (positions wrapped into the box)."""
+
+    def interval(self, p) -> float | None:
+        """Time between two ``probe`` calls (None: never probed). The run stops the event loop at
+        t_meas0 + k interval to probe, which does not change the dynamics (bit for bit)."""
+        return None
+
+    def probe(self, run, t: float, pos: np.ndarray, vel: np.ndarray) -> None:
+        """Take the configuration at a probe time (positions as ``chunk_end``)."""
 
     def reduce(self, run) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
         """Its summary entries and arrays of the finished run."""
