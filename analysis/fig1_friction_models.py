@@ -27,17 +27,18 @@
 # %%
 import numpy as np
 
+from microrheology import mct
 from microrheology.mct import converged_friction_curve
 from microrheology.plotting import figure, save_figure, write_generated
 
-FORMULATION = "real-prefactor-abs"
+FORMULATION = mct.FIGURE_FORMULATION
 V_A = 200.0
 SIGMAS = (-0.1, -0.05, -0.01, -0.001)
 FORCES = np.logspace(-2, 4, 61)
 RTOL = 1e-3
 
 curves = {}
-for closure in ("linear", "quadratic"):
+for closure in mct.CLOSURES:
     for s in SIGMAS:
         curves[closure, s] = converged_friction_curve(s, V_A, FORCES, closure, FORMULATION, rtol=RTOL)
 n_div = sum(int(np.isnan(c.friction).sum()) for c in curves.values())
@@ -47,7 +48,7 @@ print("diverged points:", n_div, "largest last change:", max_change)
 # %%
 fig = figure(3.9)
 axes = fig.subplots(2, 2, sharex=True)
-for col, closure in enumerate(("linear", "quadratic")):
+for col, closure in enumerate(mct.CLOSURES):
     for n, s in enumerate(SIGMAS):
         c = curves[closure, s]
         axes[0, col].loglog(FORCES, c.friction, color=f"C{n}", label=f"$\\sigma={s:g}$")

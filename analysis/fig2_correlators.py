@@ -32,11 +32,11 @@
 import numpy as np
 
 from microrheology import fit
-from microrheology.paths import DATA_DIR
+from microrheology import paths
 from microrheology.plotting import figure, placeholder_figure, save_figure, write_generated
 from microrheology.report import latex
 
-CORRELATORS = DATA_DIR / "campaign" / "correlators.csv"
+CORRELATORS = paths.CORRELATOR_TABLE
 EPS, FORCES = 0.9, (1.0, 250.0)
 FITS = (("two-parameter", "Two"), ("time-scale", "Scaled"), ("perpendicular", "Perp"))
 NUMBERS = latex.MacroFile(tuple(f"CorrFit{k}{q}" for _, k in FITS

@@ -29,20 +29,20 @@
 # report.
 
 # %%
-from pathlib import Path
 
 import numpy as np
 
 from microrheology import fit, mct
 from microrheology.campaign import plan as campaign_plan, tables
+from microrheology import paths
 from microrheology.paths import DATA_DIR
 from microrheology.plotting import figure, placeholder_figure, save_figure, write_generated
 from microrheology.report import claims, latex
 
-FRICTION = DATA_DIR / "campaign" / "friction.csv"
+FRICTION = paths.FRICTION_TABLE
 EPS_WORDS = {0.9: "Nine", 0.7: "Seven", 0.1: "One"}
 FIT_MACROS = latex.MacroFile(tuple(f"FigThree{q}{w}" for w in EPS_WORDS.values() for q in ("VA", "Sigma")))
-CORRELATORS = DATA_DIR / "campaign" / "correlators.csv"
+CORRELATORS = paths.CORRELATOR_TABLE
 missing = [str(p.relative_to(DATA_DIR.parent)) for p in (FRICTION, CORRELATORS) if not p.exists()]
 if missing:
     print("missing campaign data (run `make data`):", ", ".join(missing))
@@ -74,8 +74,8 @@ if not missing:
             print(f"eps = {eps}: only {len(F)} forces simulated so far, no friction fit")
         for (v_A, sigma), ls in ((((ff.v_A, ff.sigma), "-"),) if eps in friction_fits else ()) + (
                 (fit.PAPER_PARAMETERS[eps], ":"),):
-            curve = mct.converged_friction_curve(sigma, v_A, forces_model, "quadratic",
-                                                 "real-prefactor-abs", rtol=1e-3, max_block_size=4096)
+            curve = mct.converged_friction_curve(sigma, v_A, forces_model, mct.FIGURE_CLOSURE,
+                                                 mct.FIGURE_FORMULATION, rtol=1e-3, max_block_size=4096)
             ax.loglog(forces_model, curve.friction, ls, color=c, lw=0.9)
         if eps in friction_fits:
             lines.append(rf"$\varepsilon={eps}$: fitted $v_A={ff.v_A:.3g}$, $\sigma={ff.sigma:.3g}$ "

@@ -30,10 +30,10 @@
 import numpy as np
 
 from microrheology.campaign import plan as campaign_plan, tables
-from microrheology.paths import DATA_DIR
+from microrheology import paths
 from microrheology.plotting import figure, placeholder_figure, save_figure
 
-FRICTION = DATA_DIR / "campaign" / "friction.csv"
+FRICTION = paths.FRICTION_TABLE
 if not FRICTION.exists():
     print("missing campaign data (run `make data`): data/campaign/friction.csv")
     placeholder_figure("report_host_drift", "host drift", "no campaign data: make data")

@@ -34,13 +34,14 @@ import numpy as np
 
 from microrheology import large_force as lf
 from microrheology.campaign import plan as campaign_plan, tables
-from microrheology.paths import DATA_DIR, FULL_CACHE
+from microrheology import paths
+from microrheology.paths import FULL_CACHE
 from microrheology.plotting import figure, placeholder_figure, save_figure, write_generated
 from microrheology.report import claims, latex
 from microrheology.report.references import cold_host_frictions, collision_rate_ratio
 from microrheology.simulator import SimulationParameters
 
-FRICTION = DATA_DIR / "campaign" / "friction.csv"
+FRICTION = paths.FRICTION_TABLE
 PHIS = claims.DILUTE_PACKING_FRACTIONS
 NUMBERS = latex.MacroFile(("DHRuns", "DHSizes", "DHJustified", "DHTempLow", "DHTempHigh", "DHFreshLow",
                            "DHFreshHigh", "DHEnskogLow", "DHEnskogHigh", "DHKineticLow", "DHKineticHigh",

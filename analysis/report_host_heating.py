@@ -29,18 +29,17 @@
 # runs' cost per disk and time unit.
 
 # %%
-import numpy as np
 
 from microrheology import large_force as lf
-from microrheology.paths import DATA_DIR
+from microrheology import paths
 from microrheology.plotting import write_generated
 from microrheology.campaign import tables
 from microrheology.report import claims, latex
 
-FRICTION = DATA_DIR / "campaign" / "friction.csv"
+FRICTION = paths.FRICTION_TABLE
 NUMBERS = latex.MacroFile(("HHDiluteRatioLow", "HHDiluteRatioHigh", "HHMaxRatio", "HHAffordableForce",
                            "HHAffordableSize", "HHAffordableHours"))
-rows = [r for r in tables.read_table(FRICTION) if r["force"] >= 250] if FRICTION.exists() else []
+rows = [r for r in tables.read_table(FRICTION) if r["force"] >= 250 and r["pull_slope"] == 0] if FRICTION.exists() else []
 
 # %%
 if rows:

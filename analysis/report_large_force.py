@@ -33,7 +33,7 @@ import numpy as np
 
 from microrheology import kinetic
 from microrheology import large_force as lf
-from microrheology.paths import DATA_DIR, FULL_CACHE
+from microrheology.paths import FRICTION_TABLE, FULL_CACHE
 from microrheology.plotting import figure, placeholder_figure, save_figure, write_generated
 from microrheology.campaign import plan as campaign_plan, tables
 from microrheology.report import claims, latex
@@ -41,7 +41,7 @@ from microrheology.report.references import boltzmann_drag
 from microrheology.simulator import SimulationParameters
 from microrheology.system import HOST_RADII, M_INTRUDER, R_INTRUDER, host_number_densities
 
-FRICTION = DATA_DIR / "campaign" / "friction.csv"
+FRICTION = FRICTION_TABLE
 NUMBERS = latex.MacroFile(("LFRuns", "LFSizes", "LFLimits", "LFConsistent", "LFExpTop", "LFExpTopErr",
                            "LFAheadTop", "LFTempTop", "LFSpreadRaw", "LFSpreadBox", "LFSpreadAhead", "LFJustified",
                            "LFJustifiedTop", "LFMegabytes", "LFSetUpShare",

@@ -26,6 +26,7 @@ import numpy as np
 from scipy import optimize
 
 from microrheology import mct
+from microrheology.mct.equations import FIGURE_CLOSURE, FIGURE_FORMULATION
 from microrheology.campaign.point import PACKING_FRACTION
 
 SIGMA_BOUNDS = (-0.9, -1e-5)
@@ -44,8 +45,8 @@ class CorrelatorFit:
     rms: float  # root-mean-square residual over all points
     rms_by_force: dict = field(default_factory=dict)
     fitted_time_scale: bool = False
-    closure: str = "quadratic"
-    formulation: str = "real-prefactor-abs"
+    closure: str = FIGURE_CLOSURE
+    formulation: str = FIGURE_FORMULATION
     evaluations: int = 0
     success: bool = True
     message: str = ""
@@ -68,8 +69,8 @@ def _host_cache(size: int = 64):
     return host_at
 
 
-def model_correlator(times, force, v_A, sigma, *, time_scale=1.0, closure="quadratic",
-                     formulation="real-prefactor-abs", host=None) -> np.ndarray:
+def model_correlator(times, force, v_A, sigma, *, time_scale=1.0, closure=FIGURE_CLOSURE,
+                     formulation=FIGURE_FORMULATION, host=None) -> np.ndarray:
     """Re phi_s of the model at simulation times ``times`` (model time = times / time_scale)."""
     sol = mct.solve_probe(sigma, v_A, force, closure, formulation, host=host)
     tm = np.asarray(times, float) / time_scale
@@ -120,8 +121,8 @@ def _guess_time_scale(data, v_A, sigma, closure, formulation) -> float:
 
 
 def fit_correlators(data: Mapping[float, tuple[np.ndarray, np.ndarray]], *, p0=(200.0, -0.05),
-                    time_scale: bool = False, closure: str = "quadratic",
-                    formulation: str = "real-prefactor-abs", weights: Mapping[float, float] | None = None
+                    time_scale: bool = False, closure: str = FIGURE_CLOSURE,
+                    formulation: str = FIGURE_FORMULATION, weights: Mapping[float, float] | None = None
                     ) -> CorrelatorFit:
     """Least-squares fit of (v_A, sigma[, s]) to ``data = {F: (times, Re phi_s)}``.
 
@@ -275,12 +276,12 @@ class FrictionFit:
     chi2_per_dof: float
     forces: np.ndarray
     model: np.ndarray
-    closure: str = "quadratic"
-    formulation: str = "real-prefactor-abs"
+    closure: str = FIGURE_CLOSURE
+    formulation: str = FIGURE_FORMULATION
 
 
-def fit_friction(forces, friction, friction_error, *, p0=(200.0, -0.05), closure: str = "quadratic",
-                 formulation: str = "real-prefactor-abs", relative_error_floor: float = 0.1) -> FrictionFit:
+def fit_friction(forces, friction, friction_error, *, p0=(200.0, -0.05), closure: str = FIGURE_CLOSURE,
+                 formulation: str = FIGURE_FORMULATION, relative_error_floor: float = 0.1) -> FrictionFit:
     """Fit (v_A, sigma) of the model's zeta/zeta0 to simulated frictions (weighted, in log zeta).
 
     Points are weighted by their relative error, floored at ``relative_error_floor`` (default 10

@@ -13,6 +13,13 @@ DATA_DIR = REPO_ROOT / "data"
 #: the campaign's cached runs (committed) and the QUICK campaign's (git-ignored)
 FULL_CACHE = DATA_DIR / "campaign" / "runs"
 QUICK_CACHE = DATA_DIR / "quick" / "runs"
+#: the campaign's tables, beside its cache (``campaign.tables``), by name
+TABLE_NAMES = {"friction": "friction.csv", "runs": "runs.csv", "correlators": "correlators.csv",
+               "verification": "verification.csv"}
+FRICTION_TABLE = FULL_CACHE.parent / TABLE_NAMES["friction"]
+RUNS_TABLE = FULL_CACHE.parent / TABLE_NAMES["runs"]
+CORRELATOR_TABLE = FULL_CACHE.parent / TABLE_NAMES["correlators"]
+VERIFICATION_TABLE = FULL_CACHE.parent / TABLE_NAMES["verification"]
 FIGURE_DIR = REPO_ROOT / "paper" / "figures"
 GENERATED_DIR = REPO_ROOT / "paper" / "generated"
 

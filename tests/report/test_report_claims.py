@@ -50,8 +50,10 @@ def synthetic_campaign(data_dir):
 def test_main_sweep_picks_rows_and_records():
     recs = [record(0.9, 5.0, 1), record(0.9, 1.0, 1), record(0.9, 1.0, 1, n=250), record(0.7, 1.0, 1),
             record(0.9, 1.0, 1, z0=2.0), record(0.9, 1.0, 1, phi=0.5)]
-    assert [r["parameters"]["pulling_force"] for r in campaign_plan.main_sweep(recs)] == [1.0, 1.0, 5.0]
-    assert [r["parameters"]["pulling_force"] for r in campaign_plan.main_sweep(recs, 0.9)] == [1.0, 5.0]
+    assert [r["parameters"]["pulling_force"] for r in campaign_plan.main_sweep_records(recs)] == [1.0, 1.0, 5.0]
+    assert [r["parameters"]["pulling_force"] for r in campaign_plan.main_sweep_records(recs, 0.9)] == [1.0, 5.0]
+    tilted = dict(record(0.9, 1.0, 1), parameters=dict(record(0.9, 1.0, 1)["parameters"], pull_slope=0.6))
+    assert len(campaign_plan.main_sweep_records(recs + [tilted], 0.9)) == 2
     rows = tables.friction_rows(recs)
     assert [(r["restitution"], r["force"]) for r in campaign_plan.main_sweep(rows)] == [(0.7, 1.0), (0.9, 1.0), (0.9, 5.0)]
     assert campaign_plan.main_sweep(rows, 0.1) == []

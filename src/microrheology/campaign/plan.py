@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 from typing import Iterable
 
 from microrheology.campaign.point import BARE_FRICTION, PACKING_FRACTION
-from microrheology.campaign.tables import POINT_KEYS, friction_rows, point_of
+from microrheology.campaign.tables import POINT_KEYS, friction_rows, point_of, select
 from microrheology.campaign.tasks import Task
 
 SWEEP_NAMES = ("friction", "finite_size", "density", "bare_friction", "small_force", "small_box", "large_force",
@@ -318,23 +318,25 @@ def plan(quick: bool = False) -> dict[str, list[Task]]:
 
 
 
-def main_sweep(rows: Iterable[dict], restitution: float | None = None) -> list[dict]:
-    """The main sweep of Fig. 3 (phi = 0.8, zeta0 = 1, N = ``FULL.particles``), sorted by force.
-
-    ``rows`` are friction-table rows, or run records (``tasks.load_valid``), matched on their
-    ``parameters`` (force ``pulling_force``); ``restitution`` keeps one eps only (all if None)."""
+def main_sweep(rows: Iterable, restitution: float | None = None) -> list:
+    """The main sweep of Fig. 3 in friction-table rows (``tables.read_table``): phi = 0.8, zeta0 = 1,
+    N = ``FULL.particles``, pulled along x, sorted by force; ``restitution`` keeps one eps (all if None)."""
     match = {"packing_fraction": PACKING_FRACTION, "bare_friction": BARE_FRICTION, "particles": FULL.particles}
     if restitution is not None:
         match["restitution"] = restitution
+    return select(rows, **match)
 
-    def params(r):
-        return r.get("parameters", r)
 
-    def force(r):
-        return r["parameters"]["pulling_force"] if "parameters" in r else r["force"]
-
-    sel = [r for r in rows if all(math.isclose(float(params(r)[k]), float(v)) for k, v in match.items())]
-    return sorted(sel, key=force)
+def main_sweep_records(records: Iterable[dict], restitution: float | None = None) -> list[dict]:
+    """The run records (``tasks.load_valid``) of the main sweep's state points (as ``main_sweep``),
+    sorted by force."""
+    match = {"packing_fraction": PACKING_FRACTION, "bare_friction": BARE_FRICTION, "particles": FULL.particles,
+             "pull_slope": 0.0}
+    if restitution is not None:
+        match["restitution"] = restitution
+    keys = dict(zip(POINT_KEYS, range(len(POINT_KEYS))))
+    sel = [r for r in records if all(math.isclose(point_of(r["parameters"])[keys[k]], v) for k, v in match.items())]
+    return sorted(sel, key=lambda r: r["parameters"]["pulling_force"])
 
 
 def plan_status(plan: dict[str, list[Task]], records: Iterable[dict]) -> list[dict]:

@@ -8,6 +8,7 @@ paper's definition), the host's mean drift and the friction relative to it (``dr
 from __future__ import annotations
 
 import csv
+import dataclasses
 import hashlib
 import io
 import math
@@ -18,6 +19,7 @@ import numpy as np
 
 from microrheology import drift
 from microrheology.campaign.point import BARE_FRICTION, PACKING_FRACTION
+from microrheology.paths import TABLE_NAMES
 from microrheology.provenance import atomic_write_text
 from microrheology.simulator import measurements
 from microrheology.simulator.forcing import pull_direction
@@ -39,8 +41,10 @@ def steady_state(record: dict) -> bool:
     """A run measured after an equilibration (every run but the switch-on runs of the track sweep,
     which measure from the moment the pull starts and so never enter friction.csv)."""
     return record["parameters"].get("equilibration", math.inf) > 0
-#: friction.csv: the state point, the friction combined over its runs and the host's drift; then the
-#: columns the measurements declare (``simulator.measurements``: stationarity, partners, ...)
+#: friction.csv: the state point, the friction combined over its runs and the host's drift (name ->
+#: cell type); then the columns the measurements declare (``simulator.measurements``: stationarity,
+#: partners, ...). Every column is a float unless listed in _TYPES.
+_TYPES = {"particles": int, "seeds": str, "key": str, "seed": int, "stationary": bool}
 BASE_COLUMNS = ["packing_fraction", "restitution", "bare_friction", "force", "friction", "friction_error",
                 "intruder_velocity", "intruder_velocity_error", "temperature", "driving_temperature",
                 "particles", "simulated_time", "seeds", "tc_fraction", "max_overlap",
@@ -52,6 +56,42 @@ RUN_COLUMNS = ["key", "packing_fraction", "restitution", "bare_friction", "force
                "friction_second_half", "stationarity_z", "stationary", "velocity_trend_over_run",
                "velocity_trend_z", "intruder_velocity_perpendicular", "intruder_velocity_error", "temperature",
                "box_side", "wall_seconds"]
+CORRELATOR_COLUMNS = ["packing_fraction", "restitution", "force", "particles", "qx", "qy", "time",
+                      "re_phi_s", "im_phi_s", "seeds"]
+
+
+class _Row:
+    """Read access by name as well (``row["force"]``, ``row.get``), for code written against dict rows."""
+
+    __slots__ = ()
+
+    def __getitem__(self, name: str):
+        try:
+            return getattr(self, name)
+        except AttributeError:
+            raise KeyError(name) from None
+
+    def get(self, name: str, default=None):
+        return getattr(self, name, default)
+
+    def keys(self) -> list[str]:
+        return [f.name for f in dataclasses.fields(self)]
+
+
+def _row_type(name: str, columns: Sequence[str], types: dict[str, type], doc: str) -> type:
+    fields = [(c, types.get(c, _TYPES.get(c, float))) for c in columns]
+    return dataclasses.make_dataclass(name, fields, bases=(_Row,), frozen=True, slots=True, namespace={"__doc__": doc})
+
+
+#: one row of friction.csv, typed (floats, particles int, seeds str, stationary bool or None)
+FrictionRow = _row_type("FrictionRow", FRICTION_COLUMNS, {c.name: c.type for c in measurements.columns()},
+                        "One state point of friction.csv (``FRICTION_COLUMNS``), read by ``read_table``.")
+#: one row of runs.csv
+RunRow = _row_type("RunRow", RUN_COLUMNS, {}, "One run of runs.csv (``RUN_COLUMNS``), read by ``read_table``.")
+#: one row of correlators.csv (seeds: the number of runs averaged)
+CorrelatorRow = _row_type("CorrelatorRow", CORRELATOR_COLUMNS, {"seeds": int},
+                          "One lag of one wave vector of correlators.csv, read by ``read_table``.")
+ROW_TYPES = (FrictionRow, RunRow, CorrelatorRow)
 
 
 def _group(records: Iterable[dict], keys: Sequence[str]) -> dict[tuple, list[dict]]:
@@ -183,41 +223,52 @@ def correlator_rows(records: Iterable[dict], cache_dir: Path) -> list[dict]:
     return rows
 
 
-CORRELATOR_COLUMNS = ["packing_fraction", "restitution", "force", "particles", "qx", "qy", "time",
-                      "re_phi_s", "im_phi_s", "seeds"]
+
+def _cell(text: str, kind: type):
+    if kind is float:
+        return float(text) if text not in ("", None) else math.nan
+    if kind is bool:
+        return {"True": True, "False": False, "": None}[text]
+    return kind(text)
 
 
-def read_table(path) -> list[dict]:
-    """Rows of a campaign CSV with numbers converted (empty / 'nan' -> nan)."""
-    out = []
+def read_table(path) -> list:
+    """The typed rows (``FrictionRow``, ``RunRow`` or ``CorrelatorRow``, chosen by the header) of a
+    campaign table; a CSV with another header is an error naming it."""
     with open(path) as fh:
-        for row in csv.DictReader(fh):
-            conv = {}
-            for k, v in row.items():
-                try:
-                    conv[k] = float(v) if v not in ("", None) else math.nan
-                except ValueError:
-                    conv[k] = v
-            out.append(conv)
-    return out
+        reader = csv.DictReader(fh)
+        header = list(reader.fieldnames or [])
+        kind = next((t for t in ROW_TYPES if header == [f.name for f in dataclasses.fields(t)]), None)
+        if kind is None:
+            raise ValueError(f"{path}: not a campaign table (its header matches none of friction.csv, runs.csv, "
+                             "correlators.csv)")
+        types = {f.name: f.type for f in dataclasses.fields(kind)}
+        return [kind(**{k: _cell(v, types[k]) for k, v in row.items()}) for row in reader]
 
 
-def select(rows: Sequence[dict], **match) -> list[dict]:
-    """Rows whose columns equal ``match`` (floats compared with isclose), sorted by force."""
-    sel = [r for r in rows if all(math.isclose(float(r[k]), float(v)) for k, v in match.items())]
-    return sorted(sel, key=lambda r: r["force"])
+def select(rows: Sequence, pull_slope: float | None = 0.0, **match) -> list:
+    """The rows whose columns equal ``match`` (floats compared with isclose), sorted by force; only
+    the pull along x (pull_slope 0) unless ``pull_slope`` is given (None: any direction)."""
+    if pull_slope is not None:
+        match["pull_slope"] = pull_slope
+
+    def same(v, want):
+        return math.isclose(v, want) if isinstance(v, float) else v == want
+
+    return sorted((r for r in rows if all(same(r.get(k, POINT_DEFAULTS.get(k)), v) for k, v in match.items())),
+                  key=lambda r: r["force"])
 
 
 def write_tables(records: list[dict], folder: Path, cache: Path, particles: int) -> list[Path]:
     """friction.csv (every cached run) and correlators.csv (phi = 0.8, zeta0 = 1, N = ``particles``,
     the friction sweep's N) in ``folder``."""
     friction = with_stationarity([r for r in records if r["parameters"].get("pulling_force", 0) > 0], cache)
-    out = [atomic_write_text(folder / "friction.csv", rows_to_csv(friction_rows(friction), FRICTION_COLUMNS)),
-           atomic_write_text(folder / "runs.csv", rows_to_csv(run_rows(friction), RUN_COLUMNS))]
+    out = [atomic_write_text(folder / TABLE_NAMES["friction"], rows_to_csv(friction_rows(friction), FRICTION_COLUMNS)),
+           atomic_write_text(folder / TABLE_NAMES["runs"], rows_to_csv(run_rows(friction), RUN_COLUMNS))]
     corr = [r for r in records if r["parameters"]["packing_fraction"] == PACKING_FRACTION
             and r["parameters"]["bare_friction"] == BARE_FRICTION and r["parameters"]["particles"] == particles
             and steady_state(r) and "pull_slope" not in r["parameters"]]
-    out.append(atomic_write_text(folder / "correlators.csv",
+    out.append(atomic_write_text(folder / TABLE_NAMES["correlators"],
                                  rows_to_csv(correlator_rows(corr, cache), CORRELATOR_COLUMNS)))
     return out
 

@@ -40,7 +40,7 @@ def parse_forces(text: str) -> np.ndarray:
 
 
 def register(subparsers) -> None:
-    from microrheology.mct.equations import CLOSURES, FORMULATIONS
+    from microrheology.mct.equations import CLOSURES, FIGURE_FORMULATION, FORMULATIONS
 
     for name, deprecated in (("mct-friction", False), ("friction-curve", True)):
         help_ = ("schematic-MCT friction zeta/zeta0 and velocity versus force (the MCT model, not the simulator)"
@@ -51,7 +51,7 @@ def register(subparsers) -> None:
         p.add_argument("--v-a", type=float, required=True, dest="v_a", help="probe-host coupling v_A in [0, 1e6]")
         p.add_argument("--closure", required=True, choices=sorted(CLOSURES),
                        help="linear: nu_s = 1 + F; quadratic: nu_s = 1 + F^2")
-        p.add_argument("--formulation", default="real-prefactor-abs", choices=sorted(FORMULATIONS),
+        p.add_argument("--formulation", default=FIGURE_FORMULATION, choices=sorted(FORMULATIONS),
                        help="probe equation variant (default: real-prefactor-abs, the one Fig. 1 uses; "
                             "'printed' is the paper's Eq. 2 literally, which diverges at many forces)")
         p.add_argument("--forces", default="1e-2:1e4:61", help="LO:HI:N log-spaced, or a comma list (|F| <= 1e8)")

@@ -80,6 +80,12 @@ FORMULATIONS = {
 }
 
 
+#: what the figures (Figs. 1-3) and the fits use: the formulation that reproduces the paper's text
+#: (the report's formulation section says why) and the closure the paper compares with the simulation
+FIGURE_FORMULATION = "real-prefactor-abs"
+FIGURE_CLOSURE = "quadratic"
+
+
 def check_closure(closure: str) -> None:
     if closure not in CLOSURES:
         raise ValueError(f"closure must be one of {sorted(CLOSURES)}, got {closure!r}")

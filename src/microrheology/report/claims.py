@@ -18,6 +18,7 @@ import numpy as np
 from microrheology import fit, kinetic, large_force, paths
 from microrheology.campaign import plan as campaign_plan, point, tables
 from microrheology.campaign import tasks as campaign_tasks
+from microrheology.mct.equations import FIGURE_FORMULATION
 from microrheology import drift as drift_model
 from microrheology.mct import fig1_claims as evidence
 from microrheology.paths import DATA_DIR
@@ -80,7 +81,7 @@ class Campaign:
 
 
 def campaign_paths(data_dir: Path = DATA_DIR) -> tuple[Path, Path]:
-    return data_dir / "campaign" / "friction.csv", data_dir / "campaign" / "correlators.csv"
+    return data_dir / "campaign" / paths.TABLE_NAMES["friction"], data_dir / "campaign" / paths.TABLE_NAMES["correlators"]
 
 
 def campaign_records(cache_dir: Path = paths.FULL_CACHE) -> list[dict]:
@@ -121,9 +122,9 @@ def mct_rows(v_A: float = 200.0, sigmas=(-0.1, -0.05, -0.01, -0.001), forces=np.
     """Fig. 1's claims on the report's formulation, with the printed Eq. (2)'s verdict as a note."""
     verdicts = {form: {key: (text, ok, detail) for key, text, ok, detail
                        in evidence.claims(evidence.compute_curves(form, v_A, sigmas, forces))}
-                for form in ("real-prefactor-abs", "printed")}
+                for form in (FIGURE_FORMULATION, "printed")}
     return [("MCT", text, shorten(detail), yesno(ok), f"printed Eq.~(2): {yesno(verdicts['printed'][key][1])}")
-            for key, (text, ok, detail) in verdicts["real-prefactor-abs"].items()]
+            for key, (text, ok, detail) in verdicts[FIGURE_FORMULATION].items()]
 
 
 def kinetic_rows() -> list:
@@ -609,7 +610,7 @@ def drift_numbers(main: dict, drift: list[dict]) -> dict:
 # ----------------------------------------------------------------------------- runs of the campaign
 def runs_at(records, restitution: float, force: float) -> list[dict]:
     """Runs of the main sweep at one (eps, F)."""
-    return [r for r in campaign_plan.main_sweep(records, restitution) if r["parameters"]["pulling_force"] == force]
+    return [r for r in campaign_plan.main_sweep_records(records, restitution) if r["parameters"]["pulling_force"] == force]
 
 
 def small_force_rows(main: dict, records) -> list:
@@ -796,12 +797,13 @@ def error_check(records) -> str:
     """Each run's batch-means error of <v> against the scatter of <v> between the runs of one state
     point (same length), for points with ERRCHECK_MIN_RUNS runs or more; then pooled over the main
     sweep's points with two runs at F >= 50, one degree of freedom each."""
-    def groups(recs):
+    def groups(recs):  # steady runs along x, by state point and run length
         out = {}
         for r in recs:
             q = r["parameters"]
-            out.setdefault((q["packing_fraction"], q["restitution"], q["bare_friction"], q["pulling_force"],
-                            q["particles"], q["duration"]), []).append(r["summary"])
+            if tables.steady_state(r) and q.get("pull_slope", 0.0) == 0.0:
+                out.setdefault((q["packing_fraction"], q["restitution"], q["bare_friction"], q["pulling_force"],
+                                q["particles"], q["duration"]), []).append(r["summary"])
         return out
 
     rows = []
@@ -815,7 +817,7 @@ def error_check(records) -> str:
         rows.append(f"{eps:g} & {f:g} & {n} & {len(v)} & {dur:g} & {ratio:.2f} $\\pm$ {ratio * spread:.2f}\\\\")
     pooled = [(np.var([x["intruder_velocity"] for x in ss], ddof=1),
                np.mean([x["intruder_velocity_error"] ** 2 for x in ss]), dur)
-              for (_, _, _, f, _, dur), ss in groups(campaign_plan.main_sweep(records)).items() if len(ss) == 2 and f >= 50]
+              for (_, _, _, f, _, dur), ss in groups(campaign_plan.main_sweep_records(records)).items() if len(ss) == 2 and f >= 50]
     if pooled:
         ratio = float(np.sqrt(np.mean([a / b for a, b, _ in pooled])))
         durs = sorted({d for _, _, d in pooled})

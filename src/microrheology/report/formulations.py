@@ -14,15 +14,17 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from microrheology.mct import DivergenceError, converged_friction_curve, solve_host, solve_probe, solver
+from microrheology.mct import equations as mct_equations
 from microrheology.mct.correlators import BLOCK_SIZE
 from microrheology.mct.equations import EXPONENT_A, F_C, GAMMA, nonergodicity_parameter
 from microrheology.mct.fig1_claims import (Curves, claims, compute_curves, criterion_maps, delocalisation_check,
                                         onset_force, stability_map)
 from microrheology.report import latex
 
-FORMULATIONS = ["printed", "printed-abs", "real-prefactor", "real-prefactor-abs"]
-CLOSURES = ("linear", "quadratic")
-CHOSEN = "real-prefactor-abs"  # the formulation the report uses
+FORMULATIONS = ["printed", "printed-abs", "real-prefactor", "real-prefactor-abs"]  # the order of its tables
+assert set(FORMULATIONS) == set(mct_equations.FORMULATIONS)
+CLOSURES = tuple(mct_equations.CLOSURES)
+CHOSEN = mct_equations.FIGURE_FORMULATION  # the formulation the report uses
 SIGMAS = (-0.1, -0.05, -0.01, -0.001)
 SIG_TAG = {-0.1: "A", -0.05: "B", -0.01: "C", -0.001: "D"}  # LaTeX names take letters only
 V_A = 200.0
@@ -121,7 +123,7 @@ def claims_table(verdicts) -> str:
 
 
 # ----------------------------------------------------------------------------- delocalisation
-def delocalisation(sigma=GLASS_SIGMA, v_A=GLASS_V_A, formulations=("real-prefactor", "real-prefactor-abs"),
+def delocalisation(sigma=GLASS_SIGMA, v_A=GLASS_V_A, formulations=("real-prefactor", CHOSEN),
                    steps=30):
     """Per formulation: (predicted F_c, ``delocalisation_check`` rows, numerical F_c), the latter by
     bisection on localisation (|phi_s(t_max)| > 1e-3) between 0.5 and 1.5 times the prediction."""

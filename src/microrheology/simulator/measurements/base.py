@@ -14,6 +14,8 @@ class Column:
 
     name: str
     aggregate: Callable[[Sequence[dict]], Any]
+    #: the type of its cells (``campaign.tables.read_table``): float (empty: nan), bool (empty: None)
+    type: type = float
 
 
 def weighted_mean(key: str, weight: str) -> Callable[[Sequence[dict]], float | None]:

@@ -62,7 +62,7 @@ def _all_stationary(summaries) -> bool | None:
 class Motion(Measurement):
     keys = ("first", "last", "block_start", "blocks")
     columns = (Column("intruder_velocity_perpendicular", weighted_mean("intruder_velocity_perpendicular", "simulated_time")),
-               Column("stationarity_z", _largest_z), Column("stationary", _all_stationary))
+               Column("stationarity_z", _largest_z), Column("stationary", _all_stationary, bool))
 
     def begin(self, run, t0, pos, vel):
         return {"first": np.full(NSCOL, np.nan), "last": np.full(NSCOL, np.nan),
