@@ -107,3 +107,12 @@ def test_a_record_of_an_aliased_earlier_engine_is_held_to_bit_identity():
     assert records, "no committed record of an aliased engine"
     v = verify.verify_record(verify.choose(records, None)[0], paths.FULL_CACHE)
     assert v["current_engine"] and v["verdict"] == "bit-identical", v
+
+
+def test_every_committed_run_is_a_task_of_the_plan():
+    """No content key of a cached run changed: every committed file under data/campaign/runs belongs
+    to a task of the plan (a renamed sweep, a new default or a changed key would leave it stale)."""
+    assert tables.stale_entries(paths.FULL_CACHE, campaign_plan.plan()) == []
+    names = [s.name for s in campaign_plan.SWEEPS]
+    assert tuple(names) == campaign_plan.SWEEP_NAMES and len(set(names)) == len(names)
+    assert set(campaign_plan.CORE_SWEEPS) == {"friction", "finite_size", "density", "bare_friction"}

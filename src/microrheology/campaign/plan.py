@@ -1,54 +1,34 @@
-"""The simulation campaign behind Figs. 2 and 3: its named sweeps of state points and their status.
+"""The simulation campaign: its named sweeps of state points (one registry, ``SWEEPS``) and their status.
 
-Sweeps (each a list of ``tasks.Task``):
+A sweep is a ``Sweep``: a name, what it is for, its settings for the full campaign and for the
+reduced QUICK one (None: full campaign only), and the function that turns settings into tasks
+(``tasks.Task``, one per run). ``plan(quick)`` and the CLI's ``--sweep`` choices read the registry;
+adding a sweep is a settings object, a task function and one ``Sweep`` entry here.
 
-* ``friction``   phi = 0.8, eps in {0.9, 0.7, 0.1}, zeta0 = 1, T = 1 at F = 0 ("auto" driving),
-                 forces 0.5 ... 5000 (13 values incl. 1 and 250), two seeds each (Fig. 3); eps = 0.1
-                 2x shorter runs (about ten times the collisions per time unit of eps = 0.9);
-                 the runs at F = 1 and 250 also give the intruder correlators (Fig. 2).
-* ``finite_size`` eps = 0.9, F = 250 and 5000 at N and 4 N (the wake of a fast intruder in a
-                 periodic box).
-* ``density``    eps = 0.9 at phi = 0.5, 0.2, 0.05 and large forces (sqrt(F) law vs density,
-                 kinetic theory and Boltzmann drag).
-* ``bare_friction`` eps = 0.9, phi = 0.8, zeta0 = 0.5 and 2 at large forces (independence of zeta0).
-* ``small_force`` extra long runs at 2 <= F <= 50 (eps = 0.9, 0.7, 0.1), merged into the friction rows,
-                 for 5 percent error bars there (``SMALL_FORCE_EXTRA``; full campaign only).
-* ``small_box``  N = 250 instead of 1000 at F = 5 (all eps): the N dependence of the small-force
-                 friction (``SMALL_BOX_RUNS``; full campaign only).
-* ``large_force`` phi = 0.8, eps 0.9 and 0.1, F = 250 ... 20000 at N = 1000 ... 64000 (``LARGE_FORCE``).
-* ``dilute_host`` phi = 0.05 and 0.2, eps = 0.9, F = 250 ... 20000 at N = 4000, 16000 and at
-                 F = 250, 1000 N = 64000 (with the density sweep's N = 1000): the dilute hosts in boxes that cool to T = 1 (``DILUTE_HOST``).
-* ``bare_friction_large`` the ``bare_friction`` points (zeta0 = 0.5, 2; F = 1000, 5000) at N = 4000
-                 and 16000: zeta0 independence for N -> infinity (``BARE_FRICTION_LARGE``).
-
-``plan(quick=False)`` returns the sweeps; ``quick=True`` is a reduced version (smaller N, shorter
-runs, fewer forces) that runs in minutes and goes into a separate cache folder.
-``plan_status`` says how far the cache is; ``tables`` reduces the cached runs to the committed
-CSV tables. Units: R_s = m_s = 1, T = 1 at F = 0, time in R_s sqrt(m_s/T).
+``plan_status`` says how far the cache is; ``tables`` reduces the cached runs to the committed CSV
+tables. Units: R_s = m_s = 1, T = 1 at F = 0, time in R_s sqrt(m_s/T). How each sweep was sized
+(measured costs and errors, what was left out) is in the report's campaign section.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Iterable
+from typing import Any, Callable, Iterable
 
 from microrheology.campaign.point import BARE_FRICTION, PACKING_FRACTION
 from microrheology.campaign.tables import POINT_KEYS, friction_rows, point_of, select
 from microrheology.campaign.tasks import Task
 
-SWEEP_NAMES = ("friction", "finite_size", "density", "bare_friction", "small_force", "small_box", "large_force",
-               "dilute_host", "bare_friction_large", "track")
-#: the campaign proper (Figs. 2, 3, the claims); ``small_force`` (5 percent error bars at small F),
-#: ``small_box``, ``large_force``, ``dilute_host`` and ``bare_friction_large`` (the large-force limit in
-#: bigger boxes) are extensions. ``make data SWEEPS="..."`` runs a selection.
-CORE_SWEEPS = ("friction", "finite_size", "density", "bare_friction")
 RESTITUTIONS = (0.9, 0.7, 0.1)
 FORCES = (0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 250.0, 500.0, 1000.0, 2000.0, 5000.0)
 CORRELATOR_FORCES = (1.0, 250.0)
 
 
+# ---------------------------------------------------------------- the campaign proper (Figs. 2, 3)
 @dataclass(frozen=True)
 class SweepSettings:
+    """The campaign proper: the friction, finite_size, density and bare_friction sweeps."""
+
     particles: int
     duration: float  # measured simulated time per run (forces >= SLOW_FORCE)
     slow_duration: float  # measured simulated time per run for forces < SLOW_FORCE (small v, large errors)
@@ -62,29 +42,14 @@ class SweepSettings:
     large_forces: tuple[float, ...] = (1000.0, 5000.0)
     finite_size_forces: tuple[float, ...] = (250.0, 5000.0)
 
+    def duration_at(self, force: float) -> float:
+        return self.slow_duration if force < SLOW_FORCE else self.duration
+
 
 SLOW_FORCE = 10.0
-#: Small-force extension (full campaign only): extra runs of SMALL_FORCE_RUN time units, seeds
-#: 101, 102, ..., merged time-weighted with the friction sweep's runs. A relative friction error e
-#: after T time units needs T (e / 0.05)^2 for 5 percent; each count is that estimate (from the
-#: point's own error, or the velocity noise at the nearest larger force) times 1.1-1.25. How each
-#: count was sized is in the report (section "Simulation campaign", "Error bars").
-SMALL_FORCE_RUN = 4000.0
-SMALL_FORCE_EXTRA = {(0.7, 20.0): 2, (0.1, 50.0): 1, (0.1, 20.0): 7, (0.1, 10.0): 2,
-                     (0.7, 5.0): 18, (0.7, 10.0): 17, (0.1, 5.0): 7, (0.9, 10.0): 25, (0.9, 5.0): 39,
-                     (0.9, 20.0): 2, (0.9, 50.0): 1, (0.1, 2.0): 34,
-                     (0.9, 2.0): 170, (0.7, 2.0): 106, (0.7, 1.0): 177,
-                     (0.9, 1.0): 250}
-#: Small-box check (full campaign only): N = SMALL_BOX_PARTICLES at F = SMALL_BOX_FORCE, runs of
-#: SMALL_FORCE_RUN time units, seeds 201, 202, ..., against the N = 1000 friction there. Planned as a
-#: cheaper route to F <= 2 (a quarter of the host, a quarter of the cost); the first ten runs
-#: (eps 0.9: zeta 235 vs 664) showed instead how strongly the small-force friction depends on N:
-#: momentum balance makes the whole host drift along F with mean velocity (F/zeta0 - v)/N_host
-#: (report, finite-size section). Counts: enough for ~3 percent per eps at N = 250.
-SMALL_BOX_PARTICLES = 250
-SMALL_BOX_FORCE = 5.0
-SMALL_BOX_RUNS = {0.9: 10, 0.7: 8, 0.1: 4}
-STRONGLY_INELASTIC = (0.1,)  # restitutions run STRONGLY_INELASTIC_SHORTEN x shorter
+#: restitutions run STRONGLY_INELASTIC_SHORTEN x shorter: long-lasting contacts make a time unit
+#: about ten times more expensive in collisions than at eps = 0.9 (TC fraction 0.24 ... 0.57)
+STRONGLY_INELASTIC = (0.1,)
 STRONGLY_INELASTIC_SHORTEN = 2.0
 FULL = SweepSettings(particles=1000, duration=200.0, slow_duration=600.0, equilibration=50.0,
                      seeds=(1, 2), forces=FORCES)
@@ -92,6 +57,72 @@ QUICK = SweepSettings(particles=256, duration=20.0, slow_duration=20.0, equilibr
                       forces=(1.0, 250.0, 5000.0), restitutions=(0.9,), density_forces=(1000.0,),
                       densities=(0.2,), bare_frictions=(2.0,), large_forces=(1000.0,),
                       finite_size_forces=(250.0,))
+
+
+def friction_tasks(s: SweepSettings) -> list[Task]:
+    """phi = 0.8, every eps, zeta0 = 1, T = 1 at F = 0, the forces 0.5 ... 5000, two seeds (Fig. 3);
+    eps = 0.1 shorter; the runs at F = 1 and 250 also give the intruder correlators (Fig. 2)."""
+    out = [_task(PACKING_FRACTION, eps, f, s.particles, s.duration_at(f), s.equilibration, seed)
+           for eps in s.restitutions if eps not in STRONGLY_INELASTIC for f in s.forces for seed in s.seeds]
+    return out + [_task(PACKING_FRACTION, eps, f, s.particles, s.duration_at(f) / STRONGLY_INELASTIC_SHORTEN,
+                        s.equilibration / STRONGLY_INELASTIC_SHORTEN, seed)
+                  for eps in s.restitutions if eps in STRONGLY_INELASTIC for f in s.forces for seed in s.seeds]
+
+
+def finite_size_tasks(s: SweepSettings) -> list[Task]:
+    """eps = 0.9 at large forces in 4 N disks for a quarter of the time (the same cost per run)."""
+    return [_task(PACKING_FRACTION, 0.9, f, 4 * s.particles, s.duration / 4, s.equilibration, seed)
+            for f in s.finite_size_forces for seed in s.seeds]
+
+
+def density_tasks(s: SweepSettings) -> list[Task]:
+    """eps = 0.9 at lower packing fractions and large forces (the sqrt(F) law against density)."""
+    return [_task(phi, 0.9, f, s.particles, s.duration, s.equilibration, seed)
+            for phi in s.densities for f in s.density_forces for seed in s.seeds]
+
+
+def bare_friction_tasks(s: SweepSettings) -> list[Task]:
+    """eps = 0.9, phi = 0.8 at other bare frictions and large forces (independence of zeta0)."""
+    return [_task(PACKING_FRACTION, 0.9, f, s.particles, s.duration, s.equilibration, seed, z0)
+            for z0 in s.bare_frictions for f in s.large_forces for seed in s.seeds]
+
+
+# ---------------------------------------------------------------- extensions
+@dataclass(frozen=True)
+class ExtraRunsSettings:
+    """Extra runs of ``run_time`` at one host (phi 0.8, zeta0 1, ``particles`` disks): ``counts``
+    maps (eps, F) to a number of runs, seeds ``seed_base`` + 1, + 2, ..."""
+
+    counts: dict
+    particles: int
+    run_time: float
+    equilibration: float
+    seed_base: int
+
+
+def extra_runs_tasks(s: ExtraRunsSettings) -> list[Task]:
+    return [_task(PACKING_FRACTION, eps, f, s.particles, s.run_time, s.equilibration, s.seed_base + k)
+            for (eps, f), count in s.counts.items() for k in range(1, count + 1)]
+
+
+#: small_force: long runs at small F merged time-weighted with the friction sweep's runs, for 5 %
+#: error bars: a relative error e after T time units needs T (e / 0.05)^2, each count is that
+#: estimate times 1.1-1.25 (report, "Error bars")
+SMALL_FORCE_RUN = 4000.0
+SMALL_FORCE = ExtraRunsSettings(
+    counts={(0.7, 20.0): 2, (0.1, 50.0): 1, (0.1, 20.0): 7, (0.1, 10.0): 2, (0.7, 5.0): 18, (0.7, 10.0): 17,
+            (0.1, 5.0): 7, (0.9, 10.0): 25, (0.9, 5.0): 39, (0.9, 20.0): 2, (0.9, 50.0): 1, (0.1, 2.0): 34,
+            (0.9, 2.0): 170, (0.7, 2.0): 106, (0.7, 1.0): 177, (0.9, 1.0): 250},
+    particles=FULL.particles, run_time=SMALL_FORCE_RUN, equilibration=FULL.equilibration, seed_base=100)
+SMALL_FORCE_EXTRA = SMALL_FORCE.counts
+#: small_box: N = 250 at F = 5 for every eps, against the N = 1000 friction there (the host drifts
+#: with the intruder: the small-force friction depends on N; report, finite-size section)
+SMALL_BOX_PARTICLES = 250
+SMALL_BOX_FORCE = 5.0
+SMALL_BOX_RUNS = {0.9: 10, 0.7: 8, 0.1: 4}
+SMALL_BOX = ExtraRunsSettings(counts={(eps, SMALL_BOX_FORCE): n for eps, n in SMALL_BOX_RUNS.items()},
+                              particles=SMALL_BOX_PARTICLES, run_time=SMALL_FORCE_RUN,
+                              equilibration=FULL.equilibration, seed_base=200)
 
 
 @dataclass(frozen=True)
@@ -107,14 +138,10 @@ class LargeForceSettings:
     huge_restitutions: tuple[float, ...] = (0.9,)
     equilibration: float = 15.0
     seed: int = 301
-    #: measured time per run for a 1 percent friction error, from the N = 1000 errors (which do not
-    #: depend on N: 1.6 % after 10 time units at N = 16000, F = 5000): F = 250, 500, >= 1000
+    #: time per run for a 1 percent friction error (the N = 1000 errors, which hardly depend on N):
+    #: F = 250, 500, >= 1000
     durations: dict = field(default_factory=lambda: {0.9: (300.0, 100.0, 50.0), 0.1: (350.0, 110.0, 55.0)})
-    #: (eps, N, F_from): the points at that eps and N with F >= F_from are left out, to keep the
-    #: sweep near the issue's ~4 CPU h. Measured with 31 runs cached (2.53 CPU h), the 14 others
-    #: were estimated at 13.4 CPU h; kept: eps 0.9 complete to N = 16000 plus N = 64000 at F = 1000
-    #: and 5000 (the N -> infinity test, 1.94 CPU h). Dropped: eps 0.1 at N = 16000 (7.6 CPU h, a
-    #: time unit costs ~6x eps 0.9's) and at N = 4000 from F = 5000 (1.65), N = 64000 at F = 20000 (2.2).
+    #: (eps, N, F_from): the points at that eps and N with F >= F_from are left out (cost)
     dropped: tuple = ((0.1, 16000, 0.0), (0.1, 4000, 5000.0), (0.9, 64000, 20000.0))
 
     def duration(self, eps: float, force: float) -> float:
@@ -141,16 +168,8 @@ def large_force_tasks(s: LargeForceSettings) -> list[Task]:
 
 @dataclass(frozen=True)
 class DiluteHostSettings:
-    """The dilute hosts of the density sweep (N = 1000, where the pull heats the box to T ~ 6 ... 600)
-    in boxes of 4, 16 and 64 times the disks: eps = 0.9, zeta0 = 1, one run per (phi, F, N).
-
-    Measured before planning (N = 1000 ... 16000, 20-60 time units, phi = 0.05): ~4e-5 CPU s per
-    disk and time unit (the driving kicks dominate), relative friction errors of ~3 % after 60 time
-    units at F = 250 and ~6 % after 20 at F = 5000, so ~2 % after ``durations``; the whole sweep
-    ~1 CPU h. The heating bound puts N = 64000 within ~10 % of T = 1 at F = 250 only. Measured with
-    the 16 runs up to N = 16000 cached: the errors came out at 2-9 %, and an N = 64000 run costs
-    ~0.2 CPU h, so the largest box is kept at F = 250 and 1000 only (``huge_forces``), where the
-    box nears T = 1; F = 5000, 20000 at N = 64000 (~0.8 CPU h) were left out for time."""
+    """The dilute hosts of the density sweep in boxes of 4, 16 and (at the smaller forces) 64 times
+    the disks: eps = 0.9, zeta0 = 1, one run per (phi, F, N)."""
 
     packing_fractions: tuple[float, ...] = (0.05, 0.2)
     forces: tuple[float, ...] = (250.0, 1000.0, 5000.0, 20000.0)
@@ -178,20 +197,29 @@ def dilute_host_tasks(s: DiluteHostSettings) -> list[Task]:
                   s.equilibration, s.seed) for n, phi, f in points]
 
 
-#: (zeta0 values, forces, sizes, duration, equilibration, seed): the bare_friction sweep's points in
-#: the large_force sweep's boxes and run lengths (its N = 4000 and 16000 runs at zeta0 = 1, F = 1000
-#: and 5000 took ~110-660 CPU s for 0.5-0.8 % friction errors; ~0.8 CPU h for the 8 runs)
-BARE_FRICTION_LARGE = ((0.5, 2.0), (1000.0, 5000.0), (4000, 16000), 50.0, 15.0, 501)
-BARE_FRICTION_LARGE_QUICK = ((2.0,), (1000.0,), (1024,), 10.0, 5.0, 501)
+@dataclass(frozen=True)
+class BareFrictionLargeSettings:
+    """The bare_friction sweep's points (other zeta0, large forces) in the large_force sweep's boxes."""
+
+    bare_frictions: tuple[float, ...]
+    forces: tuple[float, ...]
+    sizes: tuple[int, ...]
+    duration: float
+    equilibration: float
+    seed: int
 
 
-def bare_friction_large_tasks(spec: tuple) -> list[Task]:
+BARE_FRICTION_LARGE = BareFrictionLargeSettings((0.5, 2.0), (1000.0, 5000.0), (4000, 16000), 50.0, 15.0, 501)
+BARE_FRICTION_LARGE_QUICK = BareFrictionLargeSettings((2.0,), (1000.0,), (1024,), 10.0, 5.0, 501)
+
+
+def bare_friction_large_tasks(s: BareFrictionLargeSettings) -> list[Task]:
     """The bare_friction_large sweep, smallest boxes first."""
-    z0s, forces, sizes, duration, equilibration, seed = spec
-    return [_task(PACKING_FRACTION, 0.9, f, n, duration, equilibration, seed, z0)
-            for n in sizes for z0 in z0s for f in forces]
+    return [_task(PACKING_FRACTION, 0.9, f, n, s.duration, s.equilibration, s.seed, z0)
+            for n in s.sizes for z0 in s.bare_frictions for f in s.forces]
 
 
+# ---------------------------------------------------------------- the track sweep (issue 22)
 @dataclass(frozen=True)
 class TrackPoint:
     """One run of the track sweep: a host (phi, eps, zeta0), force F, N disks, measured ``duration``
@@ -254,16 +282,6 @@ def _track_points(quick: bool) -> list[TrackPoint]:
     return dense + axial + switch_on + decisive + viscosity + others + inelastic + heavy
 
 
-def track_tasks(quick: bool = False) -> list[Task]:
-    """The track sweep's tasks (``_track_points``); a run along x has no ``pull_slope`` in its key."""
-    from microrheology.track import GOLDEN_SLOPE
-
-    return [_task(t.phi, t.eps, t.force, t.particles, t.duration, t.equilibration, t.seed, t.zeta0,
-                  block_time=TRACK_BLOCK_TIME, measure=t.measure, intruder=t.intruder,
-                  **({"pull_slope": GOLDEN_SLOPE} if t.tilted else {}))
-            for t in _track_points(quick)]
-
-
 def _task(phi, eps, force, n, duration, equilibration, seed, bare_friction=BARE_FRICTION, **extra) -> Task:
     """A simulation task with *every* simulator parameter spelled out (defaults included, except
     the optional ones at their defaults, ``SimulationParameters.to_dict``), so a later change of a
@@ -279,43 +297,61 @@ def _task(phi, eps, force, n, duration, equilibration, seed, bare_friction=BARE_
     return Task("simulate", params, int(seed))
 
 
+def track_points_tasks(points: list[TrackPoint]) -> list[Task]:
+    """The tasks of track-sweep points (a run along x has no ``pull_slope`` in its key)."""
+    from microrheology.track import GOLDEN_SLOPE
+
+    return [_task(t.phi, t.eps, t.force, t.particles, t.duration, t.equilibration, t.seed, t.zeta0,
+                  block_time=TRACK_BLOCK_TIME, measure=t.measure, intruder=t.intruder,
+                  **({"pull_slope": GOLDEN_SLOPE} if t.tilted else {}))
+            for t in points]
+
+
+# ---------------------------------------------------------------- the registry
+@dataclass(frozen=True)
+class Sweep:
+    """A named sweep: ``build(settings)`` gives its tasks; ``full`` and ``quick`` settings (quick None:
+    not in the QUICK campaign); ``core``: part of the campaign proper (Figs. 2, 3, the claims)."""
+
+    name: str
+    summary: str
+    build: Callable[[Any], list[Task]]
+    full: Any
+    quick: Any = None
+    core: bool = False
+
+    def tasks(self, quick: bool = False) -> list[Task]:
+        settings = self.quick if quick else self.full
+        return [] if settings is None else self.build(settings)
+
+
+SWEEPS: tuple[Sweep, ...] = (
+    Sweep("friction", "phi 0.8, eps 0.9/0.7/0.1, F 0.5-5000, N 1000 (Figs. 2, 3)", friction_tasks, FULL, QUICK, True),
+    Sweep("finite_size", "eps 0.9, F 250, 5000 at 4 N", finite_size_tasks, FULL, QUICK, True),
+    Sweep("density", "eps 0.9 at phi 0.5, 0.2, 0.05, large F", density_tasks, FULL, QUICK, True),
+    Sweep("bare_friction", "eps 0.9 at zeta0 0.5, 2, large F", bare_friction_tasks, FULL, QUICK, True),
+    Sweep("small_force", "long runs at 1 <= F <= 50 for 5 % errors", extra_runs_tasks, SMALL_FORCE),
+    Sweep("small_box", "N = 250 at F = 5 (the drifting host)", extra_runs_tasks, SMALL_BOX),
+    Sweep("large_force", "phi 0.8, F 250-20000 at N 1000-64000", large_force_tasks, LARGE_FORCE, LARGE_FORCE_QUICK),
+    Sweep("dilute_host", "phi 0.05, 0.2 at N 4000-64000", dilute_host_tasks, DILUTE_HOST, DILUTE_HOST_QUICK),
+    Sweep("bare_friction_large", "zeta0 0.5, 2 at N 4000, 16000", bare_friction_large_tasks, BARE_FRICTION_LARGE,
+          BARE_FRICTION_LARGE_QUICK),
+    Sweep("track", "the tilted pull, switch-on runs, maps, viscosity (issue 22)", track_points_tasks,
+          _track_points(False), _track_points(True)),
+)
+SWEEP_NAMES = tuple(s.name for s in SWEEPS)
+#: the campaign proper; the others are extensions. ``make data SWEEPS="..."`` runs a selection.
+CORE_SWEEPS = tuple(s.name for s in SWEEPS if s.core)
+
+
+def track_tasks(quick: bool = False) -> list[Task]:
+    """The track sweep's tasks."""
+    return next(s for s in SWEEPS if s.name == "track").tasks(quick)
+
+
 def plan(quick: bool = False) -> dict[str, list[Task]]:
-    """The named sweeps of the campaign (``quick``: the reduced version)."""
-    s = QUICK if quick else FULL
-
-    def dur(force):
-        return s.slow_duration if force < SLOW_FORCE else s.duration
-
-    friction = [_task(PACKING_FRACTION, eps, f, s.particles, dur(f), s.equilibration, seed)
-                for eps in s.restitutions if eps not in STRONGLY_INELASTIC
-                for f in s.forces for seed in s.seeds]
-    # eps = 0.1: long-lasting contacts make a time unit about ten times more expensive in
-    # collisions than at eps = 0.9 (TC fraction 0.24 ... 0.57; report): shorter runs
-    friction += [_task(PACKING_FRACTION, eps, f, s.particles, dur(f) / STRONGLY_INELASTIC_SHORTEN,
-                       s.equilibration / STRONGLY_INELASTIC_SHORTEN, seed)
-                 for eps in s.restitutions if eps in STRONGLY_INELASTIC for f in s.forces for seed in s.seeds]
-    # 4x the particles for a quarter of the time: the same cost per run
-    finite_size = [_task(PACKING_FRACTION, 0.9, f, 4 * s.particles, s.duration / 4, s.equilibration, seed)
-                   for f in s.finite_size_forces for seed in s.seeds]
-    density = [_task(phi, 0.9, f, s.particles, s.duration, s.equilibration, seed)
-               for phi in s.densities for f in s.density_forces for seed in s.seeds]
-    bare_friction = [_task(PACKING_FRACTION, 0.9, f, s.particles, s.duration, s.equilibration, seed, z0)
-                     for z0 in s.bare_frictions for f in s.large_forces for seed in s.seeds]
-    small_force = [] if quick else [
-        _task(PACKING_FRACTION, eps, f, s.particles, SMALL_FORCE_RUN, s.equilibration, 100 + k)
-        for (eps, f), count in SMALL_FORCE_EXTRA.items() for k in range(1, count + 1)]
-    small_box = [] if quick else [
-        _task(PACKING_FRACTION, eps, SMALL_BOX_FORCE, SMALL_BOX_PARTICLES, SMALL_FORCE_RUN, s.equilibration, 200 + k)
-        for eps, count in SMALL_BOX_RUNS.items() for k in range(1, count + 1)]
-    sweeps = {"friction": friction, "finite_size": finite_size, "density": density,
-              "bare_friction": bare_friction, "small_force": small_force, "small_box": small_box,
-              "large_force": large_force_tasks(LARGE_FORCE_QUICK if quick else LARGE_FORCE),
-              "dilute_host": dilute_host_tasks(DILUTE_HOST_QUICK if quick else DILUTE_HOST),
-              "bare_friction_large": bare_friction_large_tasks(BARE_FRICTION_LARGE_QUICK if quick else BARE_FRICTION_LARGE),
-              "track": track_tasks(quick)}
-    assert tuple(sweeps) == SWEEP_NAMES
-    return sweeps
-
+    """The named sweeps of the campaign (``quick``: the reduced version), in registry order."""
+    return {s.name: s.tasks(quick) for s in SWEEPS}
 
 
 def main_sweep(rows: Iterable, restitution: float | None = None) -> list:
