@@ -1,0 +1,148 @@
+"""The large-force friction without the intruder's own track: the track sweep's analysis.
+
+Reads friction-table rows (``campaign.tables.read_table``) and run records with their arrays:
+  * ``direction_pairs``: per (F, N) the friction pulled along x against pulled along the golden
+    slope, their difference in standard errors and whether each point is stationary;
+  * ``lap_frictions`` / ``switch_on_laps``: the friction lap by lap from the moment the pull starts
+    (switch-on runs), averaged over seeds: whether the intruder feels the track it left on its
+    earlier laps;
+  * ``track_width``: the width of the lane the intruder leaves behind, from the intruder-frame map
+    (full width at half maximum of the excess temperature across the pull, behind it);
+  * ``approach``: how far a tilted run's intruder travels before its path first comes within a track
+    width of its own earlier path, against the straight path (``track.approach_distance``);
+  * ``tilted_limits`` / ``tilted_exponents``: the N -> infinity limit (``large_force.limit_table``,
+    its justification rule) and the local exponent d ln zeta / d ln F, on stationary tilted runs.
+Units: R_s = m_s = 1, T = 1 at F = 0.
+"""
+from __future__ import annotations
+
+import math
+from typing import Callable, Sequence
+
+import numpy as np
+
+from microrheology import large_force, track
+from microrheology.campaign.tables import select
+
+
+def direction_pairs(rows: Sequence, restitution: float = 0.9, packing_fraction: float = 0.8,
+                    bare_friction: float = 1.0, slope: float = track.GOLDEN_SLOPE) -> list[dict]:
+    """Per (force, N) cached both along x and along ``slope``: the two frictions with errors, the
+    ratio tilted / axial, z = (tilted - axial) / combined error, and the stationarity flags."""
+    match = dict(packing_fraction=packing_fraction, restitution=restitution, bare_friction=bare_friction)
+    axial = {(r["force"], r["particles"]): r for r in select(rows, **match)}
+    out = []
+    for t in select(rows, pull_slope=slope, **match):
+        a = axial.get((t["force"], t["particles"]))
+        if a is None or not (a["friction"] > 0 and t["friction"] > 0):
+            continue
+        err = math.hypot(a["friction_error"], t["friction_error"])
+        out.append({"force": t["force"], "particles": t["particles"], "axial": a["friction"],
+                    "axial_error": a["friction_error"], "tilted": t["friction"], "tilted_error": t["friction_error"],
+                    "ratio": t["friction"] / a["friction"], "z": (t["friction"] - a["friction"]) / err,
+                    "axial_stationary": a["stationary"], "tilted_stationary": t["stationary"]})
+    return sorted(out, key=lambda d: (d["force"], d["particles"]))
+
+
+def lap_frictions(record: dict, arrays: dict, laps: int | None = None) -> np.ndarray:
+    """The friction F / <v . e_F> over each complete lap (L / V_x, ``track.lap_time`` at the run's
+    mean velocity) of one run, from its block series; the first ``laps`` (all if None)."""
+    from microrheology.simulator.forcing import pull_direction
+
+    p, s = record["parameters"], record["summary"]
+    slope = p.get("pull_slope", 0.0)
+    ex, ey = pull_direction(slope)
+    v = arrays["block_intruder_vx"] * ex + arrays["block_intruder_vy"] * ey
+    lap = track.lap_time(s["box_side"], s["intruder_velocity"], slope)
+    _, means = track.lap_means(arrays["block_times"], v, lap)
+    means = means if laps is None else means[:laps]
+    return p["pulling_force"] / means
+
+
+def switch_on_laps(records: Sequence[dict], load: Callable[[dict], dict], laps: int = 5) -> list[dict]:
+    """The switch-on runs (equilibration 0), grouped by (F, N, pulled along x or tilted): the mean
+    friction of lap 1, 2, ... over the seeds with its standard error (the seeds' scatter; None with
+    one seed). ``load(record)`` returns the run's arrays."""
+    groups: dict[tuple, list[np.ndarray]] = {}
+    for r in records:
+        p = r["parameters"]
+        if p["equilibration"] != 0 or p["pulling_force"] == 0:
+            continue
+        key = (p["pulling_force"], p["particles"], bool(p.get("pull_slope", 0.0)))
+        groups.setdefault(key, []).append(lap_frictions(r, load(r), laps))
+    out = []
+    for (force, n, tilted), series in sorted(groups.items()):
+        k = min(len(x) for x in series)
+        z = np.array([x[:k] for x in series])
+        err = z.std(axis=0, ddof=1) / math.sqrt(len(series)) if len(series) > 1 else np.full(k, np.nan)
+        out.append({"force": force, "particles": n, "tilted": tilted, "seeds": len(series),
+                    "laps": z.mean(axis=0), "errors": err})
+    return out
+
+
+def track_width(window_sums: np.ndarray, samples: int, geometry: Sequence[float], behind: tuple[float, float] = (-40.0, -10.0)) -> float:
+    """Width of the lane behind the intruder: the full width at half maximum, across the pull, of
+    the host's excess temperature T(across) - T_far averaged along the pull over ``behind`` (units
+    R_s, negative: behind the intruder), T_far the mean of the outer fifth on either side. From an
+    intruder-frame map (``simulator.measurements.maps``; geometry = [a0, a1, c0, c1, bin]); nan
+    where the profile has no peak above its far level."""
+    a0, a1, c0, c1, b = geometry
+    f = track.map_fields(window_sums, samples, b * b)["temperature"]  # (across, along)
+    along = a0 + b * (np.arange(f.shape[1]) + 0.5)
+    across = c0 + b * (np.arange(f.shape[0]) + 0.5)
+    cols = (along >= behind[0]) & (along <= behind[1])
+    prof = np.nanmean(f[:, cols], axis=1)
+    edge = max(1, prof.size // 5)
+    far = float(np.nanmean(np.concatenate([prof[:edge], prof[-edge:]])))
+    excess = prof - far
+    peak = float(np.nanmax(excess))
+    if not peak > 0:
+        return math.nan
+    above = np.nonzero(excess >= 0.5 * peak)[0]
+    i0, i1 = above[0], above[-1]  # interpolate the half-maximum crossings on both sides
+
+    def cross(i, j):
+        return across[i] + (0.5 * peak - excess[i]) * (across[j] - across[i]) / (excess[j] - excess[i])
+
+    left = cross(i0 - 1, i0) if i0 > 0 else across[0]
+    right = cross(i1, i1 + 1) if i1 + 1 < prof.size else across[-1]
+    return float(right - left)
+
+
+def approach(record: dict, arrays: dict, width: float) -> dict:
+    """For one tilted run: the path length its intruder travels before first coming within ``width``
+    of its own earlier path (``track.first_approach`` on the block-end positions; inf if not within
+    the run) and the straight path's (``track.approach_distance``), with the path length measured."""
+    p, s = record["parameters"], record["summary"]
+    path = track.path_from_blocks(arrays["block_intruder_vx"], arrays["block_intruder_vy"], p["block_time"])
+    L = s["box_side"]
+    return {"force": p["pulling_force"], "particles": p["particles"], "seed": record["seed"],
+            "measured": track.first_approach(path, L, width),
+            "straight": track.approach_distance(p.get("pull_slope", 0.0), width, L),
+            "travelled": float(np.sum(np.hypot(*np.diff(path, axis=0).T))), "box_side": L}
+
+
+def stationary_rows(rows: Sequence) -> list:
+    """The rows whose every run passed the stationarity test (friction.csv ``stationary``)."""
+    return [r for r in rows if r["stationary"] is True]
+
+
+def tilted_limits(rows: Sequence, restitution: float = 0.9, slope: float = track.GOLDEN_SLOPE,
+                  **kw) -> list[dict]:
+    """``large_force.limit_table`` of the stationary tilted rows (the N -> infinity limit where the
+    data justify one, by its rule)."""
+    return large_force.limit_table(stationary_rows(rows), restitution, pull_slope=slope, **kw)
+
+
+def tilted_exponents(rows: Sequence, particles: int, restitution: float = 0.9, slope: float = track.GOLDEN_SLOPE,
+                     min_force: float = 1000.0):
+    """The local exponent d ln zeta / d ln F between neighbouring forces >= ``min_force`` of the
+    stationary tilted rows at N = ``particles`` (``large_force.local_exponent``): (forces, exponents,
+    errors), or None with fewer than two forces."""
+    sel = [r for r in stationary_rows(select(rows, packing_fraction=0.8, restitution=restitution,
+                                                bare_friction=1.0, particles=particles, pull_slope=slope))
+           if r["force"] >= min_force and r["friction"] > 0]
+    if len(sel) < 2:
+        return None
+    return large_force.local_exponent([r["force"] for r in sel], [r["friction"] for r in sel],
+                                      [r["friction_error"] for r in sel])

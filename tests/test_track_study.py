@@ -1,0 +1,96 @@
+"""The track sweep's analysis on synthetic data with known answers."""
+import math
+
+import numpy as np
+import pytest
+
+from microrheology import track, track_study
+from microrheology.simulator.forcing import pull_direction
+from microrheology.simulator.measurements import maps
+
+S = track.GOLDEN_SLOPE
+
+
+def row(force, n, friction, slope=0.0, err=1.0, stationary=True, T=1.0):
+    return {"packing_fraction": 0.8, "restitution": 0.9, "bare_friction": 1.0, "force": force, "particles": n,
+            "friction": friction, "friction_error": err, "pull_slope": slope, "stationary": stationary,
+            "temperature": T, "ahead_temperature": math.nan, "collision_partner_temperature": math.nan,
+            "fresh_partner_temperature": math.nan}
+
+
+def test_direction_pairs_match_the_same_point_along_x_and_tilted():
+    rows = [row(5000.0, 16000, 100.0), row(5000.0, 16000, 108.0, S), row(5000.0, 64000, 86.0),
+            row(1000.0, 4000, 57.0, S)]
+    (p,) = track_study.direction_pairs(rows)
+    assert (p["force"], p["particles"]) == (5000.0, 16000)
+    assert p["ratio"] == pytest.approx(1.08) and p["z"] == pytest.approx(8 / math.sqrt(2))
+
+
+def test_lap_frictions_of_a_run_whose_velocity_changes_lap_by_lap():
+    L, F, bt = 100.0, 50.0, 0.1
+    v_laps = np.array([5.0, 4.0, 4.0, 4.0])       # the first lap fast, then slower
+    lap = L / 4.0                                   # lap time at the mean velocity 4 (the block mean)
+    nblocks = int(round(4 * lap / bt))
+    t = bt * np.arange(1, nblocks + 1)
+    v = np.repeat(v_laps, nblocks // 4)
+    ex, ey = pull_direction(S)
+    rec = {"parameters": {"pull_slope": S, "pulling_force": F, "equilibration": 0.0, "particles": 1000},
+           "summary": {"box_side": L * ex, "intruder_velocity": 4.0}, "seed": 1}
+    arrays = {"block_times": t, "block_intruder_vx": v * ex, "block_intruder_vy": v * ey}
+    z = track_study.lap_frictions(rec, arrays)
+    assert z[:4] == pytest.approx(F / v_laps)
+    other = dict(rec, seed=2)
+    (g,) = track_study.switch_on_laps([rec, other], lambda r: arrays, laps=3)
+    assert g["tilted"] and g["seeds"] == 2 and g["laps"] == pytest.approx(F / v_laps[:3])
+    assert np.all(g["errors"] == 0.0)
+
+
+def test_track_width_is_the_fwhm_of_a_gaussian_excess_temperature():
+    behind, ahead, half, na, nc = maps.window(400.0)
+    geometry = [-behind, -behind + na * maps.MAP_BIN, -half, -half + nc * maps.MAP_BIN, maps.MAP_BIN]
+    across = -half + maps.MAP_BIN * (np.arange(nc) + 0.5)
+    sigma = 4.0
+    T = 1.0 + 5.0 * np.exp(-across**2 / (2 * sigma**2))  # excess temperature across the pull
+    sums = np.zeros((nc, na, 6))
+    count, m = 100.0, 100.0
+    sums[..., 0], sums[..., 1] = count, m
+    sums[..., 4] = (2.0 * count * T)[:, None]          # sum m |v|^2 with zero mean velocity: 2 n T
+    w = track_study.track_width(sums, 10, geometry)
+    assert w == pytest.approx(2 * math.sqrt(2 * math.log(2)) * sigma, rel=0.05)
+    flat = sums.copy()
+    flat[..., 4] = 2.0 * count
+    assert math.isnan(track_study.track_width(flat, 10, geometry))
+
+
+def test_approach_of_a_straight_tilted_run():
+    L, w, bt, V = 300.0, 8.0, 0.1, 50.0
+    ex, ey = pull_direction(S)
+    nb = 20000
+    rec = {"parameters": {"pull_slope": S, "pulling_force": 1000.0, "particles": 16000, "block_time": bt},
+           "summary": {"box_side": L}, "seed": 1}
+    arrays = {"block_intruder_vx": np.full(nb, V * ex), "block_intruder_vy": np.full(nb, V * ey)}
+    a = track_study.approach(rec, arrays, w)
+    assert a["travelled"] == pytest.approx(nb * bt * V)
+    assert a["measured"] == pytest.approx(a["straight"], rel=0.1)
+
+
+def test_tilted_limits_and_exponents_use_stationary_tilted_rows_only():
+    rows = [row(f, n, 10 * math.sqrt(f) * (1 + 2000 / n), S, err=0.5, T=1 + 2000 / n)
+            for f in (1000.0, 5000.0) for n in (4000, 16000, 64000)]
+    rows += [row(5000.0, n, 50.0) for n in (4000, 16000, 64000)]    # along x: not used
+    limits = track_study.tilted_limits(rows, min_particles=4000)
+    assert [t["force"] for t in limits] == [1000.0, 5000.0]
+    for t in limits:
+        assert t["justified"] is not None
+        assert t["justified"].intercept == pytest.approx(10 * math.sqrt(t["force"]), rel=1e-6)
+    f, k, e = track_study.tilted_exponents(rows, 64000)
+    assert k[0] == pytest.approx(0.5)
+    assert track_study.tilted_exponents(rows, 1000) is None
+    # the largest box at F = 5000 fails its stationarity test (and is off): it is left out, so the
+    # F = 5000 limit rests on two sizes and is not justified, and N = 64000 has one force left
+    bad = [dict(r, friction=1.0, stationary=False) if (r["force"], r["particles"], r["pull_slope"]) == (5000.0, 64000, S)
+           else r for r in rows]
+    limits = {t["force"]: t for t in track_study.tilted_limits(bad, min_particles=4000)}
+    assert limits[1000.0]["justified"] is not None and limits[5000.0]["justified"] is None
+    assert list(limits[5000.0]["sizes"]) == [4000, 16000]
+    assert track_study.tilted_exponents(bad, 64000) is None
