@@ -110,24 +110,11 @@ def quartic_horizon(drx, dry, dvx, dvy, ax, ay, sigma):
     return (v + math.sqrt(v * v + 2.0 * aa * r)) / aa * 1.000001 + 1e-12
 
 
-@njit(cache=True)
-def quartic_time(drx, dry, dvx, dvy, ax, ay, sigma, tmax):
-    """First t in [0, tmax] with |dr + dv t + a t^2/2| = sigma (approaching), a = (ax, ay), else inf."""
-    c4 = 0.25 * ax * ax + 0.25 * ay * ay
-    c3 = ax * dvx + ay * dvy
-    c2 = dvx * dvx + dvy * dvy + ax * drx + ay * dry
-    c1 = 2.0 * (drx * dvx + dry * dvy)
-    c0 = drx * drx + dry * dry - sigma * sigma
-    # approaching at t = 0: the first non-zero derivative of f = |dr(t)|^2 - sigma^2 is negative
-    # (c1 = 0 exactly, c2 < 0: a pair at rest at contact that the force presses together)
-    approaching = c1 < 0.0 or (c1 == 0.0 and (c2 < 0.0 or (c2 == 0.0 and c3 < 0.0)))
-    if c0 <= 0.0 and approaching:
-        return 0.0
-    T = min(tmax, quartic_horizon(drx, dry, dvx, dvy, ax, ay, sigma))
-    if not (T > 0.0):
-        return INF
-    # breakpoints: roots of f'' = 12 c4 t^2 + 6 c3 t + 2 c2 (f' monotone between them); scalars,
-    # not lists: the event loop is compiled without the NRT, so its callees must not allocate
+@njit(cache=True, inline="always")
+def _inflections(c2, c3, c4, T):
+    """(p1, p2, npt): the roots of f'' = 12 c4 t^2 + 6 c3 t + 2 c2 inside (0, T), sorted, unused ones
+    T; f' is monotone on the npt - 1 pieces [0, p1], [p1, p2], ... ending at T. Scalars, not lists:
+    the event loop is compiled without the NRT, so its callees must not allocate."""
     p1 = T
     p2 = T
     npt = 1
@@ -151,8 +138,13 @@ def quartic_time(drx, dry, dvx, dvy, ax, ay, sigma, tmax):
             else:
                 p2 = r2
             npt += 1
-    npt += 1  # the pieces [0, p1], [p1, p2], ... end at T (unused p1, p2 are T)
-    # roots of f' inside each piece: at most one per piece, so at most three, b1 <= b2 <= b3
+    return p1, p2, npt + 1
+
+
+@njit(cache=True, inline="always")
+def _extrema(c1, c2, c3, c4, T, p1, p2, npt):
+    """(b1, b2, b3, nb): the roots of f' (at most one per piece of ``_inflections``), sorted, unused
+    ones T; f is monotone on the nb - 1 pieces [0, b1], [b1, b2], ... ending at T."""
     d0 = c1
     d1 = 2.0 * c2
     d2 = 3.0 * c3
@@ -161,7 +153,6 @@ def quartic_time(drx, dry, dvx, dvy, ax, ay, sigma, tmax):
     b2 = T
     b3 = T
     nb = 1
-    glo = d0
     for k in range(1, npt):
         lo = 0.0 if k == 1 else (p1 if k == 2 else p2)
         hi = T if k == npt - 1 else (p1 if k == 1 else p2)
@@ -176,7 +167,27 @@ def quartic_time(drx, dry, dvx, dvy, ax, ay, sigma, tmax):
             else:
                 b3 = b
             nb += 1
-    nb += 1
+    return b1, b2, b3, nb + 1
+
+
+@njit(cache=True)
+def quartic_time(drx, dry, dvx, dvy, ax, ay, sigma, tmax):
+    """First t in [0, tmax] with |dr + dv t + a t^2/2| = sigma (approaching), a = (ax, ay), else inf."""
+    c4 = 0.25 * ax * ax + 0.25 * ay * ay
+    c3 = ax * dvx + ay * dvy
+    c2 = dvx * dvx + dvy * dvy + ax * drx + ay * dry
+    c1 = 2.0 * (drx * dvx + dry * dvy)
+    c0 = drx * drx + dry * dry - sigma * sigma
+    # approaching at t = 0: the first non-zero derivative of f = |dr(t)|^2 - sigma^2 is negative
+    # (c1 = 0 exactly, c2 < 0: a pair at rest at contact that the force presses together)
+    approaching = c1 < 0.0 or (c1 == 0.0 and (c2 < 0.0 or (c2 == 0.0 and c3 < 0.0)))
+    if c0 <= 0.0 and approaching:
+        return 0.0
+    T = min(tmax, quartic_horizon(drx, dry, dvx, dvy, ax, ay, sigma))
+    if not (T > 0.0):
+        return INF
+    p1, p2, npt = _inflections(c2, c3, c4, T)
+    b1, b2, b3, nb = _extrema(c1, c2, c3, c4, T, p1, p2, npt)
     # first piece on which f goes from > 0 to <= 0 (pieces [0, b1], [b1, b2], ..., ending at T)
     flo = c0
     rising = not approaching  # with c0 <= 0 the pair is receding at t = 0: skip that piece

@@ -16,6 +16,35 @@ from .rng import uniform
 INSERTION_PACKING = 0.35
 
 
+@njit(cache=True, inline="always")
+def _free(x, y, r, pos, radii, L, head, nxt, nc, cs, big, first):
+    """Whether a disk of radius r at (x, y) overlaps none placed so far: the largest disk ``big``
+    (checked on its own unless this is the ``first``), the others through the 3 x 3 cells around."""
+    if not first:
+        dx = x - pos[big, 0]
+        dy = y - pos[big, 1]
+        dx -= L * np.rint(dx / L)
+        dy -= L * np.rint(dy / L)
+        if dx * dx + dy * dy < (r + radii[big]) ** 2:
+            return False
+    cx = min(int(x / cs), nc - 1)
+    cy = min(int(y / cs), nc - 1)
+    w = min(3, nc)
+    k0 = -1 if nc >= 3 else 0
+    for oy in range(w):
+        for ox in range(w):
+            j = head[((cy + k0 + oy) % nc) * nc + (cx + k0 + ox) % nc]
+            while j >= 0:
+                dx = x - pos[j, 0]
+                dy = y - pos[j, 1]
+                dx -= L * np.rint(dx / L)
+                dy -= L * np.rint(dy / L)
+                if dx * dx + dy * dy < (r + radii[j]) ** 2:
+                    return False
+                j = nxt[j]
+    return True
+
+
 @njit(cache=True)
 def random_insertion(radii, L, rng, max_trials):
     """Non-overlapping random positions for disks of the given radii (largest first) in a box L.
@@ -41,39 +70,11 @@ def random_insertion(radii, L, rng, max_trials):
         for _ in range(max_trials):
             x = uniform(rng) * L
             y = uniform(rng) * L
-            ok = True
-            if k > 0:
-                dx = x - pos[big, 0]
-                dy = y - pos[big, 1]
-                dx -= L * np.rint(dx / L)
-                dy -= L * np.rint(dy / L)
-                if dx * dx + dy * dy < (radii[i] + radii[big]) ** 2:
-                    ok = False
-            cx = min(int(x / cs), nc - 1)
-            cy = min(int(y / cs), nc - 1)
-            w = min(3, nc)
-            k0 = -1 if nc >= 3 else 0
-            for oy in range(w):
-                if not ok:
-                    break
-                for ox in range(w):
-                    j = head[((cy + k0 + oy) % nc) * nc + (cx + k0 + ox) % nc]
-                    while j >= 0:
-                        dx = x - pos[j, 0]
-                        dy = y - pos[j, 1]
-                        dx -= L * np.rint(dx / L)
-                        dy -= L * np.rint(dy / L)
-                        if dx * dx + dy * dy < (radii[i] + radii[j]) ** 2:
-                            ok = False
-                            break
-                        j = nxt[j]
-                    if not ok:
-                        break
-            if ok:
+            if _free(x, y, radii[i], pos, radii, L, head, nxt, nc, cs, big, k == 0):
                 pos[i, 0] = x
                 pos[i, 1] = y
                 if k > 0:  # the largest disk is checked explicitly, not through the grid
-                    c = cy * nc + cx
+                    c = min(int(y / cs), nc - 1) * nc + min(int(x / cs), nc - 1)
                     nxt[i] = head[c]
                     head[c] = i
                 placed = True
