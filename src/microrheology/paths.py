@@ -1,7 +1,8 @@
 """Where things live in the repository: one place for every folder the package reads or writes.
 
 The package is installed in editable mode from ``src/``, so the repository root is two levels above
-this file. ``MICRORHEOLOGY_CALIBRATION_DIR`` overrides the calibration folder (tests use it).
+this file. Environment overrides (tests use them): ``MICRORHEOLOGY_CALIBRATION_DIR`` (the committed
+calibrations), ``MICRORHEOLOGY_USER_CALIBRATION_DIR`` (a user's own), ``MICRORHEOLOGY_AUDIT_DIR``.
 """
 from __future__ import annotations
 
@@ -20,6 +21,22 @@ GENERATED_DIR = REPO_ROOT / "paper" / "generated"
 def calibration_dir() -> Path:
     """The driving-temperature calibrations (``simulator.calibration``), committed under data/."""
     return Path(os.environ.get("MICRORHEOLOGY_CALIBRATION_DIR", DATA_DIR / "calibration"))
+
+
+def user_calibration_dir() -> Path:
+    """Calibrations of host state points that the committed ones do not cover, made by a user's
+    own runs: outside the repository (``$XDG_CACHE_HOME`` or ~/.cache, microrheology/calibration),
+    so that a user's run never adds a file to data/ (which ``make test`` checks against SHA256SUMS)."""
+    if "MICRORHEOLOGY_USER_CALIBRATION_DIR" in os.environ:
+        return Path(os.environ["MICRORHEOLOGY_USER_CALIBRATION_DIR"])
+    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(base) / "microrheology" / "calibration"
+
+
+def audit_dir() -> Path:
+    """Where an audit (``campaign --verify`` without ``--replace``) keeps its verdicts: build/audit/
+    (git-ignored; only a replacement rewrites the committed data/campaign/verification.csv)."""
+    return Path(os.environ.get("MICRORHEOLOGY_AUDIT_DIR", REPO_ROOT / "build" / "audit"))
 
 
 def placeholder_log() -> Path:

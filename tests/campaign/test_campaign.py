@@ -7,6 +7,7 @@ import pytest
 from microrheology import paths
 from microrheology.campaign import plan as campaign_plan, tables
 from microrheology.campaign import tasks as campaign
+from microrheology.campaign import workflow
 from microrheology.paths import DATA_DIR, REPO_ROOT
 from microrheology.simulator import SIMULATOR_VERSION, version
 
@@ -149,25 +150,17 @@ def test_correlator_rows_average_runs_on_one_lag_grid(tmp_path):
 
 def test_running_one_sweep_keeps_the_other_sweeps_in_the_tables(tmp_path, monkeypatch):
     """``campaign --sweep X`` used to rewrite friction.csv from X's runs alone, dropping every other row."""
-    import argparse
-
-    from microrheology.cli import campaign as campaign_cli
-
     plan = {"friction": [_tiny(force=5.0)], "small_force": [_tiny(force=7.0)]}
     monkeypatch.setattr(campaign_plan, "plan", lambda quick=False: plan)
     monkeypatch.setattr(paths, "QUICK_CACHE", tmp_path / "quick" / "runs")
     for name in ("friction", "small_force"):
-        args = argparse.Namespace(quick=True, sweep=[name], scheduler=None, workers=1, tables_only=False,
-                                  accept_changed=False, prune=False, status=False, verify=False, sample=None)
-        assert campaign_cli.run(args) == 0
+        assert not workflow.run(quick=True, sweep_names=[name], workers=1).failed
     rows = tables.read_table(tmp_path / "quick" / "friction.csv")
     assert sorted(r["force"] for r in rows) == [5.0, 7.0]
 
 
 def test_correlator_table_uses_the_friction_sweeps_particle_number(tmp_path):
     """The small-box check (N = 250) must not replace the N = 1000 correlators (it used to: smallest N)."""
-    from microrheology.cli import campaign as campaign_cli
-
     def rec(key, n, value):
         np.savez(tmp_path / f"{key}.sim.npz", lag_times=np.array([0.1, 1.0]), q_vectors=np.array([[np.pi, 0.0]]),
                  phi_s=np.full((2, 1), value, dtype=complex))
@@ -238,21 +231,14 @@ def test_plan_status_counts_runs_and_prices_the_missing_ones():
     assert rows[8]["cpu_hours_left"] == pytest.approx(30 * 2.5 * (7.5 / (30 * 2.5)) / 3600)
 
 
-def test_status_reports_progress_and_writes_nothing(tmp_path, monkeypatch, capsys):
-    import argparse
-
-    from microrheology.cli import campaign as campaign_cli
-
+def test_status_reports_progress_and_writes_nothing(tmp_path, monkeypatch):
     # 20 time units: long enough for a batch-means error (a 2-unit run has none)
     plan = {"friction": [_tiny(force=50.0, seed=s, duration=20.0) for s in (1, 2)]}
     monkeypatch.setattr(campaign_plan, "plan", lambda quick=False: plan)
     cache = tmp_path / "quick" / "runs"
     monkeypatch.setattr(paths, "QUICK_CACHE", cache)
     done = campaign.run_task(plan["friction"][0], cache)
-    args = argparse.Namespace(quick=True, sweep=None, scheduler=None, workers=2, tables_only=False,
-                              accept_changed=False, prune=False, status=True, verify=False, sample=None)
-    assert campaign_cli.run(args) == 0
-    out = capsys.readouterr().out
+    out = workflow.status(quick=True, workers=2)
     assert "phi 0.3 eps 0.9 zeta0 1 F 50 N 30: 1/2 runs" in out
     row = tables.friction_rows([done])[0]
     assert np.isfinite(row["friction_error"])
@@ -319,26 +305,20 @@ def test_checksums_refuse_to_bless_a_changed_input_and_skip_checkpoints(tmp_path
 
 
 def test_tables_only_refuses_an_edited_record_before_writing_any_table(tmp_path, monkeypatch):
-    import argparse
-
-    from microrheology.cli import campaign as campaign_cli
-
     plan = {"friction": [_tiny(force=5.0)]}
     monkeypatch.setattr(campaign_plan, "plan", lambda quick=False: plan)
     cache = tmp_path / "campaign" / "runs"
     monkeypatch.setattr(paths, "FULL_CACHE", cache)
     monkeypatch.setattr(paths, "DATA_DIR", tmp_path)
     rec = campaign.run_task(plan["friction"][0], cache)
-    args = argparse.Namespace(quick=False, sweep=None, scheduler=None, workers=1, tables_only=True,
-                              accept_changed=False, prune=False, status=False, verify=False, sample=None)
-    assert campaign_cli.run(args) == 0
+    workflow.rebuild_tables(quick=False)
     table = (tmp_path / "campaign" / "friction.csv").read_text()
     path = cache / f"{rec['key']}.json"
     data = json.loads(path.read_text())
     data["summary"]["intruder_velocity"] *= 10
     path.write_text(json.dumps(data))
     with pytest.raises(ValueError, match=rec["key"]):
-        campaign_cli.run(args)
+        workflow.rebuild_tables(quick=False)
     assert (tmp_path / "campaign" / "friction.csv").read_text() == table
 
 
@@ -360,9 +340,7 @@ def test_verify_resimulates_bit_identically_and_catches_a_changed_result(tmp_pat
 
 def test_prune_only_deletes_stale_files_and_dry_run_lists_them(tmp_path, monkeypatch, capsys):
     """``--prune`` used to run the whole missing campaign (hours) before deleting anything."""
-    import argparse
-
-    from microrheology.cli import campaign as campaign_cli
+    from microrheology.cli import main
 
     planned, old = _tiny(force=5.0), _tiny(force=7.0)
     monkeypatch.setattr(campaign_plan, "plan", lambda quick=False: {"friction": [planned]})
@@ -374,18 +352,13 @@ def test_prune_only_deletes_stale_files_and_dry_run_lists_them(tmp_path, monkeyp
     monkeypatch.setattr(campaign, "run_sweep", lambda *a, **k: pytest.fail("--prune must not simulate"))
     monkeypatch.setattr(campaign, "executor_for", lambda *a, **k: pytest.fail("--prune must not start a pool"))
 
-    def args(**kw):
-        return argparse.Namespace(**dict(dict(quick=True, sweep=None, scheduler=None, workers=1, tables_only=False,
-                                              prune=True, status=False, dry_run=False, verify=False, sample=None,
-                                              accept_changed=False), **kw))
-
-    assert campaign_cli.run(args(dry_run=True)) == 0
+    assert workflow.prune(quick=True, dry_run=True) == [stale]
     assert stale.exists() and f"would delete {stale}" in capsys.readouterr().out
-    assert campaign_cli.run(args()) == 0
+    assert workflow.prune(quick=True) == [stale]
     assert not stale.exists()
     assert sorted(p.name for p in (tmp_path / "quick").iterdir()) == ["runs"]  # no tables written
-    with pytest.raises(ValueError, match="--prune"):
-        campaign_cli.run(args(prune=False, dry_run=True))
+    assert main(["campaign", "--quick", "--dry-run"]) == 2
+    assert "--dry-run only goes with --prune or --verify" in capsys.readouterr().err
 
 
 def test_large_force_drops_only_the_listed_points_and_keeps_every_cached_one():

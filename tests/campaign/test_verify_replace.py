@@ -1,7 +1,6 @@
 """``campaign --verify --replace``: a committed run the current code cannot reproduce (dirty tree,
 older engine) is replaced under its own key by its re-simulation, which names what it replaced;
 the checksum guard accepts exactly that and nothing else."""
-import argparse
 import hashlib
 import json
 
@@ -10,6 +9,7 @@ import pytest
 from microrheology import paths, provenance
 from microrheology.campaign import plan as campaign_plan, tables, verify
 from microrheology.campaign import tasks as campaign
+from microrheology.campaign import workflow
 
 
 def _tiny(force=5.0, seed=1):
@@ -56,14 +56,16 @@ def test_replace_installs_the_resimulation_and_names_what_it_replaced(tmp_path, 
     assert new["replaces"]["json_sha256"] == old_digest
     assert new["replaces"]["git"]["dirty"] is True and new["replaces"]["verdict"] == "inconsistent"
     assert new["replaces"]["friction"] == forged["summary"]["friction"]
-    # the replacement vouches for itself and its arrays: no 'changed input' ...
-    assert tables.changed_inputs(tmp_path) == []
+    # the replacement vouches for itself and its arrays: no 'changed input' to --verify --replace ...
+    assert tables.changed_inputs(tmp_path, replacements=True) == []
+    # ... while anything else (--tables-only, a campaign) takes it for the change it is
+    assert f"campaign/runs/{original['key']}.json" in tables.changed_inputs(tmp_path)
     # ... but a hand edit of the replacement is one
     path = cache / f"{original['key']}.json"
     edited = json.loads(path.read_text())
     edited["summary"]["friction"] *= 2
     path.write_text(json.dumps(edited))
-    changed = tables.changed_inputs(tmp_path)
+    changed = tables.changed_inputs(tmp_path, replacements=True)
     assert f"campaign/runs/{original['key']}.json" in changed
     assert f"campaign/runs/{original['key']}.sim.json" in changed  # rewritten, no longer vouched for
 
@@ -79,7 +81,7 @@ def test_a_replacement_of_another_file_is_not_accepted(tmp_path, clean_tree):
     new["replaces"]["json_sha256"] = "f" * 64  # claims to replace a file that was never listed
     new["content_sha256"] = campaign.content_hash(new)
     path.write_text(json.dumps(new))
-    assert f"campaign/runs/{rec['key']}.json" in tables.changed_inputs(tmp_path)
+    assert f"campaign/runs/{rec['key']}.json" in tables.changed_inputs(tmp_path, replacements=True)
 
 
 def test_a_bit_identical_record_is_left_alone(tmp_path, clean_tree):
@@ -92,21 +94,14 @@ def test_a_bit_identical_record_is_left_alone(tmp_path, clean_tree):
 
 
 def test_replace_refuses_a_dirty_tree_before_computing(tmp_path, monkeypatch):
-    from microrheology.cli import campaign as campaign_cli
-
     monkeypatch.setattr(provenance, "git_commit", lambda: {"commit": "0" * 40, "dirty": True})
     monkeypatch.setattr(campaign_plan, "plan", lambda quick=False: {"friction": [_tiny()]})
     monkeypatch.setattr(verify, "verify_record", lambda *a, **k: pytest.fail("computed before refusing"))
-    args = argparse.Namespace(quick=True, sweep=None, scheduler=None, workers=1, tables_only=False,
-                              accept_changed=False, prune=False, status=False, verify=True, sample=None,
-                              dirty=True, replace=True)
     with pytest.raises(ValueError, match="--replace needs a clean src/"):
-        campaign_cli.run(args)
+        workflow.verify(quick=True, dirty=True, replace=True, workers=1)
 
 
-def test_cli_replaces_the_dirty_runs_then_rebuilds_tables_and_checksums(tmp_path, monkeypatch, clean_tree):
-    from microrheology.cli import campaign as campaign_cli
-
+def test_replace_rebuilds_tables_and_checksums_and_keeps_the_verdicts_in_data(tmp_path, monkeypatch, clean_tree):
     tasks = [_tiny(force=5.0), _tiny(force=8.0)]
     monkeypatch.setattr(campaign_plan, "plan", lambda quick=False: {"friction": tasks})
     cache = tmp_path / "campaign" / "runs"
@@ -116,10 +111,8 @@ def test_cli_replaces_the_dirty_runs_then_rebuilds_tables_and_checksums(tmp_path
     _forge_dirty(cache, recs[0]["key"], factor=1.01)
     _sums(tmp_path)
     clean_before = (cache / f"{recs[1]['key']}.json").read_bytes()
-    args = argparse.Namespace(quick=False, sweep=None, scheduler=None, workers=1, tables_only=False,
-                              accept_changed=False, prune=False, status=False, verify=True, sample=None,
-                              dirty=True, replace=True)
-    assert campaign_cli.run(args) == 0
+    result = workflow.verify(quick=False, dirty=True, replace=True, workers=1)
+    assert [v["key"] for v in result.verdicts] == [recs[0]["key"]] and result.verdicts[0]["replaced"]
     assert (cache / f"{recs[1]['key']}.json").read_bytes() == clean_before  # not dirty: not touched
     rows = verify.read_verification(tmp_path / "campaign" / "verification.csv")
     assert list(rows) == [recs[0]["key"]] and rows[recs[0]["key"]]["replaced"] == "True"

@@ -422,3 +422,56 @@ def status_report(plan: dict, records: list[dict], workers: int) -> str:
                      f" N {point[4]}{' tilted' if point[5] else ''}: {r['cached']}/{r['planned']} runs, error {err},"
                      f" {r['cpu_hours_left']:.2f} CPU h left")
     return "\n".join(lines)
+
+
+#: the campaign's error target (README): a relative friction error of at most 5 percent at F >= 2;
+#: F < 2 is reported with the error it has
+ERROR_TARGET = 0.05
+ERROR_TARGET_FROM_FORCE = 2.0
+
+
+def above_error_target(records: list[dict]) -> list[dict]:
+    """The state points (friction.csv rows of ``records``) at F >= ERROR_TARGET_FROM_FORCE whose
+    relative friction error exceeds ERROR_TARGET (or is undefined), each with what would bring it
+    under: ``extra_time`` simulated time units (a relative error e after T time units needs
+    T (e / target)^2), ``extra_runs`` of the point's longest run length, ``extra_cpu_hours`` at the
+    point's own seconds per time unit (equilibration included)."""
+    rows = friction_rows([r for r in records if r["parameters"]["pulling_force"] > 0])
+    groups: dict[tuple, list[dict]] = {}
+    for r in records:
+        groups.setdefault(point_of(r["parameters"]), []).append(r)
+    out = []
+    for row in rows:
+        if row["force"] < ERROR_TARGET_FROM_FORCE:
+            continue
+        rel = row["friction_error"] / row["friction"] if row["friction"] > 0 else math.inf
+        if math.isfinite(rel) and rel <= ERROR_TARGET:
+            continue
+        runs = groups[tuple(row[k] for k in ("packing_fraction", "restitution", "bare_friction", "force",
+                                             "particles", "pull_slope"))]
+        length = max(r["parameters"]["duration"] for r in runs)
+        eq = max(r["parameters"]["equilibration"] for r in runs)
+        rate = sum(r["wall_seconds"] for r in runs) / sum(r["parameters"]["duration"] + r["parameters"]["equilibration"]
+                                                        for r in runs)
+        extra = row["simulated_time"] * ((rel / ERROR_TARGET) ** 2 - 1.0) if math.isfinite(rel) else math.nan
+        n = math.ceil(extra / length) if math.isfinite(extra) else math.nan
+        out.append(dict(row, relative_error=rel, extra_time=extra, extra_runs=n, run_length=length,
+                        extra_cpu_hours=n * (length + eq) * rate / 3600 if math.isfinite(extra) else math.nan))
+    return out
+
+
+def error_target_report(records: list[dict]) -> str:
+    """The lines of ``--status`` on the state points above the error target ("" if none)."""
+    above = above_error_target(records)
+    if not above:
+        return ""
+    lines = [f"state points above the error target ({100 * ERROR_TARGET:g} % at F >= {ERROR_TARGET_FROM_FORCE:g}; "
+             f"{len(above)}), with the runs that would bring each under it:"]
+    for r in above:
+        err = f"{100 * r['relative_error']:.1f} %" if math.isfinite(r["relative_error"]) else "undefined"
+        more = (f"~{r['extra_runs']} more run(s) of {r['run_length']:g} time units, ~{r['extra_cpu_hours']:.2f} CPU h"
+                if math.isfinite(r["extra_time"]) else "more runs (error undefined)")
+        lines.append(f"  phi {r['packing_fraction']:g} eps {r['restitution']:g} zeta0 {r['bare_friction']:g} "
+                     f"F {r['force']:g} N {r['particles']}{' tilted' if r['pull_slope'] else ''}: friction "
+                     f"{r['friction']:.4g} +- {r['friction_error']:.2g} ({err}), seeds {r['seeds']}; {more}")
+    return "\n".join(lines)

@@ -253,22 +253,30 @@ def _replacement(record_path: Path, listed_digest: str) -> dict | None:
     return record
 
 
-def changed_inputs(data_dir: Path) -> list[str]:
-    """Cached runs and calibrations (the inputs of the tables) whose content differs from
-    data/SHA256SUMS: hand-edited or corrupted. New files (not yet listed) and deleted ones
-    (pruned) are not changes; the tables themselves are outputs and are rewritten.
+def _is_input(rel: str) -> bool:
+    """Cached runs and calibrations are the tables' inputs; friction.csv and the other tables are
+    outputs (rewritten)."""
+    return not (rel.split("/")[0] == "campaign" and "/runs/" not in f"/{rel}")
 
-    A record replaced by ``campaign --verify --replace`` is not a change either: the new record
-    names the SHA-256 of the file it replaced (``replaces.json_sha256``, which must be the listed
-    one), is intact (its content hash and array hashes hold), and vouches for its array files."""
+
+def changed_inputs(data_dir: Path, replacements: bool = False) -> list[str]:
+    """Cached runs and calibrations (the inputs of the tables) whose content differs from
+    data/SHA256SUMS: hand-edited or corrupted. New files (not yet listed) are not changes (deleted
+    ones: ``missing_inputs``); the tables themselves are outputs and are rewritten.
+
+    With ``replacements`` (``campaign --verify --replace`` only), a record replaced by its
+    re-simulation is not a change either: the new record names the SHA-256 of the file it replaced
+    (``replaces.json_sha256``, which must be the listed one), is intact (its content hash and
+    array hashes hold), and vouches for its array files. Elsewhere such a record is a change like
+    any other: its content hash can be recomputed by anyone who edits it."""
     listed = _listed_sums(data_dir)
     changed = []
     for f in _committed_files(data_dir):
         rel = f.relative_to(data_dir).as_posix()
-        if rel.split("/")[0] == "campaign" and "/runs/" not in f"/{rel}":
-            continue  # friction.csv, correlators.csv: outputs
-        if rel in listed and hashlib.sha256(f.read_bytes()).hexdigest() != listed[rel]:
+        if _is_input(rel) and rel in listed and hashlib.sha256(f.read_bytes()).hexdigest() != listed[rel]:
             changed.append(rel)
+    if not replacements:
+        return changed
     vouched: set[str] = set()
     for rel in changed:
         if rel.endswith(".json") and not rel.endswith(".sim.json") and (rec := _replacement(data_dir / rel, listed[rel])) is not None:
@@ -277,22 +285,55 @@ def changed_inputs(data_dir: Path) -> list[str]:
     return [rel for rel in changed if rel not in vouched]
 
 
-def write_checksums(data_dir: Path, accept_changed: bool = False) -> Path:
-    """``data/SHA256SUMS`` over every committed data file. Refuses (ValueError naming the file) to
-    bless an input that changed since the last SHA256SUMS, unless ``accept_changed``."""
-    changed = changed_inputs(data_dir)
-    if changed and not accept_changed:
-        raise ValueError(f"{data_dir / changed[0]} (and {len(changed) - 1} more) changed since "
+def missing_inputs(data_dir: Path, keys: Iterable[str] | None = None) -> list[str]:
+    """Inputs listed in data/SHA256SUMS that are gone: every listed calibration, and the listed
+    files of the cached runs whose content key is in ``keys`` (the plan's; a run of no planned
+    state point may be pruned). Deleting a record must not silently drop its seed from the tables."""
+    keys = set(keys or ())
+    out = []
+    for rel in _listed_sums(data_dir):
+        if not _is_input(rel) or (data_dir / rel).is_file():
+            continue
+        if rel.startswith("campaign/") and rel.rsplit("/", 1)[-1].split(".")[0] not in keys:
+            continue
+        out.append(rel)
+    return out
+
+
+def require_unchanged(data_dir: Path, keys: Iterable[str] | None = None, accept_changed: bool = False,
+                      replacements: bool = False) -> list[str]:
+    """The one check of the tables' inputs against data/SHA256SUMS: raises ValueError naming the
+    first changed (``changed_inputs``) or missing (``missing_inputs``) one, unless
+    ``accept_changed``; returns them (what ``accept_changed`` accepts)."""
+    changed = changed_inputs(data_dir, replacements)
+    missing = missing_inputs(data_dir, keys)
+    if (changed or missing) and not accept_changed:
+        first, what = (changed[0], "changed") if changed else (missing[0], "is missing")
+        raise ValueError(f"{data_dir / first} (and {len(changed) + len(missing) - 1} more) {what} since "
                          f"{data_dir / 'SHA256SUMS'} was written; restore it (git checkout) or accept the "
                          "change explicitly (campaign --accept-changed)")
+    return changed + missing
+
+
+def write_checksums(data_dir: Path, accept_changed: bool = False, keys: Iterable[str] | None = None,
+                    replacements: bool = False) -> Path:
+    """``data/SHA256SUMS`` over every committed data file. Refuses (``require_unchanged``) to bless
+    an input that changed or went missing since the last SHA256SUMS, unless ``accept_changed``."""
+    require_unchanged(data_dir, keys, accept_changed, replacements)
     lines = [f"{hashlib.sha256(f.read_bytes()).hexdigest()}  {f.relative_to(data_dir).as_posix()}"
              for f in _committed_files(data_dir)]
     return atomic_write_text(data_dir / "SHA256SUMS", "\n".join(lines) + "\n")
 
 
 def stale_entries(cache: Path, plan: dict) -> list[Path]:
-    """Files in ``cache`` whose content key belongs to no task of ``plan`` (old versions, old plans)."""
+    """Files in ``cache`` whose content key belongs to no task of ``plan`` (old versions, old plans).
+    A file's key is its name up to the first dot, a leading dot aside: the temporary files
+    ``.KEY.json.XXXX.tmp`` and claims ``.KEY.claim`` of a planned task in flight are not stale;
+    the cache's lock file is no entry."""
+    from microrheology.campaign.tasks import LOCK_NAME
+
     keys = {t.key() for tasks in plan.values() for t in tasks}
     if not cache.is_dir():
         return []
-    return sorted(f for f in cache.iterdir() if f.is_file() and f.name.split(".")[0] not in keys)
+    return sorted(f for f in cache.iterdir() if f.is_file() and f.name != LOCK_NAME
+                  and f.name.lstrip(".").split(".")[0] not in keys)

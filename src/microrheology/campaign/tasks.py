@@ -19,6 +19,8 @@ array files it wants as ``out_stem.<suffix>`` (atomically) and returns a JSON-re
 from __future__ import annotations
 
 import concurrent.futures as cf
+import contextlib
+import fcntl
 import hashlib
 import importlib
 import json
@@ -114,11 +116,67 @@ def check_record(cache_dir: Path, key: str) -> tuple[dict | None, str | None]:
         return None, "incomplete or another key"
     if "content_sha256" in record and record["content_sha256"] != content_hash(record):
         return None, "content does not match its content_sha256 (edited after it was written)"
-    for name, digest in record.get("file_sha256", {}).items():
+    files = record.get("file_sha256", {})
+    if not isinstance(files, dict):
+        return None, "file_sha256 is not a mapping of file names to digests"
+    for name, digest in files.items():
+        if not plain_name(name):
+            return None, f"array name {name!r} is not a plain file name inside the cache folder"
         f = Path(cache_dir) / name
         if not f.is_file() or _sha256(f) != digest:
             return None, f"{name} missing or does not match its recorded SHA-256"
     return record, None
+
+
+def plain_name(name) -> bool:
+    """A record's array file name must name a file in its own cache folder: no folder part, no
+    '..', not absolute, not hidden (a record naming ``../../x`` or ``/etc/hostname`` made
+    ``check_record`` read and hash a file outside the cache)."""
+    return (isinstance(name, str) and name not in ("", ".", "..") and not name.startswith(".")
+            and "/" not in name and "\\" not in name and "\0" not in name and Path(name).name == name)
+
+
+#: the cache's lock file: every campaign holds it shared, ``campaign --prune`` exclusively
+LOCK_NAME = ".campaign.lock"
+
+
+@contextlib.contextmanager
+def cache_lock(cache_dir: Path, exclusive: bool = False, purpose: str = "campaign"):
+    """Hold the cache's lock (``LOCK_NAME``, an fcntl lock: released when the process ends, also
+    by kill -9). Campaigns share it (two campaigns on one cache split the work through the task
+    claims of ``run_task``); ``exclusive`` (``--prune``) refuses while any campaign holds it."""
+    cache_dir = Path(cache_dir)
+    cache_dir.mkdir(parents=True, exist_ok=True)
+    fd = os.open(cache_dir / LOCK_NAME, os.O_CREAT | os.O_RDWR, 0o666)
+    try:
+        try:
+            fcntl.flock(fd, (fcntl.LOCK_EX if exclusive else fcntl.LOCK_SH) | fcntl.LOCK_NB)
+        except BlockingIOError:
+            other = "a campaign (run, --tables-only or --verify)" if exclusive else "campaign --prune"
+            raise ValueError(f"{purpose}: {other} is using {cache_dir} (it holds {cache_dir / LOCK_NAME}); "
+                             "wait until it ends") from None
+        yield
+    finally:
+        os.close(fd)
+
+
+@contextlib.contextmanager
+def claim(cache_dir: Path, key: str):
+    """Claim task ``key`` in ``cache_dir`` (an fcntl lock on ``.KEY.claim``): a second process
+    that claims it waits until the first is done, then finds its record. The claim file is
+    removed on release (a process still waiting on it then holds an unlinked file and re-checks
+    the cache, which is all it needs)."""
+    path = Path(cache_dir) / f".{key}.claim"
+    fd = os.open(path, os.O_CREAT | os.O_RDWR, 0o666)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+    finally:
+        try:
+            os.unlink(path)
+        except FileNotFoundError:
+            pass
+        os.close(fd)
 
 
 def load_valid(cache_dir: Path, key: str) -> dict | None:
@@ -134,8 +192,16 @@ def run_task(task: Task, cache_dir: str | os.PathLike) -> dict:
     cached = load_valid(cache_dir, key)
     if cached is not None:
         return dict(cached, cached=True)
-    func = _resolve(RUNNERS[task.runner][0])
     cache_dir.mkdir(parents=True, exist_ok=True)
+    with claim(cache_dir, key):  # the same task in flight in another campaign: wait for it
+        cached = load_valid(cache_dir, key)
+        if cached is not None:
+            return dict(cached, cached=True)
+        return _run_claimed(task, cache_dir, key, version)
+
+
+def _run_claimed(task: Task, cache_dir: Path, key: str, version: str) -> dict:
+    func = _resolve(RUNNERS[task.runner][0])
     t0 = time.perf_counter()
     summary = func(dict(task.parameters), int(task.seed), cache_dir / key)
     wall = time.perf_counter() - t0
