@@ -2,7 +2,9 @@
 
 * ``atomic_write_bytes / atomic_write_text / atomic_write_json / atomic_save_npz``:
   write to a temporary file in the target folder, fsync, then ``os.replace``: a reader
-  never sees a partial file, a killed run leaves at most a stray ``*.tmp``.
+  never sees a partial file, a killed run leaves at most a stray ``*.tmp``; a full disk
+  leaves the old file as it was and raises ``OSError(ENOSPC)`` naming the folder and the size.
+  ``atomic_write_group`` writes several files so that they appear together or not at all.
 * ``provenance(parameters, **extra)``: a JSON-ready dict with the parameters, package
   version, git commit (and whether the tree was dirty), host, Python/numpy/numba versions,
   and a UTC timestamp. Callers add seed, runtime, event counts.
@@ -12,10 +14,12 @@
 from __future__ import annotations
 
 import datetime as _dt
+import errno
 import io
 import json
 import os
 import platform
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -36,8 +40,26 @@ def _tmp_path(path: Path) -> tuple[int, str]:
     return tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
 
 
-def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
-    path = Path(path)
+def _space_error(exc: OSError, path: Path, size: int) -> OSError:
+    """A disk-full (or quota) error as one line naming the folder and what was to be written."""
+    if exc.errno not in (errno.ENOSPC, errno.EDQUOT):
+        return exc
+    free = shutil.disk_usage(path.parent).free if path.parent.exists() else 0
+    return OSError(exc.errno, f"no space left in {path.parent} to write {path.name} ({_size(size)}; "
+                              f"{_size(free)} free): free some space and rerun")
+
+
+def _size(n: float) -> str:
+    for unit in ("bytes", "kB", "MB", "GB"):
+        if n < 1000 or unit == "GB":
+            return f"{n:.0f} {unit}" if unit == "bytes" else f"{n:.3g} {unit}"
+        n /= 1000
+    return f"{n:.3g} TB"
+
+
+def _write_temporary(path: Path, data: bytes) -> str:
+    """``data`` in a fsynced temporary file beside ``path`` (its name returned); nothing is left
+    behind if that fails."""
     fd, tmp = _tmp_path(path)
     try:
         with os.fdopen(fd, "wb") as fh:
@@ -45,24 +67,62 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
             fh.flush()
             os.fsync(fh.fileno())
         os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600; give the usual permissions
-        os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         if os.path.exists(tmp):
             os.unlink(tmp)
+        if isinstance(exc, OSError):
+            raise _space_error(exc, path, len(data)) from None
         raise
-    return path
+    return tmp
+
+
+def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
+    path = Path(path)
+    return atomic_write_group({path: data})[0]
+
+
+def atomic_write_group(files: dict) -> list[Path]:
+    """Write every ``path: bytes`` of ``files`` so that they appear together or not at all: all
+    are first written to temporary files (the step that needs the space), then renamed in the
+    given order (no space needed; put the file whose presence means "complete" last)."""
+    tmps: list[tuple[str, Path]] = []
+    try:
+        for path, data in files.items():
+            tmps.append((_write_temporary(Path(path), data), Path(path)))
+        for tmp, path in tmps:
+            os.replace(tmp, path)
+    except BaseException:
+        for tmp, _ in tmps:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+        raise
+    return [Path(p) for p in files]
+
+
+def check_space(folder: str | os.PathLike, need: int, name: str) -> None:
+    """Refuse (ValueError naming ``name`` and the folder) to start what will write about ``need``
+    bytes into ``folder`` when it has less free."""
+    free = shutil.disk_usage(folder).free
+    if need > free:
+        raise ValueError(f"{name}: folder {folder} has {_size(free)} free, the run will write about "
+                         f"{_size(need)} (checkpoints and outputs): free some space or choose another folder")
 
 
 def check_writable(path: str | os.PathLike, name: str) -> Path:
     """``path`` checked before a long computation writes it (atomically, through a temporary file
-    in its folder): non-empty, not an existing directory, its folder exists and takes a new file.
-    Raises ValueError naming the option ``name``."""
+    in its folder): a path, non-empty, not an existing directory nor any other non-regular file
+    (a device such as /dev/null, a pipe, a socket: the atomic rename would replace it), its
+    folder exists and takes a new file. Raises ValueError naming the option ``name``."""
+    if not isinstance(path, (str, os.PathLike)):
+        raise ValueError(f"{name} must be a path (str or os.PathLike), got {path!r}")
     text = os.fspath(path)
-    if not str(text).strip():
+    if not isinstance(text, str) or not text.strip():
         raise ValueError(f"{name} must be a non-empty path, got {text!r}")
     p = Path(text)
     if p.is_dir():
         raise ValueError(f"{name} must be a file path, not an existing directory: {text}")
+    if p.exists() and not p.is_file():
+        raise ValueError(f"{name} must be a regular file path, not a device, pipe or socket: {text}")
     if not p.parent.is_dir():
         raise ValueError(f"{name}: folder {p.parent} does not exist")
     try:  # os.access says yes to root and on read-only file systems: try it
@@ -103,6 +163,15 @@ def _nan_to_none(obj: Any):
     if isinstance(obj, (list, tuple)):
         return [_nan_to_none(v) for v in obj]
     return obj
+
+
+def content_hash(record: dict) -> str:
+    """SHA-256 of a record's content (canonical JSON of everything but the hash itself and the
+    ``cached`` flag): a record edited by hand no longer matches its ``content_sha256``."""
+    import hashlib
+
+    body = {k: v for k, v in record.items() if k not in ("content_sha256", "cached")}
+    return hashlib.sha256(json.dumps(body, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
 
 
 def atomic_write_json(path: str | os.PathLike, obj: Any) -> Path:

@@ -103,3 +103,52 @@ def test_unwritable_plot_is_refused_before_anything_is_computed_or_written(tmp_p
 def test_api_refuses_overflow_prone_inputs_with_the_range(call):
     with pytest.raises(ValueError, match=r"(sigma|v_A|force) must lie in \[-?[0-9.e+]+, [0-9.e+]+\]"):
         call()
+
+
+def test_strings_for_numbers_are_refused_naming_the_parameter():
+    """``solve_probe('-0.05', ...)`` converted the string; ``friction_curve(..., 'abc')`` did not
+    name the parameter."""
+    from microrheology.mct import solve_probe
+
+    with pytest.raises(ValueError, match="sigma must be a real number, got '-0.05'"):
+        solve_probe("-0.05", 200.0, 1.0, "linear")
+    with pytest.raises(ValueError, match="force must be a real number"):
+        solve_probe(-0.05, 200.0, "1", "linear")
+    with pytest.raises(ValueError, match="forces must be"):
+        friction_curve(-0.05, 200.0, "abc", "linear")
+    with pytest.raises(ValueError, match="forces must be numbers"):
+        friction_curve(-0.05, 200.0, ["1", 2.0], "linear")
+
+
+@pytest.mark.parametrize("suffix, magic", [("svg", b"<svg"), ("pdf", b"%PDF"), ("png", b"\x89PNG")])
+def test_the_plot_is_written_in_the_format_its_suffix_names(tmp_path, suffix, magic):
+    """``--plot x.svg`` wrote a PDF named .svg."""
+    plot = tmp_path / f"curve.{suffix}"
+    assert main(["mct-friction", "--sigma", "-0.3", "--v-a", "5", "--closure", "linear", "--forces", "0.1,1",
+                 "--plot", str(plot)]) == 0
+    assert magic in plot.read_bytes()[:400]
+
+
+def test_a_plot_suffix_matplotlib_cannot_write_is_refused_before_computing(tmp_path, monkeypatch, capsys):
+    import microrheology.mct as mct
+
+    monkeypatch.setattr(mct, "solve_host", lambda *a, **k: pytest.fail("computed before checking --plot"))
+    assert main(["mct-friction", "--sigma", "-0.3", "--v-a", "5", "--closure", "linear",
+                 "--plot", str(tmp_path / "curve.docx")]) == 2
+    assert "--plot: the suffix of" in capsys.readouterr().err and not (tmp_path / "curve.docx").exists()
+
+
+def test_a_long_sweep_prints_its_cost_and_progress_with_unchanged_results(monkeypatch, capsys):
+    """``mct-friction --forces 1:1e8:100000`` ran ~20 min without a word."""
+    from microrheology.cli import mct as mct_cli
+
+    argv = ["mct-friction", "--sigma", "-0.3", "--v-a", "5", "--closure", "linear", "--forces", "1e-2:1e2:12"]
+    assert main(argv) == 0
+    quiet = capsys.readouterr()
+    assert "mct-friction:" not in quiet.err
+    monkeypatch.setattr(mct_cli, "LOUD_SECONDS", 0.0)
+    monkeypatch.setattr(mct_cli, "PROGRESS_SECONDS", 0.0)
+    assert main(argv) == 0
+    loud = capsys.readouterr()
+    assert "mct-friction: 12 forces at" in loud.err and "mct-friction: 12/12 forces" in loud.err
+    assert loud.out == quiet.out  # the chunked sweep computes the same table

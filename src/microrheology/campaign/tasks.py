@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable, Sequence
 
-from microrheology.provenance import atomic_write_json, progress, provenance, to_json
+from microrheology.provenance import atomic_write_json, content_hash, progress, provenance, to_json
 
 #: runner name -> ("module:function", "module:VERSION_CONSTANT"[, "module:fingerprint function"]);
 #: the version is part of every key, the fingerprint of the code (if given) is recorded in every record
@@ -90,13 +90,6 @@ def _sha256(path: Path) -> str:
         for chunk in iter(lambda: fh.read(1 << 20), b""):
             h.update(chunk)
     return h.hexdigest()
-
-
-def content_hash(record: dict) -> str:
-    """SHA-256 of a record's content (canonical JSON of everything but the hash itself): a record
-    edited by hand no longer matches its ``content_sha256``."""
-    body = {k: v for k, v in record.items() if k not in ("content_sha256", "cached")}
-    return hashlib.sha256(json.dumps(body, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
 
 
 def check_record(cache_dir: Path, key: str) -> tuple[dict | None, str | None]:
@@ -356,8 +349,13 @@ def simulate_point(parameters: dict, seed: int, out_stem: Path) -> dict:
     """Runner ``"simulate"``: one event-driven simulation, written as ``<stem>.sim.npz/.sim.json``."""
     from microrheology.simulator import SimulationParameters, simulate
 
+    from microrheology import paths
+
     stem = Path(str(out_stem) + ".sim")
-    result = simulate(SimulationParameters(**parameters, seed=seed), out=stem, show_progress=False)
+    # a calibration the full campaign needs is committed with it; any other run's goes to the user's cache
+    committed = Path(out_stem).parent.resolve() == paths.FULL_CACHE.resolve()
+    result = simulate(SimulationParameters(**parameters, seed=seed), out=stem, show_progress=False,
+                      calibrate_into=paths.calibration_dir() if committed else None)
     summary = {k: v for k, v in result.summary.items() if k != "provenance"}
     summary["files"] = [stem.name + ".npz", stem.name + ".json"]
     return summary

@@ -12,6 +12,7 @@ import argparse
 import csv
 import io
 import math
+import os
 import sys
 
 import numpy as np
@@ -56,12 +57,13 @@ def register(subparsers) -> None:
                             "'printed' is the paper's Eq. 2 literally, which diverges at many forces)")
         p.add_argument("--forces", default="1e-2:1e4:61", help="LO:HI:N log-spaced, or a comma list (|F| <= 1e8)")
         p.add_argument("--csv", metavar="PATH", help="write the table here (default: stdout)")
-        p.add_argument("--plot", metavar="PATH", help="also save a log-log plot (PDF/PNG)")
+        p.add_argument("--plot", metavar="PATH",
+                       help="also save a log-log plot, in the format its suffix names (.pdf, .png, .svg, .eps, ...)")
         p.set_defaults(func=run, deprecated_name=name if deprecated else None)
 
 
 def run(args: argparse.Namespace) -> int:
-    from microrheology.mct import friction_curve, solve_host
+    from microrheology.mct import solve_host
     from microrheology.mct.equations import check_real
 
     if getattr(args, "deprecated_name", None):
@@ -80,9 +82,10 @@ def run(args: argparse.Namespace) -> int:
     for option in ("csv", "plot"):  # both before computing (the CSV used to be written, then the plot failed)
         if getattr(args, option):
             check_writable(getattr(args, option), f"--{option}")
+    if args.plot:
+        plot_format(args.plot)
     host = solve_host(args.sigma)
-    zeta, t_div = friction_curve(args.sigma, args.v_a, forces, args.closure, args.formulation,
-                                 host=host, return_status=True)
+    zeta, t_div = curve(args, forces, host)
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(["force", "friction", "velocity", "status"])
@@ -106,6 +109,52 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+#: a sweep expected to take longer than this (seconds) says so, with progress every PROGRESS_SECONDS
+LOUD_SECONDS = 60.0
+PROGRESS_SECONDS = 30.0
+
+
+def curve(args, forces: np.ndarray, host, first: int = 5, chunk: int = 50) -> tuple[np.ndarray, np.ndarray]:
+    """``friction_curve`` over ``forces`` in chunks: after the first few forces the measured rate
+    gives the cost; a sweep expected to take over LOUD_SECONDS says so on stderr and prints its
+    progress every PROGRESS_SECONDS (``--forces 1:1e8:100000`` ran ~20 min without a word)."""
+    import time
+
+    from microrheology.mct import friction_curve
+
+    zeta, t_div = np.empty(forces.size), np.empty(forces.size)
+    t0 = last = time.perf_counter()
+    loud, i = False, 0
+    while i < forces.size:
+        j = min(forces.size, i + (first if i == 0 else chunk))
+        zeta[i:j], t_div[i:j] = friction_curve(args.sigma, args.v_a, forces[i:j], args.closure, args.formulation,
+                                               host=host, return_status=True)
+        now, i = time.perf_counter(), j
+        eta = (now - t0) / i * (forces.size - i)
+        if not loud and now - t0 + eta > LOUD_SECONDS and i < forces.size:
+            print(f"mct-friction: {forces.size} forces at {(now - t0) / i:.3g} s each (measured on the first {i}): "
+                  f"about {eta / 60:.0f} min more; progress every {PROGRESS_SECONDS:g} s", file=sys.stderr, flush=True)
+            loud, last = True, now
+        elif loud and now - last >= PROGRESS_SECONDS:
+            print(f"mct-friction: {i}/{forces.size} forces, ETA {eta / 60:.1f} min", file=sys.stderr, flush=True)
+            last = now
+    return zeta, t_div
+
+
+def plot_format(path: str) -> str:
+    """The file format that ``path``'s suffix names, one matplotlib writes (``--plot x.svg`` used
+    to write a PDF named .svg); any other suffix is refused before computing."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    formats = FigureCanvasAgg(Figure()).get_supported_filetypes()
+    suffix = os.path.splitext(str(path))[1].lower().lstrip(".")
+    if suffix not in formats:
+        raise ValueError(f"--plot: the suffix of {path!r} must name a format matplotlib writes: "
+                         f"{', '.join('.' + f for f in sorted(formats))}")
+    return suffix
+
+
 def _plot(args, forces, zeta) -> None:
     import matplotlib
     matplotlib.use("Agg")
@@ -125,6 +174,5 @@ def _plot(args, forces, zeta) -> None:
     ax.set_title(f"sigma={args.sigma:g}, v_A={args.v_a:g}, {args.closure}, {args.formulation}",
                  fontsize=7)
     out = io.BytesIO()
-    fmt = "png" if str(args.plot).lower().endswith(".png") else "pdf"
-    fig.savefig(out, format=fmt)
+    fig.savefig(out, format=plot_format(args.plot))
     atomic_write_bytes(args.plot, out.getvalue())

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 
 from microrheology.provenance import to_json
 
@@ -38,10 +39,18 @@ def register(subparsers) -> None:
     p.add_argument("--seed", type=int, default=0,
                    help="random seed, an integer in [0, 2**64): same seed and parameters, same run")
     p.add_argument("--kick-interval", type=float, default=None, help="OU kick period (default 0.02)")
-    p.add_argument("--out", type=str, default=None, help="write OUT.npz and OUT.json (checkpoint OUT.checkpoint.npz)")
+    p.add_argument("--out", type=str, default=None,
+                   help="write OUT.npz and OUT.json (together or not at all; checkpoint OUT.checkpoint.npz); "
+                        "if they hold this run already, say 'complete' and do nothing (see --force)")
+    p.add_argument("--force", action="store_true", help="recompute a run whose --out is complete, overwriting it")
     p.add_argument("--restart", action="store_true",
                    help="discard OUT.checkpoint.npz (e.g. a truncated one) instead of resuming from it")
-    p.add_argument("--json", action="store_true", help="print the summary as one JSON line (last line of stdout)")
+    p.add_argument("--checkpoint-seconds", type=float, default=None, metavar="S",
+                   help="with --out: seconds between checkpoints (default 60, or $MICRORHEOLOGY_CHECKPOINT_SECONDS; "
+                        "0: after every chunk)")
+    p.add_argument("--json", action="store_true",
+                   help="print the summary as one JSON line (last line of stdout), with the engine fingerprint, "
+                        "simulator version and git commit that made it")
     p.set_defaults(func=run)
 
 
@@ -53,6 +62,25 @@ KEYS = ("particles", "simulated_time", "collisions", "kicks", "wall_seconds", "c
 def run(args) -> int:
     from microrheology.simulator import SimulationParameters, simulate
 
+    params = parameters(args)
+    params.validate()
+    if args.out is not None and not args.force:
+        done = finished(args.out, params)
+        if done is not None:
+            print(f"simulate: {args.out}.npz and {args.out}.json are complete (this run); nothing to do "
+                  "(--force recomputes it)", file=sys.stderr)
+            show(done, args.json)
+            return 0
+    result = simulate(params, out=args.out, restart=getattr(args, "restart", False),
+                      checkpoint_seconds=getattr(args, "checkpoint_seconds", None))
+    show(result.summary, args.json)
+    return 0
+
+
+def parameters(args):
+    """The ``SimulationParameters`` of the command line (not yet validated)."""
+    from microrheology.simulator import SimulationParameters
+
     for name in ("packing_fraction", "restitution", "bare_friction", "pulling_force", "small_fraction",
                  "duration", "equilibration"):
         v = getattr(args, name)
@@ -61,17 +89,44 @@ def run(args) -> int:
     kw = {}
     if args.kick_interval is not None:
         kw["kick_interval"] = args.kick_interval
-    params = SimulationParameters(
+    return SimulationParameters(
         packing_fraction=args.packing_fraction, restitution=args.restitution, bare_friction=args.bare_friction,
         driving_temperature=_driving(args.driving_temperature), pulling_force=args.pulling_force,
         particles=args.particles, small_fraction=args.small_fraction, intruder=not args.no_intruder,
         duration=args.duration, equilibration=args.equilibration, seed=args.seed, **kw)
-    result = simulate(params, out=args.out, restart=getattr(args, "restart", False))
-    s = result.summary
-    if args.json:
-        record = {k: s[k] for k in KEYS} | {k: v for k, v in s.items() if k not in KEYS and k != "provenance"}
-        print(json.dumps(json.loads(to_json(record))))
+
+
+def finished(out: str, params) -> dict | None:
+    """The summary in OUT.json if OUT.npz and OUT.json hold the run ``params`` (None if they are
+    not both there); a finished run with other parameters is an error (``--force`` overwrites)."""
+    from pathlib import Path
+
+    stem = Path(out)
+    npz, meta = stem.with_name(stem.name + ".npz"), stem.with_name(stem.name + ".json")
+    if not (npz.is_file() and meta.is_file()):
+        return None
+    try:
+        summary = json.loads(meta.read_text())
+        made = summary["provenance"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return None  # unreadable: recomputed
+    if made.get("parameters") != json.loads(to_json(params.to_dict())) or made.get("seed") != params.seed:
+        raise ValueError(f"out: {meta} holds a finished run with other parameters; choose another --out, "
+                         "or --force to overwrite it")
+    return summary
+
+
+def show(summary: dict, as_json: bool) -> None:
+    """Print the summary (``KEYS`` first), or one JSON line with the engine that made it."""
+    made = summary.get("provenance", {})
+    engine = {"engine_fingerprint": made.get("engine_fingerprint"),
+              "simulator_version": made.get("simulator_version"),
+              "git_commit": (made.get("git") or {}).get("commit"), "git_dirty": (made.get("git") or {}).get("dirty")}
+    if as_json:
+        record = {k: summary[k] for k in KEYS} | {k: v for k, v in summary.items() if k not in KEYS and k != "provenance"}
+        print(json.dumps(json.loads(to_json(record | engine))))
     else:
         for k in KEYS:
-            print(f"{k:32s} {s[k]}")
-    return 0
+            print(f"{k:32s} {summary[k]}")
+        for k, v in engine.items():
+            print(f"{k:32s} {v}")

@@ -20,9 +20,7 @@ def friction_curve(sigma: float, v_A: float, forces, closure: str, formulation: 
     (friction, t_diverged) with friction = nan and t_diverged = the divergence time at those
     points (t_diverged = nan where the solution is fine).
     """
-    forces = np.atleast_1d(np.asarray(forces, dtype=float))
-    if forces.ndim != 1 or forces.size == 0 or not np.all(np.isfinite(forces)):
-        raise ValueError("forces must be a non-empty 1-d array of finite numbers")
+    forces = check_forces(forces)
     if host is None:
         host = solve_host(sigma, **{k: kwargs.pop(k) for k in ("block_size", "t_max") if k in kwargs})
     zeta = np.empty(forces.size)
@@ -36,6 +34,20 @@ def friction_curve(sigma: float, v_A: float, forces, closure: str, formulation: 
             zeta[n] = np.nan
             t_div[n] = exc.time
     return (zeta, t_div) if return_status else zeta
+
+
+def check_forces(forces) -> np.ndarray:
+    """``forces`` as a non-empty 1-d float array of finite numbers (not strings)."""
+    values = np.atleast_1d(np.asarray(forces, dtype=object))
+    if any(isinstance(f, (str, bytes, bool, np.bool_)) for f in values.ravel()):
+        raise ValueError(f"forces must be numbers, got {forces!r}")
+    try:
+        values = np.atleast_1d(np.asarray(forces, dtype=float))
+    except (TypeError, ValueError):
+        raise ValueError(f"forces must be a non-empty 1-d array of finite numbers, got {forces!r}") from None
+    if values.ndim != 1 or values.size == 0 or not np.all(np.isfinite(values)):
+        raise ValueError("forces must be a non-empty 1-d array of finite numbers")
+    return values
 
 
 @dataclass
@@ -63,7 +75,7 @@ def converged_friction_curve(sigma: float, v_A: float, forces, closure: str,
     hosts: optional cache {block_size: HostSolution} shared between calls.
     """
     rtol = check_real("rtol", rtol, lo=0.0, hi=1.0, lo_open=True)
-    forces = np.atleast_1d(np.asarray(forces, dtype=float))
+    forces = check_forces(forces)
     if forces.ndim != 1 or forces.size == 0 or not np.all(np.isfinite(forces)):
         raise ValueError("forces must be a non-empty 1-d array of finite numbers")
     hosts = {} if hosts is None else hosts

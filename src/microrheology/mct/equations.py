@@ -92,6 +92,10 @@ def check_formulation(formulation: str) -> Formulation:
 
 
 def check_real(name: str, value, *, lo=-math.inf, hi=math.inf, lo_open=False) -> float:
+    """``value`` as a float in [lo, hi] (``lo_open``: (lo, hi]); a number, not a string or a bool
+    (``solve_probe('-0.05', ...)`` converted the string). Raises ValueError naming ``name``."""
+    if isinstance(value, (str, bytes, bool, np.bool_)):
+        raise ValueError(f"{name} must be a real number, got {value!r} ({type(value).__name__})")
     try:
         x = float(value)
     except (TypeError, ValueError):

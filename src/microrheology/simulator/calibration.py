@@ -1,18 +1,29 @@
 """The driving temperature T_dr that makes the host temperature T = 1 at F_ex = 0 (the paper's unit
-of time), from the Enskog energy balance and then measured, cached in data/calibration/.
+of time), from the Enskog energy balance and then measured, cached.
+
+Where a calibration is looked up (``lookup``): first the committed ones (data/calibration/,
+read-only for a user's runs, each checked against data/SHA256SUMS before use, or, if a campaign
+added it since the checksums were written, against its own ``content_sha256``); then the user's
+own (``paths.user_calibration_dir``, each checked against its ``content_sha256``). A missing
+calibration is measured and written into the user's folder, or into data/calibration/ when the
+full campaign asks for it (``folder``): a user's run never adds a file to data/.
 
 ``calibrated_driving_temperature(p, host_summary)`` takes the function that runs a host-only
 simulation (``run._host_summary``), so this module does not import the run (no import cycle).
 """
 from __future__ import annotations
 
+import hashlib
 import json
+import sys
+from pathlib import Path
 
 import numpy as np
 
 from microrheology.kinetic import contact_value_jenkins_mancini
+from microrheology import paths
 from microrheology.paths import calibration_dir
-from microrheology.provenance import atomic_write_json, provenance
+from microrheology.provenance import atomic_write_json, content_hash, provenance, to_json
 from microrheology.system import HOST_MASSES, HOST_RADII
 
 from .parameters import SimulationParameters
@@ -56,15 +67,70 @@ def calibration_key(p) -> dict:
             "kick_interval": float(p.kick_interval), "tc": float(p.tc)}
 
 
-def calibration_file(key: dict):
-    """The calibration file of a host state point (``calibration_key``) in the calibration folder."""
-    name = "phi{packing_fraction:g}_eps{restitution:g}_zeta{bare_friction:g}_xs{small_fraction:g}" \
+def file_name(key: dict) -> str:
+    """The file name of a host state point's calibration (``calibration_key``)."""
+    return "phi{packing_fraction:g}_eps{restitution:g}_zeta{bare_friction:g}_xs{small_fraction:g}" \
            "_dt{kick_interval:g}_tc{tc:g}.json".format(**key)
-    return calibration_dir() / name
 
 
-def calibrated_driving_temperature(p, host_summary, refresh: bool = False) -> float:
-    """T_dr such that the host temperature is 1 at F_ex = 0, cached in data/calibration/.
+def calibration_file(key: dict):
+    """The committed calibration file of a host state point (``calibration_key``)."""
+    return calibration_dir() / file_name(key)
+
+
+def _listed_digest(path: Path) -> str | None:
+    """The SHA-256 that data/SHA256SUMS lists for ``path`` (None: not listed, or not under data/)."""
+    try:
+        rel = path.resolve().relative_to(paths.DATA_DIR.resolve()).as_posix()
+    except ValueError:
+        return None
+    sums = paths.DATA_DIR / "SHA256SUMS"
+    if not sums.is_file():
+        return None
+    for line in sums.read_text().splitlines():
+        digest, _, name = line.partition("  ")
+        if name == rel:
+            return digest
+    return None
+
+
+def check_file(path: Path, key: dict) -> float:
+    """The driving temperature of the calibration file ``path``, checked as the campaign's records
+    are: listed in data/SHA256SUMS with that digest, or carrying a matching ``content_sha256``;
+    for ``key``; a finite T_dr > 0. Raises ValueError naming the file otherwise."""
+    data = path.read_bytes()
+    listed = _listed_digest(path)
+    try:
+        rec = json.loads(data)
+    except ValueError:
+        raise ValueError(f"calibration {path} is unreadable; delete it (it is measured again) or restore "
+                         "it (git checkout)") from None
+    if listed is not None:
+        ok, why = hashlib.sha256(data).hexdigest() == listed, "differs from data/SHA256SUMS"
+    else:
+        ok, why = rec.get("content_sha256") == content_hash(rec), "matches neither data/SHA256SUMS nor its content_sha256"
+    if not ok:
+        raise ValueError(f"calibration {path} {why} (edited?); restore it (git checkout) or delete it")
+    td = rec.get("driving_temperature")
+    if rec.get("key") != key or not isinstance(td, (int, float)) or not np.isfinite(td) or td <= 0:
+        raise ValueError(f"calibration {path} is not a calibration of {key} (key or driving_temperature)")
+    return float(td)
+
+
+def lookup(key: dict) -> float | None:
+    """T_dr of the host state point ``key`` from the committed or the user's calibrations
+    (module docstring), None if neither has it."""
+    for folder in (calibration_dir(), paths.user_calibration_dir()):
+        path = Path(folder) / file_name(key)
+        if path.is_file():
+            return check_file(path, key)
+    return None
+
+
+def calibrated_driving_temperature(p, host_summary, refresh: bool = False, folder=None) -> float:
+    """T_dr such that the host temperature is 1 at F_ex = 0, looked up (``lookup``) or measured and
+    written into ``folder`` (default: the user's calibration folder; the full campaign passes
+    data/calibration/).
 
     Start from the Enskog energy balance (``enskog_driving_temperature``); with a measured T,
     hard-disk scaling of the collisional loss (~ T^{3/2} at fixed structure) gives the update
@@ -74,11 +140,19 @@ def calibrated_driving_temperature(p, host_summary, refresh: bool = False) -> fl
     run-to-run scatter of T from packing to packing, ~1 percent, exceeds the in-run error).
     """
     key = calibration_key(p)
-    path = calibration_file(key)
-    if path.exists() and not refresh:
-        rec = json.loads(path.read_text())
-        if rec.get("key") == key:
-            return float(rec["driving_temperature"])
+    if not refresh and (known := lookup(key)) is not None:
+        return known
+    path = Path(folder if folder is not None else paths.user_calibration_dir()) / file_name(key)
+    print(f"calibration: measuring the driving temperature of {key} (up to 8 host-only runs of "
+          f"{CALIBRATION_PARTICLES} disks) into {path}", file=sys.stderr, flush=True)
+    rec = json.loads(to_json(_measure(p, key, host_summary)))
+    rec["content_sha256"] = content_hash(rec)
+    atomic_write_json(path, rec)
+    return float(rec["driving_temperature"])
+
+
+def _measure(p, key: dict, host_summary) -> dict:
+    """The calibration record of ``p``'s host, measured (``calibrated_driving_temperature``)."""
     td = float(enskog_driving_temperature(p.packing_fraction, p.restitution, p.bare_friction, p.small_fraction))
     history = []
 
@@ -115,5 +189,4 @@ def calibrated_driving_temperature(p, host_summary, refresh: bool = False) -> fl
            "psi6_local": float(np.mean([h["psi6_local"] for h in history[-4:]])),
            "tc_fraction": float(np.mean([h["tc_fraction"] for h in history[-4:]])),
            "provenance": provenance(key, calibration_particles=CALIBRATION_PARTICLES)}
-    atomic_write_json(path, rec)
-    return final
+    return rec

@@ -146,13 +146,18 @@ class SimulationParameters:
         if self.duration < 10 * self.sample_interval:
             raise ValueError(f"duration must be >= 10 sample intervals ({10 * self.sample_interval}), got {self.duration}")
         if self.duration / self.sample_interval > MAX_SAMPLES:
-            raise ValueError(f"sample_interval must be >= duration / {MAX_SAMPLES:.0e} = "
-                             f"{self.duration / MAX_SAMPLES:.3g} (at most {MAX_SAMPLES:.0e} samples), "
-                             f"got {self.sample_interval!r}")
+            raise ValueError(f"duration / sample_interval must be <= {MAX_SAMPLES:.0e} samples, got duration "
+                             f"{self.duration!r} / sample_interval {self.sample_interval!r}: duration must be <= "
+                             f"{self.sample_interval * MAX_SAMPLES:.3g} at this sample_interval, or "
+                             f"sample_interval must be >= duration / {MAX_SAMPLES:.0e} = "
+                             f"{self.duration / MAX_SAMPLES:.3g}")
         lag = self.max_lag if self.max_lag else min(self.duration / 5, 1000.0)  # as Run measures it
         if lag / self.sample_interval > MAX_LAGS:
             raise ValueError(f"max_lag / sample_interval must be <= {MAX_LAGS:.0e} (lag histogram of "
                              f"16 bytes per lag), got {lag!r} / {self.sample_interval!r}")
+        from . import limits
+
+        limits.check(self)  # what the model and double precision can honour
 
     def to_dict(self) -> dict[str, Any]:
         """Every field, except those added after the campaign began while they keep their default

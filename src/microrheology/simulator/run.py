@@ -16,12 +16,14 @@ written at any chunk end, and resuming from it gives bit-identical output.
 from __future__ import annotations
 
 import dataclasses
+import errno
 import functools
 import hashlib
 import io
 import json
 import math
 import os
+import sys
 import time
 import zipfile
 from dataclasses import dataclass
@@ -30,10 +32,11 @@ from typing import Any
 
 import numpy as np
 
-from microrheology.provenance import atomic_save_npz, atomic_write_json, check_writable, progress, provenance
+from microrheology.provenance import (atomic_save_npz, atomic_write_group, atomic_write_json, check_space,
+                                     check_writable, progress, provenance, to_json)
 from microrheology.system import M_BIG, R_BIG, R_INTRUDER, R_SMALL, box_side, composition
 
-from . import calibration, golden, layout as S, measurements
+from . import calibration, cost, golden, layout as S, limits, measurements
 from .cells import cell_geometry
 from .events import advance_state, positions_at, reorder_state, synchronise_state
 from .forcing import intruder_acceleration, kick_coefficients
@@ -131,8 +134,14 @@ def check_memory(p: SimulationParameters) -> None:
 
 def check_out(out: str | os.PathLike | None) -> Path | None:
     """``out``, checked before a run: a non-empty stem (OUT.npz, OUT.json and OUT.checkpoint.npz
-    are written beside it), not an existing directory, in an existing writable folder."""
-    return None if out is None else check_writable(out, "out")
+    are written beside it), in an existing writable folder, neither it nor any of those files an
+    existing directory or non-regular file (``--out /dev/null`` wrote /dev/null.npz)."""
+    if out is None:
+        return None
+    stem = check_writable(out, "out")
+    for suffix in (".npz", ".json", ".checkpoint.npz"):
+        check_writable(stem.with_name(stem.name + suffix), "out")
+    return stem
 
 
 def initial_state(p: SimulationParameters) -> dict[str, np.ndarray]:
@@ -421,11 +430,13 @@ class Run:
         return reduce(self)
 
 
-def resolve_driving_temperature(p: SimulationParameters) -> float | None:
+def resolve_driving_temperature(p: SimulationParameters, calibrate_into=None) -> float | None:
+    """T_dr of the run: the number given, or ("auto") the host's calibration (``calibration``;
+    a missing one is measured into ``calibrate_into``, default the user's calibration folder)."""
     if p.bare_friction == 0.0:
         return None
     if p.driving_temperature == "auto":
-        return calibration.calibrated_driving_temperature(p, _host_summary)
+        return calibration.calibrated_driving_temperature(p, _host_summary, folder=calibrate_into)
     return float(p.driving_temperature)
 
 
@@ -435,15 +446,29 @@ class SimulationResult:
     arrays: dict[str, np.ndarray]
 
 
+#: a run expected to take longer than this (CPU seconds) says so before it starts, and prints a
+#: progress line every PROGRESS_SECONDS to stderr (stage, chunk, ETA), also while the packing grows
+LOUD_SECONDS = 60.0
+PROGRESS_SECONDS = 30.0
+#: seconds between checkpoints when neither the argument nor $MICRORHEOLOGY_CHECKPOINT_SECONDS says
+CHECKPOINT_SECONDS = 60.0
+
+
 def simulate(params: SimulationParameters | None = None, out: str | os.PathLike | None = None,
-             checkpoint_seconds: float = 60.0, show_progress: bool = True, restart: bool = False,
-             **kwargs) -> SimulationResult:
-    """Run one simulation; with ``out``, write OUT.npz + OUT.json atomically (checkpoint OUT.checkpoint.npz).
+             checkpoint_seconds: float | None = None, show_progress: bool = True, restart: bool = False,
+             calibrate_into: str | os.PathLike | None = None, **kwargs) -> SimulationResult:
+    """Run one simulation; with ``out``, write OUT.npz + OUT.json (checkpoint OUT.checkpoint.npz).
 
     A checkpoint left by an interrupted run with the same parameters is resumed; the output is then
     bit-identical to an uninterrupted run (wall times aside). ``restart=True`` discards it (an
     unreadable checkpoint is an error naming the file, not silently replaced). The parameters,
-    ``out`` and the memory the run needs are checked before anything is computed.
+    ``out``, the memory and the disk space the run needs are checked before anything is computed.
+    ``checkpoint_seconds``: between checkpoints (default $MICRORHEOLOGY_CHECKPOINT_SECONDS, else
+    60; 0: after every chunk). OUT.npz and OUT.json appear together or not at all; a checkpoint
+    that a full disk refuses keeps the previous one and the run goes on. With ``show_progress``,
+    a run expected to take over a minute prints its cost estimate and progress lines to stderr.
+    ``calibrate_into``: where a missing calibration of an "auto" run is written (the campaign's
+    data/calibration/; default the user's calibration folder, ``calibration``).
     """
     p = params if params is not None else SimulationParameters(**kwargs)
     if params is not None and kwargs:
@@ -451,25 +476,20 @@ def simulate(params: SimulationParameters | None = None, out: str | os.PathLike 
     p.validate()
     check_memory(p)
     out = check_out(out)
+    every = _checkpoint_period(checkpoint_seconds)
+    if out is not None:
+        check_space(out.parent, cost.disk_bytes(p, memory_estimate(p)), "out")
     ck = Path(str(out) + ".checkpoint.npz") if out is not None else None
     saved = _read_checkpoint(ck, restart)
-    td = resolve_driving_temperature(p)
+    loud = show_progress and _announce(p)
+    td = resolve_driving_temperature(p, calibrate_into)
+    if loud:
+        _note(f"simulate: placing {p.particles} disks (random insertion at phi {min(p.packing_fraction, INSERTION_PACKING):g})")
     run = Run(p, td)
     key = _hash({"params": p.to_dict(), "td": td, "format": CHECKPOINT_FORMAT})
     if saved is not None and str(saved["key"]) == key:
         run.load(saved)
-    checkpoint_seconds = float(os.environ.get("MICRORHEOLOGY_CHECKPOINT_SECONDS", checkpoint_seconds))
-    last_ck = time.perf_counter()
-    bar = progress(total=run.total_chunks(), initial=run.chunks_done(), desc="simulate", unit="chunk",
-                   **({} if show_progress else {"disable": True}))
-    while run.stage < 3:
-        run.step()
-        bar.update(1)
-        if ck is not None and (time.perf_counter() - last_ck >= checkpoint_seconds or checkpoint_seconds <= 0):
-            atomic_save_npz(ck, key=np.array(key), **run.state_arrays())
-            checkpoint_seconds = float(os.environ.get("MICRORHEOLOGY_CHECKPOINT_SECONDS", checkpoint_seconds))
-    last_ck = time.perf_counter()
-    bar.close()
+    _run_chunks(run, ck, key, every, show_progress, loud)
     summary, arrays = run.results()
     summary["provenance"] = provenance(p.to_dict(), seed=p.seed, driving_temperature=td,
                                        wall_seconds=summary["wall_seconds"], events=summary["events_total"],
@@ -477,12 +497,78 @@ def simulate(params: SimulationParameters | None = None, out: str | os.PathLike 
                                        tc_collisions=summary["tc_collisions"], max_overlap=summary["max_overlap"],
                                        simulator_version=SIMULATOR_VERSION, engine_fingerprint=engine_fingerprint())
     if out is not None:
-        out = Path(out)
-        atomic_save_npz(out.with_name(out.name + ".npz"), **arrays)
-        atomic_write_json(out.with_name(out.name + ".json"), summary)
+        write_outputs(out, summary, arrays)
         if ck is not None and ck.exists():
             ck.unlink()
     return SimulationResult(summary, arrays)
+
+
+def _checkpoint_period(seconds: float | None) -> float:
+    if seconds is None:
+        seconds = os.environ.get("MICRORHEOLOGY_CHECKPOINT_SECONDS", CHECKPOINT_SECONDS)
+    try:
+        value = float(seconds)
+    except (TypeError, ValueError):
+        raise ValueError(f"checkpoint_seconds must be a number of seconds >= 0, got {seconds!r}") from None
+    if not math.isfinite(value) or value < 0:
+        raise ValueError(f"checkpoint_seconds must be a finite number of seconds >= 0, got {seconds!r}")
+    return value
+
+
+def _note(line: str) -> None:
+    print(line, file=sys.stderr, flush=True)
+
+
+def _announce(p: SimulationParameters) -> bool:
+    """Print the cost estimate of a run expected to take over LOUD_SECONDS; True if it did."""
+    estimate, basis = cost.seconds(p)
+    if estimate < LOUD_SECONDS:
+        return False
+    _note(f"simulate: {p.particles} disks for {limits.growth_time(p):.3g} (growth) + {p.equilibration:g} + "
+          f"{p.duration:g} time units: about {cost.text(estimate)} of CPU ({basis}); progress every "
+          f"{PROGRESS_SECONDS:g} s")
+    return True
+
+
+def _run_chunks(run: "Run", ck: Path | None, key: str, every: float, show_progress: bool, loud: bool) -> None:
+    """Step ``run`` to its end, checkpointing to ``ck`` every ``every`` seconds (0: every chunk)."""
+    last_ck = last_note = t0 = time.perf_counter()
+    first = run.chunks_done()
+    bar = progress(total=run.total_chunks(), initial=first, desc="simulate", unit="chunk",
+                   **({} if show_progress else {"disable": True}))
+    while run.stage < 3:
+        run.step()
+        bar.update(1)
+        now = time.perf_counter()
+        if ck is not None and (now - last_ck >= every or every <= 0):
+            _checkpoint(ck, key, run)
+            last_ck = now
+        if loud and now - last_note >= PROGRESS_SECONDS:
+            done = run.chunks_done()
+            eta = (now - t0) * (run.total_chunks() - done) / max(done - first, 1)
+            _note(f"simulate: {('growth', 'equilibration', 'measurement', 'done')[run.stage]}, chunk {done}/"
+                  f"{run.total_chunks()}, {cost.text(now - t0)} so far, ETA {cost.text(eta)}")
+            last_note = now
+    bar.close()
+
+
+def _checkpoint(ck: Path, key: str, run: "Run") -> None:
+    """Write the checkpoint; if the disk is full, keep the previous one, say so and go on."""
+    try:
+        atomic_save_npz(ck, key=np.array(key), **run.state_arrays())
+    except OSError as exc:
+        if exc.errno not in (errno.ENOSPC, errno.EDQUOT):
+            raise
+        _note(f"simulate: checkpoint not written ({exc.strerror}); the previous one is kept, the run goes on")
+
+
+def write_outputs(out: Path, summary: dict, arrays: dict) -> list[Path]:
+    """OUT.npz and OUT.json, together or not at all (``atomic_write_group``; the JSON, which says
+    the run is complete, renamed last)."""
+    buf = io.BytesIO()
+    np.savez_compressed(buf, **arrays)
+    return atomic_write_group({out.with_name(out.name + ".npz"): buf.getvalue(),
+                               out.with_name(out.name + ".json"): (to_json(summary) + "\n").encode()})
 
 
 def _read_checkpoint(ck: Path | None, restart: bool) -> dict[str, np.ndarray] | None:
