@@ -19,7 +19,7 @@ help:
 	@echo "make validate  - run the long validation tests (pytest -m slow)"
 	@echo "make bench     - print the benchmarks (benchmarks/*.py)"
 	@echo "make data      - run the simulation campaign into data/campaign/ (hours; QUICK=1: minutes, into data/quick/;"
-	@echo "                 SCHEDULER=tcp://host:8786 runs it on a Dask cluster; SWEEPS=\"friction finite_size\" only those)"
+	@echo "                 SCHEDULER=tls://HEAD:8786 runs it on a Dask cluster, README; SWEEPS=\"friction finite_size\" only those)"
 	@echo "make data-status - runs cached and left, CPU hours spent and still needed, per sweep and state point"
 	@echo "make clean     - remove build output (never touches data/)"
 	@echo "make purge-simulation-data - delete cached simulation data, after asking"
