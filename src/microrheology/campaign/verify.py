@@ -18,8 +18,10 @@ its git commit and dirty flag, engine, friction and error, and the verdict and z
 comparison. The array file is written first, the JSON last (both atomically), so a kill between
 the two leaves an entry that fails its hash check and is redone, never a mixed one.
 
-Every verdict is kept in ``verification.csv`` beside the cache (one row per key, the latest
-wins): the report's provenance audit counts records by engine, tree and verdict from it.
+Verdicts are kept in a ``verification.csv`` (one row per key, the latest wins,
+``write_verification``): beside the cache for ``--replace`` (data/campaign/verification.csv,
+from which the report's provenance audit counts records by engine, tree and verdict), in
+build/audit/ for an audit (``campaign.workflow.audit_log``).
 """
 from __future__ import annotations
 
