@@ -19,6 +19,8 @@ array files it wants as ``out_stem.<suffix>`` (atomically) and returns a JSON-re
 from __future__ import annotations
 
 import concurrent.futures as cf
+import contextlib
+import fcntl
 import hashlib
 import importlib
 import json
@@ -30,7 +32,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable, Sequence
 
-from microrheology.provenance import atomic_write_json, progress, provenance, to_json
+from microrheology.provenance import atomic_write_json, content_hash, progress, provenance, to_json
 
 #: runner name -> ("module:function", "module:VERSION_CONSTANT"[, "module:fingerprint function"]);
 #: the version is part of every key, the fingerprint of the code (if given) is recorded in every record
@@ -90,13 +92,6 @@ def _sha256(path: Path) -> str:
     return h.hexdigest()
 
 
-def content_hash(record: dict) -> str:
-    """SHA-256 of a record's content (canonical JSON of everything but the hash itself): a record
-    edited by hand no longer matches its ``content_sha256``."""
-    body = {k: v for k, v in record.items() if k not in ("content_sha256", "cached")}
-    return hashlib.sha256(json.dumps(body, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
-
-
 def check_record(cache_dir: Path, key: str) -> tuple[dict | None, str | None]:
     """(record, None) if the cache entry of ``key`` is complete and intact, else (None, why).
 
@@ -114,11 +109,67 @@ def check_record(cache_dir: Path, key: str) -> tuple[dict | None, str | None]:
         return None, "incomplete or another key"
     if "content_sha256" in record and record["content_sha256"] != content_hash(record):
         return None, "content does not match its content_sha256 (edited after it was written)"
-    for name, digest in record.get("file_sha256", {}).items():
+    files = record.get("file_sha256", {})
+    if not isinstance(files, dict):
+        return None, "file_sha256 is not a mapping of file names to digests"
+    for name, digest in files.items():
+        if not plain_name(name):
+            return None, f"array name {name!r} is not a plain file name inside the cache folder"
         f = Path(cache_dir) / name
         if not f.is_file() or _sha256(f) != digest:
             return None, f"{name} missing or does not match its recorded SHA-256"
     return record, None
+
+
+def plain_name(name) -> bool:
+    """A record's array file name must name a file in its own cache folder: no folder part, no
+    '..', not absolute, not hidden (a record naming ``../../x`` or ``/etc/hostname`` made
+    ``check_record`` read and hash a file outside the cache)."""
+    return (isinstance(name, str) and name not in ("", ".", "..") and not name.startswith(".")
+            and "/" not in name and "\\" not in name and "\0" not in name and Path(name).name == name)
+
+
+#: the cache's lock file: every campaign holds it shared, ``campaign --prune`` exclusively
+LOCK_NAME = ".campaign.lock"
+
+
+@contextlib.contextmanager
+def cache_lock(cache_dir: Path, exclusive: bool = False, purpose: str = "campaign"):
+    """Hold the cache's lock (``LOCK_NAME``, an fcntl lock: released when the process ends, also
+    by kill -9). Campaigns share it (two campaigns on one cache split the work through the task
+    claims of ``run_task``); ``exclusive`` (``--prune``) refuses while any campaign holds it."""
+    cache_dir = Path(cache_dir)
+    cache_dir.mkdir(parents=True, exist_ok=True)
+    fd = os.open(cache_dir / LOCK_NAME, os.O_CREAT | os.O_RDWR, 0o666)
+    try:
+        try:
+            fcntl.flock(fd, (fcntl.LOCK_EX if exclusive else fcntl.LOCK_SH) | fcntl.LOCK_NB)
+        except BlockingIOError:
+            other = "a campaign (run, --tables-only or --verify)" if exclusive else "campaign --prune"
+            raise ValueError(f"{purpose}: {other} is using {cache_dir} (it holds {cache_dir / LOCK_NAME}); "
+                             "wait until it ends") from None
+        yield
+    finally:
+        os.close(fd)
+
+
+@contextlib.contextmanager
+def claim(cache_dir: Path, key: str):
+    """Claim task ``key`` in ``cache_dir`` (an fcntl lock on ``.KEY.claim``): a second process
+    that claims it waits until the first is done, then finds its record. The claim file is
+    removed on release (a process still waiting on it then holds an unlinked file and re-checks
+    the cache, which is all it needs)."""
+    path = Path(cache_dir) / f".{key}.claim"
+    fd = os.open(path, os.O_CREAT | os.O_RDWR, 0o666)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+    finally:
+        try:
+            os.unlink(path)
+        except FileNotFoundError:
+            pass
+        os.close(fd)
 
 
 def load_valid(cache_dir: Path, key: str) -> dict | None:
@@ -134,8 +185,16 @@ def run_task(task: Task, cache_dir: str | os.PathLike) -> dict:
     cached = load_valid(cache_dir, key)
     if cached is not None:
         return dict(cached, cached=True)
-    func = _resolve(RUNNERS[task.runner][0])
     cache_dir.mkdir(parents=True, exist_ok=True)
+    with claim(cache_dir, key):  # the same task in flight in another campaign: wait for it
+        cached = load_valid(cache_dir, key)
+        if cached is not None:
+            return dict(cached, cached=True)
+        return _run_claimed(task, cache_dir, key, version)
+
+
+def _run_claimed(task: Task, cache_dir: Path, key: str, version: str) -> dict:
+    func = _resolve(RUNNERS[task.runner][0])
     t0 = time.perf_counter()
     summary = func(dict(task.parameters), int(task.seed), cache_dir / key)
     wall = time.perf_counter() - t0
@@ -154,7 +213,7 @@ def run_task(task: Task, cache_dir: str | os.PathLike) -> dict:
 def executor_for(scheduler: str | None = None, max_workers: int | None = None) -> cf.Executor:
     """A local process pool (all cores by default), or a Dask cluster's executor at ``scheduler``.
 
-    ``scheduler`` is a Dask scheduler address such as ``tcp://10.0.0.5:8786``; see README
+    ``scheduler`` is a Dask scheduler address such as ``tls://10.0.0.5:8786``; see README
     ("Running a campaign on a cluster") for starting a scheduler and workers, also under SLURM.
     """
     if scheduler is not None:
@@ -193,18 +252,26 @@ def die_with_parent(parent_pid: int, poll_seconds: float = 1.0) -> None:
 
 
 class DaskExecutor(cf.Executor):
-    """``Client(address).get_executor()`` that also closes its client on ``shutdown``."""
+    """``Client(address).get_executor()`` that also closes its client on ``shutdown``.
 
-    #: seconds to wait for the scheduler (Dask's default 30 s ended in a 57-line traceback)
+    Before the client is made, the address is checked against the Dask configuration (a tls://
+    address needs the certificates, a configuration that requires encryption needs tls://), and
+    the scheduler must answer Dask's handshake (an identity request) within CONNECT_TIMEOUT:
+    something that accepts the connection and stays silent, or answers garbage (an HTTP server),
+    is a one-line error, not a hang (698 s) or a MemoryError ("3.07 EiB")."""
+
+    #: seconds to wait for the connection (Dask's default 30 s ended in a 57-line traceback), and
+    #: for the connection and the scheduler's answer to the handshake together
     CONNECT_TIMEOUT = 3.0
+    HANDSHAKE_TIMEOUT = 10.0
 
     def __init__(self, address: str):
         from distributed import Client
 
-        if not isinstance(address, str) or not address.strip():
-            raise ValueError(f"scheduler must be a Dask scheduler address such as tcp://host:8786, got {address!r}")
+        security = check_scheduler(address)
+        probe_scheduler(address, security, self.CONNECT_TIMEOUT, self.HANDSHAKE_TIMEOUT)
         try:
-            self._client = Client(address, timeout=self.CONNECT_TIMEOUT)
+            self._client = Client(address, timeout=self.CONNECT_TIMEOUT, security=security)
         except (OSError, TimeoutError) as exc:
             raise ValueError(f"scheduler: cannot connect to {address} within {self.CONNECT_TIMEOUT:g} s "
                              f"({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''})") from None
@@ -218,6 +285,58 @@ class DaskExecutor(cf.Executor):
             self._executor.shutdown(wait=wait)
         finally:
             self._client.close()
+
+
+def check_scheduler(address: str):
+    """The ``distributed.Security`` of the Dask configuration for ``address``, checked: a
+    tls:// address needs a CA file and a client certificate (README: the cluster recipe), and a
+    configuration that requires encryption refuses any other protocol."""
+    from distributed import Security
+
+    if not isinstance(address, str) or "://" not in address or not address.split("://", 1)[1].strip():
+        raise ValueError(f"scheduler must be a Dask scheduler address such as tls://host:8786, got {address!r}")
+    security = Security()
+    protocol = address.split("://", 1)[0]
+    if protocol == "tls" and not (security.tls_ca_file and security.tls_client_cert):
+        raise ValueError(f"scheduler {address}: tls:// needs the certificates in the Dask configuration "
+                         "(DASK_DISTRIBUTED__COMM__TLS__CA_FILE, ..._TLS__CLIENT__CERT, ..._TLS__CLIENT__KEY; "
+                         "README, 'On a cluster')")
+    if security.require_encryption and protocol != "tls":
+        raise ValueError(f"scheduler {address}: the Dask configuration requires encryption "
+                         "(distributed.comm.require-encryption): use a tls:// address")
+    return security
+
+
+def probe_scheduler(address: str, security, connect_timeout: float, timeout: float) -> None:
+    """Connect to ``address`` (within ``connect_timeout`` s) and ask for its identity, all within
+    ``timeout`` seconds; anything but a Dask scheduler's answer is a ValueError naming the address."""
+    import asyncio
+
+    async def identity():
+        from distributed.comm import connect
+
+        comm = await connect(address, timeout=connect_timeout, **security.get_connection_args("client"))
+        try:
+            await comm.write({"op": "identity", "reply": True})
+            return await comm.read()
+        finally:
+            comm.abort()
+
+    try:
+        reply = asyncio.run(asyncio.wait_for(identity(), timeout))
+    except (asyncio.TimeoutError, TimeoutError):
+        raise ValueError(f"scheduler: {address} did not answer the Dask handshake within {timeout:g} s "
+                         "(is it a Dask scheduler, and the protocol right?)") from None
+    except OSError as exc:
+        text = str(exc).splitlines()[0] if str(exc) else ""
+        raise ValueError(f"scheduler: cannot connect to {address} within {connect_timeout:g} s "
+                         f"({type(exc).__name__}: {text[:200]})") from None
+    except (Exception, MemoryError) as exc:  # noqa: BLE001 - whatever the other end sent, one line
+        text = str(exc).splitlines()[0] if str(exc) else ""
+        raise ValueError(f"scheduler: {address} did not answer as a Dask scheduler "
+                         f"({type(exc).__name__}: {text[:200]})") from None
+    if not isinstance(reply, dict) or reply.get("type") != "Scheduler":
+        raise ValueError(f"scheduler: {address} answered, but not as a Dask scheduler ({str(reply)[:80]!r})")
 
 
 def run_sweep(tasks: Sequence[Task], cache_dir: str | os.PathLike, executor: cf.Executor | None = None,
@@ -290,8 +409,13 @@ def simulate_point(parameters: dict, seed: int, out_stem: Path) -> dict:
     """Runner ``"simulate"``: one event-driven simulation, written as ``<stem>.sim.npz/.sim.json``."""
     from microrheology.simulator import SimulationParameters, simulate
 
+    from microrheology import paths
+
     stem = Path(str(out_stem) + ".sim")
-    result = simulate(SimulationParameters(**parameters, seed=seed), out=stem, show_progress=False)
+    # a calibration the full campaign needs is committed with it; any other run's goes to the user's cache
+    committed = Path(out_stem).parent.resolve() == paths.FULL_CACHE.resolve()
+    result = simulate(SimulationParameters(**parameters, seed=seed), out=stem, show_progress=False,
+                      calibrate_into=paths.calibration_dir() if committed else None)
     summary = {k: v for k, v in result.summary.items() if k != "provenance"}
     summary["files"] = [stem.name + ".npz", stem.name + ".json"]
     return summary
