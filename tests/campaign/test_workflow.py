@@ -144,7 +144,7 @@ def test_a_deleted_record_listed_in_the_checksums_is_an_error_naming_it(full, tm
     assert (tmp_path / "campaign" / "friction.csv").read_text() == table
     assert (tmp_path / "SHA256SUMS").read_text() == sums
     workflow.rebuild_tables(quick=False, accept_changed=True, say=lambda line: None)  # explicit: accepted
-    assert tables.read_table(tmp_path / "campaign" / "friction.csv")[0]["seeds"] == 2  # (read as a number)
+    assert tables.read_table(tmp_path / "campaign" / "friction.csv")[0]["seeds"] == "2"  # typed: a string
 
 
 def test_a_forged_replacement_is_refused_outside_verify_replace(full, tmp_path):

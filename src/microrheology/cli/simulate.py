@@ -60,7 +60,7 @@ KEYS = ("particles", "simulated_time", "collisions", "kicks", "wall_seconds", "c
 
 
 def run(args) -> int:
-    from microrheology.simulator import SimulationParameters, simulate
+    from microrheology.simulator import simulate
 
     params = parameters(args)
     params.validate()
