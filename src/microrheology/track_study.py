@@ -146,3 +146,20 @@ def tilted_exponents(rows: Sequence, particles: int, restitution: float = 0.9, s
         return None
     return large_force.local_exponent([r["force"] for r in sel], [r["friction"] for r in sel],
                                       [r["friction_error"] for r in sel])
+
+
+def viscosity(record: dict, arrays: dict) -> dict:
+    """The host's kinematic viscosity from a run with the transverse current (F = 0): the decay
+    rate of each mode (``track.decay_rates``), the line rate = a + nu k^2 through them
+    (``track.kinematic_viscosity``; a should be near zeta0/<m>) and the Brinkman length."""
+    from microrheology.system import HOST_MASSES, SMALL_FRACTION
+
+    s, p = record["summary"], record["parameters"]
+    rates, errors = track.decay_rates(arrays["transverse_current"], s["current_interval"])
+    k = arrays["current_wave_numbers"]
+    nu, dnu, a, da, fit = track.kinematic_viscosity(k, rates, errors)
+    mean_mass = SMALL_FRACTION * HOST_MASSES[0] + (1.0 - SMALL_FRACTION) * HOST_MASSES[1]
+    return {"wave_numbers": k, "rates": rates, "errors": errors, "nu": nu, "nu_error": dnu, "intercept": a,
+            "intercept_error": da, "chi2": fit.chi2, "dof": fit.dof, "mean_mass": mean_mass,
+            "bare_rate": p["bare_friction"] / mean_mass, "temperature": s["temperature"],
+            "brinkman_length": track.brinkman_length(nu, mean_mass, p["bare_friction"]) if nu > 0 else math.nan}

@@ -219,7 +219,7 @@ def bare_friction_large_tasks(s: BareFrictionLargeSettings) -> list[Task]:
             for n in s.sizes for z0 in s.bare_frictions for f in s.forces]
 
 
-# ---------------------------------------------------------------- the track sweep (issue 22)
+# ---------------------------------------------------------------- the track sweep
 @dataclass(frozen=True)
 class TrackPoint:
     """One run of the track sweep: a host (phi, eps, zeta0), force F, N disks, measured ``duration``
@@ -244,7 +244,7 @@ TRACK_BLOCK_TIME = 0.1
 
 
 def _track_points(quick: bool) -> list[TrackPoint]:
-    """The track sweep (issue 22): the large-force friction without the intruder's own track.
+    """The track sweep: the large-force friction without the intruder's own track.
 
     Dense host (phi 0.8, eps 0.9, zeta0 1) pulled along the golden slope at F = 1000, 5000, 20000 in
     N = 4000, 16000 and (F <= 5000) 64000 disks, F = 2000, 10000 at N = 16000; along x at N = 64000,
@@ -336,7 +336,7 @@ SWEEPS: tuple[Sweep, ...] = (
     Sweep("dilute_host", "phi 0.05, 0.2 at N 4000-64000", dilute_host_tasks, DILUTE_HOST, DILUTE_HOST_QUICK),
     Sweep("bare_friction_large", "zeta0 0.5, 2 at N 4000, 16000", bare_friction_large_tasks, BARE_FRICTION_LARGE,
           BARE_FRICTION_LARGE_QUICK),
-    Sweep("track", "the tilted pull, switch-on runs, maps, viscosity (issue 22)", track_points_tasks,
+    Sweep("track", "the tilted pull, switch-on runs, maps, viscosity", track_points_tasks,
           _track_points(False), _track_points(True)),
 )
 SWEEP_NAMES = tuple(s.name for s in SWEEPS)

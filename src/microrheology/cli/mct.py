@@ -79,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError("forces must be >= 0 for closure 'linear' (nu_s = 1 + F)")
     if np.any(np.abs(forces) > FORCE_MAX):
         raise ValueError(f"forces must lie in [-{FORCE_MAX:g}, {FORCE_MAX:g}], got {args.forces!r}")
-    for option in ("csv", "plot"):  # both before computing (the CSV used to be written, then the plot failed)
+    for option in ("csv", "plot"):  # both before computing: a bad plot path must not cost the sweep
         if getattr(args, option):
             check_writable(getattr(args, option), f"--{option}")
     if args.plot:
