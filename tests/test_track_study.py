@@ -37,8 +37,8 @@ def test_lap_frictions_of_a_run_whose_velocity_changes_lap_by_lap():
     rec = {"parameters": {"pull_slope": S, "pulling_force": F, "equilibration": 0.0, "particles": 1000},
            "summary": {"box_side": L * ex, "intruder_velocity": 4.0}, "seed": 1}
     arrays = {"block_times": t, "block_intruder_vx": v * ex, "block_intruder_vy": v * ey}
-    z = track_study.lap_frictions(rec, arrays)
-    assert z[:4] == pytest.approx(F / v_laps)
+    lap, z = track_study.lap_frictions(rec, arrays)
+    assert z[:4] == pytest.approx(F / v_laps) and lap[:4] == pytest.approx([0.5, 1.5, 2.5, 3.5])
     other = dict(rec, seed=2)
     (g,) = track_study.switch_on_laps([rec, other], lambda r: arrays, laps=3)
     assert g["tilted"] and g["seeds"] == 2 and g["laps"] == pytest.approx(F / v_laps[:3])

@@ -154,13 +154,14 @@ def limit_table(rows: Sequence[dict], restitution: float, packing_fraction: floa
 
     Each entry: ``force``, ``sizes`` (sorted N), ``friction`` and ``error`` at those N,
     ``temperature``, ``ahead_temperature``, ``collision_partner_temperature`` and
-    ``fresh_partner_temperature`` there (NaN where a run did not measure it), ``limit`` (the 1/N ``Extrapolation`` or None),
+    ``fresh_partner_temperature`` there (NaN where a run did not measure it), ``stationary`` (the rows'
+    flags: True, False or None where unknown), ``limit`` (the 1/N ``Extrapolation`` or None),
     ``forms`` (the limit in each of ``LIMIT_FORMS``) and ``justified`` (``justified_limit``: the
     limit only where the data support it, else None)."""
     sel = [r for r in rows if math.isclose(r["packing_fraction"], packing_fraction)
            and math.isclose(r["restitution"], restitution) and math.isclose(r["bare_friction"], bare_friction)
            and r["particles"] >= min_particles and r["force"] >= min_force
-           and r["friction"] > 0 and r["friction_error"] > 0 and r.get("pull_slope", 0.0) == pull_slope]
+           and r["friction"] > 0 and r["friction_error"] > 0 and math.isclose(r.get("pull_slope", 0.0), pull_slope)]
     out = []
     for force in sorted({r["force"] for r in sel}):
         here = sorted((r for r in sel if r["force"] == force), key=lambda r: r["particles"])
@@ -169,6 +170,7 @@ def limit_table(rows: Sequence[dict], restitution: float, packing_fraction: floa
         e = np.array([r["friction_error"] for r in here])
         out.append({"force": force, "sizes": n.astype(int).tolist(), "friction": z, "error": e,
                     "temperature": np.array([r["temperature"] for r in here]),
+                    "stationary": [r.get("stationary") for r in here],
                     **{k: np.array([math.nan if r.get(k) is None else r[k] for r in here], float)
                        for k in ("ahead_temperature", "collision_partner_temperature", "fresh_partner_temperature")}})
         forms = out[-1]["forms"] = form_limits(out[-1])

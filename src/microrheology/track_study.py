@@ -44,9 +44,11 @@ def direction_pairs(rows: Sequence, restitution: float = 0.9, packing_fraction: 
     return sorted(out, key=lambda d: (d["force"], d["particles"]))
 
 
-def lap_frictions(record: dict, arrays: dict, laps: int | None = None) -> np.ndarray:
-    """The friction F / <v . e_F> over each complete lap (L / V_x, ``track.lap_time`` at the run's
-    mean velocity) of one run, from its block series; the first ``laps`` (all if None)."""
+def lap_frictions(record: dict, arrays: dict, laps: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(lap, friction): the friction F / <v . e_F> over each complete lap (L / V_x, ``track.lap_time``
+    at the run's mean velocity) of one run, from its block series, and the lap's middle in laps
+    since the pull started (the dynamics start at t = 0; the measurement after the equilibration);
+    the first ``laps`` laps of the measurement (all if None)."""
     from microrheology.simulator.forcing import pull_direction
 
     p, s = record["parameters"], record["summary"]
@@ -54,9 +56,9 @@ def lap_frictions(record: dict, arrays: dict, laps: int | None = None) -> np.nda
     ex, ey = pull_direction(slope)
     v = arrays["block_intruder_vx"] * ex + arrays["block_intruder_vy"] * ey
     lap = track.lap_time(s["box_side"], s["intruder_velocity"], slope)
-    _, means = track.lap_means(arrays["block_times"], v, lap)
-    means = means if laps is None else means[:laps]
-    return p["pulling_force"] / means
+    starts, means = track.lap_means(arrays["block_times"], v, lap)
+    k = means.size if laps is None else min(laps, means.size)
+    return (starts[:k] + 0.5 * lap) / lap, p["pulling_force"] / means[:k]
 
 
 def switch_on_laps(records: Sequence[dict], load: Callable[[dict], dict], laps: int = 5) -> list[dict]:
@@ -69,7 +71,7 @@ def switch_on_laps(records: Sequence[dict], load: Callable[[dict], dict], laps: 
         if p["equilibration"] != 0 or p["pulling_force"] == 0:
             continue
         key = (p["pulling_force"], p["particles"], bool(p.get("pull_slope", 0.0)))
-        groups.setdefault(key, []).append(lap_frictions(r, load(r), laps))
+        groups.setdefault(key, []).append(lap_frictions(r, load(r), laps)[1])
     out = []
     for (force, n, tilted), series in sorted(groups.items()):
         k = min(len(x) for x in series)

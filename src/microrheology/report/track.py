@@ -1,0 +1,153 @@
+"""The report's reduction of the track sweep (``track_study``): its table and numbers.
+
+``TrackStudy`` collects what the large-force section says about the intruder's own track: the
+friction along x against along the golden slope per (F, N), the switch-on runs lap by lap, the
+N -> infinity limits and local exponents of the stationary tilted runs, the track width and the
+first approach from the maps and paths, and the host's viscosity and Brinkman length.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from microrheology import large_force, track, track_study
+from microrheology.campaign import plan as campaign_plan, tables, tasks
+from microrheology.paths import FRICTION_TABLE, FULL_CACHE, RUNS_TABLE
+from microrheology.report import latex
+
+#: the decisive state point (phi 0.8, eps 0.9, zeta0 1): the largest box at the force of the ln N fall
+DECISIVE_FORCE, DECISIVE_SIZE = 5000.0, 64000
+
+
+@dataclass
+class TrackStudy:
+    rows: list
+    records: list[dict]
+    pairs: list[dict] = field(default_factory=list)
+    laps: list[dict] = field(default_factory=list)
+    limits: list[dict] = field(default_factory=list)
+    axial_limits: list[dict] = field(default_factory=list)
+    exponents: dict = field(default_factory=dict)
+    maps: dict = field(default_factory=dict)
+    approaches: list[dict] = field(default_factory=list)
+    viscosity: dict | None = None
+    #: the 200-time-unit run along x at the decisive point (runs.csv row), the control
+    control: object = None
+    #: (tilted, seed) -> (lap since the pull started, friction per lap) of the steady runs there
+    lap_series: dict = field(default_factory=dict)
+
+    def width(self) -> float:
+        """The track width: the mean over the tilted runs with maps (nan without)."""
+        w = [m["width"] for (tilted, _), m in self.maps.items() if tilted and math.isfinite(m["width"])]
+        return float(np.mean(w)) if w else math.nan
+
+
+def arrays(record: dict, cache: Path = FULL_CACHE) -> dict:
+    with np.load(Path(cache) / f"{record['key']}.sim.npz") as d:
+        return {k: d[k] for k in d.files}
+
+
+def load(friction: Path = FRICTION_TABLE, cache: Path = FULL_CACHE) -> TrackStudy:
+    """The friction rows and the track sweep's cached records, reduced (``track_study``)."""
+    rows = tables.read_table(friction) if Path(friction).exists() else []
+    records = [r for t in campaign_plan.track_tasks() if (r := tasks.load_valid(cache, t.key())) is not None]
+    study = TrackStudy(rows, records)
+    runs = Path(friction).with_name(RUNS_TABLE.name)
+    control = [r for r in (tables.read_table(runs) if runs.exists() else []) if r.pull_slope == 0 and r.seed == 601
+               and (r.force, r.particles, r.packing_fraction) == (DECISIVE_FORCE, DECISIVE_SIZE, 0.8)]
+    study.control = control[0] if control else None
+    study.pairs = track_study.direction_pairs(rows)
+    study.laps = track_study.switch_on_laps(records, lambda r: arrays(r, cache))
+    for r in records:
+        p = r["parameters"]
+        if (p["pulling_force"], p["particles"], p["packing_fraction"]) == (DECISIVE_FORCE, DECISIVE_SIZE, 0.8) \
+                and p["equilibration"] > 0:
+            study.lap_series[(bool(p.get("pull_slope", 0.0)), r["seed"])] = track_study.lap_frictions(r, arrays(r, cache))
+    study.limits = track_study.tilted_limits(rows, min_particles=4000)
+    study.axial_limits = large_force.limit_table(rows, 0.9, min_particles=4000)  # all: they run in their own track
+    for n in (16000, 64000):
+        if (e := track_study.tilted_exponents(rows, n)) is not None:
+            study.exponents[n] = e
+    for r in records:
+        p = r["parameters"]
+        if "maps" in p.get("measure", ()):
+            a = arrays(r, cache)
+            width = track_study.track_width(a["map_window"], r["summary"]["map_samples"],
+                                            r["summary"]["map_window_geometry"])
+            study.maps[(bool(p.get("pull_slope", 0.0)), r["seed"])] = {"record": r, "arrays": a, "width": width}
+        if "transverse_current" in p.get("measure", ()):
+            study.viscosity = track_study.viscosity(r, arrays(r, cache))
+    width = study.width()
+    if math.isfinite(width):
+        study.approaches = [track_study.approach(r, arrays(r, cache), width) for r in records
+                            if r["parameters"].get("pull_slope") and r["parameters"]["equilibration"] > 0
+                            and r["parameters"]["packing_fraction"] == 0.8]
+    return study
+
+
+def entry(limits: list[dict], force: float) -> dict | None:
+    return next((t for t in limits if t["force"] == force), None)
+
+
+def table(study: TrackStudy) -> str:
+    """Per (F, N): the friction along x and tilted, their ratio and z, stationarity (* = not stationary)."""
+    def cell(v, e, ok):
+        return latex.value_error(v, e) + ("" if ok else r"$^*$")
+
+    lines = [rf"{p['force']:g} & {p['particles']} & {cell(p['axial'], p['axial_error'], p['axial_stationary'])} & "
+             rf"{cell(p['tilted'], p['tilted_error'], p['tilted_stationary'])} & {p['ratio']:.3f} & {p['z']:+.1f}\\"
+             for p in study.pairs]
+    return latex.booktabs("rrllrr", r"$F_{ex}$ & $N$ & $\zeta$ along $x$ & $\zeta$ tilted & ratio & $z$", lines)
+
+
+def numbers(study: TrackStudy) -> dict[str, str]:
+    """The macros of the large-force section's track paragraphs (``latex.MacroFile`` names in order)."""
+    out = {}
+    for f, tag in ((1000.0, "One"), (5000.0, "Five"), (20000.0, "Twenty")):
+        t = entry(study.limits, f)
+        lim = t["justified"] if t else None
+        out[f"TRLimit{tag}"] = latex.value_error(lim.intercept, lim.intercept_error) if lim else "not justified"
+        out[f"TRSizes{tag}"] = ", ".join(str(int(n)) for n in t["sizes"]) if t else "none"
+    d = next((p for p in study.pairs if (p["force"], p["particles"]) == (DECISIVE_FORCE, DECISIVE_SIZE)), None)
+    c = study.control
+    out["TRDecisiveAxial"] = latex.value_error(c.friction, c.friction_error) if c else "not cached"
+    out["TRControlHalves"] = (f"{c.friction_first_half:.1f} and {c.friction_second_half:.1f} ($z={c.stationarity_z:.1f}$, "
+                              f"trend $z={c.velocity_trend_z:.1f}$)") if c else "not cached"
+    out["TRDecisiveTilted"] = latex.value_error(d["tilted"], d["tilted_error"]) if d else "not cached"
+    exps = study.exponents.get(16000)
+    out["TRExponents"] = ("; ".join(rf"{f:.0f}: {k:.3f}$\pm${e:.3f}" for f, k, e in zip(*exps))
+                          if exps is not None else "not available")
+    out["TRWidth"] = latex.sig(study.width(), 3) if math.isfinite(study.width()) else "not measured"
+    far = [a for a in study.approaches if (a["force"], a["particles"]) == (DECISIVE_FORCE, DECISIVE_SIZE)]
+    out["TRApproachStraight"] = latex.sig(far[0]["straight"], 3) if far else "not available"
+    out["TRApproachTravelled"] = latex.sig(min(a["travelled"] for a in far), 3) if far else "not available"
+    out["TRApproachNever"] = str(sum(math.isinf(a["measured"]) for a in study.approaches))
+    out["TRApproachRuns"] = str(len(study.approaches))
+    v = study.viscosity
+    out["TRNu"] = latex.value_error(v["nu"], v["nu_error"]) if v else "not measured"
+    out["TRBareRate"] = latex.value_error(v["intercept"], v["intercept_error"]) if v else "not measured"
+    out["TRBrinkman"] = latex.sig(v["brinkman_length"], 2) if v else "not measured"
+    out["TRRuns"] = str(len(study.records))
+    out["TRCpuHours"] = f"{sum(r['wall_seconds'] for r in study.records) / 3600:.2f}"
+    out["TRMegabytes"] = f"{sum(f.stat().st_size for r in study.records for f in FULL_CACHE.glob(r['key'] + '.*')) / 1e6:.1f}"
+    return out
+
+
+NUMBER_NAMES = ("TRLimitOne", "TRSizesOne", "TRLimitFive", "TRSizesFive", "TRLimitTwenty", "TRSizesTwenty",
+                "TRDecisiveAxial", "TRControlHalves", "TRDecisiveTilted", "TRExponents", "TRWidth", "TRApproachStraight",
+                "TRApproachTravelled", "TRApproachNever", "TRApproachRuns", "TRNu", "TRBareRate", "TRBrinkman",
+                "TRRuns", "TRCpuHours", "TRMegabytes")
+
+
+def map_field(m: dict, frame: str, name: str) -> tuple[np.ndarray, list[float]]:
+    """(field, extent) of one maps run: ``frame`` "window" (intruder frame, along x across) or "box"."""
+    s, a = m["record"]["summary"], m["arrays"]
+    if frame == "window":
+        a0, a1, c0, c1, b = s["map_window_geometry"]
+        return track.map_fields(a["map_window"], s["map_samples"], b * b)[name], [a0, a1, c0, c1]
+    L = s["box_side"]
+    b = s["map_box_bin"]
+    return track.map_fields(a["map_box"], s["map_samples"], b * b)[name], [0.0, L, 0.0, L]
