@@ -116,3 +116,14 @@ def test_every_committed_run_is_a_task_of_the_plan():
     names = [s.name for s in campaign_plan.SWEEPS]
     assert tuple(names) == campaign_plan.SWEEP_NAMES and len(set(names)) == len(names)
     assert set(campaign_plan.CORE_SWEEPS) == {"friction", "finite_size", "density", "bare_friction"}
+
+
+def test_top_up_runs_repeat_the_parameters_of_their_points_committed_runs():
+    """A top-up run has the parameters of a committed run of its state point (new seed only), so it
+    joins that point's row of friction.csv; its seeds are new."""
+    keys = dict.fromkeys(t.key() for ts in campaign_plan.plan().values() for t in ts)
+    records = [r for k in keys if (r := campaign.load_valid(paths.FULL_CACHE, k)) is not None]
+    for task in campaign_plan.plan()["top_up"]:
+        same = [r for r in records if r["parameters"] == task.parameters]
+        assert same, f"no committed run with the parameters of top-up {task.parameters}"
+        assert task.seed not in {r["seed"] for r in same}

@@ -307,6 +307,44 @@ def track_points_tasks(points: list[TrackPoint]) -> list[Task]:
             for t in points]
 
 
+# ---------------------------------------------------------------- top-ups of points above the error target
+@dataclass(frozen=True)
+class TopUp:
+    """More runs at a state point that is above the 5 % error target (``above_error_target``): the
+    point's own run length, equilibration and parameters, new ``seeds``."""
+
+    phi: float
+    eps: float
+    zeta0: float
+    force: float
+    particles: int
+    duration: float
+    equilibration: float
+    seeds: tuple[int, ...]
+
+
+#: the 12 points ``campaign --status`` listed above the target after the second reliability round
+#: (some replaced runs came out with larger errors, the dilute hosts' single runs scatter), each with
+#: 1.25 times the runs it said would bring it under 5 %, rounded up
+TOP_UP = (TopUp(0.05, 0.9, 1.0, 1000.0, 1000, 200.0, 50.0, (3, 4, 5)),
+          TopUp(0.05, 0.9, 1.0, 1000.0, 4000, 120.0, 10.0, (402, 403)),
+          TopUp(0.05, 0.9, 1.0, 5000.0, 4000, 120.0, 10.0, (402, 403, 404)),
+          TopUp(0.05, 0.9, 1.0, 20000.0, 16000, 120.0, 10.0, (402, 403)),
+          TopUp(0.2, 0.9, 1.0, 250.0, 4000, 200.0, 10.0, (402, 403)),
+          TopUp(0.2, 0.9, 1.0, 1000.0, 4000, 120.0, 10.0, (402, 403)),
+          TopUp(0.2, 0.9, 1.0, 1000.0, 16000, 120.0, 10.0, (402, 403)),
+          TopUp(0.2, 0.9, 1.0, 5000.0, 4000, 120.0, 10.0, (402, 403)),
+          TopUp(0.2, 0.9, 1.0, 20000.0, 16000, 120.0, 10.0, (402, 403)),
+          TopUp(0.8, 0.1, 1.0, 5.0, 250, 4000.0, 50.0, (205, 206, 207)),
+          TopUp(0.8, 0.7, 1.0, 50.0, 1000, 200.0, 50.0, (3, 4)),
+          TopUp(0.8, 0.9, 1.0, 20.0, 1000, 4000.0, 50.0, tuple(range(103, 111))))
+
+
+def top_up_tasks(points: tuple[TopUp, ...]) -> list[Task]:
+    return [_task(t.phi, t.eps, t.force, t.particles, t.duration, t.equilibration, seed, t.zeta0)
+            for t in points for seed in t.seeds]
+
+
 # ---------------------------------------------------------------- the registry
 @dataclass(frozen=True)
 class Sweep:
@@ -338,6 +376,7 @@ SWEEPS: tuple[Sweep, ...] = (
           BARE_FRICTION_LARGE_QUICK),
     Sweep("track", "the tilted pull, switch-on runs, maps, viscosity", track_points_tasks,
           _track_points(False), _track_points(True)),
+    Sweep("top_up", "more runs at the points above the 5 % error target", top_up_tasks, TOP_UP),
 )
 SWEEP_NAMES = tuple(s.name for s in SWEEPS)
 #: the campaign proper; the others are extensions. ``make data SWEEPS="..."`` runs a selection.
