@@ -406,7 +406,7 @@ def test_stationarity_columns_and_switch_on_runs_stay_out_of_the_friction_table(
              "stationarity_z": z, "stationary": abs(z) <= 3.0}
         return {"key": key, "seed": seed, "parameters": p, "summary": s, "wall_seconds": 1.0}
 
-    records = tables.with_stationarity([rec("a", 1, 0.5), rec("b", 2, -4.0), rec("c", 3, 0.1, eq=0.0),
+    records = tables.complete([rec("a", 1, 0.5), rec("b", 2, -4.0), rec("c", 3, 0.1, eq=0.0),
                                         rec("d", 1, 1.0, slope=0.618)], None)
     rows = tables.friction_rows(records)
     assert [(r["pull_slope"], r["seeds"], r["stationary"], r["stationarity_z"]) for r in rows] == [

@@ -54,7 +54,7 @@ def test_friction_table_matches_the_cached_runs():
         pytest.skip("no friction table committed yet")
     runs = DATA / "campaign" / "runs"
     records = [json.loads(p.read_text()) for p in runs.glob("*.json") if not p.name.endswith(".sim.json")]
-    records = tables.with_stationarity([r for r in records if r["parameters"]["pulling_force"] > 0], runs)
+    records = tables.complete([r for r in records if r["parameters"]["pulling_force"] > 0], runs)
     expected = tables.rows_to_csv(tables.friction_rows(records), tables.FRICTION_COLUMNS)
     assert table.read_text() == expected
     assert (DATA / "campaign" / "runs.csv").read_text() == tables.rows_to_csv(tables.run_rows(records),

@@ -197,7 +197,8 @@ def test_free_particle_pulled_along_a_tilted_direction():
     s = simulate(p, show_progress=False).summary
     v, err = s["intruder_velocity"], s["intruder_velocity_error"]
     assert abs(v - 3.0) < 4 * err and err < 0.1, (v, err)
-    assert abs(s["intruder_velocity_perpendicular"]) < 4 * err
+    assert abs(s["intruder_velocity_perpendicular"]) < 4 * s["intruder_velocity_perpendicular_error"]
+    assert s["intruder_velocity_perpendicular_error"] == pytest.approx(err, rel=0.5)  # isotropic noise
     assert s["friction"] == pytest.approx(3.0 / v)
 
 

@@ -22,8 +22,7 @@ from microrheology.campaign.point import BARE_FRICTION, PACKING_FRACTION
 from microrheology.paths import TABLE_NAMES
 from microrheology.provenance import atomic_write_text
 from microrheology.simulator import measurements
-from microrheology.simulator.forcing import pull_direction
-from microrheology.simulator.measurements.motion import STATIONARITY_KEYS, stationarity_summary
+from microrheology.simulator.measurements.motion import STATIONARITY_KEYS
 
 
 #: the parameters that name a state point (one row of friction.csv); pull_slope is 0 (along x) in
@@ -54,7 +53,8 @@ FRICTION_COLUMNS = BASE_COLUMNS + [c.name for c in measurements.columns()]
 RUN_COLUMNS = ["key", "packing_fraction", "restitution", "bare_friction", "force", "particles", "pull_slope",
                "seed", "equilibration", "simulated_time", "friction", "friction_error", "friction_first_half",
                "friction_second_half", "stationarity_z", "stationary", "velocity_trend_over_run",
-               "velocity_trend_z", "intruder_velocity_perpendicular", "intruder_velocity_error", "temperature",
+               "velocity_trend_z", "intruder_velocity_perpendicular", "intruder_velocity_perpendicular_error",
+               "intruder_velocity_error", "temperature",
                "box_side", "wall_seconds"]
 CORRELATOR_COLUMNS = ["packing_fraction", "restitution", "force", "particles", "qx", "qy", "time",
                       "re_phi_s", "im_phi_s", "seeds"]
@@ -102,25 +102,21 @@ def _group(records: Iterable[dict], keys: Sequence[str]) -> dict[tuple, list[dic
     return groups
 
 
-def stationarity(record: dict, cache_dir: Path | None) -> dict:
-    """The run's stationarity (``simulator.measurements.motion.stationarity_summary``): from its
-    summary, or, for runs made before the summary had it, from its stored block series (the
-    velocity along the pull); {} without a cache to read them from."""
-    s = record["summary"]
-    if "stationarity_z" in s:
-        return {k: s.get(k) for k in STATIONARITY_KEYS}
-    if cache_dir is None:
-        return {}
-    p = record["parameters"]
-    ex, ey = pull_direction(p.get("pull_slope", 0.0))
-    with np.load(Path(cache_dir) / f"{record['key']}.sim.npz") as d:
-        t, vx, vy = d["block_times"], d["block_intruder_vx"], d["block_intruder_vy"]
-    return stationarity_summary(p["pulling_force"], t, vx * ex + vy * ey)
-
-
-def with_stationarity(records: Iterable[dict], cache_dir: Path | None) -> list[dict]:
-    """The records, each summary completed with the run's stationarity (``stationarity``)."""
-    return [dict(r, summary={**stationarity(r, cache_dir), **r["summary"]}) for r in records]
+def complete(records: Iterable[dict], cache_dir: Path | None) -> list[dict]:
+    """The records, each summary completed with what the measurements can compute from its stored
+    arrays (``Measurement.backfill``) where a run was cached before they recorded it; records as
+    they are without a cache to read from."""
+    out = []
+    for r in records:
+        summary = r["summary"]
+        missing = [m for m in measurements.REGISTRY if any(k not in summary for k in m.backfill_keys)]
+        if missing and cache_dir is not None:
+            with np.load(Path(cache_dir) / f"{r['key']}.sim.npz") as d:
+                arrays = {k: d[k] for k in d.files}
+            extra = {k: v for m in missing for k, v in m.backfill(r, arrays).items()}
+            summary = {**extra, **summary}
+        out.append(dict(r, summary=summary))
+    return out
 
 
 def combine_velocity(velocities: Sequence[float], errors: Sequence[float],
@@ -145,7 +141,7 @@ def friction_rows(records: Iterable[dict]) -> list[dict]:
     """One row per state point (phi, eps, zeta0, F, N, pull slope) of the steady-state runs: friction
     zeta = F/<v> with its error, seeds combined, the host's mean drift u with the friction
     F/(<v> - u) relative to it (``microrheology.drift``), and the measurements' columns
-    (``simulator.measurements``; the stationarity columns need ``with_stationarity`` for old runs)."""
+    (``simulator.measurements``; ``complete`` first fills them in for runs cached before them)."""
     rows = []
     records = [r for r in records if steady_state(r)]
     for (phi, eps, z0, force, n, slope), group in sorted(_group(records, POINT_KEYS).items()):
@@ -184,7 +180,8 @@ def run_rows(records: Iterable[dict]) -> list[dict]:
                      "equilibration": p["equilibration"], "simulated_time": s["simulated_time"],
                      **{k: s.get(k) for k in ("friction", "friction_error", "intruder_velocity_perpendicular",
                                               "intruder_velocity_error", "temperature", "box_side")},
-                     **{k: s.get(k) for k in STATIONARITY_KEYS}, "wall_seconds": r["wall_seconds"]})
+                     **{k: s.get(k) for k in STATIONARITY_KEYS}, "intruder_velocity_perpendicular_error":
+                     s.get("intruder_velocity_perpendicular_error"), "wall_seconds": r["wall_seconds"]})
     return rows
 
 
@@ -262,7 +259,7 @@ def select(rows: Sequence, pull_slope: float | None = 0.0, **match) -> list:
 def write_tables(records: list[dict], folder: Path, cache: Path, particles: int) -> list[Path]:
     """friction.csv (every cached run) and correlators.csv (phi = 0.8, zeta0 = 1, N = ``particles``,
     the friction sweep's N) in ``folder``."""
-    friction = with_stationarity([r for r in records if r["parameters"].get("pulling_force", 0) > 0], cache)
+    friction = complete([r for r in records if r["parameters"].get("pulling_force", 0) > 0], cache)
     out = [atomic_write_text(folder / TABLE_NAMES["friction"], rows_to_csv(friction_rows(friction), FRICTION_COLUMNS)),
            atomic_write_text(folder / TABLE_NAMES["runs"], rows_to_csv(run_rows(friction), RUN_COLUMNS))]
     corr = [r for r in records if r["parameters"]["packing_fraction"] == PACKING_FRACTION

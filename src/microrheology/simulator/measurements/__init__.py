@@ -11,6 +11,9 @@ A *measurement* (``Measurement``) declares in one module everything of one obser
 An ``optional`` measurement is made only when the run names it in ``SimulationParameters.measure``
 (the maps, the transverse current).
 
+``backfill`` computes its summary entries for a run cached before the measurement had them, from
+the run's stored arrays (``campaign.tables.complete``), so its friction.csv columns cover old runs too.
+
 Where numba forces a shape, the unit keeps it: an observable accumulated per collision inside the
 event loop (the collision partners) has its slots in ``layout`` (par entries) and its kernel in
 ``events`` (``_partner_sample``), and its unit here snapshots and reduces those slots.

@@ -32,6 +32,20 @@ def weighted_mean(key: str, weight: str) -> Callable[[Sequence[dict]], float | N
     return aggregate
 
 
+def combined_error(key: str, weight: str) -> Callable[[Sequence[dict]], float | None]:
+    """The error of the ``weight``-weighted mean of independent runs, sqrt(sum (w_i e_i)^2) / sum w_i,
+    over the runs that measured ``key`` (the errors); None where none did."""
+
+    def aggregate(summaries: Sequence[dict]) -> float | None:
+        have = [(x[key], x[weight]) for x in summaries if x.get(key) is not None and math.isfinite(x[key])]
+        if not have:
+            return None
+        w = np.array([c for _, c in have], float)
+        return float(np.sqrt(np.sum((w * np.array([e for e, _ in have])) ** 2)) / np.sum(w))
+
+    return aggregate
+
+
 class Measurement:
     """One observable of a run (see the package docstring). Subclasses override what they use."""
 
@@ -68,3 +82,10 @@ class Measurement:
     def reduce(self, run) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
         """Its summary entries and arrays of the finished run."""
         return {}, {}
+
+    #: summary entries that ``backfill`` can compute for runs made before the measurement had them
+    backfill_keys: tuple[str, ...] = ()
+
+    def backfill(self, record: dict, arrays: dict) -> dict[str, Any]:
+        """The ``backfill_keys`` of a cached run (its record and stored arrays) that lacks them."""
+        return {}

@@ -17,7 +17,7 @@ from .. import layout as S
 from ..forcing import pull_direction
 from ..layout import B_KHOST, B_NCOLL, B_RATE, B_TEMP, B_VX, B_VY, NBCOL, NSCOL, S_KINT, S_NCOLL, S_T, S_X, S_Y
 from ..observables import Z_STATIONARY, batch_means, halves, trend
-from .base import Column, Measurement, weighted_mean
+from .base import Column, Measurement, combined_error, weighted_mean
 
 
 def stationarity_summary(force: float, times: np.ndarray, v_along: np.ndarray) -> dict[str, float]:
@@ -59,10 +59,25 @@ def _all_stationary(summaries) -> bool | None:
     return None if any(f is None for f in flags) else all(flags)
 
 
+def _along_across(block_vx, block_vy, pull_slope: float) -> tuple[np.ndarray, np.ndarray]:
+    """The block velocities along and across the pull e_F (x and y bit for bit for e_F = e_x)."""
+    ex, ey = pull_direction(pull_slope)
+    return block_vx * ex + block_vy * ey, -block_vx * ey + block_vy * ex
+
+
 class Motion(Measurement):
     keys = ("first", "last", "block_start", "blocks")
     columns = (Column("intruder_velocity_perpendicular", weighted_mean("intruder_velocity_perpendicular", "simulated_time")),
+               Column("intruder_velocity_perpendicular_error", combined_error("intruder_velocity_perpendicular_error",
+                                                                               "simulated_time")),
                Column("stationarity_z", _largest_z), Column("stationary", _all_stationary, bool))
+    backfill_keys = STATIONARITY_KEYS + ("intruder_velocity_perpendicular_error",)
+
+    def backfill(self, record, arrays):
+        p = record["parameters"]
+        along, across = _along_across(arrays["block_intruder_vx"], arrays["block_intruder_vy"], p.get("pull_slope", 0.0))
+        return {**stationarity_summary(p["pulling_force"], arrays["block_times"], along),
+                "intruder_velocity_perpendicular_error": batch_means(across)[1]}
 
     def begin(self, run, t0, pos, vel):
         return {"first": np.full(NSCOL, np.nan), "last": np.full(NSCOL, np.nan),
@@ -101,7 +116,7 @@ class Motion(Measurement):
         z = 1.0 + virial / (2.0 * p.duration * n * temp) if nhost else math.nan
         ex, ey = pull_direction(p.pull_slope)
         block_times = run.t_meas0 + p.block_time * np.arange(1, blocks.shape[0] + 1)
-        v_along = blocks[:, B_VX] * ex + blocks[:, B_VY] * ey
+        v_along, v_across = _along_across(blocks[:, B_VX], blocks[:, B_VY], p.pull_slope)
         if intr >= 0:  # along and across the pull e_F (x and y bit for bit when e_F = e_x)
             dx, dy = last[S_X] - first[S_X], last[S_Y] - first[S_Y]
             v = (dx * ex + dy * ey) / tau
@@ -121,6 +136,7 @@ class Motion(Measurement):
             "intruder_velocity": v,
             "intruder_velocity_error": verr,
             "intruder_velocity_perpendicular": vy,
+            "intruder_velocity_perpendicular_error": batch_means(v_across)[1] if intr >= 0 else math.nan,
             "friction": fr,
             "friction_error": frerr,
             **(stationarity_summary(p.pulling_force, block_times, v_along) if intr >= 0 else {}),

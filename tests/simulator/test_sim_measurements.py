@@ -1,0 +1,32 @@
+"""The measurement units: names and columns are unique, and what a unit backfills from a run's
+stored arrays (for runs cached before it) is what it reports for a run made now."""
+import math
+
+import pytest
+
+from microrheology.campaign import tables
+from microrheology.simulator import SimulationParameters, measurements, simulate
+from microrheology.track import GOLDEN_SLOPE
+
+
+def test_registry_names_and_columns_are_unique():
+    names = [m.name or type(m).__name__ for m in measurements.REGISTRY]
+    assert len(names) == len(set(names))
+    cols = [c.name for c in measurements.columns()]
+    assert len(cols) == len(set(cols)) and not set(cols) & set(tables.BASE_COLUMNS)
+    assert set(measurements.OPTIONAL) == {"maps", "transverse_current"}
+
+
+@pytest.mark.parametrize("slope", [0.0, GOLDEN_SLOPE])
+def test_backfill_from_the_arrays_equals_the_summary_of_a_run_made_now(slope):
+    p = SimulationParameters(packing_fraction=0.6, restitution=0.9, driving_temperature=1.0, pulling_force=100.0,
+                             particles=150, duration=6.0, equilibration=1.0, seed=21, pull_slope=slope)
+    r = simulate(p, show_progress=False)
+    record = {"parameters": p.to_dict(), "summary": r.summary}
+    for m in measurements.REGISTRY:
+        filled = m.backfill(record, r.arrays)
+        assert set(filled) == set(m.backfill_keys)
+        for k, v in filled.items():
+            assert v == r.summary[k] or (isinstance(v, float) and math.isnan(v) and math.isnan(r.summary[k])), k
+    # the perpendicular velocity vanishes within its error (pulled along e_F, any direction)
+    assert abs(r.summary["intruder_velocity_perpendicular"]) < 4 * r.summary["intruder_velocity_perpendicular_error"]
