@@ -20,11 +20,13 @@
 # %% [markdown]
 # # The claims table
 #
-# One row per claim of the paper's text, each with our number and a verdict computed here from
-# the model, the kinetic theory and the committed simulation campaign (never typed by hand).
-# Thresholds that turn prose into a test are stated in the row. Verdicts: **yes** (reproduced),
-# **no** (contradicted), **partly**, **open** (our data cannot decide, e.g. error bars too large).
-# The checks themselves are `microrheology.report.claims`.
+# One typed claim per statement of the paper (``microrheology.report.claims.Claim``): the paper's
+# words and where they are printed, our number, the verdict and the rule with its thresholds, and
+# its kind: a claim of the paper, a check of our own model and runs, or an error of the printed
+# text. Verdicts: **yes** (reproduced), **no** (contradicted), **partly** (the rule says which
+# part), **open** (our data cannot decide), **note** (own checks: a number, no claim), **error**
+# (printed text). The registry `claims.PARTS` has one module per part of the paper, each with its
+# thresholds at the top; this notebook only loops over it.
 
 # %%
 from microrheology import paths
@@ -34,36 +36,19 @@ from microrheology.report import audit, claims, latex
 
 FRICTION, CORRELATORS = claims.campaign_paths()
 HAVE_DATA = FRICTION.exists() and CORRELATORS.exists()
+camp = claims.load_campaign() if HAVE_DATA else None
 
 # %% [markdown]
-# ## Schematic model (Fig. 1) and kinetic theory
-# Fig. 1's claims on the formulation the report uses, with the printed one's verdict as a note;
-# then the exact properties of the kinetic theory's friction.
+# ## The claims, part by part
 
 # %%
-rows = claims.mct_rows() + claims.kinetic_rows()
-
-# %% [markdown]
-# ## Simulation and fits
-# Correlator fits, the shape of the main sweep's friction curves (collapse at large forces, the
-# minimum, the small-force plateau, the sqrt(F) law), its dependence on density, bare friction
-# and box size; the host's drift with the intruder (`microrheology.drift`: zeta_host does not
-# depend on N, so the lab friction at another N follows from the N = 1000 one); the small-force
-# friction against eps; the dilute points against kinetic theory and the Boltzmann / Enskog drag.
-
-# %%
-if HAVE_DATA:
-    camp = claims.load_campaign()
-    drift = claims.drift_comparisons(camp.table)
-    rows += claims.correlator_fit_rows(camp.fits)
-    rows += [claims.collapse_row(camp.main), claims.minimum_row(camp.main), claims.plateau_row(camp.main)]
-    rows += claims.exponent_rows(camp.main) + claims.large_force_rows(camp.table) + claims.density_rows(camp.table)
-    rows += claims.dilute_host_rows(camp.table)
-    rows += claims.bare_friction_rows(camp.table) + claims.finite_size_rows(camp.table)
-    rows += claims.drift_rows(drift)
-    rows += claims.small_force_rows(camp.main, camp.records) + claims.low_density_rows(camp.table)
-else:
-    rows += claims.NO_DATA_ROWS
+rows = []
+for part in claims.PARTS:
+    new = claims.collect([part], camp)
+    rows += new
+    print(f"== {part.name}: {len(new)} rows")
+    for c in new:
+        print(f"   {c.kind:7s} {c.verdict:6s} {c.key}: {c.number}")
 
 # %% [markdown]
 # ## The campaign's numbers for the report
@@ -73,6 +58,7 @@ else:
 
 # %%
 if HAVE_DATA:
+    drift = claims.drift_comparisons(camp.table)
     budget, more_hours = claims.small_force_budget(camp)
     cost_table, cost_numbers = claims.campaign_cost(camp.records)
     texts = {
@@ -96,10 +82,10 @@ for name, text in texts.items():
     write_generated(name, text)
 
 # %% [markdown]
-# ## The table
+# ## The table and its counts, by kind
 
 # %%
 write_generated("claims_table.tex", claims.claims_table(rows))
-write_generated("claims_numbers.tex", latex.macros(claims.verdict_counts(rows)))
-for r in rows:
-    print(r[3], "|", r[1], "|", r[2])
+counts = claims.count_macros(rows)
+write_generated("claims_numbers.tex", latex.macros(counts))
+print(counts)

@@ -260,11 +260,12 @@ def test_converged_friction_curve_refines_until_rtol():
 
 def test_claims_detect_a_flat_curve():
     """The claim functions are not vacuous: a force-independent curve fails thinning and minimum."""
-    from microrheology.mct.fig1_claims import Curves, claims
+    from microrheology.mct.fig1_claims import Curves
+    from microrheology.report.claims.schematic import fig1_verdicts
 
     F = np.logspace(-2, 4, 61)
     flat = {cl: {s: np.full(F.size, 10.0 / abs(s)) for s in (-0.1, -0.01)} for cl in ("linear", "quadratic")}
-    v = {k: ok for k, _, ok, _ in claims(Curves("x", 1.0, (-0.1, -0.01), F, flat))}
-    assert v["solvable"] and v["plateau"]
-    assert not v["glass"]  # zeta grows only x10 between the two sigma (threshold x100)
-    assert not v["thinning"] and not v["bare"] and not v["minimum"] and v["equivalent"]
+    v = {k: verdict for k, _, verdict, _ in fig1_verdicts(Curves("x", 1.0, (-0.1, -0.01), F, flat))}
+    assert v["solvable"] == v["plateau"] == v["equivalent"] == "yes"
+    assert v["glass"] == "no"  # zeta grows only x10 between the two sigma (threshold x100)
+    assert v["thinning"] == v["bare"] == v["minimum"] == "no"

@@ -1,4 +1,5 @@
-"""The claims table's checks on small synthetic campaigns with known answers."""
+"""The claims table's campaign numbers and host-drift checks on small synthetic campaigns with known answers
+(the other parts: tests/report/test_claims_*.py)."""
 import json
 import math
 
@@ -9,6 +10,7 @@ from microrheology import drift, paths
 from microrheology.campaign import plan as campaign_plan, tables
 from microrheology.campaign import tasks as campaign_tasks
 from microrheology.report import claims
+from microrheology.report.claims import host
 
 FORCES = (1.0, 2.0, 5.0, 10.0, 50.0, 500.0, 1000.0, 5000.0)
 
@@ -24,7 +26,7 @@ def record(eps, force, seed, *, n=1000, v=None, rel_err=0.01, t=100.0, wall=10.0
     summary = dict(intruder_velocity=v, intruder_velocity_error=rel_err * v, simulated_time=t, collisions=1000,
                    collision_rate_per_particle=2.0 if eps == 0.9 else 6.0, tc_fraction=0.25, floor_collisions=10,
                    intruder_vy_variance=0.25, temperature=1.0 + force / 1000, driving_temperature=1.5,
-                   max_overlap=0.0)
+                   max_overlap=0.0, stationarity_z=0.0, stationary=True)
     return dict(key=f"{eps}-{force}-{n}-{seed}", seed=seed, parameters=params, summary=summary, wall_seconds=wall)
 
 
@@ -68,34 +70,11 @@ def test_campaign_records_are_the_plans_valid_entries(tmp_path):
     assert campaign_tasks.load_valid(tmp_path, "not-planned") is not None  # valid, but no task of the plan
 
 
-def test_large_force_exponent():
-    F = np.array([100.0, 500.0, 1000.0, 2000.0, 5000.0])
-    z = 3.0 * F**0.5
-    slope, err = claims.large_force_exponent(F, z, 0.01 * z)
-    assert slope == pytest.approx(0.5, abs=1e-12)
-    assert err == pytest.approx(0.01 / np.std(np.log(F[1:])) / 2, rel=1e-9)  # chi2 < 1: unscaled
-    assert claims.large_force_exponent(F[:3], z[:3], 0.01 * z[:3]) is None  # two points from 500 on
-
-
 def test_friction_points_and_fit_needs_six_forces():
     rows = [dict(force=f, friction=z, friction_error=0.1) for f, z in ((1.0, 2.0), (2.0, math.nan), (3.0, -1.0))]
     F, z, dz = claims.friction_points(rows)
     assert F.tolist() == [1.0] and z.tolist() == [2.0] and dz.tolist() == [0.1]
     assert claims.friction_fit(rows * 5, 0.9) is None
-
-
-def test_friction_curve_rows(tmp_path):
-    camp = synthetic_campaign(tmp_path)
-    collapse = claims.collapse_row(camp.main)
-    assert collapse[2] == "max spread 0\\%" and collapse[3] == "yes"  # identical curves
-    minimum = claims.minimum_row(camp.main)  # zeta grows with F: minimum at the smallest force
-    assert minimum[2] == ", ".join(f"$\\varepsilon={e}$: $F_{{min}}=1$" for e in claims.RESTITUTIONS)
-    assert minimum[3] == "yes"
-    plateau = claims.plateau_row(camp.main)
-    assert plateau[3] == "no"  # zeta(1) and zeta(2) differ by ~7 standard errors at every eps
-    expo = claims.exponent_rows(camp.main)
-    assert len(expo) == 2 and expo[0][3] == "no"  # 100 + 10 sqrt(F): slope ~0.4 over 500-5000
-    assert claims.density_rows(camp.table) == [] and claims.bare_friction_rows(camp.table) == []
 
 
 def test_drift_model_reproduced_exactly(tmp_path):
@@ -104,8 +83,11 @@ def test_drift_model_reproduced_exactly(tmp_path):
     assert [(d["eps"], d["n_other"]) for d in comps] == [(e, campaign_plan.SMALL_BOX_PARTICLES) for e in claims.RESTITUTIONS]
     pooled, resid = claims.drift_residuals(comps)
     assert pooled == pytest.approx(0.0, abs=1e-9) and max(map(abs, resid)) < 1e-12
-    rows = claims.drift_rows(comps)
-    assert [r[3] for r in rows] == ["no", "yes"]  # the small box's friction differs; the model holds
+    rows = host.drift_claims(comps)
+    assert [r.verdict for r in rows] == ["no", "yes"]  # the small box's friction differs; the model holds
+    assert all(r.kind == claims.OWN for r in rows)
+    off = [dict(d, pred=1.3 * d["pred"]) for d in comps]  # predictions 30 % off: the model fails
+    assert host.drift_claims(off)[1].verdict == "no"
     numbers = claims.drift_numbers(camp.main, comps)
     assert numbers["DriftPooledSigma"] in ("0.0", "-0.0") and numbers["DriftShareNineFifty"] != "--"
     share = 1 / 999 * (zeta_model(5.0) - 1)  # u/v = (F/zeta0 - v)/(N_h v) = (zeta/zeta0 - 1)/N_h
@@ -168,117 +150,11 @@ def test_error_check(tmp_path):
     assert "2 each, 2 points" in text
 
 
-def test_verdict_counts_and_table():
-    rows = [("A", "c1", "1", "yes", ""), ("B", "c&2", "2", "open", "n"), ("B", "c3", "3", "yes", "")]
-    assert claims.verdict_counts(rows) == dict(ClaimsYes=2, ClaimsNo=0, ClaimsPartly=0, ClaimsOpen=1, ClaimsNote=0)
-    text = claims.claims_table(rows)
-    assert text.startswith("\\begin{longtable}") and "B & c&2 & 2 & \\textbf{open} & n\\\\" in text
-    assert claims.shorten("a; b; c", width=4) == "a; b; \\ldots"
-    assert claims.shorten("a; b", width=80) == "a; b"
-
-
 def test_finite_size_row_lists_temperatures_in_the_order_of_its_label():
     """'N = 4000 vs 1000': the friction change and the temperatures both in that order (the
     temperatures used to come N = 1000 first)."""
     def row(n, z, t):
         return {"packing_fraction": 0.8, "restitution": 0.9, "bare_friction": 1.0, "force": 5000.0,
                 "particles": n, "friction": z, "temperature": t}
-    (_, label, text, _, _), = claims.finite_size_rows([row(1000, 120.0, 33.4), row(4000, 108.0, 10.4)])
-    assert "N=4000$ vs $1000" in label and "-10\\%, $T$=10.4 vs 33.4" in text
-
-
-def test_large_force_rows_judge_the_justified_limit_of_the_large_box_sweep():
-    """zeta(N) = sqrt(kappa F) + b/N exactly, the box heated by ~F/N: the limit is the square-root
-    law and is justified (1/N and T - 1 fit and agree), every local exponent is 1/2, so the law
-    holds and the onset is the smallest force."""
-    def row(f, n, z):
-        return {"packing_fraction": 0.8, "restitution": 0.9, "bare_friction": 1.0, "force": f, "particles": n,
-                "friction": z, "friction_error": 0.002 * z, "temperature": 1.0 + 1e-3 * f / n,
-                "ahead_temperature": 1.0}
-    forces = (250.0, 1000.0, 5000.0, 20000.0)
-    sizes = (1000, 4000, 16000)
-    table = [row(f, n, np.sqrt(0.6 * f) + 3e3 / n) for f in forces for n in sizes]
-    law, onset, bound, open_ = claims.large_force_rows(table)
-    assert law[3] == "yes" and "0.50$\\pm$" in law[2] and "$N\\le16000$" in law[2]
-    assert "$F\\gtrsim250$" in onset[2] and open_[3] == "open"
-    assert bound[3] == "open"  # every limit justified: nothing to bound
-    # a limit that still bends (local exponent 0.2 + 0.1 log10(F/250): 0.23 ... 0.36) fails both
-    bent = [row(f, n, 2.0 * f**0.2 * (f / 250.0) ** (0.05 * np.log10(f / 250.0)) + 3e3 / n)
-            for f in forces for n in sizes]
-    law, onset, _, _ = claims.large_force_rows(bent)
-    assert law[3] == "no" and "none up to $F=20000$" in onset[2]
-    # no limit is justified at the two largest forces (friction falling like ln N there): open
-    cut = [r if r["force"] < 5000 else dict(r, friction=300.0 - 9.0 * np.log(r["particles"])) for r in table]
-    law, _, bound, _ = claims.large_force_rows(cut)
-    assert law[3] == "open" and "none justified at $F=5000$--20000" in law[2]
-    assert bound[3] == "open" and "$F=1000\\to5000$" in bound[2]  # a bound, but far above 1/2
-    # beyond F = 1000 the friction grows as F^0.3 and falls slowly with N: bounds ~0.3, the law fails
-    slow = [r if r["force"] < 5000 else dict(r, friction=np.sqrt(600.0) * (r["force"] / 1000) ** 0.3
-                                               + 20.0 - 2.0 * np.log(r["particles"])) for r in table]
-    _, _, bound, _ = claims.large_force_rows(slow)
-    assert bound[3] == "no" and bound[2].count("$<$0.3") == 2
-    assert claims.large_force_rows([row(5000.0, 1000, 100.0)])[0][3] == "open"
-    two = [r for r in table if r["particles"] < 16000]  # two sizes test nothing
-    assert claims.large_force_rows(two)[0][3] == "open"
-
-
-def test_dilute_host_rows_judge_the_density_independence_on_justified_limits():
-    """Synthetic dilute and dense hosts whose limits are exactly sqrt(kappa F) (+ b/N, heating
-    ~ F/N): every phi has justified limits with exponent 1/2, so the law is density independent;
-    without the dense host's large boxes the verdict is open; the comparison row quotes the
-    justified limit and the three cold-host theories."""
-    def row(phi, f, n, z):
-        return {"packing_fraction": phi, "restitution": 0.9, "bare_friction": 1.0, "force": f, "particles": n,
-                "friction": z, "friction_error": 0.002 * z, "temperature": 1.0 + 1e-3 * f / n}
-    forces, sizes = (250.0, 1000.0, 5000.0, 20000.0), (1000, 4000, 16000)
-    kappa = {0.05: 0.1, 0.2: 0.4, 0.8: 2.0}
-    table = [row(phi, f, n, np.sqrt(k * f) + 3e3 / n) for phi, k in kappa.items() for f in forces for n in sizes]
-    law, *compare = claims.dilute_host_rows(table)
-    assert law[3] == "yes" and law[2].count("0.50$\\pm$") == 3
-    assert len(compare) == 2 and "$F=250$: " + f"{np.sqrt(0.1 * 250):.3g}" in compare[0][2]
-    assert "(limit) vs " in compare[0][2] and compare[0][3] == "note"
-    dense_small = [r for r in table if r["packing_fraction"] < 0.5 or r["particles"] == 1000]
-    assert claims.dilute_host_rows(dense_small)[0][3] == "open"
-    # a dilute limit bending away from 1/2 (exponent 0.3): no
-    bent = [dict(r, friction=r["friction"] if r["packing_fraction"] > 0.5 else 2 * r["force"] ** 0.3 + 3e3 / r["particles"])
-            for r in table]
-    assert claims.dilute_host_rows(bent)[0][3] == "no"
-    # only N = 1000 at the dilute densities: nothing to say beyond the N = 1000 rows
-    assert claims.dilute_host_rows([r for r in table if r["particles"] == 1000 or r["packing_fraction"] > 0.5]) == []
-
-
-def test_bare_friction_limit_row_compares_justified_limits_at_each_zeta0():
-    def row(z0, f, n, z):
-        return {"packing_fraction": 0.8, "restitution": 0.9, "bare_friction": z0, "force": f, "particles": n,
-                "friction": z, "friction_error": 0.002 * z, "temperature": 1.0 + 1e-3 * f / (z0 * n)}
-    sizes = (1000, 4000, 16000)
-
-    def table(scale):  # the limit at zeta0 = 0.5, 2 is `scale` times the one at zeta0 = 1
-        return [row(z0, f, n, np.sqrt(0.6 * f) * (1.0 if z0 == 1.0 else scale) + 3e3 / (z0 * n))
-                for z0 in (0.5, 1.0, 2.0) for f in (1000.0, 5000.0) for n in sizes]
-    same = claims.bare_friction_limit_row(table(1.0))
-    assert same[3] == "yes" and same[2].count("0$\\pm$0\\%") == 4
-    assert claims.bare_friction_limit_row(table(1.2))[3] == "no"
-    # the zeta0 = 2 boxes at N = 1000 only: nothing to compare there; at zeta0 = 0.5 fine
-    only = [r for r in table(1.0) if r["bare_friction"] != 2.0 or r["particles"] == 1000]
-    assert claims.bare_friction_limit_row(only)[3] == "yes" and "zeta_0=2" not in claims.bare_friction_limit_row(only)[2]
-    # a limit that is not justified (ln N at zeta0 = 0.5, F = 5000): open
-    bent = [dict(r, friction=200.0 - 9.0 * np.log(r["particles"])) if (r["bare_friction"], r["force"]) == (0.5, 5000.0)
-            else r for r in table(1.0)]
-    row_ = claims.bare_friction_limit_row(bent)
-    assert row_[3] == "open" and "no justified limit" in row_[2]
-    assert claims.bare_friction_limit_row([r for r in table(1.0) if r["bare_friction"] == 1.0])[3] == "open"
-
-
-def test_one_decisive_difference_answers_no_even_with_limits_missing():
-    """zeta0 = 2 20 % above zeta0 = 1 where both limits are justified, zeta0 = 0.5 with no limit
-    at F = 5000: the claim is refuted, not open."""
-    def row(z0, f, n, z):
-        return {"packing_fraction": 0.8, "restitution": 0.9, "bare_friction": z0, "force": f, "particles": n,
-                "friction": z, "friction_error": 0.002 * z, "temperature": 1.0 + 1e-3 * f / (z0 * n)}
-    rows = [row(z0, f, n, np.sqrt(0.6 * f) * (1.2 if z0 == 2.0 else 1.0) + 3e3 / (z0 * n))
-            for z0 in (0.5, 1.0, 2.0) for f in (1000.0, 5000.0) for n in (1000, 4000, 16000)]
-    rows = [dict(r, friction=200.0 - 9.0 * np.log(r["particles"])) if (r["bare_friction"], r["force"]) == (0.5, 5000.0)
-            else r for r in rows]
-    verdict = claims.bare_friction_limit_row(rows)
-    assert verdict[3] == "no" and "no justified limit" in verdict[2] and "+20$\\pm$" in verdict[2]
+    (c,) = host.finite_size_claims([row(1000, 120.0, 33.4), row(4000, 108.0, 10.4)])
+    assert "N=4000$ vs $1000" in c.words and "-10\\%, $T$=10.4 vs 33.4" in c.number and c.verdict == "note"

@@ -1,8 +1,6 @@
-"""Evidence for the formulation question: stability maps, F_c checks, and the paper's Fig. 1 claims.
-
-Each claim of the paper's text about Fig. 1 is a function of the computed friction curves that
-returns (verdict, detail); the thresholds that turn the prose into a test are stated here, once.
-Units as in ``correlators`` (zeta in zeta0, F in the paper's units).
+"""Evidence for the formulation question: friction curves of Fig. 1, the thinning onset, stability
+maps and F_c checks. The text's claims about Fig. 1 are judged on these curves in
+``report.claims.schematic``. Units as in ``correlators`` (zeta in zeta0, F in the paper's units).
 """
 from __future__ import annotations
 
@@ -15,17 +13,8 @@ from microrheology.mct.correlators import DivergenceError, solve_host, solve_pro
 from microrheology.mct.equations import F_C, delocalisation_force, probe_plateau
 from microrheology.mct.stability import stability_margin
 
-# thresholds that make the text testable (quoted in the report)
-PLATEAU_F = 0.3  # "constant for small forces ... extends to forces of order unity"
-PLATEAU_TOL = 0.05  # |zeta(F)/zeta(0.01) - 1| below this for F <= PLATEAU_F
-ONSET_DROP = 0.9  # thinning onset: first F with zeta < ONSET_DROP * zeta(F_min)
-ONSET_RANGE = (0.1, 10.0)  # "starting around F ~ 1": onset within a decade of 1
-BARE_TOL = 0.5  # "approaches zeta0 and remains there": zeta(F_max) < 1 + BARE_TOL, flat last decade
-MIN_RANGE = (10 ** 1.5, 10 ** 2.5)  # "minimum around F ~ 100": within half a decade of 100
-RISE_FACTOR = 2.0  # "starts increasing": zeta(F_max) > RISE_FACTOR * zeta_min
-EQUIV_F = 10.0  # "(a) and (b) almost equivalent in linear-response and thinning regimes"
-EQUIV_TOL = 0.05
-GLASS_FACTOR = 100.0  # "increases drastically": zeta(F_min) grows by > this over the sigma set
+#: the thinning onset: the first force where zeta falls below ONSET_DROP times zeta(F_min)
+ONSET_DROP = 0.9
 
 
 @dataclass
@@ -68,73 +57,6 @@ def onset_force(forces, z):
     if not np.all(np.isfinite(z[:k + 1])):
         return math.nan  # a divergence before the onset: not a thinning curve
     return float(forces[k])
-
-
-def _all(results):
-    ok = all(r for r, _ in results)
-    return ok, "; ".join(d for _, d in results)
-
-
-def claims(c: Curves):
-    """The text's claims about Fig. 1 as (key, text, verdict, detail) for one formulation."""
-    F, out = c.forces, []
-    n_div = sum(int(np.isnan(z).sum()) for cl in c.friction.values() for z in cl.values())
-    out.append(("solvable", "a solution exists at every $F\\in[10^{-2},10^4]$ (no divergence)",
-                n_div == 0, f"{n_div} diverged points"))
-    res = []
-    for cl, zs in c.friction.items():
-        for s, z in zs.items():
-            m = F <= PLATEAU_F
-            dev = np.nanmax(np.abs(z[m] / z[0] - 1)) if np.all(np.isfinite(z[m])) else math.inf
-            res.append((dev < PLATEAU_TOL, f"{cl} {s:g}: {dev:.2g}"))
-    ok, det = _all(res)
-    out.append(("plateau", f"constant friction up to $F\\approx {PLATEAU_F:g}$ (within "
-                f"{PLATEAU_TOL * 100:.0f}\\%)", ok, det))
-    res = []
-    for cl, zs in c.friction.items():
-        z0 = np.array([zs[s][0] for s in c.sigmas])
-        order = np.argsort(np.abs(np.array(c.sigmas)))[::-1]  # far -> near the transition
-        z0 = z0[order]
-        good = np.all(np.isfinite(z0)) and np.all(np.diff(z0) > 0) and z0[-1] / z0[0] > GLASS_FACTOR
-        res.append((bool(good), f"{cl}: x{z0[-1] / z0[0]:.3g}"))
-    ok, det = _all(res)
-    out.append(("glass", "linear-response friction grows drastically towards the transition",
-                ok, det))
-    res = []
-    for cl, zs in c.friction.items():
-        for s, z in zs.items():
-            Fo = onset_force(F, z)
-            res.append((ONSET_RANGE[0] <= Fo <= ONSET_RANGE[1], f"{cl} {s:g}: {Fo:.2g}"))
-    ok, det = _all(res)
-    out.append(("thinning", "shear thinning starts around $F\\approx 1$ (10\\% drop within "
-                "$0.1\\le F\\le 10$)", ok, det))
-    res = []
-    for s, z in c.friction["linear"].items():
-        last = z[F >= F[-1] / 10]
-        good = np.all(np.isfinite(last)) and last[-1] < 1 + BARE_TOL and last.max() / last.min() < 1 + BARE_TOL
-        res.append((bool(good), f"{s:g}: {z[-1]:.3g}"))
-    ok, det = _all(res)
-    out.append(("bare", "(a) $\\nu_s=1+F$: $\\zeta\\to\\zeta_0$ at large $F$ and stays there", ok, det))
-    res = []
-    for s, z in c.friction["quadratic"].items():
-        if np.all(np.isfinite(z)):
-            k = int(np.argmin(z))
-            good = MIN_RANGE[0] <= F[k] <= MIN_RANGE[1] and z[-1] > RISE_FACTOR * z[k]
-            res.append((bool(good), f"{s:g}: min at {F[k]:.3g}, rise x{z[-1] / z[k]:.3g}"))
-        else:
-            res.append((False, f"{s:g}: diverges"))
-    ok, det = _all(res)
-    out.append(("minimum", "(b) $\\nu_s=1+F^2$: minimum near $F\\approx 100$, then a rise", ok, det))
-    res = []
-    for s in c.sigmas:
-        za, zb = c.friction["linear"][s], c.friction["quadratic"][s]
-        m = F <= EQUIV_F
-        dev = np.nanmax(np.abs(za[m] / zb[m] - 1)) if np.all(np.isfinite(za[m]) & np.isfinite(zb[m])) else math.inf
-        res.append((dev < EQUIV_TOL, f"{s:g}: {dev:.2g}"))
-    ok, det = _all(res)
-    out.append(("equivalent", f"(a) and (b) agree for $F\\le {EQUIV_F:g}$ (within {EQUIV_TOL * 100:.0f}\\%)",
-                ok, det))
-    return out
 
 
 def stability_map(formulation, closure, sigma, forces, v_As, host=None):

@@ -2,7 +2,7 @@
 
 Which form of the probe equation reproduces the paper's text about Fig. 1? Per formulation: a
 stability map over (F, v_A) from actual solutions against the frozen-memory criteria, friction
-curves at v_A = 200 and the text's claims as verdicts (``mct.fig1_claims``), the glass-side
+curves at v_A = 200 and the text's claims as verdicts (``report.claims.schematic``), the glass-side
 delocalisation force; plus the solver's accuracy numbers and the v_A dependence of the regimes.
 Units as in ``microrheology.mct`` (zeta in zeta0).
 """
@@ -17,9 +17,10 @@ from microrheology.mct import DivergenceError, converged_friction_curve, solve_h
 from microrheology.mct import equations as mct_equations
 from microrheology.mct.correlators import BLOCK_SIZE
 from microrheology.mct.equations import EXPONENT_A, F_C, GAMMA, nonergodicity_parameter
-from microrheology.mct.fig1_claims import (Curves, claims, compute_curves, criterion_maps, delocalisation_check,
+from microrheology.mct.fig1_claims import (Curves, compute_curves, criterion_maps, delocalisation_check,
                                         onset_force, stability_map)
 from microrheology.report import latex
+from microrheology.report.claims.schematic import fig1_verdicts as claims
 
 FORMULATIONS = ["printed", "printed-abs", "real-prefactor", "real-prefactor-abs"]  # the order of its tables
 assert set(FORMULATIONS) == set(mct_equations.FORMULATIONS)
@@ -113,13 +114,14 @@ def claims_table(verdicts) -> str:
     keys = [k for k, *_ in verdicts[FORMULATIONS[0]]]
     texts = {k: t for k, t, *_ in verdicts[FORMULATIONS[0]]}
     ok = {f: {k: o for k, _, o, _ in verdicts[f]} for f in FORMULATIONS}
-    rows = [f"{texts[k]} & " + " & ".join("yes" if ok[f][k] else "no" for f in FORMULATIONS) + r" \\"
-            for k in keys]
-    n_yes = {f: sum(o for _, _, o, _ in verdicts[f]) for f in FORMULATIONS}
+    rows = [f"{texts[k]} & " + " & ".join(ok[f][k] for f in FORMULATIONS) + r" \\" for k in keys]
+    n_yes = {f: sum(o == "yes" for _, _, o, _ in verdicts[f]) for f in FORMULATIONS}
+    n_partly = {f: sum(o == "partly" for _, _, o, _ in verdicts[f]) for f in FORMULATIONS}
     return latex.hline_table(
         r"p{0.40\columnwidth}cccc",
         r"claim (paper text on Fig.~1) & printed & printed-abs & real-pref. & real-pref.-abs \\", rows,
-        ["reproduced & " + " & ".join(f"{n_yes[f]}/{len(keys)}" for f in FORMULATIONS) + r" \\"])
+        ["reproduced (partly) & " + " & ".join(f"{n_yes[f]}/{len(keys)} ({n_partly[f]})" for f in FORMULATIONS)
+         + r" \\"])
 
 
 # ----------------------------------------------------------------------------- delocalisation
@@ -264,7 +266,8 @@ def mct_numbers(agree, exceptions, curves, verdicts, refined, max_change, same, 
     }
     for form in FORMULATIONS:
         m[f"MctDiv{tag(form)}"] = str(agree[form, "linear"][4] + agree[form, "quadratic"][4])
-        m[f"MctYes{tag(form)}"] = str(sum(ok for _, _, ok, _ in verdicts[form]))
+        m[f"MctYes{tag(form)}"] = str(sum(v == "yes" for _, _, v, _ in verdicts[form]))
+        m[f"MctPartly{tag(form)}"] = str(sum(v == "partly" for _, _, v, _ in verdicts[form]))
     for cl in CLOSURES:
         for s in SIGMAS:
             m[f"MctOnset{cl.title()}{SIG_TAG[s]}"] = fmt(onset_force(FORCES, refined[cl][s]), 2)

@@ -1,0 +1,167 @@
+"""Claims part "simulated curves" (paper Sec. II B, Fig. 3): the shape of the main sweep's friction
+curves (phi = 0.8, N = 1000, zeta0 = 1, pull along x): the collapse at large forces, the minimum
+(simulation and model), the small-force plateau in the lab and the host frame, and the
+small-force friction against eps. Only stationary state points enter (``data.stationary``)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from microrheology import fit
+from microrheology.mct import friction_curve
+from microrheology.mct.equations import FIGURE_CLOSURE, FIGURE_FORMULATION
+from microrheology.report.claims.data import (RESTITUTIONS, friction_points, log_slope, runs_at, stationary,
+                                              unstationary_note)
+from microrheology.report.claims.registry import OWN, Claim
+from microrheology.system import M_INTRUDER
+
+PART = "Simulated curves"
+COLLAPSE_FORCE = 500.0  # "follow the same curve for F >~ 500"
+COLLAPSE_TOL = 0.1  # max/min - 1 at every such force
+MIN_REL_ERROR = 0.1  # the minimum over the points resolved to 10 %
+MIN_FACTOR = 2.5  # "similar": the minima within a factor 2.5 (one to two grid steps)
+MIN_BELOW_SIGMAS = 2.0  # a less precise point this far below the minimum counts against it
+MODEL_FORCES = np.logspace(0, 4, 33)  # the model's minimum, nu_s = 1 + F^2, at the paper's (v_A, sigma)
+#: the plateau: over the PLATEAU_POINTS smallest forces resolved to PLATEAU_MAX_ERROR, the weighted
+#: log-log slope is within 2 sigma of 0 and resolved to PLATEAU_RESOLUTION ("visible"), or below
+#: -2 sigma ("falls": still thinning); otherwise unresolved
+PLATEAU_POINTS = 3
+PLATEAU_MAX_ERROR = 0.2
+PLATEAU_RESOLUTION = 0.1
+FRAMES = {"host": ("friction_host_frame", "friction_host_frame_error"), "lab": ("friction", "friction_error")}
+SMALL_FORCE = 5.0
+
+
+def collapse_claim(main: dict) -> Claim:
+    """Do the eps curves coincide for F >= COLLAPSE_FORCE (max/min - 1 < COLLAPSE_TOL at each)?"""
+    spreads = []
+    rows = {e: stationary(main[e]) for e in main}
+    for F in sorted({r["force"] for r in main[0.9] if r["force"] >= COLLAPSE_FORCE}):
+        z = [dict(zip(*friction_points(rows[e])[:2])).get(F, math.nan) for e in main]
+        spreads.append(np.nanmax(z) / np.nanmin(z) - 1)
+    coll = float(np.max(spreads)) if spreads else math.nan
+    return Claim("sim.collapse", PART, "Sec.~II\\,B, Fig.~3",
+                 r"simulated $\zeta$ for $\varepsilon=0.9,0.7,0.1$ follow the same curve for $F_{ex}\gtrsim500$",
+                 f"max spread {100 * coll:.0f}\\%", ("yes" if coll < COLLAPSE_TOL else "no") if len(main) == 3 else "open",
+                 f"yes if max/min $-1<{100 * COLLAPSE_TOL:.0f}\\%$ at every $F\\ge{COLLAPSE_FORCE:g}$")
+
+
+def simulated_minima(main: dict) -> tuple[dict, dict]:
+    """Per eps: the force of the minimum over the stationary points resolved to MIN_REL_ERROR, and
+    the less precise points lying MIN_BELOW_SIGMAS below it."""
+    minima, below = {}, {}
+    for eps in main:
+        F, z, dz = friction_points(stationary(main[eps]))
+        ok = dz / z <= MIN_REL_ERROR
+        minima[eps] = F[ok][int(np.argmin(z[ok]))] if ok.any() else math.nan
+        zmin = z[ok].min() if ok.any() else math.nan
+        below[eps] = [f for f, zz, d in zip(F[~ok], z[~ok], dz[~ok]) if zz + MIN_BELOW_SIGMAS * d < zmin]
+    return minima, below
+
+
+def minimum_claim(main: dict) -> Claim:
+    minima, below = simulated_minima(main)
+    ratio = max(minima.values()) / min(minima.values())
+    significant = any(below.values())
+    return Claim("sim.minimum", PART, "Sec.~II\\,B, Fig.~3", r"the friction minimum is similar for all $\varepsilon$ (simulation)",
+                 ", ".join(f"$\\varepsilon={e}$: $F_{{min}}={minima[e]:g}$" for e in minima),
+                 ("yes" if ratio <= MIN_FACTOR and not significant else "no") if len(main) == 3 else "open",
+                 f"minimum over points with relative error $\\le{100 * MIN_REL_ERROR:.0f}\\%$; yes if the minima lie within a"
+                 f" factor {MIN_FACTOR:g} and no less precise point lies ${MIN_BELOW_SIGMAS:g}\\sigma$ below"
+                 + ("; below: " + ", ".join(f"$\\varepsilon={e}$: $F=" + ",".join(f"{x:g}" for x in b) + "$"
+                                            for e, b in below.items() if b) if significant else ""))
+
+
+def model_minima(formulation: str, forces=MODEL_FORCES) -> dict:
+    """Force of the minimum of the model's zeta(F) (nu_s = 1 + F^2) at the paper's (v_A, sigma) per
+    eps; NaN where the model diverges at one of the forces."""
+    out = {}
+    for eps, (v_A, sigma) in fit.PAPER_PARAMETERS.items():
+        z, _ = friction_curve(sigma, v_A, forces, FIGURE_CLOSURE, formulation, return_status=True)
+        out[eps] = float(forces[int(np.argmin(z))]) if np.all(np.isfinite(z)) else math.nan
+    return out
+
+
+def model_minimum_claim() -> Claim:
+    """The model half of "the minimum is similar for all eps", on the printed Eq. (2) and ours."""
+    res = {form: model_minima(form) for form in ("printed", FIGURE_FORMULATION)}
+
+    def verdict(m):
+        v = list(m.values())
+        return "no" if not all(np.isfinite(v)) else "yes" if max(v) / min(v) <= MIN_FACTOR else "no"
+
+    def text(m):
+        return ", ".join(f"{m[e]:.2g}" if np.isfinite(m[e]) else "diverges" for e in RESTITUTIONS)
+    return Claim("mct.minimum-eps", PART, "Sec.~II\\,B, Fig.~3",
+                 r"the friction minimum is similar for all $\varepsilon$ (schematic model)",
+                 f"$F_{{min}}$ at $\\varepsilon=0.9,0.7,0.1$: printed {text(res['printed'])}; modified"
+                 f" (\\texttt{{{FIGURE_FORMULATION}}}): {text(res[FIGURE_FORMULATION])}, {verdict(res[FIGURE_FORMULATION])}",
+                 verdict(res["printed"]), f"the paper's $(v_A,\\sigma)$, $\\nu_s=1+F^2$; yes if the minima lie within a factor"
+                 f" {MIN_FACTOR:g}; verdict on the printed Eq.~(2)")
+
+
+def plateau_state(rows, frame: str) -> tuple[str, str]:
+    """("visible" | "falls" | "unresolved", detail) of the small-force plateau of one eps in one frame."""
+    key, err = FRAMES[frame]
+    good = sorted((r for r in stationary(rows) if r[key] > 0 and r[err] <= PLATEAU_MAX_ERROR * r[key]),
+                  key=lambda r: r["force"])[:PLATEAU_POINTS]
+    fit_ = log_slope([r["force"] for r in good], [r[key] for r in good], [r[err] for r in good]) \
+        if len(good) == PLATEAU_POINTS else None
+    if fit_ is None:
+        return "unresolved", "too few points"
+    s, e = fit_
+    state = ("visible" if abs(s) < 2 * e and e < PLATEAU_RESOLUTION else "falls" if s < -2 * e else "unresolved")
+    return state, f"{s:+.2f}$\\pm${e:.2f} ($F={good[0]['force']:g}$--{good[-1]['force']:g})"
+
+
+def plateau_claim(main: dict) -> Claim:
+    """"Visible only for eps = 0.1": judged in the host frame (zeta_host = F/(v - u) does not depend on N;
+    the lab friction is compressed toward N zeta0), the lab frame's answer beside it."""
+    paper = {0.9: False, 0.7: False, 0.1: True}
+    states = {f: {e: plateau_state(main[e], f) for e in main} for f in FRAMES}
+
+    def verdict(frame):
+        st = states[frame]
+        if len(st) < 3 or any(s == "unresolved" for s, _ in st.values()):
+            return "open"
+        match = sum((st[e][0] == "visible") == paper[e] for e in paper)
+        return "yes" if match == 3 else "partly" if match == 2 else "no"
+    number = "; ".join(f"{f}: " + ", ".join(f"$\\varepsilon={e:g}$ {s} {d}" for e, (s, d) in states[f].items())
+                       for f in FRAMES)
+    return Claim("sim.plateau", PART, "Sec.~II\\,B, Fig.~3",
+                 r"a linear-response plateau at small forces, visible only for $\varepsilon=0.1$",
+                 number + f" (lab frame: {verdict('lab')})", verdict("host"),
+                 f"log-log slope over the {PLATEAU_POINTS} smallest forces with $\\le{100 * PLATEAU_MAX_ERROR:.0f}\\%$ error;"
+                 f" visible if within $2\\sigma$ of 0 and $\\sigma<{PLATEAU_RESOLUTION:g}$; verdict in the host frame"
+                 " (yes: all three $\\varepsilon$ as the paper says, partly: two): the lab friction is bounded by"
+                 " $N\\zeta_0$ (Sec.~\\ref{sec:drift}), so a flat lab friction near it is no proof of linear response"
+                 + unstationary_note([r for e in main for r in main[e] if r["force"] <= 20]))
+
+
+def small_force_claim(main: dict, records) -> list[Claim]:
+    """Small-force friction (F = 5) against eps at host T = 1, with the intruder's temperature."""
+    def intruder_temperature(eps, force):  # from the velocity variance across the force
+        v = [M_INTRUDER * r["summary"]["intruder_vy_variance"] for r in runs_at(records, eps, force)]
+        return float(np.mean(v)) if v else math.nan
+
+    small = [(eps, r[0]["friction"], r[0]["friction_error"], r[0]["driving_temperature"],
+              intruder_temperature(eps, SMALL_FORCE)) for eps in sorted(main, reverse=True)
+             if (r := [x for x in main[eps] if x["force"] == SMALL_FORCE])]
+    if len(small) != 3:
+        return []
+    falls = small[0][1] > small[1][1] > small[2][1]
+    return [Claim("sim.small-force", PART, "--", r"small-force friction ($F_{ex}=5$) against $\varepsilon$ at host $T=1$",
+                  "; ".join(f"$\\varepsilon={e}$: {z:.3g}$\\pm${dz:.2g} ($T_{{\\rm dr}}$={td:.3g}, intruder $T$={ti:.3g})"
+                            for e, z, dz, td, ti in small),
+                  "note", ("falls" if falls else "does not fall monotonically")
+                  + " with decreasing $\\varepsilon$ (the paper's fitted $v_A$ grows); every disk, the intruder "
+                  "too, is kicked at $T_{\\rm dr}$, but the intruder is only slightly hotter than the host", OWN)]
+
+
+def claims(c) -> list[Claim]:
+    main = c.main
+    if not main:
+        return []
+    return ([collapse_claim(main), minimum_claim(main), model_minimum_claim(), plateau_claim(main)]
+            + small_force_claim(main, c.records))

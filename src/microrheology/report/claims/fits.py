@@ -1,0 +1,113 @@
+"""Claims part "fits" (paper Sec. II B, Figs. 2 and 3): the schematic model fitted to the simulated
+intruder correlator phi_s (``fit.campaign_fits``: the paper's two parameters with model time =
+simulation time, and with a free time scale s) and to the friction curves (``fit.fit_friction``),
+and how fast phi_s decays at large force."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from microrheology import fit
+from microrheology.report import latex
+from microrheology.report.claims.data import RESTITUTIONS
+from microrheology.report.claims.registry import Claim
+
+PART = "Fits"
+FIT_RMS_MAX = 0.05  # "fits quite well": rms(250) below this and below rms(1)
+#: a free time scale within this factor of 1 is no rescaling; beyond it the fit is "partly"
+TIME_SCALE_FACTOR = 2.0
+ORDER_SIGMAS = 2.0  # an ordering of fitted |sigma| is decided where neighbours differ by this many sigma
+V_A_FACTOR = 1.5  # fitted v_A "equals" the paper's within this factor
+#: "phi_s decays relatively quickly at large forces" (Fig. 2, eps = 0.9): the 1/e time of |phi_s|
+#: (q = pi along F) at F = DECAY_FORCES[1] below DECAY_RATIO_MAX times the one at DECAY_FORCES[0]
+DECAY_FORCES = (1.0, 250.0)
+DECAY_RATIO_MAX = 0.1
+VARIANTS = {"two-parameter": "model time = simulation time", "time-scale": "free time scale"}
+
+
+def ordered_verdict(values, errors) -> str:
+    """|values| should grow along the list: yes if every neighbouring step grows by more than
+    ORDER_SIGMAS combined errors, no if one falls by that much, partly if every step grows and some
+    but not all are resolved, open otherwise (or a NaN error)."""
+    a, e = np.abs(np.asarray(values, float)), np.asarray(errors, float)
+    if not np.all(np.isfinite(e)):
+        return "open"
+    z = np.diff(a) / np.hypot(e[:-1], e[1:])
+    if np.any(z < -ORDER_SIGMAS):
+        return "no"
+    return "yes" if np.all(z > ORDER_SIGMAS) else "partly" if np.all(z > 0) and np.any(z > ORDER_SIGMAS) else "open"
+
+
+def fit_quality_claim(f, name: str) -> Claim:
+    r1, r250 = f.rms_by_force[1.0], f.rms_by_force[250.0]
+    good = r250 < r1 and r250 < FIT_RMS_MAX
+    rescaled = name == "time-scale" and abs(math.log(f.time_scale)) > math.log(TIME_SCALE_FACTOR)
+    scale = f", $s={f.time_scale:.2g}$: model time $\\times{latex.sig(1 / f.time_scale, 2)}$" if name == "time-scale" else ""
+    return Claim(f"fit.quality.{name}", PART, "Sec.~II\\,B, Fig.~2",
+                 r"model fits $\phi_s$ quite well at $F_{ex}=250$, deviations at $F_{ex}=1$ ($\varepsilon=0.9$)",
+                 f"rms {r250:.3f} at 250, {r1:.3f} at 1 ({VARIANTS[name]}{scale})",
+                 ("partly" if rescaled else "yes") if good else "no",
+                 f"Re $\\phi_s$, $q=\\pi$ along $F$; yes if rms(250) $<$ rms(1) and $<{FIT_RMS_MAX:g}$; partly if that needs"
+                 f" a time rescaling by more than a factor {TIME_SCALE_FACTOR:g} (the paper mentions none)")
+
+
+def parameter_claims(fits: dict, name: str) -> list[Claim]:
+    complete = all(e in fits for e in RESTITUTIONS)
+    f = {e: fits[e][name] for e in RESTITUTIONS if e in fits}
+    missing = "" if complete else f"; no data for $\\varepsilon$={[e for e in RESTITUTIONS if e not in fits]}"
+    sig = ", ".join(f"{x.sigma:.3g}$\\pm${x.sigma_error:.1g}" for x in f.values())
+    within = all(abs(math.log(x.v_A / fit.PAPER_PARAMETERS[e][0])) < math.log(V_A_FACTOR) for e, x in f.items())
+    return [Claim(f"fit.sigma-order.{name}", PART, "Sec.~II\\,B",
+                  r"fitted $|\sigma|$ grows as $\varepsilon$ decreases (0.9, 0.7, 0.1)", f"{sig} ({name})",
+                  ordered_verdict([x.sigma for x in f.values()], [x.sigma_error for x in f.values()])
+                  if complete else "open",
+                  f"paper: $-0.05, -0.09, -0.13$; yes if each step is resolved (${ORDER_SIGMAS:g}\\sigma$), partly if ordered"
+                  " with some resolved, open if none" + missing),
+            Claim(f"fit.v_A.{name}", PART, "Sec.~II\\,B", r"fitted $v_A$ = 200, 300, 600 for $\varepsilon=0.9, 0.7, 0.1$",
+                  ", ".join(f"{x.v_A:.3g}" for x in f.values()) + f" ({name})",
+                  ("yes" if within else "no") if complete else "open",
+                  f"yes if within a factor {V_A_FACTOR:g} of the paper's" + missing)]
+
+
+def friction_fit_claim(ffits: dict) -> list[Claim]:
+    """The friction-curve fit (Fig. 3) orders |sigma| as the paper does?"""
+    if not all(e in ffits for e in RESTITUTIONS):
+        return []
+    f = [ffits[e] for e in RESTITUTIONS]
+    return [Claim("fit.sigma-order.friction", PART, "Sec.~II\\,B, Fig.~3",
+                  r"fitted $|\sigma|$ grows as $\varepsilon$ decreases (friction curves)",
+                  ", ".join(f"{x.sigma:.3g}$\\pm${x.sigma_error:.1g}" for x in f) + r" ($v_A$ "
+                  + ", ".join(f"{x.v_A:.3g}" for x in f) + ")",
+                  ordered_verdict([x.sigma for x in f], [x.sigma_error for x in f]),
+                  f"fit of $\\zeta(F_{{ex}})$, relative errors floored at 10\\%; yes if each step is resolved"
+                  f" (${ORDER_SIGMAS:g}\\sigma$), partly if ordered with some resolved")]
+
+
+def decay_time(rows, restitution: float, force: float, q=fit.Q_ALONG_FORCE) -> float:
+    """First lag where |phi_s(q)| of correlators.csv falls below 1/e (NaN if it never does)."""
+    sel = sorted((r for r in rows if r["restitution"] == restitution and r["force"] == force
+                  and math.isclose(r["qx"], q[0], abs_tol=1e-9) and math.isclose(r["qy"], q[1], abs_tol=1e-9)),
+                 key=lambda r: r["time"])
+    below = [r["time"] for r in sel if math.hypot(r["re_phi_s"], r["im_phi_s"]) < math.exp(-1)]
+    return below[0] if below else math.nan
+
+
+def decay_claim(rows) -> list[Claim]:
+    t = [decay_time(rows, 0.9, F) for F in DECAY_FORCES]
+    if not rows or not all(math.isfinite(x) for x in t):
+        return []
+    ratio = t[1] / t[0]
+    return [Claim("fit.decay", PART, "Sec.~III, Fig.~2", r"for large forces $\phi_s$ decays relatively quickly",
+                  f"1/e time of $|\\phi_s|$: {t[1]:.2g} at $F={DECAY_FORCES[1]:g}$, {t[0]:.3g} at $F={DECAY_FORCES[0]:g}$"
+                  f" (ratio {ratio:.2g})", "yes" if ratio < DECAY_RATIO_MAX else "no",
+                  f"simulation, $\\varepsilon=0.9$, $q=\\pi$ along $F$; yes if the ratio is below {DECAY_RATIO_MAX:g}")]
+
+
+def claims(c) -> list[Claim]:
+    out = []
+    if 0.9 in c.fits:
+        out += [fit_quality_claim(c.fits[0.9][name], name) for name in VARIANTS]
+    for name in VARIANTS:
+        out += parameter_claims(c.fits, name) if c.fits else []
+    return out + friction_fit_claim(c.friction_fits()) + decay_claim(c.correlators)

@@ -1,0 +1,444 @@
+"""Claims part "large forces" (paper Secs. I, II B and III: zeta ~ sqrt(F) for F >> 1, independent of
+packing fraction and of zeta0, exact for dilute hosts): at N = 1000 (the paper's box) and for
+N -> infinity (sweeps ``large_force``, ``dilute_host``, ``bare_friction_large``; pull along x).
+
+An N -> infinity limit is used where ``large_force.justified_limit`` accepts it on stationary state
+points, and, in a dilute host, only over boxes whose intruder meets an undisturbed host
+(collision rate nu/nu_B >= NU_RATIO_MIN, ``references.collision_rate_ratio``). The large-force
+regime starts where the local exponent of the largest box stays within CROSSOVER_TOL of 1/2
+(``crossover_end``): the laws are judged above it, never inside the crossover. Rows judged on the
+tilted-pull track sweep go in ``track_claims``.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from microrheology import large_force
+from microrheology.campaign import plan as campaign_plan, point, tables
+from microrheology.report.claims.data import combine, log_slope, near_half, stationary, unstationary_note
+from microrheology.report.claims.registry import OWN, Claim
+from microrheology.report.references import cold_host_frictions, collision_rate_ratio
+from microrheology.simulator import SimulationParameters
+
+PART = "Large forces"
+SQRT_TOL = 0.05  # an exponent "is" 1/2 within two standard errors or this
+EXPONENT_FORCE = 500.0  # N = 1000: the log-log fit over F >= this
+CROSSOVER_TOL = 0.1  # the crossover ends where every local exponent of the largest box is this close to 1/2
+ZETA0_TOL = 0.1  # "independent of zeta0": within 10 %
+ZETA0_OTHERS = (0.5, 2.0)
+NU_RATIO_MIN = 0.9  # a dilute box meets an undisturbed host
+DILUTE = (0.05, 0.2)
+DENSITY_WINDOW = (1000.0, 5000.0)  # N = 1000: the exponent above the crossover, at every density
+PREFACTOR_TOL = 0.1  # a theory's prefactor "is" the simulation's within 10 %
+
+
+def limits(table, eps: float = 0.9, **kw) -> list[dict]:
+    """``large_force.limit_table`` of the stationary state points."""
+    return large_force.limit_table(stationary(table), eps, **kw)
+
+
+def crossover_end(entries) -> tuple[float, int] | None:
+    """(F_x, N): the box size N with the most forces (largest N on ties) and the smallest force F_x
+    from which every local exponent of that box lies within CROSSOVER_TOL of 1/2; None if none."""
+    sizes = {n for t in entries for n in t["sizes"]}
+    best = max(sizes, key=lambda n: (sum(n in t["sizes"] for t in entries), n), default=None)
+    pts = [(t["force"], t["friction"][t["sizes"].index(best)], t["error"][t["sizes"].index(best)])
+           for t in entries if best in t["sizes"]]
+    if len(pts) < 3:
+        return None
+    _, s, _ = large_force.local_exponent(*map(np.array, zip(*pts)))
+    start = next((k for k in range(len(s)) if np.all(np.abs(s[k:] - 0.5) <= CROSSOVER_TOL)), None)
+    return None if start is None else (pts[start][0], best)
+
+
+def box_exponents(entries, size: int, f0: float, f1: float):
+    """(exponent, error) of one box size between forces f0 and f1; None if either is missing."""
+    z = {t["force"]: (t["friction"][t["sizes"].index(size)], t["error"][t["sizes"].index(size)])
+         for t in entries if size in t["sizes"]}
+    if f0 not in z or f1 not in z:
+        return None
+    (a, da), (b, db) = z[f0], z[f1]
+    dl = math.log(f1 / f0)
+    return math.log(b / a) / dl, math.hypot(da / a, db / b) / dl
+
+
+def justified_exponents(entries, min_force: float = 0.0):
+    """Local exponents of the justified limits at F >= min_force: (forces, mids, exponents, errors), or None."""
+    lim = [(t["force"], t["justified"].intercept, t["justified"].intercept_error) for t in entries
+           if t["justified"] is not None and t["force"] >= min_force]
+    if len(lim) < 2:
+        return None
+    F, z, dz = map(np.array, zip(*lim))
+    return (F, *large_force.local_exponent(F, z, dz))
+
+
+def largest_box_exponents(entries) -> str:
+    """The local exponents of the box with the most forces, for the text."""
+    best = max({n for t in entries for n in t["sizes"]}, key=lambda n: (sum(n in t["sizes"] for t in entries), n))
+    pts = [(t["force"], t["friction"][t["sizes"].index(best)], t["error"][t["sizes"].index(best)])
+           for t in entries if best in t["sizes"]]
+    if len(pts) < 2:
+        return f"$N={best}$: one force"
+    return f"$N={best}$: " + ", ".join(f"{x:.2f}" for x in large_force.local_exponent(*map(np.array, zip(*pts)))[1])
+
+
+def law_in_window(entries, cross) -> tuple[str, str]:
+    """The sqrt law above the crossover for one eps: (verdict, detail). On justified limits above
+    F_x if there are two; else on the largest box: its local exponent between the two largest
+    forces, and the exponent over the three largest forces against N (rising: the finite size
+    lowers it)."""
+    if cross is None:  # no box reaches 1/2: judge the three largest forces of the box with the most
+        top = max({n for t in entries for n in t["sizes"]}, key=lambda n: (sum(n in t["sizes"] for t in entries), n))
+        fx = sorted(t["force"] for t in entries if top in t["sizes"])[-3:][0]
+    else:
+        fx, top = cross
+    just = justified_exponents(entries, fx)
+    if just is not None:
+        _, _, s, e = just
+        return ("yes" if near_half(s[-1], e[-1], SQRT_TOL) else "no"), f"justified limits above $F={fx:g}$: {s[-1]:.2f}$\\pm${e[-1]:.2f}"
+    forces = sorted(t["force"] for t in entries if t["force"] >= fx and top in t["sizes"])[-3:]
+    if len(forces) < 3:
+        return "open", f"fewer than three forces above $F_x={fx:g}$ in $N={top}$"
+    s_top = box_exponents(entries, top, forces[-2], forces[-1])
+    sizes = sorted({n for t in entries for n in t["sizes"] if box_exponents(entries, n, forces[0], forces[-1])})
+    window = [box_exponents(entries, n, forces[0], forces[-1])[0] for n in sizes]
+    rising = len(window) >= 2 and all(np.diff(window) > 0)
+    verdict = ("partly" if near_half(*s_top, SQRT_TOL) and rising else
+               "no" if not near_half(*s_top, SQRT_TOL) and not rising and len(window) >= 2 else "open")
+    where = f"above $F_x={fx:g}$" if cross else "(crossover not passed in any box)"
+    return verdict, (f"no justified limit {where}; $N={top}$: {s_top[0]:.3f}$\\pm${s_top[1]:.3f}"
+                     f" ($F={forces[-2]:g}\\to{forces[-1]:g}$); $F={forces[0]:g}\\to{forces[-1]:g}$: "
+                     + ", ".join(f"{x:.2f}" for x in window) + " for $N=" + ", ".join(map(str, sizes)) + "$")
+
+
+def sqrt_law_claims(table) -> list[Claim]:
+    """zeta ~ sqrt(F) for N -> infinity (eps = 0.9, 0.1), and the force above which the justified
+    limits' local exponent is within SQRT_TOL of 1/2 (a note)."""
+    per, parts, onset = {}, [], []
+    for eps in (0.9, 0.1):
+        entries = limits(table, eps)
+        if not entries:
+            continue
+        cross = crossover_end(entries)
+        per[eps] = law_in_window(entries, cross)
+        just = justified_exponents(entries)
+        crossing = f"justified limits end at $F={just[0][-1]:g}$ ({just[2][-1]:.2f}$\\pm${just[3][-1]:.2f}); " if just else ""
+        parts.append(f"$\\varepsilon={eps}$: {crossing}{per[eps][1]}")
+        if just is not None:
+            close = np.abs(just[2] - 0.5) <= SQRT_TOL
+            tail = next((k for k in range(len(close)) if close[k:].all()), None)
+            onset.append(f"$\\varepsilon={eps}$: " + (f"$F\\gtrsim{just[0][tail]:g}$" if tail is not None else
+                         f"none up to $F={just[0][-1]:g}$ (" + ", ".join(f"{v:.2f}" for v in just[2]) + ")"))
+    if not per:
+        return [Claim("lf.sqrt-infinite", PART, "Sec.~I", r"$\zeta\propto\sqrt{F_{ex}}$ for $F_{ex}\gg1$, $N\to\infty$",
+                      "no large-box runs cached", "open", r"\texttt{make data SWEEPS=large\_force}")]
+    rows = [Claim("lf.sqrt-infinite", PART, "Sec.~I", r"$\zeta\propto\sqrt{F_{ex}}$ for $F_{ex}\gg1$, $N\to\infty$"
+                  r" (Sec.~\ref{sec:large-force})", "; ".join(parts) + unstationary_note(
+                      [r for r in table if r["packing_fraction"] == point.PACKING_FRACTION and r["force"] >= 250
+                       and r["bare_friction"] == point.BARE_FRICTION and r["particles"] > campaign_plan.FULL.particles
+                       and r["pull_slope"] == 0]),
+                  combine(v for v, _ in per.values()),
+                  f"above the crossover $F_x$ (local exponent of the largest box within {CROSSOVER_TOL:g} of 1/2 from"
+                  f" there on; else the three largest forces): yes/no on justified limits (within $2\\sigma$ or {SQRT_TOL:g} of 1/2); partly if only"
+                  " the largest box is near 1/2 (two largest forces) and the exponent over the three largest forces"
+                  " rises with $N$; no if neither, in two boxes or more; open otherwise")]
+    if onset:
+        rows.append(Claim("lf.onset", PART, "--", r"force above which $d\ln\zeta/d\ln F$ of the limit is within 0.05 of 1/2",
+                          "; ".join(onset), "note", "on the justified limits only", OWN))
+    return rows + exponent_bound_claims(table)
+
+
+def exponent_bound_claims(table) -> list[Claim]:
+    """An upper bound on the N -> infinity exponent from a justified limit above the crossover to a
+    larger force whose friction still falls with N (``large_force.exponent_bounds``); none without
+    such a limit (a bound from inside the crossover is below 1/2 whatever the asymptote)."""
+    entries = limits(table, 0.9)
+    cross = crossover_end(entries)
+    bounds = large_force.exponent_bounds([t for t in entries if t["force"] >= cross[0]]) if cross else []
+    if not bounds:
+        return []
+    return [Claim("lf.bound", PART, "--", r"upper bound on the exponent for $N\to\infty$ above the crossover",
+                  "; ".join(f"$F={b['from_force']:g}\\to{b['force']:g}$: $<${b['bound']:.2f}$\\pm${b['error']:.2f}"
+                            f" ($N={b['size']}$)" for b in bounds),
+                  "no" if all(b["bound"] + 2 * b["error"] < 0.5 - SQRT_TOL for b in bounds) else "open",
+                  f"$\\varepsilon=0.9$, from the largest justified limit above $F_x={cross[0]:g}$; no if every bound"
+                  f" $+2\\sigma<{0.5 - SQRT_TOL:g}$", OWN)]
+
+
+def zeta0_difference(t, r) -> tuple[float, float, str]:
+    """(relative difference, error, what) of the friction at another zeta0 (entry t) against zeta0 = 1
+    (entry r) at one force: the justified limits, else the largest box both have (error NaN)."""
+    if t["justified"] is not None and r["justified"] is not None:
+        a, b = t["justified"], r["justified"]
+        return (a.intercept / b.intercept - 1, abs(a.intercept / b.intercept) * math.hypot(
+            a.intercept_error / a.intercept, b.intercept_error / b.intercept), "limit")
+    common = sorted(set(t["sizes"]) & set(r["sizes"]))
+    n = common[-1]
+    return t["friction"][t["sizes"].index(n)] / r["friction"][r["sizes"].index(n)] - 1, math.nan, f"N={n}"
+
+
+def zeta0_infinite_claim(table) -> list[Claim]:
+    """zeta at zeta0 = 0.5, 2 against zeta0 = 1 for N -> infinity, judged above the crossover:
+    yes if every such force has justified limits within ZETA0_TOL, no if one differs by more (by
+    2 sigma), partly if only the largest boxes agree there; the crossover's numbers beside it."""
+    ref = {t["force"]: t for t in limits(table, 0.9)}
+    cross = crossover_end(list(ref.values()))
+    parts, above = [], []
+    for z0 in ZETA0_OTHERS:
+        for t in limits(table, 0.9, bare_friction=z0):
+            r = ref.get(t["force"])
+            if r is None or len(t["sizes"]) < 2:
+                continue
+            d, e, what = zeta0_difference(t, r)
+            inside = cross is None or t["force"] < cross[0]
+            parts.append(f"$\\zeta_0={z0:g}$, $F={t['force']:g}$: {100 * d:+.1f}"
+                         + (f"$\\pm${100 * e:.1f}" if math.isfinite(e) else "") + f"\\% ({what}"
+                         + (", crossover)" if inside else ")"))
+            if not inside:
+                above.append((d, e, what))
+    if not parts:
+        return []
+    if not above:
+        verdict = "open"
+    elif any(w == "limit" and abs(d) > ZETA0_TOL + 2 * e for d, e, w in above):
+        verdict = "no"
+    elif all(abs(d) < ZETA0_TOL for d, _, _ in above):
+        verdict = "yes" if all(w == "limit" for *_, w in above) else "partly"
+    else:
+        verdict = "no" if all(w == "limit" for *_, w in above) else "open"
+    return [Claim("lf.zeta0-infinite", PART, "Sec.~III", r"at large forces $\zeta$ is independent of $\zeta_0$, $N\to\infty$",
+                  "; ".join(parts), verdict,
+                  f"relative to $\\zeta_0=1$ above the crossover ($F_x={cross[0]:g}$): yes if justified limits agree within"
+                  f" {100 * ZETA0_TOL:.0f}\\%, no if one differs by more ($2\\sigma$), partly if only the largest boxes agree"
+                  if cross else "no crossover resolved")]
+
+
+def zeta0_small_box_claims(table) -> list[Claim]:
+    """zeta at zeta0 = 0.5, 2 against zeta0 = 1 at N = 1000, in the lab and the host frame (the
+    host's drift u/v ~ zeta/(zeta0 N) is larger for smaller zeta0)."""
+    zdep = []
+    for z0 in ZETA0_OTHERS:
+        for F in campaign_plan.FULL.large_forces:
+            a = stationary(tables.select(table, packing_fraction=point.PACKING_FRACTION, restitution=0.9, bare_friction=z0,
+                                         force=F, particles=campaign_plan.FULL.particles))
+            b = stationary(tables.select(campaign_plan.main_sweep(table, 0.9), force=F))
+            if a and b:
+                zdep.append((z0, F, a[0]["friction"] / b[0]["friction"] - 1,
+                             a[0]["friction_host_frame"] / b[0]["friction_host_frame"] - 1))
+    if not zdep:
+        return []
+    rule = f"relative to $\\zeta_0=1$; yes if within {100 * ZETA0_TOL:.0f}\\%"
+    return [Claim("lf.zeta0-1000", PART, "Sec.~III", r"at large forces $\zeta$ is independent of $\zeta_0$ ($N=1000$)",
+                  ", ".join(f"$\\zeta_0={z:g}$, $F={F:g}$: {100 * d:+.0f}\\%" for z, F, d, _ in zdep),
+                  "yes" if all(abs(d) < ZETA0_TOL for _, _, d, _ in zdep) else "no", rule),
+            Claim("lf.zeta0-1000-host", PART, "Sec.~\\ref{sec:drift}",
+                  r"\ldots in the host frame, $\zeta_{\rm host}=F/(v-u)$",
+                  ", ".join(f"$\\zeta_0={z:g}$, $F={F:g}$: {100 * h:+.0f}\\%" for z, F, _, h in zdep),
+                  "yes" if all(abs(h) < ZETA0_TOL for *_, h in zdep) else "no", rule, OWN)]
+
+
+def density_small_box_claim(table) -> list[Claim]:
+    """The large-force exponent at every density the data have (eps = 0.9, N = 1000), between the
+    forces of DENSITY_WINDOW (above phi = 0.8's crossover): no if two densities differ by more
+    than 2 sigma and SQRT_TOL, yes otherwise."""
+    expo = {}
+    for phi in sorted({r["packing_fraction"] for r in table}, reverse=True):
+        sel = {r["force"]: r for r in stationary(tables.select(table, packing_fraction=phi, restitution=0.9,
+               bare_friction=point.BARE_FRICTION, particles=campaign_plan.FULL.particles))}
+        f0, f1 = DENSITY_WINDOW
+        if f0 in sel and f1 in sel:
+            a, b, dl = sel[f0], sel[f1], math.log(f1 / f0)
+            expo[phi] = (math.log(b["friction"] / a["friction"]) / dl,
+                         math.hypot(a["friction_error"] / a["friction"], b["friction_error"] / b["friction"]) / dl)
+    if len(expo) < 2:
+        return []
+    differ = any(abs(expo[p][0] - expo[q][0]) > max(2 * math.hypot(expo[p][1], expo[q][1]), SQRT_TOL)
+                 for p in expo for q in expo if p < q)
+    return [Claim("lf.density-1000", PART, "Sec.~III", r"the large-force law is independent of packing fraction ($N=1000$)",
+                  ", ".join(f"$\\varphi={p:g}$: {e:.2f}$\\pm${d:.2f}" for p, (e, d) in expo.items()),
+                  "no" if differ else "yes",
+                  f"exponent $F={DENSITY_WINDOW[0]:g}\\to{DENSITY_WINDOW[1]:g}$ (above the crossover), $\\varepsilon=0.9$;"
+                  f" no if two $\\varphi$ differ by more than $2\\sigma$ and {SQRT_TOL:g}")]
+
+
+def rate_ratios(records) -> dict:
+    """nu/nu_B per state point (phi, F, N) of eps = 0.9, zeta0 = 1, pull along x: the mean over its runs."""
+    out: dict = {}
+    for r in records:
+        p = r["parameters"]
+        if p["restitution"] == 0.9 and p["bare_friction"] == point.BARE_FRICTION and p.get("pull_slope", 0.0) == 0.0:
+            out.setdefault((p["packing_fraction"], p["pulling_force"], p["particles"]), []).append(
+                collision_rate_ratio(p, r["summary"]))
+    return {k: float(np.mean(v)) for k, v in out.items()}
+
+
+def undisturbed_values(table, records, phi: float) -> dict:
+    """Per force: (value, error, what) of the dilute host's friction where its intruder meets an
+    undisturbed host: the justified limit over the boxes with nu/nu_B >= NU_RATIO_MIN (three or
+    more), else the largest box if it has that ratio; forces with neither are left out."""
+    ratio = rate_ratios(records)
+    ok = [r for r in table if ratio.get((r["packing_fraction"], r["force"], r["particles"]), 0.0) >= NU_RATIO_MIN]
+    full = {t["force"]: t for t in limits(table, 0.9, packing_fraction=phi)}
+    out = {}
+    for t in limits(ok, 0.9, packing_fraction=phi):
+        if t["justified"] is not None:
+            out[t["force"]] = (t["justified"].intercept, t["justified"].intercept_error, "limit")
+    for f, t in full.items():
+        n = max(t["sizes"])
+        if f not in out and ratio.get((phi, f, n), 0.0) >= NU_RATIO_MIN:
+            k = t["sizes"].index(n)
+            out[f] = (float(t["friction"][k]), float(t["error"][k]), f"N={n}")
+    return dict(sorted(out.items()))
+
+
+def two_force_exponent(values: dict, f0: float, f1: float) -> tuple[float, float]:
+    (a, da, _), (b, db, _) = values[f0], values[f1]
+    dl = math.log(f1 / f0)
+    return math.log(b / a) / dl, math.hypot(da / a, db / b) / dl
+
+
+def density_infinite_claim(table, records) -> list[Claim]:
+    """The large-force law against density for N -> infinity, above phi = 0.8's crossover: the dense
+    host on justified limits, the dilute ones on ``undisturbed_values``; open without two common
+    forces above the crossover."""
+    dense = limits(table, 0.9)
+    if not any(max(t["sizes"]) > campaign_plan.FULL.particles for t in dense):
+        return []
+    cross = crossover_end(dense)
+    values = {point.PACKING_FRACTION: {t["force"]: (t["justified"].intercept, t["justified"].intercept_error, "limit")
+                                       for t in dense if t["justified"] is not None}}
+    values.update({phi: undisturbed_values(table, records, phi) for phi in DILUTE})
+    fx = cross[0] if cross else math.inf
+    common = sorted(set.intersection(*(set(f for f in v if f >= fx) for v in values.values())))
+    parts = [f"$\\varphi={phi:g}$: " + (", ".join(f"$F={f:g}$ ({w})" for f, (_, _, w) in v.items()) or "none")
+             for phi, v in values.items()]
+    if len(common) < 2:
+        return [Claim("lf.density-infinite", PART, "Sec.~III",
+                      r"the large-force law is independent of packing fraction, $N\to\infty$",
+                      "values for $N\\to\\infty$: " + "; ".join(parts), "open",
+                      f"needs two forces above the crossover ($F_x={fx:g}$) with a justified limit at every $\\varphi$"
+                      f" (dilute: over boxes with $\\nu/\\nu_B\\ge{NU_RATIO_MIN:g}$, else the largest such box)")]
+    expo = {phi: two_force_exponent(v, common[0], common[-1]) for phi, v in values.items()}
+    differ = any(abs(expo[p][0] - expo[q][0]) > max(2 * math.hypot(expo[p][1], expo[q][1]), SQRT_TOL)
+                 for p in expo for q in expo if p < q)
+    return [Claim("lf.density-infinite", PART, "Sec.~III", r"the large-force law is independent of packing fraction, $N\to\infty$",
+                  f"$F={common[0]:g}\\to{common[-1]:g}$: " + ", ".join(f"$\\varphi={p:g}$: {e:.2f}$\\pm${d:.2f}"
+                                                                       for p, (e, d) in expo.items()),
+                  "no" if differ else "yes", f"above the crossover; no if two $\\varphi$ differ by more than $2\\sigma$ and"
+                  f" {SQRT_TOL:g}")]
+
+
+def theory_exponent(phi: float, f0: float, f1: float, n: int, which: str) -> float:
+    z = [cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=0.9, pulling_force=f, particles=n))[which]
+         for f in (f0, f1)]
+    return math.log(z[1] / z[0]) / math.log(f1 / f0)
+
+
+def dilute_law_claim(table, records, phi: float = DILUTE[0]) -> list[Claim]:
+    """"For dilute systems we derive a square-root law exactly": the law (the simulated exponent over
+    the widest window with an undisturbed host against the theories' over the same window) and the
+    prefactor (the simulated friction against the paper's kinetic theory) judged separately."""
+    values = undisturbed_values(table, records, phi)
+    if len(values) < 2:
+        return []
+    f0, f1 = min(values), max(values)
+    e, de = two_force_exponent(values, f0, f1)
+    n = max(t["sizes"][-1] for t in limits(table, 0.9, packing_fraction=phi))
+    th = {w: theory_exponent(phi, f0, f1, n, w) for w in ("kinetic theory", "Boltzmann")}
+    law = abs(e - th["Boltzmann"]) < max(2 * de, SQRT_TOL)
+    ratio = [values[f][0] / cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=0.9,
+             pulling_force=f, particles=n))["kinetic theory"] for f in (f0, f1)]
+    prefactor = all(abs(r - 1) < PREFACTOR_TOL for r in ratio)
+    return [Claim("lf.dilute-law", PART, "Sec.~III, abstract", r"for dilute systems $\zeta\propto\sqrt{F_{ex}}$ exactly"
+                  r" (the paper's kinetic theory)",
+                  f"$\\varphi={phi:g}$, $F={f0:g}\\to{f1:g}$ ({values[f0][2]}, {values[f1][2]}): exponent {e:.3f}$\\pm${de:.3f}"
+                  f" vs Boltzmann {th['Boltzmann']:.3f}, kinetic theory {th['kinetic theory']:.3f}; simulated/kinetic"
+                  f" theory {ratio[0]:.2f}, {ratio[1]:.2f}",
+                  "yes" if law and prefactor else "partly" if law or prefactor else "no",
+                  f"host undisturbed ($\\nu/\\nu_B\\ge{NU_RATIO_MIN:g}$); the law: exponent within $2\\sigma$ or {SQRT_TOL:g} of"
+                  f" the Boltzmann drag's (same window, cold host); the prefactor: within {100 * PREFACTOR_TOL:.0f}\\% of the"
+                  " kinetic theory's; partly if one holds")]
+
+
+def sqrt_small_box_claims(main: dict) -> list[Claim]:
+    """zeta ~ sqrt(F) at large forces in the N = 1000 box, in the lab and in the host frame."""
+    expo, expo_host = {}, {}
+    for eps in main:
+        big = [r for r in stationary(main[eps]) if r["force"] >= EXPONENT_FORCE and r["friction"] > 0]
+        for key, out in (("friction", expo), ("friction_host_frame", expo_host)):
+            if (e := log_slope([r["force"] for r in big], [r[key] for r in big], [r[key + "_error"] for r in big])):
+                out[eps] = e
+    rule = (f"weighted log-log fit per $\\varepsilon$ over $F\\ge{EXPONENT_FORCE:g}$; yes if within $2\\sigma$"
+            f" (or {SQRT_TOL:g}) of 1/2")
+    rows = [Claim("lf.sqrt-1000", PART, "Sec.~I", r"$\zeta\propto\sqrt{F_{ex}}$ for $F_{ex}\gg1$ ($N=1000$)",
+                  ", ".join(f"{a:.2f}$\\pm${b:.2f}" for a, b in expo.values()),
+                  "yes" if all(near_half(a, b, SQRT_TOL) for a, b in expo.values()) else "no", rule)] if expo else []
+    if expo_host:
+        rows.append(Claim("lf.sqrt-1000-host", PART, "Sec.~\\ref{sec:drift}", r"\ldots in the host frame",
+                          ", ".join(f"{a:.2f}$\\pm${b:.2f}" for a, b in expo_host.values()),
+                          "yes" if all(near_half(a, b, SQRT_TOL) for a, b in expo_host.values()) else "no",
+                          rule + "; the drift share grows with $\\zeta$ and lowers the lab exponent; the host heats too",
+                          OWN))
+    return rows
+
+
+def dilute_theory_notes(table) -> list[Claim]:
+    """Per dilute phi, the friction a reader can quote for N -> infinity (``large_force.best_estimate``)
+    against the paper's kinetic theory and the Boltzmann and Enskog drag on a cold host."""
+    rows = []
+    for phi in DILUTE:
+        parts = []
+        for t in limits(table, 0.9, packing_fraction=phi):
+            if max(t["sizes"]) <= campaign_plan.FULL.particles:
+                continue
+            value, error, what = large_force.best_estimate(t)
+            p = SimulationParameters(packing_fraction=phi, restitution=0.9, bare_friction=point.BARE_FRICTION,
+                                     pulling_force=t["force"], particles=max(t["sizes"]))
+            theory = " / ".join(f"{v:.3g}" for v in cold_host_frictions(p).values())
+            parts.append(f"$F={t['force']:g}$: {value:.3g}$\\pm${error:.2g} ({what if what == 'limit' else f'${what}$'})"
+                         f" vs {theory}")
+        if parts:
+            rows.append(Claim(f"lf.dilute-theories.{phi:g}", PART, "--",
+                              rf"$\varphi={phi:g}$, large boxes: $\zeta$ vs kinetic theory / Boltzmann / Enskog",
+                              "; ".join(parts), "note", "simulated: the justified $N\\to\\infty$ limit (limit), else the"
+                              " largest box; theories for a cold host; where the intruder still meets its own track"
+                              f" ($\\nu/\\nu_B<{NU_RATIO_MIN:g}$, Sec.~\\ref{{sec:large-force}}) the value is the track's", OWN))
+    return rows
+
+
+def dilute_small_box_notes(table) -> list[Claim]:
+    """Largest simulated force at phi = 0.05, 0.2 and N = 1000 against the cold-host theories (the
+    box is hot: the intruder heats N = 1000 disks)."""
+    rows = []
+    for phi in DILUTE:
+        sel = [r for r in tables.select(table, packing_fraction=phi, restitution=0.9, bare_friction=point.BARE_FRICTION,
+                                        particles=campaign_plan.FULL.particles) if np.isfinite(r["friction"])]
+        if not sel:
+            continue
+        r = sel[-1]
+        th = cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=0.9, pulling_force=r["force"],
+                                                      particles=campaign_plan.FULL.particles))
+        kt, bz, en = th["kinetic theory"], th["Boltzmann"], th["Enskog"]
+        rows.append(Claim(f"lf.dilute-1000.{phi:g}", PART, "--",
+                          rf"$\varphi={phi:g}$, $F={r['force']:g}$, $N=1000$: simulated $\zeta$ vs kinetic theory / Boltzmann / Enskog",
+                          f"{r['friction']:.3g} vs {kt:.3g} / {bz:.3g} / {en:.3g}", "note",
+                          f"sim/KT {r['friction'] / kt:.2f}, sim/Boltzmann {r['friction'] / bz:.2f}, sim/Enskog"
+                          f" {r['friction'] / en:.2f}; host $T$={r['temperature']:.3g} (not cold: the intruder heats the"
+                          " $N=1000$ box)", OWN))
+    return rows
+
+
+def track_claims(c) -> list[Claim]:
+    """Rows judged on the track sweep (tilted pull, friction.csv rows with pull_slope != 0, runs.csv
+    per-run stationarity): appended here, after the axial-pull rows. Empty until they are written."""
+    return []
+
+
+def claims(c) -> list[Claim]:
+    """Every large-force row, axial pull: N = 1000 first, then N -> infinity, then the track sweep's."""
+    t = c.table
+    return (sqrt_small_box_claims(c.main) + sqrt_law_claims(t) + density_small_box_claim(t)
+            + density_infinite_claim(t, c.records) + dilute_law_claim(t, c.records) + dilute_theory_notes(t)
+            + zeta0_small_box_claims(t) + zeta0_infinite_claim(t) + dilute_small_box_notes(t) + track_claims(c))

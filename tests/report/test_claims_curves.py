@@ -1,0 +1,71 @@
+"""Verdict rules of the simulated-curves part on small synthetic tables."""
+import numpy as np
+
+from microrheology.report.claims import curves
+
+FORCES = (1.0, 2.0, 5.0, 10.0, 50.0, 250.0, 500.0, 1000.0, 5000.0)
+
+
+def row(force, z, zh=None, rel=0.03, stationary=True):
+    zh = z if zh is None else zh
+    return dict(force=force, friction=z, friction_error=rel * z, friction_host_frame=zh,
+                friction_host_frame_error=rel * zh, stationary=stationary, particles=1000,
+                stationarity_z=0.0 if stationary else 4.0)
+
+
+def flat(force):  # a plateau up to F ~ 10, then thinning to a minimum at 250, then the rise
+    return 100.0 / (1 + (force / 30.0) ** 2) + 2.0 * np.sqrt(force) + 5.0
+
+
+def falling(force):  # still thinning at the smallest forces
+    return 1000.0 * force ** -0.4 + 2.0 * np.sqrt(force)
+
+
+def test_plateau_states():
+    assert curves.plateau_state([row(f, flat(f)) for f in FORCES], "lab")[0] == "visible"
+    assert curves.plateau_state([row(f, falling(f)) for f in FORCES], "lab")[0] == "falls"
+    noisy = [row(f, flat(f), rel=0.19) for f in FORCES]  # slope resolved to ~0.16 only
+    assert curves.plateau_state(noisy, "lab")[0] == "unresolved"
+
+
+def test_plateau_claim_is_judged_in_the_host_frame():
+    """The paper: visible at eps = 0.1 only. The lab friction flat everywhere (compressed toward
+    N zeta0), the host frame still falling at eps = 0.9 and 0.7: yes; at 0.7 flat as well: partly."""
+    def sweep(host):
+        return [row(f, flat(f), host(f)) for f in FORCES]
+    main = {0.9: sweep(falling), 0.7: sweep(falling), 0.1: sweep(flat)}
+    c = curves.plateau_claim(main)
+    assert c.verdict == "yes" and "(lab frame: no)" in c.number
+    main[0.7] = sweep(flat)
+    assert curves.plateau_claim(main).verdict == "partly"
+    main[0.1] = sweep(falling)
+    assert curves.plateau_claim(main).verdict == "no"
+
+
+def test_an_unstationary_point_does_not_enter():
+    """A falling small-force point that is not stationary is left out: the plateau stays visible."""
+    rows = [row(f, flat(f)) for f in FORCES] + [row(0.5, 5 * flat(0.5), stationary=False)]
+    rows.sort(key=lambda r: r["force"])
+    assert curves.plateau_state(rows, "host")[0] == "visible"
+    assert curves.plateau_state([dict(r, stationary=True) for r in rows], "host")[0] != "visible"
+
+
+def test_collapse_and_minimum():
+    main = {e: [row(f, flat(f)) for f in FORCES] for e in (0.9, 0.7, 0.1)}
+    assert curves.collapse_claim(main).verdict == "yes"
+    assert curves.minimum_claim(main).verdict == "yes" and "$F_{min}=250$" in curves.minimum_claim(main).number
+    main[0.1] = [row(f, flat(f) * (1.3 if f >= 500 else 1.0)) for f in FORCES]
+    assert curves.collapse_claim(main).verdict == "no"
+    main[0.1] = [row(f, flat(f) * (0.2 if f == 5000 else 1.0)) for f in FORCES]  # minimum moves to 5000
+    assert curves.minimum_claim(main).verdict == "no"
+
+
+def test_model_minimum_rule(monkeypatch):
+    fake = {"printed": {0.9: np.nan, 0.7: np.nan, 0.1: np.nan}}
+    monkeypatch.setattr(curves, "model_minima", lambda form: fake.get(form, {0.9: 100.0, 0.7: 130.0, 0.1: 160.0}))
+    c = curves.model_minimum_claim()
+    assert c.verdict == "no" and "printed diverges" in c.number and ", yes" in c.number
+    fake["printed"] = {0.9: 100.0, 0.7: 100.0, 0.1: 1000.0}
+    assert curves.model_minimum_claim().verdict == "no"
+    fake["printed"] = {0.9: 100.0, 0.7: 150.0, 0.1: 200.0}
+    assert curves.model_minimum_claim().verdict == "yes"

@@ -1,0 +1,76 @@
+"""Verdict rules of the schematic-model, kinetic-theory and fits parts on synthetic input."""
+import math
+from types import SimpleNamespace
+
+import numpy as np
+
+from microrheology.mct.fig1_claims import Curves
+from microrheology.report import claims
+from microrheology.report.claims import fits, kinetic, schematic
+
+F = np.logspace(-2, 4, 61)
+
+
+def thinning_curves(onset: float, bare: float) -> Curves:
+    """zeta = bare + 100 / (1 + (F/onset)^2): flat, a 10 % drop near 0.33 onset, then zeta -> bare."""
+    z = bare + 100.0 / (1.0 + (F / onset) ** 2)
+    return Curves("x", 1.0, (-0.1,), F, {"linear": {-0.1: z}, "quadratic": {-0.1: z}})
+
+
+def verdict(curves, key):
+    return {k: v for k, _, v, _ in schematic.fig1_verdicts(curves)}[key]
+
+
+def test_thinning_onset_must_be_around_one_for_yes():
+    assert verdict(thinning_curves(3.0, 1.0), "thinning") == "yes"  # 10 % drop at F ~ 1
+    assert verdict(thinning_curves(15.0, 1.0), "thinning") == "partly"  # at F ~ 5: the real-prefactor-abs case
+    assert verdict(thinning_curves(100.0, 1.0), "thinning") == "no"
+
+
+def test_bare_friction_limit_is_graded_by_how_close_it_comes():
+    assert verdict(thinning_curves(1.0, 1.0), "bare") == "yes"
+    assert verdict(thinning_curves(1.0, 1.3), "bare") == "partly"  # 1.3 zeta0: a second plateau above zeta0
+    assert verdict(thinning_curves(1.0, 2.0), "bare") == "no"
+
+
+def test_stability_condition_is_exact_without_memory_and_judged_with_it():
+    assert schematic.memoryless_probe_max(10.0, 10.1)[1] < 0 < schematic.memoryless_probe_max(10.0, 9.9)[1]
+    assert schematic.memoryless_probe_max(10.0, 10.1)[0] <= 1 + 1e-12
+    assert schematic.stability_claim(0).verdict == "yes"
+    assert schematic.stability_claim(12).verdict == "partly"
+
+
+def test_kinetic_theory_rules():
+    assert kinetic.free_path_claim().kind == claims.PRINTED and kinetic.free_path_claim().verdict == "error"
+    lo, hi = kinetic.regime_window()
+    assert lo < hi  # zeta0 = 1 ballistic and zeta0 = 50 overdamped at the same forces
+    lo, hi = kinetic.regime_window(tol=1e-4)
+    assert lo > hi  # so close to the limits, the crossover (five decades) leaves no window
+    assert kinetic.separation_claim().verdict == "yes"
+
+
+def test_ordering_of_fitted_sigma_needs_resolved_steps():
+    assert fits.ordered_verdict([-0.03, -0.07, -0.12], [0.001, 0.004, 0.02]) == "yes"
+    assert fits.ordered_verdict([-0.062, -0.096, -0.108], [0.007, 0.005, 0.005]) == "partly"  # 0.7 -> 0.1: 1.7 sigma
+    assert fits.ordered_verdict([-0.26, -0.32, -1e-5], [0.4, 1.0, 6.0]) == "open"  # errors decide nothing
+    assert fits.ordered_verdict([-0.12, -0.07, -0.03], [0.001, 0.004, 0.002]) == "no"
+
+
+def test_fit_quality_with_a_free_time_scale_is_partly():
+    def f(r250, r1, s):
+        return SimpleNamespace(rms_by_force={1.0: r1, 250.0: r250}, time_scale=s)
+    assert fits.fit_quality_claim(f(0.02, 0.06, 1.0), "two-parameter").verdict == "yes"
+    assert fits.fit_quality_claim(f(0.9, 0.01, 1.0), "two-parameter").verdict == "no"
+    assert fits.fit_quality_claim(f(0.02, 0.06, 1.5), "time-scale").verdict == "yes"  # no real rescaling
+    assert fits.fit_quality_claim(f(0.02, 0.06, 2.3e-4), "time-scale").verdict == "partly"
+
+
+def test_correlator_decay_rule():
+    def rows(tau1, tau250):
+        t = np.linspace(0.0, 100.0, 2001)
+        return [dict(restitution=0.9, force=F, qx=math.pi, qy=0.0, time=x, re_phi_s=math.exp(-x / tau), im_phi_s=0.0)
+                for F, tau in ((1.0, tau1), (250.0, tau250)) for x in t]
+    (fast,) = fits.decay_claim(rows(20.0, 0.5))
+    assert fast.verdict == "yes" and "0.55 at $F=250$, 20.1 at $F=1$" in fast.number  # first lag past 1/e
+    assert fits.decay_claim(rows(20.0, 10.0))[0].verdict == "no"
+    assert fits.decay_claim([]) == []
