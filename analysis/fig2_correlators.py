@@ -63,7 +63,7 @@ if have_data:
         ax.semilogx(tt, fit.model_correlator(tt, F, f2.v_A, f2.sigma), "-", color=c,
                     label=rf"model $F_{{ex}}={F:g}$")
         ax.semilogx(tt, fit.model_correlator(tt, F, f3.v_A, f3.sigma, time_scale=f3.time_scale), ":",
-                    color=c, lw=0.7)
+                    color=c, lw=0.7, label=rf"model, free time scale, $F_{{ex}}={F:g}$")
     ax.set_xlabel(r"$t$")
     ax.set_ylabel(r"Re $\phi_s(t)$")
     ax.set_xlim(1e-2, 1e3)

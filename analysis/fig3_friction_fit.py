@@ -15,7 +15,7 @@
 
 # %%
 # depends: data/campaign/friction.csv data/campaign/correlators.csv
-# outputs: paper/figures/fig3_friction_fit.pdf paper/generated/fig3_numbers.tex paper/generated/fig3_fits.tex
+# outputs: paper/figures/fig3_friction_fit.pdf paper/generated/fig3_numbers.tex paper/generated/fig3_fits.tex paper/generated/fig3_dropped.tex
 
 # %% [markdown]
 # # Fig. 3: friction of the intruder, simulation vs schematic model
@@ -42,6 +42,9 @@ from microrheology.report import claims, latex
 FRICTION = paths.FRICTION_TABLE
 EPS_WORDS = {0.9: "Nine", 0.7: "Seven", 0.1: "One"}
 FIT_MACROS = latex.MacroFile(tuple(f"FigThree{q}{w}" for w in EPS_WORDS.values() for q in ("VA", "Sigma")))
+MAX_DRAWN_ERROR = 1.0  # points whose error exceeds their value are not drawn (they would cross the panel)
+DROPPED = latex.MacroFile(("FigThreeDroppedForces", "FigThreeDroppedErrors"), {"FigThreeDroppedForces": "no force"},
+                          "% no campaign data\n")
 CORRELATORS = paths.CORRELATOR_TABLE
 missing = [str(p.relative_to(DATA_DIR.parent)) for p in (FRICTION, CORRELATORS) if not p.exists()]
 if missing:
@@ -50,6 +53,7 @@ if missing:
                        "no campaign data: make data")
     write_generated("fig3_numbers.tex", "% no campaign data\n")
     write_generated("fig3_fits.tex", FIT_MACROS.placeholder())
+    write_generated("fig3_dropped.tex", DROPPED.placeholder())
 
 # %%
 if not missing:
@@ -58,7 +62,7 @@ if not missing:
     colors = {0.9: "C0", 0.7: "C1", 0.1: "C2"}
     fig = figure(2.8)
     ax = fig.add_subplot(111)
-    lines = []
+    lines, dropped = [], []
     friction_fits = {}
     for eps, c in colors.items():
         main = campaign_plan.main_sweep(rows, eps)
@@ -66,7 +70,9 @@ if not missing:
             print(f"no campaign data for eps = {eps} yet")
             continue
         F, z, dz = claims.friction_points(main)
-        ax.errorbar(F, z, yerr=np.minimum(dz, 0.95 * z), fmt="o", color=c, ms=3, capsize=1.5,
+        drawn = dz <= MAX_DRAWN_ERROR * z
+        dropped += [(f, e) for f, e in zip(F[~drawn], dz[~drawn] / z[~drawn])]
+        ax.errorbar(F[drawn], z[drawn], yerr=dz[drawn], fmt="o", color=c, ms=3, capsize=1.5,
                     label=rf"$\varepsilon={eps}$")
         if (ff := claims.friction_fit(main, eps)) is not None:
             friction_fits[eps] = ff
@@ -96,3 +102,8 @@ if not missing:
     write_generated("fig3_fits.tex", FIT_MACROS.text({f"FigThree{q}{word}": (
         f"{getattr(friction_fits[eps], attr):.3g}" if eps in friction_fits else "--")
         for eps, word in EPS_WORDS.items() for q, attr in (("VA", "v_A"), ("Sigma", "sigma"))}))
+    forces = sorted({f for f, _ in dropped})
+    write_generated("fig3_dropped.tex", DROPPED.text({
+        "FigThreeDroppedForces": ("$F_{ex}=" + ", ".join(f"{f:g}" for f in forces) + "$") if forces else "no force",
+        "FigThreeDroppedErrors": (f"{100 * min(e for _, e in dropped):.0f}--{100 * max(e for _, e in dropped):.0f}\\%"
+                                  if dropped else "0\\%")}))

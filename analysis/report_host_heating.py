@@ -37,8 +37,8 @@ from microrheology.campaign import tables
 from microrheology.report import claims, latex
 
 FRICTION = paths.FRICTION_TABLE
-NUMBERS = latex.MacroFile(("HHDiluteRatioLow", "HHDiluteRatioHigh", "HHMaxRatio", "HHAffordableForce",
-                           "HHAffordableSize", "HHAffordableHours"))
+NUMBERS = latex.MacroFile(("HHDiluteRatioLow", "HHDiluteRatioHigh", "HHMaxRatio", "HHAffordable"),
+                          {"HHAffordable": "(no campaign data)"})
 rows = [r for r in tables.read_table(FRICTION) if r["force"] >= 250 and r["pull_slope"] == 0] if FRICTION.exists() else []
 
 # %%
@@ -65,9 +65,8 @@ if rows:
     write_generated("host_heating_numbers.tex", NUMBERS.text({
         "HHDiluteRatioLow": f"{min(dilute):.2f}", "HHDiluteRatioHigh": f"{max(dilute):.2f}",
         "HHMaxRatio": f"{max(ratio.values()):.2f}",
-        "HHAffordableForce": f"{top['force']:g}" if top else "none",
-        "HHAffordableSize": rf"\ensuremath{{{latex.sci(top['size'])}}}" if top else "--",
-        "HHAffordableHours": latex.sig(top["cpu_hours"], 2) if top else "--"}))
+        "HHAffordable": (rf"up to $F_{{ex}}={top['force']:g}$ ($N\approx{latex.sci(top['size'])}$, "
+                         rf"{latex.sig(top['cpu_hours'], 2)} CPU hours)" if top else "at none of the forces of the table")}))
     for p in plan:
         print(p)
 else:

@@ -72,11 +72,10 @@ if big:
             if pts:
                 f, z, e = map(np.array, zip(*pts))
                 ax.errorbar(f, z, e, fmt=m, ms=3, mfc="none", label=f"$N={n}$")
-        for key, fmt, lab in (("limit", "k*:", r"linear in $1/N$"), ("justified", "k*-", "justified limit")):
-            lim = [(t["force"], t[key].intercept, t[key].intercept_error) for t in table[eps] if t[key]]
-            if lim:
-                ax.errorbar(*map(np.array, zip(*lim)), fmt=fmt, ms=5, lw=0.8, mfc="none" if key == "limit" else "k",
-                            label=rf"$N\to\infty$, {lab}")
+        # only the justified limits: a 1/N line that fails its chi^2 test is no limit (the table lists it)
+        lim = [(t["force"], t["justified"].intercept, t["justified"].intercept_error) for t in table[eps] if t["justified"]]
+        if lim:
+            ax.errorbar(*map(np.array, zip(*lim)), fmt="k*-", ms=5, lw=0.8, label=r"$N\to\infty$, justified limit")
         ax.loglog(forces, [boltzmann_drag(SimulationParameters(packing_fraction=0.8, restitution=eps,
                                                                pulling_force=F), enskog=True) for F in forces],
                   "C3--", lw=0.8, label="Enskog drag, cold host")
