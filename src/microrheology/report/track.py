@@ -108,9 +108,10 @@ def numbers(study: TrackStudy) -> dict[str, str]:
     out = {}
     for f, tag in ((1000.0, "One"), (5000.0, "Five"), (20000.0, "Twenty")):
         t = entry(study.limits, f)
+        sizes = "$N=" + "$, $".join(str(int(n)) for n in t["sizes"]) + "$" if t else ""
         lim = t["justified"] if t else None
-        out[f"TRLimit{tag}"] = latex.value_error(lim.intercept, lim.intercept_error) if lim else "not justified"
-        out[f"TRSizes{tag}"] = ", ".join(str(int(n)) for n in t["sizes"]) if t else "none"
+        out[f"TRLimit{tag}"] = (rf"$\zeta_\infty={latex.value_error(lim.intercept, lim.intercept_error)}$ ({sizes})"
+                                if lim else f"no justified limit ({sizes})" if t else "no stationary tilted runs yet")
     d = next((p for p in study.pairs if (p["force"], p["particles"]) == (DECISIVE_FORCE, DECISIVE_SIZE)), None)
     c = study.control
     out["TRDecisiveAxial"] = latex.value_error(c.friction, c.friction_error) if c else "not cached"
@@ -120,25 +121,27 @@ def numbers(study: TrackStudy) -> dict[str, str]:
     exps = study.exponents.get(16000)
     out["TRExponents"] = ("; ".join(rf"{f:.0f}: {k:.3f}$\pm${e:.3f}" for f, k, e in zip(*exps))
                           if exps is not None else "not available")
-    out["TRWidth"] = latex.sig(study.width(), 3) if math.isfinite(study.width()) else "not measured"
+    out["TRWidth"] = f"$w={latex.sig(study.width(), 3)}$" if math.isfinite(study.width()) else "not measured yet"
     far = [a for a in study.approaches if (a["force"], a["particles"]) == (DECISIVE_FORCE, DECISIVE_SIZE)]
     out["TRApproachStraight"] = latex.sig(far[0]["straight"], 3) if far else "not available"
     out["TRApproachTravelled"] = latex.sig(min(a["travelled"] for a in far), 3) if far else "not available"
     out["TRApproachNever"] = str(sum(math.isinf(a["measured"]) for a in study.approaches))
     out["TRApproachRuns"] = str(len(study.approaches))
     v = study.viscosity
-    out["TRNu"] = latex.value_error(v["nu"], v["nu_error"]) if v else "not measured"
-    out["TRBareRate"] = latex.value_error(v["intercept"], v["intercept_error"]) if v else "not measured"
-    out["TRBrinkman"] = latex.sig(v["brinkman_length"], 2) if v else "not measured"
+    out["TRViscosity"] = (rf"$\nu={latex.value_error(v['nu'], v['nu_error'])}$ with an intercept "
+                          rf"${latex.value_error(v['intercept'], v['intercept_error'])}$ (expected "
+                          rf"$\zeta_0/\langle m\rangle={v['bare_rate']:.2f}$; $\chi^2={v['chi2']:.1f}$ for {v['dof']} "
+                          rf"degrees of freedom), so the Brinkman length $l_B=\sqrt{{\nu\langle m\rangle/\zeta_0}}="
+                          rf"{latex.sig(v['brinkman_length'], 2)}$") if v else "nothing yet (the host-only run is not cached)"
     out["TRRuns"] = str(len(study.records))
     out["TRCpuHours"] = f"{sum(r['wall_seconds'] for r in study.records) / 3600:.2f}"
     out["TRMegabytes"] = f"{sum(f.stat().st_size for r in study.records for f in FULL_CACHE.glob(r['key'] + '.*')) / 1e6:.1f}"
     return out
 
 
-NUMBER_NAMES = ("TRLimitOne", "TRSizesOne", "TRLimitFive", "TRSizesFive", "TRLimitTwenty", "TRSizesTwenty",
+NUMBER_NAMES = ("TRLimitOne", "TRLimitFive", "TRLimitTwenty",
                 "TRDecisiveAxial", "TRControlHalves", "TRDecisiveTilted", "TRExponents", "TRWidth", "TRApproachStraight",
-                "TRApproachTravelled", "TRApproachNever", "TRApproachRuns", "TRNu", "TRBareRate", "TRBrinkman",
+                "TRApproachTravelled", "TRApproachNever", "TRApproachRuns", "TRViscosity",
                 "TRRuns", "TRCpuHours", "TRMegabytes")
 
 

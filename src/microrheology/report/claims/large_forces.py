@@ -431,9 +431,11 @@ def dilute_small_box_notes(table) -> list[Claim]:
 
 
 def track_claims(c) -> list[Claim]:
-    """Rows judged on the track sweep (tilted pull, friction.csv rows with pull_slope != 0, runs.csv
-    per-run stationarity): appended here, after the axial-pull rows. Empty until they are written."""
-    return []
+    """Rows judged on the track sweep (tilted pull, stationary runs: ``claims.track``), after the
+    axial-pull rows."""
+    from microrheology.report.claims import track
+
+    return track.claims(c)
 
 
 def claims(c) -> list[Claim]:
