@@ -98,18 +98,20 @@ tilted = next((m for (t, _), m in sorted(study.maps.items()) if t), None)
 if study.pairs and (axial is None or tilted is None):
     placeholder_figure("report_track_maps", "maps of the host, along x and tilted", "make data SWEEPS=track")
 elif study.pairs:
-    fig = figure(4.2)
+    fig = figure(3.6)
+    grid = fig.add_gridspec(2, 3, width_ratios=(1, 1, 0.06), height_ratios=(0.7, 1), wspace=0.3, hspace=0.3)
     for col, (m, name) in enumerate(((axial, "along $x$"), (tilted, "tilted"))):
         T, ext = report_track.map_field(m, "window", "temperature")
-        ax = fig.add_subplot(2, 2, col + 1)
-        im = ax.imshow(np.log10(T), origin="lower", extent=ext, cmap="inferno", vmin=-0.3, vmax=1.5, aspect="equal")
-        ax.set_title(rf"$\log_{{10}}T$, {name}", fontsize=7)
-        ax.set_xlabel("along $e_F$", fontsize=6)
+        ax = fig.add_subplot(grid[0, col])
+        hot = ax.imshow(np.log10(T), origin="lower", extent=ext, cmap="inferno", vmin=-0.3, vmax=1.5)
+        ax.set_title(rf"$\log_{{10}}T$, {name}", fontsize=6)
+        ax.set_xlabel(r"along $\boldsymbol{e}_F$", fontsize=6)
         n, ext = report_track.map_field(m, "box", "density")
-        ax = fig.add_subplot(2, 2, col + 3)
-        ax.imshow(n, origin="lower", extent=ext, cmap="viridis", vmin=0.1, vmax=0.22, aspect="equal")
-        ax.set_title(f"density over the box, {name}", fontsize=7)
-    fig.colorbar(im, ax=fig.axes[:2], shrink=0.8)
+        ax = fig.add_subplot(grid[1, col])
+        dense = ax.imshow(n, origin="lower", extent=ext, cmap="viridis", vmin=0.1, vmax=0.22)
+        ax.set_title(f"density, {name}", fontsize=6)
+    fig.colorbar(hot, cax=fig.add_subplot(grid[0, 2]))
+    fig.colorbar(dense, cax=fig.add_subplot(grid[1, 2]))
     save_figure(fig, "report_track_maps")
 
 # %%
@@ -118,4 +120,4 @@ if study.pairs:
     write_generated("track_numbers.tex", NUMBERS.text(report_track.numbers(study)))
     print(report_track.numbers(study))
     if study.viscosity:
-        print({k: study.viscosity[k] for k in ("rates", "errors", "nu", "nu_error", "intercept", "brinkman_length")})
+        print({k: study.viscosity[k] for k in ("rates", "errors", "nu", "nu_small_k", "brinkman_length", "brinkman_length_small_k")})

@@ -88,3 +88,25 @@ def test_viscosity_from_synthetic_transverse_currents():
     assert abs(nu - 20.0) < 4 * dnu and dnu < 3.0
     assert abs(a - 0.8) < 4 * da
     assert track.brinkman_length(20.0, 1.28, 1.0) == pytest.approx(math.sqrt(25.6))
+
+
+def test_brinkman_flow_is_the_2d_brinkmanlet_in_a_large_periodic_box():
+    """Against the closed form of a point force F e_x in an infinite Brinkman medium (R = r / l_B):
+    u = F/(2 pi eta) [(K0 + K1/R - 1/R^2) 1 + (-K0 - 2 K1/R + 2/R^2) r r / r^2], plus the drift of the
+    whole periodic host, F / (alpha L^2); beside the force (r perpendicular) u_x < 0 beyond ~l_B."""
+    from scipy.special import k0, k1
+
+    F, eta, alpha = 1.0, 10.0, 0.4
+    lB = math.sqrt(eta / alpha)
+    L = 60 * lB
+    x, ux, uy = track.brinkman_flow(F, eta, alpha, L, points=1024, core=0.5)
+    c, h, drift = int(np.argmin(abs(x))), L / 1024, F / (alpha * L * L)
+    assert ux.mean() == pytest.approx(drift, rel=1e-9) and abs(uy.mean()) < 1e-15
+    for R in (1.5, 2.0, 3.0, 5.0):
+        j = int(round(R * lB / h))
+        r = j * h / lB
+        iso = k0(r) + k1(r) / r - 1 / r**2
+        side, ahead = F / (2 * math.pi * eta) * iso, F / (2 * math.pi * eta) * (iso - k0(r) - 2 * k1(r) / r + 2 / r**2)
+        assert ux[c + j, c] - drift == pytest.approx(side, rel=0.03)
+        assert ux[c, c + j] - drift == pytest.approx(ahead, rel=0.03)
+    assert ux[c + int(round(2 * lB / h)), c] < 0 < ux[c, c + int(round(2 * lB / h))]

@@ -174,3 +174,24 @@ def brinkman_length(nu: float, mean_mass: float, bare_friction: float) -> float:
     """l_B = sqrt(eta / (n zeta0)) = sqrt(nu <m> / zeta0) (eta = nu n <m>): the range of the flow the
     pulled intruder drives before the bare friction screens it (physics notes Sec. 6)."""
     return math.sqrt(nu * mean_mass / bare_friction)
+
+
+def brinkman_flow(force: float, eta: float, alpha: float, side: float, points: int = 256,
+                  core: float = 3.25) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The screened 2D Stokes (Brinkman) flow of a point force along x in a periodic square box:
+    eta lap(u) - alpha u - grad p + F delta(r) = 0, div u = 0, solved in Fourier space,
+    u(k) = (1 - k k / k^2) F e_x exp(-k^2 core^2 / 2) / ((eta k^2 + alpha) L^2) (the force spread
+    over ``core``, the intruder's contact distance; u(0) = F / (alpha L^2), the drift of the whole
+    host). Returns (x, u_x, u_y) on a ``points`` x ``points`` grid with the force at the origin,
+    x = y in [-L/2, L/2), arrays indexed [y, x]."""
+    k1 = 2.0 * np.pi * np.fft.fftfreq(points, d=side / points)
+    kx, ky = np.meshgrid(k1, k1)
+    k2 = kx * kx + ky * ky
+    with np.errstate(invalid="ignore", divide="ignore"):
+        proj_xx = np.where(k2 > 0, 1.0 - kx * kx / k2, 1.0)
+        proj_yx = np.where(k2 > 0, -ky * kx / k2, 0.0)
+    amp = force * np.exp(-0.5 * k2 * core * core) / ((eta * k2 + alpha) * side * side)
+    ux = np.real(np.fft.ifft2(proj_xx * amp)) * points * points
+    uy = np.real(np.fft.ifft2(proj_yx * amp)) * points * points
+    x = (np.arange(points) - points // 2) * side / points
+    return x, np.fft.fftshift(ux), np.fft.fftshift(uy)

@@ -153,15 +153,50 @@ def tilted_exponents(rows: Sequence, particles: int, restitution: float = 0.9, s
 def viscosity(record: dict, arrays: dict) -> dict:
     """The host's kinematic viscosity from a run with the transverse current (F = 0): the decay
     rate of each mode (``track.decay_rates``), the line rate = a + nu k^2 through them
-    (``track.kinematic_viscosity``; a should be near zeta0/<m>) and the Brinkman length."""
+    (``track.kinematic_viscosity``; a should be near zeta0/<m>) and the Brinkman length, for all
+    modes and for the SMALL_K_MODES smallest (keys with ``_small_k``): a viscosity that falls with
+    k shows as a larger small-k value."""
     from microrheology.system import HOST_MASSES, SMALL_FRACTION
 
     s, p = record["summary"], record["parameters"]
     rates, errors = track.decay_rates(arrays["transverse_current"], s["current_interval"])
     k = arrays["current_wave_numbers"]
-    nu, dnu, a, da, fit = track.kinematic_viscosity(k, rates, errors)
     mean_mass = SMALL_FRACTION * HOST_MASSES[0] + (1.0 - SMALL_FRACTION) * HOST_MASSES[1]
-    return {"wave_numbers": k, "rates": rates, "errors": errors, "nu": nu, "nu_error": dnu, "intercept": a,
-            "intercept_error": da, "chi2": fit.chi2, "dof": fit.dof, "mean_mass": mean_mass,
-            "bare_rate": p["bare_friction"] / mean_mass, "temperature": s["temperature"],
-            "brinkman_length": track.brinkman_length(nu, mean_mass, p["bare_friction"]) if nu > 0 else math.nan}
+    out = {"wave_numbers": k, "rates": rates, "errors": errors, "mean_mass": mean_mass,
+           "bare_rate": p["bare_friction"] / mean_mass, "temperature": s["temperature"]}
+    for tag, m in (("", k.size), ("_small_k", SMALL_K_MODES)):  # all modes, and the hydrodynamic end
+        nu, dnu, a, da, fit = track.kinematic_viscosity(k[:m], rates[:m], errors[:m])
+        out.update({f"nu{tag}": nu, f"nu_error{tag}": dnu, f"intercept{tag}": a, f"intercept_error{tag}": da,
+                    f"chi2{tag}": fit.chi2, f"dof{tag}": fit.dof,
+                    f"brinkman_length{tag}": track.brinkman_length(nu, mean_mass, p["bare_friction"]) if nu > 0 else math.nan})
+    return out
+
+
+#: the smallest wave numbers, fitted alone: the hydrodynamic end of the viscosity
+SMALL_K_MODES = 3
+
+
+def flow_comparison(map_run: dict, visc: dict, across: Sequence[float] = (15.0, 25.0, 35.0),
+                    along: Sequence[float] = (0.0, 20.0)) -> list[dict]:
+    """The host's mean velocity along the pull, measured in the intruder frame (a maps run:
+    {"record", "arrays"}), against the screened Stokes flow of the pull F in the periodic box
+    (``track.brinkman_flow`` with eta = nu rho from the small-k viscosity, alpha = n zeta0), at the
+    given distances ``across`` the pull (both sides averaged) and positions ``along`` it."""
+    from microrheology.system import host_number_densities
+
+    s, p = map_run["record"]["summary"], map_run["record"]["parameters"]
+    a0, a1, c0, c1, b = s["map_window_geometry"]
+    v = track.map_fields(map_run["arrays"]["map_window"], s["map_samples"], b * b)["velocity_1"]
+    n = float(np.sum(host_number_densities(p["packing_fraction"])))
+    eta, alpha = visc["nu_small_k"] * n * visc["mean_mass"], n * p["bare_friction"]
+    L = s["box_side"]
+    x, ux, _ = track.brinkman_flow(p["pulling_force"], eta, alpha, L, points=512)
+    h = L / 512
+    out = []
+    for a in along:
+        ia = int((a - a0) // b)
+        for c in across:
+            meas = 0.5 * (v[int((c - c0) // b), ia] + v[int((-c - c0) // b), ia])
+            pred = float(ux[int(round(c / h)) + 256, int(round(a / h)) + 256])
+            out.append({"along": a, "across": c, "measured": float(meas), "brinkman": pred})
+    return out

@@ -99,8 +99,8 @@ def collision_rate_ratio(parameters: dict, summary: dict) -> float:
     """A run's intruder collisions per time unit over ``boltzmann_collision_rate`` at its measured
     speed: 1 for an intruder meeting an undisturbed cold host; below 1 where the host ahead is
     already moving with it (disks it knocked forward, a track it cleared on a previous lap)."""
-    p = SimulationParameters(**{k: v for k, v in parameters.items() if k != "seed"})
     v = summary["intruder_velocity"]
-    if not (math.isfinite(v) and v > 0):
+    if v is None or not (math.isfinite(v) and v > 0):  # None: a host-only run (stored as null)
         return math.nan
+    p = SimulationParameters(**{k: v for k, v in parameters.items() if k != "seed"})
     return summary["intruder_collisions"] / summary["simulated_time"] / boltzmann_collision_rate(p, v)

@@ -110,7 +110,7 @@ def numbers(study: TrackStudy) -> dict[str, str]:
         t = entry(study.limits, f)
         sizes = "$N=" + "$, $".join(str(int(n)) for n in t["sizes"]) + "$" if t else ""
         lim = t["justified"] if t else None
-        out[f"TRLimit{tag}"] = (rf"$\zeta_\infty={latex.value_error(lim.intercept, lim.intercept_error)}$ ({sizes})"
+        out[f"TRLimit{tag}"] = (rf"$\zeta_\infty=${latex.value_error(lim.intercept, lim.intercept_error)} ({sizes})"
                                 if lim else f"no justified limit ({sizes})" if t else "no stationary tilted runs yet")
     d = next((p for p in study.pairs if (p["force"], p["particles"]) == (DECISIVE_FORCE, DECISIVE_SIZE)), None)
     c = study.control
@@ -128,11 +128,31 @@ def numbers(study: TrackStudy) -> dict[str, str]:
     out["TRApproachNever"] = str(sum(math.isinf(a["measured"]) for a in study.approaches))
     out["TRApproachRuns"] = str(len(study.approaches))
     v = study.viscosity
-    out["TRViscosity"] = (rf"$\nu={latex.value_error(v['nu'], v['nu_error'])}$ with an intercept "
-                          rf"${latex.value_error(v['intercept'], v['intercept_error'])}$ (expected "
-                          rf"$\zeta_0/\langle m\rangle={v['bare_rate']:.2f}$; $\chi^2={v['chi2']:.1f}$ for {v['dof']} "
-                          rf"degrees of freedom), so the Brinkman length $l_B=\sqrt{{\nu\langle m\rangle/\zeta_0}}="
-                          rf"{latex.sig(v['brinkman_length'], 2)}$") if v else "nothing yet (the host-only run is not cached)"
+    if v:
+        def fit(tag):
+            return (rf"$\nu=${latex.value_error(v['nu' + tag], v['nu_error' + tag])} (intercept "
+                    rf"{latex.value_error(v['intercept' + tag], v['intercept_error' + tag])}, $\chi^2={v['chi2' + tag]:.1f}$"
+                    rf" for {v['dof' + tag]} degrees of freedom)")
+        out["TRViscosity"] = (f"{fit('_small_k')} from the {track_study.SMALL_K_MODES} smallest wave numbers and "
+                              rf"{fit('')} from all six (expected intercept $\zeta_0/\langle m\rangle={v['bare_rate']:.2f}$):"
+                              " the decay rate is concave in $k^2$, the viscosity falls with $k$; the Brinkman length is"
+                              rf" $l_B=\sqrt{{\nu\langle m\rangle/\zeta_0}}={latex.sig(v['brinkman_length_small_k'], 2)}$"
+                              rf" (small $k$) to ${latex.sig(v['brinkman_length'], 2)}$ (all)")
+    else:
+        out["TRViscosity"] = "nothing yet (the host-only run is not cached)"
+    tilted = next((m for (t, _), m in sorted(study.maps.items()) if t), None)
+    if v and tilted:
+        cmp = track_study.flow_comparison(tilted, v)
+
+        def at(a):
+            pts = [d for d in cmp if d["along"] == a]
+            return (", ".join(f"{d['measured']:.1f}" for d in pts), ", ".join(f"{d['brinkman']:.1f}" for d in pts),
+                    ", ".join(f"{d['across']:g}" for d in pts))
+        (m0, b0, cs), (m1, b1, _) = at(0.0), at(20.0)
+        out["TRFlow"] = (f"at {cs} beside the intruder it is {m0} (the screened Stokes flow of the pull: {b0}); "
+                         f"20 ahead of it, at the same distances across, {m1} (Stokes: {b1})")
+    else:
+        out["TRFlow"] = "not compared yet (a tilted maps run and the viscosity are needed)"
     out["TRRuns"] = str(len(study.records))
     out["TRCpuHours"] = f"{sum(r['wall_seconds'] for r in study.records) / 3600:.2f}"
     out["TRMegabytes"] = f"{sum(f.stat().st_size for r in study.records for f in FULL_CACHE.glob(r['key'] + '.*')) / 1e6:.1f}"
@@ -141,7 +161,7 @@ def numbers(study: TrackStudy) -> dict[str, str]:
 
 NUMBER_NAMES = ("TRLimitOne", "TRLimitFive", "TRLimitTwenty",
                 "TRDecisiveAxial", "TRControlHalves", "TRDecisiveTilted", "TRExponents", "TRWidth", "TRApproachStraight",
-                "TRApproachTravelled", "TRApproachNever", "TRApproachRuns", "TRViscosity",
+                "TRApproachTravelled", "TRApproachNever", "TRApproachRuns", "TRViscosity", "TRFlow",
                 "TRRuns", "TRCpuHours", "TRMegabytes")
 
 
