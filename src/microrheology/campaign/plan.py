@@ -278,6 +278,9 @@ def _track_points(quick: bool) -> list[TrackPoint]:
     others += [TrackPoint(0.8, 0.9, z0, 5000.0, 16000, 50.0, 15.0, 601) for z0 in (0.5, 2.0)]
     inelastic = [TrackPoint(0.8, 0.1, 1.0, f, n, 25.0, 8.0, 601) for n in (4000, 16000) for f in (1000.0, 5000.0)]
     heavy = [TrackPoint(0.8, 0.9, 1.0, 20000.0, n, 40.0, 10.0, 601) for n in (4000, 16000)]
+    # a third box at F = 20000, so that its limit can be justified (three sizes) and the exponent
+    # taken between limits above the crossover
+    heavy += [TrackPoint(0.8, 0.9, 1.0, 20000.0, 64000, 30.0, 15.0, 601)]
     heavy += [TrackPoint(0.8, 0.1, 1.0, 20000.0, n, 20.0, 8.0, 601) for n in (4000, 16000)]
     return dense + axial + switch_on + decisive + viscosity + others + inelastic + heavy
 
