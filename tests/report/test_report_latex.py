@@ -65,3 +65,12 @@ def test_sci_sig_value_error():
     assert latex.value_error(1234.5, 12.3) == "1234$\\pm$12"
     assert latex.value_error(12.345, 0.123) == "12.3$\\pm$0.12"
     assert latex.tt("small_box") == "\\texttt{small\\_box}"
+
+
+def test_measured_gives_the_value_to_the_errors_second_digit():
+    from microrheology.report import latex
+
+    assert latex.measured(107.25, 0.38) == "107.25$\\pm$0.38"
+    assert latex.measured(107.6, 2.3) == "107.6$\\pm$2.3"
+    assert latex.measured(1234.0, 56.0) == "1234$\\pm$56"
+    assert latex.measured(3.0, float("nan")) == "3"

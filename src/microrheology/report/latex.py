@@ -81,6 +81,15 @@ def value_error(x: float, dx: float) -> str:
     return f"{x:.0f}$\\pm${dx:.0f}" if x >= 1000 else f"{x:.3g}$\\pm${dx:.2g}"
 
 
+def measured(x: float, dx: float) -> str:
+    """Value +- error, the value to the error's second significant digit (107.25, 0.38 -> 107.25+-0.38;
+    107.6, 2.3 -> 107.6+-2.3)."""
+    if not (math.isfinite(dx) and dx > 0):
+        return f"{x:.4g}"
+    decimals = max(0, 1 - math.floor(math.log10(dx)))
+    return f"{x:.{decimals}f}$\\pm${dx:.{decimals}f}"
+
+
 def tt(name: str) -> str:
     r"""``\texttt`` of a Python name, underscores escaped."""
     return "\\texttt{" + name.replace("_", "\\_") + "}"

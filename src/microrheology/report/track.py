@@ -95,7 +95,7 @@ def entry(limits: list[dict], force: float) -> dict | None:
 def table(study: TrackStudy) -> str:
     """Per (F, N): the friction along x and tilted, their ratio and z, stationarity (* = not stationary)."""
     def cell(v, e, ok):
-        return latex.value_error(v, e) + ("" if ok else r"$^*$")
+        return latex.measured(v, e) + ("" if ok else r"$^*$")
 
     lines = [rf"{p['force']:g} & {p['particles']} & {cell(p['axial'], p['axial_error'], p['axial_stationary'])} & "
              rf"{cell(p['tilted'], p['tilted_error'], p['tilted_stationary'])} & {p['ratio']:.3f} & {p['z']:+.1f}\\"
@@ -110,14 +110,14 @@ def numbers(study: TrackStudy) -> dict[str, str]:
         t = entry(study.limits, f)
         sizes = "$N=" + "$, $".join(str(int(n)) for n in t["sizes"]) + "$" if t else ""
         lim = t["justified"] if t else None
-        out[f"TRLimit{tag}"] = (rf"$\zeta_\infty=${latex.value_error(lim.intercept, lim.intercept_error)} ({sizes})"
+        out[f"TRLimit{tag}"] = (rf"$\zeta_\infty=${latex.measured(lim.intercept, lim.intercept_error)} ({sizes})"
                                 if lim else f"no justified limit ({sizes})" if t else "no stationary tilted runs yet")
     d = next((p for p in study.pairs if (p["force"], p["particles"]) == (DECISIVE_FORCE, DECISIVE_SIZE)), None)
     c = study.control
-    out["TRDecisiveAxial"] = latex.value_error(c.friction, c.friction_error) if c else "not cached"
+    out["TRDecisiveAxial"] = latex.measured(c.friction, c.friction_error) if c else "not cached"
     out["TRControlHalves"] = (f"{c.friction_first_half:.1f} and {c.friction_second_half:.1f} ($z={c.stationarity_z:.1f}$, "
                               f"trend $z={c.velocity_trend_z:.1f}$)") if c else "not cached"
-    out["TRDecisiveTilted"] = latex.value_error(d["tilted"], d["tilted_error"]) if d else "not cached"
+    out["TRDecisiveTilted"] = latex.measured(d["tilted"], d["tilted_error"]) if d else "not cached"
     exps = study.exponents.get(16000)
     out["TRExponents"] = ("; ".join(rf"{f:.0f}: {k:.3f}$\pm${e:.3f}" for f, k, e in zip(*exps))
                           if exps is not None else "not available")
@@ -130,8 +130,8 @@ def numbers(study: TrackStudy) -> dict[str, str]:
     v = study.viscosity
     if v:
         def fit(tag):
-            return (rf"$\nu=${latex.value_error(v['nu' + tag], v['nu_error' + tag])} (intercept "
-                    rf"{latex.value_error(v['intercept' + tag], v['intercept_error' + tag])}, $\chi^2={v['chi2' + tag]:.1f}$"
+            return (rf"$\nu=${latex.measured(v['nu' + tag], v['nu_error' + tag])} (intercept "
+                    rf"{latex.measured(v['intercept' + tag], v['intercept_error' + tag])}, $\chi^2={v['chi2' + tag]:.1f}$"
                     rf" for {v['dof' + tag]} degrees of freedom)")
         out["TRViscosity"] = (f"{fit('_small_k')} from the {track_study.SMALL_K_MODES} smallest wave numbers and "
                               rf"{fit('')} from all six (expected intercept $\zeta_0/\langle m\rangle={v['bare_rate']:.2f}$):"
