@@ -221,10 +221,8 @@ def bare_friction_large_tasks(s: BareFrictionLargeSettings) -> list[Task]:
 
 # ---------------------------------------------------------------- the track sweep
 @dataclass(frozen=True)
-class TrackPoint:
-    """One run of the track sweep: a host (phi, eps, zeta0), force F, N disks, measured ``duration``
-    after ``equilibration`` (0: a switch-on run, measured from the moment the pull starts), pulled
-    along the golden slope (``tilted``) or along x, with ``seed``."""
+class StatePoint:
+    """A host (phi, eps, zeta0), force F, N disks, runs of ``duration`` after ``equilibration``."""
 
     phi: float
     eps: float
@@ -233,7 +231,14 @@ class TrackPoint:
     particles: int
     duration: float
     equilibration: float
-    seed: int
+
+
+@dataclass(frozen=True)
+class TrackPoint(StatePoint):
+    """One run of the track sweep (equilibration 0: a switch-on run, measured from the moment the
+    pull starts), pulled along the golden slope (``tilted``) or along x, with ``seed``."""
+
+    seed: int = 0
     tilted: bool = True
     measure: tuple[str, ...] = ()
     intruder: bool = True
@@ -312,18 +317,11 @@ def track_points_tasks(points: list[TrackPoint]) -> list[Task]:
 
 # ---------------------------------------------------------------- top-ups of points above the error target
 @dataclass(frozen=True)
-class TopUp:
+class TopUp(StatePoint):
     """More runs at a state point that is above the 5 % error target (``above_error_target``): the
     point's own run length, equilibration and parameters, new ``seeds``."""
 
-    phi: float
-    eps: float
-    zeta0: float
-    force: float
-    particles: int
-    duration: float
-    equilibration: float
-    seeds: tuple[int, ...]
+    seeds: tuple[int, ...] = ()
 
 
 #: the 12 points ``campaign --status`` listed above the target after the second reliability round

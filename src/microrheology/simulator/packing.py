@@ -17,16 +17,21 @@ INSERTION_PACKING = 0.35
 
 
 @njit(cache=True, inline="always")
+def _overlaps(x, y, rsum, pos, j, L):
+    """Whether a disk at (x, y) is closer than ``rsum`` to disk j (minimum image)."""
+    dx = x - pos[j, 0]
+    dy = y - pos[j, 1]
+    dx -= L * np.rint(dx / L)
+    dy -= L * np.rint(dy / L)
+    return dx * dx + dy * dy < rsum ** 2
+
+
+@njit(cache=True, inline="always")
 def _free(x, y, r, pos, radii, L, head, nxt, nc, cs, big, first):
     """Whether a disk of radius r at (x, y) overlaps none placed so far: the largest disk ``big``
     (checked on its own unless this is the ``first``), the others through the 3 x 3 cells around."""
-    if not first:
-        dx = x - pos[big, 0]
-        dy = y - pos[big, 1]
-        dx -= L * np.rint(dx / L)
-        dy -= L * np.rint(dy / L)
-        if dx * dx + dy * dy < (r + radii[big]) ** 2:
-            return False
+    if not first and _overlaps(x, y, r + radii[big], pos, big, L):
+        return False
     cx = min(int(x / cs), nc - 1)
     cy = min(int(y / cs), nc - 1)
     w = min(3, nc)
@@ -35,11 +40,7 @@ def _free(x, y, r, pos, radii, L, head, nxt, nc, cs, big, first):
         for ox in range(w):
             j = head[((cy + k0 + oy) % nc) * nc + (cx + k0 + ox) % nc]
             while j >= 0:
-                dx = x - pos[j, 0]
-                dy = y - pos[j, 1]
-                dx -= L * np.rint(dx / L)
-                dy -= L * np.rint(dy / L)
-                if dx * dx + dy * dy < (r + radii[j]) ** 2:
+                if _overlaps(x, y, r + radii[j], pos, j, L):
                     return False
                 j = nxt[j]
     return True
