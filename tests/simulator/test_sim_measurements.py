@@ -19,6 +19,7 @@ def test_registry_names_and_columns_are_unique():
 
 @pytest.mark.parametrize("slope", [0.0, GOLDEN_SLOPE])
 def test_backfill_from_the_arrays_equals_the_summary_of_a_run_made_now(slope):
+    """For every measurement that backfills (stationarity, perpendicular error, lap time)."""
     p = SimulationParameters(packing_fraction=0.6, restitution=0.9, driving_temperature=1.0, pulling_force=100.0,
                              particles=150, duration=6.0, equilibration=1.0, seed=21, pull_slope=slope)
     r = simulate(p, show_progress=False)
@@ -26,7 +27,19 @@ def test_backfill_from_the_arrays_equals_the_summary_of_a_run_made_now(slope):
     for m in measurements.REGISTRY:
         filled = m.backfill(record, r.arrays)
         assert set(filled) == set(m.backfill_keys)
-        for k, v in filled.items():
-            assert v == r.summary[k] or (isinstance(v, float) and math.isnan(v) and math.isnan(r.summary[k])), k
+        for k, v in filled.items():  # the same quantity, to rounding (block means against first/last samples)
+            assert v == pytest.approx(r.summary[k], rel=1e-12, nan_ok=True), k
     # the perpendicular velocity vanishes within its error (pulled along e_F, any direction)
     assert abs(r.summary["intruder_velocity_perpendicular"]) < 4 * r.summary["intruder_velocity_perpendicular_error"]
+
+
+def test_lap_time_is_the_box_over_the_velocity_along_x():
+    from microrheology.simulator.measurements.laps import lap_time
+
+    p = SimulationParameters(packing_fraction=0.6, restitution=0.9, driving_temperature=1.0, pulling_force=100.0,
+                             particles=150, duration=6.0, equilibration=1.0, seed=21, pull_slope=GOLDEN_SLOPE)
+    r = simulate(p, show_progress=False).summary
+    vx = r["intruder_velocity"] / math.hypot(1.0, GOLDEN_SLOPE) - r["intruder_velocity_perpendicular"] * GOLDEN_SLOPE \
+        / math.hypot(1.0, GOLDEN_SLOPE)
+    assert r["lap_time"] == pytest.approx(r["box_side"] / vx, rel=1e-9)
+    assert lap_time(100.0, -4.0) == 25.0 and math.isnan(lap_time(100.0, 0.0))

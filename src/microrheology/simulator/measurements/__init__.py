@@ -26,6 +26,7 @@ from __future__ import annotations
 from .base import Column, Measurement, weighted_mean
 from .ahead import Ahead
 from .correlator import Correlator
+from .laps import Laps
 from .current import TransverseCurrent
 from .maps import Maps
 from .motion import Motion
@@ -36,7 +37,7 @@ from .sampled_velocity import SampledVelocity
 
 #: every measurement, in the order of the summary and of the friction.csv columns they declare
 REGISTRY: tuple[Measurement, ...] = (Motion(), Correlator(), SampledVelocity(), Partners(), Ahead(), Order(),
-                                     Overlap(), Maps(), TransverseCurrent())
+                                     Overlap(), Laps(), Maps(), TransverseCurrent())
 
 
 #: the names of the optional measurements (``SimulationParameters.measure``)
