@@ -14,7 +14,7 @@ import numpy as np
 from microrheology import track_study
 from microrheology.campaign import point
 from microrheology.campaign.tables import select
-from microrheology.report.claims.data import near_half
+from microrheology.report.claims.data import near_half, unstationary_note
 from microrheology.report.claims.registry import OWN, Claim
 from microrheology.report.references import collision_rate_ratio
 
@@ -138,7 +138,8 @@ def track_fall_claim(table) -> list[Claim]:
     verdict = "yes" if abs(zt) < FALL_Z and zx < -FALL_Z else "no"
     return [Claim("lf.track.fall", PART, "--", r"the $\ln N$ fall pulled along $x$ is the intruder's own track",
                   f"$N=16000\\to64000$ at $F={TRACK_WINDOW:g}$: tilted {t[16000]['friction']:.1f}$\\to${t[64000]['friction']:.1f}"
-                  f" ($z={zt:+.1f}$), along $x$ {x[16000]['friction']:.1f}$\\to${x[64000]['friction']:.1f} ($z={zx:+.1f}$)",
+                  f" ($z={zt:+.1f}$), along $x$ {x[16000]['friction']:.1f}$\\to${x[64000]['friction']:.1f} ($z={zx:+.1f}$)"
+                  + unstationary_note([x[16000], x[64000]]).replace("left out, not stationary", "along $x$ not stationary"),
                   verdict, f"yes if the tilted friction does not move ($|z|<{FALL_Z:g}$) while along $x$ it falls ($z<-{FALL_Z:g}$)",
                   OWN)]
 
