@@ -66,7 +66,8 @@ def test_approach_of_a_straight_tilted_run():
     L, w, bt, V = 300.0, 8.0, 0.1, 50.0
     ex, ey = pull_direction(S)
     nb = 20000
-    rec = {"parameters": {"pull_slope": S, "pulling_force": 1000.0, "particles": 16000, "block_time": bt},
+    rec = {"parameters": {"pull_slope": S, "pulling_force": 1000.0, "particles": 16000, "block_time": bt,
+                          "restitution": 0.9, "bare_friction": 1.0},
            "summary": {"box_side": L}, "seed": 1}
     arrays = {"block_intruder_vx": np.full(nb, V * ex), "block_intruder_vy": np.full(nb, V * ey)}
     a = track_study.approach(rec, arrays, w)

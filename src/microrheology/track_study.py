@@ -119,6 +119,7 @@ def approach(record: dict, arrays: dict, width: float) -> dict:
     path = track.path_from_blocks(arrays["block_intruder_vx"], arrays["block_intruder_vy"], p["block_time"])
     L = s["box_side"]
     return {"force": p["pulling_force"], "particles": p["particles"], "seed": record["seed"],
+            "restitution": p["restitution"], "bare_friction": p["bare_friction"],
             "measured": track.first_approach(path, L, width),
             "straight": track.approach_distance(p.get("pull_slope", 0.0), width, L),
             "travelled": float(np.sum(np.hypot(*np.diff(path, axis=0).T))), "box_side": L}

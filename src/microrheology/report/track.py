@@ -103,6 +103,18 @@ def table(study: TrackStudy) -> str:
     return latex.booktabs("rrllrr", r"$F_{ex}$ & $N$ & $\zeta$ along $x$ & $\zeta$ tilted & ratio & $z$", lines)
 
 
+def approach_table(study: TrackStudy) -> str:
+    """Per tilted steady run at phi = 0.8: the path length before it first comes within the track
+    width of its own earlier path, measured (or more than it travelled) and for the straight path."""
+    lines = [rf"{a['restitution']:g} & {a['bare_friction']:g} & {a['force']:g} & {a['particles']} & {a['seed']} & "
+             rf"{a['box_side']:.0f} & {a['straight']:.0f} & "
+             + (rf"$>${a['travelled']:.0f}" if math.isinf(a["measured"]) else f"{a['measured']:.0f}") + r"\\"
+             for a in sorted(study.approaches, key=lambda a: (a["restitution"], a["bare_friction"], a["force"],
+                                                              a["particles"], a["seed"]))]
+    return latex.booktabs("rrrrrrrr", r"$\varepsilon$ & $\zeta_0$ & $F_{ex}$ & $N$ & seed & $L$ & straight path & measured",
+                          lines)
+
+
 def numbers(study: TrackStudy) -> dict[str, str]:
     """The macros of the large-force section's track paragraphs (``latex.MacroFile`` names in order)."""
     out = {}
