@@ -15,7 +15,7 @@
 
 # %%
 # depends: data/campaign/friction.csv data/campaign/runs/*.json
-# outputs: paper/figures/report_track.pdf paper/figures/report_track_maps.pdf paper/generated/track_table.tex paper/generated/track_approach.tex paper/generated/track_numbers.tex
+# outputs: paper/figures/report_track.pdf paper/figures/report_track_maps.pdf paper/generated/track_table.tex paper/generated/track_approach.tex paper/generated/track_failing.tex paper/generated/track_numbers.tex
 
 # %% [markdown]
 # # The intruder's own track (report section "Large forces")
@@ -41,6 +41,7 @@ if not study.pairs:
     placeholder_figure("report_track_maps", "maps of the host", "make data SWEEPS=track")
     write_generated("track_table.tex", "no track data\n")
     write_generated("track_approach.tex", "no track data\n")
+    write_generated("track_failing.tex", report_track.failing_table())
     write_generated("track_numbers.tex", NUMBERS.placeholder())
 
 # %% [markdown]
@@ -119,6 +120,7 @@ elif study.pairs:
 if study.pairs:
     write_generated("track_table.tex", report_track.table(study))
     write_generated("track_approach.tex", report_track.approach_table(study))
+    write_generated("track_failing.tex", report_track.failing_table())
     write_generated("track_numbers.tex", NUMBERS.text(report_track.numbers(study)))
     print(report_track.numbers(study))
     if study.viscosity:

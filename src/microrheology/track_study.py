@@ -151,18 +151,23 @@ def tilted_exponents(rows: Sequence, particles: int, restitution: float = 0.9, s
                                       [r["friction_error"] for r in sel])
 
 
+def viscosity_mean_mass() -> float:
+    """The host's number-averaged disk mass <m>."""
+    from microrheology.system import HOST_MASSES, SMALL_FRACTION
+
+    return SMALL_FRACTION * HOST_MASSES[0] + (1.0 - SMALL_FRACTION) * HOST_MASSES[1]
+
+
 def viscosity(record: dict, arrays: dict) -> dict:
     """The host's kinematic viscosity from a run with the transverse current (F = 0): the decay
     rate of each mode (``track.decay_rates``), the line rate = a + nu k^2 through them
     (``track.kinematic_viscosity``; a should be near zeta0/<m>) and the Brinkman length, for all
     modes and for the SMALL_K_MODES smallest (keys with ``_small_k``): a viscosity that falls with
     k shows as a larger small-k value."""
-    from microrheology.system import HOST_MASSES, SMALL_FRACTION
-
     s, p = record["summary"], record["parameters"]
     rates, errors = track.decay_rates(arrays["transverse_current"], s["current_interval"])
     k = arrays["current_wave_numbers"]
-    mean_mass = SMALL_FRACTION * HOST_MASSES[0] + (1.0 - SMALL_FRACTION) * HOST_MASSES[1]
+    mean_mass = viscosity_mean_mass()
     out = {"wave_numbers": k, "rates": rates, "errors": errors, "mean_mass": mean_mass,
            "bare_rate": p["bare_friction"] / mean_mass, "temperature": s["temperature"]}
     for tag, m in (("", k.size), ("_small_k", SMALL_K_MODES)):  # all modes, and the hydrodynamic end

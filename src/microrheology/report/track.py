@@ -15,6 +15,7 @@ import numpy as np
 
 from microrheology import large_force, track, track_study
 from microrheology.campaign import plan as campaign_plan, tables, tasks
+from microrheology.campaign.tables import select
 from microrheology.paths import FRICTION_TABLE, FULL_CACHE, RUNS_TABLE
 from microrheology.report import latex
 
@@ -165,16 +166,76 @@ def numbers(study: TrackStudy) -> dict[str, str]:
                          f"20 ahead of it, at the same distances across, {m1} (Stokes: {b1})")
     else:
         out["TRFlow"] = "not compared yet (a tilted maps run and the viscosity are needed)"
+    out = {**lane_numbers(study), **out}
+    runs = tables.read_table(RUNS_TABLE) if RUNS_TABLE.exists() else []
+    tested = [r for r in runs if r.stationary is not None]
+    out["TRFailing"] = f"{sum(r.stationary is False for r in tested)} of the {len(tested)} runs"
     out["TRRuns"] = str(len(study.records))
     out["TRCpuHours"] = f"{sum(r['wall_seconds'] for r in study.records) / 3600:.2f}"
     out["TRMegabytes"] = f"{sum(f.stat().st_size for r in study.records for f in FULL_CACHE.glob(r['key'] + '.*')) / 1e6:.1f}"
     return out
 
 
-NUMBER_NAMES = ("TRLimitOne", "TRLimitFive", "TRLimitTwenty",
+def failing(runs_table: Path = RUNS_TABLE) -> list:
+    """The runs (runs.csv rows) whose stationarity test fails."""
+    return [r for r in (tables.read_table(runs_table) if Path(runs_table).exists() else []) if r.stationary is False]
+
+
+def failing_table(runs_table: Path = RUNS_TABLE) -> str:
+    """Every run that fails its stationarity test: state point, seed, halves and z."""
+    lines = [rf"{r.packing_fraction:g} & {r.restitution:g} & {r.bare_friction:g} & {r.force:g} & {r.particles} & "
+             rf"{'tilted' if r.pull_slope else '$x$'} & {r.equilibration:g} & {r.seed} & "
+             rf"{r.friction_first_half:.4g} & {r.friction_second_half:.4g} & {r.stationarity_z:+.1f}\\" for r in failing(runs_table)]
+    return latex.booktabs("rrrrrlrrrrr", r"$\varphi$ & $\varepsilon$ & $\zeta_0$ & $F_{ex}$ & $N$ & pull & eq. & seed & "
+                          r"$\zeta$ 1st half & 2nd half & $z$", lines)
+
+
+def lane_numbers(study: TrackStudy) -> dict[str, str]:
+    """The numbers of the maps paragraph and of the lap-by-lap comparison (text, in order of LANE_NAMES)."""
+    out = {k: "not measured yet" for k in LANE_NAMES}
+    x_rows = select(study.rows, packing_fraction=0.8, restitution=0.9, bare_friction=1.0, force=DECISIVE_FORCE)
+    laps = [(r["particles"], r["lap_time"]) for r in x_rows if r.get("lap_time") and math.isfinite(r["lap_time"])]
+    if laps:
+        out["TRLapTimes"] = ", ".join(f"{t:.1f}" for _, t in laps) + " time units for $N=" + ", ".join(
+            str(n) for n, _ in laps) + "$"
+    axial = next((m for (t, _), m in sorted(study.maps.items()) if not t), None)
+    tilted = next((m for (t, _), m in sorted(study.maps.items()) if t), None)
+    if tilted is not None:
+        n, (a0, a1, c0, c1) = map_field(tilted, "window", "density")
+        b = (a1 - a0) / n.shape[1]
+        behind = n[:, (np.arange(n.shape[1]) + 0.5) * b + a0 < -10.0]
+        centre, far = np.nanmin(np.nanmean(behind, axis=1)), np.nanmedian(n)
+        out["TRLane"] = f"number density {centre:.2f} against {far:.2f}"
+        s = tilted["record"]["summary"]
+        thermal = math.sqrt(s["temperature"] / track_study.viscosity_mean_mass())
+        out["TRSpeed"] = (f"$V\\approx{s['intruder_velocity']:.0f}$, {s['intruder_velocity'] / thermal:.0f} times the"
+                          f" host's thermal speed $\\sqrt{{T/\\langle m\\rangle}}={thermal:.2f}$")
+    if axial is not None:
+        n, _ = map_field(axial, "box", "density")
+        T, _ = map_field(axial, "box", "temperature")
+        v, _ = map_field(axial, "box", "velocity_1")
+        rows = (n.mean(axis=1), T.mean(axis=1), v.mean(axis=1))
+        k = int(np.argmin(rows[0]))
+        out["TRStripe"] = (f"number density {rows[0][k]:.2f} against {np.median(rows[0]):.2f}, temperature up to"
+                           f" {rows[1].max():.0f} against {np.median(rows[1]):.2f}, flowing along $x$ at up to"
+                           f" {rows[2].max():.1f} (elsewhere {np.median(rows[2]):.2f})")
+    control = study.lap_series.get((False, 601))
+    first = next((g for g in study.laps if not g["tilted"] and g["particles"] == DECISIVE_SIZE), None)
+    if control is not None and first is not None:
+        lap, z = control
+        late = z[lap >= 10]
+        if late.size:
+            out["TRLapDrop"] = (f"from {first['laps'][0]:.1f} on the first lap (switch-on runs) to {late.mean():.1f}"
+                                f" from the tenth lap on ({100 * (1 - late.mean() / first['laps'][0]):.0f}\\% lower)")
+    return out
+
+
+LANE_NAMES = ("TRLapTimes", "TRLane", "TRSpeed", "TRStripe", "TRLapDrop")
+
+NUMBER_NAMES = LANE_NAMES + ("TRLimitOne", "TRLimitFive", "TRLimitTwenty",
                 "TRDecisiveAxial", "TRControlHalves", "TRDecisiveTilted", "TRExponents", "TRWidth", "TRApproachStraight",
                 "TRApproachTravelled", "TRApproachNever", "TRApproachRuns", "TRViscosity", "TRFlow",
-                "TRRuns", "TRCpuHours", "TRMegabytes")
+                "TRFailing", "TRRuns", "TRCpuHours", "TRMegabytes")
 
 
 def map_field(m: dict, frame: str, name: str) -> tuple[np.ndarray, list[float]]:
