@@ -89,6 +89,13 @@ def load(friction: Path = FRICTION_TABLE, cache: Path = FULL_CACHE) -> TrackStud
     return study
 
 
+def report_forces(study: TrackStudy, particles: int) -> list[float]:
+    """The forces of the stationary tilted rows at N = ``particles`` from 1000 on (those of ``exponents``)."""
+    return sorted(r["force"] for r in track_study.stationary_rows(
+        select(study.rows, packing_fraction=0.8, restitution=0.9, bare_friction=1.0, particles=particles,
+               pull_slope=track.GOLDEN_SLOPE)) if r["force"] >= 1000.0 and r["friction"] > 0)
+
+
 def entry(limits: list[dict], force: float) -> dict | None:
     return next((t for t in limits if t["force"] == force), None)
 
@@ -132,6 +139,11 @@ def numbers(study: TrackStudy) -> dict[str, str]:
                               f"trend $z={c.velocity_trend_z:.1f}$)") if c else "not cached"
     out["TRDecisiveTilted"] = latex.measured(d["tilted"], d["tilted_error"]) if d else "not cached"
     exps = study.exponents.get(16000)
+    forces = report_forces(study, 16000)
+    out["TRExponentTop"] = (rf"{exps[1][-1]:.3f}$\pm${exps[2][-1]:.3f} (between $F_{{ex}}={forces[-2]:g}$ and {forces[-1]:g})"
+                            if exps is not None else "not available")
+    d = next((p for p in study.pairs if (p["force"], p["particles"]) == (DECISIVE_FORCE, DECISIVE_SIZE)), None)
+    out["TRRatio"] = f"{100 * (d['ratio'] - 1):.0f}\\%" if d else "not cached"
     out["TRExponents"] = ("; ".join(rf"{f:.0f}: {k:.3f}$\pm${e:.3f}" for f, k, e in zip(*exps))
                           if exps is not None else "not available")
     out["TRWidth"] = f"$w={latex.sig(study.width(), 3)}$" if math.isfinite(study.width()) else "not measured yet"
@@ -173,7 +185,7 @@ def numbers(study: TrackStudy) -> dict[str, str]:
     out["TRRuns"] = str(len(study.records))
     out["TRCpuHours"] = f"{sum(r['wall_seconds'] for r in study.records) / 3600:.2f}"
     out["TRMegabytes"] = f"{sum(f.stat().st_size for r in study.records for f in FULL_CACHE.glob(r['key'] + '.*')) / 1e6:.1f}"
-    return out
+    return {k: out[k] for k in NUMBER_NAMES}
 
 
 def failing(runs_table: Path = RUNS_TABLE) -> list:
@@ -235,7 +247,7 @@ LANE_NAMES = ("TRLapTimes", "TRLane", "TRSpeed", "TRStripe", "TRLapDrop")
 NUMBER_NAMES = LANE_NAMES + ("TRLimitOne", "TRLimitFive", "TRLimitTwenty",
                 "TRDecisiveAxial", "TRControlHalves", "TRDecisiveTilted", "TRExponents", "TRWidth", "TRApproachStraight",
                 "TRApproachTravelled", "TRApproachNever", "TRApproachRuns", "TRViscosity", "TRFlow",
-                "TRFailing", "TRRuns", "TRCpuHours", "TRMegabytes")
+                "TRFailing", "TRExponentTop", "TRRatio", "TRRuns", "TRCpuHours", "TRMegabytes")
 
 
 def map_field(m: dict, frame: str, name: str) -> tuple[np.ndarray, list[float]]:
