@@ -39,6 +39,8 @@ class TrackStudy:
     control: object = None
     #: (tilted, seed) -> (lap since the pull started, friction per lap) of the steady runs there
     lap_series: dict = field(default_factory=dict)
+    #: the dilute_host sweep's records (the dilute hosts pulled along x, beside the tilted ones)
+    axial_dilute: list = field(default_factory=list)
 
     def width(self) -> float:
         """The track width: the mean over the tilted runs with maps (nan without)."""
@@ -56,6 +58,7 @@ def load(friction: Path = FRICTION_TABLE, cache: Path = FULL_CACHE) -> TrackStud
     rows = tables.read_table(friction) if Path(friction).exists() else []
     records = [r for t in campaign_plan.track_tasks() if (r := tasks.load_valid(cache, t.key())) is not None]
     study = TrackStudy(rows, records)
+    study.axial_dilute = [r for t in campaign_plan.plan()["dilute_host"] if (r := tasks.load_valid(cache, t.key())) is not None]
     runs = Path(friction).with_name(RUNS_TABLE.name)
     control = [r for r in (tables.read_table(runs) if runs.exists() else []) if r.pull_slope == 0 and r.seed == 601
                and (r.force, r.particles, r.packing_fraction) == (DECISIVE_FORCE, DECISIVE_SIZE, 0.8)]
@@ -231,6 +234,7 @@ def lane_numbers(study: TrackStudy) -> dict[str, str]:
         out["TRStripe"] = (f"number density {rows[0][k]:.2f} against {np.median(rows[0]):.2f}, temperature up to"
                            f" {rows[1].max():.0f} against {np.median(rows[1]):.2f}, flowing along $x$ at up to"
                            f" {rows[2].max():.1f} (elsewhere {np.median(rows[2]):.2f})")
+    out["TRDilute"] = dilute_rates(study)
     control = study.lap_series.get((False, 601))
     first = next((g for g in study.laps if not g["tilted"] and g["particles"] == DECISIVE_SIZE), None)
     if control is not None and first is not None:
@@ -242,7 +246,24 @@ def lane_numbers(study: TrackStudy) -> dict[str, str]:
     return out
 
 
-LANE_NAMES = ("TRLapTimes", "TRLane", "TRSpeed", "TRStripe", "TRLapDrop")
+def dilute_rates(study: TrackStudy) -> str:
+    """phi = 0.05, 0.2 at N = 16000: the intruder's collision rate over an undisturbed host's (nu/nu_B)
+    and the friction, pulled along x against tilted (steady runs; text)."""
+    from microrheology.report.references import collision_rate_ratio
+
+    keyed = {}
+    for r in study.records + study.axial_dilute:
+        p = r["parameters"]
+        if p["packing_fraction"] in (0.05, 0.2) and p["particles"] == 16000 and p["equilibration"] > 0:
+            keyed[(p["packing_fraction"], p["pulling_force"], bool(p.get("pull_slope")))] = (
+                collision_rate_ratio(p, r["summary"]), r["summary"]["friction"])
+    parts = [f"$\\varphi={phi:g}$, $F_{{ex}}={f:g}$: {keyed[(phi, f, False)][0]:.2f} along $x$ against "
+             f"{keyed[(phi, f, True)][0]:.2f} tilted ($\\zeta$ {keyed[(phi, f, False)][1]:.1f} against {keyed[(phi, f, True)][1]:.1f})"
+             for phi, f, tilted in sorted(keyed) if tilted and (phi, f, False) in keyed]
+    return "; ".join(parts) if parts else "not cached yet"
+
+
+LANE_NAMES = ("TRLapTimes", "TRLane", "TRSpeed", "TRStripe", "TRLapDrop", "TRDilute")
 
 NUMBER_NAMES = LANE_NAMES + ("TRLimitOne", "TRLimitFive", "TRLimitTwenty",
                 "TRDecisiveAxial", "TRControlHalves", "TRDecisiveTilted", "TRExponents", "TRWidth", "TRApproachStraight",
