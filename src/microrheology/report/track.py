@@ -108,10 +108,23 @@ def table(study: TrackStudy) -> str:
     def cell(v, e, ok):
         return latex.measured(v, e) + ("" if ok else r"$^*$")
 
-    lines = [rf"{p['force']:g} & {p['particles']} & {cell(p['axial'], p['axial_error'], p['axial_stationary'])} & "
+    lines = [rf"{eps:g} & {p['force']:g} & {p['particles']} & {cell(p['axial'], p['axial_error'], p['axial_stationary'])} & "
              rf"{cell(p['tilted'], p['tilted_error'], p['tilted_stationary'])} & {p['ratio']:.3f} & {p['z']:+.1f}\\"
-             for p in study.pairs]
-    return latex.booktabs("rrllrr", r"$F_{ex}$ & $N$ & $\zeta$ along $x$ & $\zeta$ tilted & ratio & $z$", lines)
+             for eps in (0.9, 0.1) for p in track_study.direction_pairs(study.rows, restitution=eps)]
+    return latex.booktabs("rrrllrr", r"$\varepsilon$ & $F_{ex}$ & $N$ & $\zeta$ along $x$ & $\zeta$ tilted & ratio & $z$", lines)
+
+
+def inelastic(study: TrackStudy) -> str:
+    """eps = 0.1, tilted: the friction at each force against N (stationary rows; text)."""
+    rows = track_study.stationary_rows(select(study.rows, packing_fraction=0.8, restitution=0.1, bare_friction=1.0,
+                                              pull_slope=track.GOLDEN_SLOPE))
+    by_f: dict = {}
+    for r in rows:
+        by_f.setdefault(r["force"], []).append(r)
+    parts = [f"$F_{{ex}}={f:g}$: " + ", ".join(f"{latex.measured(r['friction'], r['friction_error'])} ($N={r['particles']}$)"
+                                              for r in sorted(rs, key=lambda r: r["particles"]))
+             for f, rs in sorted(by_f.items())]
+    return "; ".join(parts) if parts else "no stationary tilted runs yet"
 
 
 def approach_table(study: TrackStudy) -> str:
@@ -235,6 +248,7 @@ def lane_numbers(study: TrackStudy) -> dict[str, str]:
                            f" {rows[1].max():.0f} against {np.median(rows[1]):.2f}, flowing along $x$ at up to"
                            f" {rows[2].max():.1f} (elsewhere {np.median(rows[2]):.2f})")
     out["TRDilute"] = dilute_rates(study)
+    out["TRInelastic"] = inelastic(study)
     control = study.lap_series.get((False, 601))
     first = next((g for g in study.laps if not g["tilted"] and g["particles"] == DECISIVE_SIZE), None)
     if control is not None and first is not None:
@@ -263,7 +277,7 @@ def dilute_rates(study: TrackStudy) -> str:
     return "; ".join(parts) if parts else "not cached yet"
 
 
-LANE_NAMES = ("TRLapTimes", "TRLane", "TRSpeed", "TRStripe", "TRLapDrop", "TRDilute")
+LANE_NAMES = ("TRLapTimes", "TRLane", "TRSpeed", "TRStripe", "TRLapDrop", "TRDilute", "TRInelastic")
 
 NUMBER_NAMES = LANE_NAMES + ("TRLimitOne", "TRLimitFive", "TRLimitTwenty",
                 "TRDecisiveAxial", "TRControlHalves", "TRDecisiveTilted", "TRExponents", "TRWidth", "TRApproachStraight",
