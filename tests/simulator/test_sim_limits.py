@@ -109,6 +109,9 @@ def _fail_fsync(monkeypatch, fail):
 
 def test_outputs_appear_together_or_not_at_all_on_a_full_disk(tmp_path, monkeypatch, capsys):
     """Disk full: ``run.npz`` was written but ``run.json`` missing."""
+    from microrheology.simulator.run import engine_fingerprint
+
+    engine_fingerprint()  # computed (and its cache file written) before the fsyncs are counted
     calls = []
     _fail_fsync(monkeypatch, lambda: calls.append(1) or len(calls) == 2)  # the npz goes, the json fails
     with pytest.raises(OSError) as e:

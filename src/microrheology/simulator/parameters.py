@@ -89,29 +89,47 @@ class SimulationParameters:
     measure: tuple = ()
 
     def validate(self) -> None:
-        def finite(name, lo, hi, lo_open=False, hi_open=False):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise ValueError(f"{name} must be a finite number in {_rng(lo, hi, lo_open, hi_open)}, got {v!r}")
-            if (v < lo or (lo_open and v == lo)) or (v > hi or (hi_open and v == hi)):
-                raise ValueError(f"{name} must be in {_rng(lo, hi, lo_open, hi_open)}, got {v!r}")
+        """Every input in its range, named in the error (``_check_numbers``, ``_check_kinds``,
+        ``_check_samples``), then what the model and double precision can honour (``limits``)."""
+        self._check_numbers()
+        self._check_kinds()
+        self._check_samples()
+        from . import limits
 
+        limits.check(self)
+
+    def _finite(self, name, lo, hi, lo_open=False, hi_open=False):
+        v = getattr(self, name)
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise ValueError(f"{name} must be a finite number in {_rng(lo, hi, lo_open, hi_open)}, got {v!r}")
+        if (v < lo or (lo_open and v == lo)) or (v > hi or (hi_open and v == hi)):
+            raise ValueError(f"{name} must be in {_rng(lo, hi, lo_open, hi_open)}, got {v!r}")
+
+    def _check_numbers(self) -> None:
+        finite = self._finite
         finite("small_fraction", 0.0, 1.0)
-        phimax = max_packing_fraction(self.small_fraction)
-        finite("packing_fraction", 0.0, phimax, lo_open=True)
+        finite("packing_fraction", 0.0, max_packing_fraction(self.small_fraction), lo_open=True)
         finite("restitution", 0.0, 1.0)
         finite("bare_friction", 0.0, math.inf, hi_open=True)
         finite("pulling_force", -math.inf, math.inf, lo_open=True, hi_open=True)  # sign: +e_F or -e_F
         finite("pull_slope", -MAX_PULL_SLOPE, MAX_PULL_SLOPE)
-        finite("duration", 0.0, math.inf, lo_open=True, hi_open=True)
+        for name in ("duration", "kick_interval", "sample_interval", "block_time", "growth_rate", "growth_chunk"):
+            finite(name, 0.0, math.inf, lo_open=True, hi_open=True)
         finite("equilibration", 0.0, math.inf, hi_open=True)
-        finite("kick_interval", 0.0, math.inf, lo_open=True, hi_open=True)
         finite("tc", 0.0, math.inf, hi_open=True)
         finite("min_bounce", 0.0, 1e-3)
-        finite("sample_interval", 0.0, math.inf, lo_open=True, hi_open=True)
-        finite("block_time", 0.0, math.inf, lo_open=True, hi_open=True)
-        finite("growth_rate", 0.0, math.inf, lo_open=True, hi_open=True)
-        finite("growth_chunk", 0.0, math.inf, lo_open=True, hi_open=True)
+        if self.max_lag is not None:
+            finite("max_lag", 0.0, math.inf, lo_open=True, hi_open=True)
+        td = self.driving_temperature
+        if isinstance(td, str):
+            if td != "auto":
+                raise ValueError(f"driving_temperature must be 'auto' or a number > 0, got {td!r}")
+        else:
+            finite("driving_temperature", 0.0, math.inf, lo_open=True, hi_open=True)
+
+    def _check_kinds(self) -> None:
+        from .measurements import OPTIONAL
+
         if isinstance(self.particles, bool) or not isinstance(self.particles, (int, np.integer)) or self.particles < 1:
             raise ValueError(f"particles must be an integer >= 1, got {self.particles!r}")
         nmin = min_particles(self)
@@ -124,16 +142,6 @@ class SimulationParameters:
             raise ValueError(f"seed must be an integer in [0, 2**64), got {self.seed!r}")
         if not isinstance(self.origin_stride, (int, np.integer)) or self.origin_stride < 1:
             raise ValueError(f"origin_stride must be an integer >= 1, got {self.origin_stride!r}")
-        if self.max_lag is not None:
-            finite("max_lag", 0.0, math.inf, lo_open=True, hi_open=True)
-        td = self.driving_temperature
-        if isinstance(td, str):
-            if td != "auto":
-                raise ValueError(f"driving_temperature must be 'auto' or a number > 0, got {td!r}")
-        else:
-            finite("driving_temperature", 0.0, math.inf, lo_open=True, hi_open=True)
-        from .measurements import OPTIONAL
-
         if (not isinstance(self.measure, (tuple, list)) or not all(isinstance(m, str) for m in self.measure)
                 or not set(self.measure) <= set(OPTIONAL)):
             raise ValueError(f"measure must be a sequence of names from {sorted(OPTIONAL)}, got {self.measure!r}")
@@ -141,6 +149,8 @@ class SimulationParameters:
             raise ValueError(f"intruder must be True or False, got {self.intruder!r}")
         if not self.intruder and self.particles < 2:
             raise ValueError("particles must be >= 2 without an intruder")
+
+    def _check_samples(self) -> None:
         if self.block_time < self.sample_interval:
             raise ValueError("block_time must be >= sample_interval")
         if self.duration < 10 * self.sample_interval:
@@ -155,9 +165,6 @@ class SimulationParameters:
         if lag / self.sample_interval > MAX_LAGS:
             raise ValueError(f"max_lag / sample_interval must be <= {MAX_LAGS:.0e} (lag histogram of "
                              f"16 bytes per lag), got {lag!r} / {self.sample_interval!r}")
-        from . import limits
-
-        limits.check(self)  # what the model and double precision can honour
 
     def to_dict(self) -> dict[str, Any]:
         """Every field, except those added after the campaign began while they keep their default
