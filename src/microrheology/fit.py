@@ -120,15 +120,9 @@ def _guess_time_scale(data, v_A, sigma, closure, formulation) -> float:
     return float(np.clip(np.exp(np.median(np.log(ratios))), *TIME_SCALE_BOUNDS))
 
 
-def fit_correlators(data: Mapping[float, tuple[np.ndarray, np.ndarray]], *, p0=(200.0, -0.05),
-                    time_scale: bool = False, closure: str = FIGURE_CLOSURE,
-                    formulation: str = FIGURE_FORMULATION, weights: Mapping[float, float] | None = None
-                    ) -> CorrelatorFit:
-    """Least-squares fit of (v_A, sigma[, s]) to ``data = {F: (times, Re phi_s)}``.
-
-    ``p0`` = (v_A, sigma[, s]) start values; ``weights`` = {F: w} multiplies each force's residuals.
-    """
-    data = _check_data(data)
+def _start(data, p0, time_scale: bool, closure: str, formulation: str) -> tuple[list, list, list]:
+    """(x0, lower, upper): the checked start values and bounds of a correlator fit, in the fit's
+    variables (ln v_A, sigma[, ln s])."""
     if closure not in mct.CLOSURES:
         raise ValueError(f"closure must be one of {sorted(mct.CLOSURES)}, got {closure!r}")
     if formulation not in mct.FORMULATIONS:
@@ -145,6 +139,19 @@ def fit_correlators(data: Mapping[float, tuple[np.ndarray, np.ndarray]], *, p0=(
     x0 = [math.log(v0), s0] + ([math.log(scale0)] if time_scale else [])
     lo = [math.log(V_A_BOUNDS[0]), SIGMA_BOUNDS[0]] + ([math.log(TIME_SCALE_BOUNDS[0])] if time_scale else [])
     hi = [math.log(V_A_BOUNDS[1]), SIGMA_BOUNDS[1]] + ([math.log(TIME_SCALE_BOUNDS[1])] if time_scale else [])
+    return x0, lo, hi
+
+
+def fit_correlators(data: Mapping[float, tuple[np.ndarray, np.ndarray]], *, p0=(200.0, -0.05),
+                    time_scale: bool = False, closure: str = FIGURE_CLOSURE,
+                    formulation: str = FIGURE_FORMULATION, weights: Mapping[float, float] | None = None
+                    ) -> CorrelatorFit:
+    """Least-squares fit of (v_A, sigma[, s]) to ``data = {F: (times, Re phi_s)}``.
+
+    ``p0`` = (v_A, sigma[, s]) start values; ``weights`` = {F: w} multiplies each force's residuals.
+    """
+    data = _check_data(data)
+    x0, lo, hi = _start(data, p0, time_scale, closure, formulation)
     w = {f: (1.0 if weights is None else float(weights.get(f, 1.0))) for f in data}
     host_at = _host_cache()
     n_eval = [0]

@@ -282,7 +282,15 @@ def mct_numbers(agree, exceptions, curves, verdicts, refined, max_change, same, 
     m["MctNKeys"] = str(len(verdicts[FORMULATIONS[0]]))
     quad_lo, quad_hi, lin_lo = printed_instability_windows(V_A)
     m["MctPrintedQuadLo"], m["MctPrintedQuadHi"], m["MctPrintedLinLo"] = f"{quad_lo:.3f}", f"{quad_hi:.1f}", f"{lin_lo:.3f}"
-    # printed model at V_A: force dependence where it is stable, and where it diverges
+    m.update(_printed_numbers(curves, maps, sens))
+    return m
+
+
+def _printed_numbers(curves, maps, sens) -> dict:
+    """The printed model at V_A: its force dependence where it is stable and where it diverges,
+    the smallest diverging v_A of the stability maps, and the sensitivity ratios."""
+    fmt, sci = latex.sig, latex.sci
+    m = {}
     dev, div_F = 0.0, {cl: [] for cl in CLOSURES}
     for cl in CLOSURES:
         for s in SIGMAS:

@@ -139,8 +139,7 @@ def approach_table(study: TrackStudy) -> str:
                           lines)
 
 
-def numbers(study: TrackStudy) -> dict[str, str]:
-    """The macros of the large-force section's track paragraphs (``latex.MacroFile`` names in order)."""
+def _limit_numbers(study: TrackStudy) -> dict[str, str]:
     out = {}
     for f, tag in ((1000.0, "One"), (5000.0, "Five"), (20000.0, "Twenty")):
         t = entry(study.limits, f)
@@ -148,59 +147,72 @@ def numbers(study: TrackStudy) -> dict[str, str]:
         lim = t["justified"] if t else None
         out[f"TRLimit{tag}"] = (rf"$\zeta_\infty=${latex.measured(lim.intercept, lim.intercept_error)} ({sizes})"
                                 if lim else f"no justified limit ({sizes})" if t else "no stationary tilted runs yet")
-    d = next((p for p in study.pairs if (p["force"], p["particles"]) == (DECISIVE_FORCE, DECISIVE_SIZE)), None)
-    c = study.control
-    out["TRDecisiveAxial"] = latex.measured(c.friction, c.friction_error) if c else "not cached"
-    out["TRControlHalves"] = (f"{c.friction_first_half:.1f} and {c.friction_second_half:.1f} ($z={c.stationarity_z:.1f}$, "
-                              f"trend $z={c.velocity_trend_z:.1f}$)") if c else "not cached"
-    out["TRDecisiveTilted"] = latex.measured(d["tilted"], d["tilted_error"]) if d else "not cached"
     exps = study.exponents.get(16000)
     forces = report_forces(study, 16000)
     out["TRExponentTop"] = (rf"{exps[1][-1]:.3f}$\pm${exps[2][-1]:.3f} (between $F_{{ex}}={forces[-2]:g}$ and {forces[-1]:g})"
                             if exps is not None else "not available")
-    d = next((p for p in study.pairs if (p["force"], p["particles"]) == (DECISIVE_FORCE, DECISIVE_SIZE)), None)
-    out["TRRatio"] = f"{100 * (d['ratio'] - 1):.0f}\\%" if d else "not cached"
     out["TRExponents"] = ("; ".join(rf"{f:.0f}: {k:.3f}$\pm${e:.3f}" for f, k, e in zip(*exps))
                           if exps is not None else "not available")
-    out["TRWidth"] = f"$w={latex.sig(study.width(), 3)}$" if math.isfinite(study.width()) else "not measured yet"
-    far = [a for a in study.approaches if (a["force"], a["particles"]) == (DECISIVE_FORCE, DECISIVE_SIZE)]
-    out["TRApproachStraight"] = latex.sig(far[0]["straight"], 3) if far else "not available"
-    out["TRApproachTravelled"] = latex.sig(min(a["travelled"] for a in far), 3) if far else "not available"
-    out["TRApproachNever"] = str(sum(math.isinf(a["measured"]) for a in study.approaches))
-    out["TRApproachRuns"] = str(len(study.approaches))
-    v = study.viscosity
-    if v:
-        def fit(tag):
-            return (rf"$\nu=${latex.measured(v['nu' + tag], v['nu_error' + tag])} (intercept "
-                    rf"{latex.measured(v['intercept' + tag], v['intercept_error' + tag])}, $\chi^2={v['chi2' + tag]:.1f}$"
-                    rf" for {v['dof' + tag]} degrees of freedom)")
-        out["TRViscosity"] = (f"{fit('_small_k')} from the {track_study.SMALL_K_MODES} smallest wave numbers and "
-                              rf"{fit('')} from all six (expected intercept $\zeta_0/\langle m\rangle={v['bare_rate']:.2f}$):"
-                              " the decay rate is concave in $k^2$, the viscosity falls with $k$; the Brinkman length is"
-                              rf" $l_B=\sqrt{{\nu\langle m\rangle/\zeta_0}}={latex.sig(v['brinkman_length_small_k'], 2)}$"
-                              rf" (small $k$) to ${latex.sig(v['brinkman_length'], 2)}$ (all)")
-    else:
-        out["TRViscosity"] = "nothing yet (the host-only run is not cached)"
-    tilted = next((m for (t, _), m in sorted(study.maps.items()) if t), None)
-    if v and tilted:
-        cmp = track_study.flow_comparison(tilted, v)
+    return out
 
-        def at(a):
-            pts = [d for d in cmp if d["along"] == a]
-            return (", ".join(f"{d['measured']:.1f}" for d in pts), ", ".join(f"{d['brinkman']:.1f}" for d in pts),
-                    ", ".join(f"{d['across']:g}" for d in pts))
-        (m0, b0, cs), (m1, b1, _) = at(0.0), at(20.0)
-        out["TRFlow"] = (f"at {cs} beside the intruder it is {m0} (the screened Stokes flow of the pull: {b0}); "
-                         f"20 ahead of it, at the same distances across, {m1} (Stokes: {b1})")
-    else:
-        out["TRFlow"] = "not compared yet (a tilted maps run and the viscosity are needed)"
-    out = {**lane_numbers(study), **out}
+
+def _decisive_numbers(study: TrackStudy) -> dict[str, str]:
+    d = next((p for p in study.pairs if (p["force"], p["particles"]) == (DECISIVE_FORCE, DECISIVE_SIZE)), None)
+    c = study.control
+    far = [a for a in study.approaches if (a["force"], a["particles"]) == (DECISIVE_FORCE, DECISIVE_SIZE)]
+    return {
+        "TRDecisiveAxial": latex.measured(c.friction, c.friction_error) if c else "not cached",
+        "TRControlHalves": (f"{c.friction_first_half:.1f} and {c.friction_second_half:.1f} ($z={c.stationarity_z:.1f}$, "
+                            f"trend $z={c.velocity_trend_z:.1f}$)") if c else "not cached",
+        "TRDecisiveTilted": latex.measured(d["tilted"], d["tilted_error"]) if d else "not cached",
+        "TRRatio": f"{100 * (d['ratio'] - 1):.0f}\\%" if d else "not cached",
+        "TRWidth": f"$w={latex.sig(study.width(), 3)}$" if math.isfinite(study.width()) else "not measured yet",
+        "TRApproachStraight": latex.sig(far[0]["straight"], 3) if far else "not available",
+        "TRApproachTravelled": latex.sig(min(a["travelled"] for a in far), 3) if far else "not available",
+        "TRApproachNever": str(sum(math.isinf(a["measured"]) for a in study.approaches)),
+        "TRApproachRuns": str(len(study.approaches))}
+
+
+def _viscosity_text(v: dict | None) -> str:
+    if not v:
+        return "nothing yet (the host-only run is not cached)"
+
+    def fit(tag):
+        return (rf"$\nu=${latex.measured(v['nu' + tag], v['nu_error' + tag])} (intercept "
+                rf"{latex.measured(v['intercept' + tag], v['intercept_error' + tag])}, $\chi^2={v['chi2' + tag]:.1f}$"
+                rf" for {v['dof' + tag]} degrees of freedom)")
+    return (f"{fit('_small_k')} from the {track_study.SMALL_K_MODES} smallest wave numbers and "
+            rf"{fit('')} from all six (expected intercept $\zeta_0/\langle m\rangle={v['bare_rate']:.2f}$):"
+            " the decay rate is concave in $k^2$, the viscosity falls with $k$; the Brinkman length is"
+            rf" $l_B=\sqrt{{\nu\langle m\rangle/\zeta_0}}={latex.sig(v['brinkman_length_small_k'], 2)}$"
+            rf" (small $k$) to ${latex.sig(v['brinkman_length'], 2)}$ (all)")
+
+
+def _flow_text(study: TrackStudy) -> str:
+    tilted = next((m for (t, _), m in sorted(study.maps.items()) if t), None)
+    if not (study.viscosity and tilted):
+        return "not compared yet (a tilted maps run and the viscosity are needed)"
+    cmp = track_study.flow_comparison(tilted, study.viscosity)
+
+    def at(a):
+        pts = [d for d in cmp if d["along"] == a]
+        return (", ".join(f"{d['measured']:.1f}" for d in pts), ", ".join(f"{d['brinkman']:.1f}" for d in pts),
+                ", ".join(f"{d['across']:g}" for d in pts))
+    (m0, b0, cs), (m1, b1, _) = at(0.0), at(20.0)
+    return (f"at {cs} beside the intruder it is {m0} (the screened Stokes flow of the pull: {b0}); "
+            f"20 ahead of it, at the same distances across, {m1} (Stokes: {b1})")
+
+
+def numbers(study: TrackStudy) -> dict[str, str]:
+    """The macros of the large-force section's track paragraphs (``latex.MacroFile`` names in order)."""
     runs = tables.read_table(RUNS_TABLE) if RUNS_TABLE.exists() else []
     tested = [r for r in runs if r.stationary is not None]
-    out["TRFailing"] = f"{sum(r.stationary is False for r in tested)} of the {len(tested)} runs"
-    out["TRRuns"] = str(len(study.records))
-    out["TRCpuHours"] = f"{sum(r['wall_seconds'] for r in study.records) / 3600:.2f}"
-    out["TRMegabytes"] = f"{sum(f.stat().st_size for r in study.records for f in FULL_CACHE.glob(r['key'] + '.*')) / 1e6:.1f}"
+    out = {**lane_numbers(study), **_limit_numbers(study), **_decisive_numbers(study),
+           "TRViscosity": _viscosity_text(study.viscosity), "TRFlow": _flow_text(study),
+           "TRFailing": f"{sum(r.stationary is False for r in tested)} of the {len(tested)} runs",
+           "TRRuns": str(len(study.records)),
+           "TRCpuHours": f"{sum(r['wall_seconds'] for r in study.records) / 3600:.2f}",
+           "TRMegabytes": f"{sum(f.stat().st_size for r in study.records for f in FULL_CACHE.glob(r['key'] + '.*')) / 1e6:.1f}"}
     return {k: out[k] for k in NUMBER_NAMES}
 
 
