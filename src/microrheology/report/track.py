@@ -121,8 +121,14 @@ def inelastic(study: TrackStudy) -> str:
     by_f: dict = {}
     for r in rows:
         by_f.setdefault(r["force"], []).append(r)
-    parts = [f"$F_{{ex}}={f:g}$: " + ", ".join(f"{latex.measured(r['friction'], r['friction_error'])} ($N={r['particles']}$)"
-                                              for r in sorted(rs, key=lambda r: r["particles"]))
+    nine = {(r["force"], r["particles"]): r for r in select(study.rows, packing_fraction=0.8, restitution=0.9,
+                                                             bare_friction=1.0, pull_slope=track.GOLDEN_SLOPE)}
+
+    def cell(r):
+        other = nine.get((r["force"], r["particles"]))
+        return (f"{latex.measured(r['friction'], r['friction_error'])} ($N={r['particles']}$"
+                + (f"; $\\varepsilon=0.9$: {latex.measured(other['friction'], other['friction_error'])})" if other else ")"))
+    parts = [f"$F_{{ex}}={f:g}$: " + ", ".join(cell(r) for r in sorted(rs, key=lambda r: r["particles"]))
              for f, rs in sorted(by_f.items())]
     return "; ".join(parts) if parts else "no stationary tilted runs yet"
 
