@@ -24,6 +24,15 @@ def brute_first_contact(dr, dv, a, sigma, tmax, growth=(None, 0.0), n=200001):
     return t[k - 1] + (t[k] - t[k - 1]) * f[k - 1] / (f[k - 1] - f[k])
 
 
+def separated_pairs(rng, count=300, box=8.0, closest=3.3):
+    """Random pairs of an intruder and a host disk (dr, dv) that do not overlap at t = 0."""
+    for _ in range(count):
+        dr = rng.uniform(-box, box, 2)
+        if np.hypot(*dr) < closest:
+            continue
+        yield dr, rng.normal(size=2) * 3
+
+
 def test_quadratic_head_on_exact():
     # two disks 10 apart approaching at relative speed 2: contact distance 2 reached at t = 4
     assert quadratic_time(10.0, 0.0, -2.0, 0.0, 2.0, 0.0) == pytest.approx(4.0, rel=1e-15)
@@ -53,11 +62,7 @@ def test_quartic_matches_brute_force(a):
     rng = np.random.default_rng(abs(int(a * 10)))
     tmax = 2.0 if abs(a) < 100 else 0.2
     found = 0
-    for _ in range(300):
-        dr = rng.uniform(-8, 8, 2)
-        if np.hypot(*dr) < 3.3:
-            continue
-        dv = rng.normal(size=2) * 3
+    for dr, dv in separated_pairs(rng):
         t = quartic_time(dr[0], dr[1], dv[0], dv[1], a, 0.0, 3.25, tmax)
         tb = brute_first_contact(dr, dv, a, 3.25, tmax)
         if math.isinf(tb):
@@ -225,11 +230,7 @@ def test_quartic_with_a_tilted_acceleration_is_the_rotated_axial_one(angle):
     rng = np.random.default_rng(5)
     c, s = math.cos(angle), math.sin(angle)
     found = 0
-    for _ in range(300):
-        dr = rng.uniform(-8, 8, 2)
-        if np.hypot(*dr) < 3.3:
-            continue
-        dv = rng.normal(size=2) * 3
+    for dr, dv in separated_pairs(rng):
         rot = lambda v: (c * v[0] + s * v[1], -s * v[0] + c * v[1])  # noqa: E731 - rotate by -angle
         t_axial = quartic_time(*rot(dr), *rot(dv), 25.0, 0.0, 3.25, 2.0)
         t_tilted = quartic_time(dr[0], dr[1], dv[0], dv[1], 25.0 * c, 25.0 * s, 3.25, 2.0)

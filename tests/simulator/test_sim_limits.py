@@ -13,18 +13,7 @@ from microrheology.cli import main
 from microrheology.simulator import SIMULATOR_VERSION, SimulationParameters, calibration, cost, simulate
 from microrheology.simulator import run as run_mod
 
-TINY = dict(packing_fraction=0.3, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
-            pulling_force=5.0, particles=30, duration=2.0, equilibration=0.5, seed=1)
-CLI_TINY = ["simulate", "--packing-fraction", "0.3", "--restitution", "0.9", "--bare-friction", "1",
-            "--driving-temperature", "1", "--pulling-force", "5", "--particles", "30", "--duration", "2",
-            "--equilibration", "0.5", "--seed", "1"]
-
-
-@pytest.fixture()
-def no_run(monkeypatch):
-    monkeypatch.setattr(run_mod, "Run", lambda *a, **k: pytest.fail("the run started before the check"))
-    monkeypatch.setattr(run_mod, "resolve_driving_temperature",
-                        lambda *a, **k: pytest.fail("the calibration started before the check"))
+from tiny_run import CLI_TINY, TINY  # pytest puts this folder (no __init__.py) on sys.path
 
 
 def test_every_planned_task_of_the_campaign_validates():
