@@ -1,4 +1,5 @@
 """The track sweep's analysis on synthetic data with known answers."""
+import collections
 import math
 
 import numpy as np
@@ -95,3 +96,17 @@ def test_tilted_limits_and_exponents_use_stationary_tilted_rows_only():
     assert limits[1000.0]["justified"] is not None and limits[5000.0]["justified"] is None
     assert list(limits[5000.0]["sizes"]) == [4000, 16000]
     assert track_study.tilted_exponents(bad, 64000) is None
+
+
+def test_limit_exponent_between_the_two_largest_justified_limits():
+    """zeta_inf = 3 F^0.45 at three justified forces and one unjustified above: the exponent between
+    the two largest justified ones, its error the limits' relative errors over ln(F2/F1)."""
+    Lim = collections.namedtuple("Lim", "intercept intercept_error")
+    limits = [{"force": f, "justified": Lim(3 * f**0.45, 0.01 * 3 * f**0.45)} for f in (1000.0, 5000.0, 20000.0)]
+    limits.append({"force": 40000.0, "justified": None})
+    f1, f2, k, e = track_study.limit_exponent(limits, 5000.0)
+    assert (f1, f2) == (5000.0, 20000.0)
+    assert k == pytest.approx(0.45, rel=1e-12)
+    assert e == pytest.approx(math.sqrt(2) * 0.01 / math.log(4.0), rel=1e-12)
+    assert track_study.limit_exponent(limits, 10000.0) is None        # one justified force left
+    assert track_study.limit_exponent(limits[:1], 0.0) is None

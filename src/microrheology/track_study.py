@@ -151,6 +151,19 @@ def tilted_exponents(rows: Sequence, particles: int, restitution: float = 0.9, s
                                       [r["friction_error"] for r in sel])
 
 
+def limit_exponent(limits: Sequence[dict], min_force: float) -> tuple[float, float, float, float] | None:
+    """d ln zeta_inf / d ln F between the two largest forces >= ``min_force`` whose N -> infinity
+    limit is justified (entries of ``tilted_limits``): (F1, F2, exponent, error), or None with fewer
+    than two such forces. The error propagates the limits' errors (independent runs)."""
+    just = sorted((t["force"], t["justified"]) for t in limits if t["force"] >= min_force and t["justified"] is not None)
+    if len(just) < 2:
+        return None
+    (f1, a), (f2, b) = just[-2:]
+    span = math.log(f2 / f1)
+    return (f1, f2, math.log(b.intercept / a.intercept) / span,
+            math.hypot(a.intercept_error / a.intercept, b.intercept_error / b.intercept) / span)
+
+
 def viscosity_mean_mass() -> float:
     """The host's number-averaged disk mass <m>."""
     from microrheology.system import HOST_MASSES, SMALL_FRACTION

@@ -153,6 +153,9 @@ def _limit_numbers(study: TrackStudy) -> dict[str, str]:
         lim = t["justified"] if t else None
         out[f"TRLimit{tag}"] = (rf"$\zeta_\infty=${latex.measured(lim.intercept, lim.intercept_error)} ({sizes})"
                                 if lim else f"no justified limit ({sizes})" if t else "no stationary tilted runs yet")
+    between = track_study.limit_exponent(study.limits, 5000.0)
+    out["TRLimitExponent"] = (rf"{between[2]:.3f}$\pm${between[3]:.3f} (between the limits at $F_{{ex}}={between[0]:g}$"
+                              rf" and {between[1]:g})" if between else "not available (fewer than two justified limits)")
     exps = study.exponents.get(16000)
     forces = report_forces(study, 16000)
     out["TRExponentTop"] = (rf"{exps[1][-1]:.3f}$\pm${exps[2][-1]:.3f} (between $F_{{ex}}={forces[-2]:g}$ and {forces[-1]:g})"
@@ -300,7 +303,7 @@ LANE_NAMES = ("TRLapTimes", "TRLane", "TRSpeed", "TRStripe", "TRLapDrop", "TRDil
 NUMBER_NAMES = LANE_NAMES + ("TRLimitOne", "TRLimitFive", "TRLimitTwenty",
                 "TRDecisiveAxial", "TRControlHalves", "TRDecisiveTilted", "TRExponents", "TRWidth", "TRApproachStraight",
                 "TRApproachTravelled", "TRApproachNever", "TRApproachRuns", "TRViscosity", "TRFlow",
-                "TRFailing", "TRExponentTop", "TRRatio", "TRRuns", "TRCpuHours", "TRMegabytes")
+                "TRFailing", "TRExponentTop", "TRLimitExponent", "TRRatio", "TRRuns", "TRCpuHours", "TRMegabytes")
 
 
 def map_field(m: dict, frame: str, name: str) -> tuple[np.ndarray, list[float]]:

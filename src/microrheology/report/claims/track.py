@@ -43,12 +43,11 @@ def _box_is_limit(entry, size) -> float | None:
 def sqrt_claim(table) -> list[Claim]:
     """zeta ~ sqrt(F) for N -> infinity, tilted, in TRACK_WINDOW (see the module docstring)."""
     limits = {t["force"]: t for t in track_study.tilted_limits(table, min_particles=4000)}
-    just = sorted(f for f, t in limits.items() if f >= TRACK_WINDOW and t["justified"] is not None)
-    if len(just) >= 2:
-        a, b = (limits[f]["justified"] for f in just[-2:])
-        s = math.log(b.intercept / a.intercept) / math.log(just[-1] / just[-2])
-        e = math.hypot(a.intercept_error / a.intercept, b.intercept_error / b.intercept) / math.log(just[-1] / just[-2])
-        verdict, number = ("yes" if near_half(s, e, SQRT_TOL) else "no"), f"justified limits: {s:.3f}$\\pm${e:.3f}"
+    between = track_study.limit_exponent(list(limits.values()), TRACK_WINDOW)
+    if between is not None:
+        f1, f2, s, e = between
+        verdict = "yes" if near_half(s, e, SQRT_TOL) else "no"
+        number = f"justified limits, $F={f1:g}\\to{f2:g}$: {s:.3f}$\\pm${e:.3f}"
     else:
         sizes = sorted({r["particles"] for r in _tilted(table) if r["force"] >= TRACK_WINDOW})
         box = max(sizes, key=lambda n: (len([r for r in _tilted(table, particles=n) if r["force"] >= TRACK_WINDOW]), n),
