@@ -159,7 +159,7 @@ def test_a_forged_replacement_is_refused_outside_verify_replace(full, tmp_path):
     path.write_text(json.dumps(forged))
     assert campaign.check_record(cache, records[0]["key"])[0] is not None  # intact as a record
     sums = (tmp_path / "SHA256SUMS").read_text()
-    with pytest.raises(ValueError, match=f"{path.name}.*changed since"):
+    with pytest.raises(ValueError, match=f"{path.name} changed since"):  # one file: no "(and 0 more)"
         workflow.rebuild_tables(quick=False, say=lambda line: None)
     assert (tmp_path / "SHA256SUMS").read_text() == sums
     assert tables.changed_inputs(tmp_path, replacements=True) == []  # what only --verify --replace accepts
@@ -176,6 +176,31 @@ def test_status_reports_damaged_entries_as_damaged(full):
     assert "damaged cache entries (1;" in text
     assert f"{path}: content does not match its content_sha256" in text
     assert "friction                1       1" not in text and "1/2 runs" in text
+
+
+def test_status_names_the_records_that_differ_from_the_checksums(full):
+    """``--status`` counted a deleted committed record as "not cached" and a forged replacement as
+    cached, without a word of SHA256SUMS (``--tables-only`` refuses both)."""
+    cache, records = full
+    assert "differ from" not in workflow.status(quick=False, workers=1)
+    gone = cache / f"{records[0]['key']}.json"
+    gone.unlink()
+    forged_path = cache / f"{records[1]['key']}.json"
+    forged = json.loads(forged_path.read_text())
+    forged["summary"]["intruder_velocity"] *= 0.8
+    forged["replaces"] = {"json_sha256": hashlib.sha256(forged_path.read_bytes()).hexdigest()}
+    forged["content_sha256"] = campaign.content_hash(forged)
+    forged_path.write_text(json.dumps(forged))
+    text = workflow.status(quick=False, workers=1)
+    assert "(1 changed, 1 missing;" in text
+    assert f"changed: {forged_path}" in text and f"missing: {gone}" in text
+
+
+def test_status_caps_the_workers_of_its_estimate_at_the_cores(full):
+    cores = os.cpu_count() or 1
+    text = workflow.status(quick=False, workers=cores + 38)
+    assert text.startswith(f"campaign: workers {cores + 38} > the {cores} core(s)")
+    assert f"on {cores + 38} worker" not in text
 
 
 @pytest.mark.parametrize("name", ["../../x", "/etc/hostname", "sub/x.npz", "..", ".hidden"])

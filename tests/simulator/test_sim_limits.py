@@ -197,8 +197,9 @@ def test_a_users_run_at_a_new_host_writes_its_calibration_outside_data(tmp_path,
     data = json.loads(made.read_text())
     data["driving_temperature"] *= 2
     made.write_text(json.dumps(data))
-    with pytest.raises(ValueError, match=f"calibration {made} matches neither"):
+    with pytest.raises(ValueError, match=f"calibration {made} matches neither") as err:
         simulate(p, show_progress=False)
+    assert "git checkout" not in str(err.value) and "delete it" in str(err.value)  # not under git
 
 
 def test_a_committed_calibration_is_checked_against_the_checksums_before_use(tmp_path, monkeypatch):

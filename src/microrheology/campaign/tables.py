@@ -357,7 +357,8 @@ def require_unchanged(data_dir: Path, keys: Iterable[str] | None = None, accept_
     missing = missing_inputs(data_dir, keys)
     if (changed or missing) and not accept_changed:
         first, what = (changed[0], "changed") if changed else (missing[0], "is missing")
-        raise ValueError(f"{data_dir / first} (and {len(changed) + len(missing) - 1} more) {what} since "
+        more = len(changed) + len(missing) - 1
+        raise ValueError(f"{data_dir / first}{f' (and {more} more)' if more else ''} {what} since "
                          f"{data_dir / 'SHA256SUMS'} was written; restore it (git checkout) or accept the "
                          "change explicitly (campaign --accept-changed)")
     return changed + missing

@@ -68,8 +68,8 @@ def status(quick: bool = False, workers: int | None = None) -> str:
     and left, every unfinished state point with its friction error so far, the state points above
     their error target, and every damaged cache entry (``tasks.check_record``). Runs and writes
     nothing. ``workers``: for the wall-time estimate (default: this machine's cores)."""
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
-        raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+    notes: list[str] = []
+    workers = check_workers(workers, notes.append)
     plan, cache = sweeps.plan(quick=quick), cache_folder(quick)
     found, damaged = [], []
     for key in sorted(planned_keys(plan)):  # a task in two sweeps counts once
@@ -78,7 +78,7 @@ def status(quick: bool = False, workers: int | None = None) -> str:
             found.append(record)
         elif why != "missing":
             damaged.append((key, why))
-    text = sweeps.status_report(plan, found, workers or os.cpu_count() or 1)
+    text = "".join(n + "\n" for n in notes) + sweeps.status_report(plan, found, workers or os.cpu_count() or 1)
     above = sweeps.error_target_report(found)
     if above:
         text += "\n" + above
@@ -86,7 +86,23 @@ def status(quick: bool = False, workers: int | None = None) -> str:
         text += (f"\ndamaged cache entries ({len(damaged)}; counted as not cached, redone by the next "
                  "campaign, or restore them with git checkout):")
         text += "".join(f"\n  {cache / (k + '.json')}: {why}" for k, why in damaged)
+    if not quick:
+        text += _checksum_report(planned_keys(plan))
     return text
+
+
+def _checksum_report(keys: list[str]) -> str:
+    """The tables' inputs that changed or went missing since data/SHA256SUMS was written (what
+    ``--tables-only`` would refuse), for ``status``; empty when there are none."""
+    changed = tables.changed_inputs(paths.DATA_DIR)
+    missing = tables.missing_inputs(paths.DATA_DIR, keys)
+    if not changed and not missing:
+        return ""
+    text = (f"\ninputs that differ from {paths.DATA_DIR / 'SHA256SUMS'} ({len(changed)} changed, {len(missing)}"
+            " missing; --tables-only refuses them: restore them with git checkout, or accept them with"
+            " --accept-changed):")
+    return text + "".join(f"\n  changed: {paths.DATA_DIR / r}" for r in changed) + \
+        "".join(f"\n  missing: {paths.DATA_DIR / r}" for r in missing)
 
 
 def prune(quick: bool = False, dry_run: bool = False, say: Say = print) -> list[Path]:

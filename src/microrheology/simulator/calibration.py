@@ -105,12 +105,14 @@ def check_file(path: Path, key: dict) -> float:
     except ValueError:
         raise ValueError(f"calibration {path} is unreadable; delete it (it is measured again) or restore "
                          "it (git checkout)") from None
-    if listed is not None:
+    if listed is not None:  # a committed calibration: git has the original
         ok, why = hashlib.sha256(data).hexdigest() == listed, "differs from data/SHA256SUMS"
-    else:
+        fix = "restore it (git checkout) or delete it"
+    else:  # a user's own (outside git): measured again when deleted
         ok, why = rec.get("content_sha256") == content_hash(rec), "matches neither data/SHA256SUMS nor its content_sha256"
+        fix = "delete it (it is measured again on the next run)"
     if not ok:
-        raise ValueError(f"calibration {path} {why} (edited?); restore it (git checkout) or delete it")
+        raise ValueError(f"calibration {path} {why} (edited?); {fix}")
     td = rec.get("driving_temperature")
     if rec.get("key") != key or not isinstance(td, (int, float)) or not np.isfinite(td) or td <= 0:
         raise ValueError(f"calibration {path} is not a calibration of {key} (key or driving_temperature)")
