@@ -123,7 +123,7 @@ def test_top_up_runs_repeat_the_parameters_of_their_points_committed_runs():
     joins that point's row of friction.csv; its seeds are new."""
     keys = dict.fromkeys(t.key() for ts in campaign_plan.plan().values() for t in ts)
     records = [r for k in keys if (r := campaign.load_valid(paths.FULL_CACHE, k)) is not None]
-    for task in campaign_plan.plan()["top_up"]:
-        same = [r for r in records if r["parameters"] == task.parameters]
+    for task in campaign_plan.plan()["top_up"]:  # the other runs of its point (once committed, it is one)
+        same = [r for r in records if r["parameters"] == task.parameters and r["key"] != task.key()]
         assert same, f"no committed run with the parameters of top-up {task.parameters}"
         assert task.seed not in {r["seed"] for r in same}

@@ -287,7 +287,11 @@ def _track_points(quick: bool) -> list[TrackPoint]:
     # taken between limits above the crossover
     heavy += [TrackPoint(0.8, 0.9, 1.0, 20000.0, 64000, 30.0, 15.0, 601)]
     heavy += [TrackPoint(0.8, 0.1, 1.0, 20000.0, n, 20.0, 8.0, 601) for n in (4000, 16000)]
-    return dense + axial + switch_on + decisive + viscosity + others + inelastic + heavy
+    # more seeds where one run was not enough: phi 0.2, F 5000 (6.3 % error, above the 5 % target)
+    # and eps 0.1, F 5000, N 4000 (its run failed the stationarity test)
+    more = [TrackPoint(0.2, 0.9, 1.0, 5000.0, 16000, 60.0, 10.0, s) for s in (602, 603)]
+    more += [TrackPoint(0.8, 0.1, 1.0, 5000.0, 4000, 25.0, 8.0, 602)]
+    return dense + axial + switch_on + decisive + viscosity + others + inelastic + heavy + more
 
 
 def _task(phi, eps, force, n, duration, equilibration, seed, bare_friction=BARE_FRICTION, **extra) -> Task:
@@ -339,6 +343,12 @@ TOP_UP = (TopUp(0.05, 0.9, 1.0, 1000.0, 1000, 200.0, 50.0, (3, 4, 5)),
           TopUp(0.8, 0.1, 1.0, 5.0, 250, 4000.0, 50.0, (205, 206, 207)),
           TopUp(0.8, 0.7, 1.0, 50.0, 1000, 200.0, 50.0, (3, 4)),
           TopUp(0.8, 0.9, 1.0, 20.0, 1000, 4000.0, 50.0, tuple(range(103, 111))))
+#: the second round: the 4 of them still above the target after the first (the dilute points'
+#: first runs underestimated their scatter), 1.4 times the runs ``campaign --status`` then named
+TOP_UP += (TopUp(0.05, 0.9, 1.0, 1000.0, 1000, 200.0, 50.0, tuple(range(6, 13))),
+           TopUp(0.05, 0.9, 1.0, 5000.0, 4000, 120.0, 10.0, tuple(range(405, 410))),
+           TopUp(0.2, 0.9, 1.0, 1000.0, 4000, 120.0, 10.0, (404, 405)),
+           TopUp(0.2, 0.9, 1.0, 1000.0, 16000, 120.0, 10.0, tuple(range(404, 411))))
 
 
 def top_up_tasks(points: tuple[TopUp, ...]) -> list[Task]:
