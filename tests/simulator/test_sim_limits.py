@@ -258,3 +258,27 @@ def test_checkpoint_seconds_is_a_flag(tmp_path, monkeypatch, capsys):
     assert saves == []
     assert main([*CLI_TINY, "--out", str(tmp_path / "c"), "--checkpoint-seconds=-1"]) == 2
     assert "checkpoint_seconds must be a finite number" in capsys.readouterr().err
+
+
+def test_the_random_insertion_reports_its_progress_and_places_the_same_disks(monkeypatch, capsys):
+    """``--particles 10000000``: "placing 10000000 disks", then minutes without a line (issue 24)."""
+    from microrheology.simulator import packing
+    from microrheology.simulator.rng import seed_state
+
+    radii = np.where(np.arange(500) % 2 == 0, 1.0, 1.4)
+    quiet, ok = packing.random_insertion(radii, 100.0, seed_state(3), 1000)
+    monkeypatch.setattr(packing, "INSERTION_BATCH", 64)
+    seen = []
+    loud, ok_loud = packing.random_insertion(radii, 100.0, seed_state(3), 1000, report=lambda d, n: seen.append((d, n)))
+    assert ok and ok_loud and np.array_equal(quiet, loud)
+    assert seen[-1] == (500, 500) and len(seen) == 8 and all(n == 500 for _, n in seen)
+    monkeypatch.setattr(cost, "seconds", lambda p: (1e4, "a test"))
+    monkeypatch.setattr(run_mod, "PROGRESS_SECONDS", 0.0)
+    p = SimulationParameters(**dict(TINY, packing_fraction=0.6, particles=200))
+    quiet_run = simulate(p, show_progress=False)
+    loud_run = simulate(p, show_progress=True)
+    err = capsys.readouterr().err
+    assert all(np.array_equal(quiet_run.arrays[k], loud_run.arrays[k]) for k in quiet_run.arrays)
+    assert "simulate: placing disks, 64/200" in err and "simulate: placing disks, 200/200" in err
+    assert "simulate: 200 disks placed in" in err
+    assert "simulate: growth, chunk" in err

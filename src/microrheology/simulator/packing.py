@@ -7,6 +7,8 @@ B = (R_i + R_j) gamma); velocities are rescaled to T = 1 between growth chunks.
 """
 from __future__ import annotations
 
+from typing import Callable
+
 import numpy as np
 from numba import njit
 
@@ -47,25 +49,11 @@ def _free(x, y, r, pos, radii, L, head, nxt, nc, cs, big, first):
 
 
 @njit(cache=True)
-def random_insertion(radii, L, rng, max_trials):
-    """Non-overlapping random positions for disks of the given radii (largest first) in a box L.
-
-    Returns (positions, ok); ok is False when some disk found no place in max_trials trials.
-    """
-    n = radii.shape[0]
-    order = np.argsort(-radii)
-    rmax_host = 0.0
-    for k in range(1, n):
-        rmax_host = max(rmax_host, radii[order[k]])
-    if n == 1:
-        rmax_host = radii[0]
-    nc = max(1, int(L / (2.0 * rmax_host)))
-    cs = L / nc
-    head = -np.ones(nc * nc, dtype=np.int64)
-    nxt = -np.ones(n, dtype=np.int64)
-    pos = np.zeros((n, 2))
+def _insert(radii, order, L, rng, max_trials, pos, head, nxt, nc, cs, k0, k1):
+    """Place the disks order[k0:k1] (``random_insertion``'s loop); returns the first k that found
+    no place in max_trials trials, or k1."""
     big = order[0]
-    for k in range(n):
+    for k in range(k0, k1):
         i = order[k]
         placed = False
         for _ in range(max_trials):
@@ -81,7 +69,43 @@ def random_insertion(radii, L, rng, max_trials):
                 placed = True
                 break
         if not placed:
+            return k
+    return k1
+
+
+@njit(cache=True)
+def _largest_first(radii):
+    """The insertion order (numba's argsort: its order among equal radii is the one the
+    fixed-seed packings were made with, numpy's may differ)."""
+    return np.argsort(-radii)
+
+
+#: disks placed per compiled call of ``random_insertion`` (between two calls it can report progress)
+INSERTION_BATCH = 1 << 16
+
+
+def random_insertion(radii: np.ndarray, L: float, rng: np.ndarray, max_trials: int,
+                     report: Callable[[int, int], None] | None = None) -> tuple[np.ndarray, bool]:
+    """Non-overlapping random positions for disks of the given radii (largest first) in a box L.
+
+    Returns (positions, ok); ok is False when some disk found no place in max_trials trials.
+    The disks are placed INSERTION_BATCH at a time, ``report(placed, total)`` called after each
+    batch; the positions do not depend on the batches (one random stream, consumed in order).
+    """
+    n = radii.shape[0]
+    order = _largest_first(radii)
+    rmax_host = float(radii[order[1:]].max()) if n > 1 else float(radii[0])
+    nc = max(1, int(L / (2.0 * rmax_host)))
+    cs = L / nc
+    head = -np.ones(nc * nc, dtype=np.int64)
+    nxt = -np.ones(n, dtype=np.int64)
+    pos = np.zeros((n, 2))
+    for k0 in range(0, n, INSERTION_BATCH):
+        k1 = min(n, k0 + INSERTION_BATCH)
+        if _insert(radii, order, L, rng, max_trials, pos, head, nxt, nc, cs, k0, k1) < k1:
             return pos, False
+        if report is not None:
+            report(k1, n)
     return pos, True
 
 

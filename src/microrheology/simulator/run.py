@@ -45,7 +45,7 @@ from .neighbours import max_neighbours
 from .packing import INSERTION_PACKING, random_insertion
 from .parameters import SimulationParameters
 from .results import reduce
-from .rng import normals, seed_state, uniform
+from .rng import normal_rows, seed_state, uniform
 from .version import SIMULATOR_VERSION
 
 SAMPLE_CAPACITY = 20000
@@ -144,8 +144,9 @@ def check_out(out: str | os.PathLike | None) -> Path | None:
     return stem
 
 
-def initial_state(p: SimulationParameters) -> dict[str, np.ndarray]:
-    """Random insertion at low density, Maxwellian velocities at T = 1, growth set up (not run)."""
+def initial_state(p: SimulationParameters, report: "SetupProgress | None" = None) -> dict[str, np.ndarray]:
+    """Random insertion at low density, Maxwellian velocities at T = 1, growth set up (not run);
+    ``report`` (a loud run's) prints progress lines through the insertion."""
     radii, masses, intr = composition(p)
     n = radii.size
     L = box_side(p, radii)
@@ -162,16 +163,14 @@ def initial_state(p: SimulationParameters) -> dict[str, np.ndarray]:
     st = S.allocate(n, ncell, maxnb)
     P, par, ipar = st["P"], st["par"], st["ipar"]
     st["rng"][:] = seed_state(p.seed)
-    pos, ok = random_insertion(radii * s0, L, st["rng"], 100000)
+    pos, ok = random_insertion(radii * s0, L, st["rng"], 100000, report=report)
     if not ok:
         raise ValueError("packing_fraction: random insertion failed")
     P[:, S.X] = pos[:, 0]
     P[:, S.Y] = pos[:, 1]
     P[:, S.R] = radii
     P[:, S.M] = masses
-    vel = np.empty((n, 2))
-    for i in range(n):  # Maxwellian from the numba RNG (deterministic, checkpointable)
-        vel[i] = normals(st["rng"])
+    vel = normal_rows(st["rng"], n)  # Maxwellian from the numba RNG (deterministic, checkpointable)
     vel /= np.sqrt(masses)[:, None]
     P[:, S.VX] = vel[:, 0]
     P[:, S.VY] = vel[:, 1]
@@ -190,6 +189,9 @@ def initial_state(p: SimulationParameters) -> dict[str, np.ndarray]:
     ipar[S.INTR] = intr
     ipar[S.KINTR] = int(math.ceil((R_INTRUDER + hmax + 2 * skin) / cs)) if intr >= 0 else 1
     ipar[S.KHOSTN] = int(math.ceil((2 * hmax + 2 * skin) / cs))
+    if report is not None:
+        report.note(f"simulate: {n} disks placed in {cost.text(report.elapsed())}; building the neighbour lists "
+                    "and the event queue")
     synchronise_state(st, 0.0)
     return st
 
@@ -266,10 +268,11 @@ def fresh_time(bare_friction: float) -> float:
 class Run:
     """State machine over the stages growth -> equilibration -> measurement -> done."""
 
-    def __init__(self, p: SimulationParameters, driving_temperature: float | None):
+    def __init__(self, p: SimulationParameters, driving_temperature: float | None,
+                 report: "SetupProgress | None" = None):
         self.p = p
         self.td = driving_temperature
-        self.st = initial_state(p)
+        self.st = initial_state(p, report)
         par = self.st["par"]
         s0 = par[S.SREF]
         self.t_growth = (1.0 - s0) / p.growth_rate if par[S.GROW] > 0 else 0.0
@@ -485,7 +488,7 @@ def simulate(params: SimulationParameters | None = None, out: str | os.PathLike 
     td = resolve_driving_temperature(p, calibrate_into)
     if loud:
         _note(f"simulate: placing {p.particles} disks (random insertion at phi {min(p.packing_fraction, INSERTION_PACKING):g})")
-    run = Run(p, td)
+    run = Run(p, td, SetupProgress() if loud else None)
     key = _hash({"params": p.to_dict(), "td": td, "format": CHECKPOINT_FORMAT})
     if saved is not None and str(saved["key"]) == key:
         run.load(saved)
@@ -517,6 +520,27 @@ def _checkpoint_period(seconds: float | None) -> float:
 
 def _note(line: str) -> None:
     print(line, file=sys.stderr, flush=True)
+
+
+class SetupProgress:
+    """The progress lines of a loud run's set-up (``initial_state``), every PROGRESS_SECONDS, in the
+    format of the run's own (``_run_chunks``): called with (disks placed, disks) by the insertion."""
+
+    def __init__(self) -> None:
+        self.t0 = self.last = time.perf_counter()
+
+    def elapsed(self) -> float:
+        return time.perf_counter() - self.t0
+
+    def __call__(self, done: int, total: int) -> None:
+        now = time.perf_counter()
+        if now - self.last >= PROGRESS_SECONDS:
+            eta = (now - self.t0) * (total - done) / max(done, 1)
+            _note(f"simulate: placing disks, {done}/{total}, {cost.text(now - self.t0)} so far, ETA {cost.text(eta)}")
+            self.last = now
+
+    def note(self, line: str) -> None:
+        _note(line)
 
 
 def _announce(p: SimulationParameters) -> bool:
