@@ -62,6 +62,20 @@ def test_the_command_line_refuses_them_in_one_line(flag, value, name, no_run, ca
     assert len(err.strip().splitlines()) == 1 and name in err
 
 
+def test_the_command_line_offers_only_what_it_can_change(no_run, capsys):
+    """``simulate --duration 1e9`` said "or sample_interval must be >= ...": simulate has no such flag."""
+    assert main([*CLI_TINY, "--duration", "1e9"]) == 2  # the last --duration counts
+    err = capsys.readouterr().err
+    assert "duration must be <= 1e+06" in err and "sample_interval" not in err and len(err.strip().splitlines()) == 1
+    with pytest.raises(ValueError, match="or sample_interval must be >= duration / 1e[+]08 = 10"):
+        SimulationParameters(**dict(TINY, duration=1e9)).validate()  # the Python API has the field
+    import dataclasses
+
+    from microrheology.cli.simulate import FLAGGED
+
+    assert FLAGGED <= {f.name for f in dataclasses.fields(SimulationParameters)} and "sample_interval" not in FLAGGED
+
+
 def test_long_but_possible_runs_are_allowed():
     """Refuse only what cannot work: a long run is not an error."""
     SimulationParameters(duration=1e6).validate()

@@ -59,11 +59,18 @@ KEYS = ("particles", "simulated_time", "collisions", "kicks", "wall_seconds", "c
         "intruder_velocity_error", "friction", "friction_error", "tc_collisions", "max_overlap", "psi6")
 
 
+#: the ``SimulationParameters`` fields this command line sets; an error offers no change to the others
+FLAGGED = frozenset({"packing_fraction", "restitution", "bare_friction", "driving_temperature", "pulling_force",
+                     "particles", "small_fraction", "intruder", "duration", "equilibration", "seed", "kick_interval"})
+
+
 def run(args) -> int:
+    import dataclasses
+
     from microrheology.simulator import simulate
 
     params = parameters(args)
-    params.validate()
+    params.validate(fixed={f.name for f in dataclasses.fields(params)} - FLAGGED)
     if args.out is not None and not args.force:
         done = finished(args.out, params)
         if done is not None:

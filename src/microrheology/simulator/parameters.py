@@ -9,7 +9,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Collection
 
 import numpy as np
 
@@ -88,12 +88,14 @@ class SimulationParameters:
     pull_slope: float = 0.0
     measure: tuple = ()
 
-    def validate(self) -> None:
+    def validate(self, fixed: Collection[str] = ()) -> None:
         """Every input in its range, named in the error (``_check_numbers``, ``_check_kinds``,
-        ``_check_samples``), then what the model and double precision can honour (``limits``)."""
+        ``_check_samples``), then what the model and double precision can honour (``limits``).
+        ``fixed``: fields the caller cannot set (a command line without their flag), which a
+        message then does not offer to change."""
         self._check_numbers()
         self._check_kinds()
-        self._check_samples()
+        self._check_samples(fixed)
         from . import limits
 
         limits.check(self)
@@ -150,17 +152,20 @@ class SimulationParameters:
         if not self.intruder and self.particles < 2:
             raise ValueError("particles must be >= 2 without an intruder")
 
-    def _check_samples(self) -> None:
+    def _check_samples(self, fixed: Collection[str]) -> None:
         if self.block_time < self.sample_interval:
             raise ValueError("block_time must be >= sample_interval")
         if self.duration < 10 * self.sample_interval:
             raise ValueError(f"duration must be >= 10 sample intervals ({10 * self.sample_interval}), got {self.duration}")
         if self.duration / self.sample_interval > MAX_SAMPLES:
+            longest = f"{self.sample_interval * MAX_SAMPLES:.3g}"
+            if "sample_interval" in fixed:
+                raise ValueError(f"duration must be <= {longest} ({MAX_SAMPLES:.0e} samples, one every "
+                                 f"{self.sample_interval:g} time units), got {self.duration!r}")
             raise ValueError(f"duration / sample_interval must be <= {MAX_SAMPLES:.0e} samples, got duration "
                              f"{self.duration!r} / sample_interval {self.sample_interval!r}: duration must be <= "
-                             f"{self.sample_interval * MAX_SAMPLES:.3g} at this sample_interval, or "
-                             f"sample_interval must be >= duration / {MAX_SAMPLES:.0e} = "
-                             f"{self.duration / MAX_SAMPLES:.3g}")
+                             f"{longest} at this sample_interval, or sample_interval must be >= duration / "
+                             f"{MAX_SAMPLES:.0e} = {self.duration / MAX_SAMPLES:.3g}")
         lag = self.max_lag if self.max_lag else min(self.duration / 5, 1000.0)  # as Run measures it
         if lag / self.sample_interval > MAX_LAGS:
             raise ValueError(f"max_lag / sample_interval must be <= {MAX_LAGS:.0e} (lag histogram of "
