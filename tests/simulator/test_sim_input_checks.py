@@ -43,6 +43,27 @@ def test_corrupt_checkpoint_is_named_and_restart_discards_it(tmp_path, monkeypat
     assert (tmp_path / "run.json").exists() and not ck.exists()
 
 
+@pytest.mark.parametrize("flags", [["--force"], ["--restart"], ["--checkpoint-seconds", "5"]])
+def test_flags_that_act_on_out_are_refused_without_it(flags, no_run, capsys):
+    """``simulate ... --checkpoint-seconds 5`` (or --force, --restart) without --out: exit 0, no word."""
+    assert main([*CLI_TINY, *flags]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"error: {flags[0]} needs --out") and len(err.strip().splitlines()) == 1
+
+
+def test_checkpoint_seconds_is_checked_before_the_complete_out(tmp_path, monkeypatch, capsys):
+    """``--checkpoint-seconds -1`` was refused on a fresh --out but accepted ("complete; nothing to
+    do") on a complete one."""
+    assert main([*CLI_TINY, "--out", str(tmp_path / "run")]) == 0
+    monkeypatch.setattr(run_mod, "Run", lambda *a, **k: pytest.fail("the run started before the check"))
+    assert main([*CLI_TINY, "--out", str(tmp_path / "run")]) == 0
+    assert "complete" in capsys.readouterr().err
+    for bad in ("-1", "nan"):
+        assert main([*CLI_TINY, "--out", str(tmp_path / "run"), "--checkpoint-seconds", bad]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith("error: checkpoint_seconds must be") and "complete" not in err
+
+
 def test_too_few_particles_for_the_box_give_the_smallest_number():
     """--particles 1 was a SimulationStuckError traceback after 1.8 s."""
     with pytest.raises(ValueError, match=r"particles must be >= 11 at packing_fraction 0.8 with the intruder"):

@@ -71,6 +71,7 @@ def run(args) -> int:
 
     params = parameters(args)
     params.validate(fixed={f.name for f in dataclasses.fields(params)} - FLAGGED)
+    check_out_flags(args)
     if args.out is not None and not args.force:
         done = finished(args.out, params)
         if done is not None:
@@ -78,10 +79,25 @@ def run(args) -> int:
                   "(--force recomputes it)", file=sys.stderr)
             show(done, args.json)
             return 0
-    result = simulate(params, out=args.out, restart=getattr(args, "restart", False),
-                      checkpoint_seconds=getattr(args, "checkpoint_seconds", None))
+    result = simulate(params, out=args.out, restart=args.restart, checkpoint_seconds=args.checkpoint_seconds)
     show(result.summary, args.json)
     return 0
+
+
+def check_out_flags(args) -> None:
+    """The flags that act on --out's files need --out, and --checkpoint-seconds is a number of
+    seconds, checked before --out's completeness (``--checkpoint-seconds -1`` was accepted on a
+    complete --out, refused on a fresh one) or any work."""
+    from microrheology.simulator.run import checkpoint_period
+
+    given = {"--force": args.force, "--restart": args.restart,
+             "--checkpoint-seconds": args.checkpoint_seconds is not None}
+    for flag, on in given.items():
+        if on and args.out is None:
+            raise ValueError(f"{flag} needs --out: it acts on OUT.npz, OUT.json and OUT.checkpoint.npz, and "
+                             "without --out nothing is written; add --out OUT or drop the flag")
+    if args.out is not None:
+        checkpoint_period(args.checkpoint_seconds)
 
 
 def parameters(args):

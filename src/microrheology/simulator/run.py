@@ -479,7 +479,7 @@ def simulate(params: SimulationParameters | None = None, out: str | os.PathLike 
     p.validate()
     check_memory(p)
     out = check_out(out)
-    every = _checkpoint_period(checkpoint_seconds)
+    every = checkpoint_period(checkpoint_seconds)
     if out is not None:
         check_space(out.parent, cost.disk_bytes(p, memory_estimate(p)), "out")
     ck = Path(str(out) + ".checkpoint.npz") if out is not None else None
@@ -506,7 +506,9 @@ def simulate(params: SimulationParameters | None = None, out: str | os.PathLike 
     return SimulationResult(summary, arrays)
 
 
-def _checkpoint_period(seconds: float | None) -> float:
+def checkpoint_period(seconds: float | None) -> float:
+    """Seconds between checkpoints: ``seconds``, else $MICRORHEOLOGY_CHECKPOINT_SECONDS, else
+    CHECKPOINT_SECONDS; a finite number >= 0 or a ValueError naming checkpoint_seconds."""
     if seconds is None:
         seconds = os.environ.get("MICRORHEOLOGY_CHECKPOINT_SECONDS", CHECKPOINT_SECONDS)
     try:
