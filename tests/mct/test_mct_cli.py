@@ -120,6 +120,31 @@ def test_strings_for_numbers_are_refused_naming_the_parameter():
         friction_curve(-0.05, 200.0, ["1", 2.0], "linear")
 
 
+@pytest.mark.parametrize("curve", ["friction_curve", "converged_friction_curve"])
+@pytest.mark.parametrize("args, message", [
+    ((-0.05, 1.0, [1.0], "abc"), "closure must be one of"),            # after 0.85 s of host solve
+    ((-0.05, 1.0, [1.0], "linear", "xyz"), "formulation must be one of"),
+    ((-0.05, 1.0, [1.0, 1e300], "linear"), "force must lie in"),
+    ((-0.05, 1e300, [1.0], "linear"), "v_A must lie in"),
+    ((1e300, 1.0, [1.0], "linear"), "sigma must lie in"),
+])
+def test_curves_check_every_argument_before_solving_the_host(curve, args, message, monkeypatch):
+    """``friction_curve(-0.05, 1, [1], 'abc')`` checked the closure only after solving the host."""
+    from microrheology.mct import curves
+
+    monkeypatch.setattr(curves, "solve_host", lambda *a, **k: pytest.fail("the host was solved before the check"))
+    with pytest.raises(ValueError, match=message):
+        getattr(curves, curve)(*args)
+
+
+def test_friction_curve_refuses_an_unknown_keyword_before_solving_the_host(monkeypatch):
+    from microrheology.mct import curves
+
+    monkeypatch.setattr(curves, "solve_host", lambda *a, **k: pytest.fail("the host was solved before the check"))
+    with pytest.raises(TypeError, match="blok_size"):
+        curves.friction_curve(-0.05, 1.0, [1.0], "linear", blok_size=64)
+
+
 @pytest.mark.parametrize("suffix, magic", [("svg", b"<svg"), ("pdf", b"%PDF"), ("png", b"\x89PNG")])
 def test_the_plot_is_written_in_the_format_its_suffix_names(tmp_path, suffix, magic):
     """``--plot x.svg`` wrote a PDF named .svg."""

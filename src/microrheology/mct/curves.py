@@ -9,7 +9,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from microrheology.mct.correlators import BLOCK_SIZE, DivergenceError, HostSolution, solve_host, solve_probe
-from microrheology.mct.equations import check_real
+from microrheology.mct.equations import ProbeEquation, check_real, check_sigma
+
+#: the keywords ``friction_curve`` passes on (to ``solve_host``: block_size, t_max; the rest to ``solve_probe``)
+CURVE_KEYWORDS = ("block_size", "t_max", "h0", "bound")
 
 
 def friction_curve(sigma: float, v_A: float, forces, closure: str, formulation: str = "printed",
@@ -20,7 +23,10 @@ def friction_curve(sigma: float, v_A: float, forces, closure: str, formulation: 
     (friction, t_diverged) with friction = nan and t_diverged = the divergence time at those
     points (t_diverged = nan where the solution is fine).
     """
-    forces = check_forces(forces)
+    forces = check_curve(sigma, v_A, forces, closure, formulation)
+    unknown = sorted(set(kwargs) - set(CURVE_KEYWORDS))
+    if unknown:
+        raise TypeError(f"friction_curve got unexpected keyword arguments {unknown}; it takes {list(CURVE_KEYWORDS)}")
     if host is None:
         host = solve_host(sigma, **{k: kwargs.pop(k) for k in ("block_size", "t_max") if k in kwargs})
     zeta = np.empty(forces.size)
@@ -34,6 +40,17 @@ def friction_curve(sigma: float, v_A: float, forces, closure: str, formulation: 
             zeta[n] = np.nan
             t_div[n] = exc.time
     return (zeta, t_div) if return_status else zeta
+
+
+def check_curve(sigma, v_A, forces, closure, formulation) -> np.ndarray:
+    """Every argument of a curve checked before the host is solved (``friction_curve(-0.05, 1, [1],
+    'abc')`` named the closure only after 0.85 s of host solve): sigma, and the probe equation at
+    each force (closure, formulation, force and v_A ranges). Returns the forces as an array."""
+    forces = check_forces(forces)
+    check_sigma(sigma)
+    for F in forces:
+        ProbeEquation.build(float(F), v_A, closure, formulation)
+    return forces
 
 
 def check_forces(forces) -> np.ndarray:
@@ -75,9 +92,7 @@ def converged_friction_curve(sigma: float, v_A: float, forces, closure: str,
     hosts: optional cache {block_size: HostSolution} shared between calls.
     """
     rtol = check_real("rtol", rtol, lo=0.0, hi=1.0, lo_open=True)
-    forces = check_forces(forces)
-    if forces.ndim != 1 or forces.size == 0 or not np.all(np.isfinite(forces)):
-        raise ValueError("forces must be a non-empty 1-d array of finite numbers")
+    forces = check_curve(sigma, v_A, forces, closure, formulation)
     hosts = {} if hosts is None else hosts
 
     def host(N):
