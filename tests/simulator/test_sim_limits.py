@@ -296,3 +296,17 @@ def test_the_random_insertion_reports_its_progress_and_places_the_same_disks(mon
     assert "simulate: placing disks, 64/200" in err and "simulate: placing disks, 200/200" in err
     assert "simulate: 200 disks placed in" in err
     assert "simulate: growth, chunk" in err
+
+
+def test_a_long_chunk_reports_inside_it_with_unchanged_results(monkeypatch, capsys):
+    """At N = 1e7 one growth chunk is ~15 min of CPU: lines only at chunk ends broke "progress every 30 s"."""
+    monkeypatch.setattr(run_mod, "MAX_EVENTS_PER_CALL", 200)  # many compiled calls per chunk
+    p = SimulationParameters(**dict(TINY, packing_fraction=0.6, particles=200))
+    quiet = simulate(p, show_progress=False)
+    monkeypatch.setattr(cost, "seconds", lambda p: (1e4, "a test"))
+    monkeypatch.setattr(run_mod, "PROGRESS_SECONDS", 0.0)
+    loud = simulate(p, show_progress=True)
+    err = capsys.readouterr().err
+    assert all(np.array_equal(quiet.arrays[k], loud.arrays[k]) for k in quiet.arrays)
+    assert "simulate: growth, chunk 0." in err and "simulate: equilibration, chunk " in err
+    assert "simulate: growth, chunk 1/" in err  # and at the chunk ends, as before

@@ -28,7 +28,7 @@ import time
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -287,6 +287,8 @@ class Run:
         self.last_reorder = -1
         self.measurements = measurements.active(p)
         self.obs: dict[str, np.ndarray] = {}
+        #: called (with the fraction of the interval done) between two compiled calls of a chunk
+        self.tick: Callable[[float], None] | None = None
         if self.n_growth == 0:
             self._begin_equilibration()
 
@@ -378,6 +380,7 @@ class Run:
 
     def _advance(self, t_stop, buf, measure=False):
         st = self.st
+        t_entry = float(st["par"][S.TNOW])
         while True:
             t_before = float(st["par"][S.TNOW])
             code = advance_state(st, t_stop, MAX_EVENTS_PER_CALL, buf)
@@ -391,6 +394,8 @@ class Run:
                 self._consume(buf, ns)
             if code == 0:
                 return
+            if self.tick is not None:  # a long chunk (N = 1e7: minutes) reports inside it too
+                self.tick((float(st["par"][S.TNOW]) - t_entry) / max(t_stop - t_entry, 1e-300))
 
     def _consume(self, buf, ns):
         for meas in self.measurements:
@@ -558,8 +563,22 @@ def _announce(p: SimulationParameters) -> bool:
 
 def _run_chunks(run: "Run", ck: Path | None, key: str, every: float, show_progress: bool, loud: bool) -> None:
     """Step ``run`` to its end, checkpointing to ``ck`` every ``every`` seconds (0: every chunk)."""
-    last_ck = last_note = t0 = time.perf_counter()
+    last_ck = t0 = time.perf_counter()
     first = run.chunks_done()
+    last_note = [t0]
+
+    def note(within: float = 0.0) -> None:
+        """A progress line if PROGRESS_SECONDS have passed; ``within``: the fraction of the chunk done."""
+        now = time.perf_counter()
+        if loud and now - last_note[0] >= PROGRESS_SECONDS:
+            done = run.chunks_done() + min(max(within, 0.0), 0.99) if within else run.chunks_done()
+            eta = (now - t0) * (run.total_chunks() - done) / max(done - first, 0.01 if within else 1)
+            _note(f"simulate: {('growth', 'equilibration', 'measurement', 'done')[run.stage]}, chunk "
+                  f"{f'{done:.2f}' if within else done}/{run.total_chunks()}, {cost.text(now - t0)} so far, "
+                  f"ETA {cost.text(eta)}")
+            last_note[0] = now
+
+    run.tick = note
     bar = progress(total=run.total_chunks(), initial=first, desc="simulate", unit="chunk",
                    **({} if show_progress else {"disable": True}))
     while run.stage < 3:
@@ -569,12 +588,7 @@ def _run_chunks(run: "Run", ck: Path | None, key: str, every: float, show_progre
         if ck is not None and (now - last_ck >= every or every <= 0):
             _checkpoint(ck, key, run)
             last_ck = now
-        if loud and now - last_note >= PROGRESS_SECONDS:
-            done = run.chunks_done()
-            eta = (now - t0) * (run.total_chunks() - done) / max(done - first, 1)
-            _note(f"simulate: {('growth', 'equilibration', 'measurement', 'done')[run.stage]}, chunk {done}/"
-                  f"{run.total_chunks()}, {cost.text(now - t0)} so far, ETA {cost.text(eta)}")
-            last_note = now
+        note()
     bar.close()
 
 
