@@ -62,6 +62,20 @@ def test_the_command_line_refuses_them_in_one_line(flag, value, name, no_run, ca
     assert len(err.strip().splitlines()) == 1 and name in err
 
 
+def test_the_command_line_offers_only_what_it_can_change(no_run, capsys):
+    """``simulate --duration 1e9`` said "or sample_interval must be >= ...": simulate has no such flag."""
+    assert main([*CLI_TINY, "--duration", "1e9"]) == 2  # the last --duration counts
+    err = capsys.readouterr().err
+    assert "duration must be <= 1e+06" in err and "sample_interval" not in err and len(err.strip().splitlines()) == 1
+    with pytest.raises(ValueError, match="or sample_interval must be >= duration / 1e[+]08 = 10"):
+        SimulationParameters(**dict(TINY, duration=1e9)).validate()  # the Python API has the field
+    import dataclasses
+
+    from microrheology.cli.simulate import FLAGGED
+
+    assert FLAGGED <= {f.name for f in dataclasses.fields(SimulationParameters)} and "sample_interval" not in FLAGGED
+
+
 def test_long_but_possible_runs_are_allowed():
     """Refuse only what cannot work: a long run is not an error."""
     SimulationParameters(duration=1e6).validate()
@@ -259,3 +273,41 @@ def test_checkpoint_seconds_is_a_flag(tmp_path, monkeypatch, capsys):
     assert saves == []
     assert main([*CLI_TINY, "--out", str(tmp_path / "c"), "--checkpoint-seconds=-1"]) == 2
     assert "checkpoint_seconds must be a finite number" in capsys.readouterr().err
+
+
+def test_the_random_insertion_reports_its_progress_and_places_the_same_disks(monkeypatch, capsys):
+    """``--particles 10000000``: "placing 10000000 disks", then minutes without a line (issue 24)."""
+    from microrheology.simulator import packing
+    from microrheology.simulator.rng import seed_state
+
+    radii = np.where(np.arange(500) % 2 == 0, 1.0, 1.4)
+    quiet, ok = packing.random_insertion(radii, 100.0, seed_state(3), 1000)
+    monkeypatch.setattr(packing, "INSERTION_BATCH", 64)
+    seen = []
+    loud, ok_loud = packing.random_insertion(radii, 100.0, seed_state(3), 1000, report=lambda d, n: seen.append((d, n)))
+    assert ok and ok_loud and np.array_equal(quiet, loud)
+    assert seen[-1] == (500, 500) and len(seen) == 8 and all(n == 500 for _, n in seen)
+    monkeypatch.setattr(cost, "seconds", lambda p: (1e4, "a test"))
+    monkeypatch.setattr(run_mod, "PROGRESS_SECONDS", 0.0)
+    p = SimulationParameters(**dict(TINY, packing_fraction=0.6, particles=200))
+    quiet_run = simulate(p, show_progress=False)
+    loud_run = simulate(p, show_progress=True)
+    err = capsys.readouterr().err
+    assert all(np.array_equal(quiet_run.arrays[k], loud_run.arrays[k]) for k in quiet_run.arrays)
+    assert "simulate: placing disks, 64/200" in err and "simulate: placing disks, 200/200" in err
+    assert "simulate: 200 disks placed in" in err
+    assert "simulate: growth, chunk" in err
+
+
+def test_a_long_chunk_reports_inside_it_with_unchanged_results(monkeypatch, capsys):
+    """At N = 1e7 one growth chunk is ~15 min of CPU: lines only at chunk ends broke "progress every 30 s"."""
+    monkeypatch.setattr(run_mod, "MAX_EVENTS_PER_CALL", 200)  # many compiled calls per chunk
+    p = SimulationParameters(**dict(TINY, packing_fraction=0.6, particles=200))
+    quiet = simulate(p, show_progress=False)
+    monkeypatch.setattr(cost, "seconds", lambda p: (1e4, "a test"))
+    monkeypatch.setattr(run_mod, "PROGRESS_SECONDS", 0.0)
+    loud = simulate(p, show_progress=True)
+    err = capsys.readouterr().err
+    assert all(np.array_equal(quiet.arrays[k], loud.arrays[k]) for k in quiet.arrays)
+    assert "simulate: growth, chunk 0." in err and "simulate: equilibration, chunk " in err
+    assert "simulate: growth, chunk 1/" in err  # and at the chunk ends, as before

@@ -28,7 +28,7 @@ import time
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -45,7 +45,7 @@ from .neighbours import max_neighbours
 from .packing import INSERTION_PACKING, random_insertion
 from .parameters import SimulationParameters
 from .results import reduce
-from .rng import normals, seed_state, uniform
+from .rng import normal_rows, seed_state, uniform
 from .version import SIMULATOR_VERSION
 
 SAMPLE_CAPACITY = 20000
@@ -144,8 +144,9 @@ def check_out(out: str | os.PathLike | None) -> Path | None:
     return stem
 
 
-def initial_state(p: SimulationParameters) -> dict[str, np.ndarray]:
-    """Random insertion at low density, Maxwellian velocities at T = 1, growth set up (not run)."""
+def initial_state(p: SimulationParameters, report: "SetupProgress | None" = None) -> dict[str, np.ndarray]:
+    """Random insertion at low density, Maxwellian velocities at T = 1, growth set up (not run);
+    ``report`` (a loud run's) prints progress lines through the insertion."""
     radii, masses, intr = composition(p)
     n = radii.size
     L = box_side(p, radii)
@@ -162,16 +163,14 @@ def initial_state(p: SimulationParameters) -> dict[str, np.ndarray]:
     st = S.allocate(n, ncell, maxnb)
     P, par, ipar = st["P"], st["par"], st["ipar"]
     st["rng"][:] = seed_state(p.seed)
-    pos, ok = random_insertion(radii * s0, L, st["rng"], 100000)
+    pos, ok = random_insertion(radii * s0, L, st["rng"], 100000, report=report)
     if not ok:
         raise ValueError("packing_fraction: random insertion failed")
     P[:, S.X] = pos[:, 0]
     P[:, S.Y] = pos[:, 1]
     P[:, S.R] = radii
     P[:, S.M] = masses
-    vel = np.empty((n, 2))
-    for i in range(n):  # Maxwellian from the numba RNG (deterministic, checkpointable)
-        vel[i] = normals(st["rng"])
+    vel = normal_rows(st["rng"], n)  # Maxwellian from the numba RNG (deterministic, checkpointable)
     vel /= np.sqrt(masses)[:, None]
     P[:, S.VX] = vel[:, 0]
     P[:, S.VY] = vel[:, 1]
@@ -190,6 +189,9 @@ def initial_state(p: SimulationParameters) -> dict[str, np.ndarray]:
     ipar[S.INTR] = intr
     ipar[S.KINTR] = int(math.ceil((R_INTRUDER + hmax + 2 * skin) / cs)) if intr >= 0 else 1
     ipar[S.KHOSTN] = int(math.ceil((2 * hmax + 2 * skin) / cs))
+    if report is not None:
+        report.note(f"simulate: {n} disks placed in {cost.text(report.elapsed())}; building the neighbour lists "
+                    "and the event queue")
     synchronise_state(st, 0.0)
     return st
 
@@ -266,10 +268,11 @@ def fresh_time(bare_friction: float) -> float:
 class Run:
     """State machine over the stages growth -> equilibration -> measurement -> done."""
 
-    def __init__(self, p: SimulationParameters, driving_temperature: float | None):
+    def __init__(self, p: SimulationParameters, driving_temperature: float | None,
+                 report: "SetupProgress | None" = None):
         self.p = p
         self.td = driving_temperature
-        self.st = initial_state(p)
+        self.st = initial_state(p, report)
         par = self.st["par"]
         s0 = par[S.SREF]
         self.t_growth = (1.0 - s0) / p.growth_rate if par[S.GROW] > 0 else 0.0
@@ -284,6 +287,8 @@ class Run:
         self.last_reorder = -1
         self.measurements = measurements.active(p)
         self.obs: dict[str, np.ndarray] = {}
+        #: called (with the fraction of the interval done) between two compiled calls of a chunk
+        self.tick: Callable[[float], None] | None = None
         if self.n_growth == 0:
             self._begin_equilibration()
 
@@ -375,6 +380,7 @@ class Run:
 
     def _advance(self, t_stop, buf, measure=False):
         st = self.st
+        t_entry = float(st["par"][S.TNOW])
         while True:
             t_before = float(st["par"][S.TNOW])
             code = advance_state(st, t_stop, MAX_EVENTS_PER_CALL, buf)
@@ -388,6 +394,8 @@ class Run:
                 self._consume(buf, ns)
             if code == 0:
                 return
+            if self.tick is not None:  # a long chunk (N = 1e7: minutes) reports inside it too
+                self.tick((float(st["par"][S.TNOW]) - t_entry) / max(t_stop - t_entry, 1e-300))
 
     def _consume(self, buf, ns):
         for meas in self.measurements:
@@ -476,7 +484,7 @@ def simulate(params: SimulationParameters | None = None, out: str | os.PathLike 
     p.validate()
     check_memory(p)
     out = check_out(out)
-    every = _checkpoint_period(checkpoint_seconds)
+    every = checkpoint_period(checkpoint_seconds)
     if out is not None:
         check_space(out.parent, cost.disk_bytes(p, memory_estimate(p)), "out")
     ck = Path(str(out) + ".checkpoint.npz") if out is not None else None
@@ -485,7 +493,7 @@ def simulate(params: SimulationParameters | None = None, out: str | os.PathLike 
     td = resolve_driving_temperature(p, calibrate_into)
     if loud:
         _note(f"simulate: placing {p.particles} disks (random insertion at phi {min(p.packing_fraction, INSERTION_PACKING):g})")
-    run = Run(p, td)
+    run = Run(p, td, SetupProgress() if loud else None)
     key = _hash({"params": p.to_dict(), "td": td, "format": CHECKPOINT_FORMAT})
     if saved is not None and str(saved["key"]) == key:
         run.load(saved)
@@ -503,7 +511,9 @@ def simulate(params: SimulationParameters | None = None, out: str | os.PathLike 
     return SimulationResult(summary, arrays)
 
 
-def _checkpoint_period(seconds: float | None) -> float:
+def checkpoint_period(seconds: float | None) -> float:
+    """Seconds between checkpoints: ``seconds``, else $MICRORHEOLOGY_CHECKPOINT_SECONDS, else
+    CHECKPOINT_SECONDS; a finite number >= 0 or a ValueError naming checkpoint_seconds."""
     if seconds is None:
         seconds = os.environ.get("MICRORHEOLOGY_CHECKPOINT_SECONDS", CHECKPOINT_SECONDS)
     try:
@@ -519,6 +529,27 @@ def _note(line: str) -> None:
     print(line, file=sys.stderr, flush=True)
 
 
+class SetupProgress:
+    """The progress lines of a loud run's set-up (``initial_state``), every PROGRESS_SECONDS, in the
+    format of the run's own (``_run_chunks``): called with (disks placed, disks) by the insertion."""
+
+    def __init__(self) -> None:
+        self.t0 = self.last = time.perf_counter()
+
+    def elapsed(self) -> float:
+        return time.perf_counter() - self.t0
+
+    def __call__(self, done: int, total: int) -> None:
+        now = time.perf_counter()
+        if now - self.last >= PROGRESS_SECONDS:
+            eta = (now - self.t0) * (total - done) / max(done, 1)
+            _note(f"simulate: placing disks, {done}/{total}, {cost.text(now - self.t0)} so far, ETA {cost.text(eta)}")
+            self.last = now
+
+    def note(self, line: str) -> None:
+        _note(line)
+
+
 def _announce(p: SimulationParameters) -> bool:
     """Print the cost estimate of a run expected to take over LOUD_SECONDS; True if it did."""
     estimate, basis = cost.seconds(p)
@@ -532,8 +563,22 @@ def _announce(p: SimulationParameters) -> bool:
 
 def _run_chunks(run: "Run", ck: Path | None, key: str, every: float, show_progress: bool, loud: bool) -> None:
     """Step ``run`` to its end, checkpointing to ``ck`` every ``every`` seconds (0: every chunk)."""
-    last_ck = last_note = t0 = time.perf_counter()
+    last_ck = t0 = time.perf_counter()
     first = run.chunks_done()
+    last_note = [t0]
+
+    def note(within: float = 0.0) -> None:
+        """A progress line if PROGRESS_SECONDS have passed; ``within``: the fraction of the chunk done."""
+        now = time.perf_counter()
+        if loud and now - last_note[0] >= PROGRESS_SECONDS:
+            done = run.chunks_done() + min(max(within, 0.0), 0.99) if within else run.chunks_done()
+            eta = (now - t0) * (run.total_chunks() - done) / max(done - first, 0.01 if within else 1)
+            _note(f"simulate: {('growth', 'equilibration', 'measurement', 'done')[run.stage]}, chunk "
+                  f"{f'{done:.2f}' if within else done}/{run.total_chunks()}, {cost.text(now - t0)} so far, "
+                  f"ETA {cost.text(eta)}")
+            last_note[0] = now
+
+    run.tick = note
     bar = progress(total=run.total_chunks(), initial=first, desc="simulate", unit="chunk",
                    **({} if show_progress else {"disable": True}))
     while run.stage < 3:
@@ -543,12 +588,7 @@ def _run_chunks(run: "Run", ck: Path | None, key: str, every: float, show_progre
         if ck is not None and (now - last_ck >= every or every <= 0):
             _checkpoint(ck, key, run)
             last_ck = now
-        if loud and now - last_note >= PROGRESS_SECONDS:
-            done = run.chunks_done()
-            eta = (now - t0) * (run.total_chunks() - done) / max(done - first, 1)
-            _note(f"simulate: {('growth', 'equilibration', 'measurement', 'done')[run.stage]}, chunk {done}/"
-                  f"{run.total_chunks()}, {cost.text(now - t0)} so far, ETA {cost.text(eta)}")
-            last_note = now
+        note()
     bar.close()
 
 
