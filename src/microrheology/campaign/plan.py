@@ -289,7 +289,8 @@ def _track_points(quick: bool) -> list[TrackPoint]:
     heavy += [TrackPoint(0.8, 0.1, 1.0, 20000.0, n, 20.0, 8.0, 601) for n in (4000, 16000)]
     # more seeds where one run was not enough: phi 0.2, F 5000 (6.3 % error, above the 5 % target)
     # and eps 0.1, F 5000, N 4000 (its run failed the stationarity test)
-    more = [TrackPoint(0.2, 0.9, 1.0, 5000.0, 16000, 60.0, 10.0, s) for s in (602, 603)]
+    # (its three seeds scatter far beyond their own errors, 29.8, 41.6, 32.6: 12 more)
+    more = [TrackPoint(0.2, 0.9, 1.0, 5000.0, 16000, 60.0, 10.0, s) for s in range(602, 616)]
     more += [TrackPoint(0.8, 0.1, 1.0, 5000.0, 4000, 25.0, 8.0, 602)]
     return dense + axial + switch_on + decisive + viscosity + others + inelastic + heavy + more
 
