@@ -18,6 +18,7 @@ from microrheology.campaign import plan as campaign_plan, tables, tasks
 from microrheology.campaign.tables import select
 from microrheology.paths import FRICTION_TABLE, FULL_CACHE, RUNS_TABLE
 from microrheology.report import latex
+from microrheology.simulator.observables import Z_STATIONARY
 
 #: the decisive state point (phi 0.8, eps 0.9, zeta0 1): the largest box at the force of the ln N fall
 DECISIVE_FORCE, DECISIVE_SIZE = 5000.0, 64000
@@ -219,6 +220,7 @@ def numbers(study: TrackStudy) -> dict[str, str]:
     out = {**lane_numbers(study), **_limit_numbers(study), **_decisive_numbers(study),
            "TRViscosity": _viscosity_text(study.viscosity), "TRFlow": _flow_text(study),
            "TRFailing": f"{sum(r.stationary is False for r in tested)} of the {len(tested)} runs",
+           "TRFailingWhy": failing_text(tested),
            "TRRuns": str(len(study.records)),
            "TRCpuHours": f"{sum(r['wall_seconds'] for r in study.records) / 3600:.2f}",
            "TRMegabytes": f"{sum(f.stat().st_size for r in study.records for f in FULL_CACHE.glob(r['key'] + '.*')) / 1e6:.1f}"}
@@ -228,6 +230,19 @@ def numbers(study: TrackStudy) -> dict[str, str]:
 def failing(runs_table: Path = RUNS_TABLE) -> list:
     """The runs (runs.csv rows) whose stationarity test fails."""
     return [r for r in (tables.read_table(runs_table) if Path(runs_table).exists() else []) if r.stationary is False]
+
+
+def failing_text(tested: list) -> str:
+    """How many of the stationarity failures of the ``tested`` runs (runs.csv rows) chance explains
+    (two-sided |z| > Z_STATIONARY of independent Gaussian halves), and how many are dilute-host runs
+    (phi < 0.8) whose friction falls from the first half to the second (the lane building up)."""
+    fails = [r for r in tested if r.stationary is False]
+    chance = len(tested) * math.erfc(Z_STATIONARY / math.sqrt(2.0))
+    dilute = [r for r in fails if r.packing_fraction < 0.8]
+    falling = sum(r.stationarity_z > 0 for r in dilute)
+    return (f"{len(fails)} of the {len(tested)} runs fail, about {chance:.0f} expected by chance at"
+            f" ${Z_STATIONARY:g}\\sigma$; {len(dilute)} of them are dilute-host runs ($\\varphi<0.8$), {falling}"
+            " of those with the friction of the first half above that of the second")
 
 
 def failing_table(runs_table: Path = RUNS_TABLE) -> str:
@@ -303,7 +318,7 @@ LANE_NAMES = ("TRLapTimes", "TRLane", "TRSpeed", "TRStripe", "TRLapDrop", "TRDil
 NUMBER_NAMES = LANE_NAMES + ("TRLimitOne", "TRLimitFive", "TRLimitTwenty",
                 "TRDecisiveAxial", "TRControlHalves", "TRDecisiveTilted", "TRExponents", "TRWidth", "TRApproachStraight",
                 "TRApproachTravelled", "TRApproachNever", "TRApproachRuns", "TRViscosity", "TRFlow",
-                "TRFailing", "TRExponentTop", "TRLimitExponent", "TRRatio", "TRRuns", "TRCpuHours", "TRMegabytes")
+                "TRFailing", "TRFailingWhy", "TRExponentTop", "TRLimitExponent", "TRRatio", "TRRuns", "TRCpuHours", "TRMegabytes")
 
 
 def map_field(m: dict, frame: str, name: str) -> tuple[np.ndarray, list[float]]:

@@ -293,6 +293,12 @@ def undisturbed_values(table, records, phi: float) -> dict:
     return dict(sorted(out.items()))
 
 
+def _large_boxes(table, phi: float) -> list:
+    """The rows along x at ``phi`` (eps 0.9, zeta0 1) in boxes larger than the campaign's N = 1000."""
+    return [r for r in tables.select(table, packing_fraction=phi, restitution=0.9, bare_friction=point.BARE_FRICTION)
+            if r["particles"] > campaign_plan.FULL.particles]
+
+
 def two_force_exponent(values: dict, f0: float, f1: float) -> tuple[float, float]:
     (a, da, _), (b, db, _) = values[f0], values[f1]
     dl = math.log(f1 / f0)
@@ -355,7 +361,7 @@ def dilute_law_claim(table, records, phi: float = DILUTE[0]) -> list[Claim]:
                   r" (the paper's kinetic theory)",
                   f"$\\varphi={phi:g}$, $F={f0:g}\\to{f1:g}$ ({values[f0][2]}, {values[f1][2]}): exponent {e:.3f}$\\pm${de:.3f}"
                   f" vs Boltzmann {th['Boltzmann']:.3f}, kinetic theory {th['kinetic theory']:.3f}; simulated/kinetic"
-                  f" theory {ratio[0]:.2f}, {ratio[1]:.2f}",
+                  f" theory {ratio[0]:.2f}, {ratio[1]:.2f}" + unstationary_note(_large_boxes(table, phi)),
                   "yes" if law and prefactor else "partly" if law or prefactor else "no",
                   f"host undisturbed ($\\nu/\\nu_B\\ge{NU_RATIO_MIN:g}$); the law: exponent within $2\\sigma$ or {SQRT_TOL:g} of"
                   f" the Boltzmann drag's (same window, cold host); the prefactor: within {100 * PREFACTOR_TOL:.0f}\\% of the"
@@ -402,7 +408,7 @@ def dilute_theory_notes(table) -> list[Claim]:
         if parts:
             rows.append(Claim(f"lf.dilute-theories.{phi:g}", PART, "--",
                               rf"$\varphi={phi:g}$, large boxes: $\zeta$ vs kinetic theory / Boltzmann / Enskog",
-                              "; ".join(parts), "note", "simulated: the justified $N\\to\\infty$ limit (limit), else the"
+                              "; ".join(parts) + unstationary_note(_large_boxes(table, phi)), "note", "simulated: the justified $N\\to\\infty$ limit (limit), else the"
                               " largest box; theories for a cold host; where the intruder still meets its own track"
                               f" ($\\nu/\\nu_B<{NU_RATIO_MIN:g}$, Sec.~\\ref{{sec:large-force}}) the value is the track's", OWN))
     return rows
