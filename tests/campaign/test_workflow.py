@@ -147,16 +147,22 @@ def test_a_deleted_record_listed_in_the_checksums_is_an_error_naming_it(full, tm
     assert tables.read_table(tmp_path / "campaign" / "friction.csv")[0]["seeds"] == "2"  # typed: a string
 
 
-def test_a_forged_replacement_is_refused_outside_verify_replace(full, tmp_path):
-    """An edited value, a recomputed content hash and ``replaces.json_sha256`` set to the listed
-    digest were accepted by ``--tables-only`` (friction 45.94 -> 53.55, SHA256SUMS rewritten)."""
-    cache, records = full
-    path = cache / f"{records[0]['key']}.json"
+def _forge_replacement(path):
+    """Edit the record at ``path`` as a forger would: a changed value, the content hash recomputed,
+    ``replaces.json_sha256`` set to the listed digest of the file it overwrites."""
     forged = json.loads(path.read_text())
     forged["summary"]["intruder_velocity"] *= 0.8
     forged["replaces"] = {"json_sha256": hashlib.sha256(path.read_bytes()).hexdigest()}
     forged["content_sha256"] = campaign.content_hash(forged)
     path.write_text(json.dumps(forged))
+    return path
+
+
+def test_a_forged_replacement_is_refused_outside_verify_replace(full, tmp_path):
+    """An edited value, a recomputed content hash and ``replaces.json_sha256`` set to the listed
+    digest were accepted by ``--tables-only`` (friction 45.94 -> 53.55, SHA256SUMS rewritten)."""
+    cache, records = full
+    path = _forge_replacement(cache / f"{records[0]['key']}.json")
     assert campaign.check_record(cache, records[0]["key"])[0] is not None  # intact as a record
     sums = (tmp_path / "SHA256SUMS").read_text()
     with pytest.raises(ValueError, match=f"{path.name} changed since"):  # one file: no "(and 0 more)"
@@ -185,12 +191,7 @@ def test_status_names_the_records_that_differ_from_the_checksums(full):
     assert "differ from" not in workflow.status(quick=False, workers=1)
     gone = cache / f"{records[0]['key']}.json"
     gone.unlink()
-    forged_path = cache / f"{records[1]['key']}.json"
-    forged = json.loads(forged_path.read_text())
-    forged["summary"]["intruder_velocity"] *= 0.8
-    forged["replaces"] = {"json_sha256": hashlib.sha256(forged_path.read_bytes()).hexdigest()}
-    forged["content_sha256"] = campaign.content_hash(forged)
-    forged_path.write_text(json.dumps(forged))
+    forged_path = _forge_replacement(cache / f"{records[1]['key']}.json")
     text = workflow.status(quick=False, workers=1)
     assert "(1 changed, 1 missing;" in text
     assert f"changed: {forged_path}" in text and f"missing: {gone}" in text
