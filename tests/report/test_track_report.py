@@ -18,3 +18,16 @@ def test_failing_text_counts_chance_and_the_dilute_runs_falling_within_the_run()
     assert chance == pytest.approx(2.7, abs=0.01)
     assert text.startswith("4 of the 1000 runs fail, about 3 expected by chance")
     assert "3 of them are dilute-host runs" in text and "2 of those with the friction of the first half above" in text
+
+
+def test_perpendicular_text_gives_the_rms_and_the_largest_z_of_the_tilted_points():
+    def row(slope, vp, err, v=100.0, phi=0.8, force=5000.0, n=16000):
+        return {"pull_slope": slope, "intruder_velocity_perpendicular": vp,
+                "intruder_velocity_perpendicular_error": err, "intruder_velocity": v,
+                "packing_fraction": phi, "force": force, "particles": n}
+    rows = [row(0.618, 1.0, 1.0), row(0.618, -2.0, 0.5, v=50.0, phi=0.2), row(0.0, 30.0, 1.0)]  # along x: left out
+    text = report_track.perpendicular_text(rows)
+    assert text.startswith("over the 2 tilted state points")
+    assert f"rms of {math.sqrt((1 + 16) / 2):.2f}" in text and "at most -4.0 ($\\varphi=0.2$" in text
+    assert "4.0\\% of the velocity" in text and "at most 4.0\\% at any point" in text
+    assert report_track.perpendicular_text([row(0.0, 1.0, 1.0)]) == "no tilted state points yet"

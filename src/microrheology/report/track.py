@@ -220,7 +220,7 @@ def numbers(study: TrackStudy) -> dict[str, str]:
     out = {**lane_numbers(study), **_limit_numbers(study), **_decisive_numbers(study),
            "TRViscosity": _viscosity_text(study.viscosity), "TRFlow": _flow_text(study),
            "TRFailing": f"{sum(r.stationary is False for r in tested)} of the {len(tested)} runs",
-           "TRFailingWhy": failing_text(tested),
+           "TRFailingWhy": failing_text(tested), "TRPerpendicular": perpendicular_text(study.rows),
            "TRRuns": str(len(study.records)),
            "TRCpuHours": f"{sum(r['wall_seconds'] for r in study.records) / 3600:.2f}",
            "TRMegabytes": f"{sum(f.stat().st_size for r in study.records for f in FULL_CACHE.glob(r['key'] + '.*')) / 1e6:.1f}"}
@@ -243,6 +243,23 @@ def failing_text(tested: list) -> str:
     return (f"{len(fails)} of the {len(tested)} runs fail, about {chance:.0f} expected by chance at"
             f" ${Z_STATIONARY:g}\\sigma$; {len(dilute)} of them are dilute-host runs ($\\varphi<0.8$), {falling}"
             " of those with the friction of the first half above that of the second")
+
+
+def perpendicular_text(rows) -> str:
+    """The tilted state points' mean velocity perpendicular to the pull against its error: how many,
+    the rms and largest z, and the largest as a fraction of the velocity along the pull."""
+    pts = [r for r in rows if r["pull_slope"] and r["intruder_velocity_perpendicular_error"]]
+    if not pts:
+        return "no tilted state points yet"
+    z = np.array([r["intruder_velocity_perpendicular"] / r["intruder_velocity_perpendicular_error"] for r in pts])
+    k = int(np.argmax(np.abs(z)))
+    top = pts[k]
+    return (f"over the {len(pts)} tilted state points its $z$ (mean over its error) has an rms of"
+            f" {np.sqrt(np.mean(z**2)):.2f} and is at most {z[k]:+.1f} ($\\varphi={top['packing_fraction']:g}$,"
+            f" $F_{{ex}}={top['force']:g}$, $N={top['particles']}$: "
+            f"{100 * abs(top['intruder_velocity_perpendicular'] / top['intruder_velocity']):.1f}\\% of the velocity"
+            f" along the pull; at most {100 * max(abs(r['intruder_velocity_perpendicular'] / r['intruder_velocity']) for r in pts):.1f}\\%"
+            " at any point)")
 
 
 def failing_table(runs_table: Path = RUNS_TABLE) -> str:
@@ -318,7 +335,7 @@ LANE_NAMES = ("TRLapTimes", "TRLane", "TRSpeed", "TRStripe", "TRLapDrop", "TRDil
 NUMBER_NAMES = LANE_NAMES + ("TRLimitOne", "TRLimitFive", "TRLimitTwenty",
                 "TRDecisiveAxial", "TRControlHalves", "TRDecisiveTilted", "TRExponents", "TRWidth", "TRApproachStraight",
                 "TRApproachTravelled", "TRApproachNever", "TRApproachRuns", "TRViscosity", "TRFlow",
-                "TRFailing", "TRFailingWhy", "TRExponentTop", "TRLimitExponent", "TRRatio", "TRRuns", "TRCpuHours", "TRMegabytes")
+                "TRFailing", "TRFailingWhy", "TRPerpendicular", "TRExponentTop", "TRLimitExponent", "TRRatio", "TRRuns", "TRCpuHours", "TRMegabytes")
 
 
 def map_field(m: dict, frame: str, name: str) -> tuple[np.ndarray, list[float]]:
