@@ -12,7 +12,9 @@ from pathlib import Path
 
 import pytest
 
-from microrheology.campaign import tasks as campaign
+from microrheology import paths
+from microrheology.campaign import plan as campaign_plan, tasks as campaign
+from microrheology.cli import main
 from microrheology.paths import REPO_ROOT
 
 distributed = pytest.importorskip("distributed")
@@ -106,9 +108,10 @@ def _listening(pid: int) -> set[str]:
 
 
 @pytest.mark.slow
-def test_the_readme_cluster_recipe_runs_tiny_tasks_over_tls_bound_to_localhost(tmp_path):
+def test_the_readme_cluster_recipe_runs_tiny_tasks_over_tls_bound_to_localhost(tmp_path, monkeypatch):
     """The README's scheduler command failed with the pinned distributed ("Can not specify both
-    interface and host"), its worker served HTTP on 0.0.0.0."""
+    interface and host"), its worker served HTTP on 0.0.0.0. Tiny tasks through the task API, then
+    ``campaign --quick`` (one sweep, its cache in tmp_path) through the command line."""
     import dask
 
     certs = _certificates(tmp_path)
@@ -134,6 +137,11 @@ def test_the_readme_cluster_recipe_runs_tiny_tasks_over_tls_bound_to_localhost(t
             finally:
                 executor.shutdown()
         assert [r["cached"] for r in records] == [False, False]
+        monkeypatch.setattr(paths, "QUICK_CACHE", tmp_path / "quick" / "runs")
+        with dask.config.set(client_tls):
+            assert main(["campaign", "--quick", "--sweep", "density", "--scheduler", f"tls://127.0.0.1:{port}"]) == 0
+        assert len(list((tmp_path / "quick" / "runs").glob("*.sim.npz"))) == len(campaign_plan.plan(quick=True)["density"])
+        assert (tmp_path / "quick" / "friction.csv").is_file()
         local = campaign.run_task(tasks[0], tmp_path / "local")
         assert local["summary"]["intruder_velocity"] == records[0]["summary"]["intruder_velocity"]
         assert all(_listening(p.pid) <= {"127.0.0.1"} for p in procs)  # nothing on a public interface
