@@ -74,3 +74,15 @@ def test_correlator_decay_rule():
     assert fast.verdict == "yes" and "0.55 at $F=250$, 20.1 at $F=1$" in fast.number  # first lag past 1/e
     assert fits.decay_claim(rows(20.0, 10.0))[0].verdict == "no"
     assert fits.decay_claim([]) == []
+
+
+def test_the_friction_fit_row_names_the_fitted_points_that_are_not_stationary():
+    ffits = {e: SimpleNamespace(sigma=-0.05 * (2 - e), sigma_error=0.001, v_A=200.0) for e in claims.data.RESTITUTIONS}
+    point = dict(packing_fraction=0.8, restitution=0.9, force=20.0, friction=375.0, stationary=False, stationarity_z=5.5)
+    main = {e: [dict(point, restitution=e, force=50.0, stationary=True)] for e in claims.data.RESTITUTIONS}
+    main[0.9].append(point)
+    main[0.9].append(dict(point, force=0.5, friction=math.nan))  # not fitted (no finite friction): not named
+    (row,) = fits.friction_fit_claim(ffits, main)
+    assert row.number.endswith("; fitted with points that are not stationary: $\\varphi=0.8$, $\\varepsilon=0.9$,"
+                               " $F=20$ ($z=5.5$)")
+    assert "not stationary" not in fits.friction_fit_claim(ffits)[0].number

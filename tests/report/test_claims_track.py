@@ -51,3 +51,13 @@ def test_the_axial_fall_is_the_track_when_the_tilted_friction_does_not_move():
     falling = [row(5000.0, 16000, 107.5), row(5000.0, 64000, 95.0)]
     assert tc.track_fall_claim(axial + falling)[0].verdict == "no"
     assert tc.track_fall_claim(flat) == []
+
+
+def test_the_density_row_names_the_tilted_points_it_leaves_out_as_not_stationary():
+    table = [row(f, 16000, 1.5 * f ** 0.45, phi=phi) for phi in (0.05, 0.8) for f in (1000.0, 5000.0)]
+    table += [row(1000.0, 16000, 20.0, phi=0.2), row(5000.0, 16000, 35.0, phi=0.2, stationary=False)]
+    (claim,) = tc.density_claim(table, records=[])
+    assert "$\\varphi=0.2$: " not in claim.number  # not judged on the failing point
+    assert claim.number.endswith("; left out, not stationary: $\\varphi=0.2$, $\\varepsilon=0.9$, $F=5000$ ($z=4.0$)")
+    (clean,) = tc.density_claim([r for r in table if r["packing_fraction"] != 0.2], records=[])
+    assert "not stationary" not in clean.number

@@ -81,6 +81,15 @@ def unstationary_note(rows) -> str:
         if bad else "")
 
 
+def unstationary_points_note(rows, what: str) -> str:
+    """"; {what}: ..." naming (phi, eps, F, z) of each row that is not stationary, else "" (where
+    ``unstationary_note``'s N and F do not tell the points apart)."""
+    bad = [r for r in rows if r.get("stationary") is not True]
+    return (f"; {what}: " + ", ".join(
+        f"$\\varphi={r['packing_fraction']:g}$, $\\varepsilon={r['restitution']:g}$, $F={r['force']:g}$"
+        f" ($z={r.get('stationarity_z', math.nan):.1f}$)" for r in bad) if bad else "")
+
+
 def friction_points(rows) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(F, zeta, its error) of the rows with a finite positive friction."""
     sel = [r for r in rows if np.isfinite(r["friction"]) and r["friction"] > 0]

@@ -10,7 +10,7 @@ import numpy as np
 
 from microrheology import fit
 from microrheology.report import latex
-from microrheology.report.claims.data import RESTITUTIONS
+from microrheology.report.claims.data import RESTITUTIONS, unstationary_points_note
 from microrheology.report.claims.registry import Claim
 
 PART = "Fits"
@@ -70,15 +70,18 @@ def parameter_claims(fits: dict, name: str) -> list[Claim]:
                   f"yes if within a factor {V_A_FACTOR:g} of the paper's" + missing)]
 
 
-def friction_fit_claim(ffits: dict) -> list[Claim]:
-    """The friction-curve fit (Fig. 3) orders |sigma| as the paper does?"""
+def friction_fit_claim(ffits: dict, main: dict | None = None) -> list[Claim]:
+    """The friction-curve fit (Fig. 3) orders |sigma| as the paper does? ``main``: the main-sweep
+    rows per eps that were fitted (their points that are not stationary are named)."""
     if not all(e in ffits for e in RESTITUTIONS):
         return []
     f = [ffits[e] for e in RESTITUTIONS]
+    used = [r for e in RESTITUTIONS for r in (main or {}).get(e, []) if math.isfinite(r["friction"]) and r["friction"] > 0]
     return [Claim("fit.sigma-order.friction", PART, "Sec.~II\\,B, Fig.~3",
                   r"fitted $|\sigma|$ grows as $\varepsilon$ decreases (friction curves)",
                   ", ".join(f"{x.sigma:.3g}$\\pm${x.sigma_error:.1g}" for x in f) + r" ($v_A$ "
-                  + ", ".join(f"{x.v_A:.3g}" for x in f) + ")",
+                  + ", ".join(f"{x.v_A:.3g}" for x in f) + ")"
+                  + unstationary_points_note(used, "fitted with points that are not stationary"),
                   ordered_verdict([x.sigma for x in f], [x.sigma_error for x in f]),
                   f"fit of $\\zeta(F_{{ex}})$, relative errors floored at 10\\%; yes if each step is resolved"
                   f" (${ORDER_SIGMAS:g}\\sigma$), partly if ordered with some resolved")]
@@ -110,4 +113,4 @@ def claims(c) -> list[Claim]:
         out += [fit_quality_claim(c.fits[0.9][name], name) for name in VARIANTS]
     for name in VARIANTS:
         out += parameter_claims(c.fits, name) if c.fits else []
-    return out + friction_fit_claim(c.friction_fits()) + decay_claim(c.correlators)
+    return out + friction_fit_claim(c.friction_fits(), c.main) + decay_claim(c.correlators)

@@ -14,7 +14,7 @@ import numpy as np
 from microrheology import track_study
 from microrheology.campaign import point
 from microrheology.campaign.tables import select
-from microrheology.report.claims.data import near_half, unstationary_note
+from microrheology.report.claims.data import near_half, unstationary_note, unstationary_points_note
 from microrheology.report.claims.registry import OWN, Claim
 from microrheology.report.references import collision_rate_ratio
 
@@ -114,8 +114,11 @@ def density_claim(table, records) -> list[Claim]:
             parts.append(f"$\\varphi={phi:g}$: {s:.2f}{nu}")
     if len(parts) < 2:
         return []
+    points = [r for r in select(table, pull_slope=track_study.track.GOLDEN_SLOPE, restitution=0.9, bare_friction=1.0,
+                              particles=16000) if r["force"] in (1000.0, TRACK_WINDOW)]
     return [Claim("lf.track.density", PART, "Sec.~III", r"the scaling law is independent of the packing fraction"
-                  r" (tilted pull, $N=16000$)", "exponent $F=1000\\to5000$: " + "; ".join(parts), "open",
+                  r" (tilted pull, $N=16000$)", "exponent $F=1000\\to5000$: " + "; ".join(parts)
+                  + unstationary_points_note(points, "left out, not stationary"), "open",
                   "the only window the tilted runs have at every density starts inside the dense host's crossover"
                   " (local exponent 0.39 at $F=1000$--2000): no verdict above it")]
 
