@@ -58,15 +58,10 @@ def normal_pair(s):
 
 @njit(cache=True)
 def normal_rows(s, n):
-    """n x 2 standard normals, row by row (the same numbers as n calls of ``normals``, ~50 times faster)."""
+    """n x 2 standard normals, row by row (n calls of ``normal_pair`` in one compiled loop)."""
     out = np.empty((n, 2))
     for i in range(n):
         a, b = normal_pair(s)
         out[i, 0] = a
         out[i, 1] = b
     return out
-
-
-def normals(s) -> np.ndarray:
-    """Two standard normals from the numba RNG state ``s``, as an array (Python-side set-up)."""
-    return np.array(normal_pair(s))
