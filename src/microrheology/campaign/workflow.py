@@ -66,13 +66,14 @@ def check_workers(workers: int | None, say: Say = print) -> int | None:
 def status(quick: bool = False, workers: int | None = None) -> str:
     """The text of ``campaign --status``: per sweep the runs planned / cached and CPU hours spent
     and left, every unfinished state point with its friction error so far, the state points above
-    their error target, and every damaged cache entry (``tasks.check_record``). Runs and writes
-    nothing. ``workers``: for the wall-time estimate (default: this machine's cores)."""
+    their error target, every damaged cache entry (``tasks.check_record``) and (full campaign) every
+    input that differs from data/SHA256SUMS. Runs and writes nothing. ``workers``: for the wall-time estimate (default: this machine's cores)."""
     notes: list[str] = []
     workers = check_workers(workers, notes.append)
     plan, cache = sweeps.plan(quick=quick), cache_folder(quick)
+    keys = planned_keys(plan)
     found, damaged = [], []
-    for key in sorted(planned_keys(plan)):  # a task in two sweeps counts once
+    for key in sorted(keys):  # a task in two sweeps counts once
         record, why = runs.check_record(cache, key)
         if record is not None:
             found.append(record)
@@ -87,7 +88,7 @@ def status(quick: bool = False, workers: int | None = None) -> str:
                  "campaign, or restore them with git checkout):")
         text += "".join(f"\n  {cache / (k + '.json')}: {why}" for k, why in damaged)
     if not quick:
-        text += _checksum_report(planned_keys(plan))
+        text += _checksum_report(keys)
     return text
 
 
