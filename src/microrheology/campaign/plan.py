@@ -320,6 +320,76 @@ def track_points_tasks(points: list[TrackPoint]) -> list[Task]:
             for t in points]
 
 
+# ---------------------------------------------------------------- the large-force asymptote
+#: The ballistic scaling zeta = sqrt(F) Phi(x), x = zeta0 / sqrt(F) (report, "The large-force
+#: asymptote"): lowering zeta0 at fixed F reaches the x of a force (1 / zeta0)^2 times larger.
+LADDER_FORCE = 5000.0
+#: zeta0 = 0.125 at F = 5000 is x = 0.00177, the x of F = 320000 at zeta0 = 1
+LADDER_BARE_FRICTIONS = (2.0, 0.5, 0.25, 0.125)
+#: equilibration of a ladder run: at least the large-force runs' 15 time units, and 3 intruder
+#: velocity relaxation times m_0 / zeta0 (4 m_0 / zeta0 > 9 host drift times <m> / zeta0: the whole
+#: host drifts with the pull at F / (zeta0 N <m>), set up on the bare-friction time)
+LADDER_RELAXATION_TIMES = 3.0
+
+
+def ladder_equilibration(bare_friction: float) -> float:
+    from microrheology.system import M_INTRUDER
+
+    return max(15.0, LADDER_RELAXATION_TIMES * M_INTRUDER / bare_friction)
+
+
+def _ladder_points(quick: bool) -> list[TrackPoint]:
+    """The zeta0 ladder: phi 0.8, eps 0.9, F = 5000 tilted, zeta0 = 0.25, 0.125 at N = 16000 (0.5, 1, 2
+    are in the track sweep) and 0.5, 0.25, 0.125, 2 at N = 64000 (1 is there); one eps = 0.1 point
+    (zeta0 0.25, N 16000: does Phi depend on eps?). Durations: the tilted runs' 0.55 % after 50 time
+    units at N = 16000 and 0.35 % after 100 at N = 64000 give ~0.7 % and ~0.6 % (targets 1.2 %, 2 %)."""
+    if quick:
+        return [TrackPoint(0.8, 0.9, 0.5, 1000.0, 256, 5.0, ladder_equilibration(0.5), 701)]
+    points = [TrackPoint(0.8, 0.9, z0, LADDER_FORCE, 16000, 40.0, ladder_equilibration(z0), 701)
+              for z0 in (0.25, 0.125)]
+    points += [TrackPoint(0.8, 0.9, z0, LADDER_FORCE, 64000, 30.0, ladder_equilibration(z0), 701)
+               for z0 in LADDER_BARE_FRICTIONS]
+    points += [TrackPoint(0.8, 0.1, 0.25, LADDER_FORCE, 16000, 25.0, ladder_equilibration(0.25), 701)]
+    # the same x as zeta0 = 0.25 at F = 5000 from a force four times larger: zeta(4F, 2 zeta0) = 2 zeta(F, zeta0)?
+    points += [TrackPoint(0.8, 0.9, 0.5, 4 * LADDER_FORCE, 16000, 30.0, ladder_equilibration(0.5), 701)]
+    return points
+
+
+def _track_free_points(quick: bool) -> list[TrackPoint]:
+    """Boxes whose tilted runs stay clear of their own track: N = 256000 at F = 20000 and 5000 (one
+    seed each; the straight golden path needs ~L^2 / (sqrt 5 w) ~ 4e4 length units to come within a
+    track width w = 14 of itself there, the runs travel ~3000-4500) and a second seed at N = 64000,
+    F = 20000. The heaviest first: one worker carries it while the other does the rest."""
+    if quick:
+        return [TrackPoint(0.8, 0.9, 1.0, 5000.0, 1024, 5.0, 3.0, 702)]
+    return [TrackPoint(0.8, 0.9, 1.0, 20000.0, 256000, 20.0, 15.0, 701),
+            TrackPoint(0.8, 0.9, 1.0, 5000.0, 256000, 30.0, 20.0, 701),
+            TrackPoint(0.8, 0.9, 1.0, 20000.0, 64000, 30.0, 15.0, 602)]
+
+
+#: The dilute hosts' lane: at phi = 0.2 the friction of the dilute runs rises over many laps after
+#: their 10 time units of equilibration (v / <v> 0.80 -> 1.08 over the eighths of 120 time units at
+#: F = 1000, N = 16000 along x, levelling after ~60; 0.84 -> 1.11 still rising at 70 at F = 5000 tilted;
+#: the host's temperature rises with it). The reruns equilibrate DILUTE_EQUILIBRATION, over twice the
+#: longest levelling seen, and measure as long again.
+DILUTE_EQUILIBRATION = 150.0
+DILUTE_DURATION = 150.0
+DILUTE_SEEDS = (701, 702)
+
+
+def _dilute_lane_points(quick: bool) -> list[TrackPoint]:
+    """The phi = 0.05 and 0.2 points at F >= 1000 in their largest boxes, rerun after the lane's
+    equilibration: along x at F = 1000 (N = 64000), 5000 and 20000 (N = 16000), tilted at F = 1000 and
+    5000 (N = 16000), two seeds each. They supersede the dilute_host / track runs at those points."""
+    if quick:
+        return [TrackPoint(0.2, 0.9, 1.0, 1000.0, 1024, 5.0, 5.0, 701, tilted=False)]
+    axial = [(1000.0, 64000), (5000.0, 16000), (20000.0, 16000)]
+    tilted = [(1000.0, 16000), (5000.0, 16000)]
+    return [TrackPoint(phi, 0.9, 1.0, f, n, DILUTE_DURATION, DILUTE_EQUILIBRATION, seed, tilted=t)
+            for t, points in ((True, tilted), (False, axial)) for f, n in points
+            for phi in (0.05, 0.2) for seed in DILUTE_SEEDS]
+
+
 # ---------------------------------------------------------------- top-ups of points above the error target
 @dataclass(frozen=True)
 class TopUp(StatePoint):
@@ -389,6 +459,12 @@ SWEEPS: tuple[Sweep, ...] = (
     Sweep("track", "the tilted pull, switch-on runs, maps, viscosity", track_points_tasks,
           _track_points(False), _track_points(True)),
     Sweep("top_up", "more runs at the points above the 5 % error target", top_up_tasks, TOP_UP),
+    Sweep("zeta0_ladder", "F 5000 tilted at zeta0 0.125-2, N 16000, 64000 (the asymptote)", track_points_tasks,
+          _ladder_points(False), _ladder_points(True)),
+    Sweep("track_free", "tilted N = 256000 at F 5000, 20000; a second seed at N 64000", track_points_tasks,
+          _track_free_points(False), _track_free_points(True)),
+    Sweep("dilute_lane", "phi 0.05, 0.2 at F >= 1000 rerun after the lane's equilibration", track_points_tasks,
+          _dilute_lane_points(False), _dilute_lane_points(True)),
 )
 SWEEP_NAMES = tuple(s.name for s in SWEEPS)
 #: the campaign proper; the others are extensions. ``make data SWEEPS="..."`` runs a selection.
