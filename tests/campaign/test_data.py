@@ -55,9 +55,10 @@ def test_friction_table_matches_the_cached_runs():
     runs = DATA / "campaign" / "runs"
     records = [json.loads(p.read_text()) for p in runs.glob("*.json") if not p.name.endswith(".sim.json")]
     records = tables.complete([r for r in records if r["parameters"]["pulling_force"] > 0], runs)
-    expected = tables.rows_to_csv(tables.friction_rows(records), tables.FRICTION_COLUMNS)
+    old = tables.superseded_runs(records, campaign_plan.superseding_keys(campaign_plan.plan()))
+    expected = tables.rows_to_csv(tables.friction_rows(records, old), tables.FRICTION_COLUMNS)
     assert table.read_text() == expected
-    assert (DATA / "campaign" / "runs.csv").read_text() == tables.rows_to_csv(tables.run_rows(records),
+    assert (DATA / "campaign" / "runs.csv").read_text() == tables.rows_to_csv(tables.run_rows(records, old),
                                                                               tables.RUN_COLUMNS)
 
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from typing import Any, Callable, Iterable
 
 from microrheology.campaign.point import BARE_FRICTION, PACKING_FRACTION
-from microrheology.campaign.tables import POINT_KEYS, friction_rows, point_of, select
+from microrheology.campaign.tables import POINT_KEYS, friction_rows, point_of, select, superseded_runs
 from microrheology.campaign.tasks import Task
 
 RESTITUTIONS = (0.9, 0.7, 0.1)
@@ -481,6 +481,16 @@ def plan(quick: bool = False) -> dict[str, list[Task]]:
     return {s.name: s.tasks(quick) for s in SWEEPS}
 
 
+#: sweeps whose runs supersede the earlier runs at their state points with a shorter equilibration
+#: (``tables.superseded_runs``): the dilute hosts rerun after the lane has built up
+SUPERSEDING_SWEEPS = ("dilute_lane",)
+
+
+def superseding_keys(plan: dict) -> set[str]:
+    """The content keys of the tasks of ``plan`` (``plan(quick)``) in ``SUPERSEDING_SWEEPS``."""
+    return {t.key() for name in SUPERSEDING_SWEEPS for t in plan.get(name, ())}
+
+
 def main_sweep(rows: Iterable, restitution: float | None = None) -> list:
     """The main sweep of Fig. 3 in friction-table rows (``tables.read_table``): phi = 0.8, zeta0 = 1,
     N = ``FULL.particles``, pulled along x, sorted by force; ``restitution`` keeps one eps (all if None)."""
@@ -559,12 +569,13 @@ def plan_status(plan: dict[str, list[Task]], records: Iterable[dict]) -> list[di
 
 def status_report(plan: dict, records: list[dict], workers: int) -> str:
     """The text of ``--status``: per sweep the runs planned / cached and CPU hours spent / left,
-    then every unfinished state point with its friction error so far (all cached runs of the point,
-    any sweep, as in friction.csv)."""
+    then every unfinished state point with its friction error so far (all cached runs of the point
+    that are not superseded, any sweep, as in friction.csv)."""
     status = plan_status(plan, records)
+    old = superseded_runs(records, superseding_keys(plan))
     table = {tuple(r[k] for k in ("packing_fraction", "restitution", "bare_friction", "force", "particles",
                                   "pull_slope")): r
-             for r in friction_rows([r for r in records if r["parameters"]["pulling_force"] > 0])}
+             for r in friction_rows([r for r in records if r["parameters"]["pulling_force"] > 0], old)}
     w = max([14] + [len(name) + 1 for name in plan])
     lines = [f"{'sweep':<{w}}{'planned':>8}{'cached':>8}{'CPU h':>9}{'CPU h left':>12}"]
     for name in plan:

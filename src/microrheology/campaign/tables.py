@@ -23,6 +23,7 @@ from microrheology.paths import TABLE_NAMES
 from microrheology.provenance import atomic_write_text
 from microrheology.simulator import measurements
 from microrheology.simulator.measurements.motion import STATIONARITY_KEYS
+from microrheology.simulator.observables import Z_STATIONARY
 
 
 #: the parameters that name a state point (one row of friction.csv); pull_slope is 0 (along x) in
@@ -36,6 +37,40 @@ def point_of(parameters: dict) -> tuple:
     return tuple(parameters.get(k, POINT_DEFAULTS.get(k)) for k in POINT_KEYS)
 
 
+#: a state point fails the combined stationarity test if |Z| > this, Z = sum z_k / sqrt(n) over its
+#: runs' halves z-scores (Stouffer: standard normal for stationary runs, as each z_k is): the same
+#: 3 sigma as a single run's test, so n runs drifting together at z ~ 3/sqrt(n) each are caught
+POINT_Z_STATIONARY = Z_STATIONARY
+
+
+def point_stationarity(z_values: Sequence[float]) -> tuple[float | None, float | None, bool | None]:
+    """(combined Z = sum z_k / sqrt(n), mean z, |Z| <= POINT_Z_STATIONARY) over the finite run
+    z-scores ``z_values`` of one state point; (None, None, None) if none is finite."""
+    z = np.asarray([v for v in z_values if v is not None and math.isfinite(v)], float)
+    if z.size == 0:
+        return None, None, None
+    combined = float(z.sum() / math.sqrt(z.size))
+    return combined, float(z.mean()), bool(abs(combined) <= POINT_Z_STATIONARY)
+
+
+def superseded_runs(records: Iterable[dict], superseding: Iterable[str]) -> dict[str, list[str]]:
+    """The runs superseded by reruns: at every state point (``POINT_KEYS``) where at least one record
+    has its key in ``superseding`` (the reruns: ``plan.superseding_keys``), each other record whose
+    equilibration is shorter than the shortest rerun's there. Returned as {superseded key: the keys
+    of the reruns at its point}; a point without a cached rerun keeps all its runs."""
+    superseding = set(superseding)
+    out: dict[str, list[str]] = {}
+    for group in _group(records, POINT_KEYS).values():
+        new = [r for r in group if r["key"] in superseding]
+        if not new:
+            continue
+        eq = min(r["parameters"]["equilibration"] for r in new)
+        names = sorted(r["key"] for r in new)
+        out.update({r["key"]: names for r in group
+                    if r["key"] not in superseding and r["parameters"]["equilibration"] < eq})
+    return out
+
+
 def steady_state(record: dict) -> bool:
     """A run measured after an equilibration (every run but the switch-on runs of the track sweep,
     which measure from the moment the pull starts and so never enter friction.csv)."""
@@ -43,19 +78,22 @@ def steady_state(record: dict) -> bool:
 #: friction.csv: the state point, the friction combined over its runs and the host's drift (name ->
 #: cell type); then the columns the measurements declare (``simulator.measurements``: stationarity,
 #: partners, ...). Every column is a float unless listed in _TYPES.
-_TYPES = {"particles": int, "seeds": str, "key": str, "seed": int, "stationary": bool}
+_TYPES = {"particles": int, "seeds": str, "key": str, "seed": int, "stationary": bool, "superseded": bool}
 BASE_COLUMNS = ["packing_fraction", "restitution", "bare_friction", "force", "friction", "friction_error",
                 "intruder_velocity", "intruder_velocity_error", "temperature", "driving_temperature",
                 "particles", "simulated_time", "seeds", "tc_fraction", "max_overlap",
                 "host_velocity", "friction_host_frame", "friction_host_frame_error", "pull_slope"]
-FRICTION_COLUMNS = BASE_COLUMNS + [c.name for c in measurements.columns()]
+#: the state point's combined stationarity test (``point_stationarity``; ``stationary`` then means
+#: every run passes and so does the point)
+POINT_STATIONARITY_COLUMNS = ["stationarity_combined_z", "stationarity_mean_z"]
+FRICTION_COLUMNS = BASE_COLUMNS + [c.name for c in measurements.columns()] + POINT_STATIONARITY_COLUMNS
 #: one row per cached run (runs.csv): its state point, seed, friction and stationarity
 RUN_COLUMNS = ["key", "packing_fraction", "restitution", "bare_friction", "force", "particles", "pull_slope",
                "seed", "equilibration", "simulated_time", "friction", "friction_error", "friction_first_half",
                "friction_second_half", "stationarity_z", "stationary", "velocity_trend_over_run",
                "velocity_trend_z", "intruder_velocity_perpendicular", "intruder_velocity_perpendicular_error",
                "intruder_velocity_error", "temperature",
-               "box_side", "wall_seconds"]
+               "box_side", "wall_seconds", "superseded"]
 CORRELATOR_COLUMNS = ["packing_fraction", "restitution", "force", "particles", "qx", "qy", "time",
                       "re_phi_s", "im_phi_s", "seeds"]
 
@@ -137,13 +175,17 @@ def combine_velocity(velocities: Sequence[float], errors: Sequence[float],
     return mean, err
 
 
-def friction_rows(records: Iterable[dict]) -> list[dict]:
-    """One row per state point (phi, eps, zeta0, F, N, pull slope) of the steady-state runs: friction
-    zeta = F/<v> with its error, seeds combined, the host's mean drift u with the friction
-    F/(<v> - u) relative to it (``microrheology.drift``), and the measurements' columns
-    (``simulator.measurements``; ``complete`` first fills them in for runs cached before them)."""
+def friction_rows(records: Iterable[dict], superseded: Iterable[str] = ()) -> list[dict]:
+    """One row per state point (phi, eps, zeta0, F, N, pull slope) of the steady-state runs not in
+    ``superseded`` (keys, ``superseded_runs``): friction zeta = F/<v> with its error, seeds combined,
+    the host's mean drift u with the friction F/(<v> - u) relative to it (``microrheology.drift``),
+    the measurements' columns (``simulator.measurements``; ``complete`` first fills them in for runs
+    cached before them) and the point's combined stationarity test (``point_stationarity``):
+    ``stationary`` is True where every run passes its own test and the point passes the combined one,
+    None where a run has no test."""
     rows = []
-    records = [r for r in records if steady_state(r)]
+    superseded = set(superseded)
+    records = [r for r in records if steady_state(r) and r.get("key") not in superseded]
     for (phi, eps, z0, force, n, slope), group in sorted(_group(records, POINT_KEYS).items()):
         s = [g["summary"] for g in group]
         v, verr = combine_velocity([x["intruder_velocity"] for x in s],
@@ -166,12 +208,19 @@ def friction_rows(records: Iterable[dict]) -> list[dict]:
             "pull_slope": slope,
             **{c.name: c.aggregate(s) for c in measurements.columns()},
         })
+        combined, mean_z, passes = point_stationarity([x.get("stationarity_z") for x in s])
+        every_run = rows[-1]["stationary"]
+        rows[-1].update(stationarity_combined_z=combined, stationarity_mean_z=mean_z,
+                        stationary=None if every_run is None else bool(every_run and passes))
     return rows
 
 
-def run_rows(records: Iterable[dict]) -> list[dict]:
-    """One row per run (``RUN_COLUMNS``), sorted by state point and seed; records with ``stationarity``."""
+def run_rows(records: Iterable[dict], superseded: Iterable[str] = ()) -> list[dict]:
+    """One row per run (``RUN_COLUMNS``), sorted by state point and seed; records with ``stationarity``.
+    ``superseded`` (keys, ``superseded_runs``): those runs are listed with superseded True (they are
+    in no friction.csv row), the others False."""
     rows = []
+    superseded = set(superseded)
     for r in sorted(records, key=lambda r: (point_of(r["parameters"]), r["seed"], r["key"])):
         p, s = r["parameters"], r["summary"]
         phi, eps, z0, force, n, slope = point_of(p)
@@ -181,7 +230,8 @@ def run_rows(records: Iterable[dict]) -> list[dict]:
                      **{k: s.get(k) for k in ("friction", "friction_error", "intruder_velocity_perpendicular",
                                               "intruder_velocity_error", "temperature", "box_side")},
                      **{k: s.get(k) for k in STATIONARITY_KEYS}, "intruder_velocity_perpendicular_error":
-                     s.get("intruder_velocity_perpendicular_error"), "wall_seconds": r["wall_seconds"]})
+                     s.get("intruder_velocity_perpendicular_error"), "wall_seconds": r["wall_seconds"],
+                     "superseded": r.get("key") in superseded})
     return rows
 
 
@@ -256,12 +306,16 @@ def select(rows: Sequence, pull_slope: float | None = 0.0, **match) -> list:
                   key=lambda r: r["force"])
 
 
-def write_tables(records: list[dict], folder: Path, cache: Path, particles: int) -> list[Path]:
-    """friction.csv (every cached run) and correlators.csv (phi = 0.8, zeta0 = 1, N = ``particles``,
-    the friction sweep's N) in ``folder``."""
+def write_tables(records: list[dict], folder: Path, cache: Path, particles: int,
+                 superseding: Iterable[str] = ()) -> list[Path]:
+    """friction.csv (every cached run but those ``superseding`` reruns supersede: ``superseded_runs``),
+    runs.csv (every cached run, the superseded flagged) and correlators.csv (phi = 0.8, zeta0 = 1,
+    N = ``particles``, the friction sweep's N) in ``folder``."""
     friction = complete([r for r in records if r["parameters"].get("pulling_force", 0) > 0], cache)
-    out = [atomic_write_text(folder / TABLE_NAMES["friction"], rows_to_csv(friction_rows(friction), FRICTION_COLUMNS)),
-           atomic_write_text(folder / TABLE_NAMES["runs"], rows_to_csv(run_rows(friction), RUN_COLUMNS))]
+    old = superseded_runs(friction, superseding)
+    out = [atomic_write_text(folder / TABLE_NAMES["friction"],
+                             rows_to_csv(friction_rows(friction, old), FRICTION_COLUMNS)),
+           atomic_write_text(folder / TABLE_NAMES["runs"], rows_to_csv(run_rows(friction, old), RUN_COLUMNS))]
     corr = [r for r in records if r["parameters"]["packing_fraction"] == PACKING_FRACTION
             and r["parameters"]["bare_friction"] == BARE_FRICTION and r["parameters"]["particles"] == particles
             and steady_state(r) and "pull_slope" not in r["parameters"]]

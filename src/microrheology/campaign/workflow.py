@@ -80,9 +80,12 @@ def status(quick: bool = False, workers: int | None = None) -> str:
         elif why != "missing":
             damaged.append((key, why))
     text = "".join(n + "\n" for n in notes) + sweeps.status_report(plan, found, workers or os.cpu_count() or 1)
-    above = sweeps.error_target_report(found)
+    old = tables.superseded_runs(found, sweeps.superseding_keys(plan))
+    above = sweeps.error_target_report([r for r in found if r["key"] not in old])
     if above:
         text += "\n" + above
+    if old:
+        text += "\n" + superseded_report(found, old)
     if damaged:
         text += (f"\ndamaged cache entries ({len(damaged)}; counted as not cached, redone by the next "
                  "campaign, or restore them with git checkout):")
@@ -90,6 +93,21 @@ def status(quick: bool = False, workers: int | None = None) -> str:
     if not quick:
         text += _checksum_report(keys)
     return text
+
+
+def superseded_report(records: list[dict], superseded: dict[str, list[str]]) -> str:
+    """The lines of ``status`` naming the superseded runs (``tables.superseded_runs``), per state
+    point: how many, their keys and how many reruns supersede them."""
+    by_key = {r["key"]: r for r in records}
+    points: dict[tuple, list[str]] = {}
+    for key in sorted(superseded):
+        points.setdefault(tables.point_of(by_key[key]["parameters"]), []).append(key)
+    lines = [f"superseded runs ({len(superseded)} at {len(points)} state point(s); kept in the cache and in "
+             "runs.csv with superseded True, not in friction.csv):"]
+    for (phi, eps, z0, force, n, slope), keys in sorted(points.items()):
+        lines.append(f"  phi {phi:g} eps {eps:g} zeta0 {z0:g} F {force:g} N {n}{' tilted' if slope else ''}: "
+                     f"{len(keys)} run(s) superseded by {len(superseded[keys[0]])} rerun(s): {' '.join(keys)}")
+    return "\n".join(lines)
 
 
 def _checksum_report(keys: list[str]) -> str:
@@ -229,7 +247,9 @@ def write_tables(records: list[dict], quick: bool, accept_changed: bool, keys: l
     written = []
     if records:
         settings = sweeps.QUICK if quick else sweeps.FULL
-        for path in tables.write_tables(records, cache_folder(quick).parent, cache_folder(quick), settings.particles):
+        superseding = sweeps.superseding_keys(sweeps.plan(quick=quick))
+        for path in tables.write_tables(records, cache_folder(quick).parent, cache_folder(quick), settings.particles,
+                                        superseding):
             say(f"wrote {path}")
             written.append(path)
     if not quick:

@@ -1,0 +1,61 @@
+"""friction.csv's per-state-point stationarity test and the superseded runs (campaign.tables), on
+synthetic records of known answer."""
+import math
+
+import numpy as np
+import pytest
+
+from microrheology.campaign import plan as campaign_plan, tables
+
+
+def rec(key, seed, z, eq=10.0, phi=0.2, force=1000.0, n=16000, v=50.0):
+    """A run record at (phi, eps 0.9, zeta0 1, F, N) with stationarity z-score ``z``."""
+    return {"key": key, "seed": seed, "wall_seconds": 1.0,
+            "parameters": {"packing_fraction": phi, "restitution": 0.9, "bare_friction": 1.0, "pulling_force": force,
+                           "particles": n, "equilibration": eq, "duration": 100.0},
+            "summary": {"intruder_velocity": v, "intruder_velocity_error": 0.5, "temperature": 1.0,
+                        "driving_temperature": 1.0, "simulated_time": 100.0, "tc_fraction": 0.0, "max_overlap": 0.0,
+                        "stationarity_z": z, "stationary": abs(z) <= 3.0, "friction": force / v,
+                        "friction_error": force * 0.5 / v**2}}
+
+
+def test_stouffer_z_of_stationary_runs_is_standard_normal():
+    rng = np.random.default_rng(5)
+    zs = [tables.point_stationarity(rng.normal(size=4))[0] for _ in range(4000)]
+    assert np.mean(zs) == pytest.approx(0.0, abs=0.05) and np.std(zs) == pytest.approx(1.0, abs=0.04)
+
+
+def test_a_point_whose_runs_all_pass_fails_when_they_drift_together():
+    # three runs at z = 2.1, 1.6, 1.7 (issue 28, phi 0.05 F 20000): each within 3, combined 5.4/sqrt 3 = 3.12
+    z, mean, ok = tables.point_stationarity([2.1, 1.6, 1.7])
+    assert z == pytest.approx(5.4 / math.sqrt(3)) and mean == pytest.approx(1.8) and ok is False
+    (row,) = tables.friction_rows([rec("a", 1, 2.1), rec("b", 2, 1.6), rec("c", 3, 1.7)])
+    assert row["stationarity_combined_z"] == pytest.approx(5.4 / math.sqrt(3)) and row["stationary"] is False
+    (row,) = tables.friction_rows([rec("a", 1, 2.1), rec("b", 2, -1.6), rec("c", 3, 1.7)])
+    assert row["stationarity_combined_z"] == pytest.approx(2.2 / math.sqrt(3)) and row["stationary"] is True
+    (row,) = tables.friction_rows([rec("a", 1, 3.5), rec("b", 2, -1.0)])  # one run fails: the point fails
+    assert abs(row["stationarity_combined_z"]) < 3 and row["stationary"] is False
+    assert tables.point_stationarity([math.nan, None]) == (None, None, None)
+
+
+def test_reruns_supersede_the_shorter_equilibrated_runs_of_their_point_only():
+    old = [rec("old1", 1, 0.0), rec("old2", 2, 0.0), rec("long", 3, 0.0, eq=200.0)]
+    other = [rec("elsewhere", 1, 0.0, force=5000.0)]
+    assert tables.superseded_runs(old + other, {"new1", "new2"}) == {}  # no rerun cached yet: nothing superseded
+    new = [rec("new1", 701, 0.0, eq=150.0, v=40.0), rec("new2", 702, 0.0, eq=150.0, v=40.0)]
+    gone = tables.superseded_runs(old + other + new, {"new1", "new2", "not_cached"})
+    assert gone == {"old1": ["new1", "new2"], "old2": ["new1", "new2"]}  # "long" equilibrated longer: kept
+    rows = tables.friction_rows(old + other + new, gone)
+    here = [r for r in rows if r["force"] == 1000.0]
+    assert len(rows) == 2 and here[0]["seeds"] == "3 701 702"
+    runs = tables.run_rows(old + other + new, gone)
+    assert {r["key"] for r in runs if r["superseded"]} == {"old1", "old2"} and len(runs) == 6
+    text = tables.rows_to_csv(runs, tables.RUN_COLUMNS)
+    assert text.splitlines()[0].endswith(",superseded")
+
+
+def test_the_dilute_lane_sweep_is_what_supersedes():
+    plan = campaign_plan.plan()
+    keys = campaign_plan.superseding_keys(plan)
+    assert keys == {t.key() for t in plan["dilute_lane"]} and len(keys) == 20
+    assert not keys & {t.key() for name, ts in plan.items() if name != "dilute_lane" for t in ts}
