@@ -218,3 +218,44 @@ def test_log_size_fit_takes_the_open_force_with_most_sizes():
     t, fit = lf.log_size_fit([c, b, a])
     assert t is a and fit.slope == pytest.approx(-8.5) and fit.chi2 == pytest.approx(0.0, abs=1e-9) and fit.dof == 2
     assert lf.log_size_fit([c]) is None
+
+
+def test_limit_estimate_quotes_the_spread_of_the_forms_as_a_systematic_error():
+    n = np.array([4000, 16000, 64000], float)
+    k = 2e3
+    heat = (1.0 + k / n) ** 2  # sqrt(T) - 1 = k/N exactly: the 1/N and sqrt(T)-1 lines both hold, T-1 bends
+    z = 100.0 + 3e5 / n
+    loose = _entry(20000.0, n, z, heat, rel=0.01)  # errors large enough for every form to pass
+    est = lf.limit_estimate(loose)
+    forms = lf.form_limits(loose)
+    assert est.central == "1/N" and est.value == pytest.approx(100.0) and est.stat == pytest.approx(forms["1/N"].intercept_error)
+    assert est.failing == () and est.admitted == lf.LIMIT_FORMS and est.sizes == (4000, 16000, 64000)
+    assert est.forms["sqrt(T)-1"] == pytest.approx(100.0)
+    assert est.sys == pytest.approx(abs(forms["T-1"].intercept - 100.0)) and est.sys > 0.1
+    assert est.total == pytest.approx(math.hypot(est.stat, est.sys))
+    # small errors: the bent T-1 line fails its chi^2 test, is named and left out of the spread
+    tight = _entry(20000.0, n, z, heat, rel=1e-5)
+    est = lf.limit_estimate(tight)
+    assert est.failing == ("T-1",) and est.sys == pytest.approx(0.0, abs=1e-9)
+    assert est.sys_all == pytest.approx(abs(lf.form_limits(tight)["T-1"].intercept - 100.0))
+    # 1/N itself fails: the first passing form is the centre
+    bent = _entry(20000.0, n, 100.0 + 3e5 / n + 5e9 / n**2, 1.0 + 3e5 / n + 5e9 / n**2, rel=1e-5)
+    est = lf.limit_estimate(bent)
+    assert est.central == "T-1" and "1/N" in est.failing and est.value == pytest.approx(100.0)
+    assert lf.limit_estimate(_entry(20000.0, n[:1], z[:1], heat[:1])) is None
+
+
+def test_exponent_estimate_takes_one_form_at_both_forces():
+    n = np.array([4000, 16000, 64000], float)
+    heat = (1.0 + 2e3 / n) ** 2
+    low = _entry(5000.0, n, 100.0 + 3e5 / n, heat, rel=0.01)
+    high = _entry(20000.0, n, 200.0 + 3e5 / n, heat, rel=0.01)
+    ex = lf.exponent_estimate(low, high)
+    a, b = lf.limit_estimate(low), lf.limit_estimate(high)
+    assert ex.value == pytest.approx(math.log(2.0) / math.log(4.0))
+    assert ex.stat == pytest.approx(math.hypot(a.stat / 100.0, b.stat / 200.0) / math.log(4.0))
+    t1 = math.log(b.forms["T-1"] / a.forms["T-1"]) / math.log(4.0)
+    assert ex.per_form["T-1"] == pytest.approx(t1) and ex.sys == pytest.approx(abs(t1 - 0.5))
+    assert ex.total == pytest.approx(math.hypot(ex.stat, ex.sys))
+    with pytest.raises(ValueError, match="high force"):
+        lf.exponent_estimate(high, low)

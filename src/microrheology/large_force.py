@@ -157,7 +157,8 @@ def limit_table(rows: Sequence[dict], restitution: float, packing_fraction: floa
     ``fresh_partner_temperature`` there (NaN where a run did not measure it), ``stationary`` (the rows'
     flags: True, False or None where unknown), ``limit`` (the 1/N ``Extrapolation`` or None),
     ``forms`` (the limit in each of ``LIMIT_FORMS``) and ``justified`` (``justified_limit``: the
-    limit only where the data support it, else None)."""
+    limit only where the data support it, else None) and ``estimate`` (``limit_estimate``: the
+    limit with its statistical and systematic error, None below two sizes)."""
     sel = [r for r in rows if math.isclose(r["packing_fraction"], packing_fraction)
            and math.isclose(r["restitution"], restitution) and math.isclose(r["bare_friction"], bare_friction)
            and r["particles"] >= min_particles and r["force"] >= min_force
@@ -176,6 +177,7 @@ def limit_table(rows: Sequence[dict], restitution: float, packing_fraction: floa
         forms = out[-1]["forms"] = form_limits(out[-1])
         out[-1]["limit"] = forms["1/N"]  # None below two sizes
         out[-1]["justified"] = justified_limit(forms)
+        out[-1]["estimate"] = limit_estimate(out[-1])
     return out
 
 
@@ -258,6 +260,107 @@ def justified_limit(forms: dict, p_min: float = 0.01) -> Extrapolation | None:
            for i, a in enumerate(fits) for b in fits[i + 1:]):
         return None
     return ok.get("1/N", fits[0])
+
+
+#: a form whose straight line has a chi^2 p-value below this fails its test (1 %, as ``justified_limit``)
+FORM_P_MIN = 0.01
+
+
+def form_passes(fit: Extrapolation | None, p_min: float = FORM_P_MIN) -> bool | None:
+    """True / False: the line passes / fails its chi^2 test at level ``p_min``; None: untested
+    (two points, dof 0) or not fitted."""
+    from scipy import stats
+
+    if fit is None or fit.dof < 1:
+        return None
+    return bool(stats.chi2.sf(fit.chi2, fit.dof) >= p_min)
+
+
+@dataclass(frozen=True)
+class LimitEstimate:
+    """An N -> infinity limit with a statistical and a systematic error.
+
+    ``value`` and ``stat`` are the central form's intercept and its error; ``sys`` is the largest
+    distance of another admitted form's intercept from ``value`` (0 with one form): the choice of
+    extrapolation variable, which the boxes cannot decide; ``total`` = sqrt(stat^2 + sys^2).
+    ``forms`` maps every fitted form to its intercept; ``admitted`` are those that enter the spread
+    (passing their chi^2 test, or untested with two boxes), ``failing`` those that fail it (left
+    out of the spread, named); ``sys_all`` is the spread with the failing forms too."""
+
+    value: float
+    stat: float
+    sys: float
+    central: str
+    forms: dict
+    admitted: tuple
+    failing: tuple
+    sizes: tuple
+    sys_all: float
+
+    @property
+    def total(self) -> float:
+        return math.hypot(self.stat, self.sys)
+
+
+def limit_estimate(entry: dict, p_min: float = FORM_P_MIN) -> LimitEstimate | None:
+    """The ``LimitEstimate`` of an entry of ``limit_table`` (its ``forms``, fitted to the same boxes):
+    the central form is 1/N (the box heating falls as 1/N) unless it fails its chi^2 test, then
+    the first admitted form of ``LIMIT_FORMS``; None with fewer than two boxes or no admitted form."""
+    forms = entry.get("forms") or form_limits(entry)
+    fitted = {k: f for k, f in forms.items() if f is not None}
+    if not fitted:
+        return None
+    verdict = {k: form_passes(f, p_min) for k, f in fitted.items()}
+    admitted = tuple(k for k in LIMIT_FORMS if k in fitted and verdict[k] is not False)
+    failing = tuple(k for k in LIMIT_FORMS if k in fitted and verdict[k] is False)
+    if not admitted:
+        return None
+    central = "1/N" if "1/N" in admitted else admitted[0]
+    c = fitted[central]
+
+    def spread(names):
+        return max(abs(fitted[k].intercept - c.intercept) for k in names)
+
+    return LimitEstimate(c.intercept, c.intercept_error, spread(admitted), central,
+                         {k: f.intercept for k, f in fitted.items()}, admitted, failing,
+                         tuple(int(n) for n in entry["sizes"]), spread(tuple(fitted)))
+
+
+@dataclass(frozen=True)
+class ExponentEstimate:
+    """d ln zeta_inf / d ln F between two limits: ``value`` from the central forms, ``stat`` from
+    their statistical errors (independent runs), ``sys`` the largest distance from ``value`` of the
+    exponent in another form admitted at both forces (the same variable at both ends: the choice is
+    one choice), ``per_form`` the exponent in every form fitted at both."""
+
+    force_low: float
+    force_high: float
+    value: float
+    stat: float
+    sys: float
+    per_form: dict
+
+    @property
+    def total(self) -> float:
+        return math.hypot(self.stat, self.sys)
+
+
+def exponent_estimate(low: dict, high: dict, p_min: float = FORM_P_MIN) -> ExponentEstimate | None:
+    """``ExponentEstimate`` between two entries of ``limit_table`` (forces low < high), None where
+    either has no ``limit_estimate`` or their central forms differ."""
+    a, b = limit_estimate(low, p_min), limit_estimate(high, p_min)
+    if a is None or b is None or a.central != b.central:
+        return None
+    if not high["force"] > low["force"]:
+        raise ValueError(f"high force must exceed low force, got {low['force']!r} and {high['force']!r}")
+    span = math.log(high["force"] / low["force"])
+    both = [k for k in LIMIT_FORMS if k in a.forms and k in b.forms]
+    per_form = {k: math.log(b.forms[k] / a.forms[k]) / span for k in both if a.forms[k] > 0 and b.forms[k] > 0}
+    value = math.log(b.value / a.value) / span
+    shared = [k for k in a.admitted if k in b.admitted and k in per_form]
+    sys = max(abs(per_form[k] - value) for k in shared) if shared else 0.0
+    return ExponentEstimate(low["force"], high["force"], value,
+                            math.hypot(a.stat / a.value, b.stat / b.value) / span, sys, per_form)
 
 
 def mean_inverse_host_mass(small_fraction: float = SMALL_FRACTION) -> float:
