@@ -110,3 +110,70 @@ def test_limit_exponent_between_the_two_largest_justified_limits():
     assert e == pytest.approx(math.sqrt(2) * 0.01 / math.log(4.0), rel=1e-12)
     assert track_study.limit_exponent(limits, 10000.0) is None        # one justified force left
     assert track_study.limit_exponent(limits[:1], 0.0) is None
+
+
+def _axial_run(v, L=100.0, bt=1.0, eq=0.0, F=50.0, seed=1, slope=0.0, n=1000):
+    ex, ey = pull_direction(slope)
+    v = np.asarray(v, float)
+    rec = {"parameters": {"pull_slope": slope, "pulling_force": F, "equilibration": eq, "particles": n,
+                          "block_time": bt, "restitution": 0.9, "bare_friction": 1.0, "packing_fraction": 0.8},
+           "summary": {"box_side": L}, "seed": seed}
+    arrays = {"block_times": bt * np.arange(1, v.size + 1), "block_intruder_vx": v * ex, "block_intruder_vy": v * ey,
+              "block_host_temperature": np.full(v.size, 1.5)}
+    return rec, arrays
+
+
+def test_block_friction_is_the_force_over_the_mean_velocity_with_batch_means_errors():
+    from microrheology.simulator.observables import batch_means
+
+    v = 2.0 + 0.1 * np.sin(np.arange(200))
+    rec, arrays = _axial_run(v)
+    b = track_study.block_friction(rec, arrays, 10, 150)
+    m, e = batch_means(v[10:150])
+    assert b["blocks"] == 140 and b["time"] == 140.0
+    assert b["friction"] == pytest.approx(50.0 / m) and b["error"] == pytest.approx(50.0 * e / m**2)
+    assert math.isnan(track_study.block_friction(rec, arrays, 0, 1)["friction"])
+
+
+def test_the_split_at_the_first_approach_of_a_pull_along_x():
+    # along x in a box of side 100 the path comes within w = 10 of its own start after ~L - w = 90
+    # (the path resampled every w/2); 1 length unit per block before, slower after
+    alt = 0.01 * (-1.0) ** np.arange(300)
+    v = np.concatenate([1.0 + alt[:120], 0.8 + alt[120:]])
+    rec, arrays = _axial_run(v)
+    d, k = track_study.approach_block(rec, arrays, 10.0)
+    ends = np.cumsum(v)
+    assert 90.0 <= d <= 95.0 and ends[k - 1] <= d < ends[k]
+    s = track_study.approach_split(rec, arrays, 10.0)
+    assert s["before"]["blocks"] == k and s["before"]["friction"] == pytest.approx(50.0 / np.mean(v[:k]))
+    assert s["after"]["friction"] == pytest.approx(50.0 / np.mean(v[k:]))
+    assert s["difference"] == pytest.approx(s["after"]["friction"] - s["before"]["friction"])
+    assert s["error"] == pytest.approx(math.hypot(s["before"]["error"], s["after"]["error"])) and s["z"] > 3
+    # with the equilibration's path (30 time units at the mean velocity) the approach comes that much earlier
+    rec["parameters"]["equilibration"] = 30.0
+    d_eq, _ = track_study.approach_block(rec, arrays, 10.0, with_equilibration=True)
+    assert d_eq == pytest.approx(d - 30.0 * np.mean(v), abs=5.0)
+    rec["parameters"]["equilibration"] = 200.0  # the equilibration already met its track
+    assert track_study.approach_block(rec, arrays, 10.0, with_equilibration=True) == (0.0, 0)
+
+
+def test_pre_approach_rows_combine_the_seeds_and_track_free_rows_need_every_run_clear():
+    far = [_axial_run(np.full(100, 2.0) + 0.01 * (-1.0) ** np.arange(100), L=1e5, seed=s, slope=S, n=256000)
+           for s in (1, 2)]
+    # the straight golden path in a box of 100 comes within 10 of itself after 5 laps (~588): 1000 blocks do
+    near = _axial_run(np.full(1000, 1.0) + 0.01 * (-1.0) ** np.arange(1000), L=100.0, seed=1, slope=S, n=4000)
+    runs = far + [near, _axial_run(np.ones(50), seed=3)]  # the last is along x: not a tilted run
+    load = {id(r): a for r, a in runs}
+    rows = track_study.pre_approach_rows([r for r, _ in runs], lambda r: load[id(r)], 10.0)
+    big, small = sorted(rows, key=lambda r: -r["particles"])
+    assert len(rows) == 2 and big["track_free"] and not small["track_free"]
+    assert big["friction"] == pytest.approx(25.0) and big["simulated_time"] == 200.0 and big["temperature"] == 1.5
+    d, k = track_study.approach_block(*near, 10.0)
+    assert small["simulated_time"] == k and small["friction"] == pytest.approx(50.0 / np.mean(near[1]["block_intruder_vx"][:k] / pull_direction(S)[0]))
+    table = [dict(row(5000.0, 256000, 25.0, S), seeds="1 2"), dict(row(5000.0, 4000, 50.0, S), seeds="1"),
+             dict(row(5000.0, 1000, 50.0, 0.0), seeds="3")]
+    appr = [{"force": 5000.0, "particles": 256000, "restitution": 0.9, "bare_friction": 1.0, "seed": s, "measured": math.inf}
+            for s in (1, 2)] + [{"force": 5000.0, "particles": 4000, "restitution": 0.9, "bare_friction": 1.0, "seed": 1,
+                                 "measured": 800.0}]
+    assert [r["particles"] for r in track_study.track_free_rows(table, appr)] == [256000]
+    assert track_study.track_free_rows(table, appr[:1]) == []  # seed 2 unknown: not shown to be clear

@@ -125,8 +125,131 @@ def approach(record: dict, arrays: dict, width: float) -> dict:
             "travelled": float(np.sum(np.hypot(*np.diff(path, axis=0).T))), "box_side": L}
 
 
+def _along(record: dict, arrays: dict) -> np.ndarray:
+    """The block velocities along the run's pull direction."""
+    from microrheology.simulator.forcing import pull_direction
+
+    ex, ey = pull_direction(record["parameters"].get("pull_slope", 0.0))
+    return arrays["block_intruder_vx"] * ex + arrays["block_intruder_vy"] * ey
+
+
+def block_friction(record: dict, arrays: dict, start: int = 0, stop: int | None = None) -> dict:
+    """The friction F / <v . e_F> of one run over its blocks [start, stop) with its error (batch
+    means of the block velocities, ``observables.batch_means``): ``friction``, ``error``,
+    ``blocks`` and ``time`` (their duration); nan friction and error with fewer than 2 blocks."""
+    from microrheology.simulator.observables import batch_means
+
+    v = _along(record, arrays)[start:stop]
+    force = record["parameters"]["pulling_force"]
+    out = {"blocks": int(v.size), "time": float(v.size * record["parameters"]["block_time"]),
+           "friction": math.nan, "error": math.nan}
+    if v.size >= 2:
+        m, e = batch_means(v)
+        if m * force > 0:
+            out.update(friction=force / m, error=abs(force) * e / m**2)
+    return out
+
+
+def equilibration_path(record: dict, arrays: dict) -> np.ndarray:
+    """The path before the measurement as a straight segment (two points, ending at the origin) of
+    the measured mean velocity times the equilibration: the intruder was pulled then too, but no
+    block series records where it went."""
+    t = record["parameters"]["equilibration"]
+    v = np.array([np.mean(arrays["block_intruder_vx"]), np.mean(arrays["block_intruder_vy"])])
+    return np.vstack([-v * t, np.zeros(2)])
+
+
+def approach_block(record: dict, arrays: dict, width: float, with_equilibration: bool = False) -> tuple[float, int]:
+    """(path length of the measurement travelled before the first approach within ``width`` of the
+    intruder's own earlier path (``track.first_approach``; inf if none), the number of whole
+    blocks before it). ``with_equilibration``: the earlier path includes ``equilibration_path``
+    (0 and 0 if the first approach came before the measurement started)."""
+    p = record["parameters"]
+    path = track.path_from_blocks(arrays["block_intruder_vx"], arrays["block_intruder_vy"], p["block_time"])
+    steps = np.hypot(*np.diff(path, axis=0).T)
+    ends = np.cumsum(steps)  # the path length measured at each block end
+    offset = 0.0
+    if with_equilibration:
+        before = equilibration_path(record, arrays)
+        offset = float(np.hypot(*before[0]))
+        path = np.vstack([before[:1], path])
+    d = track.first_approach(path, record["summary"]["box_side"], width) - offset
+    if d <= 0:
+        return 0.0, 0
+    return d, int(np.searchsorted(ends, d, side="right"))
+
+
+def approach_split(record: dict, arrays: dict, width: float, with_equilibration: bool = False) -> dict:
+    """One run's friction before and after its first approach within ``width`` of its own track
+    (``approach_block``; ``block_friction`` of each part): ``approach`` (path length), ``before``,
+    ``after`` (dicts of ``block_friction``), ``difference`` = after - before, its ``error`` and
+    ``z`` (the parts are consecutive stretches of one run, independent at batch-means level; nan
+    where a part has fewer than 2 blocks)."""
+    d, k = approach_block(record, arrays, width, with_equilibration)
+    before, after = block_friction(record, arrays, 0, k), block_friction(record, arrays, k)
+    diff = after["friction"] - before["friction"]
+    err = math.hypot(before["error"], after["error"])
+    p = record["parameters"]
+    return {"force": p["pulling_force"], "particles": p["particles"], "seed": record["seed"],
+            "restitution": p["restitution"], "bare_friction": p["bare_friction"], "approach": d,
+            "before": before, "after": after, "difference": diff, "error": err,
+            "z": diff / err if err > 0 else math.nan}
+
+
+def pre_approach_rows(records: Sequence[dict], load: Callable[[dict], dict], width: float,
+                      with_equilibration: bool = False, min_blocks: int = 10) -> list[dict]:
+    """Friction-table-like rows (the keys ``large_force.limit_table`` reads) of the tilted runs'
+    parts before their first approach (``approach_split``): per state point the runs' pre-approach
+    frictions combined over the seeds (``tables.combine_velocity``, weighted by their time), the
+    host temperature of the block series before the approach, ``stationary``
+    None (no halves test on a part) and ``track_free`` True where a run never met its track.
+    Runs with fewer than ``min_blocks`` blocks before the approach are left out."""
+    from microrheology.campaign.tables import combine_velocity, point_of
+    from microrheology.simulator.observables import batch_means
+
+    groups: dict[tuple, list] = {}
+    for r in records:
+        if not r["parameters"].get("pull_slope"):
+            continue
+        a = load(r)
+        d, k = approach_block(r, a, width, with_equilibration)
+        if k < min_blocks:
+            continue
+        v, dv = batch_means(_along(r, a)[:k])
+        groups.setdefault(point_of(r["parameters"]), []).append(
+            (v, dv, k * r["parameters"]["block_time"], float(np.mean(a["block_host_temperature"][:k])), math.isinf(d)))
+    rows = []
+    for (phi, eps, z0, force, n, slope), parts in sorted(groups.items()):
+        v, dv = combine_velocity([x[0] for x in parts], [x[1] for x in parts], [x[2] for x in parts])
+        rows.append({"packing_fraction": phi, "restitution": eps, "bare_friction": z0, "force": force,
+                     "particles": n, "pull_slope": slope, "friction": force / v, "friction_error": force * dv / v**2,
+                     "temperature": float(np.average([x[3] for x in parts], weights=[x[2] for x in parts])),
+                     "simulated_time": float(sum(x[2] for x in parts)), "stationary": None,
+                     "track_free": all(x[4] for x in parts)})
+    return rows
+
+
+def track_free_rows(rows: Sequence, approaches: Sequence[dict]) -> list:
+    """The tilted friction-table ``rows`` whose every run (``approach`` dicts, matched by force,
+    N, eps, zeta0 and seed) stays clear of its own track within the run (measured approach inf)."""
+    runs: dict[tuple, list[bool]] = {}
+    for a in approaches:
+        runs.setdefault((a["force"], a["particles"], a["restitution"], a["bare_friction"], a["seed"]), []).append(
+            math.isinf(a["measured"]))
+    out = []
+    for r in rows:
+        if not r["pull_slope"]:
+            continue
+        flags = [f for s in str(r["seeds"]).split() for f in runs.get(
+            (r["force"], r["particles"], r["restitution"], r["bare_friction"], int(s)), [False])]
+        if flags and all(flags):
+            out.append(r)
+    return out
+
+
 def stationary_rows(rows: Sequence) -> list:
-    """The rows whose every run passed the stationarity test (friction.csv ``stationary``)."""
+    """The stationary rows (friction.csv ``stationary``: every run passes its test and the state
+    point passes the combined one)."""
     return [r for r in rows if r["stationary"] is True]
 
 
@@ -162,6 +285,16 @@ def limit_exponent(limits: Sequence[dict], min_force: float) -> tuple[float, flo
     span = math.log(f2 / f1)
     return (f1, f2, math.log(b.intercept / a.intercept) / span,
             math.hypot(a.intercept_error / a.intercept, b.intercept_error / b.intercept) / span)
+
+
+def limit_exponent_estimate(limits: Sequence[dict], min_force: float) -> large_force.ExponentEstimate | None:
+    """As ``limit_exponent`` (the two largest forces >= ``min_force`` with a justified limit), with
+    the statistical and the systematic error (``large_force.exponent_estimate``: the spread over the
+    extrapolation forms); None with fewer than two such forces."""
+    just = sorted((t for t in limits if t["force"] >= min_force and t["justified"] is not None), key=lambda t: t["force"])
+    if len(just) < 2:
+        return None
+    return large_force.exponent_estimate(just[-2], just[-1])
 
 
 def viscosity_mean_mass() -> float:
