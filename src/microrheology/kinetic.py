@@ -48,6 +48,9 @@ __all__ = [
     "boltzmann_kappa",
     "boltzmann_friction",
     "contact_value_jenkins_mancini",
+    "scaled_friction",
+    "scaled_friction_limit",
+    "boltzmann_scaled_friction",
 ]
 
 
@@ -286,3 +289,25 @@ def boltzmann_friction(force, kappa, bare_friction=1.0):
     k = _check_nonnegative("kappa", kappa)
     z0 = _check_nonnegative("bare_friction", bare_friction)
     return (0.5 * (z0 + np.sqrt(z0 * z0 + 4.0 * k * f)))[()]
+
+
+# ----------------------------------------------------------------------------- the ballistic scaling
+def scaled_friction(x, mass=1.0, free_path=1.0):
+    """Phi(x) = zeta / sqrt(F) of the paper's model at x = zeta0 / sqrt(F) (units R_s = m_s = 1):
+    the model depends on F and zeta0 only through y = m / (x^2 l0), so zeta(F, zeta0) =
+    sqrt(F) Phi(zeta0 / sqrt(F)) exactly and Phi(x) = zeta(F = 1, zeta0 = x). Phi(0) =
+    sqrt(2 m / l0) (``scaled_friction_limit``), Phi(x) = Phi(0) + x/3 + ... at small x."""
+    return friction(1.0, _check_nonnegative("x", x), mass, free_path)
+
+
+def scaled_friction_limit(mass=1.0, free_path=1.0):
+    """Phi(0) of the paper's model: the ballistic limit zeta = sqrt(2 m F / l0) over sqrt(F)."""
+    m = _check_nonnegative("mass", mass, allow_zero=False)
+    l0 = _check_nonnegative("free_path", free_path, allow_zero=False)
+    return np.sqrt(2.0 * m / l0)[()]
+
+
+def boltzmann_scaled_friction(x, kappa):
+    """Phi(x) = zeta / sqrt(F) of the Boltzmann (Enskog) drag F = zeta0 V + kappa V^2 at
+    x = zeta0 / sqrt(F): [x + sqrt(x^2 + 4 kappa)] / 2, exact; Phi(0) = sqrt(kappa), then + x/2."""
+    return boltzmann_friction(1.0, kappa, _check_nonnegative("x", x))
