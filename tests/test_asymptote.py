@@ -16,7 +16,7 @@ def row(force, z0, n, zeta, err=None, T=1.0, stationary=True, slope=S):
     u = (force / z0 - v) / (n - 1)
     return {"packing_fraction": 0.8, "restitution": 0.9, "bare_friction": z0, "force": force, "particles": n,
             "friction": zeta, "friction_error": err, "pull_slope": slope, "stationary": stationary, "temperature": T,
-            "friction_host_frame": force / (v - u), "friction_host_frame_error": err,
+            "friction_host_frame": force / (v - u), "friction_host_frame_error": err, "driving_temperature": 1.0,
             "ahead_temperature": math.nan, "collision_partner_temperature": math.nan,
             "fresh_partner_temperature": math.nan}
 
@@ -87,6 +87,18 @@ def test_a_power_law_has_no_finite_limit_the_linear_form_fails_and_the_second_fo
         asymptote.fit_form(x, phi, dphi, "cubic")
     with pytest.raises(ValueError, match="at least 4 points"):
         asymptote.fit_form(x[:3], phi[:3], dphi[:3], "quadratic")
+    with pytest.raises(ValueError, match="at least 3 points"):
+        asymptote.phi0_estimate(x[:2], phi[:2], dphi[:2])
+
+
+def test_three_points_leave_the_quadratic_form_unfitted():
+    x = np.array([0.007, 0.014, 0.032])
+    est = asymptote.phi0_estimate(x, phi_true(x), 0.005 * phi_true(x))  # loose: the sqrt form passes
+    assert est.unfitted == ("quadratic",) and set(est.fits) == {"linear", "sqrt", "power"}
+    assert est.value == pytest.approx(1.4) and est.failing == ()
+    assert est.sys == pytest.approx(abs(est.fits["sqrt"].phi0 - 1.4)) and est.sys > 0.05
+    tight = asymptote.phi0_estimate(x, phi_true(x), 0.0005 * phi_true(x))
+    assert tight.failing == ("sqrt",) and tight.sys == 0.0 and tight.sys_all == pytest.approx(est.sys)
 
 
 def collapsing_rows(n=16000, broken=None):
@@ -105,7 +117,7 @@ def test_collapse_points_fall_on_one_curve_and_the_broken_one_is_named():
     assert p["x"] == pytest.approx(0.125 / math.sqrt(5000)) and p["phi"] == pytest.approx(phi_true(p["x"]))
     v = 5000 / (math.sqrt(5000) * p["phi"])
     assert p["drift_fraction"] == pytest.approx((5000 / 0.125 - v) / 15999 / v)
-    assert p["speed_ratio"] == pytest.approx(v / math.sqrt(2.0))
+    assert p["speed_ratio"] == pytest.approx(v / math.sqrt(2.0)) and p["driving_share"] == pytest.approx(0.5)
     good = asymptote.collapse_spread(pts)
     assert good["rms_relative"] < 1e-3 and good["chi2"] < 1e-3
     bad = asymptote.collapse_spread(asymptote.collapse_points(collapsing_rows(broken=(20000.0, 0.5))))

@@ -172,8 +172,11 @@ def test_pre_approach_rows_combine_the_seeds_and_track_free_rows_need_every_run_
     assert small["simulated_time"] == k and small["friction"] == pytest.approx(50.0 / np.mean(near[1]["block_intruder_vx"][:k] / pull_direction(S)[0]))
     table = [dict(row(5000.0, 256000, 25.0, S), seeds="1 2"), dict(row(5000.0, 4000, 50.0, S), seeds="1"),
              dict(row(5000.0, 1000, 50.0, 0.0), seeds="3")]
-    appr = [{"force": 5000.0, "particles": 256000, "restitution": 0.9, "bare_friction": 1.0, "seed": s, "measured": math.inf}
-            for s in (1, 2)] + [{"force": 5000.0, "particles": 4000, "restitution": 0.9, "bare_friction": 1.0, "seed": 1,
-                                 "measured": 800.0}]
-    assert [r["particles"] for r in track_study.track_free_rows(table, appr)] == [256000]
+    table.append(dict(row(5000.0, 256000, 25.0, S), seeds="1 2", packing_fraction=0.2))  # no run of its own
+    appr = [{"force": 5000.0, "particles": 256000, "restitution": 0.9, "bare_friction": 1.0, "seed": s, "measured": math.inf,
+             "packing_fraction": 0.8} for s in (1, 2)]
+    appr += [{"force": 5000.0, "particles": 4000, "restitution": 0.9, "bare_friction": 1.0, "seed": 1, "measured": 800.0,
+              "packing_fraction": 0.8}]
+    free = track_study.track_free_rows(table, appr)
+    assert [(r["particles"], r["packing_fraction"]) for r in free] == [(256000, 0.8)]
     assert track_study.track_free_rows(table, appr[:1]) == []  # seed 2 unknown: not shown to be clear

@@ -52,7 +52,9 @@ def collapse_points(rows: Sequence, packing_fraction: float = 0.8, restitution: 
     """Every stationary friction-table row pulled along ``slope`` at (phi, eps), all F, zeta0 and N,
     as a point of the collapse: ``x``, ``phi`` (lab frame) and ``phi_host_frame`` with errors,
     ``drift_fraction`` u / V, ``speed_ratio`` V / sqrt(T) and ``driven`` (speed ratio below
-    ``MIN_SPEED_RATIO``); sorted by (N, F, x)."""
+    ``MIN_SPEED_RATIO``), ``driving_share`` T_dr / T (the box's heating, a finite-N effect, scales
+    with F at fixed x and N only where the driving's share of the host temperature is small: per
+    box the collapse is exact only there); sorted by (N, F, x)."""
     out = []
     for r in rows:
         if not (math.isclose(r["packing_fraction"], packing_fraction) and math.isclose(r["restitution"], restitution)
@@ -62,7 +64,7 @@ def collapse_points(rows: Sequence, packing_fraction: float = 0.8, restitution: 
         u = drift.host_velocity(r["force"], v, r["particles"], r["bare_friction"])
         out.append(_point(r["force"], r["bare_friction"], r["particles"], r["friction"], r["friction_error"],
                           r["temperature"], r["friction_host_frame"], r["friction_host_frame_error"],
-                          drift_fraction=u / v))
+                          drift_fraction=u / v, driving_share=r["driving_temperature"] / r["temperature"]))
     return sorted(out, key=lambda p: (p["particles"], p["force"], p["x"]))
 
 
@@ -168,9 +170,10 @@ FORM_P_MIN = large_force.FORM_P_MIN
 class Phi0Estimate:
     """Phi(0) from the "linear" form (``value``, ``stat``); the systematic error ``sys`` = the
     largest distance of a second form's Phi(0) from it, over the second forms that pass their
-    chi^2 test (``failing`` names those that do not; ``sys_all`` counts them too); ``total``;
-    every fit in ``fits``; ``power_delta_chi2`` = chi^2(power) - chi^2(linear) (both have two
-    parameters: > 0 favours the finite Phi(0))."""
+    chi^2 test (``failing`` names those that do not, ``unfitted`` those with too few points for
+    dof >= 1; ``sys_all`` counts the failing too); ``total``; every fit in ``fits``;
+    ``power_delta_chi2`` = chi^2(power) - chi^2(linear) (both have two parameters: > 0 favours the
+    finite Phi(0))."""
 
     value: float
     stat: float
@@ -179,6 +182,7 @@ class Phi0Estimate:
     power_delta_chi2: float
     failing: tuple
     sys_all: float
+    unfitted: tuple = ()
 
     @property
     def total(self) -> float:
@@ -190,14 +194,24 @@ class Phi0Estimate:
         return self.fits["linear"].p >= FORM_P_MIN
 
 
+#: the parameters of each form (a fit needs one point more)
+FORM_PARAMETERS = {"linear": 2, "quadratic": 3, "sqrt": 2, "power": 2}
+
+
 def phi0_estimate(x, phi, dphi) -> Phi0Estimate:
-    """``Phi0Estimate`` from the points (x, Phi +- dPhi) (at least 4: the quadratic form needs dof >= 1)."""
-    fits = {f: fit_form(x, phi, dphi, f) for f in FORMS}
+    """``Phi0Estimate`` from the points (x, Phi +- dPhi): at least 3 (the quadratic form, which
+    needs 4, is then ``unfitted``)."""
+    n = np.asarray(x).size
+    if n < 3:
+        raise ValueError(f"phi0_estimate needs at least 3 points, got {n}")
+    unfitted = tuple(f for f in FORMS if FORM_PARAMETERS[f] >= n)
+    fits = {f: fit_form(x, phi, dphi, f) for f in FORMS if f not in unfitted}
     c = fits["linear"]
-    failing = tuple(f for f in SECOND_FORMS if fits[f].p < FORM_P_MIN)
-    dist = {f: abs(fits[f].phi0 - c.phi0) for f in SECOND_FORMS}
-    return Phi0Estimate(c.phi0, c.phi0_error, max([dist[f] for f in SECOND_FORMS if f not in failing], default=0.0),
-                        fits, fits["power"].chi2 - c.chi2, failing, max(dist.values()))
+    second = [f for f in SECOND_FORMS if f in fits]
+    failing = tuple(f for f in second if fits[f].p < FORM_P_MIN)
+    dist = {f: abs(fits[f].phi0 - c.phi0) for f in second}
+    return Phi0Estimate(c.phi0, c.phi0_error, max([dist[f] for f in second if f not in failing], default=0.0),
+                        fits, fits["power"].chi2 - c.chi2, failing, max(dist.values(), default=0.0), unfitted)
 
 
 def local_exponents(points: Sequence[dict]) -> list[dict]:

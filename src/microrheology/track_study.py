@@ -120,7 +120,7 @@ def approach(record: dict, arrays: dict, width: float) -> dict:
     L = s["box_side"]
     return {"force": p["pulling_force"], "particles": p["particles"], "seed": record["seed"],
             "restitution": p["restitution"], "bare_friction": p["bare_friction"],
-            "measured": track.first_approach(path, L, width),
+            "packing_fraction": p.get("packing_fraction"), "measured": track.first_approach(path, L, width),
             "straight": track.approach_distance(p.get("pull_slope", 0.0), width, L),
             "travelled": float(np.sum(np.hypot(*np.diff(path, axis=0).T))), "box_side": L}
 
@@ -230,18 +230,18 @@ def pre_approach_rows(records: Sequence[dict], load: Callable[[dict], dict], wid
 
 
 def track_free_rows(rows: Sequence, approaches: Sequence[dict]) -> list:
-    """The tilted friction-table ``rows`` whose every run (``approach`` dicts, matched by force,
-    N, eps, zeta0 and seed) stays clear of its own track within the run (measured approach inf)."""
+    """The tilted friction-table ``rows`` whose every run (``approach`` dicts, matched by phi, force,
+    N, eps, zeta0 and seed) stays clear of its own track within the run (measured approach inf); a
+    run without an approach dict is not shown to be clear."""
+    keys = ("packing_fraction", "force", "particles", "restitution", "bare_friction")
     runs: dict[tuple, list[bool]] = {}
     for a in approaches:
-        runs.setdefault((a["force"], a["particles"], a["restitution"], a["bare_friction"], a["seed"]), []).append(
-            math.isinf(a["measured"]))
+        runs.setdefault(tuple(a[k] for k in keys) + (a["seed"],), []).append(math.isinf(a["measured"]))
     out = []
     for r in rows:
         if not r["pull_slope"]:
             continue
-        flags = [f for s in str(r["seeds"]).split() for f in runs.get(
-            (r["force"], r["particles"], r["restitution"], r["bare_friction"], int(s)), [False])]
+        flags = [f for s in str(r["seeds"]).split() for f in runs.get(tuple(r[k] for k in keys) + (int(s),), [False])]
         if flags and all(flags):
             out.append(r)
     return out
