@@ -59,3 +59,13 @@ def test_the_dilute_lane_sweep_is_what_supersedes():
     keys = campaign_plan.superseding_keys(plan)
     assert keys == {t.key() for t in plan["dilute_lane"]} and len(keys) == 20
     assert not keys & {t.key() for name, ts in plan.items() if name != "dilute_lane" for t in ts}
+
+
+def test_status_names_the_superseded_runs_by_state_point():
+    from microrheology.campaign import workflow
+
+    recs = [rec("old1", 1, 0.0), rec("old2", 2, 0.0), rec("new1", 701, 0.0, eq=150.0)]
+    text = workflow.superseded_report(recs, tables.superseded_runs(recs, {"new1"}))
+    lines = text.splitlines()
+    assert lines[0].startswith("superseded runs (2 at 1 state point(s)")
+    assert lines[1] == "  phi 0.2 eps 0.9 zeta0 1 F 1000 N 16000: 2 run(s) superseded by 1 rerun(s): old1 old2"
