@@ -69,3 +69,18 @@ def test_status_names_the_superseded_runs_by_state_point():
     lines = text.splitlines()
     assert lines[0].startswith("superseded runs (2 at 1 state point(s)")
     assert lines[1] == "  phi 0.2 eps 0.9 zeta0 1 F 1000 N 16000: 2 run(s) superseded by 1 rerun(s): old1 old2"
+
+
+def test_status_errors_of_a_rerun_point_leave_its_superseded_runs_out():
+    old = campaign_plan._task(0.2, 0.9, 1000.0, 16000, 100.0, 10.0, 1)
+    new = [campaign_plan._task(0.2, 0.9, 1000.0, 16000, 100.0, 150.0, s) for s in (701, 702)]
+
+    def record(task, v, err):
+        r = rec(task.key(), task.seed, 0.0, eq=task.parameters["equilibration"], v=v)
+        r["summary"]["intruder_velocity_error"] = err
+        return dict(r, parameters=task.parameters)
+
+    records = [record(old, 60.0, 0.01), record(new[0], 50.0, 1.0)]  # the old run precise, the rerun at 2 %
+    text = campaign_plan.status_report({"dilute_host": [old], "dilute_lane": new}, records, 1)
+    (line,) = [s for s in text.splitlines() if s.strip().startswith("dilute_lane") and "runs, error" in s]
+    assert "1/2 runs, error 2.0 %" in line  # the rerun's own error, not the 0.9 % of both combined
