@@ -30,7 +30,7 @@
 # %%
 import numpy as np
 
-from microrheology.plotting import figure, placeholder_figure, save_figure, write_generated
+from microrheology.plotting import colour_range, figure, placeholder_figure, save_figure, write_generated
 from microrheology.report import latex, track as report_track
 
 NUMBERS = latex.MacroFile(report_track.NUMBER_NAMES)
@@ -102,10 +102,13 @@ if study.pairs and (axial is None or tilted is None):
 elif study.pairs:
     fig = figure(3.6)
     grid = fig.add_gridspec(2, 3, width_ratios=(1, 1, 0.06), height_ratios=(0.7, 1), wspace=0.3, hspace=0.3)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        log_t = [np.log10(report_track.map_field(m, "window", "temperature")[0]) for m in (axial, tilted)]
+    t_lo, t_hi = colour_range(*log_t)  # one scale for both, clipping none
     for col, (m, name) in enumerate(((axial, "along $x$"), (tilted, "tilted"))):
-        T, ext = report_track.map_field(m, "window", "temperature")
+        _, ext = report_track.map_field(m, "window", "temperature")
         ax = fig.add_subplot(grid[0, col])
-        hot = ax.imshow(np.log10(T), origin="lower", extent=ext, cmap="inferno", vmin=-0.3, vmax=1.5)
+        hot = ax.imshow(log_t[col], origin="lower", extent=ext, cmap="inferno", vmin=t_lo, vmax=t_hi)
         ax.set_title(rf"$\log_{{10}}T$, {name}", fontsize=6)
         ax.set_xlabel(r"along $\boldsymbol{e}_F$", fontsize=6)
         n, ext = report_track.map_field(m, "box", "density")

@@ -74,3 +74,15 @@ def placeholder_figure(name: str, label: str, issue: str) -> Path:
             ha="center", va="center", fontsize=9, color="0.3",
             bbox=dict(boxstyle="round", fc="0.95", ec="0.5", ls="--"))
     return save_figure(fig, name)
+
+
+def colour_range(*fields) -> tuple[float, float]:
+    """(lowest, highest) finite value over ``fields``: one colour scale for maps drawn side by side
+    that saturates none of them (a fixed range clips the hottest cells next to the intruder)."""
+    import numpy as np
+
+    values = np.concatenate([np.asarray(f, dtype=float).ravel() for f in fields]) if fields else np.empty(0)
+    values = values[np.isfinite(values)]
+    if values.size == 0:
+        raise ValueError("colour_range: the fields have no finite value")
+    return float(values.min()), float(values.max())
