@@ -1,0 +1,101 @@
+"""The report's section "The large-force asymptote": the collapse zeta = sqrt(F) Phi(zeta0 / sqrt F)
+of the tilted dense-host runs, Phi(0), the local exponent against x, and the tilted friction
+against F with its N -> infinity limits (``microrheology.asymptote``, ``large_force``).
+
+``study(rows)`` gathers it from friction-table rows; ``numbers(study)`` gives the macros the
+section quotes (``NUMBER_NAMES``); the notebook ``analysis/report_asymptote.py`` draws it.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Sequence
+
+from microrheology import asymptote, large_force, track
+from microrheology.report import latex
+
+#: the host of the collapse: the paper's phi = 0.8 at eps = 0.9, pulled along the golden slope
+PACKING_FRACTION, RESTITUTION = 0.8, 0.9
+#: the smallest box that enters an N -> infinity limit (N = 1000 heats beyond the 1/N regime)
+MIN_LIMIT_PARTICLES = 4000
+
+NUMBER_NAMES = ("AsBoxPoints", "AsLimitPoints", "AsLeftOut", "AsXMin", "AsXMax", "AsEffectiveForce",
+                "AsPhiZero", "AsPhiZeroStat", "AsPhiZeroSys", "AsPhiZeroForms", "AsSlope", "AsPowerDeltaChi",
+                "AsSpreadRms", "AsSpreadChi", "AsSpreadWorst", "AsPairs", "AsPaperPhi", "AsBoltzmannPhi",
+                "AsEnskogPhi", "AsExpTop", "AsExpTopStat", "AsExpTopSys", "AsDriftMax")
+
+
+@dataclass
+class Study:
+    """What the section shows: the per-box collapse points, the limit points, Phi(0) (None with
+    fewer than three non-driven limits), the collapse spread, the equal-x pairs, the local
+    exponents along the zeta0 ladder and between the limits, the low-density theories' Phi(0)
+    and the tilted limit table at zeta0 = 1 (for the friction against F)."""
+
+    points: list
+    limits: list
+    phi0: asymptote.Phi0Estimate | None
+    spread: dict | None
+    pairs: list
+    ladder_exponents: list
+    limit_exponents: list
+    theory: dict
+    tilted: list = field(default_factory=list)
+
+
+def study(rows: Sequence) -> Study:
+    points = asymptote.collapse_points(rows, PACKING_FRACTION, RESTITUTION)
+    limits = asymptote.limit_points(rows, PACKING_FRACTION, RESTITUTION, min_particles=MIN_LIMIT_PARTICLES)
+    kept = [p for p in limits if not p["driven"]]
+    phi0 = (asymptote.phi0_estimate([p["x"] for p in kept], [p["phi"] for p in kept], [p["phi_error"] for p in kept])
+            if len(kept) >= 3 else None)
+    spread = asymptote.collapse_spread(points) if sum(not p["driven"] for p in points) >= 4 else None
+    stationary = [r for r in rows if r["stationary"] is True]
+    tilted = large_force.limit_table(stationary, RESTITUTION, PACKING_FRACTION, 1.0, MIN_LIMIT_PARTICLES, 0.0,
+                                     track.GOLDEN_SLOPE)
+    return Study(points, limits, phi0, spread, asymptote.equal_x_pairs(points), asymptote.local_exponents(points),
+                 limit_exponents(tilted), asymptote.kinetic_phi0(PACKING_FRACTION, RESTITUTION), tilted)
+
+
+def limit_exponents(entries: Sequence[dict]) -> list[large_force.ExponentEstimate]:
+    """d ln zeta_inf / d ln F between neighbouring forces of a limit table, with both errors."""
+    have = [t for t in entries if t["estimate"] is not None]
+    return [e for a, b in zip(have, have[1:]) if (e := large_force.exponent_estimate(a, b)) is not None]
+
+
+def _fmt(x: float, digits: int = 3) -> str:
+    return f"{x:.{digits}f}" if math.isfinite(x) else "--"
+
+
+def numbers(s: Study) -> dict:
+    """The section's macros (``NUMBER_NAMES``), ``--`` where the data do not give one."""
+    xs = [p["x"] for p in s.points if not p["driven"]] or [math.nan]
+    e = s.phi0
+    fits = "; ".join(f"{k}: {_fmt(f.phi0)} ($\\chi^2$ {f.chi2:.1f}/{f.dof})" for k, f in e.fits.items()
+                     if k != "power") if e else "--"
+    top = s.limit_exponents[-1] if s.limit_exponents else None
+    worst = s.spread["worst"] if s.spread else None
+    return dict(zip(NUMBER_NAMES, (
+        len(s.points), len(s.limits), len([p for p in s.points if p["driven"]]),
+        f"{min(xs):.5f}", f"{max(xs):.4f}", f"{1.0 / min(xs) ** 2:.0f}" if math.isfinite(min(xs)) else "--",
+        _fmt(e.value) if e else "--", _fmt(e.stat) if e else "--", _fmt(e.sys) if e else "--", fits,
+        f"{e.fits['linear'].params[1]:.1f}" if e else "--", f"{e.power_delta_chi2:.1f}" if e else "--",
+        f"{100 * s.spread['rms_relative']:.1f}" if s.spread else "--",
+        f"{s.spread['chi2']:.1f}/{s.spread['dof']}" if s.spread else "--",
+        (f"$F_{{ex}}={worst[0]:g}$, $\\zeta_0={worst[1]:g}$, $N={worst[2]}$ ($z={worst[3]:+.1f}$)" if worst else "--"),
+        "; ".join(f"$N={p['particles']}$, $x={p['x']:.5f}$: {latex.measured(p['phi'][0], math.nan)} "
+                  f"($F_{{ex}}={p['forces'][0]:g}$) against {p['phi'][1]:.4g} ($F_{{ex}}={p['forces'][1]:g}$), "
+                  f"$z={p['z']:+.1f}$" for p in s.pairs) or "--",
+        _fmt(s.theory["paper"], 2), _fmt(s.theory["boltzmann"], 2), _fmt(s.theory["enskog"], 2),
+        _fmt(top.value) if top else "--", _fmt(top.stat) if top else "--", _fmt(top.sys) if top else "--",
+        f"{100 * max(p['drift_fraction'] for p in s.points):.1f}" if s.points else "--")))
+
+
+def limit_table_text(s: Study) -> str:
+    """LaTeX rows: each N -> infinity limit of the collapse (F, zeta0, boxes, Phi with its
+    statistical and systematic error, the forms left out)."""
+    lines = [rf"{p['force']:g} & {p['bare_friction']:g} & {', '.join(map(str, p['sizes']))} & {p['x']:.5f} & "
+             rf"{p['phi']:.4f} & {p['phi_stat']:.4f} & {p['phi_sys']:.4f} & {', '.join(p['failing']) or '--'}\\"
+             for p in s.limits]
+    return latex.booktabs("rrlrrrrl", r"$F_{ex}$ & $\zeta_0$ & $N$ & $x$ & $\Phi_\infty$ & stat. & syst. & forms left out",
+                          lines or [r"\multicolumn{8}{c}{no limit yet}\\"])
