@@ -54,6 +54,7 @@ if not study.points:
 COLOUR = {4000: "C0", 16000: "C1", 64000: "C2", 256000: "C3"}
 if study.points:
     fig = figure(4.4)
+    fig.subplots_adjust(hspace=0.35)
     ax = fig.add_subplot(2, 1, 1)
     for n, c in COLOUR.items():
         pts = [p for p in study.points if p["particles"] == n]
@@ -88,7 +89,7 @@ if study.points:
     ax.axhline(0.5, color="0.5", ls=":", lw=0.8)
     ax.set_xlim(0.0, x[-1])
     ax.set_xlabel(r"$x$")
-    ax.set_ylabel(r"$d\ln\zeta/d\ln F_{ex}=\frac12-\frac a2$")
+    ax.set_ylabel(r"$d\ln\zeta/d\ln F_{ex}=1/2-a/2$")
     ax.legend(frameon=False, fontsize=5.5)
     save_figure(fig, "report_asymptote")
 
@@ -100,6 +101,7 @@ if study.points:
 MARK = {4000: "s", 16000: "^", 64000: "D", 256000: "p"}
 if study.tilted:
     fig = figure(4.0)
+    fig.subplots_adjust(hspace=0.3)
     ax = fig.add_subplot(2, 1, 1)
     for n, m in MARK.items():
         pts = [(t["force"], t["friction"][i], t["error"][i]) for t in study.tilted for i, s in enumerate(t["sizes"])
@@ -128,6 +130,7 @@ if study.tilted:
                     fmt="k*-", ms=5, lw=0.8, label=r"between limits")
     ax.axhline(0.5, color="0.5", ls=":", lw=0.8)
     ax.set_xscale("log")
+    ax.minorticks_off()
     ax.set_xlabel(r"$F_{ex}$")
     ax.set_ylabel(r"$d\ln\zeta/d\ln F_{ex}$")
     ax.legend(frameon=False, fontsize=5.5)

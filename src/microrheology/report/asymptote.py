@@ -28,14 +28,14 @@ NUMBER_NAMES = ("AsBoxPoints", "AsLimitPoints", "AsLeftOut", "AsXMin", "AsXMax",
 @dataclass
 class Study:
     """What the section shows: the per-box collapse points, the limit points, Phi(0) (None with
-    fewer than three non-driven limits), the collapse spread, the equal-x pairs, the local
+    fewer than three non-driven limits), the collapse spread per box size, the equal-x pairs, the local
     exponents along the zeta0 ladder and between the limits, the low-density theories' Phi(0)
     and the tilted limit table at zeta0 = 1 (for the friction against F)."""
 
     points: list
     limits: list
     phi0: asymptote.Phi0Estimate | None
-    spread: dict | None
+    spread: dict
     pairs: list
     ladder_exponents: list
     limit_exponents: list
@@ -49,12 +49,27 @@ def study(rows: Sequence) -> Study:
     kept = [p for p in limits if not p["driven"]]
     phi0 = (asymptote.phi0_estimate([p["x"] for p in kept], [p["phi"] for p in kept], [p["phi_error"] for p in kept])
             if len(kept) >= 3 else None)
-    spread = asymptote.collapse_spread(points) if sum(not p["driven"] for p in points) >= 4 else None
+    spread = box_spreads(points)
     stationary = [r for r in rows if r["stationary"] is True]
     tilted = large_force.limit_table(stationary, RESTITUTION, PACKING_FRACTION, 1.0, MIN_LIMIT_PARTICLES, 0.0,
                                      track.GOLDEN_SLOPE)
     return Study(points, limits, phi0, spread, asymptote.equal_x_pairs(points), asymptote.local_exponents(points),
                  limit_exponents(tilted), asymptote.kinetic_phi0(PACKING_FRACTION, RESTITUTION), tilted)
+
+
+#: a box's collapse is judged on at least this many non-driven points (the quadratic form has 3 parameters)
+MIN_SPREAD_POINTS = 4
+
+
+def box_spreads(points: Sequence[dict]) -> dict:
+    """``asymptote.collapse_spread`` per box size N (the box's heating differs between N, so the
+    points collapse per box, and across boxes only in the limit), for the N with at least
+    ``MIN_SPREAD_POINTS`` non-driven points."""
+    boxes: dict[int, list] = {}
+    for p in points:
+        boxes.setdefault(p["particles"], []).append(p)
+    return {n: asymptote.collapse_spread(sel) for n, sel in sorted(boxes.items())
+            if sum(not p["driven"] for p in sel) >= MIN_SPREAD_POINTS}
 
 
 def limit_exponents(entries: Sequence[dict]) -> list[large_force.ExponentEstimate]:
@@ -74,14 +89,16 @@ def numbers(s: Study) -> dict:
     fits = "; ".join(f"{k}: {_fmt(f.phi0)} ($\\chi^2$ {f.chi2:.1f}/{f.dof})" for k, f in e.fits.items()
                      if k != "power") if e else "--"
     top = s.limit_exponents[-1] if s.limit_exponents else None
-    worst = s.spread["worst"] if s.spread else None
+    n_spread = max(s.spread, default=None)  # the largest box with enough points
+    sp = s.spread.get(n_spread)
+    worst = sp["worst"] if sp else None
     return dict(zip(NUMBER_NAMES, (
         len(s.points), len(s.limits), len([p for p in s.points if p["driven"]]),
         f"{min(xs):.5f}", f"{max(xs):.4f}", f"{1.0 / min(xs) ** 2:.0f}" if math.isfinite(min(xs)) else "--",
         _fmt(e.value) if e else "--", _fmt(e.stat) if e else "--", _fmt(e.sys) if e else "--", fits,
         f"{e.fits['linear'].params[1]:.1f}" if e else "--", f"{e.power_delta_chi2:.1f}" if e else "--",
-        f"{100 * s.spread['rms_relative']:.1f}" if s.spread else "--",
-        f"{s.spread['chi2']:.1f}/{s.spread['dof']}" if s.spread else "--",
+        f"{100 * sp['rms_relative']:.1f} ($N={n_spread}$)" if sp else "--",
+        f"{sp['chi2']:.1f}/{sp['dof']}" if sp else "--",
         (f"$F_{{ex}}={worst[0]:g}$, $\\zeta_0={worst[1]:g}$, $N={worst[2]}$ ($z={worst[3]:+.1f}$)" if worst else "--"),
         "; ".join(f"$N={p['particles']}$, $x={p['x']:.5f}$: {latex.measured(p['phi'][0], math.nan)} "
                   f"($F_{{ex}}={p['forces'][0]:g}$) against {p['phi'][1]:.4g} ($F_{{ex}}={p['forces'][1]:g}$), "
