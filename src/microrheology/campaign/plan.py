@@ -327,8 +327,8 @@ LADDER_FORCE = 5000.0
 #: zeta0 = 0.125 at F = 5000 is x = 0.00177, the x of F = 320000 at zeta0 = 1
 LADDER_BARE_FRICTIONS = (2.0, 0.5, 0.25, 0.125)
 #: equilibration of a ladder run: at least the large-force runs' 15 time units, and 3 intruder
-#: velocity relaxation times m_0 / zeta0 (4 m_0 / zeta0 > 9 host drift times <m> / zeta0: the whole
-#: host drifts with the pull at F / (zeta0 N <m>), set up on the bare-friction time)
+#: velocity relaxation times m_0 / zeta0 (3 m_0 / zeta0 = 12 / zeta0, 9 host relaxation times <m> / zeta0: the whole
+#: host drifts with the pull at u = (F / zeta0 - V) / (N - 1), set up on the bare-friction time)
 LADDER_RELAXATION_TIMES = 3.0
 
 
