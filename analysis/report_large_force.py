@@ -76,12 +76,9 @@ if big:
         lim = [(t["force"], t["justified"].intercept, t["justified"].intercept_error) for t in table[eps] if t["justified"]]
         if lim:
             ax.errorbar(*map(np.array, zip(*lim)), fmt="k*-", ms=5, lw=0.8, label=r"$N\to\infty$, justified limit")
-        ax.loglog(forces, [boltzmann_drag(SimulationParameters(packing_fraction=0.8, restitution=eps,
-                                                               pulling_force=F), enskog=True) for F in forces],
-                  "C3--", lw=0.8, label="Enskog drag, cold host")
-        ax.loglog(forces, [boltzmann_drag(SimulationParameters(packing_fraction=0.8, restitution=eps,
-                                                               pulling_force=F)) for F in forces],
-                  "C5-.", lw=0.8, label="Boltzmann drag, cold host")
+        for enskog, style, name in ((True, "C3--", "Enskog"), (False, "C5-.", "Boltzmann")):
+            ax.loglog(forces, [boltzmann_drag(SimulationParameters(packing_fraction=0.8, restitution=eps, pulling_force=F),
+                                              enskog=enskog) for F in forces], style, lw=0.8, label=f"{name} drag, cold host")
         ax.loglog(forces, kinetic.friction(forces, 1.0, M_INTRUDER, l0), "C7:", lw=0.8, label="paper's kinetic theory")
         ax.set_ylabel(r"$\zeta$")
         ax.text(0.03, 0.9, rf"$\varepsilon={eps}$", transform=ax.transAxes)
