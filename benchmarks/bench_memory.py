@@ -78,7 +78,7 @@ def latency_ns(nbytes: int, huge: bool, steps: int, rng) -> tuple[float, int]:
 
 def state_bytes_per_particle() -> float:
     from microrheology.simulator import SimulationParameters
-    from microrheology.simulator.run import initial_state
+    from microrheology.simulator.setup import initial_state
     n = 1000
     st = initial_state(SimulationParameters(packing_fraction=0.8, particles=n, intruder=False, seed=1))
     return sum(v.nbytes for v in st.values()) / n

@@ -270,7 +270,7 @@ def test_a_hand_edited_record_is_refused_and_names_its_file(tmp_path):
     """Finding: multiplying intruder_velocity by 10 in a record went into friction.csv unnoticed."""
     task = _tiny()
     rec = campaign.run_task(task, tmp_path)
-    from microrheology.simulator.run import engine_fingerprint
+    from microrheology.simulator.fingerprint import engine_fingerprint
     assert rec["engine_fingerprint"] == engine_fingerprint() and len(rec["content_sha256"]) == 64
     assert campaign.check_record(tmp_path, rec["key"]) == (campaign.load_valid(tmp_path, rec["key"]), None)
     path = tmp_path / f"{rec['key']}.json"

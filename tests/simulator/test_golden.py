@@ -23,7 +23,8 @@ import pytest
 from microrheology.simulator import SIMULATOR_VERSION, golden
 from microrheology.simulator.packing import INSERTION_PACKING
 from microrheology.simulator.parameters import SimulationParameters
-from microrheology.simulator.run import engine_fingerprint, golden_digests, run_to_end
+from microrheology.simulator.fingerprint import engine_fingerprint, golden_digests
+from microrheology.simulator.run import run_to_end
 
 
 @pytest.fixture(scope="module")
@@ -92,7 +93,7 @@ def test_comment_only_edit_keeps_the_fingerprint(tmp_path):
     events = tmp_path / "src" / "microrheology" / "simulator" / "events.py"
     events.write_text("# a comment that changes the source text, not what it computes\n" + events.read_text())
     env = dict(os.environ, PYTHONPATH=str(tmp_path / "src"), MICRORHEOLOGY_NUMBA_CACHE=str(tmp_path / "numba"))
-    out = subprocess.run([sys.executable, "-c", "from microrheology.simulator.run import engine_fingerprint as f; "
+    out = subprocess.run([sys.executable, "-c", "from microrheology.simulator.fingerprint import engine_fingerprint as f; "
                           "print(f())"], env=env, capture_output=True, text=True, check=True)
     assert out.stdout.strip().splitlines()[-1] == engine_fingerprint()
 

@@ -5,7 +5,7 @@ import pytest
 
 from microrheology.cli import build_parser, main
 from microrheology.simulator import SimulationParameters, simulate
-from microrheology.simulator import run as run_mod
+from microrheology.simulator import setup, simulation
 
 from tiny_run import CLI_TINY, TINY  # pytest puts this folder (no __init__.py) on sys.path
 
@@ -33,7 +33,7 @@ def test_corrupt_checkpoint_is_named_and_restart_discards_it(tmp_path, monkeypat
     ck = tmp_path / "run.checkpoint.npz"
     ck.write_bytes(b"PK\x03\x04 truncated")
     with monkeypatch.context() as m:
-        m.setattr(run_mod, "Run", lambda *a, **k: pytest.fail("the run started before the check"))
+        m.setattr(simulation, "Run", lambda *a, **k: pytest.fail("the run started before the check"))
         with pytest.raises(ValueError, match=f"checkpoint {ck} is unreadable.*--restart"):
             simulate(SimulationParameters(**TINY), out=tmp_path / "run")
         assert main([*CLI_TINY, "--out", str(tmp_path / "run")]) == 2
@@ -55,7 +55,7 @@ def test_checkpoint_seconds_is_checked_before_the_complete_out(tmp_path, monkeyp
     """``--checkpoint-seconds -1`` was refused on a fresh --out but accepted ("complete; nothing to
     do") on a complete one."""
     assert main([*CLI_TINY, "--out", str(tmp_path / "run")]) == 0
-    monkeypatch.setattr(run_mod, "Run", lambda *a, **k: pytest.fail("the run started before the check"))
+    monkeypatch.setattr(simulation, "Run", lambda *a, **k: pytest.fail("the run started before the check"))
     assert main([*CLI_TINY, "--out", str(tmp_path / "run")]) == 0
     assert "complete" in capsys.readouterr().err
     for bad in ("-1", "nan"):
@@ -84,7 +84,7 @@ def test_a_run_larger_than_the_memory_is_refused_naming_particles(monkeypatch, n
     monkeypatch.setattr(psutil, "virtual_memory", lambda: mem(2 * 2**30))
     with pytest.raises(ValueError, match=r"particles: 10000000 disks need .* GiB, more than the 2 GiB available"):
         simulate(SimulationParameters(**dict(TINY, particles=10**7, packing_fraction=0.8)))
-    assert run_mod.memory_estimate(SimulationParameters(particles=1000)) < 1e6
+    assert setup.memory_estimate(SimulationParameters(particles=1000)) < 1e6
 
 
 def test_sample_and_lag_counts_are_bounded():

@@ -11,6 +11,7 @@ import pytest
 from microrheology import paths, provenance
 from microrheology.cli import main
 from microrheology.simulator import SIMULATOR_VERSION, SimulationParameters, calibration, cost, simulate
+from microrheology.simulator import fingerprint, outputs, setup, simulation
 from microrheology.simulator import run as run_mod
 
 from tiny_run import CLI_TINY, TINY  # pytest puts this folder (no __init__.py) on sys.path
@@ -112,7 +113,7 @@ def _fail_fsync(monkeypatch, fail):
 
 def test_outputs_appear_together_or_not_at_all_on_a_full_disk(tmp_path, monkeypatch, capsys):
     """Disk full: ``run.npz`` was written but ``run.json`` missing."""
-    from microrheology.simulator.run import engine_fingerprint
+    from microrheology.simulator.fingerprint import engine_fingerprint
 
     engine_fingerprint()  # computed (and its cache file written) before the fsyncs are counted
     calls = []
@@ -148,7 +149,7 @@ def test_a_checkpoint_the_disk_refuses_keeps_the_previous_one_and_the_run_goes_o
             failing["on"] = False
             seen["kept"].append(ck.read_bytes() == before and not list(tmp_path.glob(".*.tmp")))
 
-    monkeypatch.setattr(run_mod, "atomic_save_npz", save)
+    monkeypatch.setattr(outputs, "atomic_save_npz", save)
     r = simulate(SimulationParameters(**TINY), out=tmp_path / "run", checkpoint_seconds=0, show_progress=False)
     assert seen["saves"] >= 3 and all(seen["kept"])
     assert "checkpoint not written" in capsys.readouterr().err
@@ -165,8 +166,8 @@ def test_the_space_a_run_needs_is_checked_up_front(tmp_path, monkeypatch, no_run
     with pytest.raises(ValueError, match=f"out: folder {tmp_path} has 1 kB free, the run will write about"):
         simulate(SimulationParameters(**TINY), out=tmp_path / "run")
     big = SimulationParameters(**dict(TINY, particles=10**5))
-    assert cost.disk_bytes(big, run_mod.memory_estimate(big)) > 10 * cost.disk_bytes(
-        SimulationParameters(**TINY), run_mod.memory_estimate(SimulationParameters(**TINY)))
+    assert cost.disk_bytes(big, setup.memory_estimate(big)) > 10 * cost.disk_bytes(
+        SimulationParameters(**TINY), setup.memory_estimate(SimulationParameters(**TINY)))
 
 
 def test_a_long_run_prints_its_cost_and_its_progress_through_the_growth(monkeypatch, capsys):
@@ -175,10 +176,10 @@ def test_a_long_run_prints_its_cost_and_its_progress_through_the_growth(monkeypa
     estimate, basis = cost.seconds(big)
     assert estimate > 3600 and "measured" in basis
     assert cost.seconds(SimulationParameters(**dict(TINY, duration=4.0)))[0] > cost.seconds(SimulationParameters(**TINY))[0]
-    assert run_mod._announce(big) and "of CPU" in capsys.readouterr().err
-    assert not run_mod._announce(SimulationParameters(**TINY))
+    assert outputs.announce(big) and "of CPU" in capsys.readouterr().err
+    assert not outputs.announce(SimulationParameters(**TINY))
     monkeypatch.setattr(cost, "seconds", lambda p: (1e4, "a test"))
-    monkeypatch.setattr(run_mod, "PROGRESS_SECONDS", 0.0)
+    monkeypatch.setattr(outputs, "PROGRESS_SECONDS", 0.0)
     simulate(SimulationParameters(**dict(TINY, packing_fraction=0.6, particles=60)), show_progress=True)
     err = capsys.readouterr().err
     assert "simulate: placing 60 disks" in err and "simulate: growth, chunk" in err and "measurement, chunk" in err
@@ -243,11 +244,11 @@ def test_simulate_json_names_the_engine_and_a_finished_out_is_not_redone(tmp_pat
     out = str(tmp_path / "run")
     assert main([*CLI_TINY, "--out", out, "--json"]) == 0
     rec = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
-    assert rec["engine_fingerprint"] == run_mod.engine_fingerprint()
+    assert rec["engine_fingerprint"] == fingerprint.engine_fingerprint()
     assert rec["simulator_version"] == SIMULATOR_VERSION
     assert rec["git_commit"] == provenance.git_commit()["commit"]
     with monkeypatch.context() as m:
-        m.setattr(run_mod, "Run", lambda *a, **k: pytest.fail("recomputed a complete run"))
+        m.setattr(simulation, "Run", lambda *a, **k: pytest.fail("recomputed a complete run"))
         assert main([*CLI_TINY, "--out", out, "--json"]) == 0
         captured = capsys.readouterr()
         assert "complete" in captured.err and "--force" in captured.err
@@ -263,8 +264,8 @@ def test_simulate_json_names_the_engine_and_a_finished_out_is_not_redone(tmp_pat
 def test_checkpoint_seconds_is_a_flag(tmp_path, monkeypatch, capsys):
     """The checkpoint period was only an environment variable."""
     saves = []
-    real = run_mod.atomic_save_npz
-    monkeypatch.setattr(run_mod, "atomic_save_npz", lambda path, **a: saves.append(path) or real(path, **a))
+    real = outputs.atomic_save_npz
+    monkeypatch.setattr(outputs, "atomic_save_npz", lambda path, **a: saves.append(path) or real(path, **a))
     monkeypatch.delenv("MICRORHEOLOGY_CHECKPOINT_SECONDS", raising=False)
     assert main([*CLI_TINY, "--out", str(tmp_path / "a"), "--checkpoint-seconds", "0"]) == 0
     assert saves and all(p.name == "a.checkpoint.npz" for p in saves)
@@ -288,7 +289,7 @@ def test_the_random_insertion_reports_its_progress_and_places_the_same_disks(mon
     assert ok and ok_loud and np.array_equal(quiet, loud)
     assert seen[-1] == (500, 500) and len(seen) == 8 and all(n == 500 for _, n in seen)
     monkeypatch.setattr(cost, "seconds", lambda p: (1e4, "a test"))
-    monkeypatch.setattr(run_mod, "PROGRESS_SECONDS", 0.0)
+    monkeypatch.setattr(outputs, "PROGRESS_SECONDS", 0.0)
     p = SimulationParameters(**dict(TINY, packing_fraction=0.6, particles=200))
     quiet_run = simulate(p, show_progress=False)
     loud_run = simulate(p, show_progress=True)
@@ -305,7 +306,7 @@ def test_a_long_chunk_reports_inside_it_with_unchanged_results(monkeypatch, caps
     p = SimulationParameters(**dict(TINY, packing_fraction=0.6, particles=200))
     quiet = simulate(p, show_progress=False)
     monkeypatch.setattr(cost, "seconds", lambda p: (1e4, "a test"))
-    monkeypatch.setattr(run_mod, "PROGRESS_SECONDS", 0.0)
+    monkeypatch.setattr(outputs, "PROGRESS_SECONDS", 0.0)
     loud = simulate(p, show_progress=True)
     err = capsys.readouterr().err
     assert all(np.array_equal(quiet.arrays[k], loud.arrays[k]) for k in quiet.arrays)

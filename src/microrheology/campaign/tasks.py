@@ -39,7 +39,7 @@ from microrheology.provenance import atomic_write_json, content_hash, progress, 
 RUNNERS: dict[str, tuple[str, ...]] = {
     "simulate": ("microrheology.campaign.tasks:simulate_point",
                  "microrheology.simulator.version:SIMULATOR_VERSION",
-                 "microrheology.simulator.run:engine_fingerprint"),
+                 "microrheology.simulator.fingerprint:engine_fingerprint"),
 }
 
 

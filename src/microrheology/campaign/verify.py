@@ -40,7 +40,7 @@ from microrheology.campaign.tables import rows_to_csv
 from microrheology.campaign.tasks import Task, content_hash, run_task
 from microrheology.provenance import atomic_write_bytes, atomic_write_json, atomic_write_text, to_json
 from microrheology.simulator.golden import DYNAMICAL, canonical_fingerprint
-from microrheology.simulator.run import engine_fingerprint
+from microrheology.simulator.fingerprint import engine_fingerprint
 
 #: columns of verification.csv, one row per verified key
 VERIFICATION_COLUMNS = ("key", "engine", "dirty", "verdict", "z", "compared", "wall_seconds", "replaced",

@@ -88,7 +88,7 @@ def check_out_flags(args) -> None:
     """The flags that act on --out's files need --out, and --checkpoint-seconds is a number of
     seconds, checked before --out's completeness (``--checkpoint-seconds -1`` was accepted on a
     complete --out, refused on a fresh one) or any work."""
-    from microrheology.simulator.run import checkpoint_period
+    from microrheology.simulator.outputs import checkpoint_period
 
     given = {"--force": args.force, "--restart": args.restart,
              "--checkpoint-seconds": args.checkpoint_seconds is not None}

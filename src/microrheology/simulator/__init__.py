@@ -5,11 +5,14 @@ One file per concept: ``parameters`` (inputs), ``layout`` (state columns), ``rng
 (pull, bare friction, driving kicks), ``flights`` (motion between events), ``collisions`` (contact
 times, collision rule), ``cells`` and ``neighbours`` (who can collide), ``heap`` (event queue),
 ``events`` (prediction, event actions, the loop), ``packing`` (initial configurations),
-``observables``, ``run`` (stages, checkpoints, ``simulate``), ``results`` (summary and arrays),
+``observables``, ``setup`` (insertion, memory, the start of the dynamics), ``run`` (the stage machine ``Run``,
+a run in memory), ``outputs`` (files, checkpoints, progress), ``simulation`` (``simulate``), ``fingerprint``
+(the golden runs run now), ``golden`` (their digests), ``results`` (summary and arrays),
 ``calibration`` (T_dr for T = 1), ``prefetch`` (memory hints), ``version``.
 """
 from .parameters import SimulationParameters
-from .run import SimulationResult, SimulationStuckError, simulate
+from .run import SimulationStuckError
+from .simulation import SimulationResult, simulate
 from .version import SIMULATOR_VERSION
 
 __all__ = ["SimulationParameters", "SimulationResult", "SimulationStuckError", "simulate", "SIMULATOR_VERSION"]

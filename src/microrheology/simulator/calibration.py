@@ -9,7 +9,8 @@ calibration is measured and written into the user's folder, or into data/calibra
 full campaign asks for it (``folder``): a user's run never adds a file to data/.
 
 ``calibrated_driving_temperature(p, host_summary)`` takes the function that runs a host-only
-simulation (``run._host_summary``), so this module does not import the run (no import cycle).
+simulation (``run._host_summary``, a run in memory), so this module does not import the run (no import
+cycle).
 """
 from __future__ import annotations
 

@@ -10,7 +10,7 @@ one is then an alias (its runs' digests are unchanged), written by ``test_golden
 observables add arrays and summary keys but do not enter it.
 
 The *engine fingerprint* is the hash of all the digests (``fingerprint_of``), computed by running
-them (``run.engine_fingerprint``, once per source tree: cached beside the compiled kernels). So an
+them (``fingerprint.engine_fingerprint``, once per source tree: cached beside the compiled kernels). So an
 edit that keeps every golden output (a comment, a refactor, an unused import, a new observable)
 keeps the fingerprint, and one that moves any output changes it. ``golden.json`` beside this file
 holds today's digests (``tests/simulator/test_golden.py`` checks them) and the *aliases*:

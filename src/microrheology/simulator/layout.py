@@ -1,7 +1,7 @@
 """Memory layout of the simulator state: every quantity lives in a few numpy arrays.
 
 The numba kernels address columns by the integer constants below, so a checkpoint is the
-set of arrays plus the RNG state (see ``run.py``). Units: R_s = m_s = 1, and T = 1 at
+set of arrays plus the RNG state (see ``setup.py``, ``run.py``). Units: R_s = m_s = 1, and T = 1 at
 F_ex = 0 defines the unit of time.
 
 ``P`` (float64, N x NP): one row per particle

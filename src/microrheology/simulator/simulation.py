@@ -1,0 +1,78 @@
+"""``simulate``: one run of the simulator with its checks, files, checkpoints, progress and provenance."""
+from __future__ import annotations
+
+import dataclasses
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from microrheology.provenance import check_space, provenance
+
+from . import cost
+from .fingerprint import engine_fingerprint
+from .outputs import (SetupProgress, announce, check_out, checkpoint_key, checkpoint_period, read_checkpoint,
+                      run_chunks, say, write_outputs)
+from .packing import INSERTION_PACKING
+from .parameters import SimulationParameters
+from .run import Run, resolve_driving_temperature
+from .setup import check_memory, memory_estimate
+from .version import SIMULATOR_VERSION
+
+
+@dataclass
+class SimulationResult:
+    summary: dict[str, Any]
+    arrays: dict[str, np.ndarray]
+
+
+def simulate(params: SimulationParameters | None = None, out: str | os.PathLike | None = None,
+             checkpoint_seconds: float | None = None, show_progress: bool = True, restart: bool = False,
+             calibrate_into: str | os.PathLike | None = None, **kwargs) -> SimulationResult:
+    """Run one simulation; with ``out``, write OUT.npz + OUT.json (checkpoint OUT.checkpoint.npz).
+
+    A checkpoint left by an interrupted run with the same parameters is resumed; the output is then
+    bit-identical to an uninterrupted run (wall times aside). ``restart=True`` discards it (an
+    unreadable checkpoint is an error naming the file, not silently replaced). The parameters,
+    ``out``, the memory and the disk space the run needs are checked before anything is computed.
+    ``checkpoint_seconds``: between checkpoints (default $MICRORHEOLOGY_CHECKPOINT_SECONDS, else
+    60; 0: after every chunk). OUT.npz and OUT.json appear together or not at all; a checkpoint
+    that a full disk refuses keeps the previous one and the run goes on. With ``show_progress``,
+    a run expected to take over a minute prints its cost estimate and progress lines to stderr.
+    ``calibrate_into``: where a missing calibration of an "auto" run is written (the campaign's
+    data/calibration/; default the user's calibration folder, ``calibration``).
+    """
+    p = params if params is not None else SimulationParameters(**kwargs)
+    if params is not None and kwargs:
+        p = dataclasses.replace(p, **kwargs)
+    p.validate()
+    check_memory(p)
+    out = check_out(out)
+    every = checkpoint_period(checkpoint_seconds)
+    if out is not None:
+        check_space(out.parent, cost.disk_bytes(p, memory_estimate(p)), "out")
+    ck = Path(str(out) + ".checkpoint.npz") if out is not None else None
+    saved = read_checkpoint(ck, restart)
+    loud = show_progress and announce(p)
+    td = resolve_driving_temperature(p, calibrate_into)
+    if loud:
+        say(f"simulate: placing {p.particles} disks (random insertion at phi "
+            f"{min(p.packing_fraction, INSERTION_PACKING):g})")
+    run = Run(p, td, SetupProgress() if loud else None)
+    key = checkpoint_key(p, td)
+    if saved is not None and str(saved["key"]) == key:
+        run.load(saved)
+    run_chunks(run, ck, key, every, show_progress, loud)
+    summary, arrays = run.results()
+    summary["provenance"] = provenance(p.to_dict(), seed=p.seed, driving_temperature=td,
+                                       wall_seconds=summary["wall_seconds"], events=summary["events_total"],
+                                       collisions=summary["collisions_total"],
+                                       tc_collisions=summary["tc_collisions"], max_overlap=summary["max_overlap"],
+                                       simulator_version=SIMULATOR_VERSION, engine_fingerprint=engine_fingerprint())
+    if out is not None:
+        write_outputs(out, summary, arrays)
+        if ck is not None and ck.exists():
+            ck.unlink()
+    return SimulationResult(summary, arrays)
