@@ -36,9 +36,10 @@ V_A = 200.0
 SIGMAS = (-0.1, -0.05, -0.01, -0.001)
 FORCES = np.logspace(-2, 4, 61)
 RTOL = 1e-3
+CLOSURES = mct.PAPER_CLOSURES  # panels (a) and (b)
 
 curves = {}
-for closure in mct.CLOSURES:
+for closure in CLOSURES:
     for s in SIGMAS:
         curves[closure, s] = converged_friction_curve(s, V_A, FORCES, closure, FORMULATION, rtol=RTOL)
 n_div = sum(int(np.isnan(c.friction).sum()) for c in curves.values())
@@ -47,14 +48,14 @@ print("diverged points:", n_div, "largest last change:", max_change)
 
 # %%
 fig = figure(3.9)
-axes = fig.subplots(2, 2, sharex=True)
-for col, closure in enumerate(mct.CLOSURES):
+axes = fig.subplots(2, len(CLOSURES), sharex=True)
+for col, closure in enumerate(CLOSURES):
     for n, s in enumerate(SIGMAS):
         c = curves[closure, s]
         axes[0, col].loglog(FORCES, c.friction, color=f"C{n}", label=f"$\\sigma={s:g}$")
         axes[1, col].loglog(FORCES, c.velocity, color=f"C{n}")
     axes[1, col].loglog(FORCES, FORCES, ":", color="0.5", lw=0.7)  # v = F/zeta0
-    axes[0, col].set_title(("(a) $\\nu_s=1+F_{ex}$", "(b) $\\nu_s=1+F_{ex}^2$")[col], fontsize=8)
+    axes[0, col].set_title(f"({chr(ord('a') + col)}) " + mct.CLOSURES[closure].label("F_{ex}"), fontsize=8)
     axes[1, col].set_xlabel("$F_{ex}$")
     axes[0, col].set_ylim(0.7, 2e7)
     axes[1, col].set_ylim(1e-9, 3e4)

@@ -26,7 +26,7 @@ import numpy as np
 from scipy import optimize
 
 from microrheology import mct
-from microrheology.mct.equations import FIGURE_CLOSURE, FIGURE_FORMULATION
+from microrheology.mct.equations import FIGURE_CLOSURE, FIGURE_FORMULATION, check_closure, check_formulation
 from microrheology.campaign.point import PACKING_FRACTION
 
 SIGMA_BOUNDS = (-0.9, -1e-5)
@@ -123,10 +123,8 @@ def _guess_time_scale(data, v_A, sigma, closure, formulation) -> float:
 def _start(data, p0, time_scale: bool, closure: str, formulation: str) -> tuple[list, list, list]:
     """(x0, lower, upper): the checked start values and bounds of a correlator fit, in the fit's
     variables (ln v_A, sigma[, ln s])."""
-    if closure not in mct.CLOSURES:
-        raise ValueError(f"closure must be one of {sorted(mct.CLOSURES)}, got {closure!r}")
-    if formulation not in mct.FORMULATIONS:
-        raise ValueError(f"formulation must be one of {sorted(mct.FORMULATIONS)}, got {formulation!r}")
+    check_closure(closure)
+    check_formulation(formulation)
     v0, s0 = float(p0[0]), float(p0[1])
     if not V_A_BOUNDS[0] <= v0 <= V_A_BOUNDS[1]:
         raise ValueError(f"p0 v_A must be in {V_A_BOUNDS}, got {v0}")

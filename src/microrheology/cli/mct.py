@@ -51,7 +51,7 @@ def register(subparsers) -> None:
                        help="host distance to the transition, in [-1, 10] (< 0 liquid)")
         p.add_argument("--v-a", type=float, required=True, dest="v_a", help="probe-host coupling v_A in [0, 1e6]")
         p.add_argument("--closure", required=True, choices=sorted(CLOSURES),
-                       help="linear: nu_s = 1 + F; quadratic: nu_s = 1 + F^2")
+                       help="; ".join(f"{c.name}: nu_s = {c.text}" for c in CLOSURES.values()))
         p.add_argument("--formulation", default=FIGURE_FORMULATION, choices=sorted(FORMULATIONS),
                        help="probe equation variant (default: real-prefactor-abs, the one Fig. 1 uses; "
                             "'printed' is the paper's Eq. 2 literally, which diverges at many forces)")
@@ -69,16 +69,12 @@ def run(args: argparse.Namespace) -> int:
     if getattr(args, "deprecated_name", None):
         print(f"{args.deprecated_name}: deprecated name, use 'mct-friction'", file=sys.stderr)
 
-    from microrheology.mct.equations import FORCE_MAX, V_A_MAX, check_sigma
+    from microrheology.mct.equations import V_A_MAX, check_closure, check_sigma
     from microrheology.provenance import check_writable
 
     check_sigma(args.sigma)
     check_real("v_A", args.v_a, lo=0.0, hi=V_A_MAX)
-    forces = parse_forces(args.forces)
-    if args.closure == "linear" and np.any(forces < 0):
-        raise ValueError("forces must be >= 0 for closure 'linear' (nu_s = 1 + F)")
-    if np.any(np.abs(forces) > FORCE_MAX):
-        raise ValueError(f"forces must lie in [-{FORCE_MAX:g}, {FORCE_MAX:g}], got {args.forces!r}")
+    forces = check_closure(args.closure).check_forces(parse_forces(args.forces), given=args.forces)
     for option in ("csv", "plot"):  # both before computing: a bad plot path must not cost the sweep
         if getattr(args, option):
             check_writable(getattr(args, option), f"--{option}")

@@ -9,9 +9,10 @@ Fig. 1 claims in ``fig1_claims``.
 """
 from microrheology.mct.correlators import DivergenceError, HostSolution, ProbeSolution, solve_host, solve_probe
 from microrheology.mct.curves import FrictionCurve, converged_friction_curve, friction_curve
-from microrheology.mct.equations import CLOSURES, FIGURE_CLOSURE, FIGURE_FORMULATION, FORMULATIONS
+from microrheology.mct.equations import (CLOSURES, FIGURE_CLOSURE, FIGURE_FORMULATION, FORMULATIONS, PAPER_CLOSURES,
+                                         Closure)
 from microrheology.mct.stability import stability_margin
 
 __all__ = ["solve_host", "solve_probe", "friction_curve", "DivergenceError", "stability_margin",
            "HostSolution", "ProbeSolution", "FrictionCurve", "converged_friction_curve", "CLOSURES", "FORMULATIONS",
-           "FIGURE_CLOSURE", "FIGURE_FORMULATION"]
+           "FIGURE_CLOSURE", "FIGURE_FORMULATION", "PAPER_CLOSURES", "Closure"]

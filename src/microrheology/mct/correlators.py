@@ -144,8 +144,9 @@ def solve_probe(sigma: float, v_A: float, force: float, closure: str, formulatio
                 bound: float = DIVERGENCE_BOUND) -> ProbeSolution:
     """Solve the probe correlator phi_s(t) (complex) and its friction.
 
-    sigma: host state in [-1, 10]; v_A in [0, 1e6]: probe-host coupling; force: F_ex, |F| <= 1e8 (>= 0 for 'linear');
-    closure: 'linear' (nu_s = 1 + F) or 'quadratic' (nu_s = 1 + F^2); formulation: see
+    sigma: host state in [-1, 10]; v_A in [0, 1e6]: probe-host coupling; force: F_ex in the closure's
+    range; closure: the name of an ``equations.CLOSURES`` record (its nu_s and force range: 'linear',
+    nu_s = 1 + F, F >= 0; 'quadratic', nu_s = 1 + F^2; both |F| <= 1e8); formulation: see
     ``equations.FORMULATIONS``. host: a precomputed ``solve_host(sigma)`` to reuse (fits, curves).
     h0: first probe step (default from the parameters, ``probe_h0``); it must be h0_host / 2^k.
     Raises DivergenceError if |phi_s| exceeds ``bound`` or becomes non-finite.

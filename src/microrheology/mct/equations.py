@@ -5,7 +5,8 @@ nu = Omega = 1, (v1, v2) = (v1c (1 + sigma), v2c (1 + sigma)), v2c = 2, v1c = v2
 
 Probe: phi_s'' + nu_s phi_s' + W phi_s + P int m_s(t-s) phi_s'(s) ds = 0 with W = Omega_s^2 = 1 - iF.
 A *closure* gives the damping nu_s(F); a *formulation* gives the prefactor P of the memory integral
-and the kernel m_s. Adding a closure or a formulation is one entry in the tables below.
+and the kernel m_s. Adding a closure (a ``Closure`` record) or a formulation is one entry in the
+tables below; the figures draw the closures they name (``PAPER_CLOSURES``).
 
 Units: R_s = m_s = 1, T = 1 at F = 0, zeta0 = 1, Omega = 1 (times in 1/Omega, forces in the paper's
 F_ex units as they enter Omega_s^2 = 1 - iF).
@@ -14,6 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
@@ -30,25 +32,61 @@ GAMMA = 1.0 / (2.0 * EXPONENT_A) + 1.0 / (2.0 * EXPONENT_B)  # tau_alpha ~ |sigm
 # --- input ranges: the model is used near the transition (|sigma| << 1, Fig. 1: sigma = -0.05,
 # v_A = 200, 1e-2 <= F <= 1e4); far outside, the coefficients overflow in the solver (sigma,
 # v_A or F ~ 1e300 ended in ZeroDivisionError / ArithmeticError). The bounds leave orders of
-# magnitude of room and keep every coefficient (v1, v2 ~ 30, v_A, nu_s = 1 + F^2 <= 1e16) and
-# the step sizes (~1/nu_s) well inside float64.
+# magnitude of room and keep every coefficient (v1, v2 ~ 30, v_A, and nu_s <= NU_MAX through each
+# closure's force_max) and the step sizes (~1/nu_s) well inside float64.
 SIGMA_MAX = 10.0   # couplings 11x their critical values: deep in the glass
 V_A_MAX = 1e6      # 5000x the Fig. 1 coupling
-FORCE_MAX = 1e8    # 1e4x the largest Fig. 1 force; |F| for both closures
+FORCE_MAX = 1e8    # 1e4x the largest Fig. 1 force: the force_max of the paper's two closures
+NU_MAX = 1e16      # the largest probe damping a closure may reach inside its force range
 
 
 # --- closures: the probe damping nu_s(F) ---------------------------------------------------------
-def _nu_linear(force: float) -> float:
-    if force < 0.0:
-        raise ValueError(f"force must be >= 0 for closure='linear' (nu_s = 1 + F), got {force!r}")
-    return 1.0 + force
+@dataclass(frozen=True)
+class Closure:
+    """A closure of the probe equation: its damping nu_s(F) and where it is defined.
+
+    ``nu_s`` maps a force (a float or an array) to the damping; ``text`` is nu_s as plain text and
+    ``tex`` as TeX with ``{F}`` for the force symbol (``label``); the force range is
+    |F| <= ``force_max`` (nu_s <= NU_MAX there), and ``nonnegative``: the sign rule, F >= 0 only
+    (nu_s = 1 + F would fall below 0 at F < -1). ``check_force``/``check_forces`` are the one check.
+    """
+
+    name: str
+    nu_s: Callable
+    text: str
+    tex: str
+    force_max: float = FORCE_MAX
+    nonnegative: bool = False
+
+    def label(self, force_symbol: str = "F") -> str:
+        """$\\nu_s=...$ for a figure, with the force written ``force_symbol``."""
+        return "$\\nu_s=" + self.tex.format(F=force_symbol) + "$"
+
+    def check_force(self, force, name: str = "force") -> float:
+        """``force`` as a float in this closure's range, or a ValueError naming ``name`` and the range."""
+        x = check_real(name, force, lo=-self.force_max, hi=self.force_max)
+        if self.nonnegative and x < 0.0:
+            raise ValueError(f"{name} must be >= 0 for closure={self.name!r} (nu_s = {self.text}), got {force!r}")
+        return x
+
+    def check_forces(self, forces, name: str = "forces", given=None) -> np.ndarray:
+        """An array of forces, each in this closure's range (``check_force``), as floats; an error
+        quotes ``given`` (what the user wrote, default the forces)."""
+        arr = np.asarray(forces, dtype=float)
+        forces = forces if given is None else given
+        if not np.all(np.isfinite(arr)):
+            raise ValueError(f"{name} must be finite, got {forces!r}")
+        if np.any(np.abs(arr) > self.force_max):
+            raise ValueError(f"{name} must lie in [-{self.force_max:g}, {self.force_max:g}], got {forces!r}")
+        if self.nonnegative and np.any(arr < 0.0):
+            raise ValueError(f"{name} must be >= 0 for closure={self.name!r} (nu_s = {self.text}), got {forces!r}")
+        return arr
 
 
-def _nu_quadratic(force: float) -> float:
-    return 1.0 + force * force
-
-
-CLOSURES = {"linear": _nu_linear, "quadratic": _nu_quadratic}
+CLOSURES: dict[str, Closure] = {
+    "linear": Closure("linear", lambda F: 1.0 + F, "1 + F", "1+{F}", nonnegative=True),
+    "quadratic": Closure("quadratic", lambda F: 1.0 + F * F, "1 + F^2", "1+{F}^2"),
+}
 
 
 @dataclass(frozen=True)
@@ -84,11 +122,15 @@ FORMULATIONS = {
 #: (the report's formulation section says why) and the closure the paper compares with the simulation
 FIGURE_FORMULATION = "real-prefactor-abs"
 FIGURE_CLOSURE = "quadratic"
+#: the closures of the paper's Fig. 1, panels (a) and (b): what the Fig. 1 and formulation figures draw
+PAPER_CLOSURES = ("linear", "quadratic")
 
 
-def check_closure(closure: str) -> None:
-    if closure not in CLOSURES:
+def check_closure(closure: str) -> Closure:
+    """The closure named ``closure``, or a ValueError listing the known ones."""
+    if not isinstance(closure, str) or closure not in CLOSURES:
         raise ValueError(f"closure must be one of {sorted(CLOSURES)}, got {closure!r}")
+    return CLOSURES[closure]
 
 
 def check_formulation(formulation: str) -> Formulation:
@@ -140,11 +182,11 @@ class ProbeEquation:
 
     @classmethod
     def build(cls, force, v_A, closure, formulation) -> "ProbeEquation":
-        check_closure(closure)
+        closing = check_closure(closure)
         form = check_formulation(formulation)
-        force = check_real("force", force, lo=-FORCE_MAX, hi=FORCE_MAX)
+        force = closing.check_force(force)
         v_A = check_real("v_A", v_A, lo=0.0, hi=V_A_MAX)
-        nu = CLOSURES[closure](force)
+        nu = float(closing.nu_s(force))
         return cls(force, v_A, closure, formulation, nu, complex(1.0, -force), form.prefactor(force),
                    form.kernel)
 

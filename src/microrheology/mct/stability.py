@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from microrheology.mct.equations import CLOSURES, check_closure, check_formulation
+from microrheology.mct.equations import check_closure, check_formulation
 
 
 def stability_margin(force, v_A, closure: str, formulation: str = "printed", memory=None):
@@ -24,16 +24,14 @@ def stability_margin(force, v_A, closure: str, formulation: str = "printed", mem
     memory: the frozen kernel value M (default v_A, the kernel at t = 0). Arrays broadcast.
     The margin has the units of a stiffness (Omega^2 = 1).
     """
-    check_closure(closure)
+    closing = check_closure(closure)
     form = check_formulation(formulation)
-    force = np.asarray(force, dtype=float)
+    force = closing.check_forces(force, "force")
     v_A = np.asarray(v_A, dtype=float)
-    if not np.all(np.isfinite(force)):
-        raise ValueError("force must be finite")
     if not np.all(np.isfinite(v_A)) or np.any(v_A < 0):
         raise ValueError("v_A must be finite and >= 0")
     M = v_A if memory is None else np.asarray(memory, dtype=float)
-    nu = np.vectorize(CLOSURES[closure], otypes=[float])(force)
+    nu = np.asarray(closing.nu_s(force), dtype=float)
     W = 1.0 - 1j * force
     P = W if form.memory_prefactor == "omega_s2" else np.ones_like(W)
     c = W + P * M

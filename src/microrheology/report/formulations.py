@@ -24,7 +24,7 @@ from microrheology.report.claims.schematic import fig1_verdicts as claims
 
 FORMULATIONS = ["printed", "printed-abs", "real-prefactor", "real-prefactor-abs"]  # the order of its tables
 assert set(FORMULATIONS) == set(mct_equations.FORMULATIONS)
-CLOSURES = tuple(mct_equations.CLOSURES)
+CLOSURES = mct_equations.PAPER_CLOSURES
 CHOSEN = mct_equations.FIGURE_FORMULATION  # the formulation the report uses
 SIGMAS = (-0.1, -0.05, -0.01, -0.001)
 SIG_TAG = {-0.1: "A", -0.05: "B", -0.01: "C", -0.001: "D"}  # LaTeX names take letters only
@@ -44,7 +44,7 @@ def tag(formulation: str) -> str:
 
 
 def closure_label(closure: str) -> str:
-    return f"$\\nu_s=1+F{'^2' if closure == 'quadratic' else ''}$"
+    return mct_equations.CLOSURES[closure].label()
 
 
 # ----------------------------------------------------------------------------- stability
