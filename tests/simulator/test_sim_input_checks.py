@@ -110,7 +110,7 @@ def test_negative_numbers_in_any_notation_are_values_and_the_options_are_describ
                                       "--bare-friction", "1", "--pulling-force", "-1e3"])
     assert args.pulling_force == -1000.0
     assert main([*CLI_TINY, "--pulling-force", "-inf"]) == 2
-    assert "pulling-force must be finite" in capsys.readouterr().err
+    assert "pulling_force must be a finite number" in capsys.readouterr().err
     sub = build_parser()._subparsers._group_actions[0].choices["simulate"]
     assert sub.description and "checkpoint" in sub.description
     assert next(a for a in sub._actions if a.dest == "seed").help

@@ -70,11 +70,9 @@ def test_the_command_line_offers_only_what_it_can_change(no_run, capsys):
     assert "duration must be <= 1e+06" in err and "sample_interval" not in err and len(err.strip().splitlines()) == 1
     with pytest.raises(ValueError, match="or sample_interval must be >= duration / 1e[+]08 = 10"):
         SimulationParameters(**dict(TINY, duration=1e9)).validate()  # the Python API has the field
-    import dataclasses
+    from microrheology.simulator.parameters import INPUTS
 
-    from microrheology.cli.simulate import FLAGGED
-
-    assert FLAGGED <= {f.name for f in dataclasses.fields(SimulationParameters)} and "sample_interval" not in FLAGGED
+    assert not INPUTS["sample_interval"].flag and INPUTS["duration"].flag
 
 
 def test_long_but_possible_runs_are_allowed():

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import json
-import math
 import sys
 
 from microrheology.provenance import to_json
@@ -17,6 +16,33 @@ def _driving(text: str):
         raise ValueError(f"driving-temperature must be 'auto' or a number > 0, got {text!r}") from None
 
 
+def add_input_flags(p) -> None:
+    """One flag per ``SimulationParameters`` input with ``Input.flag`` (the parameter table in
+    ``simulator.parameters``): --name-with-dashes, its type, default, unit, range and help."""
+    from microrheology.simulator.parameters import INPUTS, SimulationParameters
+
+    defaults = SimulationParameters()
+    for name, inp in INPUTS.items():
+        if not inp.flag:
+            continue
+        flag, default = "--" + name.replace("_", "-"), getattr(defaults, name)
+        unit = f" [{inp.unit}]" if inp.unit else ""
+        if inp.kind == "bool":  # True by default: --no-NAME switches it off
+            p.add_argument(f"--no-{name.replace('_', '-')}" if default else flag, dest=name,
+                           action="store_false" if default else "store_true", help=inp.help)
+        elif inp.kind == "names":
+            from microrheology.simulator.measurements import OPTIONAL
+
+            p.add_argument(flag, dest=name, action="append", default=None, choices=OPTIONAL, metavar="NAME",
+                           help=f"{inp.help}: one of {', '.join(OPTIONAL)}")
+        else:
+            kind = {"float": float, "int": int, "temperature": str}[inp.kind]  # a temperature: parameters()
+            span = f", in {inp.range_text()}" if inp.kind != "temperature" else ""
+            p.add_argument(flag, dest=name, type=kind, required=inp.required,
+                           default=None if inp.required else default,
+                           help=f"{inp.help}{unit}{span}" + ("" if inp.required else f" (default {default})"))
+
+
 def register(subparsers) -> None:
     p = subparsers.add_parser(
         "simulate", help="event-driven simulation of the driven granular fluid with a pulled intruder",
@@ -25,20 +51,7 @@ def register(subparsers) -> None:
                     "(or one JSON line); with --out also writes OUT.npz and OUT.json, checkpointing to "
                     "OUT.checkpoint.npz, which a rerun resumes. Units: R_s = m_s = 1, T = 1 at F_ex = 0. "
                     "Inputs are checked before anything is computed (exit code 2).")
-    p.add_argument("--packing-fraction", type=float, required=True, help="phi, every disk counted")
-    p.add_argument("--restitution", type=float, required=True, help="normal restitution eps in [0, 1]")
-    p.add_argument("--bare-friction", type=float, required=True, help="zeta0 >= 0 (0: no friction, no driving)")
-    p.add_argument("--driving-temperature", type=str, default="auto", help="'auto' (T = 1 at F = 0) or T_dr")
-    p.add_argument("--pulling-force", type=float, default=0.0,
-                   help="F_ex on the intruder along +x (negative: along -x, e.g. -5 or --pulling-force=-5)")
-    p.add_argument("--particles", type=int, default=1000, help="number of disks, intruder included")
-    p.add_argument("--small-fraction", type=float, default=0.5, help="fraction of small host disks")
-    p.add_argument("--no-intruder", action="store_true", help="host only")
-    p.add_argument("--duration", type=float, default=100.0, help="measured time")
-    p.add_argument("--equilibration", type=float, default=50.0, help="time before measuring")
-    p.add_argument("--seed", type=int, default=0,
-                   help="random seed, an integer in [0, 2**64): same seed and parameters, same run")
-    p.add_argument("--kick-interval", type=float, default=None, help="OU kick period (default 0.02)")
+    add_input_flags(p)
     p.add_argument("--out", type=str, default=None,
                    help="write OUT.npz and OUT.json (together or not at all; checkpoint OUT.checkpoint.npz); "
                         "if they hold this run already, say 'complete' and do nothing (see --force)")
@@ -59,18 +72,12 @@ KEYS = ("particles", "simulated_time", "collisions", "kicks", "wall_seconds", "c
         "intruder_velocity_error", "friction", "friction_error", "tc_collisions", "max_overlap", "psi6")
 
 
-#: the ``SimulationParameters`` fields this command line sets; an error offers no change to the others
-FLAGGED = frozenset({"packing_fraction", "restitution", "bare_friction", "driving_temperature", "pulling_force",
-                     "particles", "small_fraction", "intruder", "duration", "equilibration", "seed", "kick_interval"})
-
-
 def run(args) -> int:
-    import dataclasses
-
     from microrheology.simulator import simulate
+    from microrheology.simulator.parameters import INPUTS
 
     params = parameters(args)
-    params.validate(fixed={f.name for f in dataclasses.fields(params)} - FLAGGED)
+    params.validate(fixed={name for name, inp in INPUTS.items() if not inp.flag})  # an error offers only flags
     check_out_flags(args)
     if args.out is not None and not args.force:
         done = finished(args.out, params)
@@ -101,22 +108,13 @@ def check_out_flags(args) -> None:
 
 
 def parameters(args):
-    """The ``SimulationParameters`` of the command line (not yet validated)."""
-    from microrheology.simulator import SimulationParameters
+    """The ``SimulationParameters`` of the command line (not yet validated: ``validate`` checks each)."""
+    from microrheology.simulator.parameters import INPUTS, SimulationParameters
 
-    for name in ("packing_fraction", "restitution", "bare_friction", "pulling_force", "small_fraction",
-                 "duration", "equilibration"):
-        v = getattr(args, name)
-        if not math.isfinite(v):
-            raise ValueError(f"{name.replace('_', '-')} must be finite, got {v}")
-    kw = {}
-    if args.kick_interval is not None:
-        kw["kick_interval"] = args.kick_interval
-    return SimulationParameters(
-        packing_fraction=args.packing_fraction, restitution=args.restitution, bare_friction=args.bare_friction,
-        driving_temperature=_driving(args.driving_temperature), pulling_force=args.pulling_force,
-        particles=args.particles, small_fraction=args.small_fraction, intruder=not args.no_intruder,
-        duration=args.duration, equilibration=args.equilibration, seed=args.seed, **kw)
+    kw = {name: getattr(args, name) for name, inp in INPUTS.items() if inp.flag}
+    kw["measure"] = tuple(kw["measure"] or ())
+    kw["driving_temperature"] = _driving(kw["driving_temperature"])
+    return SimulationParameters(**kw)
 
 
 def finished(out: str, params) -> dict | None:
@@ -146,7 +144,8 @@ def show(summary: dict, as_json: bool) -> None:
               "simulator_version": made.get("simulator_version"),
               "git_commit": (made.get("git") or {}).get("commit"), "git_dirty": (made.get("git") or {}).get("dirty")}
     if as_json:
-        record = {k: summary[k] for k in KEYS} | {k: v for k, v in summary.items() if k not in KEYS and k != "provenance"}
+        rest = {k: v for k, v in summary.items() if k not in KEYS and k != "provenance"}
+        record = {k: summary[k] for k in KEYS} | rest
         print(json.dumps(json.loads(to_json(record | engine))))
     else:
         for k in KEYS:

@@ -1,5 +1,9 @@
 """``SimulationParameters``: every input of one run, with its units, default and allowed range.
 
+The fields are the one parameter table: each carries an ``Input`` (kind, unit, range, help,
+whether the ``simulate`` command line has a flag for it), from which ``validate`` checks the ranges
+and ``cli.simulate`` builds its flags and help, so a new input is one field here.
+
 Units: R_s = m_s = 1, T = 1 at F_ex = 0 (``driving_temperature="auto"``), zeta0 in m_s per time
 unit. ``to_dict()`` is what the campaign's content keys hash: a new field must not change it for
 the runs already cached (see README, "The simulation campaign").
@@ -9,7 +13,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Any, Collection
+from typing import Any, Callable, Collection
 
 import numpy as np
 
@@ -26,6 +30,41 @@ MAX_LAGS = 10**7
 MAX_PULL_SLOPE = 1e6
 #: fields that ``to_dict`` leaves out while they have these defaults (added after runs were cached)
 OPTIONAL_DEFAULTS = {"pull_slope": 0.0, "measure": ()}
+
+
+@dataclass(frozen=True)
+class Input:
+    """One input of a run: its kind, unit, allowed range and help.
+
+    kind: "float", "int", "bool", "temperature" ("auto" or a number) or "names" (optional
+    measurements); a float is checked against [lo, hi] (``lo_open``/``hi_open``: open ends; ``hi``
+    may be a function of the parameters); ``none_ok``: None is allowed (the default). ``flag``: the
+    ``simulate`` command line sets it (``--name-with-dashes``), ``required`` there.
+    """
+
+    kind: str
+    unit: str
+    help: str
+    lo: float = -math.inf
+    hi: float | Callable = math.inf
+    lo_open: bool = False
+    hi_open: bool = False
+    none_ok: bool = False
+    flag: bool = True
+    required: bool = False
+
+    def range_text(self, p=None) -> str:
+        hi = self.hi(p) if callable(self.hi) and p is not None else self.hi
+        return _rng(self.lo, hi if not callable(hi) else "the maximum packing", self.lo_open, self.hi_open)
+
+
+def _input(default, kind: str, unit: str, help: str, **kw):
+    """A ``SimulationParameters`` field with its ``Input`` (the table entry)."""
+    return dataclasses.field(default=default, metadata={"input": Input(kind, unit, help, **kw)})
+
+
+_POSITIVE = dict(lo=0.0, lo_open=True, hi_open=True)
+_NONNEGATIVE = dict(lo=0.0, hi_open=True)
 
 
 @dataclass(frozen=True)
@@ -65,28 +104,40 @@ class SimulationParameters:
         unchanged bit for bit. In ``to_dict`` only when not empty.
     """
 
-    packing_fraction: float = 0.8
-    restitution: float = 0.9
-    bare_friction: float = 1.0
-    driving_temperature: float | str = "auto"
-    pulling_force: float = 0.0
-    particles: int = 1000
-    small_fraction: float = 0.5
-    intruder: bool = True
-    duration: float = 100.0
-    equilibration: float = 50.0
-    seed: int = 0
-    kick_interval: float = 0.02
-    tc: float = 1e-5
-    min_bounce: float = 1e-6
-    sample_interval: float = 0.01
-    block_time: float = 0.5
-    max_lag: float | None = None
-    origin_stride: int = 10
-    growth_rate: float = 0.005
-    growth_chunk: float = 2.0
-    pull_slope: float = 0.0
-    measure: tuple = ()
+    packing_fraction: float = _input(0.8, "float", "", "phi, every disk counted", lo=0.0, lo_open=True,
+                                     hi=lambda p: max_packing_fraction(p.small_fraction), required=True)
+    restitution: float = _input(0.9, "float", "", "normal restitution eps", lo=0.0, hi=1.0, required=True)
+    bare_friction: float = _input(1.0, "float", "m_s/time", "zeta0 (0: no friction, no driving)", **_NONNEGATIVE,
+                                  required=True)
+    driving_temperature: float | str = _input("auto", "temperature", "T", "'auto' (T = 1 at F = 0) or T_dr > 0",
+                                              **_POSITIVE)
+    pulling_force: float = _input(0.0, "float", "m_s R_s/time^2", "F_ex on the intruder along +e_F (negative: "
+                                  "along -e_F, e.g. -5 or --pulling-force=-5)", lo_open=True, hi_open=True)
+    particles: int = _input(1000, "int", "", "number of disks, intruder included", lo=1,
+                            hi_open=True)
+    small_fraction: float = _input(0.5, "float", "", "fraction of small host disks", lo=0.0, hi=1.0)
+    intruder: bool = _input(True, "bool", "", "the pulled intruder (--no-intruder: host only)")
+    duration: float = _input(100.0, "float", "time", "measured time", **_POSITIVE)
+    equilibration: float = _input(50.0, "float", "time", "time before measuring", **_NONNEGATIVE)
+    seed: int = _input(0, "int", "", "random seed: same seed and parameters, same run", lo=0, hi=2**64,
+                       hi_open=True)
+    kick_interval: float = _input(0.02, "float", "time", "OU kick period", **_POSITIVE)
+    tc: float = _input(1e-5, "float", "time", "TC-model time", **_NONNEGATIVE, flag=False)
+    min_bounce: float = _input(1e-6, "float", "R_s", "resting-contact floor", lo=0.0, hi=1e-3, flag=False)
+    sample_interval: float = _input(0.01, "float", "time", "time between samples", **_POSITIVE, flag=False)
+    block_time: float = _input(0.5, "float", "time", "block length of the batch means", **_POSITIVE, flag=False)
+    max_lag: float | None = _input(None, "float", "time", "longest correlator lag (default: duration / 5, "
+                                   "at most 1000)", **_POSITIVE, none_ok=True, flag=False)
+    origin_stride: int = _input(10, "int", "samples", "time origins of the correlators, every this many samples",
+                                lo=1, flag=False)
+    growth_rate: float = _input(0.005, "float", "1/time", "Lubachevsky-Stillinger growth rate", **_POSITIVE,
+                                flag=False)
+    growth_chunk: float = _input(2.0, "float", "time", "growth time between velocity rescalings", **_POSITIVE,
+                                 flag=False)
+    pull_slope: float = _input(0.0, "float", "", "direction of the pull, e_F = (1, s)/sqrt(1 + s^2) (0: along x; "
+                               "e.g. 0.6180339887498949, the golden slope)", lo=-MAX_PULL_SLOPE, hi=MAX_PULL_SLOPE)
+    measure: tuple = _input((), "names", "", "an optional measurement to make besides the standard ones "
+                            "(repeat the flag for several)")
 
     def validate(self, fixed: Collection[str] = ()) -> None:
         """Every input in its range, named in the error (``_check_numbers``, ``_check_kinds``,
@@ -108,26 +159,21 @@ class SimulationParameters:
             raise ValueError(f"{name} must be in {_rng(lo, hi, lo_open, hi_open)}, got {v!r}")
 
     def _check_numbers(self) -> None:
-        finite = self._finite
-        finite("small_fraction", 0.0, 1.0)
-        finite("packing_fraction", 0.0, max_packing_fraction(self.small_fraction), lo_open=True)
-        finite("restitution", 0.0, 1.0)
-        finite("bare_friction", 0.0, math.inf, hi_open=True)
-        finite("pulling_force", -math.inf, math.inf, lo_open=True, hi_open=True)  # sign: +e_F or -e_F
-        finite("pull_slope", -MAX_PULL_SLOPE, MAX_PULL_SLOPE)
-        for name in ("duration", "kick_interval", "sample_interval", "block_time", "growth_rate", "growth_chunk"):
-            finite(name, 0.0, math.inf, lo_open=True, hi_open=True)
-        finite("equilibration", 0.0, math.inf, hi_open=True)
-        finite("tc", 0.0, math.inf, hi_open=True)
-        finite("min_bounce", 0.0, 1e-3)
-        if self.max_lag is not None:
-            finite("max_lag", 0.0, math.inf, lo_open=True, hi_open=True)
+        """Every float input in its ``Input`` range (small_fraction first: packing_fraction's bound
+        depends on it), and driving_temperature 'auto' or a number."""
+        floats = [(name, inp) for name, inp in INPUTS.items() if inp.kind == "float"]
+        for name, inp in sorted(floats, key=lambda item: item[0] != "small_fraction"):
+            if inp.none_ok and getattr(self, name) is None:
+                continue
+            hi = inp.hi(self) if callable(inp.hi) else inp.hi
+            self._finite(name, inp.lo, hi, inp.lo_open, inp.hi_open)
         td = self.driving_temperature
         if isinstance(td, str):
             if td != "auto":
                 raise ValueError(f"driving_temperature must be 'auto' or a number > 0, got {td!r}")
         else:
-            finite("driving_temperature", 0.0, math.inf, lo_open=True, hi_open=True)
+            finite = INPUTS["driving_temperature"]
+            self._finite("driving_temperature", finite.lo, finite.hi, finite.lo_open, finite.hi_open)
 
     def _check_kinds(self) -> None:
         from .measurements import OPTIONAL
@@ -135,7 +181,7 @@ class SimulationParameters:
         if isinstance(self.particles, bool) or not isinstance(self.particles, (int, np.integer)) or self.particles < 1:
             raise ValueError(f"particles must be an integer >= 1, got {self.particles!r}")
         nmin = min_particles(self)
-        if self.particles < nmin:  # the upper end is the machine's memory (run.check_memory)
+        if self.particles < nmin:  # the upper end is the machine's memory (setup.check_memory)
             raise ValueError(f"particles must be >= {nmin} at packing_fraction {self.packing_fraction} "
                              f"{'with' if self.intruder else 'without'} the intruder (a smaller box is narrower "
                              f"than twice the largest contact distance), got {self.particles!r}")
@@ -156,7 +202,8 @@ class SimulationParameters:
         if self.block_time < self.sample_interval:
             raise ValueError("block_time must be >= sample_interval")
         if self.duration < 10 * self.sample_interval:
-            raise ValueError(f"duration must be >= 10 sample intervals ({10 * self.sample_interval}), got {self.duration}")
+            raise ValueError(f"duration must be >= 10 sample intervals ({10 * self.sample_interval}), "
+                             f"got {self.duration}")
         if self.duration / self.sample_interval > MAX_SAMPLES:
             longest = f"{self.sample_interval * MAX_SAMPLES:.3g}"
             if "sample_interval" in fixed:
@@ -180,6 +227,10 @@ class SimulationParameters:
             if d[name] == default or (isinstance(default, tuple) and not d[name]):
                 del d[name]
         return d
+
+
+#: the parameter table: field name -> its ``Input``, in field order
+INPUTS: dict[str, Input] = {f.name: f.metadata["input"] for f in dataclasses.fields(SimulationParameters)}
 
 
 def min_particles(p: SimulationParameters) -> int:
