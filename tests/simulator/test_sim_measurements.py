@@ -43,3 +43,21 @@ def test_lap_time_is_the_box_over_the_velocity_along_x():
         / math.hypot(1.0, GOLDEN_SLOPE)
     assert r["lap_time"] == pytest.approx(r["box_side"] / vx, rel=1e-9)
     assert lap_time(100.0, -4.0) == 25.0 and math.isnan(lap_time(100.0, 0.0))
+
+
+def test_one_friction_for_a_run_and_for_a_state_point():
+    """F/<v> was computed in motion.reduce (valid when F v > 0) and again in tables.friction_rows
+    (valid when v > 0): one function now, defined where the intruder moves the way it is pulled."""
+    from microrheology.simulator.measurements.motion import friction
+
+    assert friction(3.0, 1.5, 0.15) == (2.0, 3.0 * 0.15 / 1.5**2)
+    for force, v in ((3.0, -1.5), (0.0, 1.5), (3.0, 0.0), (3.0, math.nan)):
+        assert all(math.isnan(x) for x in friction(force, v, 0.1)), (force, v)
+    run = {"summary": {"intruder_velocity": 1.5, "intruder_velocity_error": 0.15, "simulated_time": 10.0,
+                       "temperature": 1.0, "driving_temperature": 1.0, "tc_fraction": 0.0, "max_overlap": 0.0}}
+    rec = {"parameters": dict(packing_fraction=0.8, restitution=0.9, bare_friction=1.0, pulling_force=3.0,
+                              particles=1000, equilibration=50.0), "seed": 1, **run}
+    row = tables.friction_rows([rec, dict(rec, seed=2)])[0]
+    assert (row["friction"], row["friction_error"]) == friction(3.0, row["intruder_velocity"],
+                                                                 row["intruder_velocity_error"])
+    assert row["friction"] == 2.0

@@ -22,7 +22,7 @@ from microrheology.campaign.point import BARE_FRICTION, PACKING_FRACTION
 from microrheology.paths import TABLE_NAMES
 from microrheology.provenance import atomic_write_text
 from microrheology.simulator import measurements
-from microrheology.simulator.measurements.motion import STATIONARITY_KEYS
+from microrheology.simulator.measurements.motion import STATIONARITY_KEYS, friction
 
 
 #: the parameters that name a state point (one row of friction.csv); pull_slope is 0 (along x) in
@@ -149,8 +149,7 @@ def friction_rows(records: Iterable[dict]) -> list[dict]:
         v, verr = combine_velocity([x["intruder_velocity"] for x in s],
                                    [x["intruder_velocity_error"] for x in s],
                                    [x["simulated_time"] for x in s])
-        fr = force / v if v > 0 else math.nan
-        frerr = force * verr / v**2 if v > 0 else math.nan
+        fr, frerr = friction(force, v, verr)
         zh, dzh = drift.host_frame_friction(force, v, verr, n, z0)  # relative to the host's drift
         rows.append({
             "packing_fraction": phi, "restitution": eps, "bare_friction": z0, "force": force, "friction": fr,

@@ -20,6 +20,15 @@ from ..observables import Z_STATIONARY, batch_means, halves, trend
 from .base import Column, Measurement, combined_error, weighted_mean
 
 
+def friction(force: float, velocity: float, velocity_error: float) -> tuple[float, float]:
+    """(zeta, its error) = (F / <v>, F d<v> / <v>^2) of a pull ``force`` and the mean velocity along
+    it, defined where the intruder moves the way it is pulled (F <v> > 0), else (nan, nan): a run
+    and a state point's combined runs (``campaign.tables.friction_rows``) both use it."""
+    if force != 0 and velocity * force > 0:
+        return force / velocity, force * velocity_error / velocity**2
+    return math.nan, math.nan
+
+
 def stationarity_summary(force: float, times: np.ndarray, v_along: np.ndarray) -> dict[str, float]:
     """Is the run stationary? The mean velocity along the pull in its two halves (``observables.halves``)
     as frictions F / v, their z-score (stationary if |z| <= ``observables.Z_STATIONARY``) and the
@@ -28,11 +37,7 @@ def stationarity_summary(force: float, times: np.ndarray, v_along: np.ndarray) -
     slope, slope_err = trend(times, v_along)
     span = float(times[-1] - times[0]) if times.size > 1 else math.nan
     mean = float(np.mean(v_along)) if v_along.size else math.nan
-
-    def friction(v):
-        return force / v if force != 0 and v * force > 0 else math.nan
-
-    return {"friction_first_half": friction(m1), "friction_second_half": friction(m2),
+    return {"friction_first_half": friction(force, m1, 0.0)[0], "friction_second_half": friction(force, m2, 0.0)[0],
             "velocity_first_half": m1, "velocity_first_half_error": e1,
             "velocity_second_half": m2, "velocity_second_half_error": e2,
             "stationarity_z": z, "stationary": bool(math.isfinite(z) and abs(z) <= Z_STATIONARY),
@@ -48,7 +53,8 @@ STATIONARITY_KEYS = ("friction_first_half", "friction_second_half", "velocity_fi
 
 def _largest_z(summaries) -> float | None:
     """The stationarity z of largest magnitude among a state point's runs (signed); None if none has one."""
-    zs = [x["stationarity_z"] for x in summaries if x.get("stationarity_z") is not None and math.isfinite(x["stationarity_z"])]
+    zs = [x["stationarity_z"] for x in summaries
+          if x.get("stationarity_z") is not None and math.isfinite(x["stationarity_z"])]
     return max(zs, key=abs) if zs else None
 
 
@@ -67,7 +73,8 @@ def _along_across(block_vx, block_vy, pull_slope: float) -> tuple[np.ndarray, np
 
 class Motion(Measurement):
     keys = ("first", "last", "block_start", "blocks")
-    columns = (Column("intruder_velocity_perpendicular", weighted_mean("intruder_velocity_perpendicular", "simulated_time")),
+    columns = (Column("intruder_velocity_perpendicular",
+                      weighted_mean("intruder_velocity_perpendicular", "simulated_time")),
                Column("intruder_velocity_perpendicular_error", combined_error("intruder_velocity_perpendicular_error",
                                                                                "simulated_time")),
                Column("stationarity_z", _largest_z), Column("stationary", _all_stationary, bool))
@@ -75,7 +82,8 @@ class Motion(Measurement):
 
     def backfill(self, record, arrays):
         p = record["parameters"]
-        along, across = _along_across(arrays["block_intruder_vx"], arrays["block_intruder_vy"], p.get("pull_slope", 0.0))
+        along, across = _along_across(arrays["block_intruder_vx"], arrays["block_intruder_vy"],
+                                      p.get("pull_slope", 0.0))
         return {**stationarity_summary(p["pulling_force"], arrays["block_times"], along),
                 "intruder_velocity_perpendicular_error": batch_means(across)[1]}
 
@@ -124,14 +132,11 @@ class Motion(Measurement):
             vy = (-dx * ey + dy * ex) / tau
         else:
             v = verr = vy = math.nan
-        if intr >= 0 and p.pulling_force != 0 and v * p.pulling_force > 0:  # F and <v> along the same way
-            fr = p.pulling_force / v
-            frerr = p.pulling_force * verr / v**2
-        else:
-            fr = frerr = math.nan
+        fr, frerr = friction(p.pulling_force, v, verr)  # nan without an intruder (v is nan)
         summary = {
             "temperature": temp,
-            "temperature_error": batch_means(blocks[:, B_TEMP] / max(nhost, 1))[1] if nhost and blocks.size else math.nan,
+            "temperature_error": (batch_means(blocks[:, B_TEMP] / max(nhost, 1))[1] if nhost and blocks.size
+                                  else math.nan),
             "compressibility_factor": z,
             "intruder_velocity": v,
             "intruder_velocity_error": verr,
