@@ -15,7 +15,7 @@ export PYTHONHASHSEED := 0
 
 help:
 	@echo "make paper     - set up, run the notebooks under analysis/, build paper/main.pdf and paper/reproduction.pdf"
-	@echo "make test      - run the fast test suite (pytest, excludes tests marked slow)"
+	@echo "make test      - lint (ruff) and run the fast test suite (pytest, excludes tests marked slow)"
 	@echo "make validate  - run the long validation tests (pytest -m slow)"
 	@echo "make bench     - print the benchmarks (benchmarks/*.py)"
 	@echo "make data      - run the simulation campaign into data/campaign/ (hours; QUICK=1: minutes, into data/quick/;"
@@ -46,8 +46,10 @@ paper: $(VENV_STAMP) tex figures
 	$(PY) tools/check_latex_log.py paper/main.log paper/reproduction.log
 	@echo "paper: paper/main.pdf paper/reproduction.pdf"
 
-# pytest exits 5 when it collected no test: that is a broken suite, not a pass.
+# The linter first (ruff, configured in pyproject.toml), then pytest; pytest exits 5 when it
+# collected no test: that is a broken suite, not a pass.
 test: $(VENV_STAMP)
+	$(VENV)/bin/ruff check src tests analysis tools
 	@$(PY) -m pytest -q; rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests" >&2; exit 1; fi; exit $$rc
 

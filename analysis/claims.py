@@ -14,8 +14,13 @@
 # ---
 
 # %%
-# depends: data/campaign/friction.csv data/campaign/correlators.csv data/campaign/verification.csv data/campaign/runs/*.json data/calibration/*.json
-# outputs: paper/generated/claims_table.tex paper/generated/claims_numbers.tex paper/generated/campaign_numbers.tex paper/generated/fits_table.tex paper/generated/small_force_budget.tex paper/generated/small_force_numbers.tex paper/generated/drift_table.tex paper/generated/drift_numbers.tex paper/generated/campaign_cost.tex paper/generated/campaign_cost_numbers.tex paper/generated/error_check.tex paper/generated/provenance_audit.tex paper/generated/provenance_audit_numbers.tex
+# depends: data/campaign/friction.csv data/campaign/correlators.csv data/campaign/verification.csv
+# depends: data/campaign/runs/*.json data/calibration/*.json
+# outputs: paper/generated/claims_table.tex paper/generated/claims_numbers.tex paper/generated/campaign_numbers.tex
+# outputs: paper/generated/fits_table.tex paper/generated/small_force_budget.tex paper/generated/small_force_numbers.tex
+# outputs: paper/generated/drift_table.tex paper/generated/drift_numbers.tex paper/generated/campaign_cost.tex
+# outputs: paper/generated/campaign_cost_numbers.tex paper/generated/error_check.tex
+# outputs: paper/generated/provenance_audit.tex paper/generated/provenance_audit_numbers.tex
 
 # %% [markdown]
 # # The claims table

@@ -15,7 +15,8 @@
 
 # %%
 # depends: data/campaign/friction.csv data/campaign/correlators.csv
-# outputs: paper/figures/fig3_friction_fit.pdf paper/generated/fig3_numbers.tex paper/generated/fig3_fits.tex paper/generated/fig3_dropped.tex
+# outputs: paper/figures/fig3_friction_fit.pdf paper/generated/fig3_numbers.tex paper/generated/fig3_fits.tex
+# outputs: paper/generated/fig3_dropped.tex
 
 # %% [markdown]
 # # Fig. 3: friction of the intruder, simulation vs schematic model

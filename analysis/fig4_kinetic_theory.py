@@ -14,7 +14,8 @@
 # ---
 
 # %%
-# outputs: paper/figures/fig4_kinetic_theory.pdf paper/generated/kinetic_numbers.tex paper/generated/kinetic_boltzmann.tex
+# outputs: paper/figures/fig4_kinetic_theory.pdf paper/generated/kinetic_numbers.tex
+# outputs: paper/generated/kinetic_boltzmann.tex
 
 # %% [markdown]
 # # Fig. 4: friction at large forces in the low-density limit

@@ -14,7 +14,8 @@
 # ---
 
 # %%
-# outputs: paper/figures/mct_stability_map.pdf paper/figures/mct_formulations.pdf paper/generated/mct_numbers.tex paper/generated/mct_claims.tex paper/generated/mct_accuracy.tex paper/generated/mct_va_dependence.tex
+# outputs: paper/figures/mct_stability_map.pdf paper/figures/mct_formulations.pdf paper/generated/mct_numbers.tex
+# outputs: paper/generated/mct_claims.tex paper/generated/mct_accuracy.tex paper/generated/mct_va_dependence.tex
 
 # %% [markdown]
 # # The probe equation: printed formulation versus variants

@@ -15,7 +15,8 @@
 
 # %%
 # depends: data/calibration/*.json
-# outputs: paper/figures/simulation_validation.pdf paper/generated/simulation_numbers.tex paper/generated/simulation_henderson.tex
+# outputs: paper/figures/simulation_validation.pdf paper/generated/simulation_numbers.tex
+# outputs: paper/generated/simulation_henderson.tex
 
 # %% [markdown]
 # # Validation of the event-driven simulator (report section "Event-driven simulation")
@@ -123,7 +124,6 @@ save_figure(fig, "simulation_validation")
 def fmt(x, d=3):
     return f"{x:.{d}f}"
 
-
 tab = [f"{q['phi']:.1f} & {fmt(q['z'])} & {fmt(q['zh'])} & {100 * (q['z'] / q['zh'] - 1):+.2f}\\% & "
        f"{fmt(q['omega'])} & {fmt(q['omega_v'])} & {100 * (q['omega'] / q['omega_v'] - 1):+.2f}\\% \\\\" for q in rows]
 write_generated("simulation_henderson.tex", latex.booktabs(
@@ -133,7 +133,8 @@ macros = {
     "SimHendersonMaxDev": f"{100 * max(abs(q['z'] / q['zh'] - 1) for q in rows):.1f}",
     "SimVirialMaxDev": f"{100 * max(abs(q['omega'] / q['omega_v'] - 1) for q in rows):.2f}",
     "SimEnergyDrift": f"{max(q['de'] for q in rows):.0e}",
-    "SimMaxOverlap": f"{max([q['ov'] for q in rows] + [s_['max_overlap'] for s_ in (halving[0.02], halving[0.01], dil)]):.0e}",
+    "SimMaxOverlap":
+        f"{max([q['ov'] for q in rows] + [s_['max_overlap'] for s_ in (halving[0.02], halving[0.01], dil)]):.0e}",
     "SimCoolingSlope": fmt(slope, 4), "SimCoolingExact": fmt(slope_exact, 4),
     "SimCoolingDev": f"{100 * (slope / slope_exact - 1):+.1f}",
     "SimFreeVelocity": fmt(free["intruder_velocity"], 2), "SimFreeVelocityErr": fmt(free["intruder_velocity_error"], 2),

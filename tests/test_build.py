@@ -1,6 +1,5 @@
 """The notebook runner's change detection (content hashes, not mtimes)."""
 import importlib.util
-from pathlib import Path
 
 import pytest
 

@@ -3,7 +3,7 @@
 Collisions conserve momentum and every particle feels the bare friction -zeta0 v_i, so in the
 steady state of a box with one intruder pulled by F (along x)
 
-    sum_i <v_i> = F / zeta0            (exact; tests/test_sim_driving.py checks it)
+    sum_i <v_i> = F / zeta0            (exact; tests/simulator/test_sim_driving.py checks it)
 
 and the N_h = N - 1 host disks drift along F with the mean velocity u = (F / zeta0 - v) / N_h,
 v = F / zeta the intruder's mean velocity (zeta the lab friction, the paper's definition). In a

@@ -27,6 +27,7 @@ from scipy import optimize
 
 from microrheology import mct
 from microrheology.mct.equations import FIGURE_CLOSURE, FIGURE_FORMULATION, check_closure, check_formulation
+from microrheology.campaign.plan import CORRELATOR_FORCES, RESTITUTIONS
 from microrheology.campaign.point import PACKING_FRACTION
 
 SIGMA_BOUNDS = (-0.9, -1e-5)
@@ -220,7 +221,7 @@ def bootstrap(datasets: Sequence[Mapping[float, tuple[np.ndarray, np.ndarray]]],
 Q_ALONG_FORCE = (math.pi, 0.0)  # |q| = 2 pi / (2 R_s), along F: the correlator the fits use
 
 
-def load_correlators(path, restitution: float, forces=(1.0, 250.0), q=Q_ALONG_FORCE,
+def load_correlators(path, restitution: float, forces=CORRELATOR_FORCES, q=Q_ALONG_FORCE,
                      packing_fraction: float = PACKING_FRACTION, bare_friction: float | None = None):
     """``{F: (times, Re phi_s, Im phi_s)}`` from a ``correlators.csv`` of the campaign."""
     import csv
@@ -246,7 +247,7 @@ PAPER_PARAMETERS = {0.9: (200.0, -0.05), 0.7: (300.0, -0.09), 0.1: (600.0, -0.13
 Q_PERPENDICULAR = (0.0, math.pi)
 
 
-def campaign_fits(path, restitutions=(0.9, 0.7, 0.1), forces=(1.0, 250.0)) -> dict:
+def campaign_fits(path, restitutions=RESTITUTIONS, forces=CORRELATOR_FORCES) -> dict:
     """The fits reported for the campaign, per restitution (start values: the paper's).
 
     ``"two-parameter"``: (v_A, sigma), model time = simulation time (the paper's procedure), on

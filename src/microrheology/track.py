@@ -137,7 +137,8 @@ def current_autocorrelation(series: np.ndarray, max_lag: int) -> np.ndarray:
     return (c / c[0]).mean(axis=1)
 
 
-def decay_rates(series: np.ndarray, interval: float, fit_below: float = 0.3, blocks: int = 8) -> tuple[np.ndarray, np.ndarray]:
+def decay_rates(series: np.ndarray, interval: float, fit_below: float = 0.3,
+                blocks: int = 8) -> tuple[np.ndarray, np.ndarray]:
     """(rate, error) per mode: the slope of -ln C(t) (``current_autocorrelation``) over the lags
     where C >= ``fit_below``, in ``blocks`` independent pieces of the series (error: their
     standard error). For C = exp(-Gamma t) the rate is Gamma."""

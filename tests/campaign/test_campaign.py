@@ -8,7 +8,7 @@ from microrheology import paths
 from microrheology.campaign import plan as campaign_plan, tables
 from microrheology.campaign import tasks as campaign
 from microrheology.campaign import workflow
-from microrheology.paths import DATA_DIR, REPO_ROOT
+from microrheology.paths import REPO_ROOT
 from microrheology.simulator import SIMULATOR_VERSION, version
 
 
@@ -184,7 +184,6 @@ def test_sweep_names_cover_the_plan_and_the_core_is_a_part_of_it():
 def test_make_data_passes_the_selected_sweeps_to_the_campaign():
     import shutil
     import subprocess
-    from pathlib import Path
 
     if shutil.which("make") is None:
         pytest.skip("make not installed")

@@ -1,7 +1,6 @@
 """The cluster recipe of the README, run as printed on localhost (TLS scheduler and worker), and
 the one-line errors for a scheduler address that is not one."""
 import os
-import re
 import shutil
 import socket
 import subprocess
@@ -115,7 +114,8 @@ def test_the_readme_cluster_recipe_runs_tiny_tasks_over_tls_bound_to_localhost(t
     import dask
 
     certs = _certificates(tmp_path)
-    tls = ["--tls-ca-file", str(certs["ca.pem"]), "--tls-cert", str(certs["dask.pem"]), "--tls-key", str(certs["dask.key"])]
+    tls = ["--tls-ca-file", str(certs["ca.pem"]), "--tls-cert", str(certs["dask.pem"]),
+           "--tls-key", str(certs["dask.key"])]
     port = _free_port()
     env = dict(os.environ, PYTHONPATH=str(REPO_ROOT / "src"))
     procs = [subprocess.Popen(_readme_command("scheduler", tls, port), env=env, stdout=subprocess.DEVNULL,
@@ -140,7 +140,8 @@ def test_the_readme_cluster_recipe_runs_tiny_tasks_over_tls_bound_to_localhost(t
         monkeypatch.setattr(paths, "QUICK_CACHE", tmp_path / "quick" / "runs")
         with dask.config.set(client_tls):
             assert main(["campaign", "--quick", "--sweep", "density", "--scheduler", f"tls://127.0.0.1:{port}"]) == 0
-        assert len(list((tmp_path / "quick" / "runs").glob("*.sim.npz"))) == len(campaign_plan.plan(quick=True)["density"])
+        made = list((tmp_path / "quick" / "runs").glob("*.sim.npz"))
+        assert len(made) == len(campaign_plan.plan(quick=True)["density"])
         assert (tmp_path / "quick" / "friction.csv").is_file()
         local = campaign.run_task(tasks[0], tmp_path / "local")
         assert local["summary"]["intruder_velocity"] == records[0]["summary"]["intruder_velocity"]

@@ -2,14 +2,13 @@
 import hashlib
 import json
 import math
-from pathlib import Path
 
 import pytest
 
 from microrheology import paths
 from microrheology.campaign import plan as campaign_plan, tables
 from microrheology.campaign import tasks as campaign
-from microrheology.paths import DATA_DIR, REPO_ROOT
+from microrheology.paths import DATA_DIR
 
 DATA = DATA_DIR
 SUMS = DATA / "SHA256SUMS"
@@ -30,7 +29,8 @@ def test_checksums_cover_and_match_every_data_file():
         digest, name = line.split(None, 1)
         listed[name.strip()] = digest
     names = {p.relative_to(DATA).as_posix() for p in files}
-    assert names == set(listed), f"unlisted: {sorted(names - set(listed))[:5]}, missing: {sorted(set(listed) - names)[:5]}"
+    assert names == set(listed), (f"unlisted: {sorted(names - set(listed))[:5]}, "
+                                  f"missing: {sorted(set(listed) - names)[:5]}")
     bad = [n for n in names if hashlib.sha256((DATA / n).read_bytes()).hexdigest() != listed[n]]
     assert not bad, f"checksum mismatch: {bad[:5]}"
 

@@ -1,5 +1,4 @@
 """Probe correlator and friction: independent solver, exact limits, symmetry, convergence, inputs."""
-import math
 
 import numpy as np
 import pytest

@@ -1,7 +1,6 @@
 """Verdict rules of the large-forces part on small synthetic tables with known answers."""
 import math
 
-import numpy as np
 
 from microrheology.report.claims import large_forces as lf
 from microrheology.report.references import cold_host_frictions

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from microrheology import drift, paths
+from microrheology import drift
 from microrheology.campaign import plan as campaign_plan, tables
 from microrheology.campaign import tasks as campaign_tasks
 from microrheology.report import claims

@@ -93,8 +93,8 @@ def test_comment_only_edit_keeps_the_fingerprint(tmp_path):
     events = tmp_path / "src" / "microrheology" / "simulator" / "events.py"
     events.write_text("# a comment that changes the source text, not what it computes\n" + events.read_text())
     env = dict(os.environ, PYTHONPATH=str(tmp_path / "src"), MICRORHEOLOGY_NUMBA_CACHE=str(tmp_path / "numba"))
-    out = subprocess.run([sys.executable, "-c", "from microrheology.simulator.fingerprint import engine_fingerprint as f; "
-                          "print(f())"], env=env, capture_output=True, text=True, check=True)
+    code = "from microrheology.simulator.fingerprint import engine_fingerprint as f; print(f())"
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
     assert out.stdout.strip().splitlines()[-1] == engine_fingerprint()
 
 
@@ -109,7 +109,8 @@ if __name__ == "__main__":
                       "numbers": {k: s[k] for k in golden.DYNAMICAL}}
     today = {k: v["sha256"] for k, v in runs.items()}
     # an alias stays only while its engine's outputs are today's (else its records are verified statistically)
-    aliases = {fp: a for fp, a in old.get("aliases", {}).items() if all(today.get(k) == d for k, d in a["runs"].items())}
+    aliases = {fp: a for fp, a in old.get("aliases", {}).items()
+               if all(today.get(k) == d for k, d in a["runs"].items())}
     if old:  # the previous engine is an alias if a new golden run is all that changed
         before = {k: v["sha256"] for k, v in old["runs"].items()}
         if all(today.get(k) == d for k, d in before.items()) and set(before) != set(today):

@@ -139,7 +139,8 @@ def _pushed_pair(force, eps, min_bounce, gap, t_end):
     par[S.NEXTS], par[S.SDT] = math.inf, 1.0
     ipar[S.NCELL], ipar[S.INTR], ipar[S.KINTR], ipar[S.KHOSTN] = 1, 0, 1, 1
     synchronise(0.0, P, I, st["NB"], st["head"], par, ipar, st["H"], st["HK"])
-    code = advance(t_end, 1 << 22, P, I, st["NB"], st["head"], par, ipar, st["rng"], np.zeros((4, 8)), st["H"], st["HK"])
+    code = advance(t_end, 1 << 22, P, I, st["NB"], st["head"], par, ipar, st["rng"], np.zeros((4, 8)), st["H"],
+                   st["HK"])
     assert code == 0
     for i in range(2):  # bring both to t_end
         dt = t_end - P[i, S.PT]

@@ -173,7 +173,8 @@ def test_a_long_run_prints_its_cost_and_its_progress_through_the_growth(monkeypa
     big = SimulationParameters(packing_fraction=0.8, particles=10**7, duration=100.0)
     estimate, basis = cost.seconds(big)
     assert estimate > 3600 and "measured" in basis
-    assert cost.seconds(SimulationParameters(**dict(TINY, duration=4.0)))[0] > cost.seconds(SimulationParameters(**TINY))[0]
+    longer = SimulationParameters(**dict(TINY, duration=4.0))
+    assert cost.seconds(longer)[0] > cost.seconds(SimulationParameters(**TINY))[0]
     assert outputs.announce(big) and "of CPU" in capsys.readouterr().err
     assert not outputs.announce(SimulationParameters(**TINY))
     monkeypatch.setattr(cost, "seconds", lambda p: (1e4, "a test"))

@@ -114,7 +114,6 @@ SMALL_FORCE = ExtraRunsSettings(
             (0.1, 5.0): 7, (0.9, 10.0): 25, (0.9, 5.0): 39, (0.9, 20.0): 2, (0.9, 50.0): 1, (0.1, 2.0): 34,
             (0.9, 2.0): 170, (0.7, 2.0): 106, (0.7, 1.0): 177, (0.9, 1.0): 250},
     particles=FULL.particles, run_time=SMALL_FORCE_RUN, equilibration=FULL.equilibration, seed_base=100)
-SMALL_FORCE_EXTRA = SMALL_FORCE.counts
 #: small_box: N = 250 at F = 5 for every eps, against the N = 1000 friction there (the host drifts
 #: with the intruder: the small-force friction depends on N; report, finite-size section)
 SMALL_BOX_PARTICLES = 250
@@ -399,9 +398,8 @@ class TopUp(StatePoint):
     seeds: tuple[int, ...] = ()
 
 
-#: the 12 points ``campaign --status`` listed above the target after the second reliability round
-#: (some replaced runs came out with larger errors, the dilute hosts' single runs scatter), each with
-#: 1.25 times the runs it said would bring it under 5 %, rounded up
+#: state points above the 5 % error target (``campaign --status``: the dilute hosts' single runs
+#: scatter), each with 1.25 times the runs the status said would bring it under 5 %, rounded up
 TOP_UP = (TopUp(0.05, 0.9, 1.0, 1000.0, 1000, 200.0, 50.0, (3, 4, 5)),
           TopUp(0.05, 0.9, 1.0, 1000.0, 4000, 120.0, 10.0, (402, 403)),
           TopUp(0.05, 0.9, 1.0, 5000.0, 4000, 120.0, 10.0, (402, 403, 404)),

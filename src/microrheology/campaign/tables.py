@@ -2,7 +2,7 @@
 (one row per run: its stationarity), reduced from the cached runs, read back, and the checksums of
 everything under data/.
 
-friction.csv has one row per state point (phi, eps, zeta0, F, N): the lab friction F/<v> (the
+friction.csv has one row per state point (``POINT_KEYS``: phi, eps, zeta0, F, N, pull slope): the lab friction F/<v> (the
 paper's definition), the host's mean drift and the friction relative to it (``drift``).
 """
 from __future__ import annotations

@@ -30,7 +30,7 @@ import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterable, Sequence
+from typing import Any, Sequence
 
 from microrheology.provenance import atomic_write_json, content_hash, progress, provenance, to_json
 
@@ -258,7 +258,7 @@ class DaskExecutor(cf.Executor):
     address needs the certificates, a configuration that requires encryption needs tls://), and
     the scheduler must answer Dask's handshake (an identity request) within CONNECT_TIMEOUT:
     something that accepts the connection and stays silent, or answers garbage (an HTTP server),
-    is a one-line error, not a hang (698 s) or a MemoryError ("3.07 EiB")."""
+    is a one-line error, not a hang or a MemoryError (a garbage length read as a message size)."""
 
     #: seconds to wait for the connection (Dask's default 30 s ended in a 57-line traceback), and
     #: for the connection and the scheduler's answer to the handshake together
@@ -420,14 +420,3 @@ def simulate_point(parameters: dict, seed: int, out_stem: Path) -> dict:
     summary["files"] = [stem.name + ".npz", stem.name + ".json"]
     return summary
 
-
-def tasks_from_grid(runner: str, base: dict, vary: dict[str, Iterable], seeds: Iterable[int]) -> list[Task]:
-    """The Cartesian product of ``vary`` over ``base`` parameters, one task per seed."""
-    import itertools
-
-    names = list(vary)
-    out = []
-    for values in itertools.product(*(list(vary[n]) for n in names)):
-        params = dict(base, **dict(zip(names, values)))
-        out.extend(Task(runner, params, int(s)) for s in seeds)
-    return out

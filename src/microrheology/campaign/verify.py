@@ -7,7 +7,8 @@ bit-identical: every array of its ``.sim.npz`` and every dynamical number of its
 engine may add arrays and summary keys: new observables). A record made by
 another engine (older code, or from before fingerprints were recorded) is compared statistically:
 the z-score of the friction, (zeta_new - zeta_old) / sqrt(err_new^2 + err_old^2), is consistent
-within |z| <= 3 (of the intruder velocity where the friction F/<v> is undefined: ``compare``). Verdicts: ``bit-identical``, ``consistent``, ``inconsistent``, and
+within |z| <= 3 (of the intruder velocity where the friction F/<v> is undefined: ``compare``).
+Verdicts: ``bit-identical``, ``consistent``, ``inconsistent``, and
 ``differs`` (current engine, not bit-identical: a bug, or a change that needed a version bump).
 
 Replacement (``replace=True``, ``campaign --verify --replace``): a record that the current code

@@ -67,7 +67,8 @@ def status(quick: bool = False, workers: int | None = None) -> str:
     """The text of ``campaign --status``: per sweep the runs planned / cached and CPU hours spent
     and left, every unfinished state point with its friction error so far, the state points above
     their error target, every damaged cache entry (``tasks.check_record``) and (full campaign) every
-    input that differs from data/SHA256SUMS. Runs and writes nothing. ``workers``: for the wall-time estimate (default: this machine's cores)."""
+    input that differs from data/SHA256SUMS. Runs and writes nothing. ``workers``: for the wall-time
+    estimate (default: this machine's cores)."""
     notes: list[str] = []
     workers = check_workers(workers, notes.append)
     plan, cache = sweeps.plan(quick=quick), cache_folder(quick)

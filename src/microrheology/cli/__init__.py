@@ -28,10 +28,6 @@ SUBCOMMAND_MODULES = (
 )
 
 
-class UsageError(ValueError):
-    """Bad command-line input; printed as one line, exit code 2."""
-
-
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="python -m microrheology",

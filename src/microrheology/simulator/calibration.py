@@ -110,7 +110,8 @@ def check_file(path: Path, key: dict) -> float:
         ok, why = hashlib.sha256(data).hexdigest() == listed, "differs from data/SHA256SUMS"
         fix = "restore it (git checkout) or delete it"
     else:  # a user's own (outside git): measured again when deleted
-        ok, why = rec.get("content_sha256") == content_hash(rec), "matches neither data/SHA256SUMS nor its content_sha256"
+        ok = rec.get("content_sha256") == content_hash(rec)
+        why = "matches neither data/SHA256SUMS nor its content_sha256"
         fix = "delete it (it is measured again on the next run)"
     if not ok:
         raise ValueError(f"calibration {path} {why} (edited?); {fix}")

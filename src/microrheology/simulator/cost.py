@@ -43,7 +43,8 @@ def measured_rates() -> tuple[tuple[float, ...], ...]:
 def _distance(p, row) -> float:
     phi, eps, z0, force, n, _ = row
     return (4 * abs(math.log(p.packing_fraction / phi)) + 4 * abs(p.restitution - eps)
-            + abs(math.log((p.bare_friction + 0.1) / (z0 + 0.1))) + abs(math.log((abs(p.pulling_force) + 1) / (force + 1)))
+            + abs(math.log((p.bare_friction + 0.1) / (z0 + 0.1)))
+            + abs(math.log((abs(p.pulling_force) + 1) / (force + 1)))
             + 0.5 * abs(math.log(p.particles / n)))
 
 

@@ -1,6 +1,6 @@
 """The event loop: one scheduled event per particle in a 4-ary heap, lazy particle states.
 
-Event types (``state.EV_*``), one per particle, the earliest of
+Event types (``layout.EV_*``), one per particle, the earliest of
   COLL   collision with PARTNER; valid iff COUNT[PARTNER] still equals PCOUNT (the partner's
          velocity has not changed since the prediction)
   NBR    exit from its neighbourhood square: rebuild of its neighbour list (``neighbours``);
@@ -25,8 +25,9 @@ Invariants
     ``heap``); the heap has exactly N entries.
 Collisions are predicted in ``predict`` (pair times from ``collisions``) and carried out in
 ``_collide``, which also samples the intruder's partners just before impact (all of them, and
-the "fresh" ones it has not hit within FRESH_DT, by the LASTI stamps). Global sampling (intruder position, host kinetic energy) is interleaved at times
-NEXTS, NEXTS + SDT, ... into a caller-provided buffer (columns ``layout.S_*``). ``advance`` returns to Python at t_stop or when the
+the "fresh" ones it has not hit within FRESH_DT, by the LASTI stamps). Global sampling (intruder
+position, host kinetic energy) is interleaved at times NEXTS, NEXTS + SDT, ... into a
+caller-provided buffer (columns ``layout.S_*``). ``advance`` returns to Python at t_stop or when the
 event budget or the sample buffer is exhausted; Python then updates progress, writes
 checkpoints, and post-processes the samples.
 """

@@ -20,9 +20,8 @@ from . import cost, limits
 from .parameters import SimulationParameters
 
 #: layout of the checkpointed state arrays, part of the checkpoint key: a checkpoint written by an
-#: engine with another layout is not resumed but started afresh (2: neighbour lists ``NB``;
-#: 3: collision-partner sums in ``par``; 4: fresh-partner sums and the LASTI stamps; 5: AY in
-#: place of the kick drift column, which moved to par)
+#: engine with another layout is not resumed but started afresh; bump it with any change of the
+#: arrays ``layout.allocate`` makes or of what their columns mean
 CHECKPOINT_FORMAT = 5
 #: seconds between checkpoints when neither the argument nor $MICRORHEOLOGY_CHECKPOINT_SECONDS says
 CHECKPOINT_SECONDS = 60.0

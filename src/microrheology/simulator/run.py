@@ -38,18 +38,18 @@ SAMPLE_CAPACITY = 20000
 MAX_EVENTS_PER_CALL = 1 << 24
 #: events per particle between two renumberings in spatial order (``events.reorder``, ~0.85 us per
 #: particle, the cost of ~1.3 collisions): at phi = 0.8 a disk moves less than its cage size in
-#: 500 events, so memory order decays slowly; 50 (before) spent 3 percent of the run on it
+#: 500 events, so memory order decays slowly (every 50 events it cost 3 percent of the run)
 REORDER_EVENTS = 500
 
 
 class SimulationStuckError(ArithmeticError):
     """The event loop processed MAX_EVENTS_PER_CALL events without simulated time advancing.
 
-    Seen (before the resting-contact floor ``min_bounce`` existed) at eps = 0.1, phi = 0.8 with a
-    pulled intruder: the accelerated intruder and a host disk at a grazing contact that the force
-    drives into overlap, normal relative velocity ~1e-16, re-predicted to collide after zero time,
-    forever (the TC model cannot help: an elastic collision reverses a ~1e-16 velocity). With
-    ``min_bounce > 0`` this is not expected; the check stays as a guard against hangs.
+    A zero-time collision cascade: with ``min_bounce = 0``, a pulled intruder and a host disk at a
+    grazing contact that the force drives into overlap (normal relative velocity ~1e-16) are
+    re-predicted to collide after zero time, forever (the TC model cannot help: an elastic
+    collision reverses a ~1e-16 velocity). With ``min_bounce > 0`` it is not expected; the check
+    guards against hangs.
     """
 
 

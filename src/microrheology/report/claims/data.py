@@ -43,10 +43,6 @@ class Campaign:
         return self._friction_fits
 
 
-def yesno(ok) -> str:
-    return "yes" if ok else "no"
-
-
 def campaign_paths(data_dir: Path = DATA_DIR) -> tuple[Path, Path]:
     return data_dir / "campaign" / paths.TABLE_NAMES["friction"], data_dir / "campaign" / paths.TABLE_NAMES["correlators"]
 

@@ -74,16 +74,6 @@ def justified_exponents(entries, min_force: float = 0.0):
     return (F, *large_force.local_exponent(F, z, dz))
 
 
-def largest_box_exponents(entries) -> str:
-    """The local exponents of the box with the most forces, for the text."""
-    best = max({n for t in entries for n in t["sizes"]}, key=lambda n: (sum(n in t["sizes"] for t in entries), n))
-    pts = [(t["force"], t["friction"][t["sizes"].index(best)], t["error"][t["sizes"].index(best)])
-           for t in entries if best in t["sizes"]]
-    if len(pts) < 2:
-        return f"$N={best}$: one force"
-    return f"$N={best}$: " + ", ".join(f"{x:.2f}" for x in large_force.local_exponent(*map(np.array, zip(*pts)))[1])
-
-
 def law_in_window(entries, cross) -> tuple[str, str]:
     """The sqrt law above the crossover for one eps: (verdict, detail). On justified limits above
     F_x if there are two; else on the largest box: its local exponent between the two largest

@@ -28,8 +28,10 @@ def sums_temperature(count, sm, smx, smy, sv2, ex=1.0, ey=0.0) -> tuple[float, f
 
 
 class Partners(Measurement):
-    columns = (Column("collision_partner_temperature", weighted_mean("collision_partner_temperature", "intruder_collisions")),
-               Column("fresh_partner_temperature", weighted_mean("fresh_partner_temperature", "fresh_partner_collisions")),
+    columns = (Column("collision_partner_temperature",
+                      weighted_mean("collision_partner_temperature", "intruder_collisions")),
+               Column("fresh_partner_temperature",
+                      weighted_mean("fresh_partner_temperature", "fresh_partner_collisions")),
                Column("fresh_partner_fraction", weighted_mean("fresh_partner_fraction", "intruder_collisions")))
 
     def reduce(self, run):
