@@ -8,7 +8,7 @@ from microrheology import paths
 from microrheology.campaign import plan as campaign_plan, tables
 from microrheology.campaign import tasks as campaign
 from microrheology.campaign import workflow
-from microrheology.paths import DATA_DIR, REPO_ROOT
+from microrheology.paths import REPO_ROOT
 from microrheology.simulator import SIMULATOR_VERSION, version
 
 
@@ -184,7 +184,6 @@ def test_sweep_names_cover_the_plan_and_the_core_is_a_part_of_it():
 def test_make_data_passes_the_selected_sweeps_to_the_campaign():
     import shutil
     import subprocess
-    from pathlib import Path
 
     if shutil.which("make") is None:
         pytest.skip("make not installed")
@@ -270,7 +269,7 @@ def test_a_hand_edited_record_is_refused_and_names_its_file(tmp_path):
     """Finding: multiplying intruder_velocity by 10 in a record went into friction.csv unnoticed."""
     task = _tiny()
     rec = campaign.run_task(task, tmp_path)
-    from microrheology.simulator.run import engine_fingerprint
+    from microrheology.simulator.fingerprint import engine_fingerprint
     assert rec["engine_fingerprint"] == engine_fingerprint() and len(rec["content_sha256"]) == 64
     assert campaign.check_record(tmp_path, rec["key"]) == (campaign.load_valid(tmp_path, rec["key"]), None)
     path = tmp_path / f"{rec['key']}.json"

@@ -2,7 +2,7 @@
 (one row per run: its stationarity), reduced from the cached runs, read back, and the checksums of
 everything under data/.
 
-friction.csv has one row per state point (phi, eps, zeta0, F, N): the lab friction F/<v> (the
+friction.csv has one row per state point (``POINT_KEYS``: phi, eps, zeta0, F, N, pull slope): the lab friction F/<v> (the
 paper's definition), the host's mean drift and the friction relative to it (``drift``).
 """
 from __future__ import annotations
@@ -22,7 +22,7 @@ from microrheology.campaign.point import BARE_FRICTION, PACKING_FRACTION
 from microrheology.paths import TABLE_NAMES
 from microrheology.provenance import atomic_write_text
 from microrheology.simulator import measurements
-from microrheology.simulator.measurements.motion import STATIONARITY_KEYS
+from microrheology.simulator.measurements.motion import STATIONARITY_KEYS, friction
 from microrheology.simulator.observables import Z_STATIONARY
 
 
@@ -191,8 +191,7 @@ def friction_rows(records: Iterable[dict], superseded: Iterable[str] = ()) -> li
         v, verr = combine_velocity([x["intruder_velocity"] for x in s],
                                    [x["intruder_velocity_error"] for x in s],
                                    [x["simulated_time"] for x in s])
-        fr = force / v if v > 0 else math.nan
-        frerr = force * verr / v**2 if v > 0 else math.nan
+        fr, frerr = friction(force, v, verr)
         zh, dzh = drift.host_frame_friction(force, v, verr, n, z0)  # relative to the host's drift
         rows.append({
             "packing_fraction": phi, "restitution": eps, "bare_friction": z0, "force": force, "friction": fr,
