@@ -31,9 +31,10 @@ def test_the_kinetic_theories_obey_the_scaling_exactly_and_their_limits_are_the_
     rng = np.random.default_rng(2)
     f, z0 = 10 ** rng.uniform(1, 5, 20), 10 ** rng.uniform(-2, 1, 20)
     x = z0 / np.sqrt(f)
-    assert kinetic.friction(f, z0, 4.0, 0.8) == pytest.approx(np.sqrt(f) * kinetic.scaled_friction(x, 4.0, 0.8), rel=1e-12)
-    assert kinetic.boltzmann_friction(f, 1.5, z0) == pytest.approx(np.sqrt(f) * kinetic.boltzmann_scaled_friction(x, 1.5),
-                                                                 rel=1e-12)
+    paper = np.sqrt(f) * kinetic.scaled_friction(x, 4.0, 0.8)
+    assert kinetic.friction(f, z0, 4.0, 0.8) == pytest.approx(paper, rel=1e-12)
+    boltzmann = np.sqrt(f) * kinetic.boltzmann_scaled_friction(x, 1.5)
+    assert kinetic.boltzmann_friction(f, 1.5, z0) == pytest.approx(boltzmann, rel=1e-12)
     assert kinetic.scaled_friction(0.0, 4.0, 0.8) == pytest.approx(math.sqrt(2 * 4.0 / 0.8))
     assert kinetic.scaled_friction_limit(4.0, 0.8) == pytest.approx(math.sqrt(10.0))
     # first corrections: + x/3 (paper), + x/2 (Boltzmann)

@@ -228,7 +228,8 @@ def test_limit_estimate_quotes_the_spread_of_the_forms_as_a_systematic_error():
     loose = _entry(20000.0, n, z, heat, rel=0.01)  # errors large enough for every form to pass
     est = lf.limit_estimate(loose)
     forms = lf.form_limits(loose)
-    assert est.central == "1/N" and est.value == pytest.approx(100.0) and est.stat == pytest.approx(forms["1/N"].intercept_error)
+    assert est.central == "1/N" and est.value == pytest.approx(100.0)
+    assert est.stat == pytest.approx(forms["1/N"].intercept_error)
     assert est.failing == () and est.admitted == lf.LIMIT_FORMS and est.sizes == (4000, 16000, 64000)
     assert est.forms["sqrt(T)-1"] == pytest.approx(100.0)
     assert est.sys == pytest.approx(abs(forms["T-1"].intercept - 100.0)) and est.sys > 0.1

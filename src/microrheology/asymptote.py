@@ -43,7 +43,8 @@ def _point(force, z0, n, zeta, err, temperature, host_frame=math.nan, host_frame
     x, phi, dphi = (float(v) for v in scaling_variables(force, zeta, err, z0))
     speed_ratio = (force / zeta) / math.sqrt(temperature) if temperature > 0 else math.nan
     return {"force": force, "bare_friction": z0, "particles": n, "x": x, "phi": phi, "phi_error": dphi,
-            "phi_host_frame": host_frame / math.sqrt(force), "phi_host_frame_error": host_frame_error / math.sqrt(force),
+            "phi_host_frame": host_frame / math.sqrt(force),
+            "phi_host_frame_error": host_frame_error / math.sqrt(force),
             "speed_ratio": speed_ratio, "driven": not speed_ratio >= MIN_SPEED_RATIO, **extra}
 
 
@@ -97,11 +98,13 @@ def equal_x_pairs(points: Sequence[dict], rtol: float = 1e-9) -> list[dict]:
     out = []
     for i, a in enumerate(points):
         for b in points[i + 1:]:
-            if a["particles"] == b["particles"] and a["force"] != b["force"] and math.isclose(a["x"], b["x"], rel_tol=rtol):
+            if (a["particles"] == b["particles"] and a["force"] != b["force"]
+                    and math.isclose(a["x"], b["x"], rel_tol=rtol)):
                 lo, hi = sorted((a, b), key=lambda p: p["force"])
                 d, e = hi["phi"] - lo["phi"], math.hypot(hi["phi_error"], lo["phi_error"])
                 out.append({"x": lo["x"], "particles": lo["particles"], "forces": (lo["force"], hi["force"]),
-                            "phi": (lo["phi"], hi["phi"]), "difference": d, "error": e, "z": d / e if e > 0 else math.nan})
+                            "phi": (lo["phi"], hi["phi"]), "difference": d, "error": e,
+                            "z": d / e if e > 0 else math.nan})
     return out
 
 
@@ -254,7 +257,8 @@ def collapse_spread(points: Sequence[dict], form: str = "quadratic") -> dict:
     return {"points": len(kept), "form": form, "chi2": fit.chi2, "dof": fit.dof, "p": fit.p,
             "rms_relative": float(np.sqrt(np.mean((y / curve - 1.0) ** 2))),
             "worst": (kept[k]["force"], kept[k]["bare_friction"], kept[k]["particles"], float(z[k])),
-            "left_out": [(p["force"], p["bare_friction"], p["particles"], p["speed_ratio"]) for p in points if p["driven"]]}
+            "left_out": [(p["force"], p["bare_friction"], p["particles"], p["speed_ratio"])
+                         for p in points if p["driven"]]}
 
 
 def kinetic_phi0(packing_fraction: float = 0.8, restitution: float = 0.9) -> dict:
@@ -262,7 +266,8 @@ def kinetic_phi0(packing_fraction: float = 0.8, restitution: float = 0.9) -> dic
     sigma_cr,a) and of the Boltzmann and Enskog drag (sqrt(kappa); Enskog: Jenkins-Mancini contact
     values of the host, the intruder's own weight in the diameter averages neglected: N -> infinity),
     for the paper's host at ``packing_fraction`` (intruder R_0 = 2, m_0 = 4)."""
-    from microrheology.system import HOST_MASSES, HOST_RADII, M_INTRUDER, R_INTRUDER, SMALL_FRACTION, host_number_densities
+    from microrheology.system import (HOST_MASSES, HOST_RADII, M_INTRUDER, R_INTRUDER, SMALL_FRACTION,
+                                      host_number_densities)
 
     if not 0.0 < packing_fraction < 1.0:
         raise ValueError(f"packing_fraction must be in (0, 1), got {packing_fraction!r}")
