@@ -3,10 +3,12 @@
 The package is installed in editable mode from ``src/``, so the repository root is two levels above
 this file. Environment overrides (tests use them): ``MICRORHEOLOGY_CALIBRATION_DIR`` (the committed
 calibrations), ``MICRORHEOLOGY_USER_CALIBRATION_DIR`` (a user's own), ``MICRORHEOLOGY_AUDIT_DIR``.
+``writable_dir`` prepares every folder the package writes a cache, calibration or audit into.
 """
 from __future__ import annotations
 
 import os
+import tempfile
 from pathlib import Path
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
@@ -23,6 +25,34 @@ CORRELATOR_TABLE = FULL_CACHE.parent / TABLE_NAMES["correlators"]
 VERIFICATION_TABLE = FULL_CACHE.parent / TABLE_NAMES["verification"]
 FIGURE_DIR = REPO_ROOT / "paper" / "figures"
 GENERATED_DIR = REPO_ROOT / "paper" / "generated"
+
+
+#: the variables that move each folder the package writes (``writable_dir``'s message)
+USER_CALIBRATION_VARIABLE = "MICRORHEOLOGY_USER_CALIBRATION_DIR (or XDG_CACHE_HOME)"
+CALIBRATION_VARIABLE = "MICRORHEOLOGY_CALIBRATION_DIR"
+AUDIT_VARIABLE = "MICRORHEOLOGY_AUDIT_DIR"
+
+
+def writable_dir(folder: str | os.PathLike, variable: str | None, what: str) -> Path:
+    """``folder``, created (with its parents) if needed, checked to be a folder that takes a new
+    file (a file is made in it and removed: ``os.access`` says yes to root and on read-only file
+    systems). Anything else (a file in its place or above it, a read-only HOME or file system, no
+    permission) is a ValueError in one line naming ``what``, the folder, the reason and the
+    ``variable`` that moves it (None: a folder of the repository, which has no such variable)."""
+    folder = Path(folder)
+    fix = f"set {variable} to a writable folder" if variable else "make it a writable folder"
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        if not folder.is_dir():
+            raise NotADirectoryError(20, "a file is in its place")
+        fd, probe = tempfile.mkstemp(dir=folder, prefix=".probe.", suffix=".tmp")
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        reason = "a file is in its place or above it" if isinstance(exc, (FileExistsError, NotADirectoryError)) \
+            else (exc.strerror or type(exc).__name__)
+        raise ValueError(f"{what}: cannot write into folder {folder} ({reason}); {fix}") from None
+    return folder
 
 
 def calibration_dir() -> Path:

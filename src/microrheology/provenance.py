@@ -10,6 +10,11 @@
   and a UTC timestamp. Callers add seed, runtime, event counts.
 * ``progress(iterable=None, **kw)``: tqdm that is silent when stderr is not a TTY
   (CI logs, notebooks) unless ``MICRORHEOLOGY_PROGRESS=1``.
+* ``read_record(path, fields)``: the one reader of the package's JSON records (cache records,
+  calibrations): a dict with the expected fields and types, or a one-line ``RecordError``.
+* ``read_checksums(path)``: the one parser of data/SHA256SUMS.
+* ``git_head_blobs(folder)``: what git holds at HEAD under a folder (blob ids), the authority for
+  the committed data; ``git_blob_id(data)`` the id git gives a file's bytes.
 """
 from __future__ import annotations
 
@@ -172,6 +177,115 @@ def content_hash(record: dict) -> str:
 
     body = {k: v for k, v in record.items() if k not in ("content_sha256", "cached")}
     return hashlib.sha256(json.dumps(body, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
+
+
+class RecordError(ValueError):
+    """A JSON record that cannot be used; ``problem`` is what is wrong, without the file's name."""
+
+    def __init__(self, path, problem: str):
+        super().__init__(f"{path}: {problem}")
+        self.path, self.problem = path, problem
+
+
+def _type_names(kind) -> str:
+    kinds = kind if isinstance(kind, tuple) else (kind,)
+    names = {dict: "an object", list: "a list", str: "a string", bool: "true or false", int: "an integer",
+             float: "a number", type(None): "null"}
+    return " or ".join(names.get(k, k.__name__) for k in kinds)
+
+
+def _is(value, kind) -> bool:
+    kinds = kind if isinstance(kind, tuple) else (kind,)
+    if isinstance(value, bool) and bool not in kinds:  # JSON true is no number
+        return False
+    return isinstance(value, kinds)
+
+
+def read_record(path: str | os.PathLike, fields: dict[str, type | tuple]) -> dict:
+    """The JSON object in ``path`` with every field of ``fields`` present and of its type (a type
+    or a tuple of types; ``float`` fields take integers too): the one reader of the package's
+    JSON records. Anything else (unreadable, a directory, not UTF-8, not JSON, nested beyond the
+    parser's recursion limit, a list or null instead of an object, a missing or mistyped field) is
+    a ``RecordError`` whose one line names the file and what is wrong."""
+    path = Path(path)
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except IsADirectoryError:
+        raise RecordError(path, "is a directory, not a JSON record") from None
+    except OSError as exc:
+        raise RecordError(path, f"cannot be read ({exc.strerror or type(exc).__name__})") from None
+    except UnicodeDecodeError:
+        raise RecordError(path, "is not UTF-8 text (not a JSON record)") from None
+    try:
+        record = json.loads(text)
+    except RecursionError:
+        raise RecordError(path, "is nested too deeply to be a record") from None
+    except ValueError as exc:
+        raise RecordError(path, f"is not valid JSON ({str(exc).split(':')[0]})") from None
+    if not isinstance(record, dict):
+        raise RecordError(path, f"holds {_type_names(type(record))}, not a JSON object (a record)")
+    for name, kind in fields.items():
+        if float in (kind if isinstance(kind, tuple) else (kind,)):
+            kind = (kind if isinstance(kind, tuple) else (kind,)) + (int,)
+        if name not in record:
+            raise RecordError(path, f"has no field {name!r}")
+        if not _is(record[name], kind):
+            raise RecordError(path, f"field {name!r} is {_type_names(type(record[name]))}, "
+                                    f"expected {_type_names(kind)}")
+    return record
+
+
+def read_checksums(path: str | os.PathLike) -> dict[str, str]:
+    """``relative path -> SHA-256`` of a SHA256SUMS file (lines ``<64 hex digits>  <path>``, the
+    format of ``sha256sum``); {} if it does not exist. A directory, an unreadable file or a
+    malformed line is a ValueError naming the file (and the line)."""
+    path = Path(path)
+    if not path.exists():
+        return {}
+    if not path.is_file():
+        raise ValueError(f"{path} is not a file (a directory?): restore it with git checkout")
+    try:
+        lines = path.read_bytes().decode("utf-8").splitlines()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ValueError(f"{path} cannot be read as text ({type(exc).__name__}): restore it with git checkout") from None
+    out = {}
+    for number, line in enumerate(lines, 1):
+        if not line:
+            continue
+        digest, sep, name = line.partition("  ")
+        if not sep or len(digest) != 64 or any(c not in "0123456789abcdef" for c in digest) or not name:
+            raise ValueError(f"{path} line {number}: {line[:80]!r} is not '<64 hex digits>  <path>': "
+                             "restore it with git checkout")
+        out[name] = digest
+    return out
+
+
+def git_blob_id(data: bytes) -> str:
+    """The object id git gives a file with these bytes (SHA-1 of ``blob <size>\\0`` + data)."""
+    import hashlib
+
+    return hashlib.sha1(b"blob %d\0" % len(data) + data).hexdigest()
+
+
+def git_head_blobs(folder: str | os.PathLike) -> dict[str, str] | None:
+    """``path relative to folder -> blob id`` of every file git holds at HEAD under ``folder``:
+    what was committed, the authority for the committed data. None when ``folder`` is not in a
+    git work tree with a HEAD commit (a tarball) or git cannot be run: the check is then off."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        return None
+    try:  # run in the folder, ls-tree lists the files under it, named relative to it
+        done = subprocess.run(["git", "ls-tree", "-r", "-z", "HEAD"], cwd=folder, capture_output=True, timeout=60)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    if done.returncode != 0:
+        return None
+    out = {}
+    for entry in done.stdout.decode("utf-8", "surrogateescape").split("\0"):
+        meta, tab, name = entry.partition("\t")
+        if tab and meta.split()[1] == "blob":
+            out[name] = meta.split()[2]
+    return out
 
 
 def atomic_write_json(path: str | os.PathLike, obj: Any) -> Path:

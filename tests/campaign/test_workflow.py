@@ -193,7 +193,7 @@ def test_status_names_the_records_that_differ_from_the_checksums(full):
     gone.unlink()
     forged_path = _forge_replacement(cache / f"{records[1]['key']}.json")
     text = workflow.status(quick=False, workers=1)
-    assert "(1 changed, 1 missing;" in text
+    assert "(1 changed, 1 missing, 0 new;" in text
     assert f"changed: {forged_path}" in text and f"missing: {gone}" in text
 
 

@@ -562,6 +562,7 @@ def status_report(plan: dict, records: list[dict], workers: int) -> str:
     then every unfinished state point with its friction error so far (all cached runs of the point,
     any sweep, as in friction.csv)."""
     status = plan_status(plan, records)
+    priced = _price_unmatched(plan, records, status)
     table = {tuple(r[k] for k in ("packing_fraction", "restitution", "bare_friction", "force", "particles",
                                   "pull_slope")): r
              for r in friction_rows([r for r in records if r["parameters"]["pulling_force"] > 0])}
@@ -586,7 +587,28 @@ def status_report(plan: dict, records: list[dict], workers: int) -> str:
         lines.append(f"  {r['sweep']:<{w - 2}} phi {point[0]:g} eps {point[1]:g} zeta0 {point[2]:g} F {point[3]:g}"
                      f" N {point[4]}{' tilted' if point[5] else ''}: {r['cached']}/{r['planned']} runs, error {err},"
                      f" {r['cpu_hours_left']:.2f} CPU h left")
+    if priced:
+        lines.append(f"({priced} state point(s) without a cached run alike priced by simulator/cost.py)")
     return "\n".join(lines)
+
+
+def _price_unmatched(plan: dict, records: list[dict], status: list[dict]) -> int:
+    """Give the rows of ``status`` whose CPU hours left ``plan_status`` cannot estimate (nan: no
+    cached run alike, e.g. an empty cache) the simulator's own estimate (``simulator.cost``) of
+    their missing runs; returns how many rows it priced."""
+    from microrheology.simulator import SimulationParameters, cost
+
+    done = {r["key"] for r in records}
+    priced = 0
+    for row in status:
+        if math.isfinite(row["cpu_hours_left"]):
+            continue
+        point = tuple(row[k] for k in POINT_KEYS)
+        missing = [t for t in plan[row["sweep"]] if point_of(t.parameters) == point and t.key() not in done]
+        row["cpu_hours_left"] = sum(cost.seconds(SimulationParameters(**t.parameters, seed=t.seed))[0]
+                                    for t in missing) / 3600
+        priced += 1
+    return priced
 
 
 #: the campaign's error target (README): a relative friction error of at most 5 percent at F >= 2;

@@ -12,6 +12,7 @@ import dataclasses
 import hashlib
 import io
 import math
+import subprocess
 from pathlib import Path
 from typing import Iterable, Sequence
 
@@ -20,7 +21,8 @@ import numpy as np
 from microrheology import drift
 from microrheology.campaign.point import BARE_FRICTION, PACKING_FRACTION
 from microrheology.paths import TABLE_NAMES
-from microrheology.provenance import atomic_write_text
+from microrheology.provenance import (atomic_write_text, check_writable, git_blob_id, git_head_blobs,
+                                      read_checksums)
 from microrheology.simulator import measurements
 from microrheology.simulator.measurements.motion import STATIONARITY_KEYS
 
@@ -221,9 +223,13 @@ def correlator_rows(records: Iterable[dict], cache_dir: Path) -> list[dict]:
 
 
 
+_TYPE_WORDS = {float: "a number (or empty)", int: "an integer", bool: "True, False or empty", str: "text"}
+
+
 def _cell(text: str, kind: type):
+    """The value of one CSV cell of a column of type ``kind``; a ValueError if it is none."""
     if kind is float:
-        return float(text) if text not in ("", None) else math.nan
+        return float(text) if text != "" else math.nan
     if kind is bool:
         return {"True": True, "False": False, "": None}[text]
     return kind(text)
@@ -231,16 +237,35 @@ def _cell(text: str, kind: type):
 
 def read_table(path) -> list:
     """The typed rows (``FrictionRow``, ``RunRow`` or ``CorrelatorRow``, chosen by the header) of a
-    campaign table; a CSV with another header is an error naming it."""
-    with open(path) as fh:
-        reader = csv.DictReader(fh)
-        header = list(reader.fieldnames or [])
-        kind = next((t for t in ROW_TYPES if header == [f.name for f in dataclasses.fields(t)]), None)
-        if kind is None:
-            raise ValueError(f"{path}: not a campaign table (its header matches none of friction.csv, runs.csv, "
-                             "correlators.csv)")
-        types = {f.name: f.type for f in dataclasses.fields(kind)}
-        return [kind(**{k: _cell(v, types[k]) for k, v in row.items()}) for row in reader]
+    campaign table. A file that is no text, a CSV with another header, a row with too few or too
+    many cells, a cell that is not of its column's type: a ValueError in one line naming the file,
+    the line and the column."""
+    try:
+        with open(path, newline="", encoding="utf-8") as fh:
+            lines = list(csv.reader(fh))
+    except IsADirectoryError:
+        raise ValueError(f"{path}: is a directory, not a campaign table") from None
+    except (UnicodeDecodeError, csv.Error) as exc:
+        raise ValueError(f"{path}: not a CSV text table ({type(exc).__name__}: {str(exc)[:80]})") from None
+    header = lines[0] if lines else []
+    kind = next((t for t in ROW_TYPES if header == [f.name for f in dataclasses.fields(t)]), None)
+    if kind is None:
+        raise ValueError(f"{path}: not a campaign table (its header matches none of friction.csv, runs.csv, "
+                         "correlators.csv)")
+    types = [f.type for f in dataclasses.fields(kind)]
+    rows = []
+    for number, cells in enumerate(lines[1:], 2):
+        if len(cells) != len(header):
+            raise ValueError(f"{path} line {number}: {len(cells)} cells, the header has {len(header)}")
+        values = {}
+        for name, kind_, text in zip(header, types, cells):
+            try:
+                values[name] = _cell(text, kind_)
+            except (KeyError, ValueError):
+                raise ValueError(f"{path} line {number}, column {name}: {text[:40]!r} is not "
+                                 f"{_TYPE_WORDS[kind_]}") from None
+        rows.append(kind(**values))
+    return rows
 
 
 def select(rows: Sequence, pull_slope: float | None = 0.0, **match) -> list:
@@ -272,31 +297,80 @@ def write_tables(records: list[dict], folder: Path, cache: Path, particles: int)
 
 def _committed_files(data_dir: Path) -> list[Path]:
     """Every committed data file under ``data_dir``: not the quick cache, checkpoints of runs in
-    progress, temporary files or SHA256SUMS itself."""
+    progress, hidden files and folders (temporary files, locks, a .git) or SHA256SUMS itself."""
     out = []
     for f in sorted(data_dir.rglob("*")):
         rel = f.relative_to(data_dir)
-        if (not f.is_file() or rel.parts[0] == "quick" or f.name == "SHA256SUMS" or f.name.startswith(".")
+        if (not f.is_file() or rel.parts[0] == "quick" or f.name == "SHA256SUMS"
+                or any(part.startswith(".") for part in rel.parts)
                 or f.name.endswith(".checkpoint.npz") or f.name.endswith(".tmp")):
             continue
         out.append(f)
     return out
 
 
-def _listed_sums(data_dir: Path) -> dict[str, str]:
-    sums = data_dir / "SHA256SUMS"
-    if not sums.exists():
-        return {}
-    return {name: digest for digest, name in (line.split(None, 1) for line in sums.read_text().splitlines() if line)}
+@dataclasses.dataclass(frozen=True)
+class Committed:
+    """What the committed data are: with git, what HEAD holds under data/ (``blobs``: path ->
+    blob id; the authority, which no edit of the work tree changes); without git (a tarball:
+    ``blobs`` is None, "the git check is off"), the lines of data/SHA256SUMS (``sums``), which
+    anyone who edits a file can rewrite too."""
+
+    data_dir: Path
+    blobs: dict | None
+    sums: dict
+
+    @property
+    def git(self) -> bool:
+        return self.blobs is not None
+
+    def listed(self) -> set[str]:
+        """The paths (relative to data/) of the committed files."""
+        return set(self.blobs if self.git else self.sums)
+
+    def matches(self, rel: str, data: bytes) -> bool | None:
+        """Whether ``data`` is the committed content of ``rel`` (None: ``rel`` is not committed)."""
+        if rel not in self.listed():
+            return None
+        if self.git:
+            return git_blob_id(data) == self.blobs[rel]
+        return hashlib.sha256(data).hexdigest() == self.sums[rel]
+
+    def committed_sha256(self, rel: str) -> str | None:
+        """The SHA-256 of the committed content of ``rel`` (git: of HEAD's blob)."""
+        if not self.git:
+            return self.sums.get(rel)
+        if rel not in self.blobs:
+            return None
+        done = subprocess.run(["git", "cat-file", "blob", self.blobs[rel]], cwd=self.data_dir,
+                              capture_output=True, timeout=60)
+        return hashlib.sha256(done.stdout).hexdigest() if done.returncode == 0 else None
+
+    def source(self) -> str:
+        """What the committed data are compared with, for messages."""
+        return "git HEAD" if self.git else str(self.data_dir / "SHA256SUMS")
 
 
-def _replacement(record_path: Path, listed_digest: str) -> dict | None:
+#: what status and --tables-only say when data/ is not in a git work tree
+GIT_OFF = ("the git check is off: {data} is not in a git work tree with a HEAD commit (a tarball?), so the "
+           "tables' inputs are checked against {data}/SHA256SUMS only, which whoever edits them can rewrite")
+
+
+def committed(data_dir: Path) -> Committed:
+    """The committed state of ``data_dir`` (``Committed``): git HEAD, or SHA256SUMS without git."""
+    data_dir = Path(data_dir)
+    blobs = git_head_blobs(data_dir)
+    return Committed(data_dir, blobs, read_checksums(data_dir / "SHA256SUMS") if blobs is None else {})
+
+
+def _replacement(record_path: Path, listed_digest: str | None) -> dict | None:
     """The record at ``record_path`` if it is an intact replacement (``verify --replace``) of the
-    file whose listed SHA-256 is ``listed_digest``, else None."""
+    file whose committed SHA-256 is ``listed_digest``, else None."""
     from microrheology.campaign.tasks import check_record
 
     record, _ = check_record(record_path.parent, record_path.name[:-len(".json")])
-    if record is None or (record.get("replaces") or {}).get("json_sha256") != listed_digest:
+    if (record is None or listed_digest is None
+            or (record.get("replaces") or {}).get("json_sha256") != listed_digest):
         return None
     return record
 
@@ -304,42 +378,52 @@ def _replacement(record_path: Path, listed_digest: str) -> dict | None:
 def _is_input(rel: str) -> bool:
     """Cached runs and calibrations are the tables' inputs; friction.csv and the other tables are
     outputs (rewritten)."""
-    return not (rel.split("/")[0] == "campaign" and "/runs/" not in f"/{rel}")
+    return rel != "SHA256SUMS" and not (rel.split("/")[0] == "campaign" and "/runs/" not in f"/{rel}")
+
+
+def _record_key(rel: str) -> str | None:
+    """The content key of a cache record's path (``campaign/runs/KEY.json``), None for any other file."""
+    parts = rel.split("/")
+    if len(parts) == 3 and parts[:2] == ["campaign", "runs"] and parts[2].endswith(".json") \
+            and not parts[2].endswith(".sim.json"):
+        return parts[2][:-len(".json")]
+    return None
 
 
 def changed_inputs(data_dir: Path, replacements: bool = False) -> list[str]:
-    """Cached runs and calibrations (the inputs of the tables) whose content differs from
-    data/SHA256SUMS: hand-edited or corrupted. New files (not yet listed) are not changes (deleted
-    ones: ``missing_inputs``); the tables themselves are outputs and are rewritten.
+    """Cached runs and calibrations (the inputs of the tables) whose content differs from what
+    was committed (``committed``: git HEAD, or data/SHA256SUMS without git): hand-edited or
+    corrupted. New files are not changes (``new_inputs``; deleted ones: ``missing_inputs``); the
+    tables themselves are outputs and are rewritten.
 
     With ``replacements`` (``campaign --verify --replace`` only), a record replaced by its
     re-simulation is not a change either: the new record names the SHA-256 of the file it replaced
-    (``replaces.json_sha256``, which must be the listed one), is intact (its content hash and
+    (``replaces.json_sha256``, which must be the committed one), is intact (its content hash and
     array hashes hold), and vouches for its array files. Elsewhere such a record is a change like
     any other: its content hash can be recomputed by anyone who edits it."""
-    listed = _listed_sums(data_dir)
+    state = committed(data_dir)
     changed = []
     for f in _committed_files(data_dir):
         rel = f.relative_to(data_dir).as_posix()
-        if _is_input(rel) and rel in listed and hashlib.sha256(f.read_bytes()).hexdigest() != listed[rel]:
+        if _is_input(rel) and state.matches(rel, f.read_bytes()) is False:
             changed.append(rel)
     if not replacements:
         return changed
     vouched: set[str] = set()
     for rel in changed:
-        if rel.endswith(".json") and not rel.endswith(".sim.json") and (rec := _replacement(data_dir / rel, listed[rel])) is not None:
+        if _record_key(rel) and (rec := _replacement(data_dir / rel, state.committed_sha256(rel))) is not None:
             folder = rel.rsplit("/", 1)[0]
             vouched |= {rel} | {f"{folder}/{name}" for name in rec.get("file_sha256", {})}
     return [rel for rel in changed if rel not in vouched]
 
 
 def missing_inputs(data_dir: Path, keys: Iterable[str] | None = None) -> list[str]:
-    """Inputs listed in data/SHA256SUMS that are gone: every listed calibration, and the listed
+    """Committed inputs (``committed``) that are gone: every committed calibration, and the
     files of the cached runs whose content key is in ``keys`` (the plan's; a run of no planned
     state point may be pruned). Deleting a record must not silently drop its seed from the tables."""
     keys = set(keys or ())
     out = []
-    for rel in _listed_sums(data_dir):
+    for rel in sorted(committed(data_dir).listed()):
         if not _is_input(rel) or (data_dir / rel).is_file():
             continue
         if rel.startswith("campaign/") and rel.rsplit("/", 1)[-1].split(".")[0] not in keys:
@@ -348,30 +432,74 @@ def missing_inputs(data_dir: Path, keys: Iterable[str] | None = None) -> list[st
     return out
 
 
+def made_now(records: Iterable[dict]) -> set[str]:
+    """The inputs (paths relative to data/) that the fresh runs ``records`` of this campaign made:
+    their records and the calibrations of their hosts ("auto" driving temperature). Only records
+    that this process just ran (``cached`` false) by the current engine count, which the caller
+    ensures (``workflow.run``)."""
+    from microrheology.simulator import SimulationParameters, calibration
+
+    out = set()
+    for r in records:
+        out.add(f"campaign/runs/{r['key']}.json")
+        if r["parameters"].get("driving_temperature") == "auto":
+            key = calibration.calibration_key(SimulationParameters(**r["parameters"], seed=r["seed"]))
+            out.add(f"calibration/{calibration.file_name(key)}")
+    return out
+
+
+def new_inputs(data_dir: Path, keys: Iterable[str] | None = None, fresh: Iterable[str] = ()) -> list[str]:
+    """With git: the records of planned runs (content key in ``keys``) and the calibrations that
+    are not at HEAD, less those ``fresh`` names (made by this campaign now: ``made_now``). A record
+    not committed is taken into the tables only when this campaign just made it, or with
+    --accept-changed (the runs of an earlier campaign process that the lead has not yet committed,
+    or a forged one: git cannot tell them apart). Without git: none (the check is off)."""
+    state = committed(data_dir)
+    if not state.git:
+        return []
+    keys, fresh, listed = set(keys or ()), set(fresh), state.listed()
+    out = []
+    for f in _committed_files(data_dir):
+        rel = f.relative_to(data_dir).as_posix()
+        if rel in listed or rel in fresh or not _is_input(rel):
+            continue
+        if _record_key(rel) in keys or rel.startswith("calibration/"):
+            out.append(rel)
+    return out
+
+
 def require_unchanged(data_dir: Path, keys: Iterable[str] | None = None, accept_changed: bool = False,
-                      replacements: bool = False) -> list[str]:
-    """The one check of the tables' inputs against data/SHA256SUMS: raises ValueError naming the
-    first changed (``changed_inputs``) or missing (``missing_inputs``) one, unless
-    ``accept_changed``; returns them (what ``accept_changed`` accepts)."""
-    changed = changed_inputs(data_dir, replacements)
-    missing = missing_inputs(data_dir, keys)
-    if (changed or missing) and not accept_changed:
-        first, what = (changed[0], "changed") if changed else (missing[0], "is missing")
-        more = len(changed) + len(missing) - 1
-        raise ValueError(f"{data_dir / first}{f' (and {more} more)' if more else ''} {what} since "
-                         f"{data_dir / 'SHA256SUMS'} was written; restore it (git checkout) or accept the "
-                         "change explicitly (campaign --accept-changed)")
-    return changed + missing
+                      replacements: bool = False, fresh: Iterable[str] = ()) -> list[str]:
+    """The one check of the tables' inputs against what was committed (``committed``: git HEAD,
+    or data/SHA256SUMS without git): raises ValueError naming the first changed
+    (``changed_inputs``), missing (``missing_inputs``) or, with git, new (``new_inputs``: not at
+    HEAD and not made by this campaign, ``fresh``) one, unless ``accept_changed``; returns them
+    (what ``accept_changed`` accepts)."""
+    state = committed(data_dir)
+    found = ([(r, "changed") for r in changed_inputs(data_dir, replacements)]
+             + [(r, "is missing") for r in missing_inputs(data_dir, keys)]
+             + [(r, "is new") for r in new_inputs(data_dir, keys, fresh)])
+    if found and not accept_changed:
+        (first, what), more = found[0], len(found) - 1
+        if what == "is new":
+            since = "since git HEAD (not committed, and not made by this campaign)"
+        else:
+            since = "since git HEAD" if state.git else f"since {data_dir / 'SHA256SUMS'} was written"
+        raise ValueError(f"{data_dir / first}{f' (and {more} more)' if more else ''} {what} {since}; restore it "
+                         "(git checkout), commit it, or accept the change explicitly (campaign --accept-changed)")
+    return [r for r, _ in found]
 
 
 def write_checksums(data_dir: Path, accept_changed: bool = False, keys: Iterable[str] | None = None,
-                    replacements: bool = False) -> Path:
+                    replacements: bool = False, fresh: Iterable[str] = ()) -> Path:
     """``data/SHA256SUMS`` over every committed data file. Refuses (``require_unchanged``) to bless
-    an input that changed or went missing since the last SHA256SUMS, unless ``accept_changed``."""
-    require_unchanged(data_dir, keys, accept_changed, replacements)
+    an input that changed, went missing or (with git) is new and not made by this campaign,
+    unless ``accept_changed``."""
+    require_unchanged(data_dir, keys, accept_changed, replacements, fresh)
+    target = check_writable(Path(data_dir) / "SHA256SUMS", "data/SHA256SUMS")
     lines = [f"{hashlib.sha256(f.read_bytes()).hexdigest()}  {f.relative_to(data_dir).as_posix()}"
              for f in _committed_files(data_dir)]
-    return atomic_write_text(data_dir / "SHA256SUMS", "\n".join(lines) + "\n")
+    return atomic_write_text(target, "\n".join(lines) + "\n")
 
 
 def stale_entries(cache: Path, plan: dict) -> list[Path]:

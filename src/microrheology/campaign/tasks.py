@@ -24,6 +24,7 @@ import fcntl
 import hashlib
 import importlib
 import json
+import numbers
 import os
 import sys
 import threading
@@ -32,7 +33,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable, Sequence
 
-from microrheology.provenance import atomic_write_json, content_hash, progress, provenance, to_json
+from microrheology import paths
+from microrheology.provenance import (RecordError, atomic_write_json, content_hash, progress, provenance,
+                                      read_record, to_json)
 
 #: runner name -> ("module:function", "module:VERSION_CONSTANT"[, "module:fingerprint function"]);
 #: the version is part of every key, the fingerprint of the code (if given) is recorded in every record
@@ -54,7 +57,7 @@ def runner_version(name: str) -> str:
     return str(_resolve(RUNNERS[name][1]))
 
 
-def _engine_fingerprint(name: str) -> str | None:
+def engine_fingerprint(name: str) -> str | None:
     """The fingerprint of a runner's code, if its RUNNERS entry names a fingerprint function."""
     entry = RUNNERS[name]
     return str(_resolve(entry[2])()) if len(entry) > 2 else None
@@ -77,6 +80,25 @@ class Task:
     parameters: dict = field(hash=False)
     seed: int = 0
 
+    def __post_init__(self):
+        """Checked when made, each bad field named: a NaN, an infinity or a value JSON cannot hold
+        (a set, an object) has no content key, and a seed is an integer in [0, 2**64)."""
+        if not isinstance(self.runner, str):
+            raise ValueError(f"Task runner must be a string naming one of {sorted(RUNNERS)}, got {self.runner!r}")
+        if not isinstance(self.parameters, dict):
+            raise ValueError(f"Task parameters must be a dict of name -> value, got {type(self.parameters).__name__}")
+        for name, value in self.parameters.items():
+            if not isinstance(name, str):
+                raise ValueError(f"Task parameter names must be strings, got {name!r}")
+            try:
+                _canonical(value)
+            except (TypeError, ValueError):
+                raise ValueError(f"Task parameter {name!r} must be a finite JSON value (number, string, bool, "
+                                 f"None, or a list or dict of them), got {value!r}") from None
+        if (isinstance(self.seed, bool) or not isinstance(self.seed, numbers.Integral)
+                or not 0 <= int(self.seed) < 2**64):
+            raise ValueError(f"Task seed must be an integer in [0, 2**64), got {self.seed!r}")
+
     def key(self, version: str | None = None) -> str:
         version = runner_version(self.runner) if version is None else version
         payload = {"runner": self.runner, "parameters": self.parameters, "seed": int(self.seed),
@@ -92,27 +114,39 @@ def _sha256(path: Path) -> str:
     return h.hexdigest()
 
 
+#: the fields every cache record has, with their JSON types (``check_record``; what the tables,
+#: the status and the verification read of a record)
+RECORD_FIELDS = {"key": str, "complete": bool, "runner": str, "runner_version": str, "parameters": dict,
+                 "seed": int, "summary": dict, "wall_seconds": float, "file_sha256": dict}
+
+
 def check_record(cache_dir: Path, key: str) -> tuple[dict | None, str | None]:
     """(record, None) if the cache entry of ``key`` is complete and intact, else (None, why).
 
-    Intact: the JSON parses, names ``key``, says complete, its array files match their recorded
-    hashes and, for records that carry one, it matches its ``content_sha256`` (records made before
-    that existed are covered by data/SHA256SUMS, see ``tables.changed_inputs``)."""
+    Intact: a JSON object with ``RECORD_FIELDS`` (``provenance.read_record``), named ``key``,
+    complete, whose runner, parameters, seed and runner version give that key (a record whose
+    parameters were edited, or that belongs to another task, is refused), whose array files match
+    their recorded hashes and, for records that carry one, that matches its ``content_sha256``
+    (records made before that existed are covered by the committed checksums, see
+    ``tables.changed_inputs``)."""
     path = Path(cache_dir) / f"{key}.json"
     if not path.exists():
         return None, "missing"
     try:
-        record = json.loads(path.read_text())
-    except (OSError, ValueError) as exc:
-        return None, f"unreadable ({type(exc).__name__})"
-    if record.get("key") != key or record.get("complete") is not True:
+        record = read_record(path, RECORD_FIELDS)
+    except RecordError as exc:
+        return None, exc.problem
+    if record["key"] != key or record["complete"] is not True:
         return None, "incomplete or another key"
+    try:
+        own = Task(record["runner"], record["parameters"], record["seed"]).key(record["runner_version"])
+    except ValueError as exc:
+        return None, f"not a task ({exc})"
+    if own != key:
+        return None, "its runner, parameters, seed and version do not give its key (edited?)"
     if "content_sha256" in record and record["content_sha256"] != content_hash(record):
         return None, "content does not match its content_sha256 (edited after it was written)"
-    files = record.get("file_sha256", {})
-    if not isinstance(files, dict):
-        return None, "file_sha256 is not a mapping of file names to digests"
-    for name, digest in files.items():
+    for name, digest in record["file_sha256"].items():
         if not plain_name(name):
             return None, f"array name {name!r} is not a plain file name inside the cache folder"
         f = Path(cache_dir) / name
@@ -138,8 +172,7 @@ def cache_lock(cache_dir: Path, exclusive: bool = False, purpose: str = "campaig
     """Hold the cache's lock (``LOCK_NAME``, an fcntl lock: released when the process ends, also
     by kill -9). Campaigns share it (two campaigns on one cache split the work through the task
     claims of ``run_task``); ``exclusive`` (``--prune``) refuses while any campaign holds it."""
-    cache_dir = Path(cache_dir)
-    cache_dir.mkdir(parents=True, exist_ok=True)
+    cache_dir = paths.writable_dir(cache_dir, None, "campaign cache")
     fd = os.open(cache_dir / LOCK_NAME, os.O_CREAT | os.O_RDWR, 0o666)
     try:
         try:
@@ -185,7 +218,7 @@ def run_task(task: Task, cache_dir: str | os.PathLike) -> dict:
     cached = load_valid(cache_dir, key)
     if cached is not None:
         return dict(cached, cached=True)
-    cache_dir.mkdir(parents=True, exist_ok=True)
+    paths.writable_dir(cache_dir, None, "campaign cache")
     with claim(cache_dir, key):  # the same task in flight in another campaign: wait for it
         cached = load_valid(cache_dir, key)
         if cached is not None:
@@ -202,7 +235,7 @@ def _run_claimed(task: Task, cache_dir: Path, key: str, version: str) -> dict:
     record = provenance(task.parameters, runner=task.runner, runner_version=version, seed=task.seed,
                         key=key, wall_seconds=wall, summary=summary,
                         file_sha256={n: _sha256(cache_dir / n) for n in files}, complete=True,
-                        engine_fingerprint=_engine_fingerprint(task.runner))
+                        engine_fingerprint=engine_fingerprint(task.runner))
     # JSON-normalised (NaN -> None, numpy -> Python), as a later read sees it, then hashed
     record = json.loads(to_json(record))
     record["content_sha256"] = content_hash(record)
@@ -301,6 +334,13 @@ def check_scheduler(address: str):
         raise ValueError(f"scheduler {address}: tls:// needs the certificates in the Dask configuration "
                          "(DASK_DISTRIBUTED__COMM__TLS__CA_FILE, ..._TLS__CLIENT__CERT, ..._TLS__CLIENT__KEY; "
                          "README, 'On a cluster')")
+    if protocol == "tls":  # a missing file was a FileNotFoundError without its name, from inside ssl
+        for name, variable in (("tls_ca_file", "CA_FILE"), ("tls_client_cert", "CLIENT__CERT"),
+                               ("tls_client_key", "CLIENT__KEY")):
+            file = getattr(security, name, None)
+            if file and not Path(file).is_file():
+                raise ValueError(f"scheduler {address}: the TLS file {file} (DASK_DISTRIBUTED__COMM__TLS__{variable}) "
+                                 f"{'is not a file' if Path(file).exists() else 'does not exist'}")
     if security.require_encryption and protocol != "tls":
         raise ValueError(f"scheduler {address}: the Dask configuration requires encryption "
                          "(distributed.comm.require-encryption): use a tls:// address")

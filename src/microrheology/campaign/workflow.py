@@ -9,8 +9,10 @@ file is not silent for hours.
 The rules they keep:
 
 * the tables cover every cached state point of the plan, whichever sweeps were run;
-* before any table is written, the inputs are checked against data/SHA256SUMS
-  (``tables.require_unchanged``, the one place that refuses a changed or missing input);
+* before any table is written, the inputs are checked against what was committed: git HEAD
+  (data/SHA256SUMS without git, when the git check is off), ``tables.require_unchanged``, the
+  one place that refuses a changed, missing or new input; a new record is taken without
+  ``accept_changed`` only when this campaign process just made it with the current engine;
 * a replaced record (``verify --replace``) is accepted into the checksums by ``verify`` with
   ``replace`` only (elsewhere it is a changed input, as any other edit);
 * an audit (``verify`` without ``replace``) writes its verdicts outside data/
@@ -87,23 +89,33 @@ def status(quick: bool = False, workers: int | None = None) -> str:
         text += (f"\ndamaged cache entries ({len(damaged)}; counted as not cached, redone by the next "
                  "campaign, or restore them with git checkout):")
         text += "".join(f"\n  {cache / (k + '.json')}: {why}" for k, why in damaged)
+    if cache.exists() and not cache.is_dir():
+        text = f"the campaign cache {cache} is not a folder (a file is in its place): nothing is cached\n" + text
     if not quick:
         text += _checksum_report(keys)
     return text
 
 
 def _checksum_report(keys: list[str]) -> str:
-    """The tables' inputs that changed or went missing since data/SHA256SUMS was written (what
-    ``--tables-only`` would refuse), for ``status``; empty when there are none."""
+    """The tables' inputs that changed, went missing or (with git) are new since what was
+    committed (what ``--tables-only`` would refuse), and a data/SHA256SUMS that differs from git
+    HEAD, for ``status``; without git, that the git check is off."""
+    state = tables.committed(paths.DATA_DIR)
+    text = "" if state.git else "\n" + tables.GIT_OFF.format(data=paths.DATA_DIR)
+    sums = paths.DATA_DIR / "SHA256SUMS"
+    if state.git and state.matches("SHA256SUMS", sums.read_bytes() if sums.is_file() else b"") is False:
+        text += f"\n{sums} differs from git HEAD (--tables-only writes it anew from the checked inputs)"
     changed = tables.changed_inputs(paths.DATA_DIR)
     missing = tables.missing_inputs(paths.DATA_DIR, keys)
-    if not changed and not missing:
-        return ""
-    text = (f"\ninputs that differ from {paths.DATA_DIR / 'SHA256SUMS'} ({len(changed)} changed, {len(missing)}"
-            " missing; --tables-only refuses them: restore them with git checkout, or accept them with"
-            " --accept-changed):")
+    new = tables.new_inputs(paths.DATA_DIR, keys)
+    if not changed and not missing and not new:
+        return text
+    text += (f"\ninputs that differ from {state.source()} ({len(changed)} changed, {len(missing)} missing, "
+             f"{len(new)} new; --tables-only refuses them: restore them with git checkout, commit them, or "
+             "accept them with --accept-changed):")
     return text + "".join(f"\n  changed: {paths.DATA_DIR / r}" for r in changed) + \
-        "".join(f"\n  missing: {paths.DATA_DIR / r}" for r in missing)
+        "".join(f"\n  missing: {paths.DATA_DIR / r}" for r in missing) + \
+        "".join(f"\n  new: {paths.DATA_DIR / r}" for r in new)
 
 
 def prune(quick: bool = False, dry_run: bool = False, say: Say = print) -> list[Path]:
@@ -174,8 +186,16 @@ def run(quick: bool = False, sweep_names: list[str] | None = None, scheduler: st
         swept = {r["key"] for r in out.records}  # the other sweeps' cached points stay in the tables
         out.records += [r for name in plan if name not in names for t in plan[name]
                         if (r := runs.load_valid(cache, t.key())) is not None and r["key"] not in swept]
-        out.written = write_tables(out.records, quick, accept_changed, planned_keys(plan), say=say)
+        out.written = write_tables(out.records, quick, accept_changed, planned_keys(plan), say=say,
+                                   fresh=tables.made_now(made_here(out.records)))
     return out
+
+
+def made_here(records: list[dict]) -> list[dict]:
+    """The records this campaign process just ran (not found cached) with the current engine:
+    the new inputs the tables take without ``accept_changed`` (``tables.new_inputs``)."""
+    engine = runs.engine_fingerprint("simulate")
+    return [r for r in records if r.get("cached") is False and r.get("engine_fingerprint") == engine]
 
 
 def check_accept_changed(quick: bool, accept_changed: bool) -> None:
@@ -208,6 +228,8 @@ def rebuild_tables(quick: bool = False, accept_changed: bool = False, replacemen
     check_accept_changed(quick, accept_changed)
     plan, cache = sweeps.plan(quick=quick), cache_folder(quick)
     with runs.cache_lock(cache, purpose="campaign --tables-only"):
+        if not quick and not tables.committed(paths.DATA_DIR).git:
+            say(tables.GIT_OFF.format(data=paths.DATA_DIR))
         records = collect(quick, say)
         _say_stale(cache, plan, say)
         return write_tables(records, quick, accept_changed, planned_keys(plan), replacements, say)
@@ -221,11 +243,13 @@ def _say_stale(cache: Path, plan: dict, say: Say) -> None:
 
 
 def write_tables(records: list[dict], quick: bool, accept_changed: bool, keys: list[str],
-                 replacements: bool = False, say: Say = print) -> list[Path]:
+                 replacements: bool = False, say: Say = print, fresh: set[str] = frozenset()) -> list[Path]:
     """friction.csv, runs.csv, correlators.csv from ``records``, then (full campaign) SHA256SUMS;
-    the inputs are checked against SHA256SUMS first, so a changed record cannot poison a table."""
+    the inputs are checked against what was committed first (``tables.require_unchanged``;
+    ``fresh``: the inputs this campaign just made, ``tables.made_now``), so a changed or forged
+    record cannot poison a table."""
     if not quick:
-        tables.require_unchanged(paths.DATA_DIR, keys, accept_changed, replacements)
+        tables.require_unchanged(paths.DATA_DIR, keys, accept_changed, replacements, fresh)
     written = []
     if records:
         settings = sweeps.QUICK if quick else sweeps.FULL
@@ -233,7 +257,7 @@ def write_tables(records: list[dict], quick: bool, accept_changed: bool, keys: l
             say(f"wrote {path}")
             written.append(path)
     if not quick:
-        path = tables.write_checksums(paths.DATA_DIR, accept_changed, keys, replacements)
+        path = tables.write_checksums(paths.DATA_DIR, accept_changed, keys, replacements, fresh)
         say(f"wrote {path}")
         written.append(path)
         if accept_changed:
@@ -271,7 +295,7 @@ def verify(quick: bool = False, sample: int | None = None, max_seconds: float | 
     keep the verdicts in the committed verification.csv and rebuild the tables; otherwise (an
     audit) the verdicts go to ``audit_log``."""
     from microrheology.campaign import verify as check
-    from microrheology.provenance import git_commit
+    from microrheology.provenance import check_writable, git_commit
 
     check_verify_options(sample, max_seconds)
     workers = check_workers(workers, say)
@@ -293,6 +317,10 @@ def verify(quick: bool = False, sample: int | None = None, max_seconds: float | 
     say(f"verify: re-simulating {len(chosen)} of {len(records)} records, cheapest first "
         f"(they took {total / 3600:.2f} CPU h when made)")
     log = cache.parent / "verification.csv" if replace else audit_log(quick)
+    # where the verdicts go is checked before anything is re-simulated
+    paths.writable_dir(log.parent, None if replace else paths.AUDIT_VARIABLE,
+                       "verification log" if replace else "audit")
+    check_writable(log, "verification log" if replace else "audit log")
     with runs.cache_lock(cache, purpose="campaign --verify"):
         result = _resimulate(chosen, cache, replace, workers, log, say)
     say(f"verify: {len(chosen) - result.bad} of {len(chosen)} ok; verdicts in {log}")

@@ -13,7 +13,6 @@ simulation (``run._host_summary``), so this module does not import the run (no i
 """
 from __future__ import annotations
 
-import hashlib
 import json
 import sys
 from pathlib import Path
@@ -23,7 +22,8 @@ import numpy as np
 from microrheology.kinetic import contact_value_jenkins_mancini
 from microrheology import paths
 from microrheology.paths import calibration_dir
-from microrheology.provenance import atomic_write_json, content_hash, provenance, to_json
+from microrheology.provenance import (RecordError, atomic_write_json, check_writable, content_hash, provenance,
+                                      read_record, to_json)
 from microrheology.system import HOST_MASSES, HOST_RADII
 
 from .parameters import SimulationParameters
@@ -78,55 +78,78 @@ def calibration_file(key: dict):
     return calibration_dir() / file_name(key)
 
 
-def _listed_digest(path: Path) -> str | None:
-    """The SHA-256 that data/SHA256SUMS lists for ``path`` (None: not listed, or not under data/)."""
+#: the fields of a calibration record (``check_file``, through ``provenance.read_record``)
+CALIBRATION_FIELDS = {"key": dict, "driving_temperature": float}
+
+
+def _committed_match(path: Path, data: bytes) -> tuple[bool | None, str]:
+    """(whether ``data`` is the committed content of ``path``, None if it is not committed; what it
+    is compared with): git HEAD for a file under data/ in a git checkout, else data/SHA256SUMS."""
     try:
         rel = path.resolve().relative_to(paths.DATA_DIR.resolve()).as_posix()
     except ValueError:
-        return None
-    sums = paths.DATA_DIR / "SHA256SUMS"
-    if not sums.is_file():
-        return None
-    for line in sums.read_text().splitlines():
-        digest, _, name = line.partition("  ")
-        if name == rel:
-            return digest
-    return None
+        return None, ""
+    from microrheology.campaign.tables import committed  # here: campaign imports the simulator
+
+    state = committed(paths.DATA_DIR)
+    return state.matches(rel, data), "what git holds at HEAD" if state.git else "data/SHA256SUMS"
 
 
 def check_file(path: Path, key: dict) -> float:
     """The driving temperature of the calibration file ``path``, checked as the campaign's records
-    are: listed in data/SHA256SUMS with that digest, or carrying a matching ``content_sha256``;
-    for ``key``; a finite T_dr > 0. Raises ValueError naming the file otherwise."""
-    data = path.read_bytes()
-    listed = _listed_digest(path)
+    are: a JSON object with ``CALIBRATION_FIELDS`` (``provenance.read_record``); if committed, the
+    committed content (git HEAD; without git data/SHA256SUMS), else carrying a matching
+    ``content_sha256`` (a user's own, or one a campaign added since the last commit); for ``key``;
+    a finite T_dr > 0. Raises ValueError naming the file otherwise."""
     try:
-        rec = json.loads(data)
-    except ValueError:
-        raise ValueError(f"calibration {path} is unreadable; delete it (it is measured again) or restore "
-                         "it (git checkout)") from None
+        rec = read_record(path, CALIBRATION_FIELDS)
+    except RecordError as exc:
+        raise ValueError(f"calibration {exc}; delete it (it is measured again) or restore it (git checkout)") from None
+    listed, against = _committed_match(path, path.read_bytes())
     if listed is not None:  # a committed calibration: git has the original
-        ok, why = hashlib.sha256(data).hexdigest() == listed, "differs from data/SHA256SUMS"
+        ok, why = listed, f"differs from {against}"
         fix = "restore it (git checkout) or delete it"
     else:  # a user's own (outside git): measured again when deleted
-        ok, why = rec.get("content_sha256") == content_hash(rec), "matches neither data/SHA256SUMS nor its content_sha256"
+        ok = rec.get("content_sha256") == content_hash(rec)
+        why = f"matches neither {against or 'data/SHA256SUMS'} nor its content_sha256"
         fix = "delete it (it is measured again on the next run)"
     if not ok:
         raise ValueError(f"calibration {path} {why} (edited?); {fix}")
-    td = rec.get("driving_temperature")
-    if rec.get("key") != key or not isinstance(td, (int, float)) or not np.isfinite(td) or td <= 0:
+    td = rec["driving_temperature"]
+    if rec["key"] != key or not np.isfinite(td) or td <= 0:
         raise ValueError(f"calibration {path} is not a calibration of {key} (key or driving_temperature)")
     return float(td)
 
 
-def lookup(key: dict) -> float | None:
-    """T_dr of the host state point ``key`` from the committed or the user's calibrations
-    (module docstring), None if neither has it."""
+def find(key: dict) -> tuple[float, Path] | None:
+    """(T_dr, its file) of the host state point ``key`` from the committed or the user's
+    calibrations (module docstring), None if neither has it."""
     for folder in (calibration_dir(), paths.user_calibration_dir()):
         path = Path(folder) / file_name(key)
-        if path.is_file():
-            return check_file(path, key)
+        if path.exists():  # a directory in its place is a bad calibration, named (``check_file``)
+            return check_file(path, key), path
     return None
+
+
+def lookup(key: dict) -> float | None:
+    """T_dr of the host state point ``key`` (``find``), None if no calibration has it."""
+    found = find(key)
+    return None if found is None else found[0]
+
+
+def check_clock_at(p, td: float, path) -> None:
+    """The clock bound (``limits.check_clock``) at the calibrated T_dr (the run's parameters say
+    "auto", which the parameter check takes as T = 1): a calibration of T_dr = 1e300 ran into
+    SimulationStuckError."""
+    from dataclasses import replace
+
+    from .limits import check_clock
+
+    try:
+        check_clock(replace(p, driving_temperature=float(td)))
+    except ValueError as exc:
+        raise ValueError(f"calibration {path}: its driving temperature {td:.3g} cannot be simulated ({exc}); "
+                         "delete it (it is measured again) or restore it (git checkout)") from None
 
 
 def calibrated_driving_temperature(p, host_summary, refresh: bool = False, folder=None) -> float:
@@ -142,13 +165,21 @@ def calibrated_driving_temperature(p, host_summary, refresh: bool = False, folde
     run-to-run scatter of T from packing to packing, ~1 percent, exceeds the in-run error).
     """
     key = calibration_key(p)
-    if not refresh and (known := lookup(key)) is not None:
-        return known
-    path = Path(folder if folder is not None else paths.user_calibration_dir()) / file_name(key)
+    if not refresh and (known := find(key)) is not None:
+        check_clock_at(p, *known)
+        return known[0]
+    # where the result goes is checked before it is measured (up to a minute of host-only runs)
+    if folder is None:
+        folder = paths.writable_dir(paths.user_calibration_dir(), paths.USER_CALIBRATION_VARIABLE,
+                                    "user calibration")
+    else:
+        folder = paths.writable_dir(folder, paths.CALIBRATION_VARIABLE, "calibration")
+    path = check_writable(Path(folder) / file_name(key), "calibration file")
     print(f"calibration: measuring the driving temperature of {key} (up to 8 host-only runs of "
           f"{CALIBRATION_PARTICLES} disks) into {path}", file=sys.stderr, flush=True)
     rec = json.loads(to_json(_measure(p, key, host_summary)))
     rec["content_sha256"] = content_hash(rec)
+    check_clock_at(p, rec["driving_temperature"], path)
     atomic_write_json(path, rec)
     return float(rec["driving_temperature"])
 
