@@ -311,3 +311,39 @@ def test_a_long_chunk_reports_inside_it_with_unchanged_results(monkeypatch, caps
     assert all(np.array_equal(quiet.arrays[k], loud.arrays[k]) for k in quiet.arrays)
     assert "simulate: growth, chunk 0." in err and "simulate: equilibration, chunk " in err
     assert "simulate: growth, chunk 1/" in err  # and at the chunk ends, as before
+
+
+def _runs_table(path, rates):
+    """A runs.csv whose runs (phi 0.8, eps 0.9, zeta0 1, F 250, N 1000, 50 + 200 time units) took
+    ``rate`` seconds per particle and time unit, the growth of the packing counted."""
+    from microrheology.campaign import tables
+    from microrheology.simulator.limits import growth_time
+
+    p = SimulationParameters(packing_fraction=0.8, particles=1000)
+    units = 1000 * (growth_time(p) + 50.0 + 200.0)
+    rows = [{c: 1.0 for c in tables.RUN_COLUMNS} | dict(
+        key=f"k{i}", packing_fraction=0.8, restitution=0.9, bare_friction=1.0, force=250.0, particles=1000,
+        pull_slope=0.0, seed=i, equilibration=50.0, simulated_time=200.0, stationary=True,
+        wall_seconds=rate * units) for i, rate in enumerate(rates)]
+    path.write_text(tables.rows_to_csv(rows, tables.RUN_COLUMNS))
+    return path
+
+
+def test_a_run_is_priced_at_the_least_loaded_of_the_similar_runs(tmp_path, monkeypatch):
+    """Estimates ran ~3.5x high: the median of loaded runs (wall seconds of two workers on two
+    cores beside other jobs, and of older engines), and the growth counted twice."""
+    from microrheology.simulator.limits import growth_time
+
+    monkeypatch.setattr(paths, "RUNS_TABLE", _runs_table(tmp_path / "runs.csv", [3e-5, 9e-5, 1.2e-4, 2.7e-4]))
+    cost.measured_rates.cache_clear()
+    try:
+        p = SimulationParameters(packing_fraction=0.8, restitution=0.9, bare_friction=1.0, pulling_force=250.0,
+                                 duration=200.0, equilibration=50.0, particles=1000, driving_temperature=1.0)
+        estimate, basis = cost.seconds(p)
+        assert estimate == pytest.approx(3e-5 * 1000 * (growth_time(p) + 250.0)) and "lowest" in basis
+        (tmp_path / "runs.csv").write_text((tmp_path / "runs.csv").read_text().replace("True", "maybe", 1))
+        cost.measured_rates.cache_clear()
+        with pytest.raises(ValueError, match=f"^{tmp_path / 'runs.csv'} line 2, column stationary"):
+            cost.seconds(p)
+    finally:
+        cost.measured_rates.cache_clear()

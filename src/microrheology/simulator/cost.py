@@ -1,15 +1,28 @@
 """What a run will cost, before it starts: CPU seconds from the campaign's measured rates, and the
 disk space of its checkpoints and outputs.
 
-The rates are those of the committed campaign (data/campaign/runs.csv: wall seconds per particle
-and time unit of every cached run); a run is priced at the median rate of the runs most like it
-(packing fraction, restitution, bare friction, force, N), times sqrt(F / F_measured) above the
-largest measured force (the intruder's collisions and those of the resting-contact floor grow
-like sqrt(F)) and sqrt(T_dr) above T_dr = 1 (collision rates grow like the thermal speed).
+The rates are those of the committed campaign (data/campaign/runs.csv, read by
+``campaign.tables.read_table``: wall seconds per particle and simulated time unit of every cached
+run, the growth of the packing included). A run is priced at the lowest rate of the ``NEAREST``
+runs most like it (packing fraction, restitution, bare friction, force, N), times sqrt(F /
+F_measured) above the largest measured force (the intruder's collisions and those of the
+resting-contact floor grow like sqrt(F)) and sqrt(T_dr) above T_dr = 1 (collision rates grow like
+the thermal speed).
+
+Why the lowest, not the median: a run's wall seconds are its CPU seconds stretched by whatever
+shared the machine (the campaign runs two workers on two cores beside other jobs) and by the
+engine that made it (older engines were slower); both only ever make a run slower. Measured
+against the CPU seconds of six runs of today's engine (default N 1000 unless said; at a load of
+8 on 2 cores): the README's ``simulate`` example (phi 0.8, eps 0.9, F 250, 200 time units) took
+11.1 s (two runs: 10.6, 11.6); eps 0.7 F 2 (100 t.u.) 6.6 s; phi 0.2 F 1000 N 4000 (50 t.u.)
+9.5 s; F 20 N 4000 (50 t.u.) 19.2 s; phi 0.05 F 1000 (200 t.u.) 4.8 s; eps 0.1 F 50 (50 t.u.)
+11.7 s. The median of the five most similar runs, with the growth counted twice (in the rate's
+wall seconds and again in the time priced), gave 3.98, 0.80, 1.47, 1.96, 1.42 and 2.44 times
+those (geometric mean 1.8x); the lowest of the ten most similar, the growth counted once, gives
+1.25, 0.72, 0.81, 0.63, 0.78 and 1.46 (0.90x).
 """
 from __future__ import annotations
 
-import csv
 import functools
 import math
 
@@ -17,26 +30,35 @@ from microrheology import paths
 
 from .limits import growth_time
 
-#: seconds per particle and time unit without any measured run to go by (phi = 0.8, eps = 0.9, F = 250)
-DEFAULT_RATE = 1.2e-4
-NEAREST = 5
+#: seconds per particle and time unit without any measured run to go by (phi = 0.8, eps = 0.9,
+#: F = 250: the README example's CPU seconds, 11.1 s, over N (growth + equilibration + duration))
+DEFAULT_RATE = 3.5e-5
+#: how many of the most similar committed runs a run is priced from (their lowest rate)
+NEAREST = 10
 
 
 @functools.lru_cache(maxsize=1)
 def measured_rates() -> tuple[tuple[float, ...], ...]:
-    """(phi, eps, zeta0, F, N, seconds per particle-time unit) of every committed campaign run."""
-    table = paths.DATA_DIR / "campaign" / "runs.csv"
-    if not table.is_file():
+    """(phi, eps, zeta0, F, N, seconds per particle-time unit) of every committed campaign run;
+    the time units are the growth of its packing (at the default growth rate, the campaign's),
+    the equilibration and the measurement, as ``seconds`` counts them. A runs.csv that cannot be
+    read is a ValueError naming it and what is wrong (``read_table``)."""
+    from microrheology.campaign.tables import read_table  # here: the campaign imports the simulator
+
+    from .parameters import SimulationParameters
+
+    if not paths.RUNS_TABLE.is_file():
         return ()
     out = []
-    with open(table) as fh:
-        for r in csv.DictReader(fh):
-            try:
-                n, t = float(r["particles"]), float(r["equilibration"]) + float(r["simulated_time"])
-                out.append((float(r["packing_fraction"]), float(r["restitution"]), float(r["bare_friction"]),
-                            abs(float(r["force"])), n, float(r["wall_seconds"]) / (n * t)))
-            except (KeyError, ValueError, ZeroDivisionError):
-                continue
+    for r in read_table(paths.RUNS_TABLE):
+        try:
+            growth = growth_time(SimulationParameters(packing_fraction=r.packing_fraction, particles=r.particles))
+        except ValueError:  # a packing fraction the simulator refuses now: no rate of a run it can make
+            continue
+        units = r.particles * (growth + r.equilibration + r.simulated_time)
+        if units > 0 and math.isfinite(r.wall_seconds):
+            out.append((r.packing_fraction, r.restitution, r.bare_friction, abs(r.force), float(r.particles),
+                        r.wall_seconds / units))
     return tuple(out)
 
 
@@ -52,8 +74,7 @@ def rate(p) -> tuple[float, str]:
     rows = sorted(measured_rates(), key=lambda row: _distance(p, row))[:NEAREST]
     if not rows:
         return DEFAULT_RATE, "no measured runs (data/campaign/runs.csv): a typical rate"
-    rates = sorted(r[5] for r in rows)
-    value = rates[len(rates) // 2]
+    value = min(r[5] for r in rows)  # the least stretched by load and older engines (module docstring)
     top = max(r[3] for r in rows)
     force = abs(p.pulling_force) if p.intruder else 0.0
     if force > top > 0:
@@ -61,7 +82,7 @@ def rate(p) -> tuple[float, str]:
     td = p.driving_temperature if not isinstance(p.driving_temperature, str) else 1.0
     if p.bare_friction > 0 and td > 1.0:
         value *= math.sqrt(td)
-    return value, f"the campaign's measured rate at the {len(rows)} most similar runs"
+    return value, f"the lowest of the campaign's measured rates at the {len(rows)} most similar runs"
 
 
 def seconds(p) -> tuple[float, str]:
