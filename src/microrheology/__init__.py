@@ -20,7 +20,8 @@ def _source_keyed_numba_cache() -> None:
     ``neighbours.py``. Keying the whole cache on all sources makes any edit a clean recompile.
     Location: $MICRORHEOLOGY_NUMBA_CACHE, else $NUMBA_CACHE_DIR (if set), else
     $XDG_CACHE_HOME (~/.cache)/microrheology/numba, one sub-folder per source hash (old ones can be
-    deleted at any time).
+    deleted at any time), prepared by ``paths.writable_dir``; one that cannot be written is said
+    in one line, and numba keeps its default.
     """
     import hashlib
     import os
@@ -36,9 +37,14 @@ def _source_keyed_numba_cache() -> None:
     base = os.environ.get("MICRORHEOLOGY_NUMBA_CACHE") or os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
         os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "microrheology", "numba")
     path = os.path.join(base, h.hexdigest()[:16])
+    from microrheology.paths import writable_dir
+
     try:
-        os.makedirs(path, exist_ok=True)
-    except OSError:  # not writable: keep numba's default (__pycache__ next to the sources)
+        writable_dir(path, "MICRORHEOLOGY_NUMBA_CACHE", "numba cache")
+    except ValueError as exc:  # not writable: keep numba's default (__pycache__ next to the sources), say so
+        import sys
+
+        print(f"{exc} (the kernels are compiled without this cache)", file=sys.stderr)
         return
     # read by every cache=True decorator of the package when its module is imported (after this);
     # set in numba's config, not in the environment, so other numba code is not affected

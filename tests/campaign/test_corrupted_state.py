@@ -302,13 +302,31 @@ def test_an_audit_whose_folder_is_a_file_is_refused_before_re_simulating(full, t
 
 
 def test_every_folder_the_package_writes_goes_through_the_folder_function():
-    """The family: a mkdir of a cache, calibration or audit folder anywhere else would bypass it."""
+    """The family: a mkdir of a cache, calibration or audit folder anywhere else would bypass it
+    (the numba cache of the package's __init__ goes through it too)."""
     import pathlib
     import re
 
     src = pathlib.Path(paths.__file__).parent
     writers = [f"{p.relative_to(src)}" for p in src.rglob("*.py")
-               for line in p.read_text().splitlines() if re.search(r"\.mkdir\(", line)]
+               for line in p.read_text().splitlines() if re.search(r"\.mkdir\(|makedirs\(", line)]
     # provenance: the atomic writes' own folder (every caller above has prepared it); paths: the
     # function itself; plotting: the placeholder log of the notebook runner (build/)
     assert sorted(set(writers)) == ["paths.py", "plotting.py", "provenance.py"]
+
+
+def test_an_unwritable_numba_cache_is_said_in_one_line_and_the_import_goes_on(tmp_path):
+    """~/.cache a file: the numba cache was silently dropped (every run compiled again)."""
+    import subprocess
+    import sys
+
+    (tmp_path / "cachefile").write_text("x")
+    env = dict(os.environ, MICRORHEOLOGY_NUMBA_CACHE=str(tmp_path / "cachefile"))
+    done = subprocess.run([sys.executable, "-c", "import microrheology"], env=env, capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0
+    assert done.stderr.strip().splitlines() == [
+        f"numba cache: cannot write into folder {done.stderr.split('folder ')[1].split(' (')[0]} (a file is in its "
+        "place or above it); set MICRORHEOLOGY_NUMBA_CACHE to a writable folder (the kernels are compiled "
+        "without this cache)"]
+    assert str(tmp_path / "cachefile") in done.stderr
