@@ -12,14 +12,18 @@
   (CI logs, notebooks) unless ``MICRORHEOLOGY_PROGRESS=1``.
 * ``read_record(path, fields)``: the one reader of the package's JSON records (cache records,
   calibrations): a dict with the expected fields and types, or a one-line ``RecordError``.
-* ``read_checksums(path)``: the one parser of data/SHA256SUMS.
-* ``git_head_blobs(folder)``: what git holds at HEAD under a folder (blob ids), the authority for
-  the committed data; ``git_blob_id(data)`` the id git gives a file's bytes.
+* ``read_checksums(path)``: the one parser of data/SHA256SUMS; ``read_csv_table(path, pick,
+  what)``: the one reader of the package's CSV tables (typed cells, one-line errors).
+* ``committed(data_dir)``: what was committed, the authority for the committed data: git HEAD's
+  blobs under data/ (``git_head_blobs``, compared by ``git_blob_id``), or without git (the check
+  is off, ``GIT_OFF``) data/SHA256SUMS.
 """
 from __future__ import annotations
 
+import dataclasses
 import datetime as _dt
 import errno
+import hashlib as _hashlib
 import io
 import json
 import os
@@ -286,6 +290,109 @@ def git_head_blobs(folder: str | os.PathLike) -> dict[str, str] | None:
         if tab and meta.split()[1] == "blob":
             out[name] = meta.split()[2]
     return out
+
+
+_CELL_WORDS = {float: "a number (or empty)", int: "an integer", bool: "True, False or empty", str: "text"}
+
+
+def _cell(text: str, kind: type):
+    """The value of one CSV cell of a column of type ``kind``; a ValueError if it is none."""
+    if kind is float:
+        return float(text) if text != "" else float("nan")
+    if kind is bool:
+        return {"True": True, "False": False, "": None}[text]
+    return kind(text)
+
+
+def read_csv_table(path: str | os.PathLike, pick, what: str) -> tuple[list[str], list[dict]]:
+    """(header, rows) of the CSV table ``path``: the one reader of the package's tables. ``pick``
+    gives the column types (name -> float, int, bool or str) for a header, or None if the header
+    is not ``what`` is; each row a dict of those columns, typed (float: empty is nan; bool: True,
+    False, empty is None). A file that is no text or a directory, another header, a row with too
+    few or too many cells, a cell not of its column's type: a ValueError in one line naming the
+    file (and the line and column)."""
+    import csv
+
+    try:
+        with open(path, newline="", encoding="utf-8") as fh:
+            lines = list(csv.reader(fh))
+    except IsADirectoryError:
+        raise ValueError(f"{path}: is a directory, not {what.split(' (')[0]}") from None
+    except (UnicodeDecodeError, csv.Error) as exc:
+        raise ValueError(f"{path}: not a CSV text table ({type(exc).__name__}: {str(exc)[:80]})") from None
+    header = lines[0] if lines else []
+    types = pick(header)
+    if types is None:
+        raise ValueError(f"{path}: not {what}")
+    rows = []
+    for number, cells in enumerate(lines[1:], 2):
+        if len(cells) != len(header):
+            raise ValueError(f"{path} line {number}: {len(cells)} cells, the header has {len(header)}")
+        row = {}
+        for name, text in zip(header, cells):
+            if name not in types:
+                continue
+            try:
+                row[name] = _cell(text, types[name])
+            except (KeyError, ValueError):
+                raise ValueError(f"{path} line {number}, column {name}: {text[:40]!r} is not "
+                                 f"{_CELL_WORDS[types[name]]}") from None
+        rows.append(row)
+    return header, rows
+
+
+@dataclasses.dataclass(frozen=True)
+class Committed:
+    """What the committed data are: with git, what HEAD holds under data/ (``blobs``: path ->
+    blob id; the authority, which no edit of the work tree changes); without git (a tarball:
+    ``blobs`` is None, "the git check is off"), the lines of data/SHA256SUMS (``sums``), which
+    anyone who edits a file can rewrite too."""
+
+    data_dir: Path
+    blobs: dict | None
+    sums: dict
+
+    @property
+    def git(self) -> bool:
+        return self.blobs is not None
+
+    def listed(self) -> set[str]:
+        """The paths (relative to data/) of the committed files."""
+        return set(self.blobs if self.git else self.sums)
+
+    def matches(self, rel: str, data: bytes) -> bool | None:
+        """Whether ``data`` is the committed content of ``rel`` (None: ``rel`` is not committed)."""
+        if rel not in self.listed():
+            return None
+        if self.git:
+            return git_blob_id(data) == self.blobs[rel]
+        return _hashlib.sha256(data).hexdigest() == self.sums[rel]
+
+    def committed_sha256(self, rel: str) -> str | None:
+        """The SHA-256 of the committed content of ``rel`` (git: of HEAD's blob)."""
+        if not self.git:
+            return self.sums.get(rel)
+        if rel not in self.blobs:
+            return None
+        done = subprocess.run(["git", "cat-file", "blob", self.blobs[rel]], cwd=self.data_dir,
+                              capture_output=True, timeout=60)
+        return _hashlib.sha256(done.stdout).hexdigest() if done.returncode == 0 else None
+
+    def source(self) -> str:
+        """What the committed data are compared with, for messages."""
+        return "git HEAD" if self.git else str(self.data_dir / "SHA256SUMS")
+
+
+#: what status and --tables-only say when data/ is not in a git work tree (``committed``)
+GIT_OFF = ("the git check is off: {data} is not in a git work tree with a HEAD commit (a tarball?), so the "
+           "tables' inputs are checked against {data}/SHA256SUMS only, which whoever edits them can rewrite")
+
+
+def committed(data_dir: Path) -> Committed:
+    """The committed state of ``data_dir`` (``Committed``): git HEAD, or SHA256SUMS without git."""
+    data_dir = Path(data_dir)
+    blobs = git_head_blobs(data_dir)
+    return Committed(data_dir, blobs, read_checksums(data_dir / "SHA256SUMS") if blobs is None else {})
 
 
 def atomic_write_json(path: str | os.PathLike, obj: Any) -> Path:

@@ -330,3 +330,31 @@ def test_an_unwritable_numba_cache_is_said_in_one_line_and_the_import_goes_on(tm
         "place or above it); set MICRORHEOLOGY_NUMBA_CACHE to a writable folder (the kernels are compiled "
         "without this cache)"]
     assert str(tmp_path / "cachefile") in done.stderr
+
+
+def test_prune_deletes_what_killed_runs_left_and_keeps_what_a_run_holds(tmp_path, monkeypatch, capsys):
+    """SIGTERM during a checkpoint write left ``.KEY.sim.checkpoint.npz.XXXX.tmp`` in the cache, and
+    ``--prune`` neither deleted nor reported it."""
+    import fcntl
+
+    planned, busy = _tiny(force=5.0), _tiny(force=6.0)
+    monkeypatch.setattr(campaign_plan, "plan", lambda quick=False: {"friction": [planned, busy]})
+    cache = tmp_path / "quick" / "runs"
+    monkeypatch.setattr(paths, "QUICK_CACHE", cache)
+    cache.mkdir(parents=True)
+    k = planned.key()
+    checkpoint = cache / f"{k}.sim.checkpoint.npz"            # resumable: kept
+    tmp = cache / f".{k}.sim.checkpoint.npz.abc123.tmp"       # a write cut short: deleted
+    dead = cache / f".{k}.claim"                              # a claim of a killed run: deleted
+    held = cache / f".{busy.key()}.claim"                     # a claim some process holds: kept
+    for f in (checkpoint, tmp, dead, held):
+        f.write_bytes(b"x")
+    fd = os.open(held, os.O_RDWR)
+    fcntl.flock(fd, fcntl.LOCK_EX)
+    try:
+        assert workflow.prune(quick=True, dry_run=True) == [dead, tmp]
+        assert tmp.exists() and f"would delete {tmp} (left by a killed run)" in capsys.readouterr().out
+        assert workflow.prune(quick=True) == [dead, tmp]
+        assert not tmp.exists() and not dead.exists() and checkpoint.exists() and held.exists()
+    finally:
+        os.close(fd)

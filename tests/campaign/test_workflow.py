@@ -237,8 +237,18 @@ def test_prune_refuses_while_a_campaign_holds_the_cache_and_spares_in_flight_fil
         assert all(f.exists() for f in in_flight + stale)
         with campaign.cache_lock(cache, purpose="a second campaign"):  # campaigns share the cache
             pass
-    assert workflow.prune(quick=True, say=lambda line: None) == sorted(stale)
+    import fcntl
+
+    fd = os.open(in_flight[1], os.O_RDWR)  # the task's run holds its claim while it writes
+    fcntl.flock(fd, fcntl.LOCK_EX)
+    try:
+        assert workflow.prune(quick=True, say=lambda line: None) == sorted(stale)
+    finally:
+        os.close(fd)
     assert all(f.exists() for f in in_flight) and not any(f.exists() for f in stale)
+    # no run holds the claim any more: the temporary file and the claim are what a killed run left
+    assert sorted(workflow.prune(quick=True, say=lambda line: None)) == sorted(in_flight)
+    assert not any(f.exists() for f in in_flight)
 
 
 CALLS = []

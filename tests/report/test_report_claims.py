@@ -61,13 +61,22 @@ def test_main_sweep_picks_rows_and_records():
     assert campaign_plan.main_sweep(rows, 0.1) == []
 
 
+def _cache_record(task, complete=True):
+    """A minimal cache record of ``task`` with the fields ``tasks.check_record`` requires."""
+    version = campaign_tasks.runner_version(task.runner)
+    return {"key": task.key(version), "complete": complete, "runner": task.runner, "runner_version": version,
+            "parameters": task.parameters, "seed": task.seed, "summary": {}, "wall_seconds": 1.0, "file_sha256": {}}
+
+
 def test_campaign_records_are_the_plans_valid_entries(tmp_path):
-    keys = [t.key() for t in campaign_plan.plan()["friction"][:3]]
-    for k in keys[:2] + ["not-planned"]:
-        (tmp_path / f"{k}.json").write_text(json.dumps({"key": k, "complete": True}))
-    (tmp_path / f"{keys[2]}.json").write_text(json.dumps({"key": keys[2], "complete": False}))
+    tasks = campaign_plan.plan()["friction"][:3]
+    keys = [t.key() for t in tasks]
+    other = campaign_tasks.Task("simulate", {"not": "planned"}, 0)
+    for t in tasks[:2] + [other]:
+        (tmp_path / f"{t.key()}.json").write_text(json.dumps(_cache_record(t)))
+    (tmp_path / f"{keys[2]}.json").write_text(json.dumps(_cache_record(tasks[2], complete=False)))
     assert [r["key"] for r in claims.campaign_records(tmp_path)] == keys[:2]
-    assert campaign_tasks.load_valid(tmp_path, "not-planned") is not None  # valid, but no task of the plan
+    assert campaign_tasks.load_valid(tmp_path, other.key()) is not None  # valid, but no task of the plan
 
 
 def test_friction_points_and_fit_needs_six_forces():

@@ -341,9 +341,11 @@ def test_a_run_is_priced_at_the_least_loaded_of_the_similar_runs(tmp_path, monke
                                  duration=200.0, equilibration=50.0, particles=1000, driving_temperature=1.0)
         estimate, basis = cost.seconds(p)
         assert estimate == pytest.approx(3e-5 * 1000 * (growth_time(p) + 250.0)) and "lowest" in basis
-        (tmp_path / "runs.csv").write_text((tmp_path / "runs.csv").read_text().replace("True", "maybe", 1))
+        lines = (tmp_path / "runs.csv").read_text().splitlines()
+        lines[1] = lines[1].rsplit(",", 1)[0] + ",fast"  # wall_seconds, the last column
+        (tmp_path / "runs.csv").write_text("\n".join(lines) + "\n")
         cost.measured_rates.cache_clear()
-        with pytest.raises(ValueError, match=f"^{tmp_path / 'runs.csv'} line 2, column stationary"):
+        with pytest.raises(ValueError, match=f"^{tmp_path / 'runs.csv'} line 2, column wall_seconds: 'fast' is not a number"):
             cost.seconds(p)
     finally:
         cost.measured_rates.cache_clear()

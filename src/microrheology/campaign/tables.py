@@ -12,7 +12,6 @@ import dataclasses
 import hashlib
 import io
 import math
-import subprocess
 from pathlib import Path
 from typing import Iterable, Sequence
 
@@ -21,8 +20,7 @@ import numpy as np
 from microrheology import drift
 from microrheology.campaign.point import BARE_FRICTION, PACKING_FRACTION
 from microrheology.paths import TABLE_NAMES
-from microrheology.provenance import (atomic_write_text, check_writable, git_blob_id, git_head_blobs,
-                                      read_checksums)
+from microrheology.provenance import GIT_OFF, atomic_write_text, check_writable, committed, read_csv_table
 from microrheology.simulator import measurements
 from microrheology.simulator.measurements.motion import STATIONARITY_KEYS
 
@@ -223,49 +221,21 @@ def correlator_rows(records: Iterable[dict], cache_dir: Path) -> list[dict]:
 
 
 
-_TYPE_WORDS = {float: "a number (or empty)", int: "an integer", bool: "True, False or empty", str: "text"}
-
-
-def _cell(text: str, kind: type):
-    """The value of one CSV cell of a column of type ``kind``; a ValueError if it is none."""
-    if kind is float:
-        return float(text) if text != "" else math.nan
-    if kind is bool:
-        return {"True": True, "False": False, "": None}[text]
-    return kind(text)
-
-
 def read_table(path) -> list:
     """The typed rows (``FrictionRow``, ``RunRow`` or ``CorrelatorRow``, chosen by the header) of a
-    campaign table. A file that is no text, a CSV with another header, a row with too few or too
-    many cells, a cell that is not of its column's type: a ValueError in one line naming the file,
-    the line and the column."""
-    try:
-        with open(path, newline="", encoding="utf-8") as fh:
-            lines = list(csv.reader(fh))
-    except IsADirectoryError:
-        raise ValueError(f"{path}: is a directory, not a campaign table") from None
-    except (UnicodeDecodeError, csv.Error) as exc:
-        raise ValueError(f"{path}: not a CSV text table ({type(exc).__name__}: {str(exc)[:80]})") from None
-    header = lines[0] if lines else []
-    kind = next((t for t in ROW_TYPES if header == [f.name for f in dataclasses.fields(t)]), None)
-    if kind is None:
-        raise ValueError(f"{path}: not a campaign table (its header matches none of friction.csv, runs.csv, "
-                         "correlators.csv)")
-    types = [f.type for f in dataclasses.fields(kind)]
-    rows = []
-    for number, cells in enumerate(lines[1:], 2):
-        if len(cells) != len(header):
-            raise ValueError(f"{path} line {number}: {len(cells)} cells, the header has {len(header)}")
-        values = {}
-        for name, kind_, text in zip(header, types, cells):
-            try:
-                values[name] = _cell(text, kind_)
-            except (KeyError, ValueError):
-                raise ValueError(f"{path} line {number}, column {name}: {text[:40]!r} is not "
-                                 f"{_TYPE_WORDS[kind_]}") from None
-        rows.append(kind(**values))
-    return rows
+    campaign table, read by ``provenance.read_csv_table``: a file that is no text, a CSV with
+    another header, a row with too few or too many cells, a cell that is not of its column's type
+    is a ValueError in one line naming the file, the line and the column."""
+    kinds = {tuple(f.name for f in dataclasses.fields(t)): t for t in ROW_TYPES}
+
+    def pick(header):
+        kind = kinds.get(tuple(header))
+        return None if kind is None else {f.name: f.type for f in dataclasses.fields(kind)}
+
+    header, rows = read_csv_table(path, pick, "a campaign table (its header matches none of friction.csv, "
+                                              "runs.csv, correlators.csv)")
+    kind = kinds[tuple(header)]
+    return [kind(**row) for row in rows]
 
 
 def select(rows: Sequence, pull_slope: float | None = 0.0, **match) -> list:
@@ -307,60 +277,6 @@ def _committed_files(data_dir: Path) -> list[Path]:
             continue
         out.append(f)
     return out
-
-
-@dataclasses.dataclass(frozen=True)
-class Committed:
-    """What the committed data are: with git, what HEAD holds under data/ (``blobs``: path ->
-    blob id; the authority, which no edit of the work tree changes); without git (a tarball:
-    ``blobs`` is None, "the git check is off"), the lines of data/SHA256SUMS (``sums``), which
-    anyone who edits a file can rewrite too."""
-
-    data_dir: Path
-    blobs: dict | None
-    sums: dict
-
-    @property
-    def git(self) -> bool:
-        return self.blobs is not None
-
-    def listed(self) -> set[str]:
-        """The paths (relative to data/) of the committed files."""
-        return set(self.blobs if self.git else self.sums)
-
-    def matches(self, rel: str, data: bytes) -> bool | None:
-        """Whether ``data`` is the committed content of ``rel`` (None: ``rel`` is not committed)."""
-        if rel not in self.listed():
-            return None
-        if self.git:
-            return git_blob_id(data) == self.blobs[rel]
-        return hashlib.sha256(data).hexdigest() == self.sums[rel]
-
-    def committed_sha256(self, rel: str) -> str | None:
-        """The SHA-256 of the committed content of ``rel`` (git: of HEAD's blob)."""
-        if not self.git:
-            return self.sums.get(rel)
-        if rel not in self.blobs:
-            return None
-        done = subprocess.run(["git", "cat-file", "blob", self.blobs[rel]], cwd=self.data_dir,
-                              capture_output=True, timeout=60)
-        return hashlib.sha256(done.stdout).hexdigest() if done.returncode == 0 else None
-
-    def source(self) -> str:
-        """What the committed data are compared with, for messages."""
-        return "git HEAD" if self.git else str(self.data_dir / "SHA256SUMS")
-
-
-#: what status and --tables-only say when data/ is not in a git work tree
-GIT_OFF = ("the git check is off: {data} is not in a git work tree with a HEAD commit (a tarball?), so the "
-           "tables' inputs are checked against {data}/SHA256SUMS only, which whoever edits them can rewrite")
-
-
-def committed(data_dir: Path) -> Committed:
-    """The committed state of ``data_dir`` (``Committed``): git HEAD, or SHA256SUMS without git."""
-    data_dir = Path(data_dir)
-    blobs = git_head_blobs(data_dir)
-    return Committed(data_dir, blobs, read_checksums(data_dir / "SHA256SUMS") if blobs is None else {})
 
 
 def _replacement(record_path: Path, listed_digest: str | None) -> dict | None:

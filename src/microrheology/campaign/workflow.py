@@ -119,18 +119,50 @@ def _checksum_report(keys: list[str]) -> str:
 
 
 def prune(quick: bool = False, dry_run: bool = False, say: Say = print) -> list[Path]:
-    """Delete (``dry_run``: only list) the cache files that no task of the plan uses; runs
-    nothing, writes no table. Refuses while a campaign holds the cache (its in-flight temporary
-    files are not stale)."""
+    """Delete (``dry_run``: only list) the cache files that no task of the plan uses and the
+    temporary and claim files killed runs left (``leftovers``); runs nothing, writes no table.
+    Refuses while a campaign holds the cache (its in-flight temporary files are not stale)."""
     plan, cache = sweeps.plan(quick=quick), cache_folder(quick)
     with runs.cache_lock(cache, exclusive=True, purpose="--prune"):
         stale = tables.stale_entries(cache, plan)
-        for f in stale:
-            say(f"{'would delete' if dry_run else 'deleting'} {f}")
+        left = leftovers(cache, stale)
+        for f in stale + left:
+            say(f"{'would delete' if dry_run else 'deleting'} {f}{' (left by a killed run)' if f in left else ''}")
             if not dry_run:
                 f.unlink()
     say(f"{'would prune' if dry_run else 'pruned'} {len(stale)} stale cache file(s) from {cache}")
-    return stale
+    if left:
+        say(f"{'would delete' if dry_run else 'deleted'} {len(left)} temporary or claim file(s) left by killed runs")
+    return stale + left
+
+
+def leftovers(cache: Path, stale: list[Path]) -> list[Path]:
+    """The temporary files (``.KEY....XXXX.tmp``: an atomic write or a checkpoint cut short by
+    SIGTERM or kill -9) and task claims (``.KEY.claim``) in ``cache`` that no run is using. A run
+    holds its task's claim (an fcntl lock, ``tasks.claim``) while it writes, so a file of a key
+    whose claim nobody holds is a leftover (with ``prune``'s exclusive lock no local campaign runs;
+    a cluster worker still finishing a task still holds its claim). Files in ``stale`` are left out."""
+    import fcntl
+
+    def held(key: str) -> bool:
+        try:
+            fd = os.open(cache / f".{key}.claim", os.O_RDWR)
+        except FileNotFoundError:
+            return False
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            return False
+        except BlockingIOError:
+            return True
+        finally:
+            os.close(fd)
+
+    out = []
+    for f in sorted(cache.iterdir()) if cache.is_dir() else []:
+        if (f.is_file() and f not in stale and f.name.startswith(".") and f.name.endswith((".tmp", ".claim"))
+                and not held(f.name.lstrip(".").split(".")[0])):
+            out.append(f)
+    return out
 
 
 # ---------------------------------------------------------------- run and tables

@@ -22,8 +22,8 @@ import numpy as np
 from microrheology.kinetic import contact_value_jenkins_mancini
 from microrheology import paths
 from microrheology.paths import calibration_dir
-from microrheology.provenance import (RecordError, atomic_write_json, check_writable, content_hash, provenance,
-                                      read_record, to_json)
+from microrheology.provenance import (RecordError, atomic_write_json, check_writable, committed, content_hash,
+                                      provenance, read_record, to_json)
 from microrheology.system import HOST_MASSES, HOST_RADII
 
 from .parameters import SimulationParameters
@@ -89,8 +89,6 @@ def _committed_match(path: Path, data: bytes) -> tuple[bool | None, str]:
         rel = path.resolve().relative_to(paths.DATA_DIR.resolve()).as_posix()
     except ValueError:
         return None, ""
-    from microrheology.campaign.tables import committed  # here: campaign imports the simulator
-
     state = committed(paths.DATA_DIR)
     return state.matches(rel, data), "what git holds at HEAD" if state.git else "data/SHA256SUMS"
 

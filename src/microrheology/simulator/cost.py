@@ -1,8 +1,8 @@
 """What a run will cost, before it starts: CPU seconds from the campaign's measured rates, and the
 disk space of its checkpoints and outputs.
 
-The rates are those of the committed campaign (data/campaign/runs.csv, read by
-``campaign.tables.read_table``: wall seconds per particle and simulated time unit of every cached
+The rates are those of the committed campaign (data/campaign/runs.csv, read by the package's
+one table reader: wall seconds per particle and simulated time unit of every cached
 run, the growth of the packing included). A run is priced at the lowest rate of the ``NEAREST``
 runs most like it (packing fraction, restitution, bare friction, force, N), times sqrt(F /
 F_measured) above the largest measured force (the intruder's collisions and those of the
@@ -27,6 +27,7 @@ import functools
 import math
 
 from microrheology import paths
+from microrheology.provenance import read_csv_table
 
 from .limits import growth_time
 
@@ -37,28 +38,35 @@ DEFAULT_RATE = 3.5e-5
 NEAREST = 10
 
 
+#: the columns of runs.csv (``campaign.tables.RUN_COLUMNS``) a rate is made of, with their types
+RATE_COLUMNS = {"packing_fraction": float, "restitution": float, "bare_friction": float, "force": float,
+                "particles": int, "equilibration": float, "simulated_time": float, "wall_seconds": float}
+
+
 @functools.lru_cache(maxsize=1)
 def measured_rates() -> tuple[tuple[float, ...], ...]:
     """(phi, eps, zeta0, F, N, seconds per particle-time unit) of every committed campaign run;
     the time units are the growth of its packing (at the default growth rate, the campaign's),
-    the equilibration and the measurement, as ``seconds`` counts them. A runs.csv that cannot be
-    read is a ValueError naming it and what is wrong (``read_table``)."""
-    from microrheology.campaign.tables import read_table  # here: the campaign imports the simulator
-
+    the equilibration and the measurement, as ``seconds`` counts them. runs.csv is read by the
+    package's one table reader (``provenance.read_csv_table``, which ``campaign.tables.read_table``
+    uses too; the simulator cannot import the campaign, which imports it): a table that cannot be
+    read is a ValueError naming it and what is wrong."""
     from .parameters import SimulationParameters
 
     if not paths.RUNS_TABLE.is_file():
         return ()
+    _, rows = read_csv_table(paths.RUNS_TABLE, lambda header: RATE_COLUMNS if set(RATE_COLUMNS) <= set(header)
+                             else None, "the campaign's runs.csv (a column a rate needs is missing)")
     out = []
-    for r in read_table(paths.RUNS_TABLE):
+    for r in rows:
         try:
-            growth = growth_time(SimulationParameters(packing_fraction=r.packing_fraction, particles=r.particles))
+            growth = growth_time(SimulationParameters(packing_fraction=r["packing_fraction"], particles=r["particles"]))
         except ValueError:  # a packing fraction the simulator refuses now: no rate of a run it can make
             continue
-        units = r.particles * (growth + r.equilibration + r.simulated_time)
-        if units > 0 and math.isfinite(r.wall_seconds):
-            out.append((r.packing_fraction, r.restitution, r.bare_friction, abs(r.force), float(r.particles),
-                        r.wall_seconds / units))
+        units = r["particles"] * (growth + r["equilibration"] + r["simulated_time"])
+        if units > 0 and math.isfinite(r["wall_seconds"]):
+            out.append((r["packing_fraction"], r["restitution"], r["bare_friction"], abs(r["force"]),
+                        float(r["particles"]), r["wall_seconds"] / units))
     return tuple(out)
 
 
