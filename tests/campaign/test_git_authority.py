@@ -146,3 +146,17 @@ def test_without_git_the_check_is_off_and_said_to_be(full, tmp_path):
     assert any("the git check is off" in line for line in lines)
     assert "the git check is off" in workflow.status(quick=False, workers=1)
     assert tables.new_inputs(tmp_path, [r["key"] for r in full[1]]) == []
+
+
+def test_a_campaign_refuses_an_uncommitted_record_before_it_runs_for_hours(committed, tmp_path, monkeypatch):
+    """The tables are written at the end of a campaign: a record not at HEAD that an earlier
+    process made would be refused only then. The campaign checks its inputs before it runs."""
+    cache, records = committed
+    task = _third_seed(monkeypatch)
+    campaign.run_task(task, tmp_path / "elsewhere")
+    for f in (tmp_path / "elsewhere").iterdir():
+        if f.name.startswith(task.key()):
+            f.rename(cache / f.name)
+    monkeypatch.setattr(campaign, "run_sweep", lambda *a, **k: pytest.fail("ran before checking its inputs"))
+    with pytest.raises(ValueError, match=f"{task.key()}.json is new since git HEAD"):
+        workflow.run(quick=False, workers=1, say=_quiet)

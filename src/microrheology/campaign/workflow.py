@@ -196,11 +196,15 @@ def check_sweeps(quick: bool, names: list[str] | None, plan: dict, say: Say = pr
 def run(quick: bool = False, sweep_names: list[str] | None = None, scheduler: str | None = None,
         workers: int | None = None, accept_changed: bool = False, say: Say = print) -> Outcome:
     """Run the missing runs of the selected sweeps (all by default), then rebuild the tables from
-    every cached state point of the plan (and data/SHA256SUMS in the full campaign)."""
+    every cached state point of the plan (and data/SHA256SUMS in the full campaign). The full
+    campaign checks its inputs against what was committed first (``tables.require_unchanged``),
+    before any run: a change it would refuse at the end is refused before the hours of runs."""
     check_accept_changed(quick, accept_changed)
     workers = check_workers(workers, say)
     plan, cache = sweeps.plan(quick=quick), cache_folder(quick)
     names = check_sweeps(quick, sweep_names, plan, say)
+    if not quick:  # what the tables would refuse at the end, refused before hours of runs
+        tables.require_unchanged(paths.DATA_DIR, planned_keys(plan), accept_changed)
     out = Outcome()
     with runs.cache_lock(cache, purpose="campaign"):
         executor = runs.executor_for(scheduler, workers)
