@@ -85,6 +85,23 @@ def test_a_runs_folder_that_is_a_file_is_named(full, tmp_path):
         workflow.rebuild_tables(quick=False, say=lambda line: None)
 
 
+def test_a_sha256sums_that_is_a_directory_is_refused_before_any_table_is_written(full, tmp_path):
+    """With git the checksums are not read for the check, but a directory in their place was
+    found only after the three tables had been rewritten."""
+    import subprocess
+
+    subprocess.run(["git", "init", "-q"], cwd=tmp_path, check=True)
+    subprocess.run(["git", "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-q", "--allow-empty", "-m", "x"],
+                   cwd=tmp_path, check=True)
+    (tmp_path / "SHA256SUMS").unlink()
+    (tmp_path / "SHA256SUMS").mkdir()
+    table = tmp_path / "campaign" / "friction.csv"
+    table.write_text("sentinel")
+    with pytest.raises(ValueError, match="data/SHA256SUMS must be a file path, not an existing directory"):
+        workflow.rebuild_tables(quick=False, accept_changed=True, say=lambda line: None)
+    assert table.read_text() == "sentinel"
+
+
 @pytest.mark.parametrize("content, says", [
     (None, "is not a file"),                                     # a directory
     ("0123  campaign/runs/a.json\n", "line 1: .* is not '<64 hex digits>  <path>'"),

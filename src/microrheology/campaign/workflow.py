@@ -30,6 +30,7 @@ from typing import Callable
 
 from microrheology import paths
 from microrheology.campaign import plan as sweeps, tables, tasks as runs
+from microrheology.provenance import check_writable
 
 Say = Callable[[str], None]
 
@@ -286,6 +287,7 @@ def write_tables(records: list[dict], quick: bool, accept_changed: bool, keys: l
     record cannot poison a table."""
     if not quick:
         tables.require_unchanged(paths.DATA_DIR, keys, accept_changed, replacements, fresh)
+        check_writable(paths.DATA_DIR / "SHA256SUMS", "data/SHA256SUMS")  # before any table is written
     written = []
     if records:
         settings = sweeps.QUICK if quick else sweeps.FULL
@@ -331,7 +333,7 @@ def verify(quick: bool = False, sample: int | None = None, max_seconds: float | 
     keep the verdicts in the committed verification.csv and rebuild the tables; otherwise (an
     audit) the verdicts go to ``audit_log``."""
     from microrheology.campaign import verify as check
-    from microrheology.provenance import check_writable, git_commit
+    from microrheology.provenance import git_commit
 
     check_verify_options(sample, max_seconds)
     workers = check_workers(workers, say)
@@ -350,13 +352,13 @@ def verify(quick: bool = False, sample: int | None = None, max_seconds: float | 
         say(f"verify --dry-run: would re-simulate {len(chosen)} of {len(records)} records "
             f"({total / 3600:.2f} CPU h when made); nothing run, nothing written")
         return Verification(chosen)
-    say(f"verify: re-simulating {len(chosen)} of {len(records)} records, cheapest first "
-        f"(they took {total / 3600:.2f} CPU h when made)")
     log = cache.parent / "verification.csv" if replace else audit_log(quick)
     # where the verdicts go is checked before anything is re-simulated
     paths.writable_dir(log.parent, None if replace else paths.AUDIT_VARIABLE,
                        "verification log" if replace else "audit")
     check_writable(log, "verification log" if replace else "audit log")
+    say(f"verify: re-simulating {len(chosen)} of {len(records)} records, cheapest first "
+        f"(they took {total / 3600:.2f} CPU h when made)")
     with runs.cache_lock(cache, purpose="campaign --verify"):
         result = _resimulate(chosen, cache, replace, workers, log, say)
     say(f"verify: {len(chosen) - result.bad} of {len(chosen)} ok; verdicts in {log}")
