@@ -251,7 +251,8 @@ def read_checksums(path: str | os.PathLike) -> dict[str, str]:
     try:
         lines = path.read_bytes().decode("utf-8").splitlines()
     except (OSError, UnicodeDecodeError) as exc:
-        raise ValueError(f"{path} cannot be read as text ({type(exc).__name__}): restore it with git checkout") from None
+        raise ValueError(f"{path} cannot be read as text ({type(exc).__name__}): "
+                         "restore it with git checkout") from None
     out = {}
     for number, line in enumerate(lines, 1):
         if not line:

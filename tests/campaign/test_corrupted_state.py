@@ -15,7 +15,7 @@ from microrheology.campaign import plan as campaign_plan, tables, verify, workfl
 from microrheology.campaign import tasks as campaign
 from microrheology.simulator import SimulationParameters, calibration
 
-from test_workflow import _tiny, full  # noqa: F401  (the fixture: a full campaign in tmp_path)
+from test_workflow import _tiny
 
 #: JSON files that are no record, each as bytes, with what the one-line error says
 BAD_JSON = {
@@ -298,7 +298,8 @@ def test_a_calibration_that_cannot_be_kept_is_refused_before_it_is_measured(tmp_
                                             ("MICRORHEOLOGY_CALIBRATION_DIR", "calibration")])
 def test_the_folder_function_names_the_folder_and_its_variable(tmp_path, variable, what):
     (tmp_path / "f").write_text("x")
-    for folder, reason in ((tmp_path / "f", "a file is in its place"), (tmp_path / "f" / "sub", "a file is in its place")):
+    for folder, reason in ((tmp_path / "f", "a file is in its place"),
+                           (tmp_path / "f" / "sub", "a file is in its place")):
         with pytest.raises(ValueError, match=f"^{what}: cannot write into folder {folder} \\({reason}.*set {variable}"):
             paths.writable_dir(folder, variable, what)
     assert paths.writable_dir(tmp_path / "new" / "deep", variable, what).is_dir()

@@ -10,12 +10,12 @@ import subprocess
 
 import pytest
 
-from microrheology import paths, provenance
+from microrheology import provenance
 from microrheology.campaign import plan as campaign_plan, tables, workflow
 from microrheology.campaign import tasks as campaign
 from microrheology.simulator import SimulationParameters, calibration
 
-from test_workflow import _tiny, full  # noqa: F401  (the fixture: a full campaign in tmp_path)
+from test_workflow import _tiny
 
 
 def _git(folder, *args):

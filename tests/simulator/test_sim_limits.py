@@ -345,7 +345,8 @@ def test_a_run_is_priced_at_the_least_loaded_of_the_similar_runs(tmp_path, monke
         lines[1] = lines[1].rsplit(",", 1)[0] + ",fast"  # wall_seconds, the last column
         (tmp_path / "runs.csv").write_text("\n".join(lines) + "\n")
         cost.measured_rates.cache_clear()
-        with pytest.raises(ValueError, match=f"^{tmp_path / 'runs.csv'} line 2, column wall_seconds: 'fast' is not a number"):
+        expected = f"^{tmp_path / 'runs.csv'} line 2, column wall_seconds: 'fast' is not a number"
+        with pytest.raises(ValueError, match=expected):
             cost.seconds(p)
     finally:
         cost.measured_rates.cache_clear()

@@ -20,7 +20,7 @@ import numpy as np
 from microrheology import drift
 from microrheology.campaign.point import BARE_FRICTION, PACKING_FRACTION
 from microrheology.paths import TABLE_NAMES
-from microrheology.provenance import GIT_OFF, atomic_write_text, check_writable, committed, read_csv_table
+from microrheology.provenance import atomic_write_text, check_writable, committed, read_csv_table
 from microrheology.simulator import measurements
 from microrheology.simulator.measurements.motion import STATIONARITY_KEYS, friction
 from microrheology.simulator.observables import Z_STATIONARY

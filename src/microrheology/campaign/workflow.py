@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
-from microrheology import paths
+from microrheology import paths, provenance
 from microrheology.campaign import plan as sweeps, tables, tasks as runs
 from microrheology.provenance import check_writable
 
@@ -121,7 +121,7 @@ def _checksum_report(keys: list[str]) -> str:
     committed (what ``--tables-only`` would refuse), and a data/SHA256SUMS that differs from git
     HEAD, for ``status``; without git, that the git check is off."""
     state = tables.committed(paths.DATA_DIR)
-    text = "" if state.git else "\n" + tables.GIT_OFF.format(data=paths.DATA_DIR)
+    text = "" if state.git else "\n" + provenance.GIT_OFF.format(data=paths.DATA_DIR)
     sums = paths.DATA_DIR / "SHA256SUMS"
     if state.git and state.matches("SHA256SUMS", sums.read_bytes() if sums.is_file() else b"") is False:
         text += f"\n{sums} differs from git HEAD (--tables-only writes it anew from the checked inputs)"
@@ -285,7 +285,7 @@ def rebuild_tables(quick: bool = False, accept_changed: bool = False, replacemen
     plan, cache = sweeps.plan(quick=quick), cache_folder(quick)
     with runs.cache_lock(cache, purpose="campaign --tables-only"):
         if not quick and not tables.committed(paths.DATA_DIR).git:
-            say(tables.GIT_OFF.format(data=paths.DATA_DIR))
+            say(provenance.GIT_OFF.format(data=paths.DATA_DIR))
         records = collect(quick, say)
         _say_stale(cache, plan, say)
         return write_tables(records, quick, accept_changed, planned_keys(plan), replacements, say)
