@@ -13,7 +13,7 @@ from microrheology.mct import friction_curve
 from microrheology.mct.equations import FIGURE_CLOSURE, FIGURE_FORMULATION
 from microrheology.report.claims.data import (RESTITUTIONS, friction_points, log_slope, runs_at, stationary,
                                               unstationary_note)
-from microrheology.report.claims.registry import OWN, Claim
+from microrheology.report.claims.registry import OWN, RECONSTRUCTED, Claim
 from microrheology.system import M_INTRUDER
 
 PART = "Simulated curves"
@@ -31,6 +31,10 @@ PLATEAU_MAX_ERROR = 0.2
 PLATEAU_RESOLUTION = 0.1
 FRAMES = {"host": ("friction_host_frame", "friction_host_frame_error"), "lab": ("friction", "friction_error")}
 SMALL_FORCE = 5.0
+#: the small-force lab friction is the box's where the host drifts at more than this fraction of the
+#: intruder's speed (u/v): the lab friction is then bounded by N zeta0 and changes with N
+#: (Sec. "host drift": at N = 1000, F = 5 the small box differs severalfold)
+DRIFT_SHARE_MAX = 0.1
 
 
 def collapse_claim(main: dict) -> Claim:
@@ -95,10 +99,10 @@ def model_minimum_claim() -> Claim:
         return ", ".join(f"{m[e]:.2g}" if np.isfinite(m[e]) else "diverges" for e in RESTITUTIONS)
     return Claim("mct.minimum-eps", PART, "Sec.~II\\,B, Fig.~3",
                  r"the friction minimum is similar for all $\varepsilon$ (schematic model)",
-                 f"$F_{{min}}$ at $\\varepsilon=0.9,0.7,0.1$: printed {text(res['printed'])}; modified"
-                 f" (\\texttt{{{FIGURE_FORMULATION}}}): {text(res[FIGURE_FORMULATION])}, {verdict(res[FIGURE_FORMULATION])}",
-                 verdict(res["printed"]), f"the paper's $(v_A,\\sigma)$, $\\nu_s=1+F^2$; yes if the minima lie within a factor"
-                 f" {MIN_FACTOR:g}; verdict on the printed Eq.~(2)")
+                 f"$F_{{min}}$ at $\\varepsilon=0.9,0.7,0.1$: {text(res[FIGURE_FORMULATION])} (printed Eq.~(2):"
+                 f" {text(res['printed'])})",
+                 verdict(res[FIGURE_FORMULATION]), f"the paper's $(v_A,\\sigma)$, $\\nu_s=1+F^2$; yes if the minima lie within a"
+                 f" factor {MIN_FACTOR:g}; on the reconstructed Eq.~(2)", basis=RECONSTRUCTED)
 
 
 def plateau_state(rows, frame: str) -> tuple[str, str]:
@@ -116,26 +120,33 @@ def plateau_state(rows, frame: str) -> tuple[str, str]:
 
 
 def plateau_claim(main: dict) -> Claim:
-    """"Visible only for eps = 0.1": judged in the host frame (zeta_host = F/(v - u) does not depend on N;
-    the lab friction is compressed toward N zeta0), the lab frame's answer beside it."""
+    """"Visible only for eps = 0.1", judged in the lab frame (where the paper defines the friction):
+    open where the host drifts at more than DRIFT_SHARE_MAX of the intruder's speed at the plateau
+    forces (the small-force friction is then the box's, not the host's); else yes if the plateau is
+    visible exactly where the paper says (all three eps), partly for two, no otherwise. The host
+    frame (our construct) is context."""
     paper = {0.9: False, 0.7: False, 0.1: True}
     states = {f: {e: plateau_state(main[e], f) for e in main} for f in FRAMES}
-
-    def verdict(frame):
-        st = states[frame]
-        if len(st) < 3 or any(s == "unresolved" for s, _ in st.values()):
-            return "open"
+    small = [r for e in main for r in sorted(stationary(main[e]), key=lambda r: r["force"])[:PLATEAU_POINTS]
+             if r.get("intruder_velocity")]
+    share = max((r["host_velocity"] / r["intruder_velocity"] for r in small), default=math.nan)
+    st = states["lab"]
+    if len(st) < 3 or any(s_ == "unresolved" for s_, _ in st.values()):
+        verdict = "open"
+    elif not share <= DRIFT_SHARE_MAX:
+        verdict = "open"
+    else:
         match = sum((st[e][0] == "visible") == paper[e] for e in paper)
-        return "yes" if match == 3 else "partly" if match == 2 else "no"
-    number = "; ".join(f"{f}: " + ", ".join(f"$\\varepsilon={e:g}$ {s} {d}" for e, (s, d) in states[f].items())
-                       for f in FRAMES)
+        verdict = "yes" if match == 3 else "partly" if match == 2 else "no"
+    number = "; ".join(f"{f}: " + ", ".join(f"$\\varepsilon={e:g}$ {s_} {d}" for e, (s_, d) in states[f].items())
+                       for f in ("lab", "host")) + f"; host drift $u/v$ up to {share:.2f} at these forces"
     return Claim("sim.plateau", PART, "Sec.~II\\,B, Fig.~3",
                  r"a linear-response plateau at small forces, visible only for $\varepsilon=0.1$",
-                 number + f" (lab frame: {verdict('lab')})", verdict("host"),
-                 f"log-log slope over the {PLATEAU_POINTS} smallest forces with $\\le{100 * PLATEAU_MAX_ERROR:.0f}\\%$ error;"
-                 f" visible if within $2\\sigma$ of 0 and $\\sigma<{PLATEAU_RESOLUTION:g}$; verdict in the host frame"
-                 " (yes: all three $\\varepsilon$ as the paper says, partly: two): the lab friction is bounded by"
-                 " $N\\zeta_0$ (Sec.~\\ref{sec:drift}), so a flat lab friction near it is no proof of linear response"
+                 number, verdict,
+                 f"lab frame; log-log slope over the {PLATEAU_POINTS} smallest forces with $\\le{100 * PLATEAU_MAX_ERROR:.0f}\\%$"
+                 f" error; visible if within $2\\sigma$ of 0 and $\\sigma<{PLATEAU_RESOLUTION:g}$; open if the host drifts at"
+                 f" more than {DRIFT_SHARE_MAX:g} of the intruder's speed there (the friction is then the $N=1000$ box's,"
+                 " Sec.~\\ref{sec:drift}), else yes if visible exactly where the paper says, partly for two $\\varepsilon$"
                  + unstationary_note([r for e in main for r in main[e] if r["force"] <= 20]))
 
 

@@ -35,12 +35,20 @@ class Campaign:
     records: list
     correlators: list = field(default_factory=list)
     _friction_fits: dict | None = field(default=None, repr=False)
+    _stationary_fits: dict | None = field(default=None, repr=False)
 
     def friction_fits(self) -> dict:
         """``friction_fit`` per eps with enough forces (computed once)."""
         if self._friction_fits is None:
             self._friction_fits = {e: f for e in self.fits if (f := friction_fit(self.main.get(e, []), e)) is not None}
         return self._friction_fits
+
+    def stationary_friction_fits(self) -> dict:
+        """``friction_fit`` per eps of the stationary state points only (computed once)."""
+        if self._stationary_fits is None:
+            self._stationary_fits = {e: f for e in self.fits
+                                     if (f := friction_fit(stationary(self.main.get(e, [])), e)) is not None}
+        return self._stationary_fits
 
 
 def yesno(ok) -> str:

@@ -39,52 +39,79 @@ def ordered_verdict(values, errors) -> str:
     return "yes" if np.all(z > ORDER_SIGMAS) else "partly" if np.all(z > 0) and np.any(z > ORDER_SIGMAS) else "open"
 
 
-def fit_quality_claim(f, name: str) -> Claim:
+def _quality(f, name: str) -> tuple[str, str]:
+    """(verdict, number) of one correlator fit against "fits quite well at 250, deviations at 1"."""
     r1, r250 = f.rms_by_force[1.0], f.rms_by_force[250.0]
     good = r250 < r1 and r250 < FIT_RMS_MAX
     rescaled = name == "time-scale" and abs(math.log(f.time_scale)) > math.log(TIME_SCALE_FACTOR)
     scale = f", $s={f.time_scale:.2g}$: model time $\\times{latex.sig(1 / f.time_scale, 2)}$" if name == "time-scale" else ""
-    return Claim(f"fit.quality.{name}", PART, "Sec.~II\\,B, Fig.~2",
+    return ("partly" if rescaled else "yes") if good else "no", f"rms {r250:.3f} at 250, {r1:.3f} at 1 ({VARIANTS[name]}{scale})"
+
+
+def fit_quality_claim(fits_09: dict) -> Claim:
+    """One row: the verdict on the paper's fit (model time = simulation time); the fit with a free
+    time scale (our extension) is its context."""
+    verdict, number = _quality(fits_09["two-parameter"], "two-parameter")
+    extra = ""
+    if "time-scale" in fits_09:
+        v, n = _quality(fits_09["time-scale"], "time-scale")
+        extra = f"; our extension, {n}: {v}"
+    return Claim("fit.quality", PART, "Sec.~II\\,B, Fig.~2",
                  r"model fits $\phi_s$ quite well at $F_{ex}=250$, deviations at $F_{ex}=1$ ($\varepsilon=0.9$)",
-                 f"rms {r250:.3f} at 250, {r1:.3f} at 1 ({VARIANTS[name]}{scale})",
-                 ("partly" if rescaled else "yes") if good else "no",
-                 f"Re $\\phi_s$, $q=\\pi$ along $F$; yes if rms(250) $<$ rms(1) and $<{FIT_RMS_MAX:g}$; partly if that needs"
-                 f" a time rescaling by more than a factor {TIME_SCALE_FACTOR:g} (the paper mentions none)")
+                 number + extra, verdict,
+                 f"Re $\\phi_s$, $q=\\pi$ along $F$, the paper's two parameters; yes if rms(250) $<$ rms(1) and"
+                 f" $<{FIT_RMS_MAX:g}$; with a free time scale: partly if that needs a rescaling by more than a factor"
+                 f" {TIME_SCALE_FACTOR:g} (the paper mentions none)")
 
 
-def parameter_claims(fits: dict, name: str) -> list[Claim]:
+def _sigmas(f: dict) -> str:
+    return ", ".join(f"{x.sigma:.3g}$\\pm${x.sigma_error:.1g}" for x in f.values())
+
+
+def parameter_claim(fits: dict) -> list[Claim]:
+    """The printed fit parameters (v_A, sigma per eps): judged on v_A of the paper's two-parameter
+    correlator fit; the free-time-scale fit's beside it."""
     complete = all(e in fits for e in RESTITUTIONS)
-    f = {e: fits[e][name] for e in RESTITUTIONS if e in fits}
     missing = "" if complete else f"; no data for $\\varepsilon$={[e for e in RESTITUTIONS if e not in fits]}"
-    sig = ", ".join(f"{x.sigma:.3g}$\\pm${x.sigma_error:.1g}" for x in f.values())
-    within = all(abs(math.log(x.v_A / fit.PAPER_PARAMETERS[e][0])) < math.log(V_A_FACTOR) for e, x in f.items())
-    return [Claim(f"fit.sigma-order.{name}", PART, "Sec.~II\\,B",
-                  r"fitted $|\sigma|$ grows as $\varepsilon$ decreases (0.9, 0.7, 0.1)", f"{sig} ({name})",
-                  ordered_verdict([x.sigma for x in f.values()], [x.sigma_error for x in f.values()])
-                  if complete else "open",
-                  f"paper: $-0.05, -0.09, -0.13$; yes if each step is resolved (${ORDER_SIGMAS:g}\\sigma$), partly if ordered"
-                  " with some resolved, open if none" + missing),
-            Claim(f"fit.v_A.{name}", PART, "Sec.~II\\,B", r"fitted $v_A$ = 200, 300, 600 for $\varepsilon=0.9, 0.7, 0.1$",
-                  ", ".join(f"{x.v_A:.3g}" for x in f.values()) + f" ({name})",
-                  ("yes" if within else "no") if complete else "open",
-                  f"yes if within a factor {V_A_FACTOR:g} of the paper's" + missing)]
+    f = {name: {e: fits[e][name] for e in RESTITUTIONS if e in fits and name in fits[e]} for name in VARIANTS}
+    if not f["two-parameter"]:
+        return []
+    within = all(abs(math.log(x.v_A / fit.PAPER_PARAMETERS[e][0])) < math.log(V_A_FACTOR)
+                 for e, x in f["two-parameter"].items())
+    number = "; ".join(f"{name}: $v_A$ " + ", ".join(f"{x.v_A:.3g}" for x in f[name].values()) + f", $\\sigma$ {_sigmas(f[name])}"
+                       for name in VARIANTS if f[name])
+    return [Claim("fit.parameters", PART, "Sec.~II\\,B",
+                  r"fitted $v_A$ = 200, 300, 600 ($\sigma=-0.05,-0.09,-0.13$) for $\varepsilon=0.9, 0.7, 0.1$",
+                  number, ("yes" if within else "no") if complete else "open",
+                  f"on the paper's two-parameter fit: yes if every $v_A$ is within a factor {V_A_FACTOR:g} of the paper's"
+                  + missing)]
 
 
-def friction_fit_claim(ffits: dict, main: dict | None = None) -> list[Claim]:
-    """The friction-curve fit (Fig. 3) orders |sigma| as the paper does? ``main``: the main-sweep
-    rows per eps that were fitted (their points that are not stationary are named)."""
+def sigma_order_claim(ffits: dict, fits: dict, main: dict | None = None, ffits_all: dict | None = None) -> list[Claim]:
+    """"The data can be described only by choosing points closer to the glass transition" (|sigma|
+    grows as eps decreases): judged on the friction-curve fit (Fig. 3) of the stationary state
+    points (``ffits``); the fit with every point (``ffits_all``, naming the points that are not
+    stationary) and the correlator fits are its context."""
     if not all(e in ffits for e in RESTITUTIONS):
         return []
     f = [ffits[e] for e in RESTITUTIONS]
-    used = [r for e in RESTITUTIONS for r in (main or {}).get(e, []) if math.isfinite(r["friction"]) and r["friction"] > 0]
-    return [Claim("fit.sigma-order.friction", PART, "Sec.~II\\,B, Fig.~3",
-                  r"fitted $|\sigma|$ grows as $\varepsilon$ decreases (friction curves)",
-                  ", ".join(f"{x.sigma:.3g}$\\pm${x.sigma_error:.1g}" for x in f) + r" ($v_A$ "
-                  + ", ".join(f"{x.v_A:.3g}" for x in f) + ")"
-                  + unstationary_points_note(used, "fitted with points that are not stationary"),
-                  ordered_verdict([x.sigma for x in f], [x.sigma_error for x in f]),
-                  f"fit of $\\zeta(F_{{ex}})$, relative errors floored at 10\\%; yes if each step is resolved"
-                  f" (${ORDER_SIGMAS:g}\\sigma$), partly if ordered with some resolved")]
+    parts = [_sigmas(dict(enumerate(f))) + r" ($v_A$ " + ", ".join(f"{x.v_A:.3g}" for x in f) + ")"]
+    if ffits_all and all(e in ffits_all for e in RESTITUTIONS):
+        used = [r for e in RESTITUTIONS for r in (main or {}).get(e, []) if math.isfinite(r["friction"]) and r["friction"] > 0]
+        g = [ffits_all[e] for e in RESTITUTIONS]
+        parts.append("with every point: " + _sigmas(dict(enumerate(g))) + ": "
+                     + ordered_verdict([x.sigma for x in g], [x.sigma_error for x in g])
+                     + unstationary_points_note(used, "of which not stationary"))
+    for name in VARIANTS:
+        if all(e in fits and name in fits[e] for e in RESTITUTIONS):
+            c = [fits[e][name] for e in RESTITUTIONS]
+            parts.append(f"correlators ({name}): " + _sigmas(dict(enumerate(c))) + ": "
+                         + ordered_verdict([x.sigma for x in c], [x.sigma_error for x in c]))
+    return [Claim("fit.sigma-order", PART, "Sec.~II\\,B, Fig.~3",
+                  r"fitted $|\sigma|$ grows as $\varepsilon$ decreases (0.9, 0.7, 0.1): closer to the transition",
+                  "; ".join(parts), ordered_verdict([x.sigma for x in f], [x.sigma_error for x in f]),
+                  f"fit of $\\zeta(F_{{ex}})$ (Fig.~3) on the stationary points, relative errors floored at 10\\%; yes if"
+                  f" each step is resolved (${ORDER_SIGMAS:g}\\sigma$), partly if ordered with some resolved, open if none")]
 
 
 def decay_time(rows, restitution: float, force: float, q=fit.Q_ALONG_FORCE) -> float:
@@ -108,9 +135,6 @@ def decay_claim(rows) -> list[Claim]:
 
 
 def claims(c) -> list[Claim]:
-    out = []
-    if 0.9 in c.fits:
-        out += [fit_quality_claim(c.fits[0.9][name], name) for name in VARIANTS]
-    for name in VARIANTS:
-        out += parameter_claims(c.fits, name) if c.fits else []
-    return out + friction_fit_claim(c.friction_fits(), c.main) + decay_claim(c.correlators)
+    out = [fit_quality_claim(c.fits[0.9])] if 0.9 in c.fits and "two-parameter" in c.fits[0.9] else []
+    out += parameter_claim(c.fits) if c.fits else []
+    return out + sigma_order_claim(c.stationary_friction_fits(), c.fits, c.main, c.friction_fits()) + decay_claim(c.correlators)

@@ -1,13 +1,14 @@
 """Claims part "large forces" (paper Secs. I, II B and III: zeta ~ sqrt(F) for F >> 1, independent of
-packing fraction and of zeta0, exact for dilute hosts): at N = 1000 (the paper's box) and for
-N -> infinity (sweeps ``large_force``, ``dilute_host``, ``bare_friction_large``; pull along x).
+packing fraction and of zeta0, exact for dilute hosts).
 
-An N -> infinity limit is used where ``large_force.justified_limit`` accepts it on stationary state
-points, and, in a dilute host, only over boxes whose intruder meets an undisturbed host
-(collision rate nu/nu_B >= NU_RATIO_MIN, ``references.collision_rate_ratio``). The large-force
-regime starts where the local exponent of the largest box stays within CROSSOVER_TOL of 1/2
-(``crossover_end``): the laws are judged above it, never inside the crossover. Rows judged on the
-tilted-pull track sweep go in ``track_claims``.
+The paper's three large-force claims are judged once each, on the paper's system (``claims.track``:
+the stationary tilted N -> infinity limits); the dilute law on the dilute boxes whose intruder
+meets an undisturbed host (nu/nu_B >= NU_RATIO_MIN, ``dilute_host``). Every other system, the
+campaign's N = 1000 box, the host frame and the pull along x for N -> infinity (sweeps
+``large_force``, ``dilute_host``, ``bare_friction_large``), gives "own" rows beside them. One
+crossover for every row (``track.paper_crossover``); a law is judged above it, never inside it.
+An N -> infinity limit is used where ``large_force.justified_limit`` accepts it on stationary
+state points.
 """
 from __future__ import annotations
 
@@ -15,42 +16,36 @@ import math
 
 import numpy as np
 
-from microrheology import large_force
+from microrheology import dilute_host, large_force
 from microrheology.campaign import plan as campaign_plan, point, tables
-from microrheology.report.claims.data import combine, log_slope, near_half, stationary, unstationary_note
+from microrheology.report.claims import margins, track
+from microrheology.report.claims.data import combine, log_slope, stationary, unstationary_note
+from microrheology.report.claims.margins import Estimate
 from microrheology.report.claims.registry import OWN, Claim
-from microrheology.report.references import cold_host_frictions, collision_rate_ratio
+from microrheology.report.claims.track import SQRT_TOL, crossover_end, paper_crossover
+from microrheology.report.references import cold_host_frictions
 from microrheology.simulator import SimulationParameters
 
 PART = "Large forces"
-SQRT_TOL = 0.05  # an exponent "is" 1/2 within two standard errors or this
-EXPONENT_FORCE = 500.0  # N = 1000: the log-log fit over F >= this
-CROSSOVER_TOL = 0.1  # the crossover ends where every local exponent of the largest box is this close to 1/2
-ZETA0_TOL = 0.1  # "independent of zeta0": within 10 %
+EXPONENT_FORCE = 500.0  # N = 1000: the log-log fit over the forces >= this that every eps has
+#: "independent of zeta0" in one box (own rows): within 10 %, about what a = 0.1 (the sqrt rows'
+#: tolerance) gives between zeta0 = 1 and 0.5 or 2 (2^0.1 - 1 = 7 %)
+ZETA0_TOL = 0.1
 ZETA0_OTHERS = (0.5, 2.0)
-NU_RATIO_MIN = 0.9  # a dilute box meets an undisturbed host
+NU_RATIO_MIN = dilute_host.UNDISTURBED_RATE  # a dilute box meets an undisturbed host
 DILUTE = (0.05, 0.2)
-DENSITY_WINDOW = (1000.0, 5000.0)  # N = 1000: the exponent above the crossover, at every density
+DENSITY_WINDOW = (1000.0, 5000.0)  # N = 1000: the forces every density has (own row)
 PREFACTOR_TOL = 0.1  # a theory's prefactor "is" the simulation's within 10 %
+
+
+def near_half(exponent: float, error: float, tolerance: float = SQRT_TOL) -> margins.Margin:
+    """The margin of |exponent - 1/2| < tolerance (``margins.within``)."""
+    return margins.within(Estimate(exponent, error), 0.5, tolerance)
 
 
 def limits(table, eps: float = 0.9, **kw) -> list[dict]:
     """``large_force.limit_table`` of the stationary state points."""
     return large_force.limit_table(stationary(table), eps, **kw)
-
-
-def crossover_end(entries) -> tuple[float, int] | None:
-    """(F_x, N): the box size N with the most forces (largest N on ties) and the smallest force F_x
-    from which every local exponent of that box lies within CROSSOVER_TOL of 1/2; None if none."""
-    sizes = {n for t in entries for n in t["sizes"]}
-    best = max(sizes, key=lambda n: (sum(n in t["sizes"] for t in entries), n), default=None)
-    pts = [(t["force"], t["friction"][t["sizes"].index(best)], t["error"][t["sizes"].index(best)])
-           for t in entries if best in t["sizes"]]
-    if len(pts) < 3:
-        return None
-    _, s, _ = large_force.local_exponent(*map(np.array, zip(*pts)))
-    start = next((k for k in range(len(s)) if np.all(np.abs(s[k:] - 0.5) <= CROSSOVER_TOL)), None)
-    return None if start is None else (pts[start][0], best)
 
 
 def box_exponents(entries, size: int, f0: float, f1: float):
@@ -97,7 +92,8 @@ def law_in_window(entries, cross) -> tuple[str, str]:
     just = justified_exponents(entries, fx)
     if just is not None:
         _, _, s, e = just
-        return ("yes" if near_half(s[-1], e[-1], SQRT_TOL) else "no"), f"justified limits above $F={fx:g}$: {s[-1]:.2f}$\\pm${e[-1]:.2f}"
+        m = near_half(s[-1], e[-1])
+        return m.verdict, f"justified limits above $F={fx:g}$: {s[-1]:.2f}$\\pm${e[-1]:.2f}, {m.text('$|s-1/2|<$')}"
     forces = sorted(t["force"] for t in entries if t["force"] >= fx and top in t["sizes"])[-3:]
     if len(forces) < 3:
         return "open", f"fewer than three forces above $F_x={fx:g}$ in $N={top}$"
@@ -105,12 +101,22 @@ def law_in_window(entries, cross) -> tuple[str, str]:
     sizes = sorted({n for t in entries for n in t["sizes"] if box_exponents(entries, n, forces[0], forces[-1])})
     window = [box_exponents(entries, n, forces[0], forces[-1])[0] for n in sizes]
     rising = len(window) >= 2 and all(np.diff(window) > 0)
-    verdict = ("partly" if near_half(*s_top, SQRT_TOL) and rising else
-               "no" if not near_half(*s_top, SQRT_TOL) and not rising and len(window) >= 2 else "open")
+    m = near_half(*s_top).verdict
+    verdict = ("partly" if m == "yes" and rising else "no" if m == "no" and not rising and len(window) >= 2 else "open")
     where = f"above $F_x={fx:g}$" if cross else "(crossover not passed in any box)"
     return verdict, (f"no justified limit {where}; $N={top}$: {s_top[0]:.3f}$\\pm${s_top[1]:.3f}"
                      f" ($F={forces[-2]:g}\\to{forces[-1]:g}$); $F={forces[0]:g}\\to{forces[-1]:g}$: "
                      + ", ".join(f"{x:.2f}" for x in window) + " for $N=" + ", ".join(map(str, sizes)) + "$")
+
+
+def shared_cross(table, entries) -> tuple[float, int] | None:
+    """(F_x of ``paper_crossover``, the box of ``entries`` with the most forces): the one crossover,
+    applied to another system's boxes."""
+    px = paper_crossover(table)
+    sizes = {n for t in entries for n in t["sizes"]}
+    if px is None or not sizes:
+        return None
+    return px[0], max(sizes, key=lambda n: (sum(n in t["sizes"] for t in entries), n))
 
 
 def sqrt_law_claims(table) -> list[Claim]:
@@ -121,7 +127,7 @@ def sqrt_law_claims(table) -> list[Claim]:
         entries = limits(table, eps)
         if not entries:
             continue
-        cross = crossover_end(entries)
+        cross = shared_cross(table, entries)
         per[eps] = law_in_window(entries, cross)
         just = justified_exponents(entries)
         crossing = f"justified limits end at $F={just[0][-1]:g}$ ({just[2][-1]:.2f}$\\pm${just[3][-1]:.2f}); " if just else ""
@@ -132,18 +138,18 @@ def sqrt_law_claims(table) -> list[Claim]:
             onset.append(f"$\\varepsilon={eps}$: " + (f"$F\\gtrsim{just[0][tail]:g}$" if tail is not None else
                          f"none up to $F={just[0][-1]:g}$ (" + ", ".join(f"{v:.2f}" for v in just[2]) + ")"))
     if not per:
-        return [Claim("lf.sqrt-infinite", PART, "Sec.~I", r"$\zeta\propto\sqrt{F_{ex}}$ for $F_{ex}\gg1$, $N\to\infty$",
-                      "no large-box runs cached", "open", r"\texttt{make data SWEEPS=large\_force}")]
-    rows = [Claim("lf.sqrt-infinite", PART, "Sec.~I", r"$\zeta\propto\sqrt{F_{ex}}$ for $F_{ex}\gg1$, $N\to\infty$"
-                  r" (Sec.~\ref{sec:large-force})", "; ".join(parts) + unstationary_note(
+        return [Claim("lf.sqrt-axial", PART, "--", r"$\zeta\propto\sqrt{F_{ex}}$, $N\to\infty$, pulled along $x$",
+                      "no large-box runs cached", "open", r"\texttt{make data SWEEPS=large\_force}", OWN)]
+    rows = [Claim("lf.sqrt-axial", PART, "Sec.~\\ref{sec:large-force}", r"$\zeta\propto\sqrt{F_{ex}}$, $N\to\infty$,"
+                  r" pulled along $x$ (the intruder meets its own track)", "; ".join(parts) + unstationary_note(
                       [r for r in table if r["packing_fraction"] == point.PACKING_FRACTION and r["force"] >= 250
                        and r["bare_friction"] == point.BARE_FRICTION and r["particles"] > campaign_plan.FULL.particles
                        and r["pull_slope"] == 0]),
                   combine(v for v, _ in per.values()),
-                  f"above the crossover $F_x$ (local exponent of the largest box within {CROSSOVER_TOL:g} of 1/2 from"
-                  f" there on; else the three largest forces): yes/no on justified limits (within $2\\sigma$ or {SQRT_TOL:g} of 1/2); partly if only"
+                  "above the crossover $F_x$ of the paper's system (tilted limits; else the three largest forces):"
+                  f" on justified limits, the margin of $|s-1/2|<{SQRT_TOL:g}$; partly if only"
                   " the largest box is near 1/2 (two largest forces) and the exponent over the three largest forces"
-                  " rises with $N$; no if neither, in two boxes or more; open otherwise")]
+                  " rises with $N$; no if neither, in two boxes or more; open otherwise", OWN)]
     if onset:
         rows.append(Claim("lf.onset", PART, "--", r"force above which $d\ln\zeta/d\ln F$ of the limit is within 0.05 of 1/2",
                           "; ".join(onset), "note", "on the justified limits only", OWN))
@@ -155,7 +161,7 @@ def exponent_bound_claims(table) -> list[Claim]:
     larger force whose friction still falls with N (``large_force.exponent_bounds``); none without
     such a limit (a bound from inside the crossover is below 1/2 whatever the asymptote)."""
     entries = limits(table, 0.9)
-    cross = crossover_end(entries)
+    cross = shared_cross(table, entries)
     bounds = large_force.exponent_bounds([t for t in entries if t["force"] >= cross[0]]) if cross else []
     if not bounds:
         return []
@@ -184,7 +190,7 @@ def zeta0_infinite_claim(table) -> list[Claim]:
     yes if every such force has justified limits within ZETA0_TOL, no if one differs by more (by
     2 sigma), partly if only the largest boxes agree there; the crossover's numbers beside it."""
     ref = {t["force"]: t for t in limits(table, 0.9)}
-    cross = crossover_end(list(ref.values()))
+    cross = shared_cross(table, list(ref.values()))
     parts, above = [], []
     for z0 in ZETA0_OTHERS:
         for t in limits(table, 0.9, bare_friction=z0):
@@ -208,11 +214,11 @@ def zeta0_infinite_claim(table) -> list[Claim]:
         verdict = "yes" if all(w == "limit" for *_, w in above) else "partly"
     else:
         verdict = "no" if all(w == "limit" for *_, w in above) else "open"
-    return [Claim("lf.zeta0-infinite", PART, "Sec.~III", r"at large forces $\zeta$ is independent of $\zeta_0$, $N\to\infty$",
+    return [Claim("lf.zeta0-axial", PART, "--", r"\ldots independent of $\zeta_0$, $N\to\infty$, pulled along $x$",
                   "; ".join(parts), verdict,
                   f"relative to $\\zeta_0=1$ above the crossover ($F_x={cross[0]:g}$): yes if justified limits agree within"
                   f" {100 * ZETA0_TOL:.0f}\\%, no if one differs by more ($2\\sigma$), partly if only the largest boxes agree"
-                  if cross else "no crossover resolved")]
+                  if cross else "no crossover resolved", OWN)]
 
 
 def zeta0_small_box_claims(table) -> list[Claim]:
@@ -230,9 +236,9 @@ def zeta0_small_box_claims(table) -> list[Claim]:
     if not zdep:
         return []
     rule = f"relative to $\\zeta_0=1$; yes if within {100 * ZETA0_TOL:.0f}\\%"
-    return [Claim("lf.zeta0-1000", PART, "Sec.~III", r"at large forces $\zeta$ is independent of $\zeta_0$ ($N=1000$)",
+    return [Claim("lf.zeta0-1000", PART, "--", r"\ldots independent of $\zeta_0$ in the campaign's $N=1000$ box",
                   ", ".join(f"$\\zeta_0={z:g}$, $F={F:g}$: {100 * d:+.0f}\\%" for z, F, d, _ in zdep),
-                  "yes" if all(abs(d) < ZETA0_TOL for _, _, d, _ in zdep) else "no", rule),
+                  "yes" if all(abs(d) < ZETA0_TOL for _, _, d, _ in zdep) else "no", rule, OWN),
             Claim("lf.zeta0-1000-host", PART, "Sec.~\\ref{sec:drift}",
                   r"\ldots in the host frame, $\zeta_{\rm host}=F/(v-u)$",
                   ", ".join(f"$\\zeta_0={z:g}$, $F={F:g}$: {100 * h:+.0f}\\%" for z, F, _, h in zdep),
@@ -240,9 +246,10 @@ def zeta0_small_box_claims(table) -> list[Claim]:
 
 
 def density_small_box_claim(table) -> list[Claim]:
-    """The large-force exponent at every density the data have (eps = 0.9, N = 1000), between the
-    forces of DENSITY_WINDOW (above phi = 0.8's crossover): no if two densities differ by more
-    than 2 sigma and SQRT_TOL, yes otherwise."""
+    """Own row: the exponent at every density the data have (eps = 0.9, N = 1000), between the
+    forces of DENSITY_WINDOW, with where that window lies against the shared crossover; no if two
+    densities differ by more than 2 sigma and SQRT_TOL, yes otherwise (the heated N = 1000 boxes
+    are not the paper's system)."""
     expo = {}
     for phi in sorted({r["packing_fraction"] for r in table}, reverse=True):
         sel = {r["force"]: r for r in stationary(tables.select(table, packing_fraction=phi, restitution=0.9,
@@ -256,22 +263,21 @@ def density_small_box_claim(table) -> list[Claim]:
         return []
     differ = any(abs(expo[p][0] - expo[q][0]) > max(2 * math.hypot(expo[p][1], expo[q][1]), SQRT_TOL)
                  for p in expo for q in expo if p < q)
-    return [Claim("lf.density-1000", PART, "Sec.~III", r"the large-force law is independent of packing fraction ($N=1000$)",
+    cross = paper_crossover(table)
+    where = ("no crossover resolved" if cross is None else "inside the crossover" if DENSITY_WINDOW[0] < cross[0]
+             else "above the crossover") + (f" ($F_x={cross[0]:g}$)" if cross else "")
+    return [Claim("lf.density-1000", PART, "--", r"\ldots independent of packing fraction in the $N=1000$ boxes",
                   ", ".join(f"$\\varphi={p:g}$: {e:.2f}$\\pm${d:.2f}" for p, (e, d) in expo.items()),
                   "no" if differ else "yes",
-                  f"exponent $F={DENSITY_WINDOW[0]:g}\\to{DENSITY_WINDOW[1]:g}$ (above the crossover), $\\varepsilon=0.9$;"
-                  f" no if two $\\varphi$ differ by more than $2\\sigma$ and {SQRT_TOL:g}")]
+                  f"exponent $F={DENSITY_WINDOW[0]:g}\\to{DENSITY_WINDOW[1]:g}$, {where}, $\\varepsilon=0.9$; the dilute"
+                  f" $N=1000$ boxes are hot (Sec.~\\ref{{sec:large-force}}); no if two $\\varphi$ differ by more than"
+                  f" $2\\sigma$ and {SQRT_TOL:g}", OWN)]
 
 
 def rate_ratios(records) -> dict:
-    """nu/nu_B per state point (phi, F, N) of eps = 0.9, zeta0 = 1, pull along x: the mean over its runs."""
-    out: dict = {}
-    for r in records:
-        p = r["parameters"]
-        if p["restitution"] == 0.9 and p["bare_friction"] == point.BARE_FRICTION and p.get("pull_slope", 0.0) == 0.0:
-            out.setdefault((p["packing_fraction"], p["pulling_force"], p["particles"]), []).append(
-                collision_rate_ratio(p, r["summary"]))
-    return {k: float(np.mean(v)) for k, v in out.items()}
+    """nu/nu_B per (phi, F, N) of eps = 0.9, zeta0 = 1, pulled along x (``dilute_host.rate_ratios``)."""
+    return {(k.packing_fraction, k.force, k.particles): v.mean
+            for k, v in dilute_host.rate_ratios(records).items() if k.pull_slope == 0.0}
 
 
 def undisturbed_values(table, records, phi: float) -> dict:
@@ -312,7 +318,7 @@ def density_infinite_claim(table, records) -> list[Claim]:
     dense = limits(table, 0.9)
     if not any(max(t["sizes"]) > campaign_plan.FULL.particles for t in dense):
         return []
-    cross = crossover_end(dense)
+    cross = paper_crossover(table)
     values = {point.PACKING_FRACTION: {t["force"]: (t["justified"].intercept, t["justified"].intercept_error, "limit")
                                        for t in dense if t["justified"] is not None}}
     values.update({phi: undisturbed_values(table, records, phi) for phi in DILUTE})
@@ -321,19 +327,19 @@ def density_infinite_claim(table, records) -> list[Claim]:
     parts = [f"$\\varphi={phi:g}$: " + (", ".join(f"$F={f:g}$ ({w})" for f, (_, _, w) in v.items()) or "none")
              for phi, v in values.items()]
     if len(common) < 2:
-        return [Claim("lf.density-infinite", PART, "Sec.~III",
-                      r"the large-force law is independent of packing fraction, $N\to\infty$",
+        return [Claim("lf.density-axial", PART, "--",
+                      r"\ldots independent of packing fraction, $N\to\infty$, pulled along $x$",
                       "values for $N\\to\\infty$: " + "; ".join(parts), "open",
                       f"needs two forces above the crossover ($F_x={fx:g}$) with a justified limit at every $\\varphi$"
-                      f" (dilute: over boxes with $\\nu/\\nu_B\\ge{NU_RATIO_MIN:g}$, else the largest such box)")]
+                      f" (dilute: over boxes with $\\nu/\\nu_B\\ge{NU_RATIO_MIN:g}$, else the largest such box)", OWN)]
     expo = {phi: two_force_exponent(v, common[0], common[-1]) for phi, v in values.items()}
     differ = any(abs(expo[p][0] - expo[q][0]) > max(2 * math.hypot(expo[p][1], expo[q][1]), SQRT_TOL)
                  for p in expo for q in expo if p < q)
-    return [Claim("lf.density-infinite", PART, "Sec.~III", r"the large-force law is independent of packing fraction, $N\to\infty$",
+    return [Claim("lf.density-axial", PART, "--", r"\ldots independent of packing fraction, $N\to\infty$, pulled along $x$",
                   f"$F={common[0]:g}\\to{common[-1]:g}$: " + ", ".join(f"$\\varphi={p:g}$: {e:.2f}$\\pm${d:.2f}"
                                                                        for p, (e, d) in expo.items()),
                   "no" if differ else "yes", f"above the crossover; no if two $\\varphi$ differ by more than $2\\sigma$ and"
-                  f" {SQRT_TOL:g}")]
+                  f" {SQRT_TOL:g}", OWN)]
 
 
 def theory_exponent(phi: float, f0: float, f1: float, n: int, which: str) -> float:
@@ -344,8 +350,10 @@ def theory_exponent(phi: float, f0: float, f1: float, n: int, which: str) -> flo
 
 def dilute_law_claim(table, records, phi: float = DILUTE[0]) -> list[Claim]:
     """"For dilute systems we derive a square-root law exactly": the law (the simulated exponent over
-    the widest window with an undisturbed host against the theories' over the same window) and the
-    prefactor (the simulated friction against the paper's kinetic theory) judged separately."""
+    the widest window with an undisturbed host against the paper's kinetic theory's over the same
+    window, margin rule with SQRT_TOL) and the prefactor (the simulated friction against the paper's
+    kinetic theory, within PREFACTOR_TOL) judged separately: yes if both hold, partly if one, no if
+    neither; at the threshold if the law is, the prefactor deciding nothing on its own."""
     values = undisturbed_values(table, records, phi)
     if len(values) < 2:
         return []
@@ -353,38 +361,52 @@ def dilute_law_claim(table, records, phi: float = DILUTE[0]) -> list[Claim]:
     e, de = two_force_exponent(values, f0, f1)
     n = max(t["sizes"][-1] for t in limits(table, 0.9, packing_fraction=phi))
     th = {w: theory_exponent(phi, f0, f1, n, w) for w in ("kinetic theory", "Boltzmann")}
-    law = abs(e - th["Boltzmann"]) < max(2 * de, SQRT_TOL)
+    law = margins.within(Estimate(e, de), th["kinetic theory"], SQRT_TOL)
     ratio = [values[f][0] / cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=0.9,
              pulling_force=f, particles=n))["kinetic theory"] for f in (f0, f1)]
     prefactor = all(abs(r - 1) < PREFACTOR_TOL for r in ratio)
+    if law.at_threshold:
+        verdict = margins.AT_THRESHOLD
+    else:
+        verdict = combine(["yes" if law.verdict == "yes" else "no", "yes" if prefactor else "no"])
+        verdict = "partly" if verdict == "no" and (law.verdict == "yes" or prefactor) else verdict
     return [Claim("lf.dilute-law", PART, "Sec.~III, abstract", r"for dilute systems $\zeta\propto\sqrt{F_{ex}}$ exactly"
                   r" (the paper's kinetic theory)",
                   f"$\\varphi={phi:g}$, $F={f0:g}\\to{f1:g}$ ({values[f0][2]}, {values[f1][2]}): exponent {e:.3f}$\\pm${de:.3f}"
                   f" vs Boltzmann {th['Boltzmann']:.3f}, kinetic theory {th['kinetic theory']:.3f}; simulated/kinetic"
-                  f" theory {ratio[0]:.2f}, {ratio[1]:.2f}" + unstationary_note(_large_boxes(table, phi)),
-                  "yes" if law and prefactor else "partly" if law or prefactor else "no",
-                  f"host undisturbed ($\\nu/\\nu_B\\ge{NU_RATIO_MIN:g}$); the law: exponent within $2\\sigma$ or {SQRT_TOL:g} of"
-                  f" the Boltzmann drag's (same window, cold host); the prefactor: within {100 * PREFACTOR_TOL:.0f}\\% of the"
-                  " kinetic theory's; partly if one holds")]
+                  f" theory {ratio[0]:.2f}, {ratio[1]:.2f}; the law: {law.text('$|s-s_{KT}|<$')}"
+                  + unstationary_note(_large_boxes(table, phi)), verdict,
+                  f"host undisturbed ($\\nu/\\nu_B\\ge{NU_RATIO_MIN:g}$); the law: exponent within {SQRT_TOL:g} of the paper's"
+                  f" kinetic theory's (same window, cold host; margin rule); the prefactor: within {100 * PREFACTOR_TOL:.0f}\\% of"
+                  " the kinetic theory's; partly if one holds; the Boltzmann drag (our extension) beside it")]
 
 
 def sqrt_small_box_claims(main: dict) -> list[Claim]:
-    """zeta ~ sqrt(F) at large forces in the N = 1000 box, in the lab and in the host frame."""
+    """Own rows: zeta ~ sqrt(F) in the N = 1000 box (lab and host frame), each eps fitted over the
+    same forces (>= EXPONENT_FORCE, stationary at every eps), so that no eps is judged on a
+    window the others lack."""
+    sets = [{r["force"] for r in stationary(main[eps]) if r["force"] >= EXPONENT_FORCE and r["friction"] > 0} for eps in main]
+    common = sorted(set.intersection(*sets)) if sets else []
     expo, expo_host = {}, {}
     for eps in main:
-        big = [r for r in stationary(main[eps]) if r["force"] >= EXPONENT_FORCE and r["friction"] > 0]
+        big = [r for r in stationary(main[eps]) if r["force"] in common]
         for key, out in (("friction", expo), ("friction_host_frame", expo_host)):
             if (e := log_slope([r["force"] for r in big], [r[key] for r in big], [r[key + "_error"] for r in big])):
                 out[eps] = e
-    rule = (f"weighted log-log fit per $\\varepsilon$ over $F\\ge{EXPONENT_FORCE:g}$; yes if within $2\\sigma$"
-            f" (or {SQRT_TOL:g}) of 1/2")
-    rows = [Claim("lf.sqrt-1000", PART, "Sec.~I", r"$\zeta\propto\sqrt{F_{ex}}$ for $F_{ex}\gg1$ ($N=1000$)",
-                  ", ".join(f"{a:.2f}$\\pm${b:.2f}" for a, b in expo.values()),
-                  "yes" if all(near_half(a, b, SQRT_TOL) for a, b in expo.values()) else "no", rule)] if expo else []
+
+    def verdict(values):
+        return combine(near_half(a, b).verdict for a, b in values)
+
+    def number(values):
+        return ", ".join(f"$\\varepsilon={e:g}$: {a:.3f}$\\pm${b:.3f} ({near_half(a, b).verdict})" for e, (a, b) in values.items())
+    window = f"$F={common[0]:g}$--{common[-1]:g}" if common else "no common forces"
+    rule = (f"weighted log-log fit per $\\varepsilon$ over the same forces ({window}); margin of $|s-1/2|<{SQRT_TOL:g}$;"
+            " the heated $N=1000$ box is not the paper's system")
+    rows = [Claim("lf.sqrt-1000", PART, "--", r"$\zeta\propto\sqrt{F_{ex}}$ in the campaign's $N=1000$ box",
+                  number(expo), verdict(expo.values()), rule, OWN)] if expo else []
     if expo_host:
         rows.append(Claim("lf.sqrt-1000-host", PART, "Sec.~\\ref{sec:drift}", r"\ldots in the host frame",
-                          ", ".join(f"{a:.2f}$\\pm${b:.2f}" for a, b in expo_host.values()),
-                          "yes" if all(near_half(a, b, SQRT_TOL) for a, b in expo_host.values()) else "no",
+                          number(expo_host), verdict(expo_host.values()),
                           rule + "; the drift share grows with $\\zeta$ and lowers the lab exponent; the host heats too",
                           OWN))
     return rows
@@ -436,17 +458,11 @@ def dilute_small_box_notes(table) -> list[Claim]:
     return rows
 
 
-def track_claims(c) -> list[Claim]:
-    """Rows judged on the track sweep (tilted pull, stationary runs: ``claims.track``), after the
-    axial-pull rows."""
-    from microrheology.report.claims import track
-
-    return track.claims(c)
-
-
 def claims(c) -> list[Claim]:
-    """Every large-force row, axial pull: N = 1000 first, then N -> infinity, then the track sweep's."""
+    """The paper's large-force claims on the paper's system (``track``: sqrt(F), zeta0, density),
+    the dilute law, then the own rows: N = 1000, the pull along x for N -> infinity, the theories."""
     t = c.table
-    return (sqrt_small_box_claims(c.main) + sqrt_law_claims(t) + density_small_box_claim(t)
-            + density_infinite_claim(t, c.records) + dilute_law_claim(t, c.records) + dilute_theory_notes(t)
-            + zeta0_small_box_claims(t) + zeta0_infinite_claim(t) + dilute_small_box_notes(t) + track_claims(c))
+    return (track.sqrt_claim(t) + track.zeta0_claim(t) + track.density_claim(t, c.records) + dilute_law_claim(t, c.records)
+            + sqrt_small_box_claims(c.main) + sqrt_law_claims(t) + density_small_box_claim(t)
+            + density_infinite_claim(t, c.records) + zeta0_small_box_claims(t) + zeta0_infinite_claim(t)
+            + track.track_fall_claim(t) + dilute_theory_notes(t) + dilute_small_box_notes(t))

@@ -2,9 +2,13 @@
 its counts.
 
 A ``Claim`` holds the paper's words and where they are printed, our number, the verdict and the
-rule (with its thresholds) that gave it, and its kind: a claim of the paper (``PAPER``), a check
-of our own models and runs (``OWN``), or an error of the printed text (``PRINTED``: a typo or a
-wrong definition, not a physics statement that the data could contradict). Each part of the
+rule (with its thresholds) that gave it, and its kind: a claim of the paper (``PAPER``: one row per
+distinct statement; the fits, boxes, frames and formulations that test it are its numbers), a
+check of our own models and runs (``OWN``), or an error of the printed text (``PRINTED``: a typo
+or a wrong definition, not a physics statement that the data could contradict). A claim of the
+paper judged on the reconstructed Eq. (2) (the printed one diverges: one ``PRINTED`` row) has
+``basis`` RECONSTRUCTED and is counted apart, so that the counts say how many claims fail for
+their own reasons. Each part of the
 paper has a module (``schematic``, ``kinetic``, ``fits``, ``curves``, ``large_forces``,
 ``host``) whose ``claims(campaign)`` returns its rows; ``PARTS`` lists them in table order.
 """
@@ -14,13 +18,22 @@ from dataclasses import dataclass
 from typing import Callable, Iterable, Sequence
 
 from microrheology.report import latex
+from microrheology.report.claims.margins import AT_THRESHOLD
 
 PAPER, OWN, PRINTED = "paper", "own", "printed"
 KINDS = (PAPER, OWN, PRINTED)
 #: verdicts: reproduced, contradicted, partly (the rule says which part), open (our data cannot
-#: decide), note (a number of ours, no claim: own checks only), error (a printed-text error)
-VERDICTS = {PAPER: ("yes", "no", "partly", "open"), OWN: ("yes", "no", "partly", "open", "note"),
-            PRINTED: ("error",)}
+#: decide), open at the threshold (``margins``: within one error of the rule's threshold), note (a
+#: number of ours, no claim: own checks only), error (a printed-text error)
+VERDICTS = {PAPER: ("yes", "no", "partly", "open", AT_THRESHOLD),
+            OWN: ("yes", "no", "partly", "open", AT_THRESHOLD, "note"), PRINTED: ("error",)}
+#: what a paper claim is judged on: the paper's own equations and data (""), or the reconstructed
+#: Eq. (2) that the report uses because the printed one diverges
+RECONSTRUCTED = "reconstructed"
+BASES = ("", RECONSTRUCTED)
+#: verdict -> the suffix of its count macro (LaTeX macro names take letters only)
+VERDICT_MACRO = {"yes": "Yes", "no": "No", "partly": "Partly", "open": "Open", AT_THRESHOLD: "AtThreshold",
+                 "note": "Note", "error": "Error"}
 
 
 @dataclass(frozen=True)
@@ -35,8 +48,13 @@ class Claim:
     verdict: str
     rule: str  # the rule that turns the words into the verdict, with its thresholds
     kind: str = PAPER
+    basis: str = ""  # RECONSTRUCTED: judged on the reconstructed Eq. (2) (paper claims only)
 
     def __post_init__(self):
+        if self.basis not in BASES:
+            raise ValueError(f"{self.key}: basis {self.basis!r} is not one of {BASES}")
+        if self.basis and self.kind != PAPER:
+            raise ValueError(f"{self.key}: only a claim of the paper rests on a reconstruction (kind {self.kind!r})")
         if self.kind not in KINDS:
             raise ValueError(f"{self.key}: kind {self.kind!r} is not one of {KINDS}")
         if self.verdict not in VERDICTS[self.kind]:
@@ -72,6 +90,16 @@ def collect(parts: Sequence[Part], campaign) -> list[Claim]:
 
 
 KIND_LABEL = {PAPER: "", OWN: r"\emph{own:} ", PRINTED: r"\emph{text:} "}
+BASIS_LABEL = {"": "", RECONSTRUCTED: r" \emph{(reconstructed Eq.~(2))}"}
+#: the table's columns: where, words, number, verdict, rule (ragged right: long numbers and the
+#: verdict "partly" would overfill justified narrow columns)
+COLUMNS = (0.08, 0.26, 0.28, 0.075, 0.215)  # sum 0.91, as before: the column gaps take the rest
+
+
+def verdict_cell(verdict: str) -> str:
+    if verdict == AT_THRESHOLD:
+        return r"\textbf{open} {\footnotesize(at the thres\-hold)}"
+    return rf"\textbf{{{verdict}}}"
 
 
 def claims_table(claims: Iterable[Claim]) -> str:
@@ -81,18 +109,26 @@ def claims_table(claims: Iterable[Claim]) -> str:
         if c.part != part:
             part = c.part
             body.append(rf"\multicolumn{{5}}{{l}}{{\textbf{{{part}}}}}\\")
-        body.append(f"{KIND_LABEL[c.kind]}{c.where} & {c.words} & {c.number} & \\textbf{{{c.verdict}}} & {c.rule}\\\\")
-    return latex.longtable(r"p{0.09\textwidth}p{0.27\textwidth}p{0.27\textwidth}p{0.05\textwidth}p{0.23\textwidth}",
-                           "where & the paper says & our number & verdict & rule", body)
+        body.append(f"{KIND_LABEL[c.kind]}{c.where} & {c.words}{BASIS_LABEL[c.basis]} & {c.number} & "
+                    f"{verdict_cell(c.verdict)} & {c.rule}\\\\")
+    spec = "".join(rf">{{\raggedright\arraybackslash}}p{{{w:g}\textwidth}}" for w in COLUMNS)
+    return latex.longtable(spec, "where & the paper says & our number & verdict & rule", body)
 
 
 def count_macros(claims: Sequence[Claim]) -> dict:
-    r"""``\ClaimsPaperYes`` ... : per kind the number of rows per verdict, and the totals."""
+    r"""``\ClaimsPaperYes`` ... : per kind the number of rows per verdict, and the totals; for the
+    claims of the paper also apart by basis: ``\ClaimsOwnReasonNo`` ... (judged on the paper's own
+    equations and data) and ``\ClaimsReconstructedYes`` ... (on the reconstructed Eq. (2))."""
     out = {}
     for kind in KINDS:
         rows = [c for c in claims if c.kind == kind]
         name = kind.capitalize()
         out[f"Claims{name}Total"] = len(rows)
         if kind != PRINTED:
-            out.update({f"Claims{name}{v.capitalize()}": sum(c.verdict == v for c in rows) for v in VERDICTS[kind]})
+            out.update({f"Claims{name}{VERDICT_MACRO[v]}": sum(c.verdict == v for c in rows) for v in VERDICTS[kind]})
+    paper = [c for c in claims if c.kind == PAPER]
+    for basis, name in (("", "OwnReason"), (RECONSTRUCTED, "Reconstructed")):
+        rows = [c for c in paper if c.basis == basis]
+        out[f"Claims{name}Total"] = len(rows)
+        out.update({f"Claims{name}{VERDICT_MACRO[v]}": sum(c.verdict == v for c in rows) for v in VERDICTS[PAPER]})
     return out

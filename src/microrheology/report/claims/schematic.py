@@ -2,10 +2,11 @@
 Fig. 1 as tests on computed friction curves, and the stability condition nu_s > F (Eq. 5).
 
 Fig. 1's v_A and sigma are not printed: the curves use v_A = 200 (the paper's Fig. 2 fit at
-eps = 0.9) and sigma = -0.1, -0.05, -0.01, -0.001. The verdict about the paper is the one on the
-printed Eq. (2); the formulation the report uses (``FIGURE_FORMULATION``, chosen in the MCT
-section because it reproduces the text) gives the second verdict, "reproduced with a modified
-formulation", which is not evidence for the paper (it was chosen to fit the text).
+eps = 0.9) and sigma = -0.1, -0.05, -0.01, -0.001. The printed Eq. (2) diverges: that is one
+error of the printed text (``printed_equation_claim``, where and how much). The text's claims
+about Fig. 1 are judged on the reconstructed equation (``FIGURE_FORMULATION``, chosen in the MCT
+section because it reproduces the text) and marked RECONSTRUCTED: "reproduced with the
+reconstructed Eq. (2)", counted apart from the claims judged on the paper's own equations.
 Each rule is yes / partly / no with the thresholds below, named after the paper's words.
 """
 from __future__ import annotations
@@ -16,7 +17,7 @@ import numpy as np
 
 from microrheology.mct.equations import FIGURE_FORMULATION
 from microrheology.mct.fig1_claims import ONSET_DROP, Curves, compute_curves, onset_force
-from microrheology.report.claims.registry import Claim
+from microrheology.report.claims.registry import PRINTED, RECONSTRUCTED, Claim
 
 PART = "Schematic model"
 V_A = 200.0  # Fig. 1's v_A is not printed: the paper's Fig. 2 fit at eps = 0.9
@@ -135,19 +136,41 @@ def shorten(detail: str, width: int = 60) -> str:
     return "; ".join(out)
 
 
+def diverged_points(c: Curves) -> dict:
+    """Per closure: (diverged points, points, smallest force where a sigma diverges or NaN)."""
+    out = {}
+    for cl, zs in c.friction.items():
+        bad = [c.forces[~np.isfinite(z)] for z in zs.values()]
+        first = min((float(b[0]) for b in bad if b.size), default=math.nan)
+        out[cl] = (sum(int(b.size) for b in bad), sum(len(z) for z in zs.values()), first)
+    return out
+
+
+def printed_equation_claim(printed: Curves) -> Claim:
+    """The printed Eq. (2) as one error of the text: where and how much its friction diverges."""
+    div = diverged_points(printed)
+    total = sum(d for d, _, _ in div.values())
+    where = "; ".join(f"{cl} closure: {d} of {n} points, from $F={f:.2g}$" if d else f"{cl} closure: none"
+                      for cl, (d, n, f) in div.items())
+    return Claim("mct.printed-equation", PART, "Eq.~(2), Fig.~1",
+                 "the probe equation as printed has a bounded solution on Fig.~1's forces",
+                 f"diverges: {where}", "error",
+                 f"$v_A={V_A:g}$, $\sigma=" + ", ".join(f"{x:g}" for x in SIGMAS) + "$, $F\in[10^{-2},10^4]$;"
+                 f" {total} diverged points; the report uses the reconstruction \texttt{{{FIGURE_FORMULATION}}}"
+                 " (Sec.~\ref{sec:mct}), on which the Fig.~1 and Fig.~3 model claims are judged", PRINTED)
+
+
 def fig1_claims(curves: dict, v_A: float = V_A, sigmas=SIGMAS) -> list[Claim]:
-    """Fig. 1's claims from the ``Curves`` of the printed and the modified formulation: the verdict on
-    the printed Eq. (2), the modified formulation's beside it."""
-    verdicts = {form: {key: (text, v, detail) for key, text, v, detail in fig1_verdicts(curves[form])}
-                for form in ("printed", FIGURE_FORMULATION)}
-    rule = (f"$v_A={v_A:g}$ (not printed for Fig.~1: the Fig.~2 fit at $\\varepsilon=0.9$), $\\sigma="
-            + ", ".join(f"{s:g}" for s in sigmas) + "$; verdict on the printed Eq.~(2)")
+    """Fig. 1's claims judged on the reconstructed Eq. (2) (``FIGURE_FORMULATION``), marked
+    RECONSTRUCTED; whether the solution exists is not a claim of the text (the printed equation's
+    divergence is ``printed_equation_claim``)."""
+    rule = (f"$v_A={v_A:g}$ (not printed for Fig.~1: the Fig.~2 fit at $\varepsilon=0.9$), $\sigma="
+            + ", ".join(f"{s:g}" for s in sigmas) + "$; on the reconstructed Eq.~(2) (the printed one diverges)")
     out = []
-    for key, (text, v, detail) in verdicts["printed"].items():
-        _, v_mod, d_mod = verdicts[FIGURE_FORMULATION][key]
-        out.append(Claim(f"mct.{key}", PART, "Sec.~II\\,A, Fig.~1", text,
-                         f"printed: {shorten(detail)}; modified (\\texttt{{{FIGURE_FORMULATION}}}): {v_mod}, "
-                         f"{shorten(d_mod)}", v, rule))
+    for key, text, v, detail in fig1_verdicts(curves[FIGURE_FORMULATION]):
+        if key == "solvable":
+            continue
+        out.append(Claim(f"mct.{key}", PART, "Sec.~II\\,A, Fig.~1", text, shorten(detail), v, rule, basis=RECONSTRUCTED))
     return out
 
 
@@ -162,25 +185,26 @@ def memoryless_probe_max(force: float, nu_s: float, t_max_factor: float = 50.0) 
     return float(np.abs(phi).max()), float(rate)
 
 
-def stability_claim(printed_diverged: int) -> Claim:
+def stability_claim(diverged: int) -> Claim:
     """Eq. (5): nu_s > F keeps |phi_s| <= 1. Without memory (how the paper derives it) the condition
-    is tested on both sides of nu_s = F; with memory the printed model's divergences at
-    nu_s = 1 + F^2 > F (``printed_diverged`` points of Fig. 1's curves) show it is not enough."""
+    is tested on both sides of nu_s = F; with memory, on the reconstructed Eq. (2) (``diverged``
+    points of Fig. 1's curves at nu_s = 1 + F and 1 + F^2 > F; the printed one diverges)."""
     above = [memoryless_probe_max(F, (1 + STABILITY_STEP) * F) for F in STABILITY_FORCES]
     below = [memoryless_probe_max(F, (1 - STABILITY_STEP) * F) for F in STABILITY_FORCES]
     bounded = max(m for m, _ in above) <= 1 + 1e-9 and all(r < 0 for _, r in above)
     grows = all(r > 0 for _, r in below)
-    verdict = "no" if not (bounded and grows) else "yes" if printed_diverged == 0 else "partly"
+    verdict = "no" if not (bounded and grows) else "yes" if diverged == 0 else "partly"
     return Claim("mct.stability", PART, "Eq.~(5)", r"$\nu_s>F_{ex}$ assures $|\phi_s(t)|\le1$",
                  f"no memory: max $|\\phi_s|$ = {max(m for m, _ in above):.4f} at $\\nu_s={1 + STABILITY_STEP:g}F$,"
-                 f" growing at $\\nu_s={1 - STABILITY_STEP:g}F$ for all {len(STABILITY_FORCES)} $F$; printed Eq.~(2),"
-                 f" $v_A={V_A:g}$, $\\nu_s=1+F$ and $1+F^2$: {printed_diverged} diverged points",
-                 verdict, "$10^{-2}\\le F\\le10^4$; yes if the condition is exact without memory and the printed"
-                 " model (both closures) stays bounded wherever it holds, partly if only the former")
+                 f" growing at $\\nu_s={1 - STABILITY_STEP:g}F$ for all {len(STABILITY_FORCES)} $F$; with memory,"
+                 f" $v_A={V_A:g}$, $\\nu_s=1+F$ and $1+F^2$: {diverged} diverged points",
+                 verdict, "$10^{-2}\\le F\\le10^4$; yes if the condition is exact without memory and the model"
+                 " with memory (both closures) stays bounded wherever it holds, partly if only the former",
+                 basis=RECONSTRUCTED)
 
 
 def claims(_campaign=None) -> list[Claim]:
     hosts: dict = {}
     curves = {form: compute_curves(form, V_A, SIGMAS, FORCES, hosts) for form in ("printed", FIGURE_FORMULATION)}
-    diverged = sum(int(np.isnan(z).sum()) for zs in curves["printed"].friction.values() for z in zs.values())
-    return fig1_claims(curves) + [stability_claim(diverged)]
+    diverged = sum(d for d, _, _ in diverged_points(curves[FIGURE_FORMULATION]).values())
+    return [printed_equation_claim(curves["printed"])] + fig1_claims(curves) + [stability_claim(diverged)]

@@ -1,30 +1,120 @@
-"""Claims of part "large forces" judged on the track sweep: stationary runs pulled along the golden
-slope, whose intruder does not run in its own track (``track_study``; report Sec. "The intruder's own
-track"). The laws are judged in TRACK_WINDOW, above the crossover of the tilted runs, on justified
-N -> infinity limits where there are two, else on the largest stationary tilted box at forces
-where that box agrees with the justified limit (no finite-size effect left), and never inside the
-crossover.
+"""The large-force claims of the paper judged on the paper's system: a large host at T = 1,
+stationary, with an intruder that does not run in its own track, i.e. the N -> infinity limits of
+the stationary runs pulled along the golden slope (``track_study``; report Sec. "The intruder's own
+track"). One crossover for every row (``paper_crossover``: where the local exponent of the largest
+tilted box stays within CROSSOVER_TOL of 1/2); a law is judged above it, never inside it.
+
+"zeta ~ sqrt(F)" and "independent of zeta0" are one measurement: under the ballistic scaling
+zeta = sqrt(F) Phi(zeta0 / sqrt(F)), a = d ln zeta / d ln zeta0 = 1 - 2 d ln zeta / d ln F, and
+both claims say a -> 0. ``ballistic_measurement`` gives the estimate of a both rows are judged on
+(today the exponent of the two largest tilted limits; the zeta0 ratio in the largest tilted box is
+its check); an estimate from the zeta0 ladder replaces it as an input, the rows stay as they are.
 """
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
-from microrheology import track_study
+from microrheology import dilute_host, large_force, track_study
 from microrheology.campaign import point
 from microrheology.campaign.tables import select
-from microrheology.report.claims.data import near_half, unstationary_note, unstationary_points_note
+from microrheology.report.claims import margins
+from microrheology.report.claims.data import unstationary_note, unstationary_points_note
+from microrheology.report.claims.margins import Estimate
 from microrheology.report.claims.registry import OWN, Claim
-from microrheology.report.references import collision_rate_ratio
 
 PART = "Large forces"
-#: forces of the tilted runs above their crossover (at N = 16000 the local exponent is 0.47 from 5000 on)
+#: the force at which the tilted runs compare bare frictions (the largest with zeta0 = 0.5, 1, 2)
 TRACK_WINDOW = 5000.0
-SQRT_TOL = 0.05  # as the axial rows: an exponent "is" 1/2 within two standard errors or this
-ZETA0_TOL = 0.1  # "independent of zeta0": within 10 %
+#: the crossover ends where every local exponent of the largest box is this close to 1/2 (a tenth
+#: of the exponent: wider than the scatter of neighbouring local exponents above it, 0.01-0.03)
+CROSSOVER_TOL = 0.1
+#: "close to a square root": an exponent within 0.05 of 1/2, i.e. a = 1 - 2 x exponent within
+#: A_TOL of 0 (the paper calls its simulated exponent "close to a square root" without a number;
+#: a tenth of 1/2 is the loosest reading that still tells 1/2 from 2/5)
+SQRT_TOL = 0.05
+A_TOL = 2 * SQRT_TOL
+#: the large-force law "independent of packing fraction": the exponents of two densities differ by
+#: less than SQRT_TOL (the same tolerance as the law itself)
+DENSITY_TOL = SQRT_TOL
 AGREE_Z = 2.0  # the largest box "is" the limit where they differ by less than this many errors
 FALL_Z = 3.0  # a fall with N is real beyond this many errors
+MIN_PARTICLES = 4000  # the tilted limits use boxes from N = 4000 on (N = 1000 is heated, Sec. host heating)
+
+
+def crossover_end(entries) -> tuple[float, int] | None:
+    """(F_x, N): the box size N with the most forces (largest N on ties) and the smallest force F_x
+    from which every local exponent of that box lies within CROSSOVER_TOL of 1/2; None if none."""
+    sizes = {n for t in entries for n in t["sizes"]}
+    best = max(sizes, key=lambda n: (sum(n in t["sizes"] for t in entries), n), default=None)
+    pts = [(t["force"], t["friction"][t["sizes"].index(best)], t["error"][t["sizes"].index(best)])
+           for t in entries if best in t["sizes"]]
+    if len(pts) < 3:
+        return None
+    _, s, _ = large_force.local_exponent(*map(np.array, zip(*pts)))
+    start = next((k for k in range(len(s)) if np.all(np.abs(s[k:] - 0.5) <= CROSSOVER_TOL)), None)
+    return None if start is None else (pts[start][0], best)
+
+
+def paper_crossover(table) -> tuple[float, int] | None:
+    """The one crossover every large-force row uses: ``crossover_end`` of the stationary tilted
+    runs at phi = 0.8, eps = 0.9, zeta0 = 1 (the paper's system)."""
+    return crossover_end(track_study.tilted_limits(table, min_particles=MIN_PARTICLES))
+
+
+@dataclass(frozen=True)
+class BallisticMeasurement:
+    """The estimate of a = d ln zeta / d ln zeta0 = 1 - 2 d ln zeta / d ln F both the sqrt(F) and
+    the zeta0 rows are judged on (``a``, over x = zeta0/sqrt(F) in ``x_range``, from ``source``),
+    and the direct zeta0 ratios at TRACK_WINDOW in the largest tilted box (``zeta0_checks``:
+    (zeta0 from, zeta0 to, N, a, x range)) as its check."""
+
+    a: Estimate
+    x_range: tuple[float, float]
+    source: str
+    exponent: Estimate
+    zeta0_checks: tuple = ()
+
+
+def zeta0_checks(table) -> list[tuple]:
+    """a from the friction at neighbouring bare frictions, F = TRACK_WINDOW, in the largest stationary
+    tilted box with zeta0 = 1 and another zeta0: (z0 from, z0 to, N, Estimate a, x range)."""
+    match = dict(packing_fraction=point.PACKING_FRACTION, restitution=0.9, force=TRACK_WINDOW)
+    rows = {(r["bare_friction"], r["particles"]): r for r in _tilted(table, **match)}
+    sizes = sorted({n for z0, n in rows if z0 != 1.0 and (1.0, n) in rows})
+    if not sizes:
+        return []
+    n = sizes[-1]
+    z0s = sorted(z0 for z0, m in rows if m == n)
+    out = []
+    for a, b in zip(z0s, z0s[1:]):
+        ra, rb = rows[(a, n)], rows[(b, n)]
+        span = math.log(b / a)
+        value = math.log(rb["friction"] / ra["friction"]) / span
+        err = math.hypot(ra["friction_error"] / ra["friction"], rb["friction_error"] / rb["friction"]) / span
+        out.append((a, b, n, Estimate(value, err), (a / math.sqrt(TRACK_WINDOW), b / math.sqrt(TRACK_WINDOW))))
+    return out
+
+
+def ballistic_measurement(table) -> BallisticMeasurement | None:
+    """a from the exponent between the two largest justified tilted limits above the crossover
+    (statistical error only: the spread between extrapolation forms is not yet included), with the
+    zeta0 checks; None without two such limits."""
+    cross = paper_crossover(table)
+    limits = track_study.tilted_limits(table, min_particles=MIN_PARTICLES)
+    between = track_study.limit_exponent(limits, cross[0]) if cross else None
+    if between is None:
+        return None
+    f1, f2, s, e = between
+    return BallisticMeasurement(Estimate(1 - 2 * s, 2 * e), (1 / math.sqrt(f2), 1 / math.sqrt(f1)),
+                                f"tilted $N\\to\\infty$ limits, $F={f1:g}\\to{f2:g}$ at $\\zeta_0=1$",
+                                Estimate(s, e), tuple(zeta0_checks(table)))
+
+
+def _x(r) -> str:
+    return f"$x={r[0]:.3g}$--{r[1]:.3g}"
 
 
 def _tilted(table, **match):
@@ -40,87 +130,83 @@ def _box_is_limit(entry, size) -> float | None:
     return (entry["friction"][k] - lim.intercept) / math.hypot(entry["error"][k], lim.intercept_error)
 
 
-def sqrt_claim(table) -> list[Claim]:
-    """zeta ~ sqrt(F) for N -> infinity, tilted, in TRACK_WINDOW (see the module docstring)."""
-    limits = {t["force"]: t for t in track_study.tilted_limits(table, min_particles=4000)}
-    between = track_study.limit_exponent(list(limits.values()), TRACK_WINDOW)
-    if between is not None:
-        f1, f2, s, e = between
-        verdict = "yes" if near_half(s, e, SQRT_TOL) else "no"
-        number = f"justified limits, $F={f1:g}\\to{f2:g}$: {s:.3f}$\\pm${e:.3f}"
-    else:
-        sizes = sorted({r["particles"] for r in _tilted(table) if r["force"] >= TRACK_WINDOW})
-        box = max(sizes, key=lambda n: (len([r for r in _tilted(table, particles=n) if r["force"] >= TRACK_WINDOW]), n),
-                  default=None)
-        exps = track_study.tilted_exponents(table, box, min_force=TRACK_WINDOW) if box else None
-        if exps is None:
-            return [Claim("lf.track.sqrt", PART, "Sec.~I", r"$\zeta\propto\sqrt{F_{ex}}$, $N\to\infty$, no own track",
-                          "too few stationary tilted forces", "open", f"tilted runs at $F\\ge{TRACK_WINDOW:g}$")]
-        z = _box_is_limit(limits.get(TRACK_WINDOW), box)
-        _, s, e = exps
-        number = (f"$N={box}$: " + ", ".join(f"{k:.3f}$\\pm${d:.3f}" for k, d in zip(s, e))
-                  + (f"; at $F={TRACK_WINDOW:g}$ this box is the justified limit ($z={z:+.1f}$)" if z is not None else ""))
-        ok = near_half(s[-1], e[-1], SQRT_TOL)
-        verdict = ("partly" if ok else "no") if z is not None and abs(z) < AGREE_Z else "open"
-    return [Claim("lf.track.sqrt", PART, "Sec.~I", r"$\zeta\propto\sqrt{F_{ex}}$ for $F_{ex}\gg1$, $N\to\infty$"
-                  r" (tilted pull, Sec.~\ref{sec:track})", number, verdict,
-                  f"$F\\ge{TRACK_WINDOW:g}$, stationary tilted runs: yes/no on two justified limits (within $2\\sigma$ or"
-                  f" {SQRT_TOL:g} of 1/2); else on the largest box where it is the limit ($|z|<{AGREE_Z:g}$): partly"
-                  " if its last local exponent is near 1/2, no if not; open otherwise")]
+def _ballistic_rule(what: str) -> str:
+    return (f"{what}; the paper's system (tilted, stationary, $N\\to\\infty$), above the crossover; with"
+            f" $\\zeta=\\sqrt{{F}}\\,\\Phi(\\zeta_0/\\sqrt{{F}})$ the $\\sqrt{{F}}$ law and the $\\zeta_0$ independence are"
+            f" one measurement, $a=d\\ln\\zeta/d\\ln\\zeta_0=1-2\\,d\\ln\\zeta/d\\ln F$: yes if $|a|<{A_TOL:g}$ (exponent"
+            f" within {SQRT_TOL:g} of 1/2) by more than {margins.AT_THRESHOLD_ERRORS:g} total error, no if above it by as much")
 
 
-def zeta0_claim(table) -> list[Claim]:
-    """zeta independent of zeta0 at TRACK_WINDOW, tilted, in the box that is the limit there."""
-    ref = {r["particles"]: r for r in _tilted(table, packing_fraction=point.PACKING_FRACTION, restitution=0.9,
-                                                  bare_friction=1.0, force=TRACK_WINDOW)}
-    others = [r for z0 in (0.5, 2.0) for r in _tilted(table, packing_fraction=point.PACKING_FRACTION, restitution=0.9,
-                                                      bare_friction=z0, force=TRACK_WINDOW) if r["particles"] in ref]
-    if not others:
+def sqrt_claim(table, context: str = "") -> list[Claim]:
+    """zeta ~ sqrt(F) for F >> 1, judged on ``ballistic_measurement`` (``context``: the numbers of
+    other systems, for the row)."""
+    m = ballistic_measurement(table)
+    if m is None:
+        return [Claim("lf.sqrt", PART, "Sec.~I", r"$\zeta\propto\sqrt{F_{ex}}$ for $F_{ex}\gg1$",
+                      "fewer than two justified tilted limits above the crossover" + context, "open",
+                      _ballistic_rule("exponent between two tilted limits"))]
+    g = margins.within(m.a, 0.0, A_TOL)
+    return [Claim("lf.sqrt", PART, "Sec.~I", r"$\zeta\propto\sqrt{F_{ex}}$ for $F_{ex}\gg1$",
+                  f"{m.source}: exponent {m.exponent.text()}, $a$ = {m.a.text()} ({_x(m.x_range)}); {g.text('$|a|<$')}"
+                  + context, g.verdict, _ballistic_rule("the measured window only"))]
+
+
+def zeta0_claim(table, context: str = "") -> list[Claim]:
+    """Independent of zeta0 at large forces: the same estimate of a as ``sqrt_claim``; the direct
+    zeta0 ratios in the largest tilted box beside it, with their distance from it."""
+    m = ballistic_measurement(table)
+    if m is None:
         return []
-    limit = {t["force"]: t for t in track_study.tilted_limits(table, min_particles=4000)}.get(TRACK_WINDOW)
-    parts, diffs = [], []
-    for r in others:
-        a = ref[r["particles"]]
-        d = r["friction"] / a["friction"] - 1.0
-        e = math.hypot(r["friction_error"] / r["friction"], a["friction_error"] / a["friction"])
-        diffs.append((d, e, _box_is_limit(limit, r["particles"])))
-        parts.append(f"$\\zeta_0={r['bare_friction']:g}$, $N={r['particles']}$: {100 * d:+.1f}$\\pm${100 * e:.1f}\\%")
-    at_limit = all(z is not None and abs(z) < AGREE_Z for *_, z in diffs)
-    within = all(abs(d) < ZETA0_TOL for d, _, _ in diffs)
-    verdict = ("yes" if within else "no") if at_limit else ("partly" if within else "open")
-    return [Claim("lf.track.zeta0", PART, "Sec.~III", r"at large forces $\zeta$ is independent of $\zeta_0$"
-                  r" (tilted pull)", "; ".join(parts), verdict,
-                  f"$F={TRACK_WINDOW:g}$ against $\\zeta_0=1$ in the same box: yes/no within {100 * ZETA0_TOL:.0f}\\% where"
-                  " that box is the justified limit at $\\zeta_0=1$, partly/open if it is not")]
+    g = margins.within(m.a, 0.0, A_TOL)
+    checks = "; ".join(f"$\\zeta_0={a:g}\\to{b:g}$, $N={n}$, $F={TRACK_WINDOW:g}$: $a$ = {e.text()} ({_x(x)},"
+                       f" {(e.value - m.a.value) / math.hypot(e.total, m.a.total):+.1f}$\\sigma$ from the limits' $a$)"
+                       for a, b, n, e, x in m.zeta0_checks)
+    return [Claim("lf.zeta0", PART, "Sec.~III", r"at large forces $\zeta$ is independent of the bare friction $\zeta_0$",
+                  f"$a$ = {m.a.text()} ({m.source}, {_x(m.x_range)}); {g.text('$|a|<$')}"
+                  + (f"; direct: {checks}" if checks else "") + context, g.verdict,
+                  _ballistic_rule("the estimate of the $\\sqrt{F}$ row; the direct $\\zeta_0$ ratios in a finite box check it"))]
 
 
-def density_claim(table, records) -> list[Claim]:
-    """The exponent over F = 1000 -> 5000 of the tilted N = 16000 boxes at every density, with the
-    intruder's collision rate against an undisturbed host's (nu/nu_B)."""
+def density_claim(table, records, context: str = "") -> list[Claim]:
+    """The exponent over F = 1000 -> TRACK_WINDOW of the stationary tilted N = 16000 boxes at every
+    density, with nu/nu_B of the dilute ones (``dilute_host.rate_ratios``, tilted runs only): open
+    where the window starts inside ``paper_crossover``, else every pair of densities within
+    DENSITY_TOL (``margins.within``; the worst pair decides)."""
+    f0 = 1000.0
     rows = {}
     for r in _tilted(table, restitution=0.9, bare_friction=1.0, particles=16000):
         rows.setdefault(r["packing_fraction"], {})[r["force"]] = r
-    ratio = {}
-    for rec in records:
-        p = rec["parameters"]
-        if p.get("pull_slope") and p["restitution"] == 0.9 and p["particles"] == 16000 and p["equilibration"] > 0:
-            ratio.setdefault(p["packing_fraction"], []).append(collision_rate_ratio(p, rec["summary"]))
-    parts = []
+    ratios = dilute_host.rate_ratios(records)
+    expo, parts = {}, []
     for phi, by_f in sorted(rows.items()):
-        if 1000.0 in by_f and TRACK_WINDOW in by_f:
-            a, b = by_f[1000.0], by_f[TRACK_WINDOW]
-            s = math.log(b["friction"] / a["friction"]) / math.log(TRACK_WINDOW / 1000.0)
-            nu = f", $\\nu/\\nu_B={np.mean(ratio[phi]):.2f}$" if phi in ratio and phi < point.PACKING_FRACTION else ""
-            parts.append(f"$\\varphi={phi:g}$: {s:.2f}{nu}")
+        if f0 in by_f and TRACK_WINDOW in by_f:
+            a, b = by_f[f0], by_f[TRACK_WINDOW]
+            span = math.log(TRACK_WINDOW / f0)
+            expo[phi] = Estimate(math.log(b["friction"] / a["friction"]) / span,
+                                 math.hypot(a["friction_error"] / a["friction"], b["friction_error"] / b["friction"]) / span)
+            nu = dilute_host.ratio_at(ratios, phi, TRACK_WINDOW, 16000, track_study.track.GOLDEN_SLOPE)
+            parts.append(f"$\\varphi={phi:g}$: {expo[phi].text(2)}"
+                         + (f", $\\nu/\\nu_B={nu:.2f}$" if phi < point.PACKING_FRACTION and math.isfinite(nu) else ""))
     if len(parts) < 2:
         return []
     points = [r for r in select(table, pull_slope=track_study.track.GOLDEN_SLOPE, restitution=0.9, bare_friction=1.0,
-                              particles=16000) if r["force"] in (1000.0, TRACK_WINDOW)]
-    return [Claim("lf.track.density", PART, "Sec.~III", r"the scaling law is independent of the packing fraction"
-                  r" (tilted pull, $N=16000$)", "exponent $F=1000\\to5000$: " + "; ".join(parts)
-                  + unstationary_points_note(points, "left out, not stationary"), "open",
-                  "the only window the tilted runs have at every density starts inside the dense host's crossover"
-                  " (local exponent 0.39 at $F=1000$--2000): no verdict above it")]
+                                particles=16000) if r["force"] in (f0, TRACK_WINDOW)]
+    cross = paper_crossover(table)
+    rule = (f"tilted, stationary, $N=16000$ (the only box with every density), exponent $F={f0:g}\\to{TRACK_WINDOW:g}$;"
+            f" open if the window starts inside the crossover ($F_x$, shared by every row), else yes if every pair"
+            f" of densities differs by less than {DENSITY_TOL:g} (margin rule)")
+    number = f"exponent $F={f0:g}\\to{TRACK_WINDOW:g}$: " + "; ".join(parts)
+    if cross is None or f0 < cross[0]:
+        verdict = "open"
+        number += (f"; the window starts inside the crossover ($F_x={cross[0]:g}$)" if cross else "; no crossover resolved")
+    else:
+        phis = sorted(expo)
+        worst = min((margins.within(Estimate(expo[p].value - expo[q].value, math.hypot(expo[p].stat, expo[q].stat)),
+                                    0.0, DENSITY_TOL) for p in phis for q in phis if p < q), key=lambda g: g.errors)
+        verdict = worst.verdict
+        number += f"; worst pair: {worst.text('difference')}"
+    return [Claim("lf.density", PART, "Sec.~III", r"the scaling law is independent of the packing fraction",
+                  number + unstationary_points_note(points, "left out, not stationary") + context, verdict, rule)]
 
 
 def track_fall_claim(table) -> list[Claim]:
@@ -147,5 +233,6 @@ def track_fall_claim(table) -> list[Claim]:
 
 
 def claims(c) -> list[Claim]:
+    """The three large-force claims of the paper on the paper's system, then the own track check."""
     t = c.table
-    return sqrt_claim(t) + density_claim(t, c.records) + zeta0_claim(t) + track_fall_claim(t)
+    return sqrt_claim(t) + zeta0_claim(t) + density_claim(t, c.records) + track_fall_claim(t)

@@ -1,0 +1,135 @@
+"""Dilute hosts in growing boxes: the intruder's collision rate against an undisturbed host's
+(nu/nu_B) per state point, and the rows of the dilute-host table (report Sec. "Large forces").
+
+A state point is (phi, F, N, pull direction): a run pulled along x and one pulled along the golden
+slope at the same (phi, F, N) meet different hosts (along x the intruder comes back into its own
+lane every lap), so their rates are never averaged together. Only runs after an equilibration
+(> 0) enter: the switch-on runs start the pull in the host at T = 1 and measure its first laps.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from microrheology import large_force
+from microrheology.report.references import cold_host_frictions, collision_rate_ratio
+from microrheology.simulator import SimulationParameters
+
+#: a dilute box "meets an undisturbed host" where its intruder's collision rate is at least this
+#: fraction of the Boltzmann rate of a cold host at its speed (below it, the host ahead already
+#: moves with the intruder or the intruder runs in the lane it cleared on a previous lap)
+UNDISTURBED_RATE = 0.9
+THEORIES = ("kinetic theory", "Boltzmann", "Enskog")
+
+
+@dataclass(frozen=True)
+class StatePoint:
+    """(phi, F, N, pull slope: 0 along x) of a run; the key nu/nu_B is grouped by."""
+
+    packing_fraction: float
+    force: float
+    particles: int
+    pull_slope: float = 0.0
+
+    @classmethod
+    def of(cls, parameters: dict) -> "StatePoint":
+        p = parameters
+        return cls(float(p["packing_fraction"]), float(p["pulling_force"]), int(p["particles"]),
+                   float(p.get("pull_slope", 0.0) or 0.0))
+
+
+@dataclass(frozen=True)
+class RateRatio:
+    """nu/nu_B of one state point: the mean over its runs, the standard error of that mean (NaN
+    with one run) and the number of runs."""
+
+    mean: float
+    error: float
+    runs: int
+
+
+def rate_ratios(records: Sequence[dict], restitution: float = 0.9, bare_friction: float = 1.0,
+                packing_fractions: Sequence[float] | None = None) -> dict[StatePoint, RateRatio]:
+    """nu/nu_B (``references.collision_rate_ratio``) per ``StatePoint`` of the equilibrated runs
+    at (``restitution``, ``bare_friction``) and, if given, ``packing_fractions``; axial and
+    tilted runs are separate state points."""
+    if not 0.0 <= restitution <= 1.0:
+        raise ValueError(f"restitution must be in [0, 1], got {restitution}")
+    if not bare_friction > 0:
+        raise ValueError(f"bare_friction must be > 0, got {bare_friction}")
+    groups: dict[StatePoint, list[float]] = {}
+    for r in records:
+        p = r["parameters"]
+        if not (math.isclose(p["restitution"], restitution) and math.isclose(p["bare_friction"], bare_friction)
+                and p.get("equilibration", 0.0) > 0):
+            continue
+        if packing_fractions is not None and not any(math.isclose(p["packing_fraction"], x) for x in packing_fractions):
+            continue
+        ratio = collision_rate_ratio(p, r["summary"])
+        if math.isfinite(ratio):
+            groups.setdefault(StatePoint.of(p), []).append(ratio)
+    out = {}
+    for key, v in groups.items():
+        v = np.asarray(v)
+        err = float(v.std(ddof=1) / math.sqrt(len(v))) if len(v) > 1 else math.nan
+        out[key] = RateRatio(float(v.mean()), err, len(v))
+    return out
+
+
+def ratio_at(ratios: dict[StatePoint, RateRatio], phi: float, force: float, particles: int,
+             pull_slope: float = 0.0) -> float:
+    """The mean nu/nu_B at one state point, NaN where no run was cached."""
+    r = ratios.get(StatePoint(float(phi), float(force), int(particles), float(pull_slope)))
+    return r.mean if r is not None else math.nan
+
+
+def theories(phi: float, force: float, particles: int) -> dict[str, float]:
+    """The cold-host frictions (paper's kinetic theory, Boltzmann, Enskog) at one state point,
+    with the densities of a box of ``particles`` disks."""
+    return cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=0.9, pulling_force=force,
+                                                    particles=particles))
+
+
+@dataclass(frozen=True)
+class TableRow:
+    """One line of the dilute-host table: a box at (phi, F, N) pulled along x, its friction, box
+    and fresh-partner temperatures and nu/nu_B; on the largest box's line (``largest``) the
+    estimate for N -> infinity (``large_force.best_estimate``) and its ratio to each theory."""
+
+    packing_fraction: float
+    force: float
+    particles: int
+    friction: float
+    error: float
+    temperature: float
+    fresh_temperature: float
+    rate_ratio: float
+    largest: bool
+    estimate: tuple[float, float, str] | None = None
+    over_theory: dict | None = None
+
+
+def table_rows(rows: Sequence[dict], records: Sequence[dict], phis: Sequence[float]) -> list[TableRow]:
+    """The table of the dilute hosts pulled along x (friction.csv ``rows``, run ``records``), per
+    phi and force, one line per box size."""
+    ratios = rate_ratios(records, packing_fractions=phis)
+    out = []
+    for phi in phis:
+        for t in large_force.limit_table(rows, 0.9, packing_fraction=phi):
+            k = int(np.argmax(t["sizes"]))
+            est = large_force.best_estimate(t)
+            th = theories(phi, t["force"], max(t["sizes"]))
+            for i, n in enumerate(t["sizes"]):
+                out.append(TableRow(phi, t["force"], n, float(t["friction"][i]), float(t["error"][i]),
+                                    float(t["temperature"][i]), float(t["fresh_partner_temperature"][i]),
+                                    ratio_at(ratios, phi, t["force"], n), i == k, est if i == k else None,
+                                    {w: est[0] / th[w] for w in THEORIES} if i == k else None))
+    return out
+
+
+def undisturbed_largest(table: Sequence[TableRow]) -> list[TableRow]:
+    """The largest boxes whose intruder meets an undisturbed host (nu/nu_B >= UNDISTURBED_RATE)."""
+    return [r for r in table if r.largest and r.rate_ratio >= UNDISTURBED_RATE]

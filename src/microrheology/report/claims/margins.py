@@ -1,0 +1,100 @@
+"""Threshold verdicts with their margins: a measured value with a statistical and (where known) a
+systematic error, compared with a threshold; the verdict names how far the value lies from the
+threshold in total errors, and a value within AT_THRESHOLD_ERRORS of it is "open (at the
+threshold)", with the verdict on each side named.
+
+An ``Estimate``'s systematic error is None where the code does not yet provide one (e.g. an
+N -> infinity limit before the spread between extrapolation forms is known); the margin text then
+says that the systematic error is not included.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+#: a value closer to its threshold than this many total errors is decided by neither side: one
+#: error is where a 1-sigma shift of the value would flip the verdict
+AT_THRESHOLD_ERRORS = 1.0
+AT_THRESHOLD = "open (at the threshold)"
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """A measured value, its statistical error and its systematic error (None: not yet known)."""
+
+    value: float
+    stat: float
+    sys: float | None = None
+
+    def __post_init__(self):
+        if not (self.stat >= 0 or math.isnan(self.stat)):
+            raise ValueError(f"stat must be >= 0, got {self.stat}")
+        if self.sys is not None and not self.sys >= 0:
+            raise ValueError(f"sys must be >= 0 or None, got {self.sys}")
+
+    @property
+    def total(self) -> float:
+        """sqrt(stat^2 + sys^2), the error every verdict uses."""
+        return math.hypot(self.stat, self.sys or 0.0)
+
+    def text(self, digits: int = 3) -> str:
+        sys = f" (stat) $\\pm${self.sys:.{digits}f} (sys)" if self.sys is not None else ""
+        return f"{self.value:.{digits}f}$\\pm${self.stat:.{digits}f}{sys}"
+
+
+@dataclass(frozen=True)
+class Margin:
+    """How far ``estimate`` lies on the good side of ``threshold`` (``distance``, positive: the claim
+    holds), in total errors (``errors``), and the verdict that gives."""
+
+    estimate: Estimate
+    threshold: float
+    distance: float
+    errors: float
+    verdict: str
+    sides: tuple[str, str]  # (verdict on the good side, on the bad side)
+
+    @property
+    def at_threshold(self) -> bool:
+        return self.verdict == AT_THRESHOLD
+
+    def text(self, what: str = "value", digits: int = 3) -> str:
+        """"margin: {what} ... against ... : +d (k errors[, sys not included])"."""
+        sys = "" if self.estimate.sys is not None else "; systematic error not yet included"
+        side = (f"; {self.sides[0]} if the value is on the good side, {self.sides[1]} if not"
+                if self.at_threshold else "")
+        errors = f"{self.errors:+.1f}" if math.isfinite(self.errors) else "no error"
+        return (f"margin {self.distance:+.{digits}f} ({errors} errors) from {what} {self.threshold:g}{sys}{side}")
+
+
+def _verdict(distance: float, error: float, good: str, bad: str) -> tuple[str, float]:
+    errors = distance / error if error > 0 else (math.copysign(math.inf, distance) if distance else 0.0)
+    if not math.isfinite(distance):
+        return "open", math.nan
+    if abs(errors) < AT_THRESHOLD_ERRORS:
+        return AT_THRESHOLD, errors
+    return (good if errors > 0 else bad), errors
+
+
+def within(estimate: Estimate, target: float, tolerance: float, good: str = "yes", bad: str = "no") -> Margin:
+    """|value - target| below ``tolerance``: ``good`` where it is so by more than
+    AT_THRESHOLD_ERRORS total errors, ``bad`` where it exceeds it by as much, else at the threshold."""
+    if not tolerance >= 0:
+        raise ValueError(f"tolerance must be >= 0, got {tolerance}")
+    d = tolerance - abs(estimate.value - target)
+    v, k = _verdict(d, estimate.total, good, bad)
+    return Margin(estimate, tolerance, d, k, v, (good, bad))
+
+
+def below(estimate: Estimate, threshold: float, good: str = "yes", bad: str = "no") -> Margin:
+    """value below ``threshold`` (same margin rule as ``within``)."""
+    d = threshold - estimate.value
+    v, k = _verdict(d, estimate.total, good, bad)
+    return Margin(estimate, threshold, d, k, v, (good, bad))
+
+
+def above(estimate: Estimate, threshold: float, good: str = "yes", bad: str = "no") -> Margin:
+    """value above ``threshold`` (same margin rule as ``within``)."""
+    d = estimate.value - threshold
+    v, k = _verdict(d, estimate.total, good, bad)
+    return Margin(estimate, threshold, d, k, v, (good, bad))
