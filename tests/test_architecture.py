@@ -108,3 +108,40 @@ def test_notebooks_are_thin():
     long = {f.name: n for f in (REPO_ROOT / "analysis").glob("*.py")
             if (n := _script_lines(f.read_text())) > 150}
     assert not long, f"notebooks over 150 lines (logic belongs in src/): {long}"
+
+
+#: notebooks that still define functions or loop over run records (to be moved into src/); the
+#: test below fails when one of them no longer does, so the list can only shrink
+NOT_YET_THIN = {"report_host_order.py", "report_large_force.py", "simulation_validation.py"}
+RECORD_NAMES = {"records", "recs", "runs"}
+
+
+def notebook_reductions(text: str) -> list[str]:
+    """What a notebook computes that belongs in src/: function definitions, and loops or
+    comprehensions over run records (an iterable naming ``records``/``runs`` or calling
+    ``campaign_records``)."""
+    found = []
+    for node in ast.walk(ast.parse(text)):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):  # a sort key lambda is no reduction
+            found.append(f"line {node.lineno}: a function")
+        iters = [node.iter] if isinstance(node, ast.For) else [g.iter for g in node.generators] \
+            if isinstance(node, (ast.ListComp, ast.SetComp, ast.DictComp, ast.GeneratorExp)) else []
+        for it in iters:
+            names = {n.id for n in ast.walk(it) if isinstance(n, ast.Name)} | \
+                    {n.attr for n in ast.walk(it) if isinstance(n, ast.Attribute)}
+            if names & (RECORD_NAMES | {"campaign_records"}):
+                found.append(f"line {it.lineno}: a loop over run records")
+    return found
+
+
+def test_the_reduction_finder_sees_functions_and_loops_over_records():
+    assert notebook_reductions("x = [r for r in table]\nfor a in b:\n    pass\n") == []
+    assert len(notebook_reductions("def f():\n    pass\n")) == 1
+    assert len(notebook_reductions("y = [r['x'] for r in claims.campaign_records()]\n")) == 1
+    assert len(notebook_reductions("for r in records:\n    pass\n")) == 1
+
+
+def test_notebooks_define_no_function_and_loop_over_no_run_records():
+    found = {f.name: r for f in sorted((REPO_ROOT / "analysis").glob("*.py")) if (r := notebook_reductions(f.read_text()))}
+    assert not {k: v for k, v in found.items() if k not in NOT_YET_THIN}, "reductions belong in src/ with a test"
+    assert set(found) >= NOT_YET_THIN, f"no longer computing in the notebook: {NOT_YET_THIN - set(found)}"

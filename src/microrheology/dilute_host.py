@@ -133,3 +133,42 @@ def table_rows(rows: Sequence[dict], records: Sequence[dict], phis: Sequence[flo
 def undisturbed_largest(table: Sequence[TableRow]) -> list[TableRow]:
     """The largest boxes whose intruder meets an undisturbed host (nu/nu_B >= UNDISTURBED_RATE)."""
     return [r for r in table if r.largest and r.rate_ratio >= UNDISTURBED_RATE]
+
+
+def numbers(table: Sequence[TableRow], records: Sequence[dict], keys: set, cache_bytes: int) -> dict:
+    """The section's numbers (before formatting): runs and CPU hours of the sweep's ``records``
+    (those whose key is in ``keys``), sizes, justified limits, temperature, fresh-partner and
+    nu/nu_B ranges, the largest boxes' ratios to the Enskog drag and the kinetic theory, and the
+    undisturbed largest boxes."""
+    mine = [r for r in records if r["key"] in keys]
+    largest = [r for r in table if r.largest]
+    fresh = [r.fresh_temperature for r in largest if math.isfinite(r.fresh_temperature)]
+    ratios = [r.rate_ratio for r in table if math.isfinite(r.rate_ratio)]
+    return {"runs": len(mine), "cpu_hours": sum(r["wall_seconds"] for r in mine) / 3600, "megabytes": cache_bytes / 1e6,
+            "sizes": sorted({r.particles for r in table}),
+            "justified": sum(r.estimate[2] == "limit" for r in largest),
+            "temperature": (min(r.temperature for r in largest), max(r.temperature for r in largest)),
+            "fresh": (min(fresh), max(fresh)) if fresh else None,
+            "enskog": (min(r.over_theory["Enskog"] for r in largest), max(r.over_theory["Enskog"] for r in largest)),
+            "kinetic": (min(r.over_theory["kinetic theory"] for r in largest),
+                        max(r.over_theory["kinetic theory"] for r in largest)),
+            "rate": (min(ratios), max(ratios)) if ratios else None,
+            "undisturbed": [(r.packing_fraction, r.force, r.over_theory["Boltzmann"], r.over_theory["Enskog"])
+                            for r in undisturbed_largest(table)]}
+
+
+def box_points(entries: Sequence[dict], particles: int) -> list[tuple[float, float, float]]:
+    """(F, zeta, error) of one box size across the entries of a ``large_force.limit_table``."""
+    return [(t["force"], float(t["friction"][i]), float(t["error"][i])) for t in entries
+            for i, n in enumerate(t["sizes"]) if n == particles]
+
+
+def theory_curves(phi: float, forces: Sequence[float], particles: int = 64000) -> dict[str, np.ndarray]:
+    """``theories`` along ``forces`` (the figure's curves), per theory."""
+    out = [theories(phi, f, particles) for f in forces]
+    return {k: np.array([o[k] for o in out]) for k in THEORIES}
+
+
+def cache_bytes(cache, keys) -> int:
+    """Bytes the cached runs with these content keys take (every file of each key)."""
+    return sum(f.stat().st_size for k in keys for f in cache.glob(k + ".*"))

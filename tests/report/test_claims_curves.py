@@ -6,11 +6,11 @@ from microrheology.report.claims import curves
 FORCES = (1.0, 2.0, 5.0, 10.0, 50.0, 250.0, 500.0, 1000.0, 5000.0)
 
 
-def row(force, z, zh=None, rel=0.03, stationary=True):
+def row(force, z, zh=None, rel=0.03, stationary=True, share=0.0):
     zh = z if zh is None else zh
     return dict(force=force, friction=z, friction_error=rel * z, friction_host_frame=zh,
                 friction_host_frame_error=rel * zh, stationary=stationary, particles=1000,
-                stationarity_z=0.0 if stationary else 4.0)
+                stationarity_z=0.0 if stationary else 4.0, intruder_velocity=force / z, host_velocity=share * force / z)
 
 
 def flat(force):  # a plateau up to F ~ 10, then thinning to a minimum at 250, then the rise
@@ -28,18 +28,21 @@ def test_plateau_states():
     assert curves.plateau_state(noisy, "lab")[0] == "unresolved"
 
 
-def test_plateau_claim_is_judged_in_the_host_frame():
-    """The paper: visible at eps = 0.1 only. The lab friction flat everywhere (compressed toward
-    N zeta0), the host frame still falling at eps = 0.9 and 0.7: yes; at 0.7 flat as well: partly."""
-    def sweep(host):
-        return [row(f, flat(f), host(f)) for f in FORCES]
+def test_plateau_claim_is_judged_in_the_lab_frame_and_open_where_the_box_drifts():
+    """The paper: visible at eps = 0.1 only, in the lab frame. Where the host drifts at less than
+    DRIFT_SHARE_MAX of the intruder's speed, the lab states decide; where it drifts faster the
+    small-force friction is the box's: open, whatever the host frame says."""
+    def sweep(lab, share=0.0):
+        return [row(f, lab(f), flat(f), share=share) for f in FORCES]
     main = {0.9: sweep(falling), 0.7: sweep(falling), 0.1: sweep(flat)}
-    c = curves.plateau_claim(main)
-    assert c.verdict == "yes" and "(lab frame: no)" in c.number
+    assert curves.plateau_claim(main).verdict == "yes"
     main[0.7] = sweep(flat)
     assert curves.plateau_claim(main).verdict == "partly"
     main[0.1] = sweep(falling)
     assert curves.plateau_claim(main).verdict == "no"
+    drifting = {e: sweep(flat, share=0.5) for e in (0.9, 0.7, 0.1)}  # the N = 1000 box: host drift u/v 0.5
+    c = curves.plateau_claim(drifting)
+    assert c.verdict == "open" and "up to 0.50" in c.number
 
 
 def test_an_unstationary_point_does_not_enter():
@@ -60,12 +63,10 @@ def test_collapse_and_minimum():
     assert curves.minimum_claim(main).verdict == "no"
 
 
-def test_model_minimum_rule(monkeypatch):
+def test_model_minimum_rule_is_judged_on_the_reconstruction(monkeypatch):
     fake = {"printed": {0.9: np.nan, 0.7: np.nan, 0.1: np.nan}}
     monkeypatch.setattr(curves, "model_minima", lambda form: fake.get(form, {0.9: 100.0, 0.7: 130.0, 0.1: 160.0}))
     c = curves.model_minimum_claim()
-    assert c.verdict == "no" and "printed diverges" in c.number and ", yes" in c.number
-    fake["printed"] = {0.9: 100.0, 0.7: 100.0, 0.1: 1000.0}
+    assert c.verdict == "yes" and c.basis == "reconstructed" and "printed Eq.~(2): diverges, diverges, diverges" in c.number
+    monkeypatch.setattr(curves, "model_minima", lambda form: {0.9: 100.0, 0.7: 100.0, 0.1: 1000.0})
     assert curves.model_minimum_claim().verdict == "no"
-    fake["printed"] = {0.9: 100.0, 0.7: 150.0, 0.1: 200.0}
-    assert curves.model_minimum_claim().verdict == "yes"

@@ -6,6 +6,7 @@ import numpy as np
 from microrheology.report.claims import large_forces as lf
 from microrheology.report.references import cold_host_frictions
 from microrheology.simulator import SimulationParameters
+from microrheology.track import GOLDEN_SLOPE
 
 FORCES = (250.0, 1000.0, 2000.0, 5000.0, 10000.0, 20000.0)
 SIZES = (1000, 4000, 16000)
@@ -15,6 +16,11 @@ def row(f, n, z, phi=0.8, z0=1.0, stationary=True, rel=0.002):
     return dict(packing_fraction=phi, restitution=0.9, bare_friction=z0, force=f, particles=n, friction=z,
                 friction_error=rel * z, temperature=1.0 + 1e-3 * f / (z0 * n), stationary=stationary,
                 stationarity_z=0.0 if stationary else 4.0, pull_slope=0.0)
+
+
+def both(table):
+    """The table and a tilted copy: the tilted rows set the crossover every row shares (track.paper_crossover)."""
+    return table + [dict(r, pull_slope=GOLDEN_SLOPE) for r in table]
 
 
 def sqrt_table(kappa=0.6, phi=0.8, z0=1.0, scale=1.0):
@@ -35,32 +41,32 @@ def test_crossover_end_is_where_the_largest_box_reaches_one_half():
 
 
 def test_sqrt_law_on_justified_limits_and_on_the_largest_box():
-    law, onset = lf.sqrt_law_claims(sqrt_table())
+    law, onset = lf.sqrt_law_claims(both(sqrt_table()))
     assert law.verdict == "yes" and onset.verdict == "note" and "$F\\gtrsim250$" in onset.number
-    rising = lf.sqrt_law_claims(drifting_table({1000: 0.40, 4000: 0.46, 16000: 0.49}))[0]
+    rising = lf.sqrt_law_claims(both(drifting_table({1000: 0.40, 4000: 0.46, 16000: 0.49})))[0]
     assert rising.verdict == "partly" and "0.40, 0.46, 0.49 for $N=1000, 4000, 16000$" in rising.number
-    flat = lf.sqrt_law_claims(drifting_table({1000: 0.3, 4000: 0.3, 16000: 0.3}))[0]
+    flat = lf.sqrt_law_claims(both(drifting_table({1000: 0.3, 4000: 0.3, 16000: 0.3})))[0]
     assert flat.verdict == "no"
-    falling = lf.sqrt_law_claims(drifting_table({1000: 0.49, 4000: 0.46, 16000: 0.40}))[0]
+    falling = lf.sqrt_law_claims(both(drifting_table({1000: 0.49, 4000: 0.46, 16000: 0.40})))[0]
     assert falling.verdict == "no"  # far from 1/2 in the largest box, and moving away as N grows
 
 
 def test_an_unstationary_box_is_left_out_of_the_limits():
     table = sqrt_table() + [row(f, 64000, 2 * math.sqrt(0.6 * f), stationary=False) for f in FORCES]
-    law = lf.sqrt_law_claims(table)[0]
+    law = lf.sqrt_law_claims(both(table))[0]
     assert law.verdict == "yes" and "not stationary: $N=64000$" in law.number
-    assert lf.sqrt_law_claims([dict(r, stationary=True) for r in table])[0].verdict != "yes"
+    assert lf.sqrt_law_claims(both([dict(r, stationary=True) for r in table]))[0].verdict != "yes"
 
 
 def test_exponent_bound_only_from_a_limit_above_the_crossover():
-    assert lf.exponent_bound_claims(sqrt_table()) == []  # every limit justified: nothing to bound
+    assert lf.exponent_bound_claims(both(sqrt_table())) == []  # every limit justified: nothing to bound
     # beyond F = 2000 the friction grows as F^0.44 and falls like ln N: bounds 0.44 < 0.45
     table = [r if r["force"] < 5000 else dict(r, friction=math.sqrt(1200.0) * (r["force"] / 2000) ** 0.44
                                                  * (1 + 0.1 * math.log(16000 / r["particles"]))) for r in sqrt_table()]
-    (bound,) = lf.exponent_bound_claims(table)
+    (bound,) = lf.exponent_bound_claims(both(table))
     assert bound.verdict == "no" and "$F=2000\\to5000$" in bound.number
     inside = [dict(r, friction=r["friction"] + 30.0) if r["force"] < 5000 else r for r in table]
-    assert lf.exponent_bound_claims(inside) == []  # justified limits only inside the crossover
+    assert lf.exponent_bound_claims(both(inside)) == []  # justified limits only inside the crossover
 
 
 def zeta0_table(scale_limit, scale_box=None):
@@ -77,9 +83,9 @@ def zeta0_table(scale_limit, scale_box=None):
 
 
 def test_zeta0_independence_for_n_to_infinity():
-    assert lf.zeta0_infinite_claim(zeta0_table(1.0))[0].verdict == "yes"
-    assert lf.zeta0_infinite_claim(zeta0_table(1.2))[0].verdict == "no"
-    partly = lf.zeta0_infinite_claim(zeta0_table(1.16, scale_box=1.001))[0]  # limits apart in the crossover only
+    assert lf.zeta0_infinite_claim(both(zeta0_table(1.0)))[0].verdict == "yes"
+    assert lf.zeta0_infinite_claim(both(zeta0_table(1.2)))[0].verdict == "no"
+    partly = lf.zeta0_infinite_claim(both(zeta0_table(1.16, scale_box=1.001)))[0]  # limits apart in the crossover only
     assert partly.verdict in ("partly", "no")
     assert "crossover" in partly.number
 
@@ -114,4 +120,4 @@ def test_density_and_dilute_law_need_an_undisturbed_host(monkeypatch):
     kt = dilute_table(lambda phi, f: cold_host_frictions(SimulationParameters(
         packing_fraction=phi, restitution=0.9, pulling_force=f, particles=16000))["kinetic theory"])
     assert lf.dilute_law_claim(kt, [])[0].verdict == "yes"
-    assert lf.density_infinite_claim(table, [])[0].verdict in ("yes", "no")  # decided once every phi has values
+    assert lf.density_infinite_claim(both(table), [])[0].verdict in ("yes", "no")  # decided once every phi has values

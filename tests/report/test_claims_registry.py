@@ -48,3 +48,18 @@ def test_the_registry_has_one_part_per_part_of_the_paper():
     assert [p.name for p in claims.PARTS] == ["Schematic model", "Kinetic theory", "Fits", "Simulated curves",
                                               "Large forces", "Host drift and box size"]
     assert [p.needs_data for p in claims.PARTS] == [False, False, True, True, True, True]
+
+
+def test_claims_on_the_reconstruction_are_counted_apart():
+    rows = [Claim("a", "A", "w", "x", "1", "no", "r"), Claim("b", "A", "w", "x", "1", "yes", "r", basis="reconstructed"),
+            Claim("c", "A", "w", "x", "1", "open (at the threshold)", "r"),
+            Claim("d", "A", "w", "x", "1", "error", "r", claims.PRINTED)]
+    n = count_macros(rows)
+    assert (n["ClaimsPaperTotal"], n["ClaimsOwnReasonTotal"], n["ClaimsOwnReasonNo"], n["ClaimsReconstructedYes"],
+            n["ClaimsPaperAtThreshold"], n["ClaimsPrintedTotal"]) == (3, 2, 1, 1, 1, 1)
+    text = claims_table(rows)
+    assert "(reconstructed Eq.~(2))" in text and "(at the thres\\-hold)" in text
+    with pytest.raises(ValueError, match="reconstruction"):
+        Claim("e", "A", "w", "x", "1", "note", "r", claims.OWN, basis="reconstructed")
+    with pytest.raises(ValueError, match="basis"):
+        Claim("f", "A", "w", "x", "1", "yes", "r", basis="other")

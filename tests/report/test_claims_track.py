@@ -17,30 +17,36 @@ def tilted(exponent=0.5, forces=(1000.0, 5000.0, 10000.0, 20000.0), sizes=(4000,
     return [row(f, n, 1.5 * f ** exponent * (1 + finite / n)) for f in forces for n in sizes]
 
 
-def test_sqrt_law_on_two_justified_limits():
-    assert tc.sqrt_claim(tilted(0.5))[0].verdict == "yes"
-    assert tc.sqrt_claim(tilted(0.42))[0].verdict == "no"
-
-
-def test_sqrt_law_on_the_largest_box_where_it_is_the_limit():
-    # only F = 5000 has three sizes; N = 16000 has the window's forces and equals the limit at 5000
-    rows = [r for r in tilted(0.5, finite=1.0) if r["force"] == 5000.0 or r["particles"] == 16000]
-    law = tc.sqrt_claim(rows)[0]
-    assert law.verdict == "partly" and "is the justified limit" in law.number
-    # a box still 10 % above the limit decides nothing
-    rows = [r for r in tilted(0.5, finite=2e3) if r["force"] == 5000.0 or r["particles"] == 16000]
-    assert tc.sqrt_claim(rows)[0].verdict == "open"
-    # non-stationary rows are left out
+def test_sqrt_law_on_two_justified_limits_with_its_margin():
+    assert tc.sqrt_claim(tilted(0.5))[0].verdict == "yes"  # a = 0: 0.1 from the threshold, far beyond the error
+    assert tc.sqrt_claim(tilted(0.42))[0].verdict == "no"  # a = 0.16
+    edge = tc.sqrt_claim(tilted(0.45))[0]  # a = 0.1: on the threshold
+    assert edge.verdict == "open (at the threshold)" and "systematic error not yet included" in edge.number
+    # without two justified limits above the crossover, or with the rows not stationary: open
+    assert tc.sqrt_claim([r for r in tilted(0.5) if r["force"] == 5000.0 or r["particles"] == 16000])[0].verdict == "open"
     assert tc.sqrt_claim([dict(r, stationary=False) for r in tilted()])[0].verdict == "open"
 
 
-def test_zeta0_independence_in_the_box_that_is_the_limit():
-    base = tilted(0.5, forces=(5000.0,), finite=1.0)
-    same = base + [row(5000.0, 16000, base[1]["friction"] * 1.02, z0=z0) for z0 in (0.5, 2.0)]
-    assert tc.zeta0_claim(same)[0].verdict == "yes"
-    off = base + [row(5000.0, 16000, base[1]["friction"] * 1.3, z0=2.0)]
-    assert tc.zeta0_claim(off)[0].verdict == "no"
-    assert tc.zeta0_claim(base) == []
+def test_sqrt_and_zeta0_rows_are_one_measurement():
+    """zeta = sqrt(F) Phi(zeta0/sqrt(F)) with Phi ~ x^-a: both rows judged on the same a, whatever
+    the direct zeta0 ratio in one box says; the direct ratio is its check (a of the box, x window)."""
+    for a in (0.0, 0.2):
+        rows = [row(f, n, 1.5 * f ** (0.5 - a / 2) * (1 + 1.0 / n)) for f in (1000.0, 5000.0, 10000.0, 20000.0)
+                for n in (4000, 16000, 64000)]
+        rows += [row(5000.0, 16000, 1.5 * 5000.0 ** (0.5 - a / 2) * z0 ** a * (1 + 1.0 / 16000), z0=z0) for z0 in (0.5, 2.0)]
+        (s,), (z,) = tc.sqrt_claim(rows), tc.zeta0_claim(rows)
+        assert s.verdict == z.verdict == ("yes" if a == 0 else "no")
+        m = tc.ballistic_measurement(rows)
+        assert abs(m.a.value - a) < 1e-6 and [round(c[3].value, 6) for c in m.zeta0_checks] == [round(a, 6)] * 2
+        assert "$\\zeta_0=0.5\\to1$, $N=16000$" in z.number
+    assert tc.zeta0_claim(tilted(0.5, forces=(5000.0,))) == []
+
+
+def test_one_crossover_for_every_row():
+    bent = [dict(r, friction=r["friction"] + 30.0 * (r["force"] < 5000)) for r in tilted(0.5, forces=(1000.0, 2000.0, 5000.0,
+                                                                                                      10000.0, 20000.0))]
+    assert tc.paper_crossover(bent)[0] == 5000.0  # local exponent within 0.1 of 1/2 from 5000 on
+    assert tc.paper_crossover([dict(r, pull_slope=0.0) for r in bent]) is None  # the pull along x sets nothing
 
 
 def test_the_axial_fall_is_the_track_when_the_tilted_friction_does_not_move():
@@ -58,6 +64,17 @@ def test_the_density_row_names_the_tilted_points_it_leaves_out_as_not_stationary
     table += [row(1000.0, 16000, 20.0, phi=0.2), row(5000.0, 16000, 35.0, phi=0.2, stationary=False)]
     (claim,) = tc.density_claim(table, records=[])
     assert "$\\varphi=0.2$: " not in claim.number  # not judged on the failing point
+    assert claim.verdict == "open"  # no crossover resolved in this table
     assert claim.number.endswith("; left out, not stationary: $\\varphi=0.2$, $\\varepsilon=0.9$, $F=5000$ ($z=4.0$)")
     (clean,) = tc.density_claim([r for r in table if r["packing_fraction"] != 0.2], records=[])
     assert "not stationary" not in clean.number
+
+
+def test_the_density_row_is_judged_above_the_crossover_only():
+    dense = tilted(0.5, forces=(500.0, 1000.0, 2000.0, 5000.0, 10000.0), finite=1.0)  # crossover passed from 500 on
+    same = dense + [row(f, 16000, 0.7 * f ** 0.5, phi=0.05) for f in (1000.0, 5000.0)]
+    assert tc.density_claim(same, records=[])[0].verdict == "yes"
+    apart = dense + [row(f, 16000, 0.7 * f ** 0.35, phi=0.05) for f in (1000.0, 5000.0)]
+    assert tc.density_claim(apart, records=[])[0].verdict == "no"
+    inside = [dict(r, friction=r["friction"] + 30.0 * (r["force"] < 2000)) for r in same]
+    assert tc.density_claim(inside, records=[])[0].verdict == "open"

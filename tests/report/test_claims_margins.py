@@ -1,0 +1,41 @@
+"""The margin rule of the claims' threshold verdicts (claims.margins)."""
+import math
+
+import pytest
+
+from microrheology.report.claims import margins
+from microrheology.report.claims.margins import AT_THRESHOLD, Estimate
+
+
+def test_total_error_adds_stat_and_sys_in_quadrature():
+    assert Estimate(1.0, 0.3, 0.4).total == pytest.approx(0.5)
+    assert Estimate(1.0, 0.3).total == pytest.approx(0.3)  # systematic error not yet known
+    with pytest.raises(ValueError, match="stat"):
+        Estimate(1.0, -0.1)
+    with pytest.raises(ValueError, match="sys"):
+        Estimate(1.0, 0.1, -0.1)
+
+
+def test_within_one_total_error_of_the_threshold_is_open():
+    # the tilted exponent: 0.4499 +- 0.003 against 1/2 +- 0.05
+    knife = margins.within(Estimate(0.4499, 0.003), 0.5, 0.05)
+    assert knife.verdict == AT_THRESHOLD and knife.distance == pytest.approx(-1e-4)
+    assert "yes if the value is on the good side, no if not" in knife.text()
+    assert margins.within(Estimate(0.47, 0.003), 0.5, 0.05).verdict == "yes"  # 6.7 errors inside
+    assert margins.within(Estimate(0.40, 0.003), 0.5, 0.05).verdict == "no"
+    # a systematic error can move a verdict to the threshold
+    assert margins.within(Estimate(0.455, 0.003), 0.5, 0.05).verdict == "yes"
+    assert margins.within(Estimate(0.455, 0.003, 0.01), 0.5, 0.05).verdict == AT_THRESHOLD
+    m = margins.within(Estimate(0.47, 0.003), 0.5, 0.05)
+    assert m.errors == pytest.approx(0.02 / 0.003) and "systematic error not yet included" in m.text()
+    assert "not yet included" not in margins.within(Estimate(0.47, 0.003, 0.001), 0.5, 0.05).text()
+    with pytest.raises(ValueError, match="tolerance"):
+        margins.within(Estimate(0.47, 0.003), 0.5, -0.05)
+
+
+def test_one_sided_thresholds_and_their_own_words():
+    assert margins.below(Estimate(1.0, 0.1), 2.0).verdict == "yes"
+    assert margins.above(Estimate(1.0, 0.1), 2.0, good="a", bad="b").verdict == "b"
+    assert margins.above(Estimate(1.95, 0.1), 2.0).verdict == AT_THRESHOLD
+    exact = margins.below(Estimate(1.0, 0.0), 2.0)  # no error: decided by the value
+    assert exact.verdict == "yes" and math.isinf(exact.errors)

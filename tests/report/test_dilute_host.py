@@ -1,0 +1,68 @@
+"""nu/nu_B per state point and the dilute-host table (microrheology.dilute_host) on synthetic runs
+whose collision rates are set to known ratios of the Boltzmann rate."""
+import math
+
+import pytest
+
+from microrheology import dilute_host
+from microrheology.report import dilute_host as dilute_report
+from microrheology.report.references import boltzmann_collision_rate
+from microrheology.simulator import SimulationParameters
+from microrheology.track import GOLDEN_SLOPE
+
+
+def run(ratio, phi=0.2, force=5000.0, n=16000, slope=0.0, seed=1, eq=10.0, v=50.0, t=100.0):
+    params = dict(packing_fraction=phi, restitution=0.9, bare_friction=1.0, pulling_force=force, particles=n,
+                  duration=t, equilibration=eq, pull_slope=slope, seed=seed)
+    p = SimulationParameters(**{k: x for k, x in params.items() if k != "seed"})
+    summary = dict(intruder_velocity=v, simulated_time=t, intruder_collisions=ratio * t * boltzmann_collision_rate(p, v))
+    return dict(key=f"{phi}-{force}-{n}-{slope}-{seed}", parameters=params, summary=summary, wall_seconds=3600.0)
+
+
+def test_axial_and_tilted_runs_at_the_same_state_point_are_kept_apart():
+    recs = [run(0.24, seed=1), run(0.26, seed=2), run(1.0, slope=GOLDEN_SLOPE, seed=3)]
+    ratios = dilute_host.rate_ratios(recs)
+    axial = ratios[dilute_host.StatePoint(0.2, 5000.0, 16000, 0.0)]
+    tilted = ratios[dilute_host.StatePoint(0.2, 5000.0, 16000, GOLDEN_SLOPE)]
+    assert axial.mean == pytest.approx(0.25) and axial.runs == 2 and axial.error == pytest.approx(0.01)
+    assert tilted.mean == pytest.approx(1.0) and tilted.runs == 1 and math.isnan(tilted.error)
+    assert dilute_host.ratio_at(ratios, 0.2, 5000.0, 16000) == pytest.approx(0.25)  # not (0.24 + 0.26 + 1) / 3
+    assert math.isnan(dilute_host.ratio_at(ratios, 0.2, 1000.0, 16000))
+
+
+def test_switch_on_runs_other_states_and_bad_input():
+    recs = [run(0.5, eq=0.0), run(0.7, phi=0.05), run(0.9)]
+    assert set(dilute_host.rate_ratios(recs)) == {dilute_host.StatePoint(0.05, 5000.0, 16000),
+                                                   dilute_host.StatePoint(0.2, 5000.0, 16000)}
+    assert set(dilute_host.rate_ratios(recs, packing_fractions=(0.05,))) == {dilute_host.StatePoint(0.05, 5000.0, 16000)}
+    assert dilute_host.rate_ratios(recs)[dilute_host.StatePoint(0.2, 5000.0, 16000)].mean == pytest.approx(0.9)
+    with pytest.raises(ValueError, match="restitution"):
+        dilute_host.rate_ratios(recs, restitution=1.5)
+    with pytest.raises(ValueError, match="bare_friction"):
+        dilute_host.rate_ratios(recs, bare_friction=0.0)
+
+
+def table_row(phi, f, n, z, slope=0.0):
+    return dict(packing_fraction=phi, restitution=0.9, bare_friction=1.0, force=f, particles=n, friction=z,
+                friction_error=0.01 * z, temperature=1.0 + 1e3 / n, stationary=True, pull_slope=slope,
+                ahead_temperature=math.nan, collision_partner_temperature=math.nan, fresh_partner_temperature=2.0)
+
+
+def test_table_rows_take_the_ratio_of_the_axial_runs_only():
+    rows = [table_row(0.2, 5000.0, n, 20.0 + 1e4 / n) for n in (4000, 16000)] + [table_row(0.2, 5000.0, 16000, 35.0,
+                                                                                            GOLDEN_SLOPE)]
+    recs = [run(0.24, n=16000), run(0.3, n=4000), run(1.0, n=16000, slope=GOLDEN_SLOPE)]
+    table = dilute_host.table_rows(rows, recs, (0.2,))
+    assert [(r.particles, r.largest) for r in table] == [(4000, False), (16000, True)]  # the tilted row is not a box here
+    assert table[1].rate_ratio == pytest.approx(0.24) and table[0].rate_ratio == pytest.approx(0.3)
+    est = table[1].estimate
+    assert est[2] == "N=16000" and est[0] == pytest.approx(20.0 + 1e4 / 16000)  # two sizes: no justified limit
+    th = dilute_host.theories(0.2, 5000.0, 16000)
+    assert table[1].over_theory["Enskog"] == pytest.approx(est[0] / th["Enskog"])
+    assert dilute_host.undisturbed_largest(table) == []
+    n = dilute_host.numbers(table, recs, {recs[0]["key"]}, 2_000_000)
+    assert (n["runs"], n["cpu_hours"], n["megabytes"], n["sizes"]) == (1, 1.0, 2.0, [4000, 16000])
+    assert n["rate"] == pytest.approx((0.24, 0.3))
+    text = dilute_report.numbers_tex(n)
+    assert "\\newcommand{\\DHRateLow}{0.24}" in text and "\\newcommand{\\DHUndisturbed}{none}" in text
+    assert dilute_report.table_tex(table).count("\\\\") == 1 + 2  # the header line and two boxes
