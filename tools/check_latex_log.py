@@ -5,7 +5,9 @@ page ("Float too large", which cuts off the figure's bottom and its caption). In
 (``paper/*.tex``, ``paper/sections/*.tex``) against the macros of ``paper/generated/*.tex``: a
 generated macro used in the text whose value is a placeholder ("--", "nan", "inf", empty), or a
 word (e.g. "none") used in math mode, as in "$F_{ex}=\\HHAffordableForce$". PLACEHOLDERS=ok (a draft
-build without campaign data, as in tools/run_notebooks.py) skips the macro check.
+build without campaign data, as in tools/run_notebooks.py) skips the macro check. In the claims
+table (between the CLAIMS_BEGIN and CLAIMS_END lines that paper/sections/claims.tex writes to
+the log): an overfull hbox wider than OVERFULL_MAX_PT.
 Usage: python tools/check_latex_log.py paper/main.log paper/reproduction.log
 """
 import os
@@ -20,12 +22,25 @@ BAD = [
     re.compile(r"File `[^']*' not found"),
     re.compile(r"Float too large for page by [0-9.]+pt"),
 ]
+#: the claims table's narrow columns must not overfill: a verdict or a number running into the next
+#: column is unreadable; 1 pt is below what the eye sees, above rounding in TeX's line breaking
+OVERFULL_MAX_PT = 1.0
+CLAIMS_BEGIN, CLAIMS_END = "CLAIMS-TABLE-BEGIN", "CLAIMS-TABLE-END"
+OVERFULL = re.compile(r"Overfull \\hbox \(([0-9.]+)pt too wide\)[^\n]*")
 PLACEHOLDER_VALUES = {"--", "nan", "inf", "-inf", "NaN", "None", ""}
 MACRO_DEF = re.compile(r"\\newcommand\{\\([A-Za-z]+)\}\{(.*)\}\s*$")
 
 
 def log_problems(text: str) -> list[str]:
     return [m.group(0) for pattern in BAD for m in pattern.finditer(text)]
+
+
+def claims_table_overfull(text: str) -> list[str]:
+    """The overfull hboxes wider than OVERFULL_MAX_PT between the claims table's log markers."""
+    out = []
+    for block in re.findall(rf"{CLAIMS_BEGIN}(.*?){CLAIMS_END}", text, flags=re.S):
+        out += [f"claims table: {m.group(0)}" for m in OVERFULL.finditer(block) if float(m.group(1)) > OVERFULL_MAX_PT]
+    return out
 
 
 def generated_macros(folder: Path) -> dict[str, str]:
@@ -73,7 +88,8 @@ def paper_sources(paper: Path) -> dict[str, str]:
 def main(paths):
     failed = False
     for path in paths:
-        for problem in log_problems(open(path, errors="replace").read()):
+        text = open(path, errors="replace").read()
+        for problem in log_problems(text) + claims_table_overfull(text):
             print(f"{path}: {problem}", file=sys.stderr)
             failed = True
     if os.environ.get("PLACEHOLDERS") != "ok":

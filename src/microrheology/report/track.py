@@ -314,20 +314,27 @@ def lane_numbers(study: TrackStudy) -> dict[str, str]:
 
 
 def dilute_rates(study: TrackStudy) -> str:
-    """phi = 0.05, 0.2 at N = 16000: the intruder's collision rate over an undisturbed host's (nu/nu_B)
-    and the friction, pulled along x against tilted (steady runs; text)."""
-    from microrheology.report.references import collision_rate_ratio
+    """phi = 0.05, 0.2 at N = 16000: the intruder's collision rate over an undisturbed host's (nu/nu_B,
+    mean over the state point's runs, ``dilute_host.rate_ratios``) and the state point's friction
+    (friction.csv; *: not stationary), pulled along x against tilted (text)."""
+    from microrheology import dilute_host
 
-    keyed = {}
-    for r in study.records + study.axial_dilute:
-        p = r["parameters"]
-        if p["packing_fraction"] in (0.05, 0.2) and p["particles"] == 16000 and p["equilibration"] > 0:
-            keyed[(p["packing_fraction"], p["pulling_force"], bool(p.get("pull_slope")))] = (
-                collision_rate_ratio(p, r["summary"]), r["summary"]["friction"])
-    parts = [f"$\\varphi={phi:g}$, $F_{{ex}}={f:g}$: {keyed[(phi, f, False)][0]:.2f} along $x$ against "
-             f"{keyed[(phi, f, True)][0]:.2f} tilted ($\\zeta$ {keyed[(phi, f, False)][1]:.1f} against {keyed[(phi, f, True)][1]:.1f})"
-             for phi, f, tilted in sorted(keyed) if tilted and (phi, f, False) in keyed]
-    return "; ".join(parts) if parts else "not cached yet"
+    ratios = dilute_host.rate_ratios(study.records + study.axial_dilute, packing_fractions=(0.05, 0.2))
+    parts = []
+    for key in sorted(k for k in ratios if k.particles == 16000 and k.pull_slope):
+        axial = dilute_host.StatePoint(key.packing_fraction, key.force, key.particles, 0.0)
+        if axial not in ratios:
+            continue
+        zeta = {}
+        for k in (axial, key):
+            rows = select(study.rows, packing_fraction=k.packing_fraction, restitution=0.9, bare_friction=1.0,
+                          force=k.force, particles=k.particles, pull_slope=k.pull_slope)
+            zeta[k] = (latex.measured(rows[0]["friction"], rows[0]["friction_error"])
+                       + ("" if rows[0]["stationary"] is True else "$^*$")) if rows else "--"
+        parts.append(f"$\\varphi={key.packing_fraction:g}$, $F_{{ex}}={key.force:g}$: {ratios[axial].mean:.2f} along $x$"
+                     f" ({ratios[axial].runs} runs) against {ratios[key].mean:.2f} tilted ({ratios[key].runs})"
+                     f" ($\\zeta$ {zeta[axial]} against {zeta[key]})")
+    return "; ".join(parts) + ("; $^*$: not stationary" if "$^*$" in "".join(parts) else "") if parts else "not cached yet"
 
 
 LANE_NAMES = ("TRLapTimes", "TRLane", "TRSpeed", "TRStripe", "TRLapDrop", "TRDilute", "TRInelastic")
