@@ -63,3 +63,8 @@ def test_claims_on_the_reconstruction_are_counted_apart():
         Claim("e", "A", "w", "x", "1", "note", "r", claims.OWN, basis="reconstructed")
     with pytest.raises(ValueError, match="basis"):
         Claim("f", "A", "w", "x", "1", "yes", "r", basis="other")
+
+
+def test_a_control_character_in_a_field_is_an_unescaped_backslash():
+    with pytest.raises(ValueError, match="control character"):
+        Claim("g", "A", "w", "x", "on \texttt{printed}", "yes", "r")  # "\t" became a tab

@@ -51,6 +51,9 @@ class Claim:
     basis: str = ""  # RECONSTRUCTED: judged on the reconstructed Eq. (2) (paper claims only)
 
     def __post_init__(self):
+        for name in ("where", "words", "number", "rule"):  # a "\t" or "\v" meant as LaTeX, written unescaped
+            if any(ord(ch) < 32 for ch in getattr(self, name)):
+                raise ValueError(f"{self.key}: {name} holds a control character (an unescaped backslash?)")
         if self.basis not in BASES:
             raise ValueError(f"{self.key}: basis {self.basis!r} is not one of {BASES}")
         if self.basis and self.kind != PAPER:
