@@ -20,7 +20,7 @@ def test_within_one_total_error_of_the_threshold_is_open():
     # the tilted exponent: 0.4499 +- 0.003 against 1/2 +- 0.05
     knife = margins.within(Estimate(0.4499, 0.003), 0.5, 0.05)
     assert knife.verdict == AT_THRESHOLD and knife.distance == pytest.approx(-1e-4)
-    assert "yes if the value is on the good side, no if not" in knife.text()
+    assert "yes if inside, no if not" in knife.text() and "to $|x-0.5|<0.05$" in knife.text()
     assert margins.within(Estimate(0.47, 0.003), 0.5, 0.05).verdict == "yes"  # 6.7 errors inside
     assert margins.within(Estimate(0.40, 0.003), 0.5, 0.05).verdict == "no"
     # a systematic error can move a verdict to the threshold

@@ -13,6 +13,8 @@ from microrheology.mct import friction_curve
 from microrheology.mct.equations import FIGURE_CLOSURE, FIGURE_FORMULATION
 from microrheology.report.claims.data import (RESTITUTIONS, friction_points, log_slope, runs_at, stationary,
                                               unstationary_note)
+from microrheology.report.claims import margins
+from microrheology.report.claims.margins import Estimate
 from microrheology.report.claims.registry import OWN, RECONSTRUCTED, Claim
 from microrheology.system import M_INTRUDER
 
@@ -38,17 +40,29 @@ DRIFT_SHARE_MAX = 0.1
 
 
 def collapse_claim(main: dict) -> Claim:
-    """Do the eps curves coincide for F >= COLLAPSE_FORCE (max/min - 1 < COLLAPSE_TOL at each)?"""
-    spreads = []
+    """Do the eps curves coincide for F >= COLLAPSE_FORCE? The largest max/min - 1 over those
+    forces, with its error from the two points', below COLLAPSE_TOL (margin rule)."""
     rows = {e: stationary(main[e]) for e in main}
+    worst = None
     for F in sorted({r["force"] for r in main[0.9] if r["force"] >= COLLAPSE_FORCE}):
-        z = [dict(zip(*friction_points(rows[e])[:2])).get(F, math.nan) for e in main]
-        spreads.append(np.nanmax(z) / np.nanmin(z) - 1)
-    coll = float(np.max(spreads)) if spreads else math.nan
+        pts = [(z, dz) for e in main for z, dz in [dict((f, (a, b)) for f, a, b in zip(*friction_points(rows[e])))
+                                                  .get(F, (math.nan, math.nan))] if math.isfinite(z)]
+        if len(pts) < 2:
+            continue
+        (hi, dhi), (lo, dlo) = max(pts), min(pts)
+        spread = Estimate(hi / lo - 1, hi / lo * math.hypot(dhi / hi, dlo / lo))
+        if worst is None or spread.value > worst[1].value:
+            worst = (F, spread)
+    if worst is None:
+        return Claim("sim.collapse", PART, "Sec.~II\\,B, Fig.~3",
+                     r"simulated $\zeta$ for $\varepsilon=0.9,0.7,0.1$ follow the same curve for $F_{ex}\gtrsim500$",
+                     "no stationary forces to compare", "open", f"$F\\ge{COLLAPSE_FORCE:g}$")
+    g = margins.below(worst[1], COLLAPSE_TOL)
     return Claim("sim.collapse", PART, "Sec.~II\\,B, Fig.~3",
                  r"simulated $\zeta$ for $\varepsilon=0.9,0.7,0.1$ follow the same curve for $F_{ex}\gtrsim500$",
-                 f"max spread {100 * coll:.0f}\\%", ("yes" if coll < COLLAPSE_TOL else "no") if len(main) == 3 else "open",
-                 f"yes if max/min $-1<{100 * COLLAPSE_TOL:.0f}\\%$ at every $F\\ge{COLLAPSE_FORCE:g}$")
+                 f"max spread {100 * worst[1].value:.1f}$\\pm${100 * worst[1].stat:.1f}\\% at $F={worst[0]:g}$; "
+                 + g.text(r"\max/\min-1<", 3), g.verdict if len(main) == 3 else "open",
+                 f"yes if max/min $-1<{100 * COLLAPSE_TOL:.0f}\\%$ at every $F\\ge{COLLAPSE_FORCE:g}$ (margin rule)")
 
 
 def simulated_minima(main: dict) -> tuple[dict, dict]:

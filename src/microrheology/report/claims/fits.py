@@ -10,7 +10,9 @@ import numpy as np
 
 from microrheology import fit
 from microrheology.report import latex
+from microrheology.report.claims import margins
 from microrheology.report.claims.data import RESTITUTIONS, unstationary_points_note
+from microrheology.report.claims.margins import Estimate
 from microrheology.report.claims.registry import Claim
 
 PART = "Fits"
@@ -76,15 +78,19 @@ def parameter_claim(fits: dict) -> list[Claim]:
     f = {name: {e: fits[e][name] for e in RESTITUTIONS if e in fits and name in fits[e]} for name in VARIANTS}
     if not f["two-parameter"]:
         return []
-    within = all(abs(math.log(x.v_A / fit.PAPER_PARAMETERS[e][0])) < math.log(V_A_FACTOR)
-                 for e, x in f["two-parameter"].items())
+    # |ln(v_A / paper's)| below ln V_A_FACTOR, per eps with the fit's error (margin rule); the worst decides
+    per = {e: margins.within(Estimate(math.log(x.v_A / fit.PAPER_PARAMETERS[e][0]), abs(x.v_A_error / x.v_A)
+                                      if math.isfinite(x.v_A_error) else math.inf), 0.0, math.log(V_A_FACTOR))
+           for e, x in f["two-parameter"].items()}
+    worst = min(per.values(), key=lambda g: g.errors if math.isfinite(g.errors) else -math.inf)
     number = "; ".join(f"{name}: $v_A$ " + ", ".join(f"{x.v_A:.3g}" for x in f[name].values()) + f", $\\sigma$ {_sigmas(f[name])}"
                        for name in VARIANTS if f[name])
     return [Claim("fit.parameters", PART, "Sec.~II\\,B",
                   r"fitted $v_A$ = 200, 300, 600 ($\sigma=-0.05,-0.09,-0.13$) for $\varepsilon=0.9, 0.7, 0.1$",
-                  number, ("yes" if within else "no") if complete else "open",
+                  number + "; worst: " + worst.text(r"|\ln(v_A/v_A^{\rm paper})|<", 3),
+                  worst.verdict if complete else "open",
                   f"on the paper's two-parameter fit: yes if every $v_A$ is within a factor {V_A_FACTOR:g} of the paper's"
-                  + missing)]
+                  " (margin rule on $\\ln v_A$)" + missing)]
 
 
 def sigma_order_claim(ffits: dict, fits: dict, main: dict | None = None, ffits_all: dict | None = None) -> list[Claim]:

@@ -7,7 +7,9 @@ import math
 
 from microrheology import drift as drift_model
 from microrheology.campaign import plan as campaign_plan, point, tables
+from microrheology.report.claims import margins
 from microrheology.report.claims.data import RESTITUTIONS
+from microrheology.report.claims.margins import Estimate
 from microrheology.report.claims.registry import OWN, Claim
 
 PART = "Host drift and box size"
@@ -69,11 +71,15 @@ def drift_claims(drift: list[dict]) -> list[Claim]:
     verdict = ("yes" if abs(pooled) < POOLED_SIGMA_MAX else
                "partly" if all(abs(r) < RESIDUAL_PARTLY for r in resid) else "no")
     n, f = campaign_plan.SMALL_BOX_PARTICLES, campaign_plan.SMALL_BOX_FORCE
-    same = all(abs(d["other"]["friction"] / d["ref"]["friction"] - 1) < SAME_FRICTION_TOL for d in small)
+    def rel(d):  # the small box's friction over N = 1000's, minus 1, with its error
+        q = d["other"]["friction"] / d["ref"]["friction"]
+        return Estimate(q - 1, q * math.hypot(d["other"]["friction_error"] / d["other"]["friction"],
+                                              d["ref"]["friction_error"] / d["ref"]["friction"]))
+    worst = min((margins.within(rel(d), 0.0, SAME_FRICTION_TOL) for d in small), key=lambda g: g.errors)
     return [Claim("host.small-box", PART, "Sec.~\\ref{sec:drift}", rf"small box: $N={n}$ vs 1000 at $F_{{ex}}={f:g}$",
                   "; ".join(f"$\\varepsilon={d['eps']:g}$: {d['other']['friction']:.3g}$\\pm${d['other']['friction_error']:.2g}"
-                            f" vs {d['ref']['friction']:.3g}$\\pm${d['ref']['friction_error']:.2g}" for d in small),
-                  "yes" if same else "no",
+                            f" vs {d['ref']['friction']:.3g}$\\pm${d['ref']['friction_error']:.2g}" for d in small)
+                  + "; worst: " + worst.text(r"|\zeta_N/\zeta_{1000}-1|<", 3), worst.verdict,
                   f"same friction within {100 * SAME_FRICTION_TOL:.0f}\\%? (the lab friction depends on $N$ through the"
                   " host drift)", OWN),
             Claim("host.drift-model", PART, "Sec.~\\ref{sec:drift}",

@@ -93,7 +93,7 @@ def law_in_window(entries, cross) -> tuple[str, str]:
     if just is not None:
         _, _, s, e = just
         m = near_half(s[-1], e[-1])
-        return m.verdict, f"justified limits above $F={fx:g}$: {s[-1]:.2f}$\\pm${e[-1]:.2f}, {m.text('$|s-1/2|<$')}"
+        return m.verdict, f"justified limits above $F={fx:g}$: {s[-1]:.2f}$\\pm${e[-1]:.2f}, {m.text('|s-1/2|<')}"
     forces = sorted(t["force"] for t in entries if t["force"] >= fx and top in t["sizes"])[-3:]
     if len(forces) < 3:
         return "open", f"fewer than three forces above $F_x={fx:g}$ in $N={top}$"
@@ -361,24 +361,23 @@ def dilute_law_claim(table, records, phi: float = DILUTE[0]) -> list[Claim]:
     e, de = two_force_exponent(values, f0, f1)
     n = max(t["sizes"][-1] for t in limits(table, 0.9, packing_fraction=phi))
     th = {w: theory_exponent(phi, f0, f1, n, w) for w in ("kinetic theory", "Boltzmann")}
-    law = margins.within(Estimate(e, de), th["kinetic theory"], SQRT_TOL)
     ratio = [values[f][0] / cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=0.9,
              pulling_force=f, particles=n))["kinetic theory"] for f in (f0, f1)]
     prefactor = all(abs(r - 1) < PREFACTOR_TOL for r in ratio)
-    if law.at_threshold:
-        verdict = margins.AT_THRESHOLD
-    else:
-        verdict = combine(["yes" if law.verdict == "yes" else "no", "yes" if prefactor else "no"])
-        verdict = "partly" if verdict == "no" and (law.verdict == "yes" or prefactor) else verdict
+    # the law decides between the two verdicts the prefactor leaves (margin rule)
+    law = margins.within(Estimate(e, de), th["kinetic theory"], SQRT_TOL, good="yes" if prefactor else "partly",
+                         bad="partly" if prefactor else "no")
+    verdict = law.verdict
     return [Claim("lf.dilute-law", PART, "Sec.~III, abstract", r"for dilute systems $\zeta\propto\sqrt{F_{ex}}$ exactly"
                   r" (the paper's kinetic theory)",
                   f"$\\varphi={phi:g}$, $F={f0:g}\\to{f1:g}$ ({values[f0][2]}, {values[f1][2]}): exponent {e:.3f}$\\pm${de:.3f}"
                   f" vs Boltzmann {th['Boltzmann']:.3f}, kinetic theory {th['kinetic theory']:.3f}; simulated/kinetic"
-                  f" theory {ratio[0]:.2f}, {ratio[1]:.2f}; the law: {law.text('$|s-s_{KT}|<$')}"
+                  f" theory {ratio[0]:.2f}, {ratio[1]:.2f}; the law: {law.text('|s-s_{KT}|<')}"
                   + unstationary_note(_large_boxes(table, phi)), verdict,
                   f"host undisturbed ($\\nu/\\nu_B\\ge{NU_RATIO_MIN:g}$); the law: exponent within {SQRT_TOL:g} of the paper's"
                   f" kinetic theory's (same window, cold host; margin rule); the prefactor: within {100 * PREFACTOR_TOL:.0f}\\% of"
-                  " the kinetic theory's; partly if one holds; the Boltzmann drag (our extension) beside it")]
+                  " the kinetic theory's; yes if both hold, partly if one, no if neither; the Boltzmann drag (our extension)"
+                  " beside it")]
 
 
 def sqrt_small_box_claims(main: dict) -> list[Claim]:

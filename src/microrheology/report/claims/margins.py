@@ -53,18 +53,20 @@ class Margin:
     errors: float
     verdict: str
     sides: tuple[str, str]  # (verdict on the good side, on the bad side)
+    good_side: str = "inside"  # the good side in words: inside (``within``), below, above
+    what: str = "x<"  # the quantity and relation the threshold is on (LaTeX math)
 
     @property
     def at_threshold(self) -> bool:
         return self.verdict == AT_THRESHOLD
 
-    def text(self, what: str = "value", digits: int = 3) -> str:
-        """"margin: {what} ... against ... : +d (k errors[, sys not included])"."""
-        sys = "" if self.estimate.sys is not None else "; systematic error not yet included"
-        side = (f"; {self.sides[0]} if the value is on the good side, {self.sides[1]} if not"
-                if self.at_threshold else "")
-        errors = f"{self.errors:+.1f}" if math.isfinite(self.errors) else "no error"
-        return (f"margin {self.distance:+.{digits}f} ({errors} errors) from {what} {self.threshold:g}{sys}{side}")
+    def text(self, what: str | None = None, digits: int = 4) -> str:
+        """"margin +d (k total errors) to $what threshold$", the systematic error's state, and at
+        the threshold the verdict on either side; ``what`` is LaTeX math, e.g. "|a|<"."""
+        sys = "" if self.estimate.sys is not None else " (statistical only: systematic error not yet included)"
+        side = (f"; {self.sides[0]} if {self.good_side}, {self.sides[1]} if not" if self.at_threshold else "")
+        errors = f"{self.errors:+.1f} total errors" if math.isfinite(self.errors) else "no error"
+        return f"margin {self.distance:+.{digits}f} ({errors}) to ${what or self.what}{self.threshold:g}${sys}{side}"
 
 
 def _verdict(distance: float, error: float, good: str, bad: str) -> tuple[str, float]:
@@ -83,18 +85,18 @@ def within(estimate: Estimate, target: float, tolerance: float, good: str = "yes
         raise ValueError(f"tolerance must be >= 0, got {tolerance}")
     d = tolerance - abs(estimate.value - target)
     v, k = _verdict(d, estimate.total, good, bad)
-    return Margin(estimate, tolerance, d, k, v, (good, bad))
+    return Margin(estimate, tolerance, d, k, v, (good, bad), "inside", f"|x-{target:g}|<")
 
 
 def below(estimate: Estimate, threshold: float, good: str = "yes", bad: str = "no") -> Margin:
     """value below ``threshold`` (same margin rule as ``within``)."""
     d = threshold - estimate.value
     v, k = _verdict(d, estimate.total, good, bad)
-    return Margin(estimate, threshold, d, k, v, (good, bad))
+    return Margin(estimate, threshold, d, k, v, (good, bad), "below", "x<")
 
 
 def above(estimate: Estimate, threshold: float, good: str = "yes", bad: str = "no") -> Margin:
     """value above ``threshold`` (same margin rule as ``within``)."""
     d = estimate.value - threshold
     v, k = _verdict(d, estimate.total, good, bad)
-    return Margin(estimate, threshold, d, k, v, (good, bad))
+    return Margin(estimate, threshold, d, k, v, (good, bad), "above", "x>")

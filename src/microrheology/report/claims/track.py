@@ -147,7 +147,7 @@ def sqrt_claim(table, context: str = "") -> list[Claim]:
                       _ballistic_rule("exponent between two tilted limits"))]
     g = margins.within(m.a, 0.0, A_TOL)
     return [Claim("lf.sqrt", PART, "Sec.~I", r"$\zeta\propto\sqrt{F_{ex}}$ for $F_{ex}\gg1$",
-                  f"{m.source}: exponent {m.exponent.text()}, $a$ = {m.a.text()} ({_x(m.x_range)}); {g.text('$|a|<$')}"
+                  f"{m.source}: exponent {m.exponent.text()}, $a$ = {m.a.text()} ({_x(m.x_range)}); {g.text('|a|<')}"
                   + context, g.verdict, _ballistic_rule("the measured window only"))]
 
 
@@ -162,7 +162,7 @@ def zeta0_claim(table, context: str = "") -> list[Claim]:
                        f" {(e.value - m.a.value) / math.hypot(e.total, m.a.total):+.1f}$\\sigma$ from the limits' $a$)"
                        for a, b, n, e, x in m.zeta0_checks)
     return [Claim("lf.zeta0", PART, "Sec.~III", r"at large forces $\zeta$ is independent of the bare friction $\zeta_0$",
-                  f"$a$ = {m.a.text()} ({m.source}, {_x(m.x_range)}); {g.text('$|a|<$')}"
+                  f"$a$ = {m.a.text()} ({m.source}, {_x(m.x_range)}); {g.text('|a|<')}"
                   + (f"; direct: {checks}" if checks else "") + context, g.verdict,
                   _ballistic_rule("the estimate of the $\\sqrt{F}$ row; the direct $\\zeta_0$ ratios in a finite box check it"))]
 
@@ -204,7 +204,7 @@ def density_claim(table, records, context: str = "") -> list[Claim]:
         worst = min((margins.within(Estimate(expo[p].value - expo[q].value, math.hypot(expo[p].stat, expo[q].stat)),
                                     0.0, DENSITY_TOL) for p in phis for q in phis if p < q), key=lambda g: g.errors)
         verdict = worst.verdict
-        number += f"; worst pair: {worst.text('difference')}"
+        number += "; worst pair: " + worst.text(r"|\Delta s|<")
     return [Claim("lf.density", PART, "Sec.~III", r"the scaling law is independent of the packing fraction",
                   number + unstationary_points_note(points, "left out, not stationary") + context, verdict, rule)]
 
