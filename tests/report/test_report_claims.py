@@ -98,7 +98,10 @@ def test_drift_model_reproduced_exactly(tmp_path):
 def test_campaign_numbers(tmp_path):
     camp = synthetic_campaign(tmp_path)
     n = claims.campaign_numbers(camp, tmp_path)
-    assert n["CampRuns"] == len(camp.records) == 54
+    assert n["CampRuns"] == len(camp.records) == 54 and n["CampHostOnlyRuns"] == 0
+    host_only = dict(camp.records[0], parameters=dict(camp.records[0]["parameters"], intruder=False))
+    assert claims.campaign_numbers(claims.Campaign(camp.table, camp.main, camp.fits, camp.records + [host_only]),
+                                   tmp_path)["CampHostOnlyRuns"] == 1
     assert n["CampCpuHours"] == f"{54 * 10 / 3600:.2f}" and n["CampSimTime"] == "5.4e+03"
     assert n["CampMissing"] == "0.9, 0.7, 0.1"  # no correlator fits
     assert n["CampCollRatioLow"] == "3" and n["CampCollForceLow"] == "1" and n["CampCollForceHigh"] == "5000"

@@ -23,7 +23,7 @@ ERRCHECK_MIN_RUNS = 8  # state points with this many runs enter the error-bar ch
 
 
 CAMPAIGN_NUMBERS = latex.MacroFile(
-    ("CampRuns", "CampCpuHours", "CampSimTime", "CampCollisions", "CampErrLarge", "CampHottest", "CampMissing",
+    ("CampRuns", "CampHostOnlyRuns", "CampCpuHours", "CampSimTime", "CampCollisions", "CampErrLarge", "CampHottest", "CampMissing",
      "CampCollRatioLow", "CampCollRatioHigh", "CampCollForceLow", "CampCollForceHigh", "CampCollRatioZero",
      "CampTcLow", "CampTcHigh", "CampFloorFraction", "CampOverFive"),
     {"CampMissing": r"all (no campaign data: run \texttt{make data})"}, "% no campaign data\n")
@@ -91,7 +91,8 @@ def campaign_numbers(c: Campaign, data_dir: Path = DATA_DIR) -> dict:
     ratio_hi = coll_rate(0.1, f_hi) / coll_rate(0.9, f_hi) if both else math.nan
     zero = calibration_collision_rate(0.1, data_dir) / calibration_collision_rate(0.9, data_dir)
     return {
-        "CampRuns": len(recs), "CampCpuHours": f"{sum(r['wall_seconds'] for r in recs) / 3600:.2f}",
+        "CampRuns": len(recs), "CampHostOnlyRuns": sum(not r["parameters"].get("intruder", True) for r in recs),
+        "CampCpuHours": f"{sum(r['wall_seconds'] for r in recs) / 3600:.2f}",
         "CampSimTime": f"{sum(r['summary']['simulated_time'] for r in recs):.3g}",
         "CampCollisions": f"{sum(r['summary']['collisions'] for r in recs):.3g}",
         "CampErrLarge": f"{100 * big_err:.1f}", "CampHottest": f"{hot:.3g}",
