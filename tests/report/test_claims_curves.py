@@ -70,3 +70,24 @@ def test_model_minimum_rule_is_judged_on_the_reconstruction(monkeypatch):
     assert c.verdict == "yes" and c.basis == "reconstructed" and "printed Eq.~(2): diverges, diverges, diverges" in c.number
     monkeypatch.setattr(curves, "model_minima", lambda form: {0.9: 100.0, 0.7: 100.0, 0.1: 1000.0})
     assert curves.model_minimum_claim().verdict == "no"
+
+
+def test_model_limits_apart_on_the_reconstruction():
+    F = curves.MODEL_FORCES
+    apart = {0.9: 10 + 0 * F, 0.7: 12 + 0 * F, 0.1: 15 + 0 * F}
+    c = curves.model_limits_claim(apart)
+    assert c.verdict == "yes" and c.basis == "reconstructed" and "spread 50\\%" in c.number
+    assert curves.model_limits_claim({e: 10 + 0 * F for e in apart}).verdict == "no"
+    assert curves.model_limits_claim({**apart, 0.1: np.where(F > 100, np.nan, 1.0)}).verdict == "no"
+
+
+def test_small_force_error_bars_at_eps_one_tenth():
+    def sweep(rel0):
+        return [row(0.5, 100.0, rel=rel0)] + [row(f, flat(f)) for f in FORCES]
+    main = {0.9: sweep(0.3), 0.7: sweep(0.4), 0.1: sweep(2.0)}
+    (c,) = curves.small_force_errors_claim(main)
+    assert c.verdict == "yes" and "$\\varepsilon=0.1$: 2" in c.number
+    main[0.9] = sweep(3.0)  # as large at eps = 0.9: not a property of eps = 0.1
+    assert curves.small_force_errors_claim(main)[0].verdict == "partly"
+    main[0.1] = sweep(0.1)
+    assert curves.small_force_errors_claim(main)[0].verdict == "no"

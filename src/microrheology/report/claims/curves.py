@@ -4,6 +4,7 @@ curves (phi = 0.8, N = 1000, zeta0 = 1, pull along x): the collapse at large for
 small-force friction against eps. Only stationary state points enter (``data.stationary``)."""
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -25,6 +26,12 @@ MIN_REL_ERROR = 0.1  # the minimum over the points resolved to 10 %
 MIN_FACTOR = 2.5  # "similar": the minima within a factor 2.5 (one to two grid steps)
 MIN_BELOW_SIGMAS = 2.0  # a less precise point this far below the minimum counts against it
 MODEL_FORCES = np.logspace(0, 4, 33)  # the model's minimum, nu_s = 1 + F^2, at the paper's (v_A, sigma)
+#: "the schematic model exhibits different limits": the model's frictions at the largest force differ
+#: by more than the simulation's "same curve" tolerance (COLLAPSE_TOL), i.e. by what the figure shows apart
+MODEL_LIMITS_APART = 0.1
+MODEL_LIMITS_WORDS = r"the schematic model exhibits different large-force limits for the three $\varepsilon$"
+MODEL_LIMITS_RULE = (r"the paper's $(v_A,\sigma)$, $\nu_s=1+F^2$, on the reconstructed Eq.~(2); yes if the frictions at"
+                     r" $F=10^4$ differ by more than 10\% (the simulation's ``same curve'' tolerance)")
 #: the plateau: over the PLATEAU_POINTS smallest forces resolved to PLATEAU_MAX_ERROR, the weighted
 #: log-log slope is within 2 sigma of 0 and resolved to PLATEAU_RESOLUTION ("visible"), or below
 #: -2 sigma ("falls": still thinning); otherwise unresolved
@@ -33,6 +40,8 @@ PLATEAU_MAX_ERROR = 0.2
 PLATEAU_RESOLUTION = 0.1
 FRAMES = {"host": ("friction_host_frame", "friction_host_frame_error"), "lab": ("friction", "friction_error")}
 SMALL_FORCE = 5.0
+#: error bars "comparable to the result": a relative error above one half
+COMPARABLE_ERROR = 0.5
 #: the small-force lab friction is the box's where the host drifts at more than this fraction of the
 #: intruder's speed (u/v): the lab friction is then bounded by N zeta0 and changes with N
 #: (Sec. "host drift": at N = 1000, F = 5 the small box differs severalfold)
@@ -91,14 +100,35 @@ def minimum_claim(main: dict) -> Claim:
                                             for e, b in below.items() if b) if significant else ""))
 
 
-def model_minima(formulation: str, forces=MODEL_FORCES) -> dict:
-    """Force of the minimum of the model's zeta(F) (nu_s = 1 + F^2) at the paper's (v_A, sigma) per
-    eps; NaN where the model diverges at one of the forces."""
-    out = {}
-    for eps, (v_A, sigma) in fit.PAPER_PARAMETERS.items():
-        z, _ = friction_curve(sigma, v_A, forces, FIGURE_CLOSURE, formulation, return_status=True)
-        out[eps] = float(forces[int(np.argmin(z))]) if np.all(np.isfinite(z)) else math.nan
-    return out
+@functools.lru_cache(maxsize=None)
+def model_curves(formulation: str) -> dict:
+    """The model's zeta(F) on MODEL_FORCES (nu_s = 1 + F^2) at the paper's (v_A, sigma), per eps."""
+    return {eps: friction_curve(sigma, v_A, MODEL_FORCES, FIGURE_CLOSURE, formulation, return_status=True)[0]
+            for eps, (v_A, sigma) in fit.PAPER_PARAMETERS.items()}
+
+
+def model_minima(formulation: str) -> dict:
+    """Force of the minimum of the model's zeta(F) (``model_curves``) per eps; NaN where the model
+    diverges at one of the forces."""
+    return {eps: float(MODEL_FORCES[int(np.argmin(z))]) if np.all(np.isfinite(z)) else math.nan
+            for eps, z in model_curves(formulation).items()}
+
+
+def model_limits_claim(curves: dict | None = None) -> Claim:
+    """"The schematic model exhibits different limits for varying distances from the glass
+    transition": the model's friction at the largest force (``curves``: ``model_curves`` of the
+    reconstruction) differs between the eps by more than MODEL_LIMITS_APART (max/min - 1)."""
+    curves = model_curves(FIGURE_FORMULATION) if curves is None else curves
+    top = {e: float(z[-1]) for e, z in curves.items()}
+    if not all(math.isfinite(v) and v > 0 for v in top.values()):
+        return Claim("mct.limits-eps", PART, "Sec.~II\\,B, Fig.~3", MODEL_LIMITS_WORDS, "the model diverges", "no",
+                     MODEL_LIMITS_RULE, basis=RECONSTRUCTED)
+    spread = max(top.values()) / min(top.values()) - 1
+    g = margins.above(Estimate(spread, 0.0), MODEL_LIMITS_APART)
+    return Claim("mct.limits-eps", PART, "Sec.~II\\,B, Fig.~3", MODEL_LIMITS_WORDS,
+                 f"$\\zeta(F={MODEL_FORCES[-1]:g})$ at $\\varepsilon=" + ", ".join(f"{e:g}" for e in top) + "$: "
+                 + ", ".join(f"{v:.3g}" for v in top.values()) + f"; spread {100 * spread:.0f}\\%, " + g.text(r"\max/\min-1>", 2),
+                 g.verdict, MODEL_LIMITS_RULE, basis=RECONSTRUCTED)
 
 
 def model_minimum_claim() -> Claim:
@@ -117,6 +147,30 @@ def model_minimum_claim() -> Claim:
                  f" {text(res['printed'])})",
                  verdict(res[FIGURE_FORMULATION]), f"the paper's $(v_A,\\sigma)$, $\\nu_s=1+F^2$; yes if the minima lie within a"
                  f" factor {MIN_FACTOR:g}; on the reconstructed Eq.~(2)", basis=RECONSTRUCTED)
+
+
+def small_force_errors_claim(main: dict) -> list[Claim]:
+    """"For eps = 0.1 ... the simulations become increasingly difficult for small forces (long-lasting
+    contacts): the error bars become comparable to the result": at the smallest force the sweep has,
+    eps = 0.1's relative error is above COMPARABLE_ERROR and above the other eps' (same run length)."""
+    if set(main) != set(RESTITUTIONS):
+        return []
+    f0 = min(r["force"] for r in main[0.1])
+    rel = {}
+    for e in RESTITUTIONS:
+        r = [x for x in main[e] if x["force"] == f0]
+        rel[e] = r[0]["friction_error"] / r[0]["friction"] if r and r[0]["friction"] > 0 else math.nan
+    nan_forces = sorted(x["force"] for x in main[0.1] if not math.isfinite(x["friction"]) or x["friction"] <= 0)
+    worst = math.isfinite(rel[0.1]) and all(rel[0.1] > v for e, v in rel.items() if e != 0.1 and math.isfinite(v))
+    g = margins.above(Estimate(rel[0.1], 0.0), COMPARABLE_ERROR)
+    verdict = ("yes" if worst else "partly") if g.verdict == "yes" else "no"
+    return [Claim("sim.small-force-errors", PART, "Sec.~II\\,B, Fig.~3",
+                  r"at $\varepsilon=0.1$ the error bars at small forces become comparable to the result",
+                  f"relative error at $F={f0:g}$: " + ", ".join(f"$\\varepsilon={e:g}$: {v:.2g}" for e, v in rel.items())
+                  + (f"; $\\varepsilon=0.1$ without a positive mean velocity at $F=" + ", ".join(f"{f:g}" for f in nan_forces)
+                     + "$" if nan_forces else "") + "; " + g.text(r"\delta\zeta/\zeta>", 2), verdict,
+                  f"the smallest force, runs of equal length; yes if $\\varepsilon=0.1$'s relative error exceeds"
+                  f" {COMPARABLE_ERROR:g} and the other $\\varepsilon$'s, partly if only the former")]
 
 
 def plateau_state(rows, frame: str) -> tuple[str, str]:
@@ -188,5 +242,6 @@ def claims(c) -> list[Claim]:
     main = c.main
     if not main:
         return []
-    return ([collapse_claim(main), minimum_claim(main), model_minimum_claim(), plateau_claim(main)]
+    return ([collapse_claim(main), model_limits_claim(), minimum_claim(main), model_minimum_claim(), plateau_claim(main)]
+            + small_force_errors_claim(main)
             + small_force_claim(main, c.records))
