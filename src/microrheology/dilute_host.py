@@ -25,7 +25,7 @@ UNDISTURBED_RATE = 0.9
 THEORIES = ("kinetic theory", "Boltzmann", "Enskog")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, order=True)
 class StatePoint:
     """(phi, F, N, pull slope: 0 along x) of a run; the key nu/nu_B is grouped by."""
 

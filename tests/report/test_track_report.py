@@ -31,3 +31,19 @@ def test_perpendicular_text_gives_the_rms_and_the_largest_z_of_the_tilted_points
     assert f"rms of {math.sqrt((1 + 16) / 2):.2f}" in text and "at most -4.0 ($\\varphi=0.2$" in text
     assert "4.0\\% of the velocity" in text and "at most 4.0\\% at any point" in text
     assert report_track.perpendicular_text([row(0.0, 1.0, 1.0)]) == "no tilted state points yet"
+
+
+def test_dilute_rates_average_the_seeds_and_count_a_run_once():
+    from test_dilute_host import run
+    from microrheology.track import GOLDEN_SLOPE
+
+    def frow(slope, z, stationary):
+        return dict(packing_fraction=0.2, restitution=0.9, bare_friction=1.0, force=5000.0, particles=16000,
+                    pull_slope=slope, friction=z, friction_error=0.35, stationary=stationary)
+    axial = [run(0.2, seed=1), run(0.3, seed=2)]
+    tilted = [run(0.8, slope=GOLDEN_SLOPE, seed=3)]
+    study = SimpleNamespace(records=tilted + axial[:1], axial_dilute=axial,
+                            rows=[frow(0.0, 12.84, False), frow(GOLDEN_SLOPE, 35.0, True)])
+    text = report_track.dilute_rates(study)
+    assert text.startswith("$\\varphi=0.2$, $F_{ex}=5000$: 0.25 along $x$ (2 runs) against 0.80 tilted (1)")
+    assert "($\\zeta$ 12.84$\\pm$0.35$^*$ against 35.00$\\pm$0.35)" in text and text.endswith("$^*$: not stationary")

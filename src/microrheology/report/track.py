@@ -319,7 +319,8 @@ def dilute_rates(study: TrackStudy) -> str:
     (friction.csv; *: not stationary), pulled along x against tilted (text)."""
     from microrheology import dilute_host
 
-    ratios = dilute_host.rate_ratios(study.records + study.axial_dilute, packing_fractions=(0.05, 0.2))
+    runs = {r["key"]: r for r in study.records + study.axial_dilute}.values()  # a run listed in both counts once
+    ratios = dilute_host.rate_ratios(list(runs), packing_fractions=(0.05, 0.2))
     parts = []
     for key in sorted(k for k in ratios if k.particles == 16000 and k.pull_slope):
         axial = dilute_host.StatePoint(key.packing_fraction, key.force, key.particles, 0.0)
