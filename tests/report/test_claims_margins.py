@@ -18,7 +18,7 @@ def test_total_error_adds_stat_and_sys_in_quadrature():
 
 def test_within_one_total_error_of_the_threshold_is_open():
     # the tilted exponent: 0.4499 +- 0.003 against 1/2 +- 0.05
-    knife = margins.within(Estimate(0.4499, 0.003), 0.5, 0.05)
+    knife = margins.within(Estimate(0.4499, 0.003, sys_pending=True), 0.5, 0.05)
     assert knife.verdict == AT_THRESHOLD and knife.distance == pytest.approx(-1e-4)
     assert "yes if inside, no if not" in knife.text() and "to $|x-0.5|<0.05$" in knife.text()
     assert margins.within(Estimate(0.47, 0.003), 0.5, 0.05).verdict == "yes"  # 6.7 errors inside
@@ -26,9 +26,9 @@ def test_within_one_total_error_of_the_threshold_is_open():
     # a systematic error can move a verdict to the threshold
     assert margins.within(Estimate(0.455, 0.003), 0.5, 0.05).verdict == "yes"
     assert margins.within(Estimate(0.455, 0.003, 0.01), 0.5, 0.05).verdict == AT_THRESHOLD
-    m = margins.within(Estimate(0.47, 0.003), 0.5, 0.05)
+    m = margins.within(Estimate(0.47, 0.003, sys_pending=True), 0.5, 0.05)
     assert m.errors == pytest.approx(0.02 / 0.003) and "systematic error not yet included" in m.text()
-    assert "not yet included" not in margins.within(Estimate(0.47, 0.003, 0.001), 0.5, 0.05).text()
+    assert "not yet included" not in margins.within(Estimate(0.47, 0.003), 0.5, 0.05).text()  # a fit: none to add
     with pytest.raises(ValueError, match="tolerance"):
         margins.within(Estimate(0.47, 0.003), 0.5, -0.05)
 

@@ -40,7 +40,7 @@ PREFACTOR_TOL = 0.1  # a theory's prefactor "is" the simulation's within 10 %
 
 def near_half(exponent: float, error: float, tolerance: float = SQRT_TOL) -> margins.Margin:
     """The margin of |exponent - 1/2| < tolerance (``margins.within``)."""
-    return margins.within(Estimate(exponent, error), 0.5, tolerance)
+    return margins.within(Estimate(exponent, error), 0.5, tolerance)  # own rows: one box or one limit
 
 
 def limits(table, eps: float = 0.9, **kw) -> list[dict]:
@@ -365,7 +365,8 @@ def dilute_law_claim(table, records, phi: float = DILUTE[0]) -> list[Claim]:
              pulling_force=f, particles=n))["kinetic theory"] for f in (f0, f1)]
     prefactor = all(abs(r - 1) < PREFACTOR_TOL for r in ratio)
     # the law decides between the two verdicts the prefactor leaves (margin rule)
-    law = margins.within(Estimate(e, de), th["kinetic theory"], SQRT_TOL, good="yes" if prefactor else "partly",
+    law = margins.within(Estimate(e, de, sys_pending=any(v[2] == "limit" for v in (values[f0], values[f1]))),
+                         th["kinetic theory"], SQRT_TOL, good="yes" if prefactor else "partly",
                          bad="partly" if prefactor else "no")
     verdict = law.verdict
     return [Claim("lf.dilute-law", PART, "Sec.~III, abstract", r"for dilute systems $\zeta\propto\sqrt{F_{ex}}$ exactly"

@@ -3,9 +3,9 @@ systematic error, compared with a threshold; the verdict names how far the value
 threshold in total errors, and a value within AT_THRESHOLD_ERRORS of it is "open (at the
 threshold)", with the verdict on each side named.
 
-An ``Estimate``'s systematic error is None where the code does not yet provide one (e.g. an
-N -> infinity limit before the spread between extrapolation forms is known); the margin text then
-says that the systematic error is not included.
+An ``Estimate``'s systematic error is None where there is none to add (a fit, a model) and where
+the code does not yet provide one; ``sys_pending`` marks the latter (an N -> infinity limit before
+the spread between extrapolation forms is known), and the margin text then says so.
 """
 from __future__ import annotations
 
@@ -25,6 +25,7 @@ class Estimate:
     value: float
     stat: float
     sys: float | None = None
+    sys_pending: bool = False  # a systematic error exists but is not yet included
 
     def __post_init__(self):
         if not (self.stat >= 0 or math.isnan(self.stat)):
@@ -63,10 +64,10 @@ class Margin:
     def text(self, what: str | None = None, digits: int = 4) -> str:
         """"margin +d (k total errors) to $what threshold$", the systematic error's state, and at
         the threshold the verdict on either side; ``what`` is LaTeX math, e.g. "|a|<"."""
-        sys = "" if self.estimate.sys is not None else " (statistical only: systematic error not yet included)"
+        sys = " (statistical only: systematic error not yet included)" if self.estimate.sys_pending else ""
         side = (f"; {self.sides[0]} if {self.good_side}, {self.sides[1]} if not" if self.at_threshold else "")
         errors = f"{self.errors:+.1f} total errors" if math.isfinite(self.errors) else "no error"
-        return f"margin {self.distance:+.{digits}f} ({errors}) to ${what or self.what}{self.threshold:g}${sys}{side}"
+        return f"margin {self.distance:+.{digits}f} ({errors}) to ${what or self.what}{self.threshold:.3g}${sys}{side}"
 
 
 def _verdict(distance: float, error: float, good: str, bad: str) -> tuple[str, float]:

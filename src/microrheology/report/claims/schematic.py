@@ -155,7 +155,8 @@ def printed_equation_claim(printed: Curves) -> Claim:
     return Claim("mct.printed-equation", PART, "Eq.~(2), Fig.~1",
                  "the probe equation as printed has a bounded solution on Fig.~1's forces",
                  f"diverges: {where}", "error",
-                 f"$v_A={V_A:g}$, $\\sigma=" + ", ".join(f"{x:g}" for x in SIGMAS) + "$, $F\\in[10^{-2},10^4]$;"
+                 f"$v_A={V_A:g}$ (not printed for Fig.~1: the Fig.~2 fit at $\\varepsilon=0.9$), $\\sigma="
+                 + ", ".join(f"{x:g}" for x in SIGMAS) + "$, $F\\in[10^{-2},10^4]$;"
                  f" {total} diverged points; the report uses the reconstruction \\texttt{{{FIGURE_FORMULATION}}}"
                  " (Sec.~\\ref{sec:mct}), on which the Fig.~1 and Fig.~3 model claims are judged", PRINTED)
 
@@ -164,8 +165,8 @@ def fig1_claims(curves: dict, v_A: float = V_A, sigmas=SIGMAS) -> list[Claim]:
     """Fig. 1's claims judged on the reconstructed Eq. (2) (``FIGURE_FORMULATION``), marked
     RECONSTRUCTED; whether the solution exists is not a claim of the text (the printed equation's
     divergence is ``printed_equation_claim``)."""
-    rule = (f"$v_A={v_A:g}$ (not printed for Fig.~1: the Fig.~2 fit at $\\varepsilon=0.9$), $\\sigma="
-            + ", ".join(f"{s:g}" for s in sigmas) + "$; on the reconstructed Eq.~(2) (the printed one diverges)")
+    rule = (f"on the reconstructed Eq.~(2), $v_A={v_A:g}$, $\\sigma=" + ", ".join(f"{s:g}" for s in sigmas)
+            + "$ (as the row above)")
     out = []
     for key, text, v, detail in fig1_verdicts(curves[FIGURE_FORMULATION]):
         if key == "solvable":

@@ -108,9 +108,9 @@ def ballistic_measurement(table) -> BallisticMeasurement | None:
     if between is None:
         return None
     f1, f2, s, e = between
-    return BallisticMeasurement(Estimate(1 - 2 * s, 2 * e), (1 / math.sqrt(f2), 1 / math.sqrt(f1)),
+    return BallisticMeasurement(Estimate(1 - 2 * s, 2 * e, sys_pending=True), (1 / math.sqrt(f2), 1 / math.sqrt(f1)),
                                 f"tilted $N\\to\\infty$ limits, $F={f1:g}\\to{f2:g}$ at $\\zeta_0=1$",
-                                Estimate(s, e), tuple(zeta0_checks(table)))
+                                Estimate(s, e, sys_pending=True), tuple(zeta0_checks(table)))
 
 
 def _x(r) -> str:
@@ -164,7 +164,9 @@ def zeta0_claim(table, context: str = "") -> list[Claim]:
     return [Claim("lf.zeta0", PART, "Sec.~III", r"at large forces $\zeta$ is independent of the bare friction $\zeta_0$",
                   f"$a$ = {m.a.text()} ({m.source}, {_x(m.x_range)}); {g.text('|a|<')}"
                   + (f"; direct: {checks}" if checks else "") + context, g.verdict,
-                  _ballistic_rule("the estimate of the $\\sqrt{F}$ row; the direct $\\zeta_0$ ratios in a finite box check it"))]
+                  "the estimate and the rule of the $\\sqrt{F}$ row (one measurement, $a$; yes if $|a|<"
+                  f"{A_TOL:g}$ by more than {margins.AT_THRESHOLD_ERRORS:g} total error); the direct $\\zeta_0$ ratios in the"
+                  " largest tilted box check it")]
 
 
 def density_claim(table, records, context: str = "") -> list[Claim]:
