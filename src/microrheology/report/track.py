@@ -20,6 +20,7 @@ from microrheology.paths import FRICTION_TABLE, FULL_CACHE, RUNS_TABLE
 from microrheology.report import latex
 from microrheology.simulator.observables import Z_STATIONARY
 
+DILUTE_PHIS = (0.05, 0.2)  # the dilute hosts the track section compares along x and tilted
 #: the decisive state point (phi 0.8, eps 0.9, zeta0 1): the largest box at the force of the ln N fall
 DECISIVE_FORCE, DECISIVE_SIZE = 5000.0, 64000
 
@@ -40,7 +41,7 @@ class TrackStudy:
     control: object = None
     #: (tilted, seed) -> (lap since the pull started, friction per lap) of the steady runs there
     lap_series: dict = field(default_factory=dict)
-    #: the dilute_host sweep's records (the dilute hosts pulled along x, beside the tilted ones)
+    #: the plan's cached dilute-host records (phi in DILUTE_PHIS, every sweep: the runs beside the tilted ones)
     axial_dilute: list = field(default_factory=list)
 
     def width(self) -> float:
@@ -59,7 +60,10 @@ def load(friction: Path = FRICTION_TABLE, cache: Path = FULL_CACHE) -> TrackStud
     rows = tables.read_table(friction) if Path(friction).exists() else []
     records = [r for t in campaign_plan.track_tasks() if (r := tasks.load_valid(cache, t.key())) is not None]
     study = TrackStudy(rows, records)
-    study.axial_dilute = [r for t in campaign_plan.plan()["dilute_host"] if (r := tasks.load_valid(cache, t.key())) is not None]
+    # every cached dilute-host run of the plan (the dilute_host sweep and the extra seeds of other sweeps)
+    keys = dict.fromkeys(t.key() for ts in campaign_plan.plan().values() for t in ts
+                         if t.parameters.get("packing_fraction") in DILUTE_PHIS)
+    study.axial_dilute = [r for k in keys if (r := tasks.load_valid(cache, k)) is not None]
     runs = Path(friction).with_name(RUNS_TABLE.name)
     control = [r for r in (tables.read_table(runs) if runs.exists() else []) if r.pull_slope == 0 and r.seed == 601
                and (r.force, r.particles, r.packing_fraction) == (DECISIVE_FORCE, DECISIVE_SIZE, 0.8)]
@@ -320,7 +324,7 @@ def dilute_rates(study: TrackStudy) -> str:
     from microrheology import dilute_host
 
     runs = {r["key"]: r for r in study.records + study.axial_dilute}.values()  # a run listed in both counts once
-    ratios = dilute_host.rate_ratios(list(runs), packing_fractions=(0.05, 0.2))
+    ratios = dilute_host.rate_ratios(list(runs), packing_fractions=DILUTE_PHIS)
     parts = []
     for key in sorted(k for k in ratios if k.particles == 16000 and k.pull_slope):
         axial = dilute_host.StatePoint(key.packing_fraction, key.force, key.particles, 0.0)
@@ -333,7 +337,8 @@ def dilute_rates(study: TrackStudy) -> str:
             zeta[k] = (latex.measured(rows[0]["friction"], rows[0]["friction_error"])
                        + ("" if rows[0]["stationary"] is True else "$^*$")) if rows else "--"
         parts.append(f"$\\varphi={key.packing_fraction:g}$, $F_{{ex}}={key.force:g}$: {ratios[axial].mean:.2f} along $x$"
-                     f" ({ratios[axial].runs} runs) against {ratios[key].mean:.2f} tilted ({ratios[key].runs})"
+                     f" ({ratios[axial].runs} run{'s' * (ratios[axial].runs != 1)}) against {ratios[key].mean:.2f} tilted"
+                     f" ({ratios[key].runs})"
                      f" ($\\zeta$ {zeta[axial]} against {zeta[key]})")
     return "; ".join(parts) + ("; $^*$: not stationary" if "$^*$" in "".join(parts) else "") if parts else "not cached yet"
 
