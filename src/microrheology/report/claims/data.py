@@ -130,11 +130,6 @@ def combine(verdicts) -> str:
     return "partly" if any(v in ("yes", "partly") for v in verdicts) else "open"
 
 
-def near_half(exponent: float, error: float, tolerance: float) -> bool:
-    """An exponent within two standard errors, or ``tolerance``, of 1/2."""
-    return abs(exponent - 0.5) < max(2 * error, tolerance)
-
-
 def log_slope(F, z, dz, min_force: float = 0.0):
     """(slope, error) of a log-log fit of z(F) over F >= min_force, weighted by the relative errors
     (floored at 1e-3), the error scaled by sqrt(chi2/dof) when that exceeds 1; None below 3 points."""
