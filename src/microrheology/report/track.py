@@ -20,6 +20,7 @@ from microrheology.paths import FRICTION_TABLE, FULL_CACHE, RUNS_TABLE
 from microrheology.report import latex
 from microrheology.simulator.observables import Z_STATIONARY
 
+DILUTE_PHIS = (0.05, 0.2)  # the dilute hosts the track section compares along x and tilted
 #: the decisive state point (phi 0.8, eps 0.9, zeta0 1): the largest box at the force of the ln N fall
 DECISIVE_FORCE, DECISIVE_SIZE = 5000.0, 64000
 
@@ -40,7 +41,7 @@ class TrackStudy:
     control: object = None
     #: (tilted, seed) -> (lap since the pull started, friction per lap) of the steady runs there
     lap_series: dict = field(default_factory=dict)
-    #: the dilute_host sweep's records (the dilute hosts pulled along x, beside the tilted ones)
+    #: the plan's cached dilute-host records (phi in DILUTE_PHIS, every sweep: the runs beside the tilted ones)
     axial_dilute: list = field(default_factory=list)
 
     def width(self) -> float:
@@ -59,7 +60,10 @@ def load(friction: Path = FRICTION_TABLE, cache: Path = FULL_CACHE) -> TrackStud
     rows = tables.read_table(friction) if Path(friction).exists() else []
     records = [r for t in campaign_plan.track_tasks() if (r := tasks.load_valid(cache, t.key())) is not None]
     study = TrackStudy(rows, records)
-    study.axial_dilute = [r for t in campaign_plan.plan()["dilute_host"] if (r := tasks.load_valid(cache, t.key())) is not None]
+    # every cached dilute-host run of the plan (the dilute_host sweep and the extra seeds of other sweeps)
+    keys = dict.fromkeys(t.key() for ts in campaign_plan.plan().values() for t in ts
+                         if t.parameters.get("packing_fraction") in DILUTE_PHIS)
+    study.axial_dilute = [r for k in keys if (r := tasks.load_valid(cache, k)) is not None]
     runs = Path(friction).with_name(RUNS_TABLE.name)
     control = [r for r in (tables.read_table(runs) if runs.exists() else []) if r.pull_slope == 0 and r.seed == 601
                and (r.force, r.particles, r.packing_fraction) == (DECISIVE_FORCE, DECISIVE_SIZE, 0.8)]
@@ -314,20 +318,29 @@ def lane_numbers(study: TrackStudy) -> dict[str, str]:
 
 
 def dilute_rates(study: TrackStudy) -> str:
-    """phi = 0.05, 0.2 at N = 16000: the intruder's collision rate over an undisturbed host's (nu/nu_B)
-    and the friction, pulled along x against tilted (steady runs; text)."""
-    from microrheology.report.references import collision_rate_ratio
+    """phi = 0.05, 0.2 at N = 16000: the intruder's collision rate over an undisturbed host's (nu/nu_B,
+    mean over the state point's runs, ``dilute_host.rate_ratios``) and the state point's friction
+    (friction.csv; *: not stationary), pulled along x against tilted (text)."""
+    from microrheology import dilute_host
 
-    keyed = {}
-    for r in study.records + study.axial_dilute:
-        p = r["parameters"]
-        if p["packing_fraction"] in (0.05, 0.2) and p["particles"] == 16000 and p["equilibration"] > 0:
-            keyed[(p["packing_fraction"], p["pulling_force"], bool(p.get("pull_slope")))] = (
-                collision_rate_ratio(p, r["summary"]), r["summary"]["friction"])
-    parts = [f"$\\varphi={phi:g}$, $F_{{ex}}={f:g}$: {keyed[(phi, f, False)][0]:.2f} along $x$ against "
-             f"{keyed[(phi, f, True)][0]:.2f} tilted ($\\zeta$ {keyed[(phi, f, False)][1]:.1f} against {keyed[(phi, f, True)][1]:.1f})"
-             for phi, f, tilted in sorted(keyed) if tilted and (phi, f, False) in keyed]
-    return "; ".join(parts) if parts else "not cached yet"
+    runs = {r["key"]: r for r in study.records + study.axial_dilute}.values()  # a run listed in both counts once
+    ratios = dilute_host.rate_ratios(list(runs), packing_fractions=DILUTE_PHIS)
+    parts = []
+    for key in sorted(k for k in ratios if k.particles == 16000 and k.pull_slope):
+        axial = dilute_host.StatePoint(key.packing_fraction, key.force, key.particles, 0.0)
+        if axial not in ratios:
+            continue
+        zeta = {}
+        for k in (axial, key):
+            rows = select(study.rows, packing_fraction=k.packing_fraction, restitution=0.9, bare_friction=1.0,
+                          force=k.force, particles=k.particles, pull_slope=k.pull_slope)
+            zeta[k] = (latex.measured(rows[0]["friction"], rows[0]["friction_error"])
+                       + ("" if rows[0]["stationary"] is True else "$^*$")) if rows else "--"
+        parts.append(f"$\\varphi={key.packing_fraction:g}$, $F_{{ex}}={key.force:g}$: {ratios[axial].mean:.2f} along $x$"
+                     f" ({ratios[axial].runs} run{'s' * (ratios[axial].runs != 1)}) against {ratios[key].mean:.2f} tilted"
+                     f" ({ratios[key].runs})"
+                     f" ($\\zeta$ {zeta[axial]} against {zeta[key]})")
+    return "; ".join(parts) + ("; $^*$: not stationary" if "$^*$" in "".join(parts) else "") if parts else "not cached yet"
 
 
 LANE_NAMES = ("TRLapTimes", "TRLane", "TRSpeed", "TRStripe", "TRLapDrop", "TRDilute", "TRInelastic")

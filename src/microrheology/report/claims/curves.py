@@ -4,6 +4,7 @@ curves (phi = 0.8, N = 1000, zeta0 = 1, pull along x): the collapse at large for
 small-force friction against eps. Only stationary state points enter (``data.stationary``)."""
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -13,7 +14,9 @@ from microrheology.mct import friction_curve
 from microrheology.mct.equations import FIGURE_CLOSURE, FIGURE_FORMULATION
 from microrheology.report.claims.data import (RESTITUTIONS, friction_points, log_slope, runs_at, stationary,
                                               unstationary_note)
-from microrheology.report.claims.registry import OWN, Claim
+from microrheology.report.claims import margins
+from microrheology.report.claims.margins import Estimate
+from microrheology.report.claims.registry import OWN, RECONSTRUCTED, Claim
 from microrheology.system import M_INTRUDER
 
 PART = "Simulated curves"
@@ -23,6 +26,12 @@ MIN_REL_ERROR = 0.1  # the minimum over the points resolved to 10 %
 MIN_FACTOR = 2.5  # "similar": the minima within a factor 2.5 (one to two grid steps)
 MIN_BELOW_SIGMAS = 2.0  # a less precise point this far below the minimum counts against it
 MODEL_FORCES = np.logspace(0, 4, 33)  # the model's minimum, nu_s = 1 + F^2, at the paper's (v_A, sigma)
+#: "the schematic model exhibits different limits": the model's frictions at the largest force differ
+#: by more than the simulation's "same curve" tolerance (COLLAPSE_TOL), i.e. by what the figure shows apart
+MODEL_LIMITS_APART = 0.1
+MODEL_LIMITS_WORDS = r"the schematic model exhibits different large-force limits for the three $\varepsilon$"
+MODEL_LIMITS_RULE = (r"the paper's $(v_A,\sigma)$, $\nu_s=1+F^2$, on the reconstructed Eq.~(2); yes if the frictions at"
+                     r" $F=10^4$ differ by more than 10\% (the simulation's ``same curve'' tolerance)")
 #: the plateau: over the PLATEAU_POINTS smallest forces resolved to PLATEAU_MAX_ERROR, the weighted
 #: log-log slope is within 2 sigma of 0 and resolved to PLATEAU_RESOLUTION ("visible"), or below
 #: -2 sigma ("falls": still thinning); otherwise unresolved
@@ -31,20 +40,38 @@ PLATEAU_MAX_ERROR = 0.2
 PLATEAU_RESOLUTION = 0.1
 FRAMES = {"host": ("friction_host_frame", "friction_host_frame_error"), "lab": ("friction", "friction_error")}
 SMALL_FORCE = 5.0
+#: error bars "comparable to the result": a relative error above one half
+COMPARABLE_ERROR = 0.5
+#: the small-force lab friction is the box's where the host drifts at more than this fraction of the
+#: intruder's speed (u/v): the lab friction is then bounded by N zeta0 and changes with N
+#: (Sec. "host drift": at N = 1000, F = 5 the small box differs severalfold)
+DRIFT_SHARE_MAX = 0.1
 
 
 def collapse_claim(main: dict) -> Claim:
-    """Do the eps curves coincide for F >= COLLAPSE_FORCE (max/min - 1 < COLLAPSE_TOL at each)?"""
-    spreads = []
+    """Do the eps curves coincide for F >= COLLAPSE_FORCE? The largest max/min - 1 over those
+    forces, with its error from the two points', below COLLAPSE_TOL (margin rule)."""
     rows = {e: stationary(main[e]) for e in main}
+    worst = None
     for F in sorted({r["force"] for r in main[0.9] if r["force"] >= COLLAPSE_FORCE}):
-        z = [dict(zip(*friction_points(rows[e])[:2])).get(F, math.nan) for e in main]
-        spreads.append(np.nanmax(z) / np.nanmin(z) - 1)
-    coll = float(np.max(spreads)) if spreads else math.nan
+        pts = [(z, dz) for e in main for z, dz in [dict((f, (a, b)) for f, a, b in zip(*friction_points(rows[e])))
+                                                  .get(F, (math.nan, math.nan))] if math.isfinite(z)]
+        if len(pts) < 2:
+            continue
+        (hi, dhi), (lo, dlo) = max(pts), min(pts)
+        spread = Estimate(hi / lo - 1, hi / lo * math.hypot(dhi / hi, dlo / lo))
+        if worst is None or spread.value > worst[1].value:
+            worst = (F, spread)
+    if worst is None:
+        return Claim("sim.collapse", PART, "Sec.~II\\,B, Fig.~3",
+                     r"simulated $\zeta$ for $\varepsilon=0.9,0.7,0.1$ follow the same curve for $F_{ex}\gtrsim500$",
+                     "no stationary forces to compare", "open", f"$F\\ge{COLLAPSE_FORCE:g}$")
+    g = margins.below(worst[1], COLLAPSE_TOL)
     return Claim("sim.collapse", PART, "Sec.~II\\,B, Fig.~3",
                  r"simulated $\zeta$ for $\varepsilon=0.9,0.7,0.1$ follow the same curve for $F_{ex}\gtrsim500$",
-                 f"max spread {100 * coll:.0f}\\%", ("yes" if coll < COLLAPSE_TOL else "no") if len(main) == 3 else "open",
-                 f"yes if max/min $-1<{100 * COLLAPSE_TOL:.0f}\\%$ at every $F\\ge{COLLAPSE_FORCE:g}$")
+                 f"max spread {100 * worst[1].value:.1f}$\\pm${100 * worst[1].stat:.1f}\\% at $F={worst[0]:g}$; "
+                 + g.text(r"\max/\min-1<", 3), g.verdict if len(main) == 3 else "open",
+                 f"yes if max/min $-1<{100 * COLLAPSE_TOL:.0f}\\%$ at every $F\\ge{COLLAPSE_FORCE:g}$ (margin rule)")
 
 
 def simulated_minima(main: dict) -> tuple[dict, dict]:
@@ -73,14 +100,35 @@ def minimum_claim(main: dict) -> Claim:
                                             for e, b in below.items() if b) if significant else ""))
 
 
-def model_minima(formulation: str, forces=MODEL_FORCES) -> dict:
-    """Force of the minimum of the model's zeta(F) (nu_s = 1 + F^2) at the paper's (v_A, sigma) per
-    eps; NaN where the model diverges at one of the forces."""
-    out = {}
-    for eps, (v_A, sigma) in fit.PAPER_PARAMETERS.items():
-        z, _ = friction_curve(sigma, v_A, forces, FIGURE_CLOSURE, formulation, return_status=True)
-        out[eps] = float(forces[int(np.argmin(z))]) if np.all(np.isfinite(z)) else math.nan
-    return out
+@functools.lru_cache(maxsize=None)
+def model_curves(formulation: str) -> dict:
+    """The model's zeta(F) on MODEL_FORCES (nu_s = 1 + F^2) at the paper's (v_A, sigma), per eps."""
+    return {eps: friction_curve(sigma, v_A, MODEL_FORCES, FIGURE_CLOSURE, formulation, return_status=True)[0]
+            for eps, (v_A, sigma) in fit.PAPER_PARAMETERS.items()}
+
+
+def model_minima(formulation: str) -> dict:
+    """Force of the minimum of the model's zeta(F) (``model_curves``) per eps; NaN where the model
+    diverges at one of the forces."""
+    return {eps: float(MODEL_FORCES[int(np.argmin(z))]) if np.all(np.isfinite(z)) else math.nan
+            for eps, z in model_curves(formulation).items()}
+
+
+def model_limits_claim(curves: dict | None = None) -> Claim:
+    """"The schematic model exhibits different limits for varying distances from the glass
+    transition": the model's friction at the largest force (``curves``: ``model_curves`` of the
+    reconstruction) differs between the eps by more than MODEL_LIMITS_APART (max/min - 1)."""
+    curves = model_curves(FIGURE_FORMULATION) if curves is None else curves
+    top = {e: float(z[-1]) for e, z in curves.items()}
+    if not all(math.isfinite(v) and v > 0 for v in top.values()):
+        return Claim("mct.limits-eps", PART, "Sec.~II\\,B, Fig.~3", MODEL_LIMITS_WORDS, "the model diverges", "no",
+                     MODEL_LIMITS_RULE, basis=RECONSTRUCTED)
+    spread = max(top.values()) / min(top.values()) - 1
+    g = margins.above(Estimate(spread, 0.0), MODEL_LIMITS_APART)
+    return Claim("mct.limits-eps", PART, "Sec.~II\\,B, Fig.~3", MODEL_LIMITS_WORDS,
+                 f"$\\zeta(F={MODEL_FORCES[-1]:g})$ at $\\varepsilon=" + ", ".join(f"{e:g}" for e in top) + "$: "
+                 + ", ".join(f"{v:.3g}" for v in top.values()) + f"; spread {100 * spread:.0f}\\%, " + g.text(r"\max/\min-1>", 2),
+                 g.verdict, MODEL_LIMITS_RULE, basis=RECONSTRUCTED)
 
 
 def model_minimum_claim() -> Claim:
@@ -95,10 +143,34 @@ def model_minimum_claim() -> Claim:
         return ", ".join(f"{m[e]:.2g}" if np.isfinite(m[e]) else "diverges" for e in RESTITUTIONS)
     return Claim("mct.minimum-eps", PART, "Sec.~II\\,B, Fig.~3",
                  r"the friction minimum is similar for all $\varepsilon$ (schematic model)",
-                 f"$F_{{min}}$ at $\\varepsilon=0.9,0.7,0.1$: printed {text(res['printed'])}; modified"
-                 f" (\\texttt{{{FIGURE_FORMULATION}}}): {text(res[FIGURE_FORMULATION])}, {verdict(res[FIGURE_FORMULATION])}",
-                 verdict(res["printed"]), f"the paper's $(v_A,\\sigma)$, $\\nu_s=1+F^2$; yes if the minima lie within a factor"
-                 f" {MIN_FACTOR:g}; verdict on the printed Eq.~(2)")
+                 f"$F_{{min}}$ at $\\varepsilon=0.9,0.7,0.1$: {text(res[FIGURE_FORMULATION])} (printed Eq.~(2):"
+                 f" {text(res['printed'])})",
+                 verdict(res[FIGURE_FORMULATION]), f"the paper's $(v_A,\\sigma)$, $\\nu_s=1+F^2$; yes if the minima lie within a"
+                 f" factor {MIN_FACTOR:g}; on the reconstructed Eq.~(2)", basis=RECONSTRUCTED)
+
+
+def small_force_errors_claim(main: dict) -> list[Claim]:
+    """"For eps = 0.1 ... the simulations become increasingly difficult for small forces (long-lasting
+    contacts): the error bars become comparable to the result": at the smallest force the sweep has,
+    eps = 0.1's relative error is above COMPARABLE_ERROR and above the other eps' (same run length)."""
+    if set(main) != set(RESTITUTIONS):
+        return []
+    f0 = min(r["force"] for r in main[0.1])
+    rel = {}
+    for e in RESTITUTIONS:
+        r = [x for x in main[e] if x["force"] == f0]
+        rel[e] = r[0]["friction_error"] / r[0]["friction"] if r and r[0]["friction"] > 0 else math.nan
+    nan_forces = sorted(x["force"] for x in main[0.1] if not math.isfinite(x["friction"]) or x["friction"] <= 0)
+    worst = math.isfinite(rel[0.1]) and all(rel[0.1] > v for e, v in rel.items() if e != 0.1 and math.isfinite(v))
+    g = margins.above(Estimate(rel[0.1], 0.0), COMPARABLE_ERROR)
+    verdict = ("yes" if worst else "partly") if g.verdict == "yes" else "no"
+    return [Claim("sim.small-force-errors", PART, "Sec.~II\\,B, Fig.~3",
+                  r"at $\varepsilon=0.1$ the error bars at small forces become comparable to the result",
+                  f"relative error at $F={f0:g}$: " + ", ".join(f"$\\varepsilon={e:g}$: {v:.2g}" for e, v in rel.items())
+                  + (f"; $\\varepsilon=0.1$ without a positive mean velocity at $F=" + ", ".join(f"{f:g}" for f in nan_forces)
+                     + "$" if nan_forces else "") + "; " + g.text(r"\delta\zeta/\zeta>", 2), verdict,
+                  f"the smallest force, runs of equal length; yes if $\\varepsilon=0.1$'s relative error exceeds"
+                  f" {COMPARABLE_ERROR:g} and the other $\\varepsilon$'s, partly if only the former")]
 
 
 def plateau_state(rows, frame: str) -> tuple[str, str]:
@@ -116,26 +188,33 @@ def plateau_state(rows, frame: str) -> tuple[str, str]:
 
 
 def plateau_claim(main: dict) -> Claim:
-    """"Visible only for eps = 0.1": judged in the host frame (zeta_host = F/(v - u) does not depend on N;
-    the lab friction is compressed toward N zeta0), the lab frame's answer beside it."""
+    """"Visible only for eps = 0.1", judged in the lab frame (where the paper defines the friction):
+    open where the host drifts at more than DRIFT_SHARE_MAX of the intruder's speed at the plateau
+    forces (the small-force friction is then the box's, not the host's); else yes if the plateau is
+    visible exactly where the paper says (all three eps), partly for two, no otherwise. The host
+    frame (our construct) is context."""
     paper = {0.9: False, 0.7: False, 0.1: True}
     states = {f: {e: plateau_state(main[e], f) for e in main} for f in FRAMES}
-
-    def verdict(frame):
-        st = states[frame]
-        if len(st) < 3 or any(s == "unresolved" for s, _ in st.values()):
-            return "open"
+    small = [r for e in main for r in sorted(stationary(main[e]), key=lambda r: r["force"])[:PLATEAU_POINTS]
+             if r.get("intruder_velocity")]
+    share = max((r["host_velocity"] / r["intruder_velocity"] for r in small), default=math.nan)
+    st = states["lab"]
+    if len(st) < 3 or any(s_ == "unresolved" for s_, _ in st.values()):
+        verdict = "open"
+    elif not share <= DRIFT_SHARE_MAX:
+        verdict = "open"
+    else:
         match = sum((st[e][0] == "visible") == paper[e] for e in paper)
-        return "yes" if match == 3 else "partly" if match == 2 else "no"
-    number = "; ".join(f"{f}: " + ", ".join(f"$\\varepsilon={e:g}$ {s} {d}" for e, (s, d) in states[f].items())
-                       for f in FRAMES)
+        verdict = "yes" if match == 3 else "partly" if match == 2 else "no"
+    number = "; ".join(f"{f}: " + ", ".join(f"$\\varepsilon={e:g}$ {s_} {d}" for e, (s_, d) in states[f].items())
+                       for f in ("lab", "host")) + f"; host drift $u/v$ up to {share:.2f} at these forces"
     return Claim("sim.plateau", PART, "Sec.~II\\,B, Fig.~3",
                  r"a linear-response plateau at small forces, visible only for $\varepsilon=0.1$",
-                 number + f" (lab frame: {verdict('lab')})", verdict("host"),
-                 f"log-log slope over the {PLATEAU_POINTS} smallest forces with $\\le{100 * PLATEAU_MAX_ERROR:.0f}\\%$ error;"
-                 f" visible if within $2\\sigma$ of 0 and $\\sigma<{PLATEAU_RESOLUTION:g}$; verdict in the host frame"
-                 " (yes: all three $\\varepsilon$ as the paper says, partly: two): the lab friction is bounded by"
-                 " $N\\zeta_0$ (Sec.~\\ref{sec:drift}), so a flat lab friction near it is no proof of linear response"
+                 number, verdict,
+                 f"lab frame; log-log slope over the {PLATEAU_POINTS} smallest forces with $\\le{100 * PLATEAU_MAX_ERROR:.0f}\\%$"
+                 f" error; visible if within $2\\sigma$ of 0 and $\\sigma<{PLATEAU_RESOLUTION:g}$; open if the host drifts at"
+                 f" more than {DRIFT_SHARE_MAX:g} of the intruder's speed there (the friction is then the $N=1000$ box's,"
+                 " Sec.~\\ref{sec:drift}), else yes if visible exactly where the paper says, partly for two $\\varepsilon$"
                  + unstationary_note([r for e in main for r in main[e] if r["force"] <= 20]))
 
 
@@ -163,5 +242,6 @@ def claims(c) -> list[Claim]:
     main = c.main
     if not main:
         return []
-    return ([collapse_claim(main), minimum_claim(main), model_minimum_claim(), plateau_claim(main)]
+    return ([collapse_claim(main), model_limits_claim(), minimum_claim(main), model_minimum_claim(), plateau_claim(main)]
+            + small_force_errors_claim(main)
             + small_force_claim(main, c.records))

@@ -35,12 +35,20 @@ class Campaign:
     records: list
     correlators: list = field(default_factory=list)
     _friction_fits: dict | None = field(default=None, repr=False)
+    _stationary_fits: dict | None = field(default=None, repr=False)
 
     def friction_fits(self) -> dict:
         """``friction_fit`` per eps with enough forces (computed once)."""
         if self._friction_fits is None:
             self._friction_fits = {e: f for e in self.fits if (f := friction_fit(self.main.get(e, []), e)) is not None}
         return self._friction_fits
+
+    def stationary_friction_fits(self) -> dict:
+        """``friction_fit`` per eps of the stationary state points only (computed once)."""
+        if self._stationary_fits is None:
+            self._stationary_fits = {e: f for e in self.fits
+                                     if (f := friction_fit(stationary(self.main.get(e, [])), e)) is not None}
+        return self._stationary_fits
 
 
 def campaign_paths(data_dir: Path = DATA_DIR) -> tuple[Path, Path]:
@@ -116,11 +124,6 @@ def combine(verdicts) -> str:
     if verdicts and all(v == "yes" for v in verdicts):
         return "yes"
     return "partly" if any(v in ("yes", "partly") for v in verdicts) else "open"
-
-
-def near_half(exponent: float, error: float, tolerance: float) -> bool:
-    """An exponent within two standard errors, or ``tolerance``, of 1/2."""
-    return abs(exponent - 0.5) < max(2 * error, tolerance)
 
 
 def log_slope(F, z, dz, min_force: float = 0.0):
