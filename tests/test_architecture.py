@@ -142,6 +142,7 @@ def test_the_reduction_finder_sees_functions_and_loops_over_records():
 
 
 def test_notebooks_define_no_function_and_loop_over_no_run_records():
-    found = {f.name: r for f in sorted((REPO_ROOT / "analysis").glob("*.py")) if (r := notebook_reductions(f.read_text()))}
+    found = {f.name: r for f in sorted((REPO_ROOT / "analysis").glob("*.py"))
+             if (r := notebook_reductions(f.read_text()))}
     assert not {k: v for k, v in found.items() if k not in NOT_YET_THIN}, "reductions belong in src/ with a test"
     assert set(found) >= NOT_YET_THIN, f"no longer computing in the notebook: {NOT_YET_THIN - set(found)}"

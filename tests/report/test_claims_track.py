@@ -21,7 +21,7 @@ def test_sqrt_law_on_two_justified_limits_with_its_margin():
     assert tc.sqrt_claim(tilted(0.5))[0].verdict == "yes"  # a = 0: 0.1 from the threshold, far beyond the error
     assert tc.sqrt_claim(tilted(0.42))[0].verdict == "no"  # a = 0.16
     edge = tc.sqrt_claim(tilted(0.45))[0]  # a = 0.1: on the threshold
-    assert edge.verdict == "open (at the threshold)" and "systematic error not yet included" in edge.number
+    assert edge.verdict == "open (at the threshold)" and "(sys)" in edge.number  # the forms' spread included
     # without two justified limits above the crossover, or with the rows not stationary: open
     assert tc.sqrt_claim([r for r in tilted(0.5) if r["force"] == 5000.0 or r["particles"] == 16000])[0].verdict == "open"
     assert tc.sqrt_claim([dict(r, stationary=False) for r in tilted()])[0].verdict == "open"
@@ -78,3 +78,20 @@ def test_the_density_row_is_judged_above_the_crossover_only():
     assert tc.density_claim(apart, records=[])[0].verdict == "no"
     inside = [dict(r, friction=r["friction"] + 30.0 * (r["force"] < 2000)) for r in same]
     assert tc.density_claim(inside, records=[])[0].verdict == "open"
+
+
+def test_a_finite_asymptote_decides_the_sqrt_and_zeta0_rows_whatever_the_window_says():
+    """Phi(x) = Phi0 + c x through the limits: zeta ~ sqrt(F) as F -> infinity although the local
+    exponent of the measured window is far from 1/2; a power law in x (no finite Phi(0)) leaves the
+    window's rule in charge."""
+    phi0, c = 1.3, 20.0  # a = c x / Phi ~ 0.1-0.3 over the forces: the window alone says "no"
+    rows = [row(f, n, math.sqrt(f) * (phi0 + c / math.sqrt(f)) * (1 + 1.0 / n)) for f in (1000.0, 5000.0, 10000.0, 20000.0)
+            for n in (4000, 16000, 64000)]
+    window = tc.ballistic_measurement(rows)
+    assert tc.margins.within(window.a, 0.0, tc.A_TOL).verdict == "no"
+    (s,), (z,) = tc.sqrt_claim(rows), tc.zeta0_claim(rows)
+    assert s.verdict == z.verdict == "yes"
+    assert "$\\Phi(0)$ = 1.300" in s.number and "inside the crossover" in s.number
+    power = [row(f, n, 1.5 * f ** 0.4 * (1 + 1.0 / n)) for f in (1000.0, 5000.0, 10000.0, 20000.0) for n in (4000, 16000, 64000)]
+    assert tc.asymptote_estimate(power) is None  # Phi ~ x^0.2: the straight line fails its chi^2 test
+    assert tc.sqrt_claim(power)[0].verdict == "no"

@@ -45,10 +45,8 @@ class Study:
 
 def study(rows: Sequence) -> Study:
     points = asymptote.collapse_points(rows, PACKING_FRACTION, RESTITUTION)
-    limits = asymptote.limit_points(rows, PACKING_FRACTION, RESTITUTION, min_particles=MIN_LIMIT_PARTICLES)
-    kept = [p for p in limits if not p["driven"]]
-    phi0 = (asymptote.phi0_estimate([p["x"] for p in kept], [p["phi"] for p in kept], [p["phi_error"] for p in kept])
-            if len(kept) >= 3 else None)
+    limits = limit_points(rows)
+    phi0 = phi0_from_limits(limits)
     spread = box_spreads(points)
     stationary = [r for r in rows if r["stationary"] is True]
     tilted = large_force.limit_table(stationary, RESTITUTION, PACKING_FRACTION, 1.0, MIN_LIMIT_PARTICLES, 0.0,
@@ -70,6 +68,19 @@ def box_spreads(points: Sequence[dict]) -> dict:
         boxes.setdefault(p["particles"], []).append(p)
     return {n: asymptote.collapse_spread(sel) for n, sel in sorted(boxes.items())
             if sum(not p["driven"] for p in sel) >= MIN_SPREAD_POINTS}
+
+
+def limit_points(rows: Sequence) -> list:
+    """The collapse's N -> infinity limit points of the section's host (``asymptote.limit_points``)."""
+    return asymptote.limit_points(rows, PACKING_FRACTION, RESTITUTION, min_particles=MIN_LIMIT_PARTICLES)
+
+
+def phi0_from_limits(limits: Sequence[dict]) -> asymptote.Phi0Estimate | None:
+    """Phi(0) through the non-driven limit points (``asymptote.phi0_estimate``), None below three."""
+    kept = [p for p in limits if not p["driven"]]
+    if len(kept) < 3:
+        return None
+    return asymptote.phi0_estimate([p["x"] for p in kept], [p["phi"] for p in kept], [p["phi_error"] for p in kept])
 
 
 def limit_exponents(entries: Sequence[dict]) -> list[large_force.ExponentEstimate]:

@@ -167,7 +167,7 @@ def small_force_errors_claim(main: dict) -> list[Claim]:
     return [Claim("sim.small-force-errors", PART, "Sec.~II\\,B, Fig.~3",
                   r"at $\varepsilon=0.1$ the error bars at small forces become comparable to the result",
                   f"relative error at $F={f0:g}$: " + ", ".join(f"$\\varepsilon={e:g}$: {v:.2g}" for e, v in rel.items())
-                  + (f"; $\\varepsilon=0.1$ without a positive mean velocity at $F=" + ", ".join(f"{f:g}" for f in nan_forces)
+                  + ("; $\\varepsilon=0.1$ without a positive mean velocity at $F=" + ", ".join(f"{f:g}" for f in nan_forces)
                      + "$" if nan_forces else "") + "; " + g.text(r"\delta\zeta/\zeta>", 2), verdict,
                   f"the smallest force, runs of equal length; yes if $\\varepsilon=0.1$'s relative error exceeds"
                   f" {COMPARABLE_ERROR:g} and the other $\\varepsilon$'s, partly if only the former")]

@@ -22,7 +22,7 @@ from microrheology.report.claims import margins, track
 from microrheology.report.claims.data import combine, log_slope, stationary, unstationary_note
 from microrheology.report.claims.margins import Estimate
 from microrheology.report.claims.registry import OWN, Claim
-from microrheology.report.claims.track import SQRT_TOL, crossover_end, paper_crossover
+from microrheology.report.claims.track import SQRT_TOL, paper_crossover
 from microrheology.report.references import cold_host_frictions
 from microrheology.simulator import SimulationParameters
 

@@ -42,6 +42,10 @@ DENSITY_TOL = SQRT_TOL
 AGREE_Z = 2.0  # the largest box "is" the limit where they differ by less than this many errors
 FALL_Z = 3.0  # a fall with N is real beyond this many errors
 MIN_PARTICLES = 4000  # the tilted limits use boxes from N = 4000 on (N = 1000 is heated, Sec. host heating)
+#: the asymptote: zeta ~ sqrt(F) as F -> infinity (and a -> 0, so zeta0 drops out) exactly when
+#: Phi(0) = lim zeta / sqrt(F) is finite and nonzero; "yes" if Phi(0) lies above this by more than
+#: one total error (statistical and the spread between the fit forms of Phi(x))
+PHI0_MIN = 0.0
 
 
 def crossover_end(entries) -> tuple[float, int] | None:
@@ -99,18 +103,54 @@ def zeta0_checks(table) -> list[tuple]:
 
 
 def ballistic_measurement(table) -> BallisticMeasurement | None:
-    """a from the exponent between the two largest justified tilted limits above the crossover
-    (statistical error only: the spread between extrapolation forms is not yet included), with the
-    zeta0 checks; None without two such limits."""
+    """a from the exponent between the two largest justified tilted limits above the crossover,
+    with its statistical error and its systematic one (the spread between the extrapolation forms,
+    ``track_study.limit_exponent_estimate``), and the zeta0 checks; None without two such limits."""
     cross = paper_crossover(table)
     limits = track_study.tilted_limits(table, min_particles=MIN_PARTICLES)
-    between = track_study.limit_exponent(limits, cross[0]) if cross else None
+    between = track_study.limit_exponent_estimate(limits, cross[0]) if cross else None
     if between is None:
         return None
-    f1, f2, s, e = between
-    return BallisticMeasurement(Estimate(1 - 2 * s, 2 * e, sys_pending=True), (1 / math.sqrt(f2), 1 / math.sqrt(f1)),
+    f1, f2 = between.force_low, between.force_high
+    return BallisticMeasurement(Estimate(1 - 2 * between.value, 2 * between.stat, 2 * between.sys),
+                                (1 / math.sqrt(f2), 1 / math.sqrt(f1)),
                                 f"tilted $N\\to\\infty$ limits, $F={f1:g}\\to{f2:g}$ at $\\zeta_0=1$",
-                                Estimate(s, e, sys_pending=True), tuple(zeta0_checks(table)))
+                                Estimate(between.value, between.stat, between.sys), tuple(zeta0_checks(table)))
+
+
+def asymptote_estimate(table) -> tuple[Estimate, object] | None:
+    """Phi(0) of the collapse zeta = sqrt(F) Phi(zeta0 / sqrt(F)) through the tilted N -> infinity
+    limits (``report.asymptote.study``) as an Estimate with its systematic error, and the fit
+    (``asymptote.Phi0Estimate``); None with fewer than three limits or a central fit form that fails
+    its chi^2 test."""
+    from microrheology.report import asymptote
+
+    e = asymptote.phi0_from_limits(asymptote.limit_points(track_study.stationary_rows(table)))
+    if e is None or not e.valid:
+        return None
+    return Estimate(e.value, e.stat, e.sys), e
+
+
+def _asymptote_text(table, m) -> tuple[str, str] | None:
+    """(number text, verdict) of the asymptote, with the measured window as context; None without it."""
+    found = asymptote_estimate(table)
+    if found is None:
+        return None
+    phi0, fit = found
+    g = margins.above(phi0, PHI0_MIN)
+    margin = g.text("\\Phi(0)>")
+    window = (f"; the measured window ({m.source}): exponent {m.exponent.text()}, $a$ = {m.a.text()}"
+              f" ({_x(m.x_range)}), inside the crossover to it" if m else "")
+    return (f"$\\Phi(0)$ = {phi0.text()} through the tilted $N\\to\\infty$ limits ($\\Phi(0)+cx$, $c={fit.fits['linear'].params[1]:.1f}$;"
+            f" $Ax^a$, no finite limit, worse by $\\Delta\\chi^2={fit.power_delta_chi2:.1f}$); {margin}" + window,
+            g.verdict)
+
+
+def _asymptote_rule(what: str) -> str:
+    return (f"{what}, judged as the asymptote: with $\\zeta=\\sqrt{{F}}\\,\\Phi(x)$, $x=\\zeta_0/\\sqrt{{F}}$, the law holds"
+            f" for $F\\to\\infty$ exactly when $\\Phi(0)$ is finite and nonzero (then $a=d\\ln\\Phi/d\\ln x\\to0$ and"
+            f" $\\zeta_0$ drops out): yes if $\\Phi(0)>{PHI0_MIN:g}$ by more than {margins.AT_THRESHOLD_ERRORS:g} total"
+            " error; the measured window's $a$ is context (one measurement for both rows)")
 
 
 def _x(r) -> str:
@@ -141,6 +181,10 @@ def sqrt_claim(table, context: str = "") -> list[Claim]:
     """zeta ~ sqrt(F) for F >> 1, judged on ``ballistic_measurement`` (``context``: the numbers of
     other systems, for the row)."""
     m = ballistic_measurement(table)
+    asym = _asymptote_text(table, m)
+    if asym is not None:
+        return [Claim("lf.sqrt", PART, "Sec.~I", r"$\zeta\propto\sqrt{F_{ex}}$ for $F_{ex}\gg1$", asym[0] + context,
+                      asym[1], _asymptote_rule("$\\zeta\\propto\\sqrt{F}$ for $F\\gg1$"))]
     if m is None:
         return [Claim("lf.sqrt", PART, "Sec.~I", r"$\zeta\propto\sqrt{F_{ex}}$ for $F_{ex}\gg1$",
                       "fewer than two justified tilted limits above the crossover" + context, "open",
@@ -158,9 +202,14 @@ def zeta0_claim(table, context: str = "") -> list[Claim]:
     if m is None:
         return []
     g = margins.within(m.a, 0.0, A_TOL)
+    asym = _asymptote_text(table, m)
     checks = "; ".join(f"$\\zeta_0={a:g}\\to{b:g}$, $N={n}$, $F={TRACK_WINDOW:g}$: $a$ = {e.text()} ({_x(x)},"
                        f" {(e.value - m.a.value) / math.hypot(e.total, m.a.total):+.1f}$\\sigma$ from the limits' $a$)"
                        for a, b, n, e, x in m.zeta0_checks)
+    if asym is not None:
+        return [Claim("lf.zeta0", PART, "Sec.~III", r"at large forces $\zeta$ is independent of the bare friction $\zeta_0$",
+                      asym[0] + (f"; direct: {checks}" if checks else "") + context, asym[1],
+                      _asymptote_rule("independent of $\\zeta_0$ at large forces"))]
     return [Claim("lf.zeta0", PART, "Sec.~III", r"at large forces $\zeta$ is independent of the bare friction $\zeta_0$",
                   f"$a$ = {m.a.text()} ({m.source}, {_x(m.x_range)}); {g.text('|a|<')}"
                   + (f"; direct: {checks}" if checks else "") + context, g.verdict,
