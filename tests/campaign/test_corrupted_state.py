@@ -130,7 +130,7 @@ def _table(tmp_path, body: str):
 
 def _row(**change):
     cells = {c: "1" for c in tables.RUN_COLUMNS}
-    cells.update(key="abc", stationary="True")
+    cells.update(key="abc", stationary="True", superseded="False")
     cells.update(change)
     return ",".join(cells[c] for c in tables.RUN_COLUMNS) + "\n"
 

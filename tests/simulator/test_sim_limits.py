@@ -323,7 +323,7 @@ def _runs_table(path, rates):
     units = 1000 * (growth_time(p) + 50.0 + 200.0)
     rows = [{c: 1.0 for c in tables.RUN_COLUMNS} | dict(
         key=f"k{i}", packing_fraction=0.8, restitution=0.9, bare_friction=1.0, force=250.0, particles=1000,
-        pull_slope=0.0, seed=i, equilibration=50.0, simulated_time=200.0, stationary=True,
+        pull_slope=0.0, seed=i, equilibration=50.0, simulated_time=200.0, stationary=True, superseded=False,
         wall_seconds=rate * units) for i, rate in enumerate(rates)]
     path.write_text(tables.rows_to_csv(rows, tables.RUN_COLUMNS))
     return path
@@ -342,7 +342,8 @@ def test_a_run_is_priced_at_the_least_loaded_of_the_similar_runs(tmp_path, monke
         estimate, basis = cost.seconds(p)
         assert estimate == pytest.approx(3e-5 * 1000 * (growth_time(p) + 250.0)) and "lowest" in basis
         lines = (tmp_path / "runs.csv").read_text().splitlines()
-        lines[1] = lines[1].rsplit(",", 1)[0] + ",fast"  # wall_seconds, the last column
+        cells, k = lines[1].split(","), lines[0].split(",").index("wall_seconds")
+        lines[1] = ",".join(cells[:k] + ["fast"] + cells[k + 1:])
         (tmp_path / "runs.csv").write_text("\n".join(lines) + "\n")
         cost.measured_rates.cache_clear()
         expected = f"^{tmp_path / 'runs.csv'} line 2, column wall_seconds: 'fast' is not a number"
