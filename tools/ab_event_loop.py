@@ -13,7 +13,10 @@ with ``events.py`` at the top, works too):
         --version /tmp/try/src/microrheology [--version ...] 65536:e 65536:d
 
 ``N:e`` is elastic NVE, ``N:d`` driven eps = 0.9 (zeta0 = 1, the calibrated T_dr), both phi = 0.8,
-no intruder. Printed: median M events/s per version and the median (min-max) ratio to this checkout.
+no intruder; ``N:F250x``, ``N:F250t``, ``N:F20000x``, ``N:F20000t`` the driven host at phi = 0.8 with
+the pulled intruder (F = 250 or 20000, along x or tilted by the golden slope) and ``N:dilute`` the
+dilute host phi = 0.05 pulled with F = 1000 tilted: the campaign's workloads
+(benchmarks/bench_event_costs.py). Printed: median M events/s per version and the median (min-max) ratio to this checkout.
 Each version is copied under a new package name (``abv0``, ``abv1``, ...) into a temporary folder,
 so it is compiled afresh (numba cache keyed by its sources, see ``microrheology/__init__.py``).
 """
@@ -38,28 +41,43 @@ from microrheology.simulator.run import Run  # noqa: E402
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "benchmarks"))
 from bench_simulation import driving_temperature  # noqa: E402  (the benchmark's T_dr at eps = 0.9)
+from bench_event_costs import driving_temperature as calibrated_temperature  # noqa: E402  (T_dr at phi)
+from microrheology.track import GOLDEN_SLOPE  # noqa: E402
 
 KEYS = ("P", "I", "NB", "head", "par", "ipar", "rng", "H", "HK")
 
 
-def grown_state(n: int, driven: bool, td: float) -> dict:
-    p = SimulationParameters(packing_fraction=0.8, restitution=0.9 if driven else 1.0,
-                             bare_friction=1.0 if driven else 0.0, driving_temperature=td if driven else "auto",
-                             particles=n, intruder=False, duration=1.0, equilibration=0.5, seed=1, growth_rate=0.02)
+#: the intruder workloads: case name -> (packing fraction, pulling force, pull slope)
+WORKLOADS = {"F250x": (0.8, 250.0, 0.0), "F250t": (0.8, 250.0, GOLDEN_SLOPE), "F20000x": (0.8, 20000.0, 0.0),
+             "F20000t": (0.8, 20000.0, GOLDEN_SLOPE), "dilute": (0.05, 1000.0, GOLDEN_SLOPE)}
+
+
+def grown_state(n: int, driven: bool, td: float, workload: str | None = None) -> dict:
+    if workload is not None:
+        phi, force, slope = WORKLOADS[workload]
+        p = SimulationParameters(packing_fraction=phi, restitution=0.9, bare_friction=1.0,
+                                 driving_temperature=calibrated_temperature(phi), pulling_force=force,
+                                 pull_slope=slope, particles=n, intruder=True, duration=1.0, equilibration=0.5,
+                                 seed=1, growth_rate=0.02)
+    else:
+        p = SimulationParameters(packing_fraction=0.8, restitution=0.9 if driven else 1.0,
+                                 bare_friction=1.0 if driven else 0.0, driving_temperature=td if driven else "auto",
+                                 particles=n, intruder=False, duration=1.0, equilibration=0.5, seed=1,
+                                 growth_rate=0.02)
     run = Run(p, None)
     while run.stage < 2:
         run.step()
     return {k: run.st[k].copy() for k in KEYS}
 
 
-def timed(events_module, base: dict, span: float, buf: np.ndarray) -> tuple[float, np.ndarray]:
+def timed(events_module, base: dict, span: float, buf: np.ndarray) -> tuple[float, bytes]:
     a = {k: base[k].copy() for k in KEYS}
     ne0 = a["ipar"][S.NEVENT]
     t = time.perf_counter()
     events_module.advance(a["par"][S.TNOW] + span, 1 << 40, a["P"], a["I"], a["NB"], a["head"], a["par"],
                           a["ipar"], a["rng"], buf, a["H"], a["HK"])
     dt = time.perf_counter() - t
-    return (a["ipar"][S.NEVENT] - ne0) / dt / 1e6, a["P"]
+    return (a["ipar"][S.NEVENT] - ne0) / dt / 1e6, b"".join(a[k].tobytes() for k in KEYS)
 
 
 def main() -> int:
@@ -86,9 +104,13 @@ def main() -> int:
     buf = np.zeros((200000, 8))
     for case in args.cases:
         n, mode = case.split(":")
-        n, driven = int(n), mode == "d"
-        base = grown_state(n, driven, td)
-        span = args.collisions / (16.0 * n) * (0.5 if driven else 1.0)  # ~16 collisions per disk and time unit
+        if mode not in ("e", "d", *WORKLOADS):
+            ap.error(f"case {case!r}: the mode after N: must be e, d or one of {sorted(WORKLOADS)}")
+        n, driven = int(n), mode != "e"
+        workload = mode if mode in WORKLOADS else None
+        base = grown_state(n, driven, td, workload)
+        # ~16 collisions per disk and time unit at phi = 0.8 (about 1 at phi = 0.05, with 50 kicks)
+        span = args.collisions / (16.0 * n) * (0.5 if driven else 1.0) * (16.0 if mode == "dilute" else 1.0)
         for _, mod in versions:  # compile and warm up
             timed(mod, base, 0.05 * span, buf)
         rates = {name: [] for name, _ in versions}
@@ -99,10 +121,11 @@ def main() -> int:
                 rates[name].append(rate)
                 if ref is None:
                     ref = final
-                elif not np.array_equal(ref, final):
+                elif final != ref:                    # every state array, byte for byte
                     raise SystemExit(f"{name}: final state differs from the other versions (not bit-identical)")
         a = np.array(rates["this"])
-        print(f"N = {n} {'driven' if driven else 'elastic'}: this checkout {np.median(a):.3f} M events/s")
+        print(f"N = {n} {workload or ('driven' if driven else 'elastic')}: this checkout "
+              f"{np.median(a):.3f} M events/s")
         for name, _ in versions[1:]:
             ratio = np.array(rates[name]) / a
             print(f"  {name}: {np.median(rates[name]):.3f} M events/s, ratio {np.median(ratio):.3f} "
