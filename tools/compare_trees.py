@@ -39,8 +39,10 @@ RUNS = (("elastic", dict(packing_fraction=0.8, restitution=1.0, bare_friction=0.
                                      pulling_force=1000.0, pull_slope=0.618, particles=400, duration=5.0,
                                      equilibration=1.0, seed=16)))
 
-#: summary entries that measure the machine, not the run (left out of the comparison)
+#: summary entries that describe the machine or the checkout, not the run (left out of the comparison):
+#: keys containing one of TIMING_WORDS, and the keys CHECKOUT_KEYS (the git state, the creation time)
 TIMING_WORDS = ("wall", "seconds", "per_second")
+CHECKOUT_KEYS = ("git", "created_utc")
 
 _CHILD = """
 import json, sys
@@ -65,7 +67,8 @@ def _summary(path: str) -> dict:
 
     def strip(x):
         if isinstance(x, dict):
-            return {k: strip(v) for k, v in x.items() if not any(w in k for w in TIMING_WORDS)}
+            return {k: strip(v) for k, v in x.items()
+                    if k not in CHECKOUT_KEYS and not any(w in k for w in TIMING_WORDS)}
         return x
     return strip(d)
 
