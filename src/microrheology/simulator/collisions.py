@@ -49,6 +49,25 @@ def quadratic_time(drx, dry, dvx, dvy, A, B, horizon=INF):
     return (-b - math.sqrt(disc)) / a
 
 
+@njit(cache=True, inline="always")
+def quadratic_time_fixed(drx, dry, dvx, dvy, A, horizon):
+    """``quadratic_time`` at fixed size (B = 0), bit for bit: without the growth terms (x - A * 0
+    is x exactly) and with a = |dv|^2 >= 0, so a receding pair (b >= 0) is rejected before c and a."""
+    b = drx * dvx + dry * dvy
+    if b >= 0.0:
+        return INF
+    c = drx * drx + dry * dry - A * A
+    if c <= 0.0:
+        return 0.0
+    if c > -2.0 * b * horizon * (1.0 + 1e-12):
+        return INF
+    a = dvx * dvx + dvy * dvy
+    disc = b * b - a * c
+    if disc < 0.0:
+        return INF
+    return c / (-b + math.sqrt(disc))
+
+
 @njit(cache=True)
 def _poly(c0, c1, c2, c3, c4, t):
     return (((c4 * t + c3) * t + c2) * t + c1) * t + c0

@@ -38,7 +38,7 @@ import numpy as np
 from numba import njit
 
 from .cells import build_cells, stencil
-from .collisions import collision_impulse, quadratic_time, quartic_time
+from .collisions import collision_impulse, quadratic_time, quadratic_time_fixed, quartic_time
 from .flights import exit_time, flight_v, flight_x, update
 from .heap import heap_build, heap_update
 from .layout import (AX, AY, CELL, COUNT, CS, EKICK, ELOST, EPS, EVT, EVTYPE, EV_COLL, EV_KICK, EV_NBR, EV_NONE,
@@ -83,6 +83,21 @@ def _pair_time(i, j, t, horizon, P, L, invL, sfac, grow, ayi, intr):
 
 
 @njit(cache=True, inline="always")
+def _host_pair_time(i, j, t, horizon, P, L, invL, sfac):
+    """``_pair_time`` of two hosts at fixed size (GROW = 0), bit for bit: hosts fly straight (AX =
+    AY = 0, so x + (v + 0.5 a dt) dt is x + v dt and v + a dt is v), and without growth the contact
+    time is ``quadratic_time_fixed``."""
+    dtj = t - P[j, PT]
+    drx = P[i, X] - (P[j, X] + P[j, VX] * dtj)
+    dry = P[i, Y] - (P[j, Y] + P[j, VY] * dtj)
+    drx -= L * np.rint(drx * invL)
+    dry -= L * np.rint(dry * invL)
+    dvx = P[i, VX] - P[j, VX]
+    dvy = P[i, VY] - P[j, VY]
+    return quadratic_time_fixed(drx, dry, dvx, dvy, (P[i, R] + P[j, R]) * sfac, horizon)
+
+
+@njit(cache=True, inline="always")
 def predict(i, t, P, I, NB, par, ipar):
     """Schedule particle i's next event (i must be at time t)."""
     best = P[i, KNEXT]
@@ -100,9 +115,13 @@ def predict(i, t, P, I, NB, par, ipar):
     sfac = par[SREF] + grow * (t - par[TREF])
     ayi = P[i, AY]
     intr = ipar[INTR]
+    host = grow == 0.0 and i != intr           # host-host pairs take the straight, fixed-size path
     for k in range(I[i, NN]):
         j = NB[i, k]
-        dt = _pair_time(i, j, t, best - t, P, L, invL, sfac, grow, ayi, intr)
+        if host and j != intr:
+            dt = _host_pair_time(i, j, t, best - t, P, L, invL, sfac)
+        else:
+            dt = _pair_time(i, j, t, best - t, P, L, invL, sfac, grow, ayi, intr)
         if t + dt < best:
             best = t + dt
             btype = EV_COLL

@@ -18,6 +18,10 @@ from numba import njit
 from .layout import AX, AY, PT, VX, VY, X, Y
 
 INF = math.inf
+#: where sqrt(v * v) is |v| exactly (IEEE double, round to nearest: v * v neither under- nor
+#: overflows), so that for a = 0 the root 2 d / (v + sqrt(v * v)) is d / v (v > 0) or inf (v < 0)
+#: bit for bit, without the square root
+NO_ROUNDING_LOW, NO_ROUNDING_HIGH = 1e-150, 1e150
 
 
 @njit(cache=True, inline="always")
@@ -54,6 +58,8 @@ def _reach(d, v, a):
     """First t >= 0 with v t + a t^2/2 = d (d >= 0), inf if never; any signs of v and a."""
     if d <= 0.0:
         return 0.0
+    if a == 0.0 and NO_ROUNDING_LOW < abs(v) < NO_ROUNDING_HIGH:
+        return d / v if v > 0.0 else INF  # the formula below, bit for bit (see NO_ROUNDING_LOW)
     disc = v * v + 2.0 * a * d
     if disc < 0.0:                  # decelerates and turns before reaching d
         return INF
