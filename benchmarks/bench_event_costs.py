@@ -139,7 +139,11 @@ KEYS = ("P", "I", "NB", "head", "par", "ipar", "rng", "H", "HK")
 
 
 def _copy(st):
-    return {k: st[k].copy() for k in KEYS}
+    """Copies laid out as ``layout.allocate`` lays them out (cache-aligned where it aligns)."""
+    al = getattr(S, "aligned", None)
+    if al is None:
+        return {k: st[k].copy() for k in KEYS}
+    return {k: al(st[k], S.HEAP_OFFSET if k == "HK" else 0) for k in KEYS}
 
 
 def _ns(fn, calls, *args):

@@ -70,8 +70,17 @@ def grown_state(n: int, driven: bool, td: float, workload: str | None = None) ->
     return {k: run.st[k].copy() for k in KEYS}
 
 
+def _copier(layout_module):
+    """How a version's own ``layout.allocate`` lays the state out: cache-aligned copies where it has
+    ``layout.aligned`` (HK with its heap offset), plain copies otherwise."""
+    al = getattr(layout_module, "aligned", None)
+    if al is None:
+        return lambda k, a: a.copy()
+    return lambda k, a: al(a, layout_module.HEAP_OFFSET) if k == "HK" else al(a)
+
+
 def timed(events_module, base: dict, span: float, buf: np.ndarray) -> tuple[float, bytes]:
-    a = {k: base[k].copy() for k in KEYS}
+    a = {k: events_module.copy_array(k, base[k]) for k in KEYS}
     ne0 = a["ipar"][S.NEVENT]
     t = time.perf_counter()
     events_module.advance(a["par"][S.TNOW] + span, 1 << 40, a["P"], a["I"], a["NB"], a["head"], a["par"],
@@ -91,6 +100,7 @@ def main() -> int:
         ap.error(f"--rounds must be >= 1, got {args.rounds}")
     tmp = tempfile.mkdtemp(prefix="ab_event_loop_")
     sys.path.insert(0, tmp)
+    this.copy_array = _copier(S)
     versions = [("this", this)]
     for k, path in enumerate(args.version):
         sub = next((s for s in ("simulator.events", "events")
@@ -99,7 +109,9 @@ def main() -> int:
             ap.error(f"--version {path}: no simulator/events.py or events.py there "
                      "(give the package folder src/microrheology)")
         shutil.copytree(path, os.path.join(tmp, f"abv{k}"), ignore=shutil.ignore_patterns("__pycache__"))
-        versions.append((path, importlib.import_module(f"abv{k}.{sub}")))
+        mod = importlib.import_module(f"abv{k}.{sub}")
+        mod.copy_array = _copier(importlib.import_module(f"abv{k}.{sub.rsplit('.', 1)[0] + '.layout' if '.' in sub else 'layout'}"))
+        versions.append((path, mod))
     td = driving_temperature()
     buf = np.zeros((200000, 8))
     for case in args.cases:

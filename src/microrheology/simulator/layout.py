@@ -84,12 +84,32 @@ NBCOL = 6
 SKIN_DENSE = 0.3
 
 
+#: cache-line size (bytes): P and I start on a line, so that each 128-byte row is two whole lines
+#: and a pair test reads the hot columns X..R of a neighbour from one line (numpy's large arrays
+#: start 16 bytes into a page: every row then straddled three lines and X..R two)
+LINE = 64
+#: HK starts this many bytes before a line, so that the four children 4k+1..4k+4 of every heap slot
+#: (32 bytes) share one line: HK[1] starts a line
+HEAP_OFFSET = LINE - 8
+
+
+def aligned(a: np.ndarray, offset: int = 0) -> np.ndarray:
+    """A C-contiguous copy of ``a`` whose data start ``offset`` bytes after a multiple of LINE bytes
+    (a view into a slightly larger buffer; the same values and shape, only the address differs)."""
+    a = np.asarray(a)
+    buf = np.empty(a.nbytes + 2 * LINE, dtype=np.uint8)
+    start = (offset - buf.ctypes.data) % LINE
+    out = buf[start:start + a.nbytes].view(a.dtype).reshape(a.shape)
+    out[...] = a
+    return out
+
+
 def allocate(n: int, ncell: int, max_neighbours: int | None = None) -> dict[str, np.ndarray]:
     """Zeroed state arrays for ``n`` particles, ``ncell`` x ``ncell`` cells and neighbour lists of
-    ``max_neighbours`` entries (default: n - 1, always enough)."""
+    ``max_neighbours`` entries (default: n - 1, always enough); P, I and the heap cache-aligned."""
     maxnb = max(1, n - 1) if max_neighbours is None else max(1, min(int(max_neighbours), n - 1))
-    P = np.zeros((n, NP))
-    I = np.zeros((n, NI), dtype=np.int64)
+    P = aligned(np.zeros((n, NP)))
+    I = aligned(np.zeros((n, NI), dtype=np.int64))
     P[:, KNEXT] = np.inf
     P[:, EVT] = np.inf
     P[:, LASTC] = -np.inf
@@ -104,6 +124,6 @@ def allocate(n: int, ncell: int, max_neighbours: int | None = None) -> dict[str,
         "par": par,
         "ipar": np.zeros(NIPAR, dtype=np.int64),
         "rng": np.zeros(4, dtype=np.uint64),
-        "H": np.zeros((2, n), dtype=np.int64),
-        "HK": np.full(n, np.inf),
+        "H": aligned(np.zeros((2, n), dtype=np.int64)),
+        "HK": aligned(np.full(n, np.inf), HEAP_OFFSET),
     }
