@@ -14,8 +14,8 @@
 # ---
 
 # %%
-# depends: data/calibration/*.json
-# outputs: paper/figures/simulation_validation.pdf paper/generated/simulation_numbers.tex paper/generated/simulation_henderson.tex
+# depends: data/calibration/*.json benchmarks/event_costs.json
+# outputs: paper/figures/simulation_validation.pdf paper/generated/simulation_numbers.tex paper/generated/simulation_henderson.tex paper/generated/event_costs.tex
 
 # %% [markdown]
 # # Validation of the event-driven simulator (report section "Event-driven simulation")
@@ -33,7 +33,7 @@ import numpy as np
 
 from microrheology.paths import calibration_dir
 from microrheology.plotting import figure, save_figure, write_generated
-from microrheology.report import latex
+from microrheology.report import event_costs, latex
 from microrheology.report.references import (boltzmann_collision_rate, boltzmann_drag, cooling_slope,
                                              cooling_temperature, henderson, virial_collision_rate)
 from microrheology.simulator import SimulationParameters, simulate
@@ -96,10 +96,8 @@ for n_ in (1000, 4000, 16000):
 print("dilute scan", scan)
 
 # %% calibrations at phi=0.8
-cal = {}
-for eps in (0.9, 0.7, 0.1):
-    f = calibration_dir() / f"phi0.8_eps{eps:g}_zeta1_xs0.5_dt0.02_tc1e-05.json"
-    cal[eps] = json.loads(f.read_text()) if f.exists() else None
+cal = {eps: json.loads(f.read_text()) if (f := calibration_dir() / f"phi0.8_eps{eps:g}_zeta1_xs0.5_dt0.02_tc1e-05.json")
+       .exists() else None for eps in (0.9, 0.7, 0.1)}
 print({e: (c_["driving_temperature"], c_["psi6"], c_["tc_fraction"]) for e, c_ in cal.items() if c_})
 
 # %% figure: Z vs Henderson, cooling law
@@ -128,6 +126,7 @@ tab = [f"{q['phi']:.1f} & {fmt(q['z'])} & {fmt(q['zh'])} & {100 * (q['z'] / q['z
        f"{fmt(q['omega'])} & {fmt(q['omega_v'])} & {100 * (q['omega'] / q['omega_v'] - 1):+.2f}\\% \\\\" for q in rows]
 write_generated("simulation_henderson.tex", latex.booktabs(
     "lllllll", r"$\varphi$ & $Z$ & Henderson & dev. & $\omega$ & $\omega_{\rm virial}$ & dev.", tab))
+write_generated("event_costs.tex", event_costs.latex_table(event_costs.committed()))  # make bench measured them
 
 macros = {
     "SimHendersonMaxDev": f"{100 * max(abs(q['z'] / q['zh'] - 1) for q in rows):.1f}",
