@@ -16,7 +16,8 @@ with ``events.py`` at the top, works too):
 no intruder; ``N:F250x``, ``N:F250t``, ``N:F20000x``, ``N:F20000t`` the driven host at phi = 0.8 with
 the pulled intruder (F = 250 or 20000, along x or tilted by the golden slope) and ``N:dilute`` the
 dilute host phi = 0.05 pulled with F = 1000 tilted: the campaign's workloads
-(benchmarks/bench_event_costs.py). Printed: median M events/s per version and the median (min-max) ratio to this checkout.
+(benchmarks/bench_event_costs.py). Printed: median M events/s per version and the median (min-max)
+ratio to this checkout.
 Each version is copied under a new package name (``abv0``, ``abv1``, ...) into a temporary folder,
 so it is compiled afresh (numba cache keyed by its sources, see ``microrheology/__init__.py``).
 """
@@ -110,7 +111,8 @@ def main() -> int:
                      "(give the package folder src/microrheology)")
         shutil.copytree(path, os.path.join(tmp, f"abv{k}"), ignore=shutil.ignore_patterns("__pycache__"))
         mod = importlib.import_module(f"abv{k}.{sub}")
-        mod.copy_array = _copier(importlib.import_module(f"abv{k}.{sub.rsplit('.', 1)[0] + '.layout' if '.' in sub else 'layout'}"))
+        layout = sub.rsplit(".", 1)[0] + ".layout" if "." in sub else "layout"
+        mod.copy_array = _copier(importlib.import_module(f"abv{k}.{layout}"))
         versions.append((path, mod))
     td = driving_temperature()
     buf = np.zeros((200000, 8))

@@ -37,7 +37,8 @@ def test_bad_inputs_are_one_line_errors(monkeypatch, tmp_path):
 @pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler")
 def test_toy_reference_is_built_run_and_compared(monkeypatch, tmp_path, capsys):
     mod = _module()
-    (tmp_path / "toy.c").write_text('#include <stdio.h>\nint main(void) { printf("Collisions: 1000000\\n"); return 0; }\n')
+    toy = '#include <stdio.h>\nint main(void) { printf("Collisions: 1000000\\n"); return 0; }\n'
+    (tmp_path / "toy.c").write_text(toy)
     monkeypatch.setenv(mod.ENV_SOURCES, str(tmp_path))
     monkeypatch.setattr(mod, "run_ours", lambda n, collisions: 2.0e6)  # ours is timed elsewhere; here the plumbing
     assert mod.main(["--pairs", "2", "--n", "64"]) == 0

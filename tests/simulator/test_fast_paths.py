@@ -6,7 +6,6 @@ magnitudes and on the edge cases (receding, overlapping, beyond the horizon, zer
 import math
 
 import numpy as np
-import pytest
 
 from microrheology.simulator.collisions import quadratic_time, quadratic_time_fixed
 from microrheology.simulator.flights import NO_ROUNDING_HIGH, NO_ROUNDING_LOW, _reach
