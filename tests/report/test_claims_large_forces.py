@@ -3,6 +3,7 @@ import math
 
 
 from microrheology.report.claims import large_forces as lf
+from microrheology.report.claims import track as track_claims
 from microrheology.report.references import cold_host_frictions
 from microrheology.simulator import SimulationParameters
 from microrheology.track import GOLDEN_SLOPE
@@ -33,10 +34,10 @@ def drifting_table(exponents):
 
 
 def test_crossover_end_is_where_the_largest_box_reaches_one_half():
-    assert lf.crossover_end(lf.limits(sqrt_table())) == (250.0, 16000)
+    assert track_claims.crossover_end(lf.limits(sqrt_table())) == (250.0, 16000)
     bent = [dict(r, friction=r["friction"] + 10.0) for r in sqrt_table()]  # a constant: exponent < 1/2 at small F
-    assert lf.crossover_end(lf.limits(bent)) == (2000.0, 16000)  # 1000 -> 2000: 0.37, then 0.41, 0.43, 0.45
-    assert lf.crossover_end(lf.limits([dict(r, friction=r["friction"] + 30.0) for r in sqrt_table()])) is None
+    assert track_claims.crossover_end(lf.limits(bent)) == (2000.0, 16000)  # 1000 -> 2000: 0.37, then 0.41, 0.43, 0.45
+    assert track_claims.crossover_end(lf.limits([dict(r, friction=r["friction"] + 30.0) for r in sqrt_table()])) is None
 
 
 def test_sqrt_law_on_justified_limits_and_on_the_largest_box():
@@ -116,6 +117,9 @@ def test_density_and_dilute_law_need_an_undisturbed_host(monkeypatch):
                                                              for r in table})
     (law,) = lf.dilute_law_claim(table, [])
     assert law.verdict == "partly"  # the Boltzmann law holds, the paper's prefactor does not
+    assert "(sys)" in law.number and "not yet included" not in law.number  # the limits' forms' spread is in
+    sys = lf.undisturbed_sys(table, [], lf.DILUTE[0])
+    assert set(sys) == set(lf.undisturbed_values(table, [], lf.DILUTE[0])) and all(v >= 0 for v in sys.values())
     kt = dilute_table(lambda phi, f: cold_host_frictions(SimulationParameters(
         packing_fraction=phi, restitution=0.9, pulling_force=f, particles=16000))["kinetic theory"])
     assert lf.dilute_law_claim(kt, [])[0].verdict == "yes"

@@ -289,6 +289,16 @@ def undisturbed_values(table, records, phi: float) -> dict:
     return dict(sorted(out.items()))
 
 
+def undisturbed_sys(table, records, phi: float) -> dict:
+    """Per force of ``undisturbed_values``: the systematic error of its value, the spread between the
+    extrapolation forms for a limit (``large_force.limit_estimate``), 0 for a single box."""
+    ratio = rate_ratios(records)
+    ok = [r for r in table if ratio.get((r["packing_fraction"], r["force"], r["particles"]), 0.0) >= NU_RATIO_MIN]
+    sys = {t["force"]: t["estimate"].sys for t in limits(ok, 0.9, packing_fraction=phi)
+           if t["justified"] is not None and t["estimate"] is not None}
+    return {f: (sys.get(f, 0.0) if w == "limit" else 0.0) for f, (_, _, w) in undisturbed_values(table, records, phi).items()}
+
+
 def _large_boxes(table, phi: float) -> list:
     """The rows along x at ``phi`` (eps 0.9, zeta0 1) in boxes larger than the campaign's N = 1000."""
     return [r for r in tables.select(table, packing_fraction=phi, restitution=0.9, bare_friction=point.BARE_FRICTION)
@@ -355,7 +365,9 @@ def dilute_law_claim(table, records, phi: float = DILUTE[0]) -> list[Claim]:
              pulling_force=f, particles=n))["kinetic theory"] for f in (f0, f1)]
     prefactor = all(abs(r - 1) < PREFACTOR_TOL for r in ratio)
     # the law decides between the two verdicts the prefactor leaves (margin rule)
-    law = margins.within(Estimate(e, de, sys_pending=any(v[2] == "limit" for v in (values[f0], values[f1]))),
+    sys = undisturbed_sys(table, records, phi)  # the forms' spread at each end, in quadrature
+    de_sys = math.hypot(sys[f0] / values[f0][0], sys[f1] / values[f1][0]) / math.log(f1 / f0)
+    law = margins.within(Estimate(e, de, de_sys),
                          th["kinetic theory"], SQRT_TOL, good="yes" if prefactor else "partly",
                          bad="partly" if prefactor else "no")
     verdict = law.verdict
