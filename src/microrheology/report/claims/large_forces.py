@@ -373,7 +373,7 @@ def dilute_law_claim(table, records, phi: float = DILUTE[0]) -> list[Claim]:
     verdict = law.verdict
     return [Claim("lf.dilute-law", PART, "Sec.~III, abstract", r"for dilute systems $\zeta\propto\sqrt{F_{ex}}$ exactly"
                   r" (the paper's kinetic theory)",
-                  f"$\\varphi={phi:g}$, $F={f0:g}\\to{f1:g}$ ({values[f0][2]}, {values[f1][2]}): exponent {e:.3f}$\\pm${de:.3f}"
+                  f"$\\varphi={phi:g}$, $F={f0:g}\\to{f1:g}$ ({values[f0][2]}, {values[f1][2]}): exponent {law.estimate.text()}"
                   f" vs Boltzmann {th['Boltzmann']:.3f}, kinetic theory {th['kinetic theory']:.3f}; simulated/kinetic"
                   f" theory {ratio[0]:.2f}, {ratio[1]:.2f}; the law: {law.text('|s-s_{KT}|<')}"
                   + unstationary_note(_large_boxes(table, phi)), verdict,
