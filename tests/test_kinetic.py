@@ -172,3 +172,11 @@ def test_a_non_number_is_named_as_given(bad):
         kinetic.friction(1.0, bare_friction="abc")
     with pytest.raises(ValueError, match="None"):
         kinetic.friction(None)
+
+
+def test_a_bare_friction_whose_square_underflows_gives_the_ballistic_law():
+    """friction(5, 1e-300) was 1e-300 (the F = 0 limit): y = F m/(zeta0^2 l0) overflowed to inf."""
+    m, l0 = 4.0, 0.1
+    with np.errstate(over="ignore"):
+        zeta = kinetic.friction(5.0, 1e-300, m, l0)
+    assert zeta == pytest.approx(np.sqrt(2 * m * 5.0 / l0), rel=1e-12)

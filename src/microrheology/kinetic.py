@@ -182,7 +182,7 @@ def collision_time(force, bare_friction=1.0, mass=1.0, free_path=1.0):
     """
     y, f, z0, m, l0 = _broadcast_inputs(force, bare_friction, mass, free_path)
     out = np.full(y.shape, np.inf)
-    ballistic = (z0 == 0) & (f > 0)
+    ballistic = ((z0 == 0) | np.isinf(y)) & (f > 0)  # y = inf: zeta0^2 underflowed (zeta0 < ~1e-154)
     out[ballistic] = np.sqrt(2.0 * m[ballistic] * l0[ballistic] / f[ballistic])
     regular = (y > 0) & np.isfinite(y)
     if np.any(regular):
@@ -201,7 +201,7 @@ def friction(force, bare_friction=1.0, mass=1.0, free_path=1.0):
     """
     y, f, z0, m, l0 = _broadcast_inputs(force, bare_friction, mass, free_path)
     out = np.array(z0, dtype=float, copy=True)  # F = 0 limit
-    ballistic = (z0 == 0) & (f > 0)
+    ballistic = ((z0 == 0) | np.isinf(y)) & (f > 0)  # y = inf: zeta0^2 underflowed (zeta0 < ~1e-154)
     out[ballistic] = np.sqrt(2.0 * m[ballistic] * f[ballistic] / l0[ballistic])
     regular = (y > 0) & np.isfinite(y)
     if np.any(regular):

@@ -42,7 +42,8 @@ def test_json_summary_and_files(tmp_path):
 
 
 def test_no_intruder_gives_null_friction():
-    r = cli(*ARGS[:-6], "--no-intruder", "--duration", "2", "--equilibration", "0", "--json")
+    host = ARGS[:ARGS.index("--pulling-force")] + ARGS[ARGS.index("--particles"):-6]  # no pull: no intruder
+    r = cli(*host, "--no-intruder", "--duration", "2", "--equilibration", "0", "--json")
     assert r.returncode == 0, r.stderr
     rec = json.loads(r.stdout.strip().splitlines()[-1])
     assert rec["friction"] is None and rec["friction_error"] is None and rec["intruder_velocity"] is None

@@ -18,6 +18,12 @@ Each bound refuses only what cannot work, and says why:
 * the TC rule: ``tc`` at most ``MAX_TC``, a thirtieth of the mean free time at phi = 0.8, T = 1;
   beyond, most collisions become elastic and the host is no longer the inelastic fluid of Eq. 1
   (tc = 1e300 gave friction NaN);
+* the restitution: at least ``MIN_RESTITUTION``. A collision leaves with the normal speed eps u_n,
+  which must stand clear of the round-off of the velocities (2^-52 |v|); at eps = 0 (or 1e-300)
+  every collision leaves the pair at rest in contact, round-off makes it overlap, and it is
+  re-predicted to collide after zero time forever (SimulationStuckError after 16.8 M events). The
+  TC rule cannot help: it makes the repeated collision elastic, and an elastic collision reverses
+  a normal speed that is itself round-off;
 * the growth: the radii grow at ``growth_rate`` R per time unit; at most ``MAX_GROWTH_RATE`` keeps
   that well below the thermal speed (~1), or the packing jams on its way (1e300 hung).
 """
@@ -36,6 +42,10 @@ MAX_BOX_SIDE = 1e6
 MAX_KICK_RELAXATION = 1.0
 MAX_TC = 1e-3
 MAX_GROWTH_RATE = 0.1
+#: smallest restitution (module docstring): 1e-6 leaves eps u_n ten orders of magnitude above the
+#: round-off of a typical collision; 100 disks at phi = 0.8 ran at eps = 1e-6 and 1e-3 with F = 0 and
+#: 5 (3 time units each), eps = 0 stuck within 0.01 time units of the dynamics
+MIN_RESTITUTION = 1e-6
 #: a run longer than this (time units) is "long" in the clock check's message: its length, not
 #: a fast process, is what the clock cannot resolve (the campaign's longest runs are 4050)
 LONG_RUN = 1e7
@@ -64,10 +74,13 @@ def event_times(p) -> list[tuple[float, str, str]]:
     from microrheology.kinetic import free_path, friction
     from microrheology.system import host_number_densities
 
-    td = p.driving_temperature if not isinstance(p.driving_temperature, str) else 1.0
+    auto = isinstance(p.driving_temperature, str)
+    td = p.driving_temperature if not auto else auto_driving_temperature(p)
     temperature = max(1.0, float(td)) if p.bare_friction > 0 else 1.0
-    out = [(host_collision_time(p, temperature), f"the host's mean free time at T ~ {temperature:.3g}",
-            "driving_temperature" if temperature > 1.0 else "packing_fraction")]
+    name = "packing_fraction" if temperature <= 1.0 else "bare_friction" if auto else "driving_temperature"
+    what = f"the host's mean free time at T ~ {temperature:.3g}" + (
+        " (T_dr of 'auto' at this bare_friction and restitution, Enskog estimate)" if auto and temperature > 1 else "")
+    out = [(host_collision_time(p, temperature), what, name)]
     if p.bare_friction > 0:
         out.append((p.kick_interval, "the kick interval", "kick_interval"))
     force = abs(p.pulling_force)
@@ -80,6 +93,18 @@ def event_times(p) -> list[tuple[float, str, str]]:
             out.append((math.sqrt(8.0 * p.min_bounce * M_INTRUDER / force),
                         "the bounce period of a contact the pull presses (min_bounce)", "pulling_force"))
     return out
+
+
+def auto_driving_temperature(p) -> float:
+    """The driving temperature that "auto" will calibrate, estimated before any run: the Enskog
+    energy balance the calibration starts from (``calibration.enskog_driving_temperature``), so that
+    a bare friction too small to hold T = 1 is refused before the calibration's runs (1e-300 was
+    refused after them, naming driving_temperature)."""
+    from .calibration import enskog_driving_temperature
+
+    if p.bare_friction <= 0:
+        return 1.0
+    return float(enskog_driving_temperature(p.packing_fraction, p.restitution, p.bare_friction, p.small_fraction))
 
 
 def check_clock(p) -> None:
@@ -104,6 +129,11 @@ def check(p) -> None:
         raise ValueError(f"growth_rate must be <= {MAX_GROWTH_RATE:g} (radii grow at growth_rate R per time "
                          f"unit, which must stay well below the thermal speed ~1 or the packing jams), "
                          f"got {p.growth_rate!r}")
+    if p.restitution < MIN_RESTITUTION:
+        raise ValueError(f"restitution must be >= {MIN_RESTITUTION:g} (below, a collision leaves the pair at rest in "
+                         f"contact within round-off, and event-driven hard disks then collide again after zero "
+                         f"time forever; the TC rule cannot help, as an elastic collision reverses a round-off "
+                         f"speed), got {p.restitution!r}")
     if p.tc > MAX_TC:
         raise ValueError(f"tc must be <= {MAX_TC:g} (1/30 of the mean free time at phi = 0.8, T = 1: a longer "
                          f"TC time makes most collisions elastic), got {p.tc!r}")
@@ -116,7 +146,10 @@ def check(p) -> None:
     side = math.sqrt(area / p.packing_fraction)
     if side > MAX_BOX_SIDE:
         lowest = area / MAX_BOX_SIDE**2
-        raise ValueError(f"packing_fraction must be >= {lowest:.3g} for {p.particles} disks: the box side would be "
-                         f"{side:.3g} R_s > {MAX_BOX_SIDE:g} (positions resolved to L 2^-52 > 1e-10 R_s), "
-                         f"got {p.packing_fraction!r}")
+        most = int(p.particles * MAX_BOX_SIDE**2 / side**2)
+        raise ValueError(f"particles and packing_fraction: {p.particles} disks at packing_fraction "
+                         f"{p.packing_fraction!r} need a box side of {side:.3g} R_s > {MAX_BOX_SIDE:g} (positions "
+                         f"resolved to L 2^-52 > 1e-10 R_s): "
+                         f"particles must be <= {most} at this packing_fraction, or packing_fraction >= "
+                         f"{lowest:.3g} for {p.particles} disks")
     check_clock(p)

@@ -39,7 +39,9 @@ class Input:
     kind: "float", "int", "bool", "temperature" ("auto" or a number) or "names" (optional
     measurements); a float is checked against [lo, hi] (``lo_open``/``hi_open``: open ends; ``hi``
     may be a function of the parameters); ``none_ok``: None is allowed (the default). ``flag``: the
-    ``simulate`` command line sets it (``--name-with-dashes``), ``required`` there.
+    ``simulate`` command line sets it (``--name-with-dashes``), ``required`` there. ``needs``: a
+    key of ``NEEDS``, what a value other than the default acts on (a pulling force needs the
+    intruder); without it the value would be ignored, so it is refused (``_check_needs``).
     """
 
     kind: str
@@ -52,6 +54,7 @@ class Input:
     none_ok: bool = False
     flag: bool = True
     required: bool = False
+    needs: str | None = None
 
     def range_text(self, p=None) -> str:
         hi = self.hi(p) if callable(self.hi) and p is not None else self.hi
@@ -62,6 +65,12 @@ def _input(default, kind: str, unit: str, help: str, **kw):
     """A ``SimulationParameters`` field with its ``Input`` (the table entry)."""
     return dataclasses.field(default=default, metadata={"input": Input(kind, unit, help, **kw)})
 
+
+#: what an input other than its default acts on (``Input.needs``): (test, text naming it and how to get it)
+NEEDS: dict[str, tuple[Callable, str]] = {
+    "intruder": (lambda p: p.intruder is True, "the intruder (intruder=True: drop --no-intruder)"),
+    "friction": (lambda p: p.bare_friction != 0, "bare friction (bare_friction > 0: with 0 there is no driving)"),
+}
 
 _POSITIVE = dict(lo=0.0, lo_open=True, hi_open=True)
 _NONNEGATIVE = dict(lo=0.0, hi_open=True)
@@ -110,9 +119,10 @@ class SimulationParameters:
     bare_friction: float = _input(1.0, "float", "m_s/time", "zeta0 (0: no friction, no driving)", **_NONNEGATIVE,
                                   required=True)
     driving_temperature: float | str = _input("auto", "temperature", "T", "'auto' (T = 1 at F = 0) or T_dr > 0",
-                                              **_POSITIVE)
+                                              **_POSITIVE, needs="friction")
     pulling_force: float = _input(0.0, "float", "m_s R_s/time^2", "F_ex on the intruder along +e_F (negative: "
-                                  "along -e_F, e.g. -5 or --pulling-force=-5)", lo_open=True, hi_open=True)
+                                  "along -e_F, e.g. -5 or --pulling-force=-5)", lo_open=True, hi_open=True,
+                                  needs="intruder")
     particles: int = _input(1000, "int", "", "number of disks, intruder included", lo=1,
                             hi_open=True)
     small_fraction: float = _input(0.5, "float", "", "fraction of small host disks", lo=0.0, hi=1.0)
@@ -135,7 +145,8 @@ class SimulationParameters:
     growth_chunk: float = _input(2.0, "float", "time", "growth time between velocity rescalings", **_POSITIVE,
                                  flag=False)
     pull_slope: float = _input(0.0, "float", "", "direction of the pull, e_F = (1, s)/sqrt(1 + s^2) (0: along x; "
-                               "e.g. 0.6180339887498949, the golden slope)", lo=-MAX_PULL_SLOPE, hi=MAX_PULL_SLOPE)
+                               "e.g. 0.6180339887498949, the golden slope)", lo=-MAX_PULL_SLOPE, hi=MAX_PULL_SLOPE,
+                               needs="intruder")
     measure: tuple = _input((), "names", "", "an optional measurement to make besides the standard ones "
                             "(repeat the flag for several)")
 
@@ -147,6 +158,7 @@ class SimulationParameters:
         self._check_numbers()
         self._check_kinds()
         self._check_samples(fixed)
+        self._check_needs()
         from . import limits
 
         limits.check(self)
@@ -217,6 +229,15 @@ class SimulationParameters:
         if lag / self.sample_interval > MAX_LAGS:
             raise ValueError(f"max_lag / sample_interval must be <= {MAX_LAGS:.0e} (lag histogram of "
                              f"16 bytes per lag), got {lag!r} / {self.sample_interval!r}")
+
+    def _check_needs(self) -> None:
+        """An input set to other than its default whose ``Input.needs`` is not met would be ignored
+        (a pulling force without the intruder): refused, naming both."""
+        for f in dataclasses.fields(self):
+            inp = f.metadata["input"]
+            if inp.needs and getattr(self, f.name) != f.default and not NEEDS[inp.needs][0](self):
+                raise ValueError(f"{f.name} = {getattr(self, f.name)!r} acts only with {NEEDS[inp.needs][1]}; "
+                                 f"leave {f.name} at its default ({f.default!r}) or give it what it acts on")
 
     def to_dict(self) -> dict[str, Any]:
         """Every field, except those added after the campaign began while they keep their default
