@@ -25,8 +25,18 @@ STYLE = {
 }
 
 
+#: the logger of fontTools' font-header reader, which matplotlib's Type-42 embedding calls for each
+#: font of a PDF: matplotlib's Computer Modern fonts (``mathtext.fontset = "cm"``) carry 'created' and
+#: 'modified' stamps it reads as Unix times, warning twice per font at every save; muting it (errors
+#: still show) changes no byte of the PDF
+FONT_HEADER_LOGGER = "fontTools.ttLib.tables._h_e_a_d"
+
+
 def use_style() -> None:
+    import logging
+
     matplotlib.rcParams.update(STYLE)
+    logging.getLogger(FONT_HEADER_LOGGER).setLevel(logging.ERROR)
 
 
 def figure(height_in: float = 2.6, width_in: float = COLUMN_WIDTH_IN, **kwargs):
