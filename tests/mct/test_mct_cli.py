@@ -177,3 +177,59 @@ def test_a_long_sweep_prints_its_cost_and_progress_with_unchanged_results(monkey
     loud = capsys.readouterr()
     assert "mct-friction: 12 forces at" in loud.err and "mct-friction: 12/12 forces" in loud.err
     assert loud.out == quiet.out  # the chunked sweep computes the same table
+
+
+def test_an_empty_csv_path_is_refused_not_ignored(capsys, monkeypatch):
+    """``--csv ''`` wrote the table to stdout as if --csv were not given."""
+    import microrheology.mct as mct
+
+    monkeypatch.setattr(mct, "solve_host", lambda *a, **k: pytest.fail("solved the host before the check"))
+    rc = main(["mct-friction", "--sigma", "-0.3", "--v-a", "5", "--closure", "linear", "--forces", "1", "--csv", ""])
+    assert rc == 2
+    captured = capsys.readouterr()
+    assert captured.err.strip() == "error: --csv must be a non-empty path, got ''" and captured.out == ""
+
+
+def test_a_pdf_plot_says_nothing_on_success(tmp_path):
+    """Each PDF printed four "'created' timestamp seems very low" lines (fontTools reading the
+    Computer Modern fonts' headers); a full disk then gave five lines where one would do. In a
+    process of its own: pytest's log capture would hide them."""
+    import subprocess
+    import sys
+
+    r = subprocess.run([sys.executable, "-m", "microrheology", "mct-friction", "--sigma", "-0.3", "--v-a", "5",
+                        "--closure", "linear", "--forces", "1,2", "--csv", str(tmp_path / "c.csv"),
+                        "--plot", str(tmp_path / "x.pdf")], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0 and (tmp_path / "x.pdf").read_bytes().startswith(b"%PDF")
+    assert r.stderr == ""
+
+
+def test_ctrl_c_is_one_line_exit_130():
+    """Ctrl-C was a KeyboardInterrupt traceback."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    proc = subprocess.Popen([sys.executable, "-m", "microrheology", "mct-friction", "--sigma", "-0.01", "--v-a", "200",
+                             "--closure", "quadratic", "--forces", "1e-2:1e4:20000"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    time.sleep(8)
+    running = proc.poll() is None
+    proc.send_signal(signal.SIGINT)
+    err = proc.communicate(timeout=120)[1]
+    assert running, "the sweep ended before it could be interrupted: make it longer"
+    assert proc.returncode == 130, err
+    lines = err.strip().splitlines()  # a cost line may come first (a long sweep), then the one line
+    assert "Traceback" not in err and lines[-1].startswith("mct-friction: interrupted"), err
+    assert lines[-1].endswith("rerun the same command to start again"), err
+
+
+def test_csv_and_plot_on_one_file_are_refused(tmp_path, capsys, monkeypatch):
+    import microrheology.mct as mct
+
+    monkeypatch.setattr(mct, "solve_host", lambda *a, **k: pytest.fail("solved the host before the check"))
+    same = str(tmp_path / "x.pdf")
+    assert main(["mct-friction", "--sigma", "-0.3", "--v-a", "5", "--closure", "linear", "--csv", same,
+                 "--plot", same]) == 2
+    assert capsys.readouterr().err.startswith("error: --csv and --plot name the same file")

@@ -109,7 +109,9 @@ def test_negative_numbers_in_any_notation_are_values_and_the_options_are_describ
     args = build_parser().parse_args(["simulate", "--packing-fraction", "0.8", "--restitution", "0.9",
                                       "--bare-friction", "1", "--pulling-force", "-1e3"])
     assert args.pulling_force == -1000.0
-    assert main([*CLI_TINY, "--pulling-force", "-inf"]) == 2
+    args = list(CLI_TINY)
+    args[args.index("--pulling-force") + 1] = "-inf"
+    assert main(args) == 2
     assert "pulling_force must be a finite number" in capsys.readouterr().err
     sub = build_parser()._subparsers._group_actions[0].choices["simulate"]
     assert sub.description and "checkpoint" in sub.description

@@ -65,7 +65,9 @@ def test_the_command_line_refuses_them_in_one_line(flag, value, name, no_run, ca
 
 def test_the_command_line_offers_only_what_it_can_change(no_run, capsys):
     """``simulate --duration 1e9`` said "or sample_interval must be >= ...": simulate has no such flag."""
-    assert main([*CLI_TINY, "--duration", "1e9"]) == 2  # the last --duration counts
+    args = list(CLI_TINY)
+    args[args.index("--duration") + 1] = "1e9"
+    assert main(args) == 2
     err = capsys.readouterr().err
     assert "duration must be <= 1e+06" in err and "sample_interval" not in err and len(err.strip().splitlines()) == 1
     with pytest.raises(ValueError, match="or sample_interval must be >= duration / 1e[+]08 = 10"):

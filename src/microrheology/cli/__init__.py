@@ -7,7 +7,10 @@ print; nothing else.
 
 Errors in user input are reported as one line on stderr with exit code 2; a full disk (or quota)
 as one line with exit code 1. Options must be spelled out (no abbreviations: ``--dur 3`` is not
-``--duration 3``).
+``--duration 3``), and each given once (``given_once``: ``--duration 1 ... --duration 5`` is an
+error, not the last one winning), except those that collect a list (``--measure``). Ctrl-C is
+one line too (``interrupted``, exit 130), and so is SIGTERM for the subcommands that set
+``sigterm_is_interrupt`` (exit 143), never a traceback.
 """
 from __future__ import annotations
 
@@ -15,7 +18,9 @@ import argparse
 import errno
 import importlib
 import re
+import signal
 import sys
+import threading
 
 #: what an argument that starts with '-' must look like to be a value, not an option: argparse's
 #: own pattern takes -5 and -0.5 but not -1e3 or -inf ("expected one argument")
@@ -43,14 +48,59 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def given_once(parser: argparse.ArgumentParser, argv: list[str]) -> None:
+    """The one rule for repeated options: each option of ``argv`` (a subcommand's arguments) at
+    most once, whatever its spelling (``--x 1``, ``--x=1``), unless it appends to a list; argparse
+    itself lets the last one win silently. Raises ValueError naming the option."""
+    seen: set[str] = set()
+    for token in argv:
+        if token == "--":
+            break
+        action = parser._option_string_actions.get(token.split("=", 1)[0]) if token.startswith("--") else None
+        if action is None or isinstance(action, (argparse._AppendAction, argparse._HelpAction)):
+            continue
+        if action.dest in seen:
+            raise ValueError(f"{token.split('=', 1)[0]} is given twice; give each option once (argparse would "
+                             "silently take the last)")
+        seen.add(action.dest)
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM (a batch scheduler's time limit, ``kill``), raised in the main thread so that the
+    clean-ups of an interrupted write run (temporary files removed) as for Ctrl-C."""
+
+
+def _terminate(signum, frame):
+    raise Terminated()
+
+
+def interrupted(command: str, exc: KeyboardInterrupt) -> int:
+    """The one line of an interrupted command: where it was and what is kept (the ``interrupted_at``
+    and ``kept`` a command attaches to the exception on its way out), exit 130 (Ctrl-C) or 143
+    (SIGTERM)."""
+    where = getattr(exc, "interrupted_at", None)
+    kept = getattr(exc, "kept", "rerun the same command to start again")
+    print(f"{command}: interrupted{' at ' + where if where else ''}; {kept}", file=sys.stderr)
+    return 128 + (signal.SIGTERM if isinstance(exc, Terminated) else signal.SIGINT)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
     args = parser.parse_args(argv)
     if getattr(args, "func", None) is None:
         parser.print_help()
         return 2
+    # not for the campaign: its forked pool workers would inherit the handler
+    on_term = getattr(args, "sigterm_is_interrupt", False) and threading.current_thread() is threading.main_thread()
+    previous = signal.getsignal(signal.SIGTERM) if on_term else None
     try:
+        given_once(parser._subparsers._group_actions[0].choices[args.command], argv[argv.index(args.command) + 1:])
+        if on_term:
+            signal.signal(signal.SIGTERM, _terminate)
         return int(args.func(args) or 0)
+    except KeyboardInterrupt as exc:
+        return interrupted(args.command, exc)
     except ValueError as exc:  # bad input: one line, exit 2
         print(f"error: {exc}", file=sys.stderr)
         return 2
@@ -59,6 +109,9 @@ def main(argv: list[str] | None = None) -> int:
             raise
         print(f"error: {exc.strerror}{': ' + str(exc.filename) if exc.filename else ''}", file=sys.stderr)
         return 1
+    finally:
+        if on_term:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

@@ -59,7 +59,7 @@ def register(subparsers) -> None:
         p.add_argument("--csv", metavar="PATH", help="write the table here (default: stdout)")
         p.add_argument("--plot", metavar="PATH",
                        help="also save a log-log plot, in the format its suffix names (.pdf, .png, .svg, .eps, ...)")
-        p.set_defaults(func=run, deprecated_name=name if deprecated else None)
+        p.set_defaults(func=run, deprecated_name=name if deprecated else None, sigterm_is_interrupt=True)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -76,10 +76,12 @@ def run(args: argparse.Namespace) -> int:
     check_real("v_A", args.v_a, lo=0.0, hi=V_A_MAX)
     forces = check_closure(args.closure).check_forces(parse_forces(args.forces), given=args.forces)
     for option in ("csv", "plot"):  # both before computing: a bad plot path must not cost the sweep
-        if getattr(args, option):
+        if getattr(args, option) is not None:  # --csv '' is an error, not stdout
             check_writable(getattr(args, option), f"--{option}")
     if args.plot:
         plot_format(args.plot)
+        if args.csv is not None and os.path.realpath(args.csv) == os.path.realpath(args.plot):
+            raise ValueError(f"--csv and --plot name the same file {args.plot!r}: the plot would replace the table")
     host = solve_host(args.sigma)
     zeta, t_div = curve(args, forces, host)
     buf = io.StringIO()
@@ -123,8 +125,13 @@ def curve(args, forces: np.ndarray, host, first: int = 5, chunk: int = 50) -> tu
     loud, i = False, 0
     while i < forces.size:
         j = min(forces.size, i + (first if i == 0 else chunk))
-        zeta[i:j], t_div[i:j] = friction_curve(args.sigma, args.v_a, forces[i:j], args.closure, args.formulation,
-                                               host=host, return_status=True)
+        try:
+            zeta[i:j], t_div[i:j] = friction_curve(args.sigma, args.v_a, forces[i:j], args.closure,
+                                                   args.formulation, host=host, return_status=True)
+        except KeyboardInterrupt as exc:  # the one line of ``cli.interrupted``
+            exc.interrupted_at = f"force {i + 1}/{forces.size} (F = {forces[i]:.4g})"
+            exc.kept = "nothing was written (the table is written at the end); rerun the same command to start again"
+            raise
         now, i = time.perf_counter(), j
         eta = (now - t0) / i * (forces.size - i)
         if not loud and now - t0 + eta > LOUD_SECONDS and i < forces.size:

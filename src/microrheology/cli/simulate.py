@@ -64,7 +64,7 @@ def register(subparsers) -> None:
     p.add_argument("--json", action="store_true",
                    help="print the summary as one JSON line (last line of stdout), with the engine fingerprint, "
                         "simulator version and git commit that made it")
-    p.set_defaults(func=run)
+    p.set_defaults(func=run, sigterm_is_interrupt=True)
 
 
 KEYS = ("particles", "simulated_time", "collisions", "kicks", "wall_seconds", "collisions_per_second",
@@ -79,6 +79,9 @@ def run(args) -> int:
     params = parameters(args)
     params.validate(fixed={name for name, inp in INPUTS.items() if not inp.flag})  # an error offers only flags
     check_out_flags(args)
+    from microrheology.simulator.outputs import check_out
+
+    check_out(args.out)  # before reading OUT.json: --out '' or an over-long name is one line naming out
     if args.out is not None and not args.force:
         done = finished(args.out, params)
         if done is not None:

@@ -1,8 +1,12 @@
-"""What a run writes and says: the checked output stem, OUT.npz + OUT.json, checkpoints (key, write,
-read, period) and the progress lines of a long run (``simulation.simulate`` uses them all)."""
+"""What a run writes and says: the checked output stem and its lock, OUT.npz + OUT.json, checkpoints
+(key, write, read, check, period) and the progress lines of a long run (``simulation.simulate``
+uses them all)."""
 from __future__ import annotations
 
+import contextlib
 import errno
+import fcntl
+import glob
 import hashlib
 import io
 import json
@@ -16,7 +20,7 @@ import numpy as np
 
 from microrheology.provenance import atomic_save_npz, atomic_write_group, check_writable, progress, to_json
 
-from . import cost, limits
+from . import cost, layout as S, limits
 from .parameters import SimulationParameters
 
 #: layout of the checkpointed state arrays, part of the checkpoint key: a checkpoint written by an
@@ -47,10 +51,86 @@ def check_out(out: str | os.PathLike | None) -> Path | None:
     existing directory or non-regular file (``--out /dev/null`` wrote /dev/null.npz)."""
     if out is None:
         return None
-    stem = check_writable(out, "out")
-    for suffix in (".npz", ".json", ".checkpoint.npz"):
-        check_writable(stem.with_name(stem.name + suffix), "out")
+    if isinstance(out, (str, os.PathLike)) and os.fspath(out).strip():
+        _check_name_length(Path(out))
+    try:
+        stem = check_writable(out, "out")
+        for suffix in OUT_SUFFIXES:
+            check_writable(stem.with_name(stem.name + suffix), "out")
+    except OSError as exc:  # e.g. a path longer than PATH_MAX
+        raise ValueError(f"out: {exc.strerror or exc}: {str(out)[:80]}{'...' if len(str(out)) > 80 else ''}") from None
     return stem
+
+
+#: the files a run with --out OUT writes beside OUT (the last, its checkpoint, has the longest name)
+OUT_SUFFIXES = (".npz", ".json", ".checkpoint.npz")
+#: what a temporary (or probe) file adds to the name of the file it stands for: ".NAME.XXXXXXXX.probe"
+TEMPORARY_EXTRA = len("." + "." + "x" * 8 + ".probe")
+
+
+def _check_name_length(stem: Path) -> None:
+    """OUT's name short enough that OUT.checkpoint.npz's temporary file can be created (an
+    over-long --out was an OSError traceback): the file system's NAME_MAX less what the
+    suffix and the temporary name add."""
+    folder = stem.parent if str(stem.parent) else Path(".")
+    try:
+        name_max = os.pathconf(folder, "PC_NAME_MAX")
+    except (OSError, ValueError):
+        name_max = 255
+    longest = name_max - len(OUT_SUFFIXES[-1]) - TEMPORARY_EXTRA
+    if len(os.fsencode(stem.name)) > longest:
+        raise ValueError(f"out: the name {stem.name[:24]}... is {len(os.fsencode(stem.name))} bytes long; at most "
+                         f"{longest} here (the file system takes {name_max}, and {stem.name[:8]}...checkpoint.npz's "
+                         f"temporary file adds {len(OUT_SUFFIXES[-1]) + TEMPORARY_EXTRA})")
+
+
+#: the lock file of a run's --out (hidden, beside it): held while the run writes, removed after
+def lock_path(stem: Path) -> Path:
+    return stem.with_name(f".{stem.name}.lock")
+
+
+@contextlib.contextmanager
+def output_lock(stem: Path | None):
+    """Hold OUT's lock (an fcntl lock on ``lock_path``, released when the process ends, also by
+    kill -9) for the whole run: a second ``simulate`` with the same --out is refused, not left
+    to overwrite the first's checkpoint and results. The file is removed on release; a process
+    that opened it just before and then locks the removed file sees that and tries again."""
+    if stem is None:
+        yield
+        return
+    path = lock_path(stem)
+    while True:
+        fd = os.open(path, os.O_CREAT | os.O_RDWR, 0o666)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(fd)
+            raise ValueError(f"out: another simulate is writing {stem} (it holds {path}); wait until it ends, "
+                             "or choose another --out") from None
+        try:
+            if os.stat(path).st_ino == os.fstat(fd).st_ino:
+                break
+        except FileNotFoundError:
+            pass
+        os.close(fd)
+    try:
+        yield
+    finally:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(path)
+        os.close(fd)
+
+
+def remove_temporaries(stem: Path) -> list[Path]:
+    """Delete the temporary files of OUT's writes (``.OUT.npz.XXXX.tmp``, ``.OUT.checkpoint.npz.XXXX.tmp``,
+    ...) that a killed run left; called holding OUT's lock, when no write of them is in flight."""
+    gone = []
+    for suffix in OUT_SUFFIXES:
+        for tmp in stem.parent.glob(f".{glob.escape(stem.name + suffix)}.*.tmp"):
+            with contextlib.suppress(FileNotFoundError):
+                tmp.unlink()
+                gone.append(tmp)
+    return gone
 
 
 def checkpoint_period(seconds: float | None) -> float:
@@ -168,5 +248,50 @@ def read_checkpoint(ck: Path | None, restart: bool) -> dict[str, np.ndarray] | N
         saved["key"]  # a checkpoint without its key is unreadable too (KeyError)
     except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
         raise ValueError(f"checkpoint {ck} is unreadable ({type(exc).__name__}); delete it, or rerun with "
-                         "--restart (simulate(..., restart=True)) to start afresh") from None
+                         f"{RESTART}") from None
     return saved
+
+
+RESTART = "--restart (simulate(..., restart=True)) to start afresh"
+#: the columns of the particle table that are finite in every state: position, velocity,
+#: acceleration, radius, mass and the start of the flight (others, e.g. the time of the last
+#: collision or the next kick, may be +-inf)
+FINITE_COLUMNS = (S.X, S.Y, S.VX, S.VY, S.AX, S.AY, S.R, S.M, S.PT)
+
+
+def check_checkpoint(ck: Path, saved: dict[str, np.ndarray], run) -> None:
+    """A checkpoint (``read_checkpoint``) whose key matches is checked before ``run`` (a new
+    ``run.Run`` of the same parameters) loads it: every array the run holds present with its dtype
+    and shape, its stage and chunk in range, the measured arrays numbers, positions, velocities
+    and the clock finite, and its box, radii and masses those of this run. A bad one is a
+    ValueError naming the file, the first fault and --restart (it was resumed silently with a
+    wrong dtype, or ended in an IndexError, ZeroDivisionError or KeyError)."""
+    def bad(why: str):
+        raise ValueError(f"checkpoint {ck} is not a valid checkpoint of this run: {why}; delete it, or rerun with "
+                         f"{RESTART}")
+
+    fresh = run.state_arrays()
+    for name, ref in fresh.items():
+        if name.startswith("obs_"):  # a new run has not begun measuring: checked below
+            continue
+        if name not in saved:
+            bad(f"{name} is missing")
+        a = saved[name]
+        if a.dtype != ref.dtype or a.shape != ref.shape:
+            bad(f"{name} is {a.dtype} {a.shape}, a run of these parameters holds {ref.dtype} {ref.shape}")
+    stage, chunk = int(saved["run_stage"]), int(saved["run_chunk"])
+    chunks = (run.n_growth, run.n_eq, run.n_meas, 0)
+    if not 0 <= stage <= 3 or not 0 <= chunk <= chunks[stage]:
+        bad(f"stage {stage}, chunk {chunk} is outside the run's stages and chunks {chunks}")
+    for name, a in saved.items():
+        if name.startswith("obs_") and a.dtype.kind not in "biuf":
+            bad(f"{name} holds {a.dtype}, not numbers")
+    if stage >= 2 and "obs_nsamples" not in saved:
+        bad("it is measuring but obs_nsamples is missing")
+    P, par = saved["st_P"], saved["st_par"]
+    if not np.isfinite(P[:, FINITE_COLUMNS]).all() or not np.isfinite(par[S.TNOW]):
+        bad("positions, velocities or the clock are not finite")
+    ref_P = fresh["st_P"]
+    if (par[S.L_] != fresh["st_par"][S.L_] or not np.array_equal(np.sort(P[:, S.R]), np.sort(ref_P[:, S.R]))
+            or not np.array_equal(np.sort(P[:, S.M]), np.sort(ref_P[:, S.M]))):
+        bad("its box, radii or masses are not those of this run's parameters")

@@ -13,8 +13,8 @@ from microrheology.provenance import check_space, provenance
 
 from . import cost
 from .fingerprint import engine_fingerprint
-from .outputs import (SetupProgress, announce, check_out, checkpoint_key, checkpoint_period, read_checkpoint,
-                      run_chunks, say, write_outputs)
+from .outputs import (SetupProgress, announce, check_checkpoint, check_out, checkpoint_key, checkpoint_period,
+                      output_lock, read_checkpoint, remove_temporaries, run_chunks, say, write_outputs)
 from .packing import INSERTION_PACKING
 from .parameters import SimulationParameters
 from .run import Run, resolve_driving_temperature
@@ -35,7 +35,12 @@ def simulate(params: SimulationParameters | None = None, out: str | os.PathLike 
 
     A checkpoint left by an interrupted run with the same parameters is resumed; the output is then
     bit-identical to an uninterrupted run (wall times aside). ``restart=True`` discards it (an
-    unreadable checkpoint is an error naming the file, not silently replaced). The parameters,
+    unreadable checkpoint, or one that fails ``check_checkpoint``, is an error naming the file, not
+    silently replaced). The run holds OUT's lock (``output_lock``: a second writer of the same
+    ``out`` is refused) and first removes the temporary files a killed run left beside OUT; an
+    interrupt (Ctrl-C, or SIGTERM through ``cli``) leaves the last checkpoint and says where the
+    run was (``interrupted_at`` and ``kept`` on the exception). ``params`` is a
+    ``SimulationParameters`` (a dict is a TypeError: pass its fields as keywords). The parameters,
     ``out``, the memory and the disk space the run needs are checked before anything is computed.
     ``checkpoint_seconds``: between checkpoints (default $MICRORHEOLOGY_CHECKPOINT_SECONDS, else
     60; 0: after every chunk). OUT.npz and OUT.json appear together or not at all; a checkpoint
@@ -44,6 +49,9 @@ def simulate(params: SimulationParameters | None = None, out: str | os.PathLike 
     ``calibrate_into``: where a missing calibration of an "auto" run is written (the campaign's
     data/calibration/; default the user's calibration folder, ``calibration``).
     """
+    if params is not None and not isinstance(params, SimulationParameters):
+        raise TypeError(f"simulate takes a SimulationParameters (or its fields as keyword arguments), got "
+                        f"{type(params).__name__}: simulate(SimulationParameters(**d)) or simulate(**d)")
     p = params if params is not None else SimulationParameters(**kwargs)
     if params is not None and kwargs:
         p = dataclasses.replace(p, **kwargs)
@@ -53,26 +61,44 @@ def simulate(params: SimulationParameters | None = None, out: str | os.PathLike 
     every = checkpoint_period(checkpoint_seconds)
     if out is not None:
         check_space(out.parent, cost.disk_bytes(p, memory_estimate(p)), "out")
-    ck = Path(str(out) + ".checkpoint.npz") if out is not None else None
-    saved = read_checkpoint(ck, restart)
-    loud = show_progress and announce(p)
-    td = resolve_driving_temperature(p, calibrate_into)
-    if loud:
-        say(f"simulate: placing {p.particles} disks (random insertion at phi "
-            f"{min(p.packing_fraction, INSERTION_PACKING):g})")
-    run = Run(p, td, SetupProgress() if loud else None)
-    key = checkpoint_key(p, td)
-    if saved is not None and str(saved["key"]) == key:
-        run.load(saved)
-    run_chunks(run, ck, key, every, show_progress, loud)
-    summary, arrays = run.results()
-    summary["provenance"] = provenance(p.to_dict(), seed=p.seed, driving_temperature=td,
-                                       wall_seconds=summary["wall_seconds"], events=summary["events_total"],
-                                       collisions=summary["collisions_total"],
-                                       tc_collisions=summary["tc_collisions"], max_overlap=summary["max_overlap"],
-                                       simulator_version=SIMULATOR_VERSION, engine_fingerprint=engine_fingerprint())
-    if out is not None:
-        write_outputs(out, summary, arrays)
-        if ck is not None and ck.exists():
-            ck.unlink()
+    with output_lock(out):
+        if out is not None:
+            remove_temporaries(out)
+        ck = Path(str(out) + ".checkpoint.npz") if out is not None else None
+        run = None
+        try:
+            saved = read_checkpoint(ck, restart)
+            loud = show_progress and announce(p)
+            td = resolve_driving_temperature(p, calibrate_into)
+            if loud:
+                say(f"simulate: placing {p.particles} disks (random insertion at phi "
+                    f"{min(p.packing_fraction, INSERTION_PACKING):g})")
+            run = Run(p, td, SetupProgress() if loud else None)
+            key = checkpoint_key(p, td)
+            if saved is not None and str(saved["key"]) == key:
+                check_checkpoint(ck, saved, run)
+                run.load(saved)
+            elif saved is not None:
+                say(f"simulate: checkpoint {ck} is of other parameters or of another checkpoint format; "
+                    "starting afresh (it is overwritten)")
+            run_chunks(run, ck, key, every, show_progress, loud)
+            summary, arrays = run.results()
+            summary["provenance"] = provenance(p.to_dict(), seed=p.seed, driving_temperature=td,
+                                               wall_seconds=summary["wall_seconds"], events=summary["events_total"],
+                                               collisions=summary["collisions_total"],
+                                               tc_collisions=summary["tc_collisions"],
+                                               max_overlap=summary["max_overlap"],
+                                               simulator_version=SIMULATOR_VERSION,
+                                               engine_fingerprint=engine_fingerprint())
+            if out is not None:
+                write_outputs(out, summary, arrays)
+                if ck is not None and ck.exists():
+                    ck.unlink()
+        except KeyboardInterrupt as exc:  # Ctrl-C, SIGTERM (``cli.Terminated``): the one line of ``cli.interrupted``
+            exc.interrupted_at = (f"{('growth', 'equilibration', 'measurement', 'the results')[run.stage]}, chunk "
+                                  f"{run.chunks_done()}/{run.total_chunks()}" if run is not None else "the set-up")
+            exc.kept = (f"the checkpoint {ck} is kept, rerun the same command to resume" if ck is not None
+                        and ck.exists() else "no checkpoint was written yet, rerun the same command to start again"
+                        if ck is not None else "nothing is kept without --out, rerun the same command to start again")
+            raise
     return SimulationResult(summary, arrays)
