@@ -212,12 +212,13 @@ def test_ctrl_c_is_one_line_exit_130():
     import time
 
     proc = subprocess.Popen([sys.executable, "-m", "microrheology", "mct-friction", "--sigma", "-0.01", "--v-a", "200",
-                             "--closure", "quadratic", "--forces", "1e-2:1e4:20000"],
+                             "--closure", "quadratic", "--forces", "1e-2:1e4:100000"],
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    time.sleep(8)
+    first = proc.stderr.readline()  # the cost line: the sweep is under way (over a minute at 1 ms a force)
+    time.sleep(1)
     running = proc.poll() is None
     proc.send_signal(signal.SIGINT)
-    err = proc.communicate(timeout=120)[1]
+    err = first + proc.communicate(timeout=120)[1]
     assert running, "the sweep ended before it could be interrupted: make it longer"
     assert proc.returncode == 130, err
     lines = err.strip().splitlines()  # a cost line may come first (a long sweep), then the one line

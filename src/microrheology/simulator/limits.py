@@ -69,13 +69,14 @@ def host_collision_time(p, temperature: float) -> float:
     return 1.0 / (2.0 * n * sigma * g0 * math.sqrt(math.pi * temperature / mass))
 
 
-def event_times(p) -> list[tuple[float, str, str]]:
-    """(time, what, parameter) of the processes whose events must be resolved by the clock."""
+def event_times(p, auto_temperature: float = 1.0) -> list[tuple[float, str, str]]:
+    """(time, what, parameter) of the processes whose events must be resolved by the clock;
+    ``auto_temperature``: the T_dr an "auto" run is expected to calibrate (``check_auto_clock``)."""
     from microrheology.kinetic import free_path, friction
     from microrheology.system import host_number_densities
 
     auto = isinstance(p.driving_temperature, str)
-    td = p.driving_temperature if not auto else auto_driving_temperature(p)
+    td = p.driving_temperature if not auto else auto_temperature
     temperature = max(1.0, float(td)) if p.bare_friction > 0 else 1.0
     name = "packing_fraction" if temperature <= 1.0 else "bare_friction" if auto else "driving_temperature"
     what = f"the host's mean free time at T ~ {temperature:.3g}" + (
@@ -95,23 +96,19 @@ def event_times(p) -> list[tuple[float, str, str]]:
     return out
 
 
-def auto_driving_temperature(p) -> float:
-    """The driving temperature that "auto" will calibrate, estimated before any run: the Enskog
-    energy balance the calibration starts from (``calibration.enskog_driving_temperature``), so that
-    a bare friction too small to hold T = 1 is refused before the calibration's runs (1e-300 was
-    refused after them, naming driving_temperature)."""
-    from .calibration import enskog_driving_temperature
-
-    if p.bare_friction <= 0:
-        return 1.0
-    return float(enskog_driving_temperature(p.packing_fraction, p.restitution, p.bare_friction, p.small_fraction))
+def check_auto_clock(p, estimate: float) -> None:
+    """The clock check of an "auto" run at ``estimate``, the driving temperature its calibration
+    will find (``simulation.simulate`` passes the Enskog estimate the calibration starts from, before
+    the calibration's runs): a bare friction too small to hold T = 1 is refused naming
+    bare_friction (1e-300 was refused after the calibration, naming driving_temperature)."""
+    check_clock(p, estimate)
 
 
-def check_clock(p) -> None:
+def check_clock(p, auto_temperature: float = 1.0) -> None:
     """The clock check (module docstring): raises ValueError naming the parameter to change."""
     t_end = growth_time(p) + p.equilibration + p.duration
     resolution = t_end * 2.0**-52
-    tau, what, name = min(event_times(p))
+    tau, what, name = min(event_times(p, auto_temperature))
     if CLOCK_MARGIN * resolution <= tau:
         return
     if t_end > LONG_RUN:

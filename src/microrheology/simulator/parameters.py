@@ -19,6 +19,7 @@ import numpy as np
 
 from microrheology.system import box_side, composition
 
+from .limits import MIN_RESTITUTION
 from .packing import max_packing_fraction
 
 #: at most this many samples (duration / sample_interval): 1e8 samples take hours of correlation
@@ -115,7 +116,8 @@ class SimulationParameters:
 
     packing_fraction: float = _input(0.8, "float", "", "phi, every disk counted", lo=0.0, lo_open=True,
                                      hi=lambda p: max_packing_fraction(p.small_fraction), required=True)
-    restitution: float = _input(0.9, "float", "", "normal restitution eps", lo=0.0, hi=1.0, required=True)
+    restitution: float = _input(0.9, "float", "", f"normal restitution eps (below {MIN_RESTITUTION:g}: refused, "
+                                "see simulator/limits.py)", lo=0.0, hi=1.0, required=True)
     bare_friction: float = _input(1.0, "float", "m_s/time", "zeta0 (0: no friction, no driving)", **_NONNEGATIVE,
                                   required=True)
     driving_temperature: float | str = _input("auto", "temperature", "T", "'auto' (T = 1 at F = 0) or T_dr > 0",

@@ -11,7 +11,8 @@ import numpy as np
 
 from microrheology.provenance import check_space, provenance
 
-from . import cost
+from . import cost, limits
+from .calibration import enskog_driving_temperature
 from .fingerprint import engine_fingerprint
 from .outputs import (SetupProgress, announce, check_checkpoint, check_out, checkpoint_key, checkpoint_period,
                       output_lock, read_checkpoint, remove_temporaries, run_chunks, say, write_outputs)
@@ -56,6 +57,9 @@ def simulate(params: SimulationParameters | None = None, out: str | os.PathLike 
     if params is not None and kwargs:
         p = dataclasses.replace(p, **kwargs)
     p.validate()
+    if p.driving_temperature == "auto" and p.bare_friction > 0:  # before the calibration's runs
+        limits.check_auto_clock(p, float(enskog_driving_temperature(p.packing_fraction, p.restitution,
+                                                                    p.bare_friction, p.small_fraction)))
     check_memory(p)
     out = check_out(out)
     every = checkpoint_period(checkpoint_seconds)
