@@ -269,3 +269,15 @@ def test_a_bare_friction_too_small_for_auto_is_refused_before_the_calibration(ca
     assert main(args) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("error: bare_friction: the run's clock"), err
+
+
+def test_a_calibrated_driving_temperature_the_clock_cannot_honour_is_refused_before_the_run(monkeypatch):
+    """A user calibration of T_dr = 1e300 (valid hash) ran into SimulationStuckError: the clock
+    bound was checked at T = 1, not at the calibrated value."""
+    from microrheology.simulator import simulation
+
+    monkeypatch.setattr(simulation, "resolve_driving_temperature", lambda p, into=None: 1e300)
+    monkeypatch.setattr(simulation, "Run", lambda *a, **k: pytest.fail("the run started before the check"))
+    refused = "^driving_temperature 'auto' is calibrated to 1e[+]300 .*driving_temperature: "
+    with pytest.raises(ValueError, match=refused):
+        simulate(SimulationParameters(**dict(TINY, driving_temperature="auto")), show_progress=False)

@@ -74,6 +74,12 @@ def simulate(params: SimulationParameters | None = None, out: str | os.PathLike 
             saved = read_checkpoint(ck, restart)
             loud = show_progress and announce(p)
             td = resolve_driving_temperature(p, calibrate_into)
+            if p.driving_temperature == "auto" and td is not None:  # the calibrated value, before any run
+                try:
+                    limits.check_clock(dataclasses.replace(p, driving_temperature=td))
+                except ValueError as exc:
+                    raise ValueError(f"driving_temperature 'auto' is calibrated to {td:.3g} for this state point, "
+                                     f"which the run cannot honour ({exc}); check the calibration file") from None
             if loud:
                 say(f"simulate: placing {p.particles} disks (random insertion at phi "
                     f"{min(p.packing_fraction, INSERTION_PACKING):g})")
