@@ -204,8 +204,8 @@ class Run:
         return d
 
     def load(self, d) -> None:
-        for k in list(self.st):
-            self.st[k] = np.array(d[f"st_{k}"])
+        for k in list(self.st):  # on cache lines, as allocate() puts them (the heap's children share one)
+            self.st[k] = S.aligned(np.array(d[f"st_{k}"]), S.HEAP_OFFSET if k == "HK" else 0)
         self.obs = {k[4:]: np.array(d[k]) for k in d if k.startswith("obs_")}
         self.stage = int(d["run_stage"])
         self.chunk = int(d["run_chunk"])
