@@ -108,9 +108,9 @@ def main(argv=None) -> int:
         ref = run_reference(exe, ref_args, files, regex)
         ratios.append(ours / ref)
         print(f"pair {k + 1}: ours {ours / 1e6:.3f} M collisions/s (N = {args.n}), reference {ref / 1e6:.3f} M/s, "
-              f"ratio {ours / ref:.2f}", flush=True)
+              f"ratio {ours / ref:.3g}", flush=True)
     ratios.sort()
-    print(f"ours / reference: median {ratios[len(ratios) // 2]:.2f} ({ratios[0]:.2f}-{ratios[-1]:.2f}, "
+    print(f"ours / reference: median {ratios[len(ratios) // 2]:.3g} ({ratios[0]:.3g}-{ratios[-1]:.3g}, "
           f"{args.pairs} pairs)")
     shutil.rmtree(work, ignore_errors=True)
     return 0
