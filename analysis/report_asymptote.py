@@ -57,7 +57,7 @@ if study.points:
     fig.subplots_adjust(hspace=0.35)
     ax = fig.add_subplot(2, 1, 1)
     for n, c in COLOUR.items():
-        pts = [p for p in study.points if p["particles"] == n]
+        pts = report.box_points(study, n)
         for driven in (False, True):
             sel = [p for p in pts if p["driven"] is driven]
             if sel:
@@ -104,10 +104,9 @@ if study.tilted:
     fig.subplots_adjust(hspace=0.3)
     ax = fig.add_subplot(2, 1, 1)
     for n, m in MARK.items():
-        pts = [(t["force"], t["friction"][i], t["error"][i]) for t in study.tilted for i, s in enumerate(t["sizes"])
-               if s == n]
-        if pts:
-            ax.errorbar(*map(np.array, zip(*pts)), fmt=m, ms=3, mfc="none", label=f"$N={n}$")
+        forces, friction, error = report.box_series(study, n)
+        if forces:
+            ax.errorbar(forces, friction, error, fmt=m, ms=3, mfc="none", label=f"$N={n}$")
     lim = [(t["force"], t["estimate"].value, t["estimate"].total) for t in study.tilted
            if t["estimate"] is not None and len(t["sizes"]) >= 3]
     if lim:
@@ -119,11 +118,9 @@ if study.tilted:
     ax.legend(frameon=False, fontsize=5.5)
     ax = fig.add_subplot(2, 1, 2)
     for n, m in MARK.items():
-        pts = [(t["force"], t["friction"][t["sizes"].index(n)], t["error"][t["sizes"].index(n)])
-               for t in study.tilted if n in t["sizes"]]
-        if len(pts) >= 2:
-            ax.errorbar(*large_force.local_exponent(*map(np.array, zip(*pts))), fmt=m, ms=3, mfc="none",
-                        label=f"$N={n}$")
+        series = report.box_series(study, n)
+        if len(series[0]) >= 2:
+            ax.errorbar(*large_force.local_exponent(*series), fmt=m, ms=3, mfc="none", label=f"$N={n}$")
     ex = study.limit_exponents
     if ex:
         ax.errorbar([np.sqrt(e.force_low * e.force_high) for e in ex], [e.value for e in ex], [e.total for e in ex],

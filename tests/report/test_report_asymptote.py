@@ -55,3 +55,12 @@ def test_the_exponent_between_the_top_limits_follows_from_phi():
 def test_without_data_the_numbers_are_dashes():
     values = report.numbers(report.study([]))
     assert values["AsPhiZero"] == "--" and values["AsSpreadRms"] == "--"
+
+
+def test_the_figure_series_are_the_boxes_of_the_study():
+    s = report.study(_rows())
+    assert {p["particles"] for p in report.box_points(s, 16000)} == {16000}
+    assert len(report.box_points(s, 16000)) == 5  # F 1000, 5000 (zeta0 0.25, 0.5, 1), 20000; F 2000 not stationary
+    forces, friction, error = report.box_series(s, 64000)
+    assert forces == [1000.0, 5000.0, 20000.0] and len(friction) == len(error) == 3
+    assert report.box_series(s, 256000) == ([], [], [])

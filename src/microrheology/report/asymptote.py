@@ -83,6 +83,18 @@ def phi0_from_limits(limits: Sequence[dict]) -> asymptote.Phi0Estimate | None:
     return asymptote.phi0_estimate([p["x"] for p in kept], [p["phi"] for p in kept], [p["phi_error"] for p in kept])
 
 
+def box_points(s: Study, particles: int) -> list[dict]:
+    """The collapse points of one box size (for the figure: one colour per box)."""
+    return [p for p in s.points if p["particles"] == particles]
+
+
+def box_series(s: Study, particles: int) -> tuple[list, list, list]:
+    """(forces, friction, error) of the tilted zeta0 = 1 limit table at one box size, by force."""
+    pts = [(t["force"], t["friction"][t["sizes"].index(particles)], t["error"][t["sizes"].index(particles)])
+           for t in s.tilted if particles in t["sizes"]]
+    return tuple(list(c) for c in zip(*pts)) if pts else ([], [], [])
+
+
 def limit_exponents(entries: Sequence[dict]) -> list[large_force.ExponentEstimate]:
     """d ln zeta_inf / d ln F between neighbouring forces of a limit table, with both errors."""
     have = [t for t in entries if t["estimate"] is not None]
