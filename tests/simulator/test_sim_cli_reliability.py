@@ -198,6 +198,15 @@ def _cli(*args):
                           env=dict(os.environ, MICRORHEOLOGY_PROGRESS="0"), timeout=300)
 
 
+def _stage(checkpoint) -> int:
+    """The stage of a run's last checkpoint (0 growth, 1 equilibration, 2 measurement), -1 without one."""
+    try:
+        with np.load(checkpoint) as d:
+            return int(d["run_stage"])
+    except (OSError, KeyError, ValueError):
+        return -1
+
+
 @pytest.mark.parametrize("sig, code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
 def test_an_interrupted_run_is_one_line_leaves_no_temporary_file_and_resumes_bit_identically(tmp_path, sig, code):
     """Ctrl-C was a KeyboardInterrupt traceback; SIGTERM left .OUT.checkpoint.npz.*.tmp behind."""
@@ -207,7 +216,9 @@ def test_an_interrupted_run_is_one_line_leaves_no_temporary_file_and_resumes_bit
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     ck = tmp_path / "cut.checkpoint.npz"
     t0 = time.time()
-    while not ck.exists() and proc.poll() is None and time.time() - t0 < 200:
+    # interrupt in the measurement stage, when every kernel is compiled: a signal that lands while
+    # numba compiles can fall into an llvmlite finalizer, where Python only prints it ("Exception ignored")
+    while _stage(ck) < 2 and proc.poll() is None and time.time() - t0 < 200:
         time.sleep(0.05)
     time.sleep(0.5)
     running = proc.poll() is None
