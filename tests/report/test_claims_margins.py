@@ -39,3 +39,24 @@ def test_one_sided_thresholds_and_their_own_words():
     assert margins.above(Estimate(1.95, 0.1), 2.0).verdict == AT_THRESHOLD
     exact = margins.below(Estimate(1.0, 0.0), 2.0)  # no error: decided by the value
     assert exact.verdict == "yes" and math.isinf(exact.errors)
+
+
+def test_graded_rules_take_the_band_of_the_value_and_the_margin_to_its_nearest_edge():
+    edges = ((1.1, "yes"), (1.5, "partly"))
+    assert margins.graded(Estimate(1.05, 0.01), edges).verdict == "yes"
+    m = margins.graded(Estimate(1.35, 0.01), edges)
+    assert m.verdict == "partly" and m.threshold == 1.5 and m.distance == pytest.approx(0.15)
+    assert margins.graded(Estimate(1.2, 0.01), edges).threshold == 1.1  # nearer the yes edge
+    assert margins.graded(Estimate(2.0, 0.01), edges).verdict == "no"
+    knife = margins.graded(Estimate(1.12, 0.05), edges)
+    assert knife.verdict == AT_THRESHOLD and knife.sides == ("yes", "partly")
+    assert "yes if below, partly if not" in knife.text()
+    assert margins.graded(Estimate(1.48, 0.05), edges).sides == ("partly", "no")
+    assert margins.graded(Estimate(math.nan, 0.0), edges).verdict == "open"
+    with pytest.raises(ValueError, match="increasing"):
+        margins.graded(Estimate(1.0, 0.1), ((1.5, "yes"), (1.1, "partly")))
+
+
+def test_a_margin_of_very_many_errors_is_printed_as_more_than_a_bound():
+    assert "+$>$1000 total errors" in margins.below(Estimate(0.001, 1e-9), 0.05).text()
+    assert "+4.0 total errors" in margins.below(Estimate(0.01, 0.01), 0.05).text()

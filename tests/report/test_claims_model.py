@@ -3,10 +3,11 @@ import math
 from types import SimpleNamespace
 
 import numpy as np
+import pytest
 
 from microrheology.mct.fig1_claims import Curves
 from microrheology.report import claims
-from microrheology.report.claims import fits, kinetic, schematic
+from microrheology.report.claims import fits, kinetic, margins, schematic
 
 F = np.logspace(-2, 4, 61)
 
@@ -91,3 +92,55 @@ def test_sigma_order_is_judged_on_the_stationary_refit_with_the_other_fits_besid
     (other,) = fits.sigma_order_claim(unresolved, corr, main, resolved)
     assert other.verdict == "open"
     assert fits.sigma_order_claim({0.9: resolved[0.9]}, corr) == []
+
+
+def margined(curves, fine, key):
+    """(verdict, detail) of one Fig. 1 rule with the numerical error from ``fine``."""
+    return {k: (v, d) for k, _, v, d in schematic.fig1_verdicts(curves, fine)}[key]
+
+
+def test_each_fig1_rule_is_open_at_its_threshold_within_the_numerical_error():
+    # bare: zeta(F_max) 1.10 against the yes edge 1.1, the refined curve 1.15: within one error
+    v, d = margined(thinning_curves(1.0, 1.1), thinning_curves(1.0, 1.15), "bare")
+    assert v == margins.AT_THRESHOLD and "yes if below, partly if not" in d
+    assert margined(thinning_curves(1.0, 1.3), thinning_curves(1.0, 1.31), "bare")[0] == "partly"
+    # thinning: the onset (10 % drop) of zeta = 1 + 100/(1 + (F/a)^2) is F_o = a/3; the yes edge is F_o = 3
+    assert margined(thinning_curves(8.0, 1.0), thinning_curves(8.0, 1.0), "thinning")[0] == "yes"
+    v, d = margined(thinning_curves(8.9, 1.0), thinning_curves(9.6, 1.0), "thinning")
+    assert v == margins.AT_THRESHOLD, d
+    assert margined(thinning_curves(15.0, 1.0), thinning_curves(15.5, 1.0), "thinning")[0] == "partly"
+
+
+def test_onset_and_minimum_are_interpolated_between_grid_forces():
+    z = 1.0 + 100.0 / (1.0 + (F / 3.0) ** 2)
+    assert schematic.crossing_force(F, z, 0.9 * z[0]) == pytest.approx(1.0, rel=0.02)  # exact: 1.0
+    zm = np.exp((np.log(F) - np.log(140.0)) ** 2)  # a parabola in (ln F, ln zeta), minimum at 140
+    assert schematic.minimum_force(F, zm) == pytest.approx(140.0, rel=1e-9)
+    assert math.isnan(schematic.crossing_force(F, np.ones_like(F), 0.5))
+
+
+def plateau_curves(drop: float, near_ratio: float = 1000.0) -> Curves:
+    """zeta flat but for a step of ``drop`` (relative) at F = 0.1; zeta(F_min) grows by near_ratio
+    from sigma = -0.1 to -0.001; the two closures equal."""
+    z = np.where(F < 0.1, 1.0, 1.0 - drop)
+    zs = {-0.1: 10.0 * z, -0.001: 10.0 * near_ratio * z}
+    return Curves("x", 1.0, (-0.1, -0.001), F, {"linear": zs, "quadratic": dict(zs)})
+
+
+def test_plateau_equivalence_and_glass_rules_carry_margins():
+    assert margined(plateau_curves(0.02), plateau_curves(0.021), "plateau")[0] == "yes"
+    assert margined(plateau_curves(0.08), plateau_curves(0.081), "plateau")[0] == "no"
+    v, d = margined(plateau_curves(0.049), plateau_curves(0.06), "plateau")
+    assert v == margins.AT_THRESHOLD and "to $|\\zeta/\\zeta(10^{-2})-1|<0.05$" in d
+    assert margined(plateau_curves(0.0), plateau_curves(0.0), "equivalent")[0] == "yes"
+    assert margined(plateau_curves(0.0, 1000.0), plateau_curves(0.0, 1010.0), "glass")[0] == "yes"
+    assert margined(plateau_curves(0.0, 50.0), plateau_curves(0.0, 50.0), "glass")[0] == "no"
+    v, _ = margined(plateau_curves(0.0, 101.0), plateau_curves(0.0, 95.0), "glass")
+    assert v == margins.AT_THRESHOLD
+
+
+def test_the_worst_curve_decides_and_leads_the_detail():
+    c = thinning_curves(15.0, 1.0)
+    c.friction["linear"][-0.1] = thinning_curves(3.0, 1.0).friction["linear"][-0.1]  # one curve: onset at 1
+    v, d = margined(c, None, "thinning")
+    assert v == "partly" and d.startswith("worst (") and not d.startswith("worst (linear -0.1)")

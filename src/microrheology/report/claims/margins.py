@@ -16,6 +16,9 @@ from dataclasses import dataclass
 #: error is where a 1-sigma shift of the value would flip the verdict
 AT_THRESHOLD_ERRORS = 1.0
 AT_THRESHOLD = "open (at the threshold)"
+#: beyond this many total errors the count says nothing more (a computed curve's numerical error
+#: can be 1e-9 of its margin): printed as "> MANY_ERRORS"
+MANY_ERRORS = 1000.0
 
 
 @dataclass(frozen=True)
@@ -66,7 +69,9 @@ class Margin:
         the threshold the verdict on either side; ``what`` is LaTeX math, e.g. "|a|<"."""
         sys = " (statistical only: systematic error not yet included)" if self.estimate.sys_pending else ""
         side = (f"; {self.sides[0]} if {self.good_side}, {self.sides[1]} if not" if self.at_threshold else "")
-        errors = f"{self.errors:+.1f} total errors" if math.isfinite(self.errors) else "no error"
+        errors = (("no error" if not math.isfinite(self.errors) else f"{self.errors:+.1f} total errors"
+                   if abs(self.errors) < MANY_ERRORS else f"{'+' if self.errors > 0 else '-'}$>${MANY_ERRORS:g}"
+                   " total errors"))
         return f"margin {self.distance:+.{digits}f} ({errors}) to ${what or self.what}{self.threshold:.3g}${sys}{side}"
 
 
@@ -89,15 +94,33 @@ def within(estimate: Estimate, target: float, tolerance: float, good: str = "yes
     return Margin(estimate, tolerance, d, k, v, (good, bad), "inside", f"|x-{target:g}|<")
 
 
-def below(estimate: Estimate, threshold: float, good: str = "yes", bad: str = "no") -> Margin:
-    """value below ``threshold`` (same margin rule as ``within``)."""
+def below(estimate: Estimate, threshold: float, good: str = "yes", bad: str = "no", what: str = "x<") -> Margin:
+    """value below ``threshold`` (same margin rule as ``within``); ``what``: the quantity and "<"."""
     d = threshold - estimate.value
     v, k = _verdict(d, estimate.total, good, bad)
-    return Margin(estimate, threshold, d, k, v, (good, bad), "below", "x<")
+    return Margin(estimate, threshold, d, k, v, (good, bad), "below", what)
 
 
-def above(estimate: Estimate, threshold: float, good: str = "yes", bad: str = "no") -> Margin:
-    """value above ``threshold`` (same margin rule as ``within``)."""
+def above(estimate: Estimate, threshold: float, good: str = "yes", bad: str = "no", what: str = "x>") -> Margin:
+    """value above ``threshold`` (same margin rule as ``within``); ``what``: the quantity and ">"."""
     d = estimate.value - threshold
     v, k = _verdict(d, estimate.total, good, bad)
-    return Margin(estimate, threshold, d, k, v, (good, bad), "above", "x>")
+    return Margin(estimate, threshold, d, k, v, (good, bad), "above", what)
+
+
+def graded(estimate: Estimate, edges, worst: str = "no", what: str = "x<") -> Margin:
+    """A graded rule on a value that is better the smaller it is: ``edges`` ((t1, v1), (t2, v2), ...)
+    with t1 < t2 < ...: value below t1 gives v1, below t2 (and at or above t1) v2, ..., at or above
+    the last edge ``worst``. The margin is to the edge nearest the value (positive: below it); within
+    AT_THRESHOLD_ERRORS total errors of that edge the verdict is "open (at the threshold)", with the
+    verdicts on both sides of the edge named."""
+    ts = [t for t, _ in edges]
+    if not ts or any(b <= a for a, b in zip(ts, ts[1:])):
+        raise ValueError(f"edges must be a non-empty list of increasing thresholds, got {ts}")
+    verdicts = [v for _, v in edges] + [worst]
+    if not math.isfinite(estimate.value):
+        return Margin(estimate, ts[-1], math.nan, math.nan, "open", (verdicts[-2], worst), "below", what)
+    k = min(range(len(ts)), key=lambda i: abs(estimate.value - ts[i]))
+    d = ts[k] - estimate.value
+    v, errors = _verdict(d, estimate.total, verdicts[k], verdicts[k + 1])
+    return Margin(estimate, ts[k], d, errors, v, (verdicts[k], verdicts[k + 1]), "below", what)

@@ -15,8 +15,12 @@ import math
 
 import numpy as np
 
+from microrheology.mct import friction_curve
+from microrheology.mct.correlators import BLOCK_SIZE
 from microrheology.mct.equations import FIGURE_FORMULATION
-from microrheology.mct.fig1_claims import ONSET_DROP, Curves, compute_curves, onset_force
+from microrheology.mct.fig1_claims import ONSET_DROP, Curves, compute_curves
+from microrheology.report.claims import margins
+from microrheology.report.claims.margins import Estimate, Margin
 from microrheology.report.claims.registry import PRINTED, RECONSTRUCTED, Claim
 
 PART = "Schematic model"
@@ -45,95 +49,252 @@ STABILITY_FORCES = np.logspace(-2, 4, 25)
 STABILITY_STEP = 0.01
 
 
-def _worst(results):
-    """(the worst verdict, details) of (verdict, detail) pairs."""
-    order = {"no": 0, "partly": 1, "yes": 2}
-    return min((v for v, _ in results), key=order.get), "; ".join(d for _, d in results)
+# The numerical error of a rule's value (the curves are computed, not measured): the change of the
+# value when the solver's blocks are doubled (``fine`` curves, FINE_BLOCK_SIZE points per block, half
+# the time step everywhere) and, for the onset and the minimum, which fall between grid forces, the
+# change when every second force is dropped (the error of the coarser grid: an upper bound for
+# FORCES), added in quadrature. A verdict within one such error of its threshold is "open (at the
+# threshold)" (``margins``).
+FINE_BLOCK_SIZE = 2 * BLOCK_SIZE
+#: verdict ranks for the worst curve of a rule: at the threshold ranks half-way above its bad side
+PLATEAU_WHAT = "|\\zeta/\\zeta(10^{-2})-1|<"  # the quantities the margins are on (LaTeX math)
+EQUIV_WHAT = "|\\zeta_a/\\zeta_b-1|<"
+GLASS_WHAT = "\\zeta_{\\rm near}/\\zeta_{\\rm far}>"
+RANK = {"no": 0.0, "partly": 1.0, "yes": 2.0, "open": -1.0}
 
 
-def _graded(x, yes: tuple, partly: tuple) -> str:
-    return "yes" if yes[0] <= x <= yes[1] else "partly" if partly[0] <= x <= partly[1] else "no"
+def _rank(m: Margin) -> float:
+    return RANK[m.sides[1]] + 0.5 if m.at_threshold else RANK[m.verdict]
 
 
-def _plateau_and_glass(c: Curves, F) -> list:
-    res = []
+def _margin(item) -> Margin:
+    """A rule's entry per curve: its Margin, or (Margin, the value as shown in the table)."""
+    return item[0] if isinstance(item, tuple) else item
+
+
+def _worst(per_curve: dict) -> tuple[str, Margin]:
+    """(label, margin) of the curve whose verdict is worst."""
+    def key(item):  # the worst verdict; among equal ones the value furthest on the bad side
+        m = _margin(item[1])
+        v = m.estimate.value
+        return _rank(m), (-v if m.good_side == "below" else v) if math.isfinite(v) else -math.inf
+    label, item = min(per_curve.items(), key=key)
+    return label, _margin(item)
+
+
+def crossing_force(forces, z, level: float) -> float:
+    """The force where zeta first falls below ``level``, interpolated linearly in (ln F, ln zeta)
+    between the grid forces around it (NaN if never, or after a non-finite point)."""
+    below = np.nonzero(np.isfinite(z) & (z < level))[0]
+    if below.size == 0 or below[0] == 0 or not np.all(np.isfinite(z[:below[0] + 1])):
+        return math.nan
+    k = below[0]
+    lf, lz = np.log(forces[k - 1:k + 1]), np.log(z[k - 1:k + 1])
+    return float(np.exp(lf[0] + (math.log(level) - lz[0]) * (lf[1] - lf[0]) / (lz[1] - lz[0])))
+
+
+def minimum_force(forces, z) -> float:
+    """The force of the minimum of zeta, the vertex of the parabola in (ln F, ln zeta) through the
+    lowest grid point and its neighbours (the grid point itself at an end of the grid)."""
+    k = int(np.argmin(z))
+    if k == 0 or k == len(z) - 1:
+        return float(forces[k])
+    x, y = np.log(forces[k - 1:k + 2]), np.log(z[k - 1:k + 2])
+    a, b, _ = np.polyfit(x, y, 2)
+    return float(np.exp(-b / (2 * a)))
+
+
+def onset_value(forces, z) -> float:
+    """log10 of the thinning onset (the ONSET_DROP crossing of zeta(F_min)), NaN without one."""
+    if not np.isfinite(z[0]):
+        return math.nan
+    return math.log10(crossing_force(forces, z, ONSET_DROP * z[0]))
+
+
+def _estimate(value, fine_value, coarse_value=None) -> Estimate:
+    """``value`` with its numerical error (block doubling, and the every-second-force grid)."""
+    solver = abs(fine_value - value) if fine_value is not None else 0.0
+    grid = abs(coarse_value - value) if coarse_value is not None else 0.0
+    err = math.hypot(solver, grid)
+    return Estimate(value, math.inf if math.isnan(err) else err)  # a diverged refinement decides nothing
+
+
+def _diverged(what: str) -> Margin:
+    return Margin(Estimate(math.nan, 0.0), math.nan, math.nan, math.nan, "no", ("yes", "no"), what=what)
+
+
+def _coarse(c: Curves) -> Curves:
+    """The curves on every second force (for the force-grid error)."""
+    return Curves(c.formulation, c.v_A, c.sigmas, c.forces[::2],
+                  {cl: {s: z[::2] for s, z in zs.items()} for cl, zs in c.friction.items()})
+
+
+def _plateau(c: Curves, fine: Curves | None) -> dict:
+    out = {}
+    m = c.forces <= PLATEAU_F
+
+    def dev(z):
+        return float(np.max(np.abs(z[m] / z[0] - 1))) if np.all(np.isfinite(z[m])) else math.nan
     for cl, zs in c.friction.items():
         for s, z in zs.items():
-            m = F <= PLATEAU_F
-            dev = np.nanmax(np.abs(z[m] / z[0] - 1)) if np.all(np.isfinite(z[m])) else math.inf
-            res.append(("yes" if dev < PLATEAU_TOL else "no", f"{cl} {s:g}: {dev:.2g}"))
-    out = [("plateau", f"constant friction up to $F\\approx {PLATEAU_F:g}$ (within {PLATEAU_TOL * 100:.0f}\\%)",
-            *_worst(res))]
-    res = []
-    for cl, zs in c.friction.items():
-        order = np.argsort(np.abs(np.array(c.sigmas)))[::-1]  # far -> near the transition
-        z0 = np.array([zs[s][0] for s in c.sigmas])[order]
-        good = np.all(np.isfinite(z0)) and np.all(np.diff(z0) > 0) and z0[-1] / z0[0] > GLASS_FACTOR
-        res.append(("yes" if good else "no", f"{cl}: x{z0[-1] / z0[0]:.3g}"))
-    out.append(("glass", f"linear-response friction grows drastically towards the transition (by $>{GLASS_FACTOR:g}$)",
-                *_worst(res)))
+            v = dev(z)
+            out[f"{cl} {s:g}"] = (margins.below(_estimate(v, dev(fine.friction[cl][s]) if fine else None),
+                                                PLATEAU_TOL, what=PLATEAU_WHAT) if math.isfinite(v) else _diverged(PLATEAU_WHAT))
     return out
 
 
-def _thinning_and_bare(c: Curves, F) -> list:
-    res = []
+def _glass(c: Curves, fine: Curves | None) -> dict:
+    out = {}
+    order = np.argsort(np.abs(np.array(c.sigmas)))[::-1]  # far -> near the transition
+
+    def ratio(cl, curves):
+        z0 = np.array([curves.friction[cl][s][0] for s in c.sigmas])[order]
+        return float(z0[-1] / z0[0]) if np.all(np.isfinite(z0)) and np.all(np.diff(z0) > 0) else math.nan
+    for cl in c.friction:
+        v = ratio(cl, c)
+        out[cl] = (margins.above(_estimate(v, ratio(cl, fine) if fine else None), GLASS_FACTOR, what=GLASS_WHAT)
+                   if math.isfinite(v) else _diverged(GLASS_WHAT))
+    return out
+
+
+def _thinning(c: Curves, fine: Curves | None) -> dict:
+    out, coarse = {}, _coarse(c)
+    edges = ((math.log10(ONSET_AROUND), "yes"), (math.log10(ONSET_PARTLY), "partly"))
     for cl, zs in c.friction.items():
         for s, z in zs.items():
-            Fo = onset_force(F, z)
-            v = _graded(Fo, (1 / ONSET_AROUND, ONSET_AROUND), (1 / ONSET_PARTLY, ONSET_PARTLY)) if np.isfinite(Fo) else "no"
-            res.append((v, f"{cl} {s:g}: {Fo:.2g}"))
-    out = [("thinning", f"shear thinning starts around $F\\approx 1$ ({100 * (1 - ONSET_DROP):.0f}\\% drop within a factor"
-            f" {ONSET_AROUND:g} of 1; partly within a factor {ONSET_PARTLY:g})", *_worst(res))]
-    res = []
+            v = onset_value(c.forces, z)
+            if not math.isfinite(v):
+                out[f"{cl} {s:g}"] = _diverged("|\\log_{10}F_o|<")
+                continue
+            est = _estimate(v, onset_value(fine.forces, fine.friction[cl][s]) if fine else None,
+                            onset_value(coarse.forces, coarse.friction[cl][s]))
+            out[f"{cl} {s:g}"] = (margins.graded(Estimate(abs(est.value), est.stat), edges, what="|\\log_{10}F_o|<"),
+                                  f"{10 ** v:.2g}")
+    return out
+
+
+def _bare(c: Curves, fine: Curves | None) -> dict:
+    out = {}
+    edges = ((1 + BARE_NEAR, "yes"), (1 + BARE_PARTLY, "partly"))
+    last = c.forces >= c.forces[-1] / 10
+
+    def flat(z):
+        t = z[last]
+        return float(t.max() / t.min() - 1) if np.all(np.isfinite(t)) else math.nan
     for s, z in c.friction["linear"].items():
-        last = z[F >= F[-1] / 10]
-        if not (np.all(np.isfinite(last)) and last.max() / last.min() < 1 + BARE_FLAT):
-            res.append(("no", f"{s:g}: not flat"))
+        if not math.isfinite(flat(z)):
+            out[f"{s:g}"] = _diverged("\\zeta(F_{max})<")
             continue
-        res.append((_graded(last[-1], (0, 1 + BARE_NEAR), (0, 1 + BARE_PARTLY)), f"{s:g}: {z[-1]:.3g}"))
-    out.append(("bare", f"(a) $\\nu_s=1+F$: $\\zeta\\to\\zeta_0$ at large $F$ and stays there (within"
-                f" {100 * BARE_NEAR:.0f}\\%; partly within {100 * BARE_PARTLY:.0f}\\%)", *_worst(res)))
+        zf = fine.friction["linear"][s] if fine else None
+        flatness = margins.below(_estimate(flat(z), flat(zf) if fine else None), BARE_FLAT, what="\\max/\\min-1<")
+        near = margins.graded(_estimate(float(z[-1]), float(zf[-1]) if fine else None), edges,
+                              what="\\zeta(F_{max})<")
+        out[f"{s:g}"] = min((near, flatness), key=_rank)
     return out
 
 
-def _minimum_and_equivalence(c: Curves, F) -> list:
-    res = []
+def _minimum(c: Curves, fine: Curves | None) -> dict:
+    out, coarse = {}, _coarse(c)
+    half = math.log10(MIN_RANGE[1] / 100.0)  # half a decade: yes; a decade: partly
+    edges = ((half, "yes"), (math.log10(MIN_PARTLY[1] / 100.0), "partly"))
+
+    def position(forces, z):
+        return abs(math.log10(minimum_force(forces, z) / 100.0))
+
+    def rise(z):
+        return float(z[-1] / z.min())
     for s, z in c.friction["quadratic"].items():
         if not np.all(np.isfinite(z)):
-            res.append(("no", f"{s:g}: diverges"))
+            out[f"{s:g}"] = _diverged("|\\log_{10}(F_{min}/100)|<")
             continue
-        k = int(np.argmin(z))
-        v = _graded(F[k], MIN_RANGE, MIN_PARTLY) if z[-1] > RISE_FACTOR * z[k] else "no"
-        res.append((v, f"{s:g}: min at {F[k]:.3g}, rise x{z[-1] / z[k]:.3g}"))
-    out = [("minimum", "(b) $\\nu_s=1+F^2$: minimum near $F\\approx 100$, then a rise", *_worst(res))]
-    res = []
-    for s in c.sigmas:
-        za, zb = c.friction["linear"][s], c.friction["quadratic"][s]
-        m = F <= EQUIV_F
-        dev = np.nanmax(np.abs(za[m] / zb[m] - 1)) if np.all(np.isfinite(za[m]) & np.isfinite(zb[m])) else math.inf
-        res.append(("yes" if dev < EQUIV_TOL else "no", f"{s:g}: {dev:.2g}"))
-    out.append(("equivalent", f"(a) and (b) agree for $F\\le {EQUIV_F:g}$ (within {EQUIV_TOL * 100:.0f}\\%)", *_worst(res)))
+        zf = fine.friction["quadratic"][s] if fine else None
+        where = margins.graded(_estimate(position(c.forces, z), position(c.forces, zf) if fine else None,
+                                         position(coarse.forces, coarse.friction["quadratic"][s])),
+                               edges, what="|\\log_{10}(F_{min}/100)|<")
+        up = margins.above(_estimate(rise(z), rise(zf) if fine else None), RISE_FACTOR,
+                           what="\\zeta(F_{max})/\\zeta_{min}>")
+        out[f"{s:g}"] = (min((where, up), key=_rank), f"min at {minimum_force(c.forces, z):.3g}, rise x{rise(z):.3g}")
     return out
 
 
-def fig1_verdicts(c: Curves) -> list[tuple[str, str, str, str]]:
+def _equivalent(c: Curves, fine: Curves | None) -> dict:
+    out = {}
+    m = c.forces <= EQUIV_F
+
+    def dev(curves, s):
+        za, zb = curves.friction["linear"][s][m], curves.friction["quadratic"][s][m]
+        return float(np.max(np.abs(za / zb - 1))) if np.all(np.isfinite(za) & np.isfinite(zb)) else math.nan
+    for s in c.sigmas:
+        v = dev(c, s)
+        out[f"{s:g}"] = (margins.below(_estimate(v, dev(fine, s) if fine else None), EQUIV_TOL, what=EQUIV_WHAT)
+                         if math.isfinite(v) else _diverged(EQUIV_WHAT))
+    return out
+
+
+def _digits(x: float) -> int:
+    """Decimals that show about three significant digits of ``x``."""
+    return 3 if not abs(x) >= 1 else max(0, 2 - int(math.floor(math.log10(abs(x)))))
+
+
+def _detail(per_curve: dict) -> str:
+    """The worst curve's value and margin first, then every curve's value."""
+    label, m = _worst(per_curve)
+    e = m.estimate
+    head = (f"worst ({label}): {e.value:.4g}$\\pm${e.stat:.2g}, " + m.text(digits=_digits(m.distance))
+            if math.isfinite(e.value) else f"worst ({label}): diverges")
+
+    def shown(item):
+        if isinstance(item, tuple):
+            return item[1]
+        return f"{item.estimate.value:.3g}" if math.isfinite(item.estimate.value) else "diverges"
+    return head + "; " + "; ".join(f"{k}: {shown(v)}" for k, v in per_curve.items())
+
+
+#: (key, the text's words with the rule's thresholds, the per-curve rule) of Fig. 1's claims
+RULES = (
+    ("plateau", f"constant friction up to $F\\approx {PLATEAU_F:g}$ (within {PLATEAU_TOL * 100:.0f}\\%)", _plateau),
+    ("glass", "linear-response friction grows drastically towards the transition (by"
+     f" $>{GLASS_FACTOR:g}$)", _glass),
+    ("thinning", f"shear thinning starts around $F\\approx 1$ ({100 * (1 - ONSET_DROP):.0f}\\% drop within a"
+     f" factor {ONSET_AROUND:g} of 1; partly within a factor {ONSET_PARTLY:g})", _thinning),
+    ("bare", f"(a) $\\nu_s=1+F$: $\\zeta\\to\\zeta_0$ at large $F$ and stays there (within"
+     f" {100 * BARE_NEAR:.0f}\\%; partly within {100 * BARE_PARTLY:.0f}\\%)", _bare),
+    ("minimum", "(b) $\\nu_s=1+F^2$: minimum near $F\\approx 100$, then a rise", _minimum),
+    ("equivalent", f"(a) and (b) agree for $F\\le {EQUIV_F:g}$ (within {EQUIV_TOL * 100:.0f}\\%)", _equivalent),
+)
+
+
+def fig1_verdicts(c: Curves, fine: Curves | None = None) -> list[tuple[str, str, str, str]]:
     """The text's claims about Fig. 1 as (key, text, verdict, detail) for the curves of one
-    formulation; verdicts yes / partly / no."""
-    F = c.forces
+    formulation; verdicts yes / partly / no, or open at the threshold where the worst curve's value
+    lies within its numerical error (``fine``: the same curves at FINE_BLOCK_SIZE; None: no
+    solver error, only the force grid's) of the rule's edge."""
     n_div = sum(int(np.isnan(z).sum()) for cl in c.friction.values() for z in cl.values())
     out = [("solvable", "a solution exists at every $F\\in[10^{-2},10^4]$ (no divergence)",
             "yes" if n_div == 0 else "no", f"{n_div} diverged points")]
-    return out + _plateau_and_glass(c, F) + _thinning_and_bare(c, F) + _minimum_and_equivalence(c, F)
+    for key, text, rule in RULES:
+        per_curve = rule(c, fine)
+        out.append((key, text, _worst(per_curve)[1].verdict, _detail(per_curve)))
+    return out
+
+
+def fine_curves(c: Curves) -> Curves:
+    """``c`` recomputed with FINE_BLOCK_SIZE points per block (half the solver's time step)."""
+    fr = {cl: {s: friction_curve(s, c.v_A, c.forces, cl, c.formulation, block_size=FINE_BLOCK_SIZE,
+                                 return_status=True)[0] for s in c.sigmas} for cl in c.friction}
+    return Curves(c.formulation, c.v_A, c.sigmas, c.forces, fr)
 
 
 def shorten(detail: str, width: int = 60) -> str:
-    """The leading "; "-separated parts of ``detail`` that fit in ``width`` characters, then \\ldots."""
-    parts, out = detail.split("; "), []
+    """The first "; "-separated part of ``detail`` and the next ones that fit in ``width`` more
+    characters, then \\ldots."""
+    first, *parts = detail.split("; ")
+    out: list = []
     for p in parts:
         if len("; ".join(out + [p])) > width:
-            return "; ".join(out) + "; \\ldots"
+            return "; ".join([first] + out) + "; \\ldots"
         out.append(p)
-    return "; ".join(out)
+    return "; ".join([first] + out)
 
 
 def diverged_points(c: Curves) -> dict:
@@ -161,17 +322,21 @@ def printed_equation_claim(printed: Curves) -> Claim:
                  " (Sec.~\\ref{sec:mct}), on which the Fig.~1 and Fig.~3 model claims are judged", PRINTED)
 
 
-def fig1_claims(curves: dict, v_A: float = V_A, sigmas=SIGMAS) -> list[Claim]:
-    """Fig. 1's claims judged on the reconstructed Eq. (2) (``FIGURE_FORMULATION``), marked
-    RECONSTRUCTED; whether the solution exists is not a claim of the text (the printed equation's
-    divergence is ``printed_equation_claim``)."""
+def fig1_claims(curves: dict, fine: Curves | None = None, v_A: float = V_A, sigmas=SIGMAS) -> list[Claim]:
+    """Fig. 1's claims judged on the reconstructed Eq. (2) (``curves[FIGURE_FORMULATION]``, with
+    ``fine`` the same curves at FINE_BLOCK_SIZE for the numerical error), marked RECONSTRUCTED;
+    whether the solution exists is not a claim of the text (the printed equation's divergence is
+    ``printed_equation_claim``)."""
     rule = (f"on the reconstructed Eq.~(2), $v_A={v_A:g}$, $\\sigma=" + ", ".join(f"{s:g}" for s in sigmas)
-            + "$ (as the row above)")
+            + "$ (as the row above); the worst curve decides; error: the change under block doubling"
+            + (" and, for onset and minimum, on every second force" if fine is not None else "")
+            + f"; open at the threshold within {margins.AT_THRESHOLD_ERRORS:g} error")
     out = []
-    for key, text, v, detail in fig1_verdicts(curves[FIGURE_FORMULATION]):
+    for key, text, v, detail in fig1_verdicts(curves[FIGURE_FORMULATION], fine):
         if key == "solvable":
             continue
-        out.append(Claim(f"mct.{key}", PART, "Sec.~II\\,A, Fig.~1", text, shorten(detail), v, rule, basis=RECONSTRUCTED))
+        out.append(Claim(f"mct.{key}", PART, "Sec.~II\\,A, Fig.~1", text, shorten(detail), v, rule,
+                         basis=RECONSTRUCTED))
     return out
 
 
@@ -208,4 +373,6 @@ def claims(_campaign=None) -> list[Claim]:
     hosts: dict = {}
     curves = {form: compute_curves(form, V_A, SIGMAS, FORCES, hosts) for form in ("printed", FIGURE_FORMULATION)}
     diverged = sum(d for d, _, _ in diverged_points(curves[FIGURE_FORMULATION]).values())
-    return [printed_equation_claim(curves["printed"])] + fig1_claims(curves) + [stability_claim(diverged)]
+    fine = fine_curves(curves[FIGURE_FORMULATION])
+    return ([printed_equation_claim(curves["printed"])] + fig1_claims(curves, fine)
+            + [stability_claim(diverged)])
