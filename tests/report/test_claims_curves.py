@@ -91,3 +91,24 @@ def test_small_force_error_bars_at_eps_one_tenth():
     assert curves.small_force_errors_claim(main)[0].verdict == "partly"
     main[0.1] = sweep(0.1)
     assert curves.small_force_errors_claim(main)[0].verdict == "no"
+
+
+def test_the_model_fits_qualitatively_where_it_rises_and_falls_with_the_simulation():
+    F = curves.MODEL_FORCES
+    main = {e: [row(f, flat(f)) for f in FORCES] for e in (0.9, 0.7, 0.1)}
+    same = {e: 2.0 * flat(F) for e in main}  # the shape, twice the value: qualitative, not quantitative
+    c = curves.qualitative_fit_claim(main, same)
+    assert c.verdict == "yes" and c.basis == "reconstructed" and "rms 0.69" in c.number  # ln 2
+    flat_model = {e: 50.0 + 0 * F for e in main}  # no shape at all: no step in the simulation's direction
+    assert curves.qualitative_fit_claim(main, flat_model).verdict == "no"
+    inverted = {e: 1e4 / flat(F) for e in main}
+    assert curves.qualitative_fit_claim(main, inverted).verdict == "no"
+    assert curves.qualitative_fit_claim({0.9: main[0.9]}, same).verdict == "open"
+
+
+def test_shape_agreement_counts_only_resolved_steps_inside_the_model_range():
+    F = np.array([0.5, 1.0, 2.0, 4.0, 8.0])
+    z = np.array([10.0, 9.0, 9.01, 12.0, 20.0])  # 1 -> 2 is not resolved; 0.5 lies outside the model
+    mF = np.array([1.0, 10.0])
+    a, b, rms = curves.shape_agreement(F, z, 0.01 * z, mF, np.array([9.0, 30.0]))
+    assert (a, b) == (2, 2) and rms > 0

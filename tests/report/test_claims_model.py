@@ -144,3 +144,13 @@ def test_the_worst_curve_decides_and_leads_the_detail():
     c.friction["linear"][-0.1] = thinning_curves(3.0, 1.0).friction["linear"][-0.1]  # one curve: onset at 1
     v, d = margined(c, None, "thinning")
     assert v == "partly" and d.startswith("worst (") and not d.startswith("worst (linear -0.1)")
+
+
+def test_short_time_share_and_relaxation_time_of_a_known_correlator():
+    t = np.linspace(0.0, 50.0, 50001)
+    share, tau = schematic.short_time_share(t, np.exp(-t) + 0j, np.ones_like(t))
+    assert share == pytest.approx(1 - math.exp(-schematic.SHORT_TIME), rel=1e-6)
+    assert tau == pytest.approx(math.log(1 / schematic.RELAXED), abs=1e-3)
+    slow = schematic.short_time_share(t, np.exp(-t / 100) + 0j, np.ones_like(t))
+    assert slow[0] < 0.5 and math.isinf(slow[1])  # never below 0.1 on the grid
+    assert schematic._time(math.inf) == "\\infty" and schematic._time(59000.0) == "5.9\\times10^{4}"

@@ -131,6 +131,57 @@ def model_limits_claim(curves: dict | None = None) -> Claim:
                  g.verdict, MODEL_LIMITS_RULE, basis=RECONSTRUCTED)
 
 
+#: "the schematic model may only qualitatively fit the simulation data for the friction coefficient
+#: in Fig. 3" (Sec. II B, after Fig. 3): qualitatively = the model's friction at the paper's
+#: (v_A, sigma) rises and falls with the simulated one; yes where, over every step between
+#: neighbouring simulated forces whose change is resolved (beyond QUALITATIVE_Z errors), the model
+#: changes in the same direction at QUALITATIVE_SHARE of them (four in five: a curve of the right
+#: shape may still miss a step next to its minimum). The rms of ln(model/simulation) says how far
+#: the fit is from a quantitative one (context, no threshold: the paper claims none)
+QUALITATIVE_Z = 2.0
+QUALITATIVE_SHARE = 0.8
+QUALITATIVE_WORDS = (r"the schematic model may only qualitatively fit the simulated friction of Fig.~3 (the same rise and"
+                     r" fall)")
+
+
+def shape_agreement(F, z, dz, model_F, model_z) -> tuple[int, int, float]:
+    """(steps where the model changes in the direction of the simulation, resolved steps, rms of
+    ln(model/simulation)) over the simulated forces inside the model's force range; the model is
+    interpolated linearly in (ln F, ln zeta)."""
+    F, z, dz = (np.asarray(a, float) for a in (F, z, dz))
+    inside = (F >= model_F[0]) & (F <= model_F[-1]) & np.isfinite(z) & (z > 0)
+    F, z, dz = F[inside], z[inside], dz[inside]
+    m = np.exp(np.interp(np.log(F), np.log(model_F), np.log(model_z)))
+    step, err = np.diff(z), np.hypot(dz[1:], dz[:-1])
+    resolved = np.abs(step) > QUALITATIVE_Z * err
+    same = np.sign(np.diff(m)[resolved]) == np.sign(step[resolved])
+    rms = float(np.sqrt(np.mean(np.log(m / z) ** 2))) if F.size else math.nan
+    return int(same.sum()), int(resolved.sum()), rms
+
+
+def qualitative_fit_claim(main: dict, curves: dict | None = None) -> Claim:
+    """The model at the paper's (v_A, sigma) (``model_curves`` of the reconstruction) against the
+    stationary simulated friction per eps: ``shape_agreement``, pooled over eps (margin on the share)."""
+    curves = model_curves(FIGURE_FORMULATION) if curves is None else curves
+    res = {}
+    for eps, model_z in curves.items():
+        if eps in main and np.all(np.isfinite(model_z)):
+            res[eps] = shape_agreement(*friction_points(stationary(main[eps])), MODEL_FORCES, model_z)
+    same, resolved = sum(r[0] for r in res.values()), sum(r[1] for r in res.values())
+    rule = (f"the paper's $(v_A,\\sigma)$, $\\nu_s=1+F^2$, on the reconstructed Eq.~(2), stationary points at"
+            f" ${MODEL_FORCES[0]:g}\\le F\\le{MODEL_FORCES[-1]:g}$; yes if the model changes in the simulation's"
+            f" direction over at least {100 * QUALITATIVE_SHARE:.0f}\\% of the steps between neighbouring forces"
+            f" resolved beyond ${QUALITATIVE_Z:g}\\sigma$; rms of $\\ln$(model/simulation): context")
+    if len(res) < 3 or not resolved:
+        return Claim("mct.fig3-qualitative", PART, "Sec.~II\\,B, Fig.~3", QUALITATIVE_WORDS, "too few points or the model"
+                     " diverges", "open", rule, basis=RECONSTRUCTED)
+    g = margins.above(Estimate(same / resolved, 0.0), QUALITATIVE_SHARE)
+    number = ("; ".join(f"$\\varepsilon={e:g}$: {a} of {b} steps, rms {r:.2f}" for e, (a, b, r) in res.items())
+              + f"; together {same}/{resolved}, " + g.text(r"{\rm share}>", 2))
+    return Claim("mct.fig3-qualitative", PART, "Sec.~II\\,B, Fig.~3", QUALITATIVE_WORDS, number, g.verdict, rule,
+                 basis=RECONSTRUCTED)
+
+
 def model_minimum_claim() -> Claim:
     """The model half of "the minimum is similar for all eps", on the printed Eq. (2) and ours."""
     res = {form: model_minima(form) for form in ("printed", FIGURE_FORMULATION)}
@@ -242,6 +293,7 @@ def claims(c) -> list[Claim]:
     main = c.main
     if not main:
         return []
-    return ([collapse_claim(main), model_limits_claim(), minimum_claim(main), model_minimum_claim(), plateau_claim(main)]
+    return ([collapse_claim(main), model_limits_claim(), minimum_claim(main), model_minimum_claim(),
+             qualitative_fit_claim(main), plateau_claim(main)]
             + small_force_errors_claim(main)
             + small_force_claim(main, c.records))

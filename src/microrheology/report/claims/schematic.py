@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from microrheology.mct import friction_curve
-from microrheology.mct.correlators import BLOCK_SIZE
+from microrheology.mct.correlators import BLOCK_SIZE, solve_host, solve_probe
 from microrheology.mct.equations import FIGURE_FORMULATION
 from microrheology.mct.fig1_claims import ONSET_DROP, Curves, compute_curves
 from microrheology.report.claims import margins
@@ -340,6 +340,72 @@ def fig1_claims(curves: dict, fine: Curves | None = None, v_A: float = V_A, sigm
     return out
 
 
+#: "for large pulling forces, phi_s(t) relaxes to zero rapidly and the integral (6) is dominated by
+#: the short-time part": at Fig. 1's largest force |phi_s| falls below RELAXED within SHORT_TIME,
+#: and the friction integral up to SHORT_TIME is more than SHORT_SHARE of the whole ("dominated").
+#: SHORT_TIME: the host correlator is on its plateau from t ~ 5 (phi(5) = 0.48-0.52 at sigma = -0.1
+#: ... -0.001), so t <= 10 is its microscopic regime, generously
+SHORT_TIME = 10.0
+RELAXED = 0.1
+SHORT_SHARE = 0.5
+SHORT_WORDS = (r"for large forces $\phi_s(t)$ relaxes to zero rapidly and the friction integral is dominated by"
+               r" its short-time part")
+
+
+def _time(t: float) -> str:
+    """A time in LaTeX math: 124, 5.9\\times10^{4}, or \\infty (never on the grid)."""
+    if not math.isfinite(t):
+        return "\\infty"
+    if t < 1e4:
+        return f"{t:.3g}"
+    k = int(math.floor(math.log10(t)))
+    return f"{t / 10 ** k:.2g}\\times10^{{{k}}}"
+
+
+def short_time_share(t, phi_s, phi, t_short: float = SHORT_TIME) -> tuple[float, float]:
+    """(the share of the friction integral int Re[phi_s] phi dt accumulated by ``t_short``, the first
+    time |phi_s| < RELAXED, inf if never on the grid)."""
+    y = phi_s.real * phi
+    cum = np.concatenate([[0.0], np.cumsum(0.5 * (y[1:] + y[:-1]) * np.diff(t))])
+    small = np.abs(phi_s) < RELAXED
+    return float(np.interp(t_short, t, cum) / cum[-1]), float(t[np.argmax(small)]) if small.any() else math.inf
+
+
+def short_time_claim(force: float = float(FORCES[-1]), small_force: float = 1.0, v_A: float = V_A,
+                     sigmas=SIGMAS) -> Claim:
+    """The short-time claim on the reconstructed Eq. (2) at Fig. 1's largest force, per closure the
+    worst sigma: yes if both closures relax within SHORT_TIME with more than SHORT_SHARE of the
+    integral there (margin on the share, error: block doubling), partly if one, no if none; the
+    relaxation time at ``small_force`` for contrast."""
+    per, slow = {}, {}
+    for cl in ("linear", "quadratic"):
+        rows = []
+        for s in sigmas:
+            res = []
+            for n in (BLOCK_SIZE, FINE_BLOCK_SIZE):
+                h = solve_host(s, block_size=n)
+                p = solve_probe(s, v_A, force, cl, FIGURE_FORMULATION, host=h)
+                res.append(short_time_share(p.t, p.phi_s, p.phi))
+            (share, tau), (share_f, _) = res
+            g = margins.above(Estimate(share, abs(share_f - share)), SHORT_SHARE, what="{\\rm share}>")
+            rows.append((g.verdict == "yes" and tau <= SHORT_TIME, share, tau, g, s))
+        per[cl] = min(rows, key=lambda r: (r[0], r[1]))  # the worst sigma
+        h = solve_host(sigmas[0])
+        p = solve_probe(sigmas[0], v_A, small_force, cl, FIGURE_FORMULATION, host=h)
+        slow[cl] = short_time_share(p.t, p.phi_s, p.phi)[1]
+    ok = sum(r[0] for r in per.values())
+    verdict = "yes" if ok == 2 else "partly" if ok == 1 else "no"
+    if any(r[3].at_threshold for r in per.values()) and ok < 2:
+        verdict = margins.AT_THRESHOLD
+    number = "; ".join(f"{cl}: share {r[1]:.2f}, $|\\phi_s|<{RELAXED:g}$ at $t={_time(r[2])}$ ($\\sigma={r[4]:g}$;"
+                       f" at $F={small_force:g}$: $t={_time(slow[cl])}$), " + r[3].text(digits=3) for cl, r in per.items())
+    return Claim("mct.short-time", PART, "Sec.~II\\,A, after Fig.~1", SHORT_WORDS, number,
+                 verdict, f"on the reconstructed Eq.~(2), $v_A={v_A:g}$, $F={force:g}$, worst $\\sigma$ per closure;"
+                 f" yes if $|\\phi_s|<{RELAXED:g}$ by $t={SHORT_TIME:g}$ (the host reaches its plateau by $t\\approx5$)"
+                 f" and the integral up to there exceeds {SHORT_SHARE:g} of the whole, for both closures (partly: one);"
+                 " error of the share: block doubling", basis=RECONSTRUCTED)
+
+
 def memoryless_probe_max(force: float, nu_s: float, t_max_factor: float = 50.0) -> tuple[float, float]:
     """(max_t |phi_s(t)|, the largest Re of the roots) of phi_s'' + nu_s phi_s' + (1 - iF) phi_s = 0,
     phi_s(0) = 1, phi_s'(0) = 0 (Eq. 2 without memory), on t up to t_max_factor / |Re lambda|."""
@@ -375,4 +441,4 @@ def claims(_campaign=None) -> list[Claim]:
     diverged = sum(d for d, _, _ in diverged_points(curves[FIGURE_FORMULATION]).values())
     fine = fine_curves(curves[FIGURE_FORMULATION])
     return ([printed_equation_claim(curves["printed"])] + fig1_claims(curves, fine)
-            + [stability_claim(diverged)])
+            + [short_time_claim(), stability_claim(diverged)])
