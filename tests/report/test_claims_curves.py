@@ -67,7 +67,8 @@ def test_model_minimum_rule_is_judged_on_the_reconstruction(monkeypatch):
     fake = {"printed": {0.9: np.nan, 0.7: np.nan, 0.1: np.nan}}
     monkeypatch.setattr(curves, "model_minima", lambda form: fake.get(form, {0.9: 100.0, 0.7: 130.0, 0.1: 160.0}))
     c = curves.model_minimum_claim()
-    assert c.verdict == "yes" and c.basis == "reconstructed" and "printed Eq.~(2): diverges, diverges, diverges" in c.number
+    assert c.verdict == "yes" and c.basis == "reconstructed"
+    assert "printed Eq.~(2): diverges, diverges, diverges" in c.number
     monkeypatch.setattr(curves, "model_minima", lambda form: {0.9: 100.0, 0.7: 100.0, 0.1: 1000.0})
     assert curves.model_minimum_claim().verdict == "no"
 
@@ -79,6 +80,11 @@ def test_model_limits_apart_on_the_reconstruction():
     assert c.verdict == "yes" and c.basis == "reconstructed" and "spread 50\\%" in c.number
     assert curves.model_limits_claim({e: 10 + 0 * F for e in apart}).verdict == "no"
     assert curves.model_limits_claim({**apart, 0.1: np.where(F > 100, np.nan, 1.0)}).verdict == "no"
+    # spread 0.11 against 0.1, the refined curves 0.13: within one numerical error of the threshold
+    near = {0.9: 10 + 0 * F, 0.7: 10.5 + 0 * F, 0.1: 11.1 + 0 * F}
+    c = curves.model_limits_claim(near, {**near, 0.1: 11.3 + 0 * F})
+    assert c.verdict == "open (at the threshold)" and "yes if above, no if not" in c.number
+    assert curves.model_limits_claim(apart, {**apart, 0.1: 15.1 + 0 * F}).verdict == "yes"
 
 
 def test_small_force_error_bars_at_eps_one_tenth():

@@ -11,6 +11,7 @@ import numpy as np
 
 from microrheology import fit
 from microrheology.mct import friction_curve
+from microrheology.mct.correlators import BLOCK_SIZE
 from microrheology.mct.equations import FIGURE_CLOSURE, FIGURE_FORMULATION
 from microrheology.report.claims.data import (RESTITUTIONS, friction_points, log_slope, runs_at, stationary,
                                               unstationary_note)
@@ -31,7 +32,8 @@ MODEL_FORCES = np.logspace(0, 4, 33)  # the model's minimum, nu_s = 1 + F^2, at 
 MODEL_LIMITS_APART = 0.1
 MODEL_LIMITS_WORDS = r"the schematic model exhibits different large-force limits for the three $\varepsilon$"
 MODEL_LIMITS_RULE = (r"the paper's $(v_A,\sigma)$, $\nu_s=1+F^2$, on the reconstructed Eq.~(2); yes if the frictions at"
-                     r" $F=10^4$ differ by more than 10\% (the simulation's ``same curve'' tolerance)")
+                     r" $F=10^4$ differ by more than 10\% (the simulation's ``same curve'' tolerance); error: the"
+                     r" change under block doubling")
 #: the plateau: over the PLATEAU_POINTS smallest forces resolved to PLATEAU_MAX_ERROR, the weighted
 #: log-log slope is within 2 sigma of 0 and resolved to PLATEAU_RESOLUTION ("visible"), or below
 #: -2 sigma ("falls": still thinning); otherwise unresolved
@@ -91,19 +93,23 @@ def minimum_claim(main: dict) -> Claim:
     minima, below = simulated_minima(main)
     ratio = max(minima.values()) / min(minima.values())
     significant = any(below.values())
-    return Claim("sim.minimum", PART, "Sec.~II\\,B, Fig.~3", r"the friction minimum is similar for all $\varepsilon$ (simulation)",
+    return Claim("sim.minimum", PART, "Sec.~II\\,B, Fig.~3", r"the friction minimum is similar"
+                                                             r" for all $\varepsilon$ (simulation)",
                  ", ".join(f"$\\varepsilon={e}$: $F_{{min}}={minima[e]:g}$" for e in minima),
                  ("yes" if ratio <= MIN_FACTOR and not significant else "no") if len(main) == 3 else "open",
-                 f"minimum over points with relative error $\\le{100 * MIN_REL_ERROR:.0f}\\%$; yes if the minima lie within a"
+                 f"minimum over points with relative error"
+                 f" $\\le{100 * MIN_REL_ERROR:.0f}\\%$; yes if the minima lie within a"
                  f" factor {MIN_FACTOR:g} and no less precise point lies ${MIN_BELOW_SIGMAS:g}\\sigma$ below"
                  + ("; below: " + ", ".join(f"$\\varepsilon={e}$: $F=" + ",".join(f"{x:g}" for x in b) + "$"
                                             for e, b in below.items() if b) if significant else ""))
 
 
 @functools.lru_cache(maxsize=None)
-def model_curves(formulation: str) -> dict:
-    """The model's zeta(F) on MODEL_FORCES (nu_s = 1 + F^2) at the paper's (v_A, sigma), per eps."""
-    return {eps: friction_curve(sigma, v_A, MODEL_FORCES, FIGURE_CLOSURE, formulation, return_status=True)[0]
+def model_curves(formulation: str, block_size: int = BLOCK_SIZE) -> dict:
+    """The model's zeta(F) on MODEL_FORCES (nu_s = 1 + F^2) at the paper's (v_A, sigma), per eps;
+    ``block_size``: the solver's points per block (twice the default: the numerical error)."""
+    return {eps: friction_curve(sigma, v_A, MODEL_FORCES, FIGURE_CLOSURE, formulation, return_status=True,
+                                block_size=block_size)[0]
             for eps, (v_A, sigma) in fit.PAPER_PARAMETERS.items()}
 
 
@@ -114,20 +120,25 @@ def model_minima(formulation: str) -> dict:
             for eps, z in model_curves(formulation).items()}
 
 
-def model_limits_claim(curves: dict | None = None) -> Claim:
+def model_limits_claim(curves: dict | None = None, fine: dict | None = None) -> Claim:
     """"The schematic model exhibits different limits for varying distances from the glass
     transition": the model's friction at the largest force (``curves``: ``model_curves`` of the
-    reconstruction) differs between the eps by more than MODEL_LIMITS_APART (max/min - 1)."""
-    curves = model_curves(FIGURE_FORMULATION) if curves is None else curves
+    reconstruction) differs between the eps by more than MODEL_LIMITS_APART (max/min - 1); the
+    spread's error is its change on ``fine`` (the curves at twice the block size; None: none)."""
+    if curves is None:
+        curves, fine = model_curves(FIGURE_FORMULATION), model_curves(FIGURE_FORMULATION, 2 * BLOCK_SIZE)
     top = {e: float(z[-1]) for e, z in curves.items()}
     if not all(math.isfinite(v) and v > 0 for v in top.values()):
         return Claim("mct.limits-eps", PART, "Sec.~II\\,B, Fig.~3", MODEL_LIMITS_WORDS, "the model diverges", "no",
                      MODEL_LIMITS_RULE, basis=RECONSTRUCTED)
     spread = max(top.values()) / min(top.values()) - 1
-    g = margins.above(Estimate(spread, 0.0), MODEL_LIMITS_APART)
+    top_fine = [float(z[-1]) for z in fine.values()] if fine is not None else None
+    error = abs(max(top_fine) / min(top_fine) - 1 - spread) if top_fine else 0.0
+    g = margins.above(Estimate(spread, error if math.isfinite(error) else math.inf), MODEL_LIMITS_APART)
     return Claim("mct.limits-eps", PART, "Sec.~II\\,B, Fig.~3", MODEL_LIMITS_WORDS,
                  f"$\\zeta(F={MODEL_FORCES[-1]:g})$ at $\\varepsilon=" + ", ".join(f"{e:g}" for e in top) + "$: "
-                 + ", ".join(f"{v:.3g}" for v in top.values()) + f"; spread {100 * spread:.0f}\\%, " + g.text(r"\max/\min-1>", 2),
+                 + ", ".join(f"{v:.3g}" for v in top.values()) + f"; spread {100 * spread:.0f}\\%, "
+                 + g.text(r"\max/\min-1>", 2),
                  g.verdict, MODEL_LIMITS_RULE, basis=RECONSTRUCTED)
 
 
@@ -140,7 +151,8 @@ def model_limits_claim(curves: dict | None = None) -> Claim:
 #: the fit is from a quantitative one (context, no threshold: the paper claims none)
 QUALITATIVE_Z = 2.0
 QUALITATIVE_SHARE = 0.8
-QUALITATIVE_WORDS = (r"the schematic model may only qualitatively fit the simulated friction of Fig.~3 (the same rise and"
+QUALITATIVE_WORDS = (r"the schematic model may only qualitatively fit the"
+                     r" simulated friction of Fig.~3 (the same rise and"
                      r" fall)")
 
 
@@ -173,7 +185,8 @@ def qualitative_fit_claim(main: dict, curves: dict | None = None) -> Claim:
             f" direction over at least {100 * QUALITATIVE_SHARE:.0f}\\% of the steps between neighbouring forces"
             f" resolved beyond ${QUALITATIVE_Z:g}\\sigma$; rms of $\\ln$(model/simulation): context")
     if len(res) < 3 or not resolved:
-        return Claim("mct.fig3-qualitative", PART, "Sec.~II\\,B, Fig.~3", QUALITATIVE_WORDS, "too few points or the model"
+        return Claim("mct.fig3-qualitative", PART, "Sec.~II\\,B, Fig.~3", QUALITATIVE_WORDS, "too few points"
+                                                                                             " or the model"
                      " diverges", "open", rule, basis=RECONSTRUCTED)
     g = margins.above(Estimate(same / resolved, 0.0), QUALITATIVE_SHARE)
     number = ("; ".join(f"$\\varepsilon={e:g}$: {a} of {b} steps, rms {r:.2f}" for e, (a, b, r) in res.items())
@@ -196,7 +209,8 @@ def model_minimum_claim() -> Claim:
                  r"the friction minimum is similar for all $\varepsilon$ (schematic model)",
                  f"$F_{{min}}$ at $\\varepsilon=0.9,0.7,0.1$: {text(res[FIGURE_FORMULATION])} (printed Eq.~(2):"
                  f" {text(res['printed'])})",
-                 verdict(res[FIGURE_FORMULATION]), f"the paper's $(v_A,\\sigma)$, $\\nu_s=1+F^2$; yes if the minima lie within a"
+                 verdict(res[FIGURE_FORMULATION]), f"the paper's $(v_A,\\sigma)$, $\\nu_s=1+F^2$;"
+                                                   f" yes if the minima lie within a"
                  f" factor {MIN_FACTOR:g}; on the reconstructed Eq.~(2)", basis=RECONSTRUCTED)
 
 
@@ -217,8 +231,10 @@ def small_force_errors_claim(main: dict) -> list[Claim]:
     verdict = ("yes" if worst else "partly") if g.verdict == "yes" else "no"
     return [Claim("sim.small-force-errors", PART, "Sec.~II\\,B, Fig.~3",
                   r"at $\varepsilon=0.1$ the error bars at small forces become comparable to the result",
-                  f"relative error at $F={f0:g}$: " + ", ".join(f"$\\varepsilon={e:g}$: {v:.2g}" for e, v in rel.items())
-                  + ("; $\\varepsilon=0.1$ without a positive mean velocity at $F=" + ", ".join(f"{f:g}" for f in nan_forces)
+                  f"relative error at $F={f0:g}$: "
+                  + ", ".join(f"$\\varepsilon={e:g}$: {v:.2g}" for e, v in rel.items())
+                  + ("; $\\varepsilon=0.1$ without a positive mean velocity at $F="
+                     + ", ".join(f"{f:g}" for f in nan_forces)
                      + "$" if nan_forces else "") + "; " + g.text(r"\delta\zeta/\zeta>", 2), verdict,
                   f"the smallest force, runs of equal length; yes if $\\varepsilon=0.1$'s relative error exceeds"
                   f" {COMPARABLE_ERROR:g} and the other $\\varepsilon$'s, partly if only the former")]
@@ -262,10 +278,14 @@ def plateau_claim(main: dict) -> Claim:
     return Claim("sim.plateau", PART, "Sec.~II\\,B, Fig.~3",
                  r"a linear-response plateau at small forces, visible only for $\varepsilon=0.1$",
                  number, verdict,
-                 f"lab frame; log-log slope over the {PLATEAU_POINTS} smallest forces with $\\le{100 * PLATEAU_MAX_ERROR:.0f}\\%$"
-                 f" error; visible if within $2\\sigma$ of 0 and $\\sigma<{PLATEAU_RESOLUTION:g}$; open if the host drifts at"
-                 f" more than {DRIFT_SHARE_MAX:g} of the intruder's speed there (the friction is then the $N=1000$ box's,"
-                 " Sec.~\\ref{sec:drift}), else yes if visible exactly where the paper says, partly for two $\\varepsilon$"
+                 f"lab frame; log-log slope over the {PLATEAU_POINTS} smallest forces with"
+                 f" $\\le{100 * PLATEAU_MAX_ERROR:.0f}\\%$"
+                 f" error; visible if within $2\\sigma$ of 0 and"
+                 f" $\\sigma<{PLATEAU_RESOLUTION:g}$; open if the host drifts at"
+                 f" more than {DRIFT_SHARE_MAX:g} of the intruder's"
+                 f" speed there (the friction is then the $N=1000$ box's,"
+                 " Sec.~\\ref{sec:drift}), else yes if visible exactly"
+                 " where the paper says, partly for two $\\varepsilon$"
                  + unstationary_note([r for e in main for r in main[e] if r["force"] <= 20]))
 
 
@@ -281,8 +301,10 @@ def small_force_claim(main: dict, records) -> list[Claim]:
     if len(small) != 3:
         return []
     falls = small[0][1] > small[1][1] > small[2][1]
-    return [Claim("sim.small-force", PART, "--", r"small-force friction ($F_{ex}=5$) against $\varepsilon$ at host $T=1$",
-                  "; ".join(f"$\\varepsilon={e}$: {z:.3g}$\\pm${dz:.2g} ($T_{{\\rm dr}}$={td:.3g}, intruder $T$={ti:.3g})"
+    return [Claim("sim.small-force", PART, "--", r"small-force friction ($F_{ex}=5$)"
+                                                 r" against $\varepsilon$ at host $T=1$",
+                  "; ".join(f"$\\varepsilon={e}$: {z:.3g}$\\pm${dz:.2g}"
+                            f" ($T_{{\\rm dr}}$={td:.3g}, intruder $T$={ti:.3g})"
                             for e, z, dz, td, ti in small),
                   "note", ("falls" if falls else "does not fall monotonically")
                   + " with decreasing $\\varepsilon$ (the paper's fitted $v_A$ grows); every disk, the intruder "
