@@ -15,7 +15,8 @@
 
 # %%
 # depends: data/campaign/friction.csv
-# outputs: paper/figures/report_asymptote.pdf paper/figures/report_tilted.pdf paper/generated/asymptote_table.tex paper/generated/asymptote_numbers.tex
+# outputs: paper/figures/report_asymptote.pdf paper/figures/report_tilted.pdf
+# outputs: paper/generated/asymptote_table.tex paper/generated/asymptote_numbers.tex
 
 # %% [markdown]
 # # The large-force asymptote (report section "The large-force asymptote")

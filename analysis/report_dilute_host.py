@@ -15,7 +15,8 @@
 
 # %%
 # depends: data/campaign/friction.csv data/campaign/runs/*.json
-# outputs: paper/figures/report_dilute_host.pdf paper/generated/dilute_host_table.tex paper/generated/dilute_host_numbers.tex
+# outputs: paper/figures/report_dilute_host.pdf
+# outputs: paper/generated/dilute_host_table.tex paper/generated/dilute_host_numbers.tex
 
 # %% [markdown]
 # # Dilute hosts in growing boxes (report section "Large forces")

@@ -39,7 +39,8 @@ from microrheology.report import claims, latex
 FRICTION = paths.FRICTION_TABLE
 NUMBERS = latex.MacroFile(("HHDiluteRatioLow", "HHDiluteRatioHigh", "HHMaxRatio", "HHAffordable"),
                           {"HHAffordable": "(no campaign data)"})
-rows = [r for r in tables.read_table(FRICTION) if r["force"] >= 250 and r["pull_slope"] == 0] if FRICTION.exists() else []
+rows = ([r for r in tables.read_table(FRICTION) if r["force"] >= 250 and r["pull_slope"] == 0]
+        if FRICTION.exists() else [])
 
 # %%
 if rows:
@@ -66,7 +67,8 @@ if rows:
         "HHDiluteRatioLow": f"{min(dilute):.2f}", "HHDiluteRatioHigh": f"{max(dilute):.2f}",
         "HHMaxRatio": f"{max(ratio.values()):.2f}",
         "HHAffordable": (rf"up to $F_{{ex}}={top['force']:g}$ ($N\approx{latex.sci(top['size'])}$, "
-                         rf"{latex.sig(top['cpu_hours'], 2)} CPU hours)" if top else "at none of the forces of the table")}))
+                         rf"{latex.sig(top['cpu_hours'], 2)} CPU hours)" if top else "at none of the"
+                                                                                     " forces of the table")}))
     for p in plan:
         print(p)
 else:

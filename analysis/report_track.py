@@ -15,7 +15,8 @@
 
 # %%
 # depends: data/campaign/friction.csv data/campaign/runs/*.json
-# outputs: paper/figures/report_track.pdf paper/figures/report_track_maps.pdf paper/generated/track_table.tex paper/generated/track_approach.tex paper/generated/track_failing.tex paper/generated/track_numbers.tex
+# outputs: paper/figures/report_track.pdf paper/figures/report_track_maps.pdf paper/generated/track_table.tex
+# outputs: paper/generated/track_approach.tex paper/generated/track_failing.tex paper/generated/track_numbers.tex
 
 # %% [markdown]
 # # The intruder's own track (report section "Large forces")
@@ -64,7 +65,8 @@ if study.pairs:
             ax.plot(np.asarray(t["sizes"])[moving], np.asarray(t["friction"])[moving], "x", color=c, ms=5)
             if tilted and t["justified"] is not None:
                 lim = t["justified"]
-                ax.axhspan(lim.intercept - lim.intercept_error, lim.intercept + lim.intercept_error, color=c, alpha=0.25)
+                ax.axhspan(lim.intercept - lim.intercept_error, lim.intercept + lim.intercept_error, color=c,
+                           alpha=0.25)
     if study.control is not None:
         ax.errorbar([study.control.particles], [study.control.friction], [study.control.friction_error], fmt="*",
                     color=COLOUR[5000.0], mfc="none", ms=6, label="along $x$, 200 time units")
@@ -80,7 +82,8 @@ if study.pairs:
         lap = np.arange(1, g["laps"].size + 1) - 0.5
         ax.errorbar(lap, g["laps"], g["errors"], fmt="o-" if g["tilted"] else "s--", ms=4,
                     mfc=None if g["tilted"] else "none", color="C3" if g["particles"] == 64000 else "C0",
-                    label=f"switch-on, $N={g['particles']}$, {'tilted' if g['tilted'] else 'along $x$'} ({g['seeds']} seeds)")
+                    label=f"switch-on, $N={g['particles']}$,"
+                          f" {'tilted' if g['tilted'] else 'along $x$'} ({g['seeds']} seeds)")
     for (tilted_run, seed), (lap, z) in sorted(study.lap_series.items()):
         ax.plot(lap, z, "." if tilted_run else "x", color="C3", ms=3, lw=0.5, ls="-" if tilted_run else ":",
                 label=f"$N=64000$ steady, {'tilted' if tilted_run else 'along $x$'}, seed {seed}")
@@ -127,4 +130,5 @@ if study.pairs:
     write_generated("track_numbers.tex", NUMBERS.text(report_track.numbers(study)))
     print(report_track.numbers(study))
     if study.viscosity:
-        print({k: study.viscosity[k] for k in ("rates", "errors", "nu", "nu_small_k", "brinkman_length", "brinkman_length_small_k")})
+        print({k: study.viscosity[k] for k in ("rates", "errors", "nu", "nu_small_k", "brinkman_length",
+                                               "brinkman_length_small_k")})

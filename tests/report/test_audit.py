@@ -15,8 +15,10 @@ def _rec(key, engine=None, dirty=False, replaces=None):
 
 RECORDS = [
     _rec("a"), _rec("b"), _rec("c", dirty=True),
-    _rec("d", "e" * 16, replaces={"engine_fingerprint": None, "git": {"dirty": True}, "verdict": "consistent", "z": 1.5}),
-    _rec("e", "e" * 16, replaces={"engine_fingerprint": None, "git": {"dirty": True}, "verdict": "inconsistent", "z": -3.5}),
+    _rec("d", "e" * 16, replaces={"engine_fingerprint": None, "git": {"dirty": True}, "verdict": "consistent",
+                                  "z": 1.5}),
+    _rec("e", "e" * 16, replaces={"engine_fingerprint": None, "git": {"dirty": True}, "verdict": "inconsistent",
+                                  "z": -3.5}),
 ]
 VERIFICATION = {
     "a": {"key": "a", "verdict": "bit-identical", "replaced": "False", "wall_seconds": "2.0"},
@@ -42,7 +44,8 @@ def test_rows_group_by_engine_and_tree_and_put_verdicts_of_replacements_on_the_o
 
 def test_numbers():
     n = audit.audit_numbers(RECORDS, VERIFICATION)
-    assert (n["AuditRecords"], n["AuditReplaced"], n["AuditReplacedConsistent"], n["AuditReplacedInconsistent"]) == (5, 2, 1, 1)
+    assert (n["AuditRecords"], n["AuditReplaced"], n["AuditReplacedConsistent"],
+            n["AuditReplacedInconsistent"]) == (5, 2, 1, 1)
     assert n["AuditReplacedRmsZ"] == f"{math.sqrt((1.5**2 + 3.5**2) / 2):.2f}" and n["AuditReplacedMaxZ"] == "3.50"
     assert n["AuditReplacedHours"] == "1.50" and n["AuditVerified"] == 1 and n["AuditBitIdentical"] == 1
     assert n["AuditDirtyLeft"] == 1

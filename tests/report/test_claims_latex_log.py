@@ -17,7 +17,8 @@ def test_overfull_boxes_count_inside_the_claims_table_only():
            f"{check.CLAIMS_BEGIN}\nOverfull \\hbox (0.4pt too wide) in paragraph at lines 9--9\n"
            "Overfull \\hbox (8.25pt too wide) in paragraph at lines 12--12\n"
            f"{check.CLAIMS_END}\n")
-    assert check.claims_table_overfull(log) == ["claims table: Overfull \\hbox (8.25pt too wide) in paragraph at lines 12--12"]
+    assert check.claims_table_overfull(log) == ["claims table: Overfull \\hbox (8.25pt"
+                                                " too wide) in paragraph at lines 12--12"]
     assert check.claims_table_overfull(log.replace("8.25pt", "0.9pt")) == []
     assert check.claims_table_overfull("Overfull \\hbox (9pt too wide)\n") == []
 

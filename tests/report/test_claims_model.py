@@ -63,7 +63,8 @@ def test_fit_quality_is_judged_on_the_papers_fit_with_the_free_time_scale_beside
     assert fits.fit_quality_claim({"two-parameter": f(0.02, 0.06, 1.0)}).verdict == "yes"
     row = fits.fit_quality_claim({"two-parameter": f(0.9, 0.01, 1.0), "time-scale": f(0.02, 0.06, 2.3e-4)})
     assert row.verdict == "no" and row.number.endswith(": partly")  # our extension needs a rescaling: context only
-    assert fits.fit_quality_claim({"two-parameter": f(0.9, 0.01, 1.0), "time-scale": f(0.02, 0.06, 1.5)}).number.endswith(": yes")
+    quality = fits.fit_quality_claim({"two-parameter": f(0.9, 0.01, 1.0), "time-scale": f(0.02, 0.06, 1.5)})
+    assert quality.number.endswith(": yes")
 
 
 def test_correlator_decay_rule():
@@ -78,17 +79,20 @@ def test_correlator_decay_rule():
 
 
 def test_sigma_order_is_judged_on_the_stationary_refit_with_the_other_fits_beside_it():
-    resolved = {e: SimpleNamespace(sigma=-0.05 * (2 - e), sigma_error=0.001, v_A=200.0) for e in claims.data.RESTITUTIONS}
-    unresolved = {e: SimpleNamespace(sigma=-0.05 * (2 - e), sigma_error=1.0, v_A=200.0) for e in claims.data.RESTITUTIONS}
-    point = dict(packing_fraction=0.8, restitution=0.9, force=20.0, friction=375.0, stationary=False, stationarity_z=5.5)
+    resolved = {e: SimpleNamespace(sigma=-0.05 * (2 - e), sigma_error=0.001, v_A=200.0)
+                for e in claims.data.RESTITUTIONS}
+    unresolved = {e: SimpleNamespace(sigma=-0.05 * (2 - e), sigma_error=1.0, v_A=200.0)
+                  for e in claims.data.RESTITUTIONS}
+    point = dict(packing_fraction=0.8, restitution=0.9, force=20.0, friction=375.0, stationary=False,
+                 stationarity_z=5.5)
     main = {e: [dict(point, restitution=e, force=50.0, stationary=True)] for e in claims.data.RESTITUTIONS}
     main[0.9].append(point)
     main[0.9].append(dict(point, force=0.5, friction=math.nan))  # not fitted (no finite friction): not named
     corr = {e: {"two-parameter": unresolved[e]} for e in claims.data.RESTITUTIONS}
     (row,) = fits.sigma_order_claim(resolved, corr, main, unresolved)
     assert row.verdict == "yes"  # the stationary refit decides
-    assert "with every point: " in row.number and ": open; of which not stationary: $\\varphi=0.8$, $\\varepsilon=0.9$," \
-        " $F=20$ ($z=5.5$)" in row.number and "correlators (two-parameter): " in row.number
+    assert "with every point: " in row.number and "correlators (two-parameter): " in row.number
+    assert ": open; of which not stationary: $\\varphi=0.8$, $\\varepsilon=0.9$, $F=20$ ($z=5.5$)" in row.number
     (other,) = fits.sigma_order_claim(unresolved, corr, main, resolved)
     assert other.verdict == "open"
     assert fits.sigma_order_claim({0.9: resolved[0.9]}, corr) == []

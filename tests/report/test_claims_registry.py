@@ -34,8 +34,8 @@ def test_table_and_counts_separate_the_kinds():
     rows = [claim("a"), claim("b", "no"), claim("c", "partly", part="B"), claim("d", "note", claims.OWN, "B"),
             claim("e", "no", claims.OWN, "B"), claim("f", "error", claims.PRINTED, "B")]
     n = count_macros(rows)
-    assert (n["ClaimsPaperTotal"], n["ClaimsPaperYes"], n["ClaimsPaperNo"], n["ClaimsPaperPartly"], n["ClaimsPaperOpen"]) \
-        == (3, 1, 1, 1, 0)
+    assert (n["ClaimsPaperTotal"], n["ClaimsPaperYes"], n["ClaimsPaperNo"], n["ClaimsPaperPartly"],
+            n["ClaimsPaperOpen"]) == (3, 1, 1, 1, 0)
     assert (n["ClaimsOwnTotal"], n["ClaimsOwnNote"], n["ClaimsOwnNo"]) == (2, 1, 1)
     assert n["ClaimsPrintedTotal"] == 1 and "ClaimsPrintedError" not in n
     text = claims_table(rows)
@@ -51,7 +51,8 @@ def test_the_registry_has_one_part_per_part_of_the_paper():
 
 
 def test_claims_on_the_reconstruction_are_counted_apart():
-    rows = [Claim("a", "A", "w", "x", "1", "no", "r"), Claim("b", "A", "w", "x", "1", "yes", "r", basis="reconstructed"),
+    rows = [Claim("a", "A", "w", "x", "1", "no", "r"),
+            Claim("b", "A", "w", "x", "1", "yes", "r", basis="reconstructed"),
             Claim("c", "A", "w", "x", "1", "open (at the threshold)", "r"),
             Claim("d", "A", "w", "x", "1", "error", "r", claims.PRINTED)]
     n = count_macros(rows)

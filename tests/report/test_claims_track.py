@@ -23,7 +23,8 @@ def test_sqrt_law_on_two_justified_limits_with_its_margin():
     edge = tc.sqrt_claim(tilted(0.45))[0]  # a = 0.1: on the threshold
     assert edge.verdict == "open (at the threshold)" and "(sys)" in edge.number  # the forms' spread included
     # without two justified limits above the crossover, or with the rows not stationary: open
-    assert tc.sqrt_claim([r for r in tilted(0.5) if r["force"] == 5000.0 or r["particles"] == 16000])[0].verdict == "open"
+    thin = [r for r in tilted(0.5) if r["force"] == 5000.0 or r["particles"] == 16000]
+    assert tc.sqrt_claim(thin)[0].verdict == "open"
     assert tc.sqrt_claim([dict(r, stationary=False) for r in tilted()])[0].verdict == "open"
 
 
@@ -33,7 +34,8 @@ def test_sqrt_and_zeta0_rows_are_one_measurement():
     for a in (0.0, 0.2):
         rows = [row(f, n, 1.5 * f ** (0.5 - a / 2) * (1 + 1.0 / n)) for f in (1000.0, 5000.0, 10000.0, 20000.0)
                 for n in (4000, 16000, 64000)]
-        rows += [row(5000.0, 16000, 1.5 * 5000.0 ** (0.5 - a / 2) * z0 ** a * (1 + 1.0 / 16000), z0=z0) for z0 in (0.5, 2.0)]
+        rows += [row(5000.0, 16000, 1.5 * 5000.0 ** (0.5 - a / 2) * z0 ** a * (1 + 1.0 / 16000), z0=z0)
+                 for z0 in (0.5, 2.0)]
         (s,), (z,) = tc.sqrt_claim(rows), tc.zeta0_claim(rows)
         assert s.verdict == z.verdict == ("yes" if a == 0 else "no")
         m = tc.ballistic_measurement(rows)
@@ -43,8 +45,8 @@ def test_sqrt_and_zeta0_rows_are_one_measurement():
 
 
 def test_one_crossover_for_every_row():
-    bent = [dict(r, friction=r["friction"] + 30.0 * (r["force"] < 5000)) for r in tilted(0.5, forces=(1000.0, 2000.0, 5000.0,
-                                                                                                      10000.0, 20000.0))]
+    bent = [dict(r, friction=r["friction"] + 30.0 * (r["force"] < 5000))
+            for r in tilted(0.5, forces=(1000.0, 2000.0, 5000.0, 10000.0, 20000.0))]
     assert tc.paper_crossover(bent)[0] == 5000.0  # local exponent within 0.1 of 1/2 from 5000 on
     assert tc.paper_crossover([dict(r, pull_slope=0.0) for r in bent]) is None  # the pull along x sets nothing
 
@@ -85,13 +87,14 @@ def test_a_finite_asymptote_decides_the_sqrt_and_zeta0_rows_whatever_the_window_
     exponent of the measured window is far from 1/2; a power law in x (no finite Phi(0)) leaves the
     window's rule in charge."""
     phi0, c = 1.3, 20.0  # a = c x / Phi ~ 0.1-0.3 over the forces: the window alone says "no"
-    rows = [row(f, n, math.sqrt(f) * (phi0 + c / math.sqrt(f)) * (1 + 1.0 / n)) for f in (1000.0, 5000.0, 10000.0, 20000.0)
-            for n in (4000, 16000, 64000)]
+    rows = [row(f, n, math.sqrt(f) * (phi0 + c / math.sqrt(f)) * (1 + 1.0 / n))
+            for f in (1000.0, 5000.0, 10000.0, 20000.0) for n in (4000, 16000, 64000)]
     window = tc.ballistic_measurement(rows)
     assert tc.margins.within(window.a, 0.0, tc.A_TOL).verdict == "no"
     (s,), (z,) = tc.sqrt_claim(rows), tc.zeta0_claim(rows)
     assert s.verdict == z.verdict == "yes"
     assert "$\\Phi(0)$ = 1.300" in s.number and "inside the crossover" in s.number
-    power = [row(f, n, 1.5 * f ** 0.4 * (1 + 1.0 / n)) for f in (1000.0, 5000.0, 10000.0, 20000.0) for n in (4000, 16000, 64000)]
+    power = [row(f, n, 1.5 * f ** 0.4 * (1 + 1.0 / n)) for f in (1000.0, 5000.0, 10000.0, 20000.0)
+             for n in (4000, 16000, 64000)]
     assert tc.asymptote_estimate(power) is None  # Phi ~ x^0.2: the straight line fails its chi^2 test
     assert tc.sqrt_claim(power)[0].verdict == "no"

@@ -15,7 +15,8 @@ def run(ratio, phi=0.2, force=5000.0, n=16000, slope=0.0, seed=1, eq=10.0, v=50.
     params = dict(packing_fraction=phi, restitution=0.9, bare_friction=1.0, pulling_force=force, particles=n,
                   duration=t, equilibration=eq, pull_slope=slope, seed=seed)
     p = SimulationParameters(**{k: x for k, x in params.items() if k != "seed"})
-    summary = dict(intruder_velocity=v, simulated_time=t, intruder_collisions=ratio * t * boltzmann_collision_rate(p, v))
+    summary = dict(intruder_velocity=v, simulated_time=t,
+                   intruder_collisions=ratio * t * boltzmann_collision_rate(p, v))
     return dict(key=f"{phi}-{force}-{n}-{slope}-{seed}", parameters=params, summary=summary, wall_seconds=3600.0)
 
 
@@ -34,7 +35,8 @@ def test_switch_on_runs_other_states_and_bad_input():
     recs = [run(0.5, eq=0.0), run(0.7, phi=0.05), run(0.9)]
     assert set(dilute_host.rate_ratios(recs)) == {dilute_host.StatePoint(0.05, 5000.0, 16000),
                                                    dilute_host.StatePoint(0.2, 5000.0, 16000)}
-    assert set(dilute_host.rate_ratios(recs, packing_fractions=(0.05,))) == {dilute_host.StatePoint(0.05, 5000.0, 16000)}
+    assert (set(dilute_host.rate_ratios(recs, packing_fractions=(0.05,)))
+            == {dilute_host.StatePoint(0.05, 5000.0, 16000)})
     assert dilute_host.rate_ratios(recs)[dilute_host.StatePoint(0.2, 5000.0, 16000)].mean == pytest.approx(0.9)
     with pytest.raises(ValueError, match="restitution"):
         dilute_host.rate_ratios(recs, restitution=1.5)
@@ -53,7 +55,8 @@ def test_table_rows_take_the_ratio_of_the_axial_runs_only():
                                                                                             GOLDEN_SLOPE)]
     recs = [run(0.24, n=16000), run(0.3, n=4000), run(1.0, n=16000, slope=GOLDEN_SLOPE)]
     table = dilute_host.table_rows(rows, recs, (0.2,))
-    assert [(r.particles, r.largest) for r in table] == [(4000, False), (16000, True)]  # the tilted row is not a box here
+    # the tilted row is not a box here
+    assert [(r.particles, r.largest) for r in table] == [(4000, False), (16000, True)]
     assert table[1].rate_ratio == pytest.approx(0.24) and table[0].rate_ratio == pytest.approx(0.3)
     est = table[1].estimate
     assert est[2] == "N=16000" and est[0] == pytest.approx(20.0 + 1e4 / 16000)  # two sizes: no justified limit

@@ -57,7 +57,8 @@ def test_main_sweep_picks_rows_and_records():
     tilted = dict(record(0.9, 1.0, 1), parameters=dict(record(0.9, 1.0, 1)["parameters"], pull_slope=0.6))
     assert len(campaign_plan.main_sweep_records(recs + [tilted], 0.9)) == 2
     rows = tables.friction_rows(recs)
-    assert [(r["restitution"], r["force"]) for r in campaign_plan.main_sweep(rows)] == [(0.7, 1.0), (0.9, 1.0), (0.9, 5.0)]
+    assert ([(r["restitution"], r["force"]) for r in campaign_plan.main_sweep(rows)]
+            == [(0.7, 1.0), (0.9, 1.0), (0.9, 5.0)])
     assert campaign_plan.main_sweep(rows, 0.1) == []
 
 
@@ -89,7 +90,8 @@ def test_friction_points_and_fit_needs_six_forces():
 def test_drift_model_reproduced_exactly(tmp_path):
     camp = synthetic_campaign(tmp_path)
     comps = claims.drift_comparisons(camp.table)
-    assert [(d["eps"], d["n_other"]) for d in comps] == [(e, campaign_plan.SMALL_BOX_PARTICLES) for e in claims.RESTITUTIONS]
+    assert ([(d["eps"], d["n_other"]) for d in comps]
+            == [(e, campaign_plan.SMALL_BOX_PARTICLES) for e in claims.RESTITUTIONS])
     pooled, resid = claims.drift_residuals(comps)
     assert pooled == pytest.approx(0.0, abs=1e-9) and max(map(abs, resid)) < 1e-12
     rows = host.drift_claims(comps)

@@ -137,5 +137,6 @@ def limit_table_text(s: Study) -> str:
     lines = [rf"{p['force']:g} & {p['bare_friction']:g} & {', '.join(map(str, p['sizes']))} & {p['x']:.5f} & "
              rf"{p['phi']:.4f} & {p['phi_stat']:.4f} & {p['phi_sys']:.4f} & {', '.join(p['failing']) or '--'}\\"
              for p in s.limits]
-    return latex.booktabs("rrlrrrrl", r"$F_{ex}$ & $\zeta_0$ & $N$ & $x$ & $\Phi_\infty$ & stat. & syst. & forms left out",
+    return latex.booktabs("rrlrrrrl", r"$F_{ex}$ & $\zeta_0$ & $N$ & $x$ &"
+                                      r" $\Phi_\infty$ & stat. & syst. & forms left out",
                           lines or [r"\multicolumn{8}{c}{no limit yet}\\"])

@@ -21,10 +21,12 @@ def table_tex(table: Sequence[TableRow]) -> str:
             what = what if what == "limit" else f"${what}$"
             tail = (rf"{latex.value_error(value, error)} ({what}) & {r.over_theory['Enskog']:.2f} & "
                     rf"{r.over_theory['kinetic theory']:.2f}")
-        lines.append(rf"{r.packing_fraction:g} & {r.force:g} & {r.particles} & {latex.value_error(r.friction, r.error)} & "
+        lines.append(rf"{r.packing_fraction:g} & {r.force:g} & {r.particles} &"
+                     rf" {latex.value_error(r.friction, r.error)} & "
                      rf"{latex.sig(r.temperature)} & {latex.sig(r.fresh_temperature)} & {latex.sig(r.rate_ratio, 2)} & "
                      rf"{tail}\\")
-    return latex.longtable("llllllllll", r"$\varphi$ & $F_{ex}$ & $N$ & $\zeta$ & $T$ & $T_{\rm fresh}$ & $\nu/\nu_B$ & "
+    return latex.longtable("llllllllll", r"$\varphi$ & $F_{ex}$ & $N$ & $\zeta$ &"
+                                         r" $T$ & $T_{\rm fresh}$ & $\nu/\nu_B$ & "
                            r"$\zeta_\infty$ & /Enskog & /KT", lines)
 
 

@@ -64,7 +64,8 @@ def shares(record: Mapping) -> dict:
     ns["rest"] = ns_loop - sum(ns.values())
     ns["measurements"] = ns_all - ns_loop
     invalid = record["invalid"] * (kn["update"] + kn["predict"] + kn["heap"]) / ev
-    return {"ns_per_event": ns_all, "ns_per_event_loop": ns_loop, "ns_per_collision": record["loop_seconds"] / coll * 1e9,
+    return {"ns_per_event": ns_all, "ns_per_event_loop": ns_loop,
+            "ns_per_collision": record["loop_seconds"] / coll * 1e9,
             "invalid_per_collision": record["invalid"] / coll,
             "parts": {k: ns[k] / ns_all for k, _ in PARTS}, "invalid": invalid / ns_all}
 
@@ -86,7 +87,8 @@ def committed(path=None) -> dict:
     """The committed measurement (benchmarks/event_costs.json: machine, date, commit, load averages, records)."""
     f = Path(path) if path is not None else REPO_ROOT / "benchmarks" / "event_costs.json"
     if not f.is_file():
-        raise FileNotFoundError(f"{f}: no event-cost measurement (write it with benchmarks/bench_event_costs.py --json)")
+        raise FileNotFoundError(f"{f}: no event-cost measurement"
+                                " (write it with benchmarks/bench_event_costs.py --json)")
     return json.loads(f.read_text())
 
 
@@ -106,7 +108,8 @@ def latex_table(costs: Mapping) -> str:
         s = shares(r)
         rows.append(f"{r['workload']} & {r['N']} & {s['ns_per_event']:.0f} & {s['ns_per_collision']:.0f} & "
                     f"{s['invalid_per_collision']:.2f} & "
-                    + " & ".join(f"{100 * s['parts'][k]:.0f}" for k, _ in PARTS) + f" & {100 * s['invalid']:.0f}" + r" \\")
+                    + " & ".join(f"{100 * s['parts'][k]:.0f}" for k, _ in PARTS)
+                    + f" & {100 * s['invalid']:.0f}" + r" \\")
     note = (rf"\multicolumn{{{len(cols)}}}{{l}}{{CPU time on {costs['machine']}, load average "
             rf"{costs['load_average']:g}--{costs['load_average_end']:g}; {costs['date']}, commit {costs['commit']}}}\\")
     return "\n".join([rf"\begin{{tabular}}{{{cols}}}\toprule", header + r" \midrule", *rows,

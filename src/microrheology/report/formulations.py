@@ -281,7 +281,8 @@ def mct_numbers(agree, exceptions, curves, verdicts, refined, max_change, same, 
         m[f"MctZetaLR{SIG_TAG[s]}"] = fmt(refined["linear"][s][0], 3)
     m["MctNKeys"] = str(len(verdicts[FORMULATIONS[0]]))
     quad_lo, quad_hi, lin_lo = printed_instability_windows(V_A)
-    m["MctPrintedQuadLo"], m["MctPrintedQuadHi"], m["MctPrintedLinLo"] = f"{quad_lo:.3f}", f"{quad_hi:.1f}", f"{lin_lo:.3f}"
+    m["MctPrintedQuadLo"], m["MctPrintedQuadHi"] = f"{quad_lo:.3f}", f"{quad_hi:.1f}"
+    m["MctPrintedLinLo"] = f"{lin_lo:.3f}"
     m.update(_printed_numbers(curves, maps, sens))
     return m
 

@@ -74,7 +74,8 @@ def load(friction: Path = FRICTION_TABLE, cache: Path = FULL_CACHE) -> TrackStud
         p = r["parameters"]
         if (p["pulling_force"], p["particles"], p["packing_fraction"]) == (DECISIVE_FORCE, DECISIVE_SIZE, 0.8) \
                 and p["equilibration"] > 0:
-            study.lap_series[(bool(p.get("pull_slope", 0.0)), r["seed"])] = track_study.lap_frictions(r, arrays(r, cache))
+            study.lap_series[(bool(p.get("pull_slope", 0.0)), r["seed"])] = track_study.lap_frictions(
+                r, arrays(r, cache))
     study.limits = track_study.tilted_limits(rows, min_particles=4000)
     study.axial_limits = large_force.limit_table(rows, 0.9, min_particles=4000)  # all: they run in their own track
     for n in (16000, 64000):
@@ -113,10 +114,12 @@ def table(study: TrackStudy) -> str:
     def cell(v, e, ok):
         return latex.measured(v, e) + ("" if ok else r"$^*$")
 
-    lines = [rf"{eps:g} & {p['force']:g} & {p['particles']} & {cell(p['axial'], p['axial_error'], p['axial_stationary'])} & "
+    lines = [rf"{eps:g} & {p['force']:g} & {p['particles']} &"
+             rf" {cell(p['axial'], p['axial_error'], p['axial_stationary'])} & "
              rf"{cell(p['tilted'], p['tilted_error'], p['tilted_stationary'])} & {p['ratio']:.3f} & {p['z']:+.1f}\\"
              for eps in (0.9, 0.1) for p in track_study.direction_pairs(study.rows, restitution=eps)]
-    return latex.booktabs("rrrllrr", r"$\varepsilon$ & $F_{ex}$ & $N$ & $\zeta$ along $x$ & $\zeta$ tilted & ratio & $z$", lines)
+    return latex.booktabs("rrrllrr", r"$\varepsilon$ & $F_{ex}$ & $N$ & $\zeta$"
+                                     r" along $x$ & $\zeta$ tilted & ratio & $z$", lines)
 
 
 def inelastic(study: TrackStudy) -> str:
@@ -132,7 +135,8 @@ def inelastic(study: TrackStudy) -> str:
     def cell(r):
         other = nine.get((r["force"], r["particles"]))
         return (f"{latex.measured(r['friction'], r['friction_error'])} ($N={r['particles']}$"
-                + (f"; $\\varepsilon=0.9$: {latex.measured(other['friction'], other['friction_error'])})" if other else ")"))
+                + (f"; $\\varepsilon=0.9$: {latex.measured(other['friction'], other['friction_error'])})"
+                   if other else ")"))
     parts = [f"$F_{{ex}}={f:g}$: " + ", ".join(cell(r) for r in sorted(rs, key=lambda r: r["particles"]))
              for f, rs in sorted(by_f.items())]
     return "; ".join(parts) if parts else "no stationary tilted runs yet"
@@ -146,7 +150,8 @@ def approach_table(study: TrackStudy) -> str:
              + (rf"$>${a['travelled']:.0f}" if math.isinf(a["measured"]) else f"{a['measured']:.0f}") + r"\\"
              for a in sorted(study.approaches, key=lambda a: (a["restitution"], a["bare_friction"], a["force"],
                                                               a["particles"], a["seed"]))]
-    return latex.booktabs("rrrrrrrr", r"$\varepsilon$ & $\zeta_0$ & $F_{ex}$ & $N$ & seed & $L$ & straight path & measured",
+    return latex.booktabs("rrrrrrrr", r"$\varepsilon$ & $\zeta_0$ & $F_{ex}$ & $N$"
+                                      r" & seed & $L$ & straight path & measured",
                           lines)
 
 
@@ -160,10 +165,12 @@ def _limit_numbers(study: TrackStudy) -> dict[str, str]:
                                 if lim else f"no justified limit ({sizes})" if t else "no stationary tilted runs yet")
     between = track_study.limit_exponent(study.limits, 5000.0)
     out["TRLimitExponent"] = (rf"{between[2]:.3f}$\pm${between[3]:.3f} (between the limits at $F_{{ex}}={between[0]:g}$"
-                              rf" and {between[1]:g})" if between else "not available (fewer than two justified limits)")
+                              rf" and {between[1]:g})" if between
+                              else "not available (fewer than two justified limits)")
     exps = study.exponents.get(16000)
     forces = report_forces(study, 16000)
-    out["TRExponentTop"] = (rf"{exps[1][-1]:.3f}$\pm${exps[2][-1]:.3f} (between $F_{{ex}}={forces[-2]:g}$ and {forces[-1]:g})"
+    out["TRExponentTop"] = (rf"{exps[1][-1]:.3f}$\pm${exps[2][-1]:.3f} (between"
+                            rf" $F_{{ex}}={forces[-2]:g}$ and {forces[-1]:g})"
                             if exps is not None else "not available")
     out["TRExponents"] = ("; ".join(rf"{f:.0f}: {k:.3f}$\pm${e:.3f}" for f, k, e in zip(*exps))
                           if exps is not None else "not available")
@@ -176,7 +183,8 @@ def _decisive_numbers(study: TrackStudy) -> dict[str, str]:
     far = [a for a in study.approaches if (a["force"], a["particles"]) == (DECISIVE_FORCE, DECISIVE_SIZE)]
     return {
         "TRDecisiveAxial": latex.measured(c.friction, c.friction_error) if c else "not cached",
-        "TRControlHalves": (f"{c.friction_first_half:.1f} and {c.friction_second_half:.1f} ($z={c.stationarity_z:.1f}$, "
+        "TRControlHalves": (f"{c.friction_first_half:.1f} and {c.friction_second_half:.1f}"
+                            f" ($z={c.stationarity_z:.1f}$, "
                             f"trend $z={c.velocity_trend_z:.1f}$)") if c else "not cached",
         "TRDecisiveTilted": latex.measured(d["tilted"], d["tilted_error"]) if d else "not cached",
         "TRRatio": f"{100 * (d['ratio'] - 1):.0f}\\%" if d else "not cached",
@@ -227,7 +235,8 @@ def numbers(study: TrackStudy) -> dict[str, str]:
            "TRFailingWhy": failing_text(tested), "TRPerpendicular": perpendicular_text(study.rows),
            "TRRuns": str(len(study.records)),
            "TRCpuHours": f"{sum(r['wall_seconds'] for r in study.records) / 3600:.2f}",
-           "TRMegabytes": f"{sum(f.stat().st_size for r in study.records for f in FULL_CACHE.glob(r['key'] + '.*')) / 1e6:.1f}"}
+           "TRMegabytes":
+               f"{sum(f.stat().st_size for r in study.records for f in FULL_CACHE.glob(r['key'] + '.*')) / 1e6:.1f}"}
     return {k: out[k] for k in NUMBER_NAMES}
 
 
@@ -262,7 +271,8 @@ def perpendicular_text(rows) -> str:
             f" {np.sqrt(np.mean(z**2)):.2f} and is at most {z[k]:+.1f} ($\\varphi={top['packing_fraction']:g}$,"
             f" $F_{{ex}}={top['force']:g}$, $N={top['particles']}$: "
             f"{100 * abs(top['intruder_velocity_perpendicular'] / top['intruder_velocity']):.1f}\\% of the velocity"
-            f" along the pull; at most {100 * max(abs(r['intruder_velocity_perpendicular'] / r['intruder_velocity']) for r in pts):.1f}\\%"
+            f" along the pull; at most"
+            f" {100 * max(abs(r['intruder_velocity_perpendicular'] / r['intruder_velocity']) for r in pts):.1f}\\%"
             " at any point)")
 
 
@@ -270,8 +280,10 @@ def failing_table(runs_table: Path = RUNS_TABLE) -> str:
     """Every run that fails its stationarity test: state point, seed, halves and z."""
     lines = [rf"{r.packing_fraction:g} & {r.restitution:g} & {r.bare_friction:g} & {r.force:g} & {r.particles} & "
              rf"{'tilted' if r.pull_slope else '$x$'} & {r.equilibration:g} & {r.seed} & "
-             rf"{r.friction_first_half:.4g} & {r.friction_second_half:.4g} & {r.stationarity_z:+.1f}\\" for r in failing(runs_table)]
-    return latex.booktabs("rrrrrlrrrrr", r"$\varphi$ & $\varepsilon$ & $\zeta_0$ & $F_{ex}$ & $N$ & pull & eq. & seed & "
+             rf"{r.friction_first_half:.4g} & {r.friction_second_half:.4g} & {r.stationarity_z:+.1f}\\"
+             for r in failing(runs_table)]
+    return latex.booktabs("rrrrrlrrrrr", r"$\varphi$ & $\varepsilon$ & $\zeta_0$ &"
+                                         r" $F_{ex}$ & $N$ & pull & eq. & seed & "
                           r"$\zeta$ 1st half & 2nd half & $z$", lines)
 
 
@@ -336,19 +348,24 @@ def dilute_rates(study: TrackStudy) -> str:
                           force=k.force, particles=k.particles, pull_slope=k.pull_slope)
             zeta[k] = (latex.measured(rows[0]["friction"], rows[0]["friction_error"])
                        + ("" if rows[0]["stationary"] is True else "$^*$")) if rows else "--"
-        parts.append(f"$\\varphi={key.packing_fraction:g}$, $F_{{ex}}={key.force:g}$: {ratios[axial].mean:.2f} along $x$"
-                     f" ({ratios[axial].runs} run{'s' * (ratios[axial].runs != 1)}) against {ratios[key].mean:.2f} tilted"
+        parts.append(f"$\\varphi={key.packing_fraction:g}$,"
+                     f" $F_{{ex}}={key.force:g}$: {ratios[axial].mean:.2f} along $x$"
+                     f" ({ratios[axial].runs} run{'s' * (ratios[axial].runs != 1)})"
+                     f" against {ratios[key].mean:.2f} tilted"
                      f" ({ratios[key].runs})"
                      f" ($\\zeta$ {zeta[axial]} against {zeta[key]})")
-    return "; ".join(parts) + ("; $^*$: not stationary" if "$^*$" in "".join(parts) else "") if parts else "not cached yet"
+    if not parts:
+        return "not cached yet"
+    return "; ".join(parts) + ("; $^*$: not stationary" if "$^*$" in "".join(parts) else "")
 
 
 LANE_NAMES = ("TRLapTimes", "TRLane", "TRSpeed", "TRStripe", "TRLapDrop", "TRDilute", "TRInelastic")
 
 NUMBER_NAMES = LANE_NAMES + ("TRLimitOne", "TRLimitFive", "TRLimitTwenty",
-                "TRDecisiveAxial", "TRControlHalves", "TRDecisiveTilted", "TRExponents", "TRWidth", "TRApproachStraight",
-                "TRApproachTravelled", "TRApproachNever", "TRApproachRuns", "TRViscosity", "TRFlow",
-                "TRFailing", "TRFailingWhy", "TRPerpendicular", "TRExponentTop", "TRLimitExponent", "TRRatio", "TRRuns", "TRCpuHours", "TRMegabytes")
+                "TRDecisiveAxial", "TRControlHalves", "TRDecisiveTilted", "TRExponents", "TRWidth",
+                "TRApproachStraight", "TRApproachTravelled", "TRApproachNever", "TRApproachRuns", "TRViscosity",
+                "TRFlow", "TRFailing", "TRFailingWhy", "TRPerpendicular", "TRExponentTop", "TRLimitExponent", "TRRatio",
+                "TRRuns", "TRCpuHours", "TRMegabytes")
 
 
 def map_field(m: dict, frame: str, name: str) -> tuple[np.ndarray, list[float]]:

@@ -39,6 +39,7 @@ __all__ = ["PARTS", "all_claims", "Claim", "Part", "KINDS", "PAPER", "OWN", "PRI
            "Campaign", "load_campaign", "campaign_paths", "campaign_records", "main_by_restitution", "friction_points",
            "friction_fit", "runs_at", "RESTITUTIONS", "EPS_NAMES", "MIN_FORCES_FOR_FIT", "DILUTE_PACKING_FRACTIONS",
            "drift_comparisons", "drift_residuals", "drift_share", "drift_sigma", "small_box", "CAMPAIGN_NUMBERS",
-           "COST_NUMBERS", "DRIFT_NUMBERS", "SMALL_FORCE_NUMBERS", "PLACEHOLDERS", "OWN_ERROR_RUNS", "ERRCHECK_MIN_RUNS",
+           "COST_NUMBERS", "DRIFT_NUMBERS", "SMALL_FORCE_NUMBERS", "PLACEHOLDERS", "OWN_ERROR_RUNS",
+           "ERRCHECK_MIN_RUNS",
            "campaign_cost", "campaign_numbers", "drift_numbers", "drift_table", "error_check", "fits_table",
            "small_force_budget", "small_force_budget_table", "small_force_numbers"]

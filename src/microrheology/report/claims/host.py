@@ -35,7 +35,8 @@ def drift_comparisons(table) -> list[dict]:
     out = []
     for eps, F, n_other in pairs:
         a = tables.select(campaign_plan.main_sweep(table, eps), force=F)
-        b = tables.select(table, packing_fraction=point.PACKING_FRACTION, restitution=eps, bare_friction=point.BARE_FRICTION, force=F, particles=n_other)
+        b = tables.select(table, packing_fraction=point.PACKING_FRACTION, restitution=eps,
+                          bare_friction=point.BARE_FRICTION, force=F, particles=n_other)
         if a and b and a[0]["friction_host_frame"] > 0 and b[0]["friction"] > 0:
             zh, dzh = a[0]["friction_host_frame"], a[0]["friction_host_frame_error"]
             pred, dpred = drift_model.lab_friction(zh, dzh, F, n_other, 1.0)
@@ -77,7 +78,8 @@ def drift_claims(drift: list[dict]) -> list[Claim]:
                                               d["ref"]["friction_error"] / d["ref"]["friction"]))
     worst = min((margins.within(rel(d), 0.0, SAME_FRICTION_TOL) for d in small), key=lambda g: g.errors)
     return [Claim("host.small-box", PART, "Sec.~\\ref{sec:drift}", rf"small box: $N={n}$ vs 1000 at $F_{{ex}}={f:g}$",
-                  "; ".join(f"$\\varepsilon={d['eps']:g}$: {d['other']['friction']:.3g}$\\pm${d['other']['friction_error']:.2g}"
+                  "; ".join(f"$\\varepsilon={d['eps']:g}$:"
+                            f" {d['other']['friction']:.3g}$\\pm${d['other']['friction_error']:.2g}"
                             f" vs {d['ref']['friction']:.3g}$\\pm${d['ref']['friction_error']:.2g}" for d in small)
                   + "; worst: " + worst.text(r"|\zeta_N/\zeta_{1000}-1|<", 3), worst.verdict,
                   f"same friction within {100 * SAME_FRICTION_TOL:.0f}\\%? (the lab friction depends on $N$ through the"

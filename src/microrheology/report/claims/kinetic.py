@@ -44,7 +44,8 @@ def ballistic_claim() -> Claim:
 
 def free_path_claim() -> Claim:
     return Claim("kt.free-path", PART, "Sec.~III", r"free path $l_0=\rho^{-1}\sigma_{cr}$", "not a length",
-                 "error", r"a typo in a definition: the code uses $l_0=1/(\rho\sigma_{cr})$, $\sigma_{cr}=2(R_0+R)$ in 2D",
+                 "error", r"a typo in a definition: the code uses"
+                          r" $l_0=1/(\rho\sigma_{cr})$, $\sigma_{cr}=2(R_0+R)$ in 2D",
                  PRINTED)
 
 
@@ -64,7 +65,8 @@ def separation_claim() -> Claim:
     lo, hi = regime_window()
     ratio = float(kinetic.friction(SIMULATED_FORCE, COLLOIDAL_ZETA0, FIG4_MASS, FIG4_FREE_PATH) / COLLOIDAL_ZETA0)
     return Claim("kt.separation", PART, "Sec.~III, Fig.~4",
-                 r"$\zeta_0=1$ (granular) against 50 (colloidal) separates the square-root rise from a constant friction",
+                 r"$\zeta_0=1$ (granular) against 50 (colloidal) separates"
+                 r" the square-root rise from a constant friction",
                  f"ballistic at $\\zeta_0=1$ from $F={lo:.2g}$, overdamped at $\\zeta_0=50$ up to $F={hi:.2g}$;"
                  f" at $F={SIMULATED_FORCE:g}$, $\\zeta_0=50$: $\\zeta={ratio:.2g}\\,\\zeta_0$",
                  "yes" if lo < hi else "no",

@@ -23,7 +23,8 @@ ERRCHECK_MIN_RUNS = 8  # state points with this many runs enter the error-bar ch
 
 
 CAMPAIGN_NUMBERS = latex.MacroFile(
-    ("CampRuns", "CampHostOnlyRuns", "CampCpuHours", "CampSimTime", "CampCollisions", "CampErrLarge", "CampHottest", "CampMissing",
+    ("CampRuns", "CampHostOnlyRuns", "CampCpuHours", "CampSimTime", "CampCollisions", "CampErrLarge", "CampHottest",
+     "CampMissing",
      "CampCollRatioLow", "CampCollRatioHigh", "CampCollForceLow", "CampCollForceHigh", "CampCollRatioZero",
      "CampTcLow", "CampTcHigh", "CampFloorFraction", "CampOverFive"),
     {"CampMissing": r"all (no campaign data: run \texttt{make data})"}, "% no campaign data\n")
@@ -52,7 +53,8 @@ PLACEHOLDERS = {"campaign_numbers.tex": CAMPAIGN_NUMBERS.placeholder(),
 
 def calibration_collision_rate(restitution: float, data_dir: Path = DATA_DIR) -> float:
     """Collision rate per particle at F = 0 from the driving calibration at phi = 0.8."""
-    c = json.loads((data_dir / "calibration" / f"phi0.8_eps{restitution:g}_zeta1_xs0.5_dt0.02_tc1e-05.json").read_text())
+    name = f"phi0.8_eps{restitution:g}_zeta1_xs0.5_dt0.02_tc1e-05.json"
+    c = json.loads((data_dir / "calibration" / name).read_text())
     return float(np.mean([it["collision_rate_per_particle"] for it in c["iterations"]]))
 
 
@@ -70,7 +72,8 @@ def campaign_numbers(c: Campaign, data_dir: Path = DATA_DIR) -> dict:
 
     def tc_frac(eps, force):
         v = [r["summary"]["tc_fraction"] for r in recs if r["parameters"]["restitution"] == eps
-             and r["parameters"]["pulling_force"] == force and r["parameters"]["packing_fraction"] == point.PACKING_FRACTION]
+             and r["parameters"]["pulling_force"] == force
+             and r["parameters"]["packing_fraction"] == point.PACKING_FRACTION]
         return float(np.mean(v)) if v else math.nan
 
     big_err = max((r["friction_error"] / r["friction"] for rs in main.values() for r in rs
@@ -153,7 +156,8 @@ def small_force_numbers(c: Campaign, more_hours: float) -> dict:
         r = [x for x in c.main.get(eps, []) if x["force"] == force]
         return r[0]["intruder_velocity_error"] ** 2 * r[0]["simulated_time"] if r else math.nan
 
-    extra = sum(1 for r in c.records if r["seed"] > 100 and r["parameters"]["packing_fraction"] == point.PACKING_FRACTION)
+    extra = sum(1 for r in c.records
+                if r["seed"] > 100 and r["parameters"]["packing_fraction"] == point.PACKING_FRACTION)
     return {"CampExtraRuns": extra, "CampFiveMoreHours": f"{more_hours:.2g}",
             **{f"CampNoiseRatio{name}": f"{noise(eps, 2.0) / noise(eps, 5.0):.2f}" for eps, name in EPS_NAMES.items()}}
 
@@ -205,7 +209,8 @@ def error_check(records) -> str:
         rows.append(f"{eps:g} & {f:g} & {n} & {len(v)} & {dur:g} & {ratio:.2f} $\\pm$ {ratio * spread:.2f}\\\\")
     pooled = [(np.var([x["intruder_velocity"] for x in ss], ddof=1),
                np.mean([x["intruder_velocity_error"] ** 2 for x in ss]), dur)
-              for (_, _, _, f, _, dur), ss in groups(campaign_plan.main_sweep_records(records)).items() if len(ss) == 2 and f >= 50]
+              for (_, _, _, f, _, dur), ss in groups(campaign_plan.main_sweep_records(records)).items()
+              if len(ss) == 2 and f >= 50]
     if pooled:
         ratio = float(np.sqrt(np.mean([a / b for a, b, _ in pooled])))
         durs = sorted({d for _, _, d in pooled})
@@ -227,7 +232,8 @@ def fits_table(c: Campaign) -> str:
         for name in ("two-parameter", "time-scale", "perpendicular"):
             f = c.fits[eps][name]
             cells.append(f"{f.v_A:.3g}, {f.sigma:.3g}" + (f", $s$={f.time_scale:.2g}" if name == "time-scale" else ""))
-        frows.append(f"{eps} & " + " & ".join(cells) + f" & {ff.v_A:.3g}, {ff.sigma:.3g} ($\\chi^2$/dof {ff.chi2_per_dof:.2g})"
+        frows.append(f"{eps} & " + " & ".join(cells) + f" & {ff.v_A:.3g}, {ff.sigma:.3g}"
+                                                       f" ($\\chi^2$/dof {ff.chi2_per_dof:.2g})"
                      + f" & {fit.PAPER_PARAMETERS[eps][0]:g}, {fit.PAPER_PARAMETERS[eps][1]:g}\\\\")
     return latex.booktabs("llllll", r"$\varepsilon$ & $\phi_s$, $q\parallel F$ & $\phi_s$, $q\parallel F$, time scale"
                           r" & $\phi_s$, $q\perp F$ & friction & paper", frows)

@@ -138,8 +138,9 @@ def _plateau(c: Curves, fine: Curves | None) -> dict:
     for cl, zs in c.friction.items():
         for s, z in zs.items():
             v = dev(z)
-            out[f"{cl} {s:g}"] = (margins.below(_estimate(v, dev(fine.friction[cl][s]) if fine else None),
-                                                PLATEAU_TOL, what=PLATEAU_WHAT) if math.isfinite(v) else _diverged(PLATEAU_WHAT))
+            est = _estimate(v, dev(fine.friction[cl][s]) if fine else None)
+            out[f"{cl} {s:g}"] = (margins.below(est, PLATEAU_TOL, what=PLATEAU_WHAT) if math.isfinite(v)
+                                  else _diverged(PLATEAU_WHAT))
     return out
 
 
@@ -398,7 +399,8 @@ def short_time_claim(force: float = float(FORCES[-1]), small_force: float = 1.0,
     if any(r[3].at_threshold for r in per.values()) and ok < 2:
         verdict = margins.AT_THRESHOLD
     number = "; ".join(f"{cl}: share {r[1]:.2f}, $|\\phi_s|<{RELAXED:g}$ at $t={_time(r[2])}$ ($\\sigma={r[4]:g}$;"
-                       f" at $F={small_force:g}$: $t={_time(slow[cl])}$), " + r[3].text(digits=3) for cl, r in per.items())
+                       f" at $F={small_force:g}$: $t={_time(slow[cl])}$), " + r[3].text(digits=3)
+                       for cl, r in per.items())
     return Claim("mct.short-time", PART, "Sec.~II\\,A, after Fig.~1", SHORT_WORDS, number,
                  verdict, f"on the reconstructed Eq.~(2), $v_A={v_A:g}$, $F={force:g}$, worst $\\sigma$ per closure;"
                  f" yes if $|\\phi_s|<{RELAXED:g}$ by $t={SHORT_TIME:g}$ (the host reaches its plateau by $t\\approx5$)"
