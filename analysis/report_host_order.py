@@ -32,34 +32,18 @@ import numpy as np
 from microrheology import host_order as ho
 from microrheology.paths import FULL_CACHE
 from microrheology.plotting import figure, save_figure, write_generated
-from microrheology.report import claims, latex
+from microrheology.report import claims, host_order as report
 
-NUMBERS = latex.MacroFile(("HORunsSmall", "HORunsLarge", "HOPsiSmall", "HOPsiLarge", "HOScaledSmall", "HOScaledLarge",
-                           "HOLocal", "HOPsiEarly", "HOPsiLate", "HOLocalEarly", "HOLocalLate", "HOSnapshots", "HOXi",
-                           "HOXiErr", "HOLike", "HOLikeRandom", "HOBox"))
-SNAPSHOTS, BINS = 40, np.linspace(0.0, 35.0, 141)
-
-
-def host_runs(n, min_duration=0.0):
-    return [r for r in claims.campaign_records() if (p := r["parameters"])["packing_fraction"] == 0.8
-            and p["restitution"] == 0.9 and p["bare_friction"] == 1.0 and p.get("pull_slope", 0.0) == 0.0
-            and p["particles"] == n and p["pulling_force"] <= 10 and p["duration"] >= min_duration]
-
-
-runs = {n: host_runs(n) for n in (250, 1000)}
-psi = {n: np.array([[r["summary"]["psi6"], r["summary"]["psi6_local"]] for r in rs]) for n, rs in runs.items()}
-long = {n: host_runs(n, 4000.0) for n in (250, 1000)}
-history = {n: ho.psi6_history(FULL_CACHE, rs) for n, rs in long.items()}
-print({n: (len(rs), psi[n].mean(axis=0), np.sqrt(n) * psi[n][:, 0].mean()) for n, rs in runs.items()})
+records = claims.campaign_records()
+psi = {n: report.psi_values(report.host_runs(records, n)) for n in report.SIZES}
+history = {n: ho.psi6_history(FULL_CACHE, report.host_runs(records, n, report.LONG_RUN)) for n in report.SIZES}
+print({n: (len(p), p.mean(axis=0), np.sqrt(n) * p[:, 0].mean()) for n, p in psi.items()})
 
 # %%
-snaps = [ho.snapshot(FULL_CACHE, r) for r in long[1000][:SNAPSHOTS]]
-g6 = np.nanmean([ho.orientational_correlation(*s, BINS) for s in snaps], axis=0)
-gr = {k: np.mean([ho.pair_correlations(*s, BINS)[k] for s in snaps], axis=0) for k in ("ss", "sb", "bb")}
-like = np.mean([ho.like_neighbour_fraction(*s) for s in snaps], axis=0)
-r = 0.5 * (BINS[1:] + BINS[:-1])
-xi, dxi = ho.correlation_length(r, g6, 6.0)
-print("xi", xi, dxi, "like", like)
+snaps = report.snapshots(FULL_CACHE, report.host_runs(records, 1000, report.LONG_RUN))
+st = report.structure(snaps)
+r, g6, gr, xi = st["r"], st["g6"], st["gr"], st["xi"]
+print("xi", xi, st["xi_error"], "like", st["like"])
 
 # %%
 fig = figure(5.0)
@@ -75,7 +59,8 @@ ax.set(xlim=(0, L), ylim=(0, L), xticks=[], yticks=[], aspect="equal", title=r"$
 fig.colorbar(sc, ax=ax, fraction=0.046)
 ax = fig.add_subplot(2, 2, 2)
 ax.semilogy(r, g6, "k.", ms=3)
-ax.semilogy(r, g6[np.searchsorted(r, 6.0)] * np.exp(-(r - 6.0) / xi), "C3-", lw=0.8, label=rf"$\xi={xi:.1f}$")
+x0 = report.XI_FROM
+ax.semilogy(r, g6[np.searchsorted(r, x0)] * np.exp(-(r - x0) / xi), "C3-", lw=0.8, label=rf"$\xi={xi:.1f}$")
 ax.set(xlabel="$r$", ylabel=r"$g_6(r)$", ylim=(1e-3, 1))
 ax.legend(frameon=False, fontsize=6)
 ax = fig.add_subplot(2, 2, 3)
@@ -94,13 +79,4 @@ fig.tight_layout(pad=0.3)
 save_figure(fig, "report_host_order")
 
 # %%
-tenth = len(history[1000]) // 10
-write_generated("host_order_numbers.tex", NUMBERS.text({
-    "HORunsSmall": len(runs[250]), "HORunsLarge": len(runs[1000]),
-    "HOPsiSmall": f"{psi[250][:, 0].mean():.2f}", "HOPsiLarge": f"{psi[1000][:, 0].mean():.2f}",
-    "HOScaledSmall": f"{np.sqrt(250) * psi[250][:, 0].mean():.1f}",
-    "HOScaledLarge": f"{np.sqrt(1000) * psi[1000][:, 0].mean():.1f}", "HOLocal": f"{psi[1000][:, 1].mean():.2f}",
-    "HOPsiEarly": f"{history[1000][:tenth, 0].mean():.3f}", "HOPsiLate": f"{history[1000][-tenth:, 0].mean():.3f}",
-    "HOLocalEarly": f"{history[1000][:tenth, 1].mean():.3f}", "HOLocalLate": f"{history[1000][-tenth:, 1].mean():.3f}",
-    "HOSnapshots": len(snaps), "HOXi": f"{xi:.1f}", "HOXiErr": f"{dxi:.1f}", "HOLike": f"{like[0]:.3f}",
-    "HOLikeRandom": f"{like[1]:.3f}", "HOBox": f"{L:.0f}"}))
+write_generated("host_order_numbers.tex", report.NUMBERS.text(report.numbers(psi, history[1000], len(snaps), st, L)))

@@ -112,7 +112,7 @@ def test_notebooks_are_thin():
 
 #: notebooks that still define functions or loop over run records (to be moved into src/); the
 #: test below fails when one of them no longer does, so the list can only shrink
-NOT_YET_THIN = {"report_host_order.py", "simulation_validation.py"}
+NOT_YET_THIN: set[str] = set()
 RECORD_NAMES = {"records", "recs", "runs"}
 
 
