@@ -47,7 +47,7 @@ print("cooling slope", cool["slope"], cool["exact"])
 free = validation.free_particle()
 print("free particle", free["intruder_velocity"], free["intruder_velocity_error"], free["intruder_vy_variance"])
 
-# %% intruder friction at F = 5000, kick interval halved
+# %% intruder friction at F 5000 with the kick interval halved
 halving = validation.halving()
 print({dt: (s["friction"], s["friction_error"]) for dt, s in halving.items()})
 
