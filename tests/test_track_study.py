@@ -90,8 +90,8 @@ def test_tilted_limits_and_exponents_use_stationary_tilted_rows_only():
     assert track_study.tilted_exponents(rows, 1000) is None
     # the largest box at F = 5000 fails its stationarity test (and is off): it is left out, so the
     # F = 5000 limit rests on two sizes and is not justified, and N = 64000 has one force left
-    bad = [dict(r, friction=1.0, stationary=False) if (r["force"], r["particles"], r["pull_slope"]) == (5000.0, 64000, S)
-           else r for r in rows]
+    bad = [dict(r, friction=1.0, stationary=False)
+           if (r["force"], r["particles"], r["pull_slope"]) == (5000.0, 64000, S) else r for r in rows]
     limits = {t["force"]: t for t in track_study.tilted_limits(bad, min_particles=4000)}
     assert limits[1000.0]["justified"] is not None and limits[5000.0]["justified"] is None
     assert list(limits[5000.0]["sizes"]) == [4000, 16000]
@@ -169,14 +169,15 @@ def test_pre_approach_rows_combine_the_seeds_and_track_free_rows_need_every_run_
     assert len(rows) == 2 and big["track_free"] and not small["track_free"]
     assert big["friction"] == pytest.approx(25.0) and big["simulated_time"] == 200.0 and big["temperature"] == 1.5
     d, k = track_study.approach_block(*near, 10.0)
-    assert small["simulated_time"] == k and small["friction"] == pytest.approx(50.0 / np.mean(near[1]["block_intruder_vx"][:k] / pull_direction(S)[0]))
+    along = near[1]["block_intruder_vx"][:k] / pull_direction(S)[0]
+    assert small["simulated_time"] == k and small["friction"] == pytest.approx(50.0 / np.mean(along))
     table = [dict(row(5000.0, 256000, 25.0, S), seeds="1 2"), dict(row(5000.0, 4000, 50.0, S), seeds="1"),
              dict(row(5000.0, 1000, 50.0, 0.0), seeds="3")]
     table.append(dict(row(5000.0, 256000, 25.0, S), seeds="1 2", packing_fraction=0.2))  # no run of its own
-    appr = [{"force": 5000.0, "particles": 256000, "restitution": 0.9, "bare_friction": 1.0, "seed": s, "measured": math.inf,
-             "packing_fraction": 0.8} for s in (1, 2)]
-    appr += [{"force": 5000.0, "particles": 4000, "restitution": 0.9, "bare_friction": 1.0, "seed": 1, "measured": 800.0,
-              "packing_fraction": 0.8}]
+    appr = [{"force": 5000.0, "particles": 256000, "restitution": 0.9, "bare_friction": 1.0, "seed": s,
+             "measured": math.inf, "packing_fraction": 0.8} for s in (1, 2)]
+    appr += [{"force": 5000.0, "particles": 4000, "restitution": 0.9, "bare_friction": 1.0, "seed": 1,
+              "measured": 800.0, "packing_fraction": 0.8}]
     free = track_study.track_free_rows(table, appr)
     assert [(r["particles"], r["packing_fraction"]) for r in free] == [(256000, 0.8)]
     assert track_study.track_free_rows(table, appr[:1]) == []  # seed 2 unknown: not shown to be clear

@@ -1,10 +1,11 @@
 """Dilute hosts in growing boxes: the intruder's collision rate against an undisturbed host's
 (nu/nu_B) per state point, and the rows of the dilute-host table (report Sec. "Large forces").
 
-A state point is (phi, F, N, pull direction): a run pulled along x and one pulled along the golden
-slope at the same (phi, F, N) meet different hosts (along x the intruder comes back into its own
-lane every lap), so their rates are never averaged together. Only runs after an equilibration
-(> 0) enter: the switch-on runs start the pull in the host at T = 1 and measure its first laps.
+A state point is ``campaign.point.StatePoint`` (phi, eps, zeta0, F, N, pull direction): a run pulled
+along x and one pulled along the golden slope at the same (phi, F, N) meet different hosts (along x
+the intruder comes back into its own lane every lap), so their rates are never averaged together.
+Only runs after an equilibration (> 0) enter: the switch-on runs start the pull in the host at
+T = 1 and measure its first laps.
 """
 from __future__ import annotations
 
@@ -15,6 +16,7 @@ from typing import Sequence
 import numpy as np
 
 from microrheology import large_force
+from microrheology.campaign.point import AXIAL_SLOPE, BARE_FRICTION, REFERENCE_RESTITUTION, StatePoint
 from microrheology.report.references import cold_host_frictions, collision_rate_ratio
 from microrheology.simulator import SimulationParameters
 
@@ -23,22 +25,6 @@ from microrheology.simulator import SimulationParameters
 #: moves with the intruder or the intruder runs in the lane it cleared on a previous lap)
 UNDISTURBED_RATE = 0.9
 THEORIES = ("kinetic theory", "Boltzmann", "Enskog")
-
-
-@dataclass(frozen=True, order=True)
-class StatePoint:
-    """(phi, F, N, pull slope: 0 along x) of a run; the key nu/nu_B is grouped by."""
-
-    packing_fraction: float
-    force: float
-    particles: int
-    pull_slope: float = 0.0
-
-    @classmethod
-    def of(cls, parameters: dict) -> "StatePoint":
-        p = parameters
-        return cls(float(p["packing_fraction"]), float(p["pulling_force"]), int(p["particles"]),
-                   float(p.get("pull_slope", 0.0) or 0.0))
 
 
 @dataclass(frozen=True)
@@ -51,7 +37,8 @@ class RateRatio:
     runs: int
 
 
-def rate_ratios(records: Sequence[dict], restitution: float = 0.9, bare_friction: float = 1.0,
+def rate_ratios(records: Sequence[dict], restitution: float = REFERENCE_RESTITUTION,
+                bare_friction: float = BARE_FRICTION,
                 packing_fractions: Sequence[float] | None = None) -> dict[StatePoint, RateRatio]:
     """nu/nu_B (``references.collision_rate_ratio``) per ``StatePoint`` of the equilibrated runs
     at (``restitution``, ``bare_friction``) and, if given, ``packing_fractions``; axial and
@@ -80,16 +67,18 @@ def rate_ratios(records: Sequence[dict], restitution: float = 0.9, bare_friction
 
 
 def ratio_at(ratios: dict[StatePoint, RateRatio], phi: float, force: float, particles: int,
-             pull_slope: float = 0.0) -> float:
+             pull_slope: float = AXIAL_SLOPE, restitution: float = REFERENCE_RESTITUTION,
+             bare_friction: float = BARE_FRICTION) -> float:
     """The mean nu/nu_B at one state point, NaN where no run was cached."""
-    r = ratios.get(StatePoint(float(phi), float(force), int(particles), float(pull_slope)))
+    r = ratios.get(StatePoint(phi, restitution, bare_friction, force, particles, pull_slope))
     return r.mean if r is not None else math.nan
 
 
 def theories(phi: float, force: float, particles: int) -> dict[str, float]:
     """The cold-host frictions (paper's kinetic theory, Boltzmann, Enskog) at one state point,
     with the densities of a box of ``particles`` disks."""
-    return cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=0.9, pulling_force=force,
+    return cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=REFERENCE_RESTITUTION,
+                                                    pulling_force=force,
                                                     particles=particles))
 
 
@@ -118,7 +107,7 @@ def table_rows(rows: Sequence[dict], records: Sequence[dict], phis: Sequence[flo
     ratios = rate_ratios(records, packing_fractions=phis)
     out = []
     for phi in phis:
-        for t in large_force.limit_table(rows, 0.9, packing_fraction=phi):
+        for t in large_force.limit_table(rows, REFERENCE_RESTITUTION, packing_fraction=phi):
             k = int(np.argmax(t["sizes"]))
             est = large_force.best_estimate(t)
             th = theories(phi, t["force"], max(t["sizes"]))

@@ -33,6 +33,7 @@ from typing import Sequence
 
 import numpy as np
 
+from microrheology.campaign.point import AXIAL_SLOPE, BARE_FRICTION, PACKING_FRACTION
 from microrheology.system import HOST_MASSES, SMALL_FRACTION
 
 
@@ -145,12 +146,13 @@ def collapse_spread(curves: Sequence[tuple[Sequence[float], Sequence[float]]]) -
     return float(np.sqrt(np.mean(np.square(dev))))
 
 
-def limit_table(rows: Sequence[dict], restitution: float, packing_fraction: float = 0.8,
-                bare_friction: float = 1.0, min_particles: int = 1000, min_force: float = 250.0,
-                pull_slope: float = 0.0) -> list[dict]:
-    """Per force F >= ``min_force``, the friction (pulled along ``pull_slope``, default x) at each box size N >= ``min_particles``
-    (friction-table rows) and its N -> infinity limit from ``extrapolate`` in x = 1/N (None where
-    fewer than two sizes are cached; with two the line is exact and says nothing about its form).
+def limit_table(rows: Sequence[dict], restitution: float, packing_fraction: float = PACKING_FRACTION,
+                bare_friction: float = BARE_FRICTION, min_particles: int = 1000, min_force: float = 250.0,
+                pull_slope: float = AXIAL_SLOPE) -> list[dict]:
+    """Per force F >= ``min_force``, the friction (pulled along ``pull_slope``, default x) at each box
+    size N >= ``min_particles`` (friction-table rows) and its N -> infinity limit from ``extrapolate``
+    in x = 1/N (None where fewer than two sizes are cached; with two the line is exact and says
+    nothing about its form).
 
     Each entry: ``force``, ``sizes`` (sorted N), ``friction`` and ``error`` at those N,
     ``temperature``, ``ahead_temperature``, ``collision_partner_temperature`` and
@@ -162,7 +164,8 @@ def limit_table(rows: Sequence[dict], restitution: float, packing_fraction: floa
     sel = [r for r in rows if math.isclose(r["packing_fraction"], packing_fraction)
            and math.isclose(r["restitution"], restitution) and math.isclose(r["bare_friction"], bare_friction)
            and r["particles"] >= min_particles and r["force"] >= min_force
-           and r["friction"] > 0 and r["friction_error"] > 0 and math.isclose(r.get("pull_slope", 0.0), pull_slope)]
+           and r["friction"] > 0 and r["friction_error"] > 0
+           and math.isclose(r.get("pull_slope", AXIAL_SLOPE), pull_slope)]
     out = []
     for force in sorted({r["force"] for r in sel}):
         here = sorted((r for r in sel if r["force"] == force), key=lambda r: r["particles"])

@@ -22,11 +22,14 @@ from typing import Callable, Sequence
 import numpy as np
 
 from microrheology import large_force, track
+from microrheology.campaign.point import (BARE_FRICTION, PACKING_FRACTION, REFERENCE_RESTITUTION, StatePoint, axial,
+                                         slope_of)
 from microrheology.campaign.tables import select
 
 
-def direction_pairs(rows: Sequence, restitution: float = 0.9, packing_fraction: float = 0.8,
-                    bare_friction: float = 1.0, slope: float = track.GOLDEN_SLOPE) -> list[dict]:
+def direction_pairs(rows: Sequence, restitution: float = REFERENCE_RESTITUTION,
+                    packing_fraction: float = PACKING_FRACTION, bare_friction: float = BARE_FRICTION,
+                    slope: float = track.GOLDEN_SLOPE) -> list[dict]:
     """Per (force, N) cached both along x and along ``slope``: the two frictions with errors, the
     ratio tilted / axial, z = (tilted - axial) / combined error, and the stationarity flags."""
     match = dict(packing_fraction=packing_fraction, restitution=restitution, bare_friction=bare_friction)
@@ -52,7 +55,7 @@ def lap_frictions(record: dict, arrays: dict, laps: int | None = None) -> tuple[
     from microrheology.simulator.forcing import pull_direction
 
     p, s = record["parameters"], record["summary"]
-    slope = p.get("pull_slope", 0.0)
+    slope = slope_of(p)
     ex, ey = pull_direction(slope)
     v = arrays["block_intruder_vx"] * ex + arrays["block_intruder_vy"] * ey
     lap = track.lap_time(s["box_side"], s["intruder_velocity"], slope)
@@ -70,7 +73,7 @@ def switch_on_laps(records: Sequence[dict], load: Callable[[dict], dict], laps: 
         p = r["parameters"]
         if p["equilibration"] != 0 or p["pulling_force"] == 0:
             continue
-        key = (p["pulling_force"], p["particles"], bool(p.get("pull_slope", 0.0)))
+        key = (p["pulling_force"], p["particles"], not axial(slope_of(p)))
         groups.setdefault(key, []).append(lap_frictions(r, load(r), laps)[1])
     out = []
     for (force, n, tilted), series in sorted(groups.items()):
@@ -82,7 +85,8 @@ def switch_on_laps(records: Sequence[dict], load: Callable[[dict], dict], laps: 
     return out
 
 
-def track_width(window_sums: np.ndarray, samples: int, geometry: Sequence[float], behind: tuple[float, float] = (-40.0, -10.0)) -> float:
+def track_width(window_sums: np.ndarray, samples: int, geometry: Sequence[float],
+                behind: tuple[float, float] = (-40.0, -10.0)) -> float:
     """Width of the lane behind the intruder: the full width at half maximum, across the pull, of
     the host's excess temperature T(across) - T_far averaged along the pull over ``behind`` (units
     R_s, negative: behind the intruder), T_far the mean of the outer fifth on either side. From an
@@ -121,7 +125,7 @@ def approach(record: dict, arrays: dict, width: float) -> dict:
     return {"force": p["pulling_force"], "particles": p["particles"], "seed": record["seed"],
             "restitution": p["restitution"], "bare_friction": p["bare_friction"],
             "packing_fraction": p.get("packing_fraction"), "measured": track.first_approach(path, L, width),
-            "straight": track.approach_distance(p.get("pull_slope", 0.0), width, L),
+            "straight": track.approach_distance(slope_of(p), width, L),
             "travelled": float(np.sum(np.hypot(*np.diff(path, axis=0).T))), "box_side": L}
 
 
@@ -129,7 +133,7 @@ def _along(record: dict, arrays: dict) -> np.ndarray:
     """The block velocities along the run's pull direction."""
     from microrheology.simulator.forcing import pull_direction
 
-    ex, ey = pull_direction(record["parameters"].get("pull_slope", 0.0))
+    ex, ey = pull_direction(slope_of(record["parameters"]))
     return arrays["block_intruder_vx"] * ex + arrays["block_intruder_vy"] * ey
 
 
@@ -204,25 +208,25 @@ def pre_approach_rows(records: Sequence[dict], load: Callable[[dict], dict], wid
     host temperature of the block series before the approach, ``stationary``
     None (no halves test on a part) and ``track_free`` True where a run never met its track.
     Runs with fewer than ``min_blocks`` blocks before the approach are left out."""
-    from microrheology.campaign.tables import combine_velocity, point_of
+    from microrheology.campaign.tables import combine_velocity
     from microrheology.simulator.observables import batch_means
 
     groups: dict[tuple, list] = {}
     for r in records:
-        if not r["parameters"].get("pull_slope"):
+        if axial(slope_of(r["parameters"])):
             continue
         a = load(r)
         d, k = approach_block(r, a, width, with_equilibration)
         if k < min_blocks:
             continue
         v, dv = batch_means(_along(r, a)[:k])
-        groups.setdefault(point_of(r["parameters"]), []).append(
+        groups.setdefault(StatePoint.of(r["parameters"]), []).append(
             (v, dv, k * r["parameters"]["block_time"], float(np.mean(a["block_host_temperature"][:k])), math.isinf(d)))
     rows = []
-    for (phi, eps, z0, force, n, slope), parts in sorted(groups.items()):
+    for point, parts in sorted(groups.items()):
         v, dv = combine_velocity([x[0] for x in parts], [x[1] for x in parts], [x[2] for x in parts])
-        rows.append({"packing_fraction": phi, "restitution": eps, "bare_friction": z0, "force": force,
-                     "particles": n, "pull_slope": slope, "friction": force / v, "friction_error": force * dv / v**2,
+        force = point.force
+        rows.append({**point._asdict(), "friction": force / v, "friction_error": force * dv / v**2,
                      "temperature": float(np.average([x[3] for x in parts], weights=[x[2] for x in parts])),
                      "simulated_time": float(sum(x[2] for x in parts)), "stationary": None,
                      "track_free": all(x[4] for x in parts)})
@@ -239,7 +243,7 @@ def track_free_rows(rows: Sequence, approaches: Sequence[dict]) -> list:
         runs.setdefault(tuple(a[k] for k in keys) + (a["seed"],), []).append(math.isinf(a["measured"]))
     out = []
     for r in rows:
-        if not r["pull_slope"]:
+        if axial(r["pull_slope"]):
             continue
         flags = [f for s in str(r["seeds"]).split() for f in runs.get(tuple(r[k] for k in keys) + (int(s),), [False])]
         if flags and all(flags):
@@ -253,20 +257,20 @@ def stationary_rows(rows: Sequence) -> list:
     return [r for r in rows if r["stationary"] is True]
 
 
-def tilted_limits(rows: Sequence, restitution: float = 0.9, slope: float = track.GOLDEN_SLOPE,
+def tilted_limits(rows: Sequence, restitution: float = REFERENCE_RESTITUTION, slope: float = track.GOLDEN_SLOPE,
                   **kw) -> list[dict]:
     """``large_force.limit_table`` of the stationary tilted rows (the N -> infinity limit where the
     data justify one, by its rule)."""
     return large_force.limit_table(stationary_rows(rows), restitution, pull_slope=slope, **kw)
 
 
-def tilted_exponents(rows: Sequence, particles: int, restitution: float = 0.9, slope: float = track.GOLDEN_SLOPE,
-                     min_force: float = 1000.0):
+def tilted_exponents(rows: Sequence, particles: int, restitution: float = REFERENCE_RESTITUTION,
+                     slope: float = track.GOLDEN_SLOPE, min_force: float = 1000.0):
     """The local exponent d ln zeta / d ln F between neighbouring forces >= ``min_force`` of the
     stationary tilted rows at N = ``particles`` (``large_force.local_exponent``): (forces, exponents,
     errors), or None with fewer than two forces."""
-    sel = [r for r in stationary_rows(select(rows, packing_fraction=0.8, restitution=restitution,
-                                                bare_friction=1.0, particles=particles, pull_slope=slope))
+    sel = [r for r in stationary_rows(select(rows, packing_fraction=PACKING_FRACTION, restitution=restitution,
+                                             bare_friction=BARE_FRICTION, particles=particles, pull_slope=slope))
            if r["force"] >= min_force and r["friction"] > 0]
     if len(sel) < 2:
         return None
@@ -278,7 +282,8 @@ def limit_exponent(limits: Sequence[dict], min_force: float) -> tuple[float, flo
     """d ln zeta_inf / d ln F between the two largest forces >= ``min_force`` whose N -> infinity
     limit is justified (entries of ``tilted_limits``): (F1, F2, exponent, error), or None with fewer
     than two such forces. The error propagates the limits' errors (independent runs)."""
-    just = sorted((t["force"], t["justified"]) for t in limits if t["force"] >= min_force and t["justified"] is not None)
+    just = sorted((t["force"], t["justified"]) for t in limits
+                  if t["force"] >= min_force and t["justified"] is not None)
     if len(just) < 2:
         return None
     (f1, a), (f2, b) = just[-2:]
@@ -291,7 +296,8 @@ def limit_exponent_estimate(limits: Sequence[dict], min_force: float) -> large_f
     """As ``limit_exponent`` (the two largest forces >= ``min_force`` with a justified limit), with
     the statistical and the systematic error (``large_force.exponent_estimate``: the spread over the
     extrapolation forms); None with fewer than two such forces."""
-    just = sorted((t for t in limits if t["force"] >= min_force and t["justified"] is not None), key=lambda t: t["force"])
+    just = sorted((t for t in limits if t["force"] >= min_force and t["justified"] is not None),
+                  key=lambda t: t["force"])
     if len(just) < 2:
         return None
     return large_force.exponent_estimate(just[-2], just[-1])
@@ -320,7 +326,8 @@ def viscosity(record: dict, arrays: dict) -> dict:
         nu, dnu, a, da, fit = track.kinematic_viscosity(k[:m], rates[:m], errors[:m])
         out.update({f"nu{tag}": nu, f"nu_error{tag}": dnu, f"intercept{tag}": a, f"intercept_error{tag}": da,
                     f"chi2{tag}": fit.chi2, f"dof{tag}": fit.dof,
-                    f"brinkman_length{tag}": track.brinkman_length(nu, mean_mass, p["bare_friction"]) if nu > 0 else math.nan})
+                    f"brinkman_length{tag}": (track.brinkman_length(nu, mean_mass, p["bare_friction"])
+                                              if nu > 0 else math.nan)})
     return out
 
 

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from microrheology import paths
-from microrheology.campaign import plan as campaign_plan, tables
-from microrheology.campaign import tasks as campaign
+from microrheology.campaign import checksums, plan as campaign_plan, status as campaign_status, tables
+from microrheology.campaign import executors, sweep, tasks as campaign
 from microrheology.campaign import workflow
 from microrheology.paths import REPO_ROOT
 from microrheology.simulator import SIMULATOR_VERSION, version
@@ -61,7 +61,7 @@ def test_run_skip_and_redo_corrupt_entries(tmp_path):
 def test_sweep_on_local_pool_resumes(tmp_path):
     tasks = [_tiny(force=f) for f in (2.0, 20.0)]
     campaign.run_task(tasks[0], tmp_path)  # as if a killed campaign had finished the first point
-    records = campaign.run_sweep(tasks, tmp_path, executor=None)
+    records = sweep.run_sweep(tasks, tmp_path, executor=None)
     assert [r["cached"] for r in records] == [True, False]
     assert [r["parameters"]["pulling_force"] for r in records] == [2.0, 20.0]
     rows = tables.friction_rows(records)
@@ -73,10 +73,10 @@ def test_sweep_on_a_real_dask_cluster(tmp_path):
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster:
-        executor = campaign.executor_for(cluster.scheduler_address)
+        executor = executors.executor_for(cluster.scheduler_address)
         try:
             tasks = [_tiny(force=f, seed=s) for f in (3.0, 30.0) for s in (1, 2)]
-            records = campaign.run_sweep(tasks, tmp_path, executor=executor)
+            records = sweep.run_sweep(tasks, tmp_path, executor=executor)
         finally:
             executor.shutdown()
     assert len(records) == 4 and not any(r["cached"] for r in records)
@@ -87,7 +87,7 @@ def test_sweep_on_a_real_dask_cluster(tmp_path):
 def test_failing_point_is_reported_with_its_parameters(tmp_path):
     bad = _tiny(packing_fraction=0.99)  # above what the composition can pack
     with pytest.raises(RuntimeError, match="packing_fraction"):
-        campaign.run_sweep([bad], tmp_path, executor=None)
+        sweep.run_sweep([bad], tmp_path, executor=None)
 
 
 def test_combine_velocity_uses_the_larger_error():
@@ -100,13 +100,13 @@ def test_combine_velocity_uses_the_larger_error():
 
 def test_failing_point_can_be_reported_in_place(tmp_path):
     good, bad = _tiny(), _tiny(packing_fraction=0.99)
-    records = campaign.run_sweep([good, bad], tmp_path, executor=None, on_error="report")
+    records = sweep.run_sweep([good, bad], tmp_path, executor=None, on_error="report")
     assert records[0]["complete"] is True
     assert records[1]["failed"] is True and "packing_fraction" in records[1]["error"]
 
 
 def test_stale_entries_are_the_files_of_no_planned_task(tmp_path, monkeypatch):
-    from microrheology.campaign.tables import stale_entries
+    from microrheology.campaign.tasks import stale_entries
 
     kept, old = _tiny(), _tiny(force=7.0)
     for t in (kept, old):
@@ -196,38 +196,26 @@ def test_make_data_passes_the_selected_sweeps_to_the_campaign():
     assert "--sweep" not in out
 
 
-def test_plan_status_counts_runs_and_prices_the_missing_ones():
-    """Missing runs cost their size (N x length) times the seconds per particle-time unit of the
-    cached runs of the same sweep, restitution and force, else the same sweep and restitution,
-    else the same sweep, else the same packing fraction, restitution and force anywhere, else the
-    same packing fraction and restitution, else the same restitution anywhere; with nothing to go
-    by it is nan."""
+def test_plan_status_counts_runs_and_prices_the_missing_ones(monkeypatch):
+    """Per sweep and state point: planned and cached runs, the cached runs' wall seconds, and the
+    missing runs priced one by one by the cost model (simulator/cost.py, here replaced by a price
+    of known answer: N x (duration + equilibration) x 1e-3 seconds)."""
+    from microrheology.simulator import cost
+
+    monkeypatch.setattr(cost, "seconds", lambda p: (1e-3 * p.particles * (p.duration + p.equilibration), "test"))
     a1, a2, a3 = _tiny(force=5.0, seed=1), _tiny(force=5.0, seed=2), _tiny(force=5.0, seed=1, restitution=0.7)
-    b1 = _tiny(force=7.0)
     a4 = _tiny(force=5.0, seed=3, duration=8.0)  # 8.5 time units instead of 2.5
-    c1 = _tiny(force=7.0, restitution=0.5, particles=60)
-    a5 = _tiny(force=9.0, seed=1, particles=60)  # same sweep and eps, other force and twice the N
-    d1, d2 = _tiny(force=11.0, packing_fraction=0.05), _tiny(force=5.0, packing_fraction=0.05, seed=9)
-    d3 = _tiny(force=11.0, seed=4)  # phi 0.3: no run of phi 0.3 at F = 11 anywhere
-    plan = {"a": [a1, a2, a4, a3, a5], "b": [b1], "c": [c1], "d": [d1, d2, d3], "e": [_tiny(force=11.0, seed=7,
-                                                                                         packing_fraction=0.05)]}
+    b1 = _tiny(force=7.0, particles=60)
+    plan = {"a": [a1, a2, a4, a3], "b": [b1, a1]}  # a1 in two sweeps: counted in each
     records = [{"key": a1.key(), "wall_seconds": 36.0, "parameters": a1.parameters},
-               {"key": "not-planned", "wall_seconds": 1e6, "parameters": b1.parameters},
-               {"key": d1.key(), "wall_seconds": 7.5, "parameters": d1.parameters}]
-    rows = campaign_plan.plan_status(plan, records)
-    assert [(r["sweep"], r["restitution"], r["pulling_force"], r["planned"], r["cached"]) for r in rows] == [
-        ("a", 0.9, 5.0, 3, 1), ("a", 0.7, 5.0, 1, 0), ("a", 0.9, 9.0, 1, 0), ("b", 0.9, 7.0, 1, 0),
-        ("c", 0.5, 7.0, 1, 0), ("d", 0.9, 11.0, 1, 1), ("d", 0.9, 5.0, 1, 0), ("d", 0.9, 11.0, 1, 0),
-        ("e", 0.9, 11.0, 1, 0)]
-    rate = 36.0 / (30 * 2.5)  # wall seconds per particle-time unit of the one cached run
-    assert rows[0]["cpu_hours"] == pytest.approx(36.0 / 3600)
-    assert rows[0]["cpu_hours_left"] == pytest.approx(30 * (2.5 + 8.5) * rate / 3600)
-    assert rows[1]["cpu_hours_left"] == pytest.approx(30 * 2.5 * rate / 3600)  # whole-sweep fallback
-    assert rows[2]["cpu_hours_left"] == pytest.approx(60 * 2.5 * rate / 3600)  # twice the particles
-    assert rows[3]["cpu_hours_left"] == pytest.approx(30 * 2.5 * rate / 3600)  # same eps, other sweep
-    assert np.isnan(rows[4]["cpu_hours_left"]) and rows[4]["cpu_hours"] == 0.0
-    # sweep e has no run: priced at the runs of its packing fraction, eps and force in sweep d
-    assert rows[8]["cpu_hours_left"] == pytest.approx(30 * 2.5 * (7.5 / (30 * 2.5)) / 3600)
+               {"key": "not-planned", "wall_seconds": 1e6, "parameters": b1.parameters}]
+    rows = campaign_status.plan_status(plan, records)
+    assert [(r["sweep"], r["restitution"], r["force"], r["particles"], r["planned"], r["cached"]) for r in rows] == [
+        ("a", 0.9, 5.0, 30, 3, 1), ("a", 0.7, 5.0, 30, 1, 0), ("b", 0.9, 7.0, 60, 1, 0), ("b", 0.9, 5.0, 30, 1, 1)]
+    assert rows[0]["cpu_hours"] == pytest.approx(36.0 / 3600) and rows[3]["cpu_hours"] == pytest.approx(36.0 / 3600)
+    assert rows[0]["cpu_hours_left"] == pytest.approx(1e-3 * 30 * (2.5 + 8.5) / 3600)
+    assert rows[1]["cpu_hours_left"] == pytest.approx(1e-3 * 30 * 2.5 / 3600) and rows[1]["cpu_hours"] == 0.0
+    assert rows[2]["cpu_hours_left"] == pytest.approx(1e-3 * 60 * 2.5 / 3600) and rows[3]["cpu_hours_left"] == 0.0
 
 
 def test_status_reports_progress_and_writes_nothing(tmp_path, monkeypatch):
@@ -285,22 +273,22 @@ def test_checksums_refuse_to_bless_a_changed_input_and_skip_checkpoints(tmp_path
     runs.mkdir(parents=True)
     (runs / "a.json").write_text("{}")
     (tmp_path / "campaign" / "friction.csv").write_text("x\n")
-    tables.write_checksums(tmp_path)
+    checksums.write_checksums(tmp_path)
     (runs / "b.sim.checkpoint.npz").write_bytes(b"partial")  # a killed run's checkpoint
     (runs / "c.json").write_text("{}")                        # a new run
     (tmp_path / "campaign" / "friction.csv").write_text("y\n")  # an output: rewritten anyway
-    assert tables.changed_inputs(tmp_path) == []
-    tables.write_checksums(tmp_path)
+    assert checksums.changed_inputs(tmp_path) == []
+    checksums.write_checksums(tmp_path)
     listed = (tmp_path / "SHA256SUMS").read_text()
     assert "c.json" in listed and "checkpoint" not in listed
     (runs / "a.json").write_text('{"edited": 1}')
-    assert tables.changed_inputs(tmp_path) == ["campaign/runs/a.json"]
+    assert checksums.changed_inputs(tmp_path) == ["campaign/runs/a.json"]
     with pytest.raises(ValueError, match="a.json"):
-        tables.write_checksums(tmp_path)
+        checksums.write_checksums(tmp_path)
     before = (tmp_path / "SHA256SUMS").read_text()
     assert before == listed  # not rewritten
-    tables.write_checksums(tmp_path, accept_changed=True)
-    assert tables.changed_inputs(tmp_path) == []
+    checksums.write_checksums(tmp_path, accept_changed=True)
+    assert checksums.changed_inputs(tmp_path) == []
 
 
 def test_tables_only_refuses_an_edited_record_before_writing_any_table(tmp_path, monkeypatch):
@@ -348,8 +336,8 @@ def test_prune_only_deletes_stale_files_and_dry_run_lists_them(tmp_path, monkeyp
     cache.mkdir(parents=True)
     stale = cache / f"{old.key()}.json"
     stale.write_text("{}")
-    monkeypatch.setattr(campaign, "run_sweep", lambda *a, **k: pytest.fail("--prune must not simulate"))
-    monkeypatch.setattr(campaign, "executor_for", lambda *a, **k: pytest.fail("--prune must not start a pool"))
+    monkeypatch.setattr(sweep, "run_sweep", lambda *a, **k: pytest.fail("--prune must not simulate"))
+    monkeypatch.setattr(executors, "executor_for", lambda *a, **k: pytest.fail("--prune must not start a pool"))
 
     assert workflow.prune(quick=True, dry_run=True) == [stale]
     assert stale.exists() and f"would delete {stale}" in capsys.readouterr().out
@@ -411,3 +399,26 @@ def test_stationarity_columns_and_switch_on_runs_stay_out_of_the_friction_table(
     assert [(r["pull_slope"], r["seeds"], r["stationary"], r["stationarity_z"]) for r in rows] == [
         (0.0, "1 2", False, -4.0), (0.618, "1", True, 1.0)]
     assert [r["key"] for r in tables.run_rows(records)] == ["a", "b", "c", "d"]
+
+
+def test_a_new_restitution_in_the_large_force_sweep_runs_the_default_durations_cheapest_first(monkeypatch):
+    """eps 0.7 added to the large_force settings: the default durations (no KeyError), the plan's keys
+    of eps 0.9 and 0.1 unchanged, and every task in the order the cost model prices them."""
+    import dataclasses
+
+    from microrheology.simulator import cost
+
+    s = dataclasses.replace(campaign_plan.LARGE_FORCE, restitutions=(0.9, 0.7, 0.1))
+    tasks = campaign_plan.large_force_tasks(s)
+    seven = [t for t in tasks if t.parameters["restitution"] == 0.7]
+    assert len(seven) == len(s.sizes) * len(s.forces)
+    assert {(t.parameters["pulling_force"], t.parameters["duration"]) for t in seven} == {
+        (f, s.durations[0] if f < 500 else s.durations[1] if f < 1000 else s.durations[2]) for f in s.forces}
+    assert s.duration(0.1, 250.0) == s.longer[0.1][0] != s.duration(0.7, 250.0)
+    assert {t.key() for t in campaign_plan.large_force_tasks(campaign_plan.LARGE_FORCE)} < {t.key() for t in tasks}
+    # the order is the cost model's: a price of known answer (the larger N, the dearer; then eps 0.1)
+    monkeypatch.setattr(cost, "seconds", lambda p: (p.particles * (p.duration + 10 * (p.restitution < 0.5)), "test"))
+    priced = campaign_plan.large_force_tasks(s)
+    price = [t.parameters["particles"] * (t.parameters["duration"] + 10 * (t.parameters["restitution"] < 0.5))
+             for t in priced]
+    assert price == sorted(price) and sorted(t.key() for t in priced) == sorted(t.key() for t in tasks)

@@ -9,11 +9,11 @@ import time
 import psutil
 import pytest
 
-from microrheology.campaign import tasks as campaign
+from microrheology.campaign import executors, sweep, tasks as campaign
 
 POOL = textwrap.dedent("""
     import os, sys, time
-    from microrheology.campaign.tasks import executor_for
+    from microrheology.campaign.executors import executor_for
 
     def work(seconds):
         time.sleep(seconds)
@@ -56,17 +56,17 @@ def test_pool_workers_die_when_the_campaign_is_killed():
 def test_run_line_names_the_state_point_progress_and_eta():
     task = campaign.Task("simulate", dict(packing_fraction=0.8, restitution=0.9, bare_friction=1.0,
                                           pulling_force=50.0, particles=1000), 3)
-    line = campaign.run_line("friction", task, {"wall_seconds": 812.4}, 2, 10, 1000.0)
+    line = sweep.run_line("friction", task, {"wall_seconds": 812.4}, 2, 10, 1000.0)
     assert line == "friction: phi 0.8 eps 0.9 zeta0 1 F 50 N 1000 seed 3: 812 s, 2/10 runs done, ETA 1.1 h"
-    assert "FAILED" in campaign.run_line("friction", task, {"failed": True}, 10, 10, 5.0)
+    assert "FAILED" in sweep.run_line("friction", task, {"failed": True}, 10, 10, 5.0)
 
 
 def test_an_empty_or_unreachable_scheduler_is_an_error_within_seconds():
     with pytest.raises(ValueError, match="scheduler"):
-        campaign.executor_for("")
+        executors.executor_for("")
     t0 = time.perf_counter()
     with pytest.raises(ValueError, match=r"cannot connect to tcp://127\.0\.0\.1:1"):
-        campaign.executor_for("tcp://127.0.0.1:1")
+        executors.executor_for("tcp://127.0.0.1:1")
     assert time.perf_counter() - t0 < 5
 
 
@@ -77,7 +77,7 @@ def test_sweep_prints_one_line_per_finished_run(tmp_path, monkeypatch, capsys):
     monkeypatch.setitem(campaign.RUNNERS, "fake", (f"{__name__}:fake_runner", f"{__name__}:FAKE_VERSION"))
     tasks = [campaign.Task("fake", {"pulling_force": float(f), "particles": 30}, 1) for f in (1, 2, 3)]
     with cf.ThreadPoolExecutor(1) as pool:
-        campaign.run_sweep(tasks, tmp_path, executor=pool, description="friction", log_runs=True)
+        sweep.run_sweep(tasks, tmp_path, executor=pool, description="friction", log_runs=True)
     lines = [s for s in capsys.readouterr().out.splitlines() if s.startswith("friction: ")]
     assert len(lines) == 3 and lines[-1].endswith("3/3 runs done, ETA 0 s")
     assert "F 1 N 30 seed 1" in lines[0]

@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from microrheology import paths
-from microrheology.campaign import plan as campaign_plan, tasks as campaign
+from microrheology.campaign import executors, plan as campaign_plan, sweep, tasks as campaign
 from microrheology.cli import main
 from microrheology.paths import REPO_ROOT
 
@@ -46,12 +46,12 @@ def _server(answer: bytes | None):
     (b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\n\r\n" * 50, "did not answer as a Dask scheduler"),
 ])  # an HTTP server: 698 s, or MemoryError "3.07 EiB"
 def test_an_address_that_does_not_speak_dask_is_a_one_line_error_in_seconds(answer, message, monkeypatch):
-    monkeypatch.setattr(campaign.DaskExecutor, "HANDSHAKE_TIMEOUT", 2.0)
+    monkeypatch.setattr(executors.DaskExecutor, "HANDSHAKE_TIMEOUT", 2.0)
     srv, address = _server(answer)
     try:
         t0 = time.perf_counter()
         with pytest.raises(ValueError, match=message) as e:
-            campaign.executor_for(address)
+            executors.executor_for(address)
         assert time.perf_counter() - t0 < 2.0 + 3.0
         assert "\n" not in str(e.value) and address in str(e.value)
     finally:
@@ -64,10 +64,10 @@ def test_tls_without_certificates_and_tcp_under_required_encryption_are_one_line
 
     with dask.config.set({"distributed.comm.tls.ca-file": None, "distributed.comm.tls.client.cert": None}):
         with pytest.raises(ValueError, match="tls:// needs the certificates in the Dask configuration"):
-            campaign.executor_for("tls://127.0.0.1:8786")
+            executors.executor_for("tls://127.0.0.1:8786")
     with dask.config.set({"distributed.comm.require-encryption": True}):
         with pytest.raises(ValueError, match="requires encryption .*use a tls:// address"):
-            campaign.executor_for("tcp://127.0.0.1:8786")
+            executors.executor_for("tcp://127.0.0.1:8786")
 
 
 def _certificates(folder: Path) -> dict:
@@ -131,9 +131,9 @@ def test_the_readme_cluster_recipe_runs_tiny_tasks_over_tls_bound_to_localhost(t
                                                 driving_temperature=1.0, pulling_force=f, particles=30,
                                                 duration=2.0, equilibration=0.5), 1) for f in (3.0, 30.0)]
         with dask.config.set(client_tls):
-            executor = campaign.executor_for(f"tls://127.0.0.1:{port}")
+            executor = executors.executor_for(f"tls://127.0.0.1:{port}")
             try:
-                records = campaign.run_sweep(tasks, tmp_path / "runs", executor=executor)
+                records = sweep.run_sweep(tasks, tmp_path / "runs", executor=executor)
             finally:
                 executor.shutdown()
         assert [r["cached"] for r in records] == [False, False]

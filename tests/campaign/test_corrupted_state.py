@@ -11,8 +11,8 @@ import os
 import pytest
 
 from microrheology import paths, provenance
-from microrheology.campaign import plan as campaign_plan, tables, verify, workflow
-from microrheology.campaign import tasks as campaign
+from microrheology.campaign import checksums, plan as campaign_plan, status as campaign_status, tables, verify, workflow
+from microrheology.campaign import executors, tasks as campaign
 from microrheology.simulator import SimulationParameters, calibration
 
 from test_workflow import _tiny
@@ -115,7 +115,7 @@ def test_a_damaged_sha256sums_is_named_with_its_line(full, tmp_path, content, sa
         sums.mkdir()
     else:
         sums.write_text(content)
-    for call in (lambda: tables.changed_inputs(tmp_path), lambda: workflow.status(quick=False, workers=1),
+    for call in (lambda: checksums.changed_inputs(tmp_path), lambda: workflow.status(quick=False, workers=1),
                  lambda: workflow.rebuild_tables(quick=False, say=lambda line: None)):
         with pytest.raises(ValueError, match=f"{sums}.*{says}"):
             call()
@@ -194,15 +194,15 @@ def test_a_missing_tls_file_is_named():
     with dask.config.set({"distributed.comm.tls.ca-file": "/nonexistent/ca.pem",
                           "distributed.comm.tls.client.cert": "/nonexistent/dask.pem"}):
         with pytest.raises(ValueError, match="the TLS file /nonexistent/ca.pem .*CA_FILE.* does not exist"):
-            campaign.executor_for("tls://127.0.0.1:8786")
+            executors.executor_for("tls://127.0.0.1:8786")
 
 
 def test_quick_status_on_an_empty_cache_prices_every_point(tmp_path, monkeypatch):
     """``campaign --quick --status`` on an empty cache printed "nan" CPU hours."""
-    text = campaign_plan.status_report(campaign_plan.plan(quick=True), [], 2)
+    text = campaign_status.status_report(campaign_plan.plan(quick=True), [], 2)
     assert "nan" not in text
     total = next(line for line in text.splitlines() if line.startswith("all"))
-    assert float(total.split()[4]) > 0 and "priced by simulator/cost.py" in text
+    assert float(total.split()[4]) > 0 and "simulator/cost.py's estimate" in text
 
 
 # ---------------------------------------------------------------- calibrations

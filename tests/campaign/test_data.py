@@ -113,7 +113,7 @@ def test_a_record_of_an_aliased_earlier_engine_is_held_to_bit_identity():
 def test_every_committed_run_is_a_task_of_the_plan():
     """No content key of a cached run changed: every committed file under data/campaign/runs belongs
     to a task of the plan (a renamed sweep, a new default or a changed key would leave it stale)."""
-    assert tables.stale_entries(paths.FULL_CACHE, campaign_plan.plan()) == []
+    assert campaign.stale_entries(paths.FULL_CACHE, campaign_plan.plan()) == []
     names = [s.name for s in campaign_plan.SWEEPS]
     assert tuple(names) == campaign_plan.SWEEP_NAMES and len(set(names)) == len(names)
     assert set(campaign_plan.CORE_SWEEPS) == {"friction", "finite_size", "density", "bare_friction"}

@@ -11,8 +11,8 @@ import subprocess
 import pytest
 
 from microrheology import provenance
-from microrheology.campaign import plan as campaign_plan, tables, workflow
-from microrheology.campaign import tasks as campaign
+from microrheology.campaign import checksums, plan as campaign_plan, tables, workflow
+from microrheology.campaign import sweep, tasks as campaign
 from microrheology.simulator import SimulationParameters, calibration
 
 from test_workflow import _tiny
@@ -44,7 +44,7 @@ def _third_seed(monkeypatch):
 
 
 def test_head_is_what_git_holds(committed, tmp_path):
-    state = tables.committed(tmp_path)
+    state = checksums.committed(tmp_path)
     assert state.git and state.source() == "git HEAD"
     sums = (tmp_path / "SHA256SUMS").read_bytes()
     assert state.matches("SHA256SUMS", sums) and state.matches("SHA256SUMS", sums + b" ") is False
@@ -141,11 +141,11 @@ def test_a_run_of_another_engine_is_not_fresh():
 
 def test_without_git_the_check_is_off_and_said_to_be(full, tmp_path):
     lines = []
-    assert not tables.committed(tmp_path).git
+    assert not checksums.committed(tmp_path).git
     workflow.rebuild_tables(quick=False, say=lines.append)
     assert any("the git check is off" in line for line in lines)
     assert "the git check is off" in workflow.status(quick=False, workers=1)
-    assert tables.new_inputs(tmp_path, [r["key"] for r in full[1]]) == []
+    assert checksums.new_inputs(tmp_path, [r["key"] for r in full[1]]) == []
 
 
 def test_a_campaign_refuses_an_uncommitted_record_before_it_runs_for_hours(committed, tmp_path, monkeypatch):
@@ -157,6 +157,6 @@ def test_a_campaign_refuses_an_uncommitted_record_before_it_runs_for_hours(commi
     for f in (tmp_path / "elsewhere").iterdir():
         if f.name.startswith(task.key()):
             f.rename(cache / f.name)
-    monkeypatch.setattr(campaign, "run_sweep", lambda *a, **k: pytest.fail("ran before checking its inputs"))
+    monkeypatch.setattr(sweep, "run_sweep", lambda *a, **k: pytest.fail("ran before checking its inputs"))
     with pytest.raises(ValueError, match=f"{task.key()}.json is new since git HEAD"):
         workflow.run(quick=False, workers=1, say=_quiet)

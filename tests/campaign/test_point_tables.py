@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from microrheology.campaign import plan as campaign_plan, tables
+from microrheology.campaign import plan as campaign_plan, status as campaign_status, tables
 
 
 def rec(key, seed, z, eq=10.0, phi=0.2, force=1000.0, n=16000, v=50.0):
@@ -62,10 +62,8 @@ def test_the_dilute_lane_sweep_is_what_supersedes():
 
 
 def test_status_names_the_superseded_runs_by_state_point():
-    from microrheology.campaign import workflow
-
     recs = [rec("old1", 1, 0.0), rec("old2", 2, 0.0), rec("new1", 701, 0.0, eq=150.0)]
-    text = workflow.superseded_report(recs, tables.superseded_runs(recs, {"new1"}))
+    text = campaign_status.superseded_report(recs, tables.superseded_runs(recs, {"new1"}))
     lines = text.splitlines()
     assert lines[0].startswith("superseded runs (2 at 1 state point(s)")
     assert lines[1] == "  phi 0.2 eps 0.9 zeta0 1 F 1000 N 16000: 2 run(s) superseded by 1 rerun(s): old1 old2"
@@ -81,6 +79,6 @@ def test_status_errors_of_a_rerun_point_leave_its_superseded_runs_out():
         return dict(r, parameters=task.parameters)
 
     records = [record(old, 60.0, 0.01), record(new[0], 50.0, 1.0)]  # the old run precise, the rerun at 2 %
-    text = campaign_plan.status_report({"dilute_host": [old], "dilute_lane": new}, records, 1)
+    text = campaign_status.status_report({"dilute_host": [old], "dilute_lane": new}, records, 1)
     (line,) = [s for s in text.splitlines() if s.strip().startswith("dilute_lane") and "runs, error" in s]
     assert "1/2 runs, error 2.0 %" in line  # the rerun's own error, not the 0.9 % of both combined

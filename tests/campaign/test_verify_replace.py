@@ -7,7 +7,7 @@ import json
 import pytest
 
 from microrheology import paths, provenance
-from microrheology.campaign import plan as campaign_plan, tables, verify
+from microrheology.campaign import checksums, plan as campaign_plan, tables, verify
 from microrheology.campaign import tasks as campaign
 from microrheology.campaign import workflow
 
@@ -37,7 +37,7 @@ def _forge_dirty(cache, key, factor=5.0):
 
 
 def _sums(data_dir):
-    tables.write_checksums(data_dir, accept_changed=True)
+    checksums.write_checksums(data_dir, accept_changed=True)
     return (data_dir / "SHA256SUMS").read_text()
 
 
@@ -57,15 +57,15 @@ def test_replace_installs_the_resimulation_and_names_what_it_replaced(tmp_path, 
     assert new["replaces"]["git"]["dirty"] is True and new["replaces"]["verdict"] == "inconsistent"
     assert new["replaces"]["friction"] == forged["summary"]["friction"]
     # the replacement vouches for itself and its arrays: no 'changed input' to --verify --replace ...
-    assert tables.changed_inputs(tmp_path, replacements=True) == []
+    assert checksums.changed_inputs(tmp_path, replacements=True) == []
     # ... while anything else (--tables-only, a campaign) takes it for the change it is
-    assert f"campaign/runs/{original['key']}.json" in tables.changed_inputs(tmp_path)
+    assert f"campaign/runs/{original['key']}.json" in checksums.changed_inputs(tmp_path)
     # ... but a hand edit of the replacement is one
     path = cache / f"{original['key']}.json"
     edited = json.loads(path.read_text())
     edited["summary"]["friction"] *= 2
     path.write_text(json.dumps(edited))
-    changed = tables.changed_inputs(tmp_path, replacements=True)
+    changed = checksums.changed_inputs(tmp_path, replacements=True)
     assert f"campaign/runs/{original['key']}.json" in changed
     assert f"campaign/runs/{original['key']}.sim.json" in changed  # rewritten, no longer vouched for
 
@@ -81,7 +81,7 @@ def test_a_replacement_of_another_file_is_not_accepted(tmp_path, clean_tree):
     new["replaces"]["json_sha256"] = "f" * 64  # claims to replace a file that was never listed
     new["content_sha256"] = campaign.content_hash(new)
     path.write_text(json.dumps(new))
-    assert f"campaign/runs/{rec['key']}.json" in tables.changed_inputs(tmp_path, replacements=True)
+    assert f"campaign/runs/{rec['key']}.json" in checksums.changed_inputs(tmp_path, replacements=True)
 
 
 def test_a_bit_identical_record_is_left_alone(tmp_path, clean_tree):
@@ -119,7 +119,7 @@ def test_replace_rebuilds_tables_and_checksums_and_keeps_the_verdicts_in_data(tm
     assert rows[recs[0]["key"]]["dirty"] == "True"
     table = tables.read_table(tmp_path / "campaign" / "friction.csv")
     assert sorted(r["friction"] for r in table) == pytest.approx(sorted(r["summary"]["friction"] for r in recs))
-    assert tables.changed_inputs(tmp_path) == []  # the new SHA256SUMS lists the replacement
+    assert checksums.changed_inputs(tmp_path) == []  # the new SHA256SUMS lists the replacement
 
 
 def test_verification_log_merges_by_key(tmp_path):

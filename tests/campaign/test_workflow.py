@@ -9,9 +9,10 @@ import time
 import pytest
 
 from microrheology import paths
-from microrheology.campaign import plan as campaign_plan, tables, verify, workflow
-from microrheology.campaign import tasks as campaign
+from microrheology.campaign import checksums, plan as campaign_plan, status as campaign_status, tables, verify, workflow
+from microrheology.campaign import executors, sweep, tasks as campaign
 from microrheology.cli import main
+from microrheology.simulator import SimulationParameters, cost
 
 
 def _tiny(force=5.0, seed=1, **kw):
@@ -94,7 +95,7 @@ def test_verify_max_seconds_must_be_a_finite_duration(value, monkeypatch, capsys
 
 def test_a_sweep_empty_in_the_quick_campaign_says_so(monkeypatch, capsys):
     """``campaign --quick --sweep small_force`` did nothing and said nothing."""
-    monkeypatch.setattr(campaign, "executor_for", lambda *a, **k: pytest.fail("started a pool"))
+    monkeypatch.setattr(executors, "executor_for", lambda *a, **k: pytest.fail("started a pool"))
     assert campaign_plan.plan(quick=True)["small_force"] == []
     assert main(["campaign", "--quick", "--sweep", "small_force"]) == 2
     captured = capsys.readouterr()
@@ -168,7 +169,7 @@ def test_a_forged_replacement_is_refused_outside_verify_replace(full, tmp_path):
     with pytest.raises(ValueError, match=f"{path.name} changed since"):  # one file: no "(and 0 more)"
         workflow.rebuild_tables(quick=False, say=lambda line: None)
     assert (tmp_path / "SHA256SUMS").read_text() == sums
-    assert tables.changed_inputs(tmp_path, replacements=True) == []  # what only --verify --replace accepts
+    assert checksums.changed_inputs(tmp_path, replacements=True) == []  # what only --verify --replace accepts
 
 
 def test_status_reports_damaged_entries_as_damaged(full):
@@ -272,7 +273,7 @@ def test_two_campaigns_on_one_cache_run_each_task_once(tmp_path, monkeypatch):
 
     def one_campaign(name):
         with cf.ThreadPoolExecutor(2) as pool, campaign.cache_lock(tmp_path, purpose=name):
-            results[name] = campaign.run_sweep(tasks, tmp_path, executor=pool, description=name)
+            results[name] = sweep.run_sweep(tasks, tmp_path, executor=pool, description=name)
 
     threads = [threading.Thread(target=one_campaign, args=(n,)) for n in ("first", "second")]
     for t in threads:
@@ -296,14 +297,16 @@ def test_status_flags_the_state_points_above_their_error_target():
 
     records = [rec(5.0, 1, 0.03), rec(20.0, 1, 0.1), rec(20.0, 2, 0.1, duration=300.0, wall=150.0),
                rec(1.0, 1, 0.5)]
-    above = campaign_plan.above_error_target(records)
+    above = campaign_status.above_error_target(records)
     assert [r["force"] for r in above] == [20.0]  # F = 1 is reported with its error, not flagged
     row = above[0]
     assert row["relative_error"] == pytest.approx(row["friction_error"] / row["friction"])
-    assert row["relative_error"] > campaign_plan.ERROR_TARGET
+    assert row["relative_error"] > campaign_status.ERROR_TARGET
     need = 400.0 * ((row["relative_error"] / 0.05) ** 2 - 1)
     assert row["extra_time"] == pytest.approx(need) and row["extra_runs"] == -(-need // 300.0)
-    assert row["extra_cpu_hours"] == pytest.approx(row["extra_runs"] * 310.0 * (200.0 / 420.0) / 3600)
-    text = campaign_plan.error_target_report(records)
+    # each extra run priced by the cost model as a run of the point's longest length and equilibration
+    run = SimulationParameters(**dict(records[2]["parameters"], duration=300.0, equilibration=10.0), seed=1)
+    assert row["extra_cpu_hours"] == pytest.approx(row["extra_runs"] * cost.seconds(run)[0] / 3600)
+    text = campaign_status.error_target_report(records)
     assert "above the error target (5 % at F >= 2; 1)" in text and "F 20 N 100" in text
-    assert campaign_plan.error_target_report(records[:1]) == ""
+    assert campaign_status.error_target_report(records[:1]) == ""

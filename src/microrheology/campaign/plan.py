@@ -1,11 +1,11 @@
-"""The simulation campaign: its named sweeps of state points (one registry, ``SWEEPS``) and their status.
+"""The simulation campaign: its named sweeps of state points (one registry, ``SWEEPS``).
 
 A sweep is a ``Sweep``: a name, what it is for, its settings for the full campaign and for the
 reduced QUICK one (None: full campaign only), and the function that turns settings into tasks
 (``tasks.Task``, one per run). ``plan(quick)`` and the CLI's ``--sweep`` choices read the registry;
 adding a sweep is a settings object, a task function and one ``Sweep`` entry here.
 
-``plan_status`` says how far the cache is; ``tables`` reduces the cached runs to the committed CSV
+``status`` says how far the cache is; ``tables`` reduces the cached runs to the committed CSV
 tables. Units: R_s = m_s = 1, T = 1 at F = 0, time in R_s sqrt(m_s/T). How each sweep was sized
 (measured costs and errors, what was left out) is in the report's campaign section.
 """
@@ -15,9 +15,10 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Callable, Iterable
 
-from microrheology.campaign.point import BARE_FRICTION, PACKING_FRACTION
-from microrheology.campaign.tables import POINT_KEYS, friction_rows, point_of, select, superseded_runs
+from microrheology.campaign.point import AXIAL_SLOPE, BARE_FRICTION, PACKING_FRACTION, REFERENCE_RESTITUTION, StatePoint
+from microrheology.campaign.tables import select
 from microrheology.campaign.tasks import Task
+from microrheology.track import GOLDEN_SLOPE
 
 RESTITUTIONS = (0.9, 0.7, 0.1)
 FORCES = (0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 250.0, 500.0, 1000.0, 2000.0, 5000.0)
@@ -71,19 +72,19 @@ def friction_tasks(s: SweepSettings) -> list[Task]:
 
 def finite_size_tasks(s: SweepSettings) -> list[Task]:
     """eps = 0.9 at large forces in 4 N disks for a quarter of the time (the same cost per run)."""
-    return [_task(PACKING_FRACTION, 0.9, f, 4 * s.particles, s.duration / 4, s.equilibration, seed)
+    return [_task(PACKING_FRACTION, REFERENCE_RESTITUTION, f, 4 * s.particles, s.duration / 4, s.equilibration, seed)
             for f in s.finite_size_forces for seed in s.seeds]
 
 
 def density_tasks(s: SweepSettings) -> list[Task]:
     """eps = 0.9 at lower packing fractions and large forces (the sqrt(F) law against density)."""
-    return [_task(phi, 0.9, f, s.particles, s.duration, s.equilibration, seed)
+    return [_task(phi, REFERENCE_RESTITUTION, f, s.particles, s.duration, s.equilibration, seed)
             for phi in s.densities for f in s.density_forces for seed in s.seeds]
 
 
 def bare_friction_tasks(s: SweepSettings) -> list[Task]:
     """eps = 0.9, phi = 0.8 at other bare frictions and large forces (independence of zeta0)."""
-    return [_task(PACKING_FRACTION, 0.9, f, s.particles, s.duration, s.equilibration, seed, z0)
+    return [_task(PACKING_FRACTION, REFERENCE_RESTITUTION, f, s.particles, s.duration, s.equilibration, seed, z0)
             for z0 in s.bare_frictions for f in s.large_forces for seed in s.seeds]
 
 
@@ -126,7 +127,9 @@ SMALL_BOX = ExtraRunsSettings(counts={(eps, SMALL_BOX_FORCE): n for eps, n in SM
 
 @dataclass(frozen=True)
 class LargeForceSettings:
-    """The large-force limit in growing boxes: phi = 0.8, zeta0 = 1, one run per (eps, F, N)."""
+    """The large-force limit in growing boxes: phi = 0.8, zeta0 = 1, one run per (eps, F, N). Its
+    N = 1000 runs are state points of the friction sweep too (at its restitutions): friction.csv
+    combines them with that sweep's runs there, time-weighted."""
 
     restitutions: tuple[float, ...] = (0.9, 0.1)
     forces: tuple[float, ...] = (250.0, 500.0, 1000.0, 2000.0, 5000.0, 10000.0, 20000.0)
@@ -137,32 +140,33 @@ class LargeForceSettings:
     huge_restitutions: tuple[float, ...] = (0.9,)
     equilibration: float = 15.0
     seed: int = 301
-    #: time per run for a 1 percent friction error (the N = 1000 errors, which hardly depend on N):
-    #: F = 250, 500, >= 1000
-    durations: dict = field(default_factory=lambda: {0.9: (300.0, 100.0, 50.0), 0.1: (350.0, 110.0, 55.0)})
+    #: time per run for a 1 percent friction error (the N = 1000 errors, which hardly depend on N) at
+    #: F = 250, 500, >= 1000; every restitution runs these unless ``longer`` names it
+    durations: tuple[float, float, float] = (300.0, 100.0, 50.0)
+    #: restitutions whose friction scatters more (eps = 0.1), with their own durations
+    longer: dict = field(default_factory=lambda: {0.1: (350.0, 110.0, 55.0)})
     #: (eps, N, F_from): the points at that eps and N with F >= F_from are left out (cost)
     dropped: tuple = ((0.1, 16000, 0.0), (0.1, 4000, 5000.0), (0.9, 64000, 20000.0))
 
     def duration(self, eps: float, force: float) -> float:
-        d = self.durations[eps]
+        d = self.longer.get(eps, self.durations)
         return d[0] if force < 500.0 else d[1] if force < 1000.0 else d[2]
 
 
 LARGE_FORCE = LargeForceSettings()
 LARGE_FORCE_QUICK = LargeForceSettings(restitutions=(0.9,), forces=(1000.0, 5000.0), sizes=(256, 1024),
                                        huge=0, huge_forces=(), equilibration=5.0, dropped=(),
-                                       durations={0.9: (10.0, 10.0, 10.0)})
+                                       durations=(10.0, 10.0, 10.0), longer={})
 
 
 def large_force_tasks(s: LargeForceSettings) -> list[Task]:
-    """The large_force sweep, about cheapest first: a time unit at eps = 0.1 costs ~6 times one at
-    eps = 0.9 (long-lasting contacts), so the order is by N times that factor, then by force."""
+    """The large_force sweep, cheapest first (``task_seconds``: a killed sweep has the cheap points)."""
     points = [(eps, f, n) for eps in s.restitutions for n in s.sizes for f in s.forces]
     points += [(eps, f, s.huge) for eps in s.huge_restitutions for f in s.huge_forces if s.huge]
     points = [(eps, f, n) for eps, f, n in points
               if not any(eps == e and n == m and f >= f0 for e, m, f0 in s.dropped)]
-    points.sort(key=lambda p: (p[2] * (6 if p[0] < 0.5 else 1), p[1]))
-    return [_task(PACKING_FRACTION, eps, f, n, s.duration(eps, f), s.equilibration, s.seed) for eps, f, n in points]
+    tasks = [_task(PACKING_FRACTION, eps, f, n, s.duration(eps, f), s.equilibration, s.seed) for eps, f, n in points]
+    return sorted(tasks, key=task_seconds)
 
 
 @dataclass(frozen=True)
@@ -175,7 +179,7 @@ class DiluteHostSettings:
     sizes: tuple[int, ...] = (4000, 16000)
     huge: int = 64000
     huge_forces: tuple[float, ...] = (250.0, 1000.0)
-    restitution: float = 0.9
+    restitution: float = REFERENCE_RESTITUTION
     equilibration: float = 10.0
     seed: int = 401
     #: simulated time per run: F = 250, F >= 1000
@@ -214,13 +218,13 @@ BARE_FRICTION_LARGE_QUICK = BareFrictionLargeSettings((2.0,), (1000.0,), (1024,)
 
 def bare_friction_large_tasks(s: BareFrictionLargeSettings) -> list[Task]:
     """The bare_friction_large sweep, smallest boxes first."""
-    return [_task(PACKING_FRACTION, 0.9, f, n, s.duration, s.equilibration, s.seed, z0)
+    return [_task(PACKING_FRACTION, REFERENCE_RESTITUTION, f, n, s.duration, s.equilibration, s.seed, z0)
             for n in s.sizes for z0 in s.bare_frictions for f in s.forces]
 
 
 # ---------------------------------------------------------------- the track sweep
 @dataclass(frozen=True)
-class StatePoint:
+class PlannedPoint:
     """A host (phi, eps, zeta0), force F, N disks, runs of ``duration`` after ``equilibration``."""
 
     phi: float
@@ -233,16 +237,22 @@ class StatePoint:
 
 
 @dataclass(frozen=True)
-class TrackPoint(StatePoint):
+class TrackPoint(PlannedPoint):
     """One run of the track sweep (equilibration 0: a switch-on run, measured from the moment the
-    pull starts), pulled along the golden slope (``tilted``) or along x, with ``seed``."""
+    pull starts), pulled along ``pull_slope`` (the golden slope, or ``AXIAL_SLOPE``: along x), with
+    ``seed``."""
 
     seed: int = 0
-    tilted: bool = True
+    pull_slope: float = GOLDEN_SLOPE
     measure: tuple[str, ...] = ()
     intruder: bool = True
 
+    def point(self) -> StatePoint:
+        return StatePoint(self.phi, self.eps, self.zeta0, self.force, self.particles, self.pull_slope)
 
+
+#: the track sweep's two pull directions: along x, along the golden slope
+DIRECTIONS = (AXIAL_SLOPE, GOLDEN_SLOPE)
 #: block length of the track sweep's runs (the intruder's path at the block ends, laps of ~1-10 time units)
 TRACK_BLOCK_TIME = 0.1
 
@@ -261,22 +271,22 @@ def _track_points(quick: bool) -> list[TrackPoint]:
     run at F = 0 (N = 4000, 1000 time units) records the transverse current for the viscosity."""
     if quick:
         return [TrackPoint(0.8, 0.9, 1.0, 1000.0, 256, 10.0, 3.0, 601),
-                TrackPoint(0.8, 0.9, 1.0, 1000.0, 256, 10.0, 3.0, 601, tilted=False),
+                TrackPoint(0.8, 0.9, 1.0, 1000.0, 256, 10.0, 3.0, 601, pull_slope=AXIAL_SLOPE),
                 TrackPoint(0.8, 0.9, 1.0, 1000.0, 256, 5.0, 0.0, 611)]
     dense = [TrackPoint(0.8, 0.9, 1.0, f, n, 50.0, 15.0, 601)
              for n, f in ((4000, 1000.0), (4000, 5000.0), (16000, 1000.0), (16000, 2000.0), (16000, 5000.0),
                           (16000, 10000.0))]
     dense += [TrackPoint(0.8, 0.9, 1.0, 1000.0, 64000, 70.0, 20.0, 601)]
-    axial = [TrackPoint(0.8, 0.9, 1.0, 5000.0, 64000, 200.0, 15.0, 601, tilted=False)]
-    switch_on = [TrackPoint(0.8, 0.9, 1.0, 5000.0, 16000, 15.0, 0.0, s, tilted=t) for t in (False, True)
+    axial = [TrackPoint(0.8, 0.9, 1.0, 5000.0, 64000, 200.0, 15.0, 601, pull_slope=AXIAL_SLOPE)]
+    switch_on = [TrackPoint(0.8, 0.9, 1.0, 5000.0, 16000, 15.0, 0.0, s, pull_slope=t) for t in DIRECTIONS
                  for s in (611, 612, 613)]
-    switch_on += [TrackPoint(0.8, 0.9, 1.0, 5000.0, 64000, 30.0, 0.0, s, tilted=t) for t in (False, True)
+    switch_on += [TrackPoint(0.8, 0.9, 1.0, 5000.0, 64000, 30.0, 0.0, s, pull_slope=t) for t in DIRECTIONS
                   for s in (621, 622)]
     # the decisive box, tilted, with maps of the host (two seeds), and its along-x twin with maps
     decisive = [TrackPoint(0.8, 0.9, 1.0, 5000.0, 64000, 100.0, 20.0, s, measure=("maps",)) for s in (601, 602)]
-    decisive += [TrackPoint(0.8, 0.9, 1.0, 5000.0, 64000, 40.0, 15.0, 631, tilted=False, measure=("maps",))]
+    decisive += [TrackPoint(0.8, 0.9, 1.0, 5000.0, 64000, 40.0, 15.0, 631, pull_slope=AXIAL_SLOPE, measure=("maps",))]
     # the host's viscosity: its transverse current at F = 0, no intruder
-    viscosity = [TrackPoint(0.8, 0.9, 1.0, 0.0, 4000, 1000.0, 30.0, 641, tilted=False, intruder=False,
+    viscosity = [TrackPoint(0.8, 0.9, 1.0, 0.0, 4000, 1000.0, 30.0, 641, pull_slope=AXIAL_SLOPE, intruder=False,
                             measure=("transverse_current",))]
     others = [TrackPoint(phi, 0.9, 1.0, f, 16000, 60.0, 10.0, 601) for phi in (0.05, 0.2) for f in (1000.0, 5000.0)]
     others += [TrackPoint(0.8, 0.9, z0, 5000.0, 16000, 50.0, 15.0, 601) for z0 in (0.5, 2.0)]
@@ -309,13 +319,24 @@ def _task(phi, eps, force, n, duration, equilibration, seed, bare_friction=BARE_
     return Task("simulate", params, int(seed))
 
 
+def run_seconds(parameters: dict, seed: int) -> float:
+    """The estimated CPU seconds of one run, by the one cost model (``simulator.cost.seconds``:
+    growth, equilibration and measurement at the committed campaign's measured rates)."""
+    from microrheology.simulator import SimulationParameters, cost
+
+    return cost.seconds(SimulationParameters(**parameters, seed=seed))[0]
+
+
+def task_seconds(task: Task) -> float:
+    """The estimated CPU seconds of one task of the plan (``run_seconds``)."""
+    return run_seconds(task.parameters, task.seed)
+
+
 def track_points_tasks(points: list[TrackPoint]) -> list[Task]:
     """The tasks of track-sweep points (a run along x has no ``pull_slope`` in its key)."""
-    from microrheology.track import GOLDEN_SLOPE
-
     return [_task(t.phi, t.eps, t.force, t.particles, t.duration, t.equilibration, t.seed, t.zeta0,
                   block_time=TRACK_BLOCK_TIME, measure=t.measure, intruder=t.intruder,
-                  **({"pull_slope": GOLDEN_SLOPE} if t.tilted else {}))
+                  **({} if t.point().is_axial() else {"pull_slope": t.pull_slope}))
             for t in points]
 
 
@@ -381,17 +402,17 @@ def _dilute_lane_points(quick: bool) -> list[TrackPoint]:
     equilibration: along x at F = 1000 (N = 64000), 5000 and 20000 (N = 16000), tilted at F = 1000 and
     5000 (N = 16000), two seeds each. They supersede the dilute_host / track runs at those points."""
     if quick:
-        return [TrackPoint(0.2, 0.9, 1.0, 1000.0, 1024, 5.0, 5.0, 701, tilted=False)]
+        return [TrackPoint(0.2, 0.9, 1.0, 1000.0, 1024, 5.0, 5.0, 701, pull_slope=AXIAL_SLOPE)]
     axial = [(1000.0, 64000), (5000.0, 16000), (20000.0, 16000)]
     tilted = [(1000.0, 16000), (5000.0, 16000)]
-    return [TrackPoint(phi, 0.9, 1.0, f, n, DILUTE_DURATION, DILUTE_EQUILIBRATION, seed, tilted=t)
-            for t, points in ((True, tilted), (False, axial)) for f, n in points
+    return [TrackPoint(phi, 0.9, 1.0, f, n, DILUTE_DURATION, DILUTE_EQUILIBRATION, seed, pull_slope=t)
+            for t, points in ((GOLDEN_SLOPE, tilted), (AXIAL_SLOPE, axial)) for f, n in points
             for phi in (0.05, 0.2) for seed in DILUTE_SEEDS]
 
 
 # ---------------------------------------------------------------- top-ups of points above the error target
 @dataclass(frozen=True)
-class TopUp(StatePoint):
+class TopUp(PlannedPoint):
     """More runs at a state point that is above the 5 % error target (``above_error_target``): the
     point's own run length, equilibration and parameters, new ``seeds``."""
 
@@ -501,173 +522,10 @@ def main_sweep(rows: Iterable, restitution: float | None = None) -> list:
 def main_sweep_records(records: Iterable[dict], restitution: float | None = None) -> list[dict]:
     """The run records (``tasks.load_valid``) of the main sweep's state points (as ``main_sweep``),
     sorted by force."""
-    match = {"packing_fraction": PACKING_FRACTION, "bare_friction": BARE_FRICTION, "particles": FULL.particles,
-             "pull_slope": 0.0}
-    if restitution is not None:
-        match["restitution"] = restitution
-    keys = dict(zip(POINT_KEYS, range(len(POINT_KEYS))))
-    sel = [r for r in records if all(math.isclose(point_of(r["parameters"])[keys[k]], v) for k, v in match.items())]
+    def main(p: StatePoint) -> bool:
+        return (p.is_axial() and p.particles == FULL.particles and math.isclose(p.packing_fraction, PACKING_FRACTION)
+                and math.isclose(p.bare_friction, BARE_FRICTION)
+                and (restitution is None or math.isclose(p.restitution, restitution)))
+
+    sel = [r for r in records if main(StatePoint.of(r["parameters"]))]
     return sorted(sel, key=lambda r: r["parameters"]["pulling_force"])
-
-
-def plan_status(plan: dict[str, list[Task]], records: Iterable[dict]) -> list[dict]:
-    """How far the campaign ``plan`` is, per sweep and state point (phi, eps, zeta0, F, N).
-
-    ``records`` are cached run records (``tasks.load_valid``; any with a ``key``). Each row:
-    ``sweep``, the state point's parameters, ``planned`` and ``cached`` runs, ``cpu_hours`` spent
-    (the runs' wall seconds) and ``cpu_hours_left``, an estimate: a missing run costs its size,
-    N (duration + equilibration) particle-time units, times the wall seconds per particle-time
-    unit of the cached runs most like it: of the same sweep, restitution and force, else the same
-    sweep and restitution, else the same sweep, else (in any sweep of the plan) the same packing
-    fraction, restitution and force, else the same packing fraction and restitution, else the same
-    restitution, else nan (nothing to go by). Rows in plan order."""
-    by_key = {r["key"]: r for r in records}
-
-    def size(p):
-        return p["particles"] * (p["duration"] + p["equilibration"])
-
-    found = {name: [(t, by_key.get(t.key())) for t in ts] for name, ts in plan.items()}  # one key per task
-    cached = [(name, r) for name, pairs in found.items() for _, r in pairs if r is not None]
-    rates: dict[tuple, float] = {}
-
-    def rate(name, phi, eps, force):
-        """Seconds per particle-time unit of the cached runs most like (sweep, phi, eps, force)."""
-        if (name, phi, eps, force) not in rates:
-            rates[name, phi, eps, force] = math.nan
-            for sweep, ph, e, f in ((name, None, eps, force), (name, None, eps, None), (name, None, None, None),
-                                    (None, phi, eps, force), (None, phi, eps, None), (None, None, eps, None)):
-                runs = [r for s, r in cached if (sweep is None or s == sweep)
-                        and (ph is None or r["parameters"]["packing_fraction"] == ph)
-                        and (e is None or r["parameters"]["restitution"] == e)
-                        and (f is None or r["parameters"]["pulling_force"] == f)]
-                if runs:
-                    rates[name, phi, eps, force] = (sum(r["wall_seconds"] for r in runs)
-                                                    / sum(size(r["parameters"]) for r in runs))
-                    break
-        return rates[name, phi, eps, force]
-
-    rows = []
-    for name, pairs in found.items():
-        points: dict[tuple, dict] = {}
-        for t, record in pairs:
-            point = point_of(t.parameters)
-            row = points.setdefault(point, dict(zip(POINT_KEYS, point), sweep=name, planned=0, cached=0,
-                                                cpu_hours=0.0, cpu_hours_left=0.0))
-            row["planned"] += 1
-            if record is not None:
-                row["cached"] += 1
-                row["cpu_hours"] += record["wall_seconds"] / 3600
-            else:
-                row["cpu_hours_left"] += (size(t.parameters) * rate(name, t.parameters["packing_fraction"],
-                                                                    t.parameters["restitution"],
-                                                                    t.parameters["pulling_force"]) / 3600)
-        rows += points.values()
-    return rows
-
-
-def status_report(plan: dict, records: list[dict], workers: int) -> str:
-    """The text of ``--status``: per sweep the runs planned / cached and CPU hours spent / left,
-    then every unfinished state point with its friction error so far (all cached runs of the point
-    that are not superseded, any sweep, as in friction.csv)."""
-    status = plan_status(plan, records)
-    old = superseded_runs(records, superseding_keys(plan))
-    priced = _price_unmatched(plan, records, status)
-    table = {tuple(r[k] for k in ("packing_fraction", "restitution", "bare_friction", "force", "particles",
-                                  "pull_slope")): r
-             for r in friction_rows([r for r in records if r["parameters"]["pulling_force"] > 0], old)}
-    w = max([14] + [len(name) + 1 for name in plan])
-    lines = [f"{'sweep':<{w}}{'planned':>8}{'cached':>8}{'CPU h':>9}{'CPU h left':>12}"]
-    for name in plan:
-        rows = [r for r in status if r["sweep"] == name]
-        lines.append(f"{name:<{w}}{sum(r['planned'] for r in rows):>8}{sum(r['cached'] for r in rows):>8}"
-                     f"{sum(r['cpu_hours'] for r in rows):>9.2f}{sum(r['cpu_hours_left'] for r in rows):>12.2f}")
-    left = sum(r["cpu_hours_left"] for r in status)
-    lines.append(f"{'all':<{w}}{sum(r['planned'] for r in status):>8}{sum(r['cached'] for r in status):>8}"
-                 f"{sum(r['cpu_hours'] for r in status):>9.2f}{left:>12.2f}"
-                 f"   (~{left / workers:.2f} h wall on {workers} worker(s))")
-    todo = [r for r in status if r["cached"] < r["planned"]]
-    if todo:
-        lines.append("unfinished state points (friction error from all cached runs of the point):")
-    for r in todo:
-        point = tuple(r[k] for k in POINT_KEYS)
-        row = table.get(point)
-        err = (f"{100 * row['friction_error'] / row['friction']:.1f} %"
-               if row and row["friction"] > 0 and math.isfinite(row["friction_error"]) else "n/a")
-        lines.append(f"  {r['sweep']:<{w - 2}} phi {point[0]:g} eps {point[1]:g} zeta0 {point[2]:g} F {point[3]:g}"
-                     f" N {point[4]}{' tilted' if point[5] else ''}: {r['cached']}/{r['planned']} runs, error {err},"
-                     f" {r['cpu_hours_left']:.2f} CPU h left")
-    if priced:
-        lines.append(f"({priced} state point(s) without a cached run alike priced by simulator/cost.py)")
-    return "\n".join(lines)
-
-
-def _price_unmatched(plan: dict, records: list[dict], status: list[dict]) -> int:
-    """Give the rows of ``status`` whose CPU hours left ``plan_status`` cannot estimate (nan: no
-    cached run alike, e.g. an empty cache) the simulator's own estimate (``simulator.cost``) of
-    their missing runs; returns how many rows it priced."""
-    from microrheology.simulator import SimulationParameters, cost
-
-    done = {r["key"] for r in records}
-    priced = 0
-    for row in status:
-        if math.isfinite(row["cpu_hours_left"]):
-            continue
-        point = tuple(row[k] for k in POINT_KEYS)
-        missing = [t for t in plan[row["sweep"]] if point_of(t.parameters) == point and t.key() not in done]
-        row["cpu_hours_left"] = sum(cost.seconds(SimulationParameters(**t.parameters, seed=t.seed))[0]
-                                    for t in missing) / 3600
-        priced += 1
-    return priced
-
-
-#: the campaign's error target (README): a relative friction error of at most 5 percent at F >= 2;
-#: F < 2 is reported with the error it has
-ERROR_TARGET = 0.05
-ERROR_TARGET_FROM_FORCE = 2.0
-
-
-def above_error_target(records: list[dict]) -> list[dict]:
-    """The state points (friction.csv rows of ``records``) at F >= ERROR_TARGET_FROM_FORCE whose
-    relative friction error exceeds ERROR_TARGET (or is undefined), each with what would bring it
-    under: ``extra_time`` simulated time units (a relative error e after T time units needs
-    T (e / target)^2), ``extra_runs`` of the point's longest run length, ``extra_cpu_hours`` at the
-    point's own seconds per time unit (equilibration included)."""
-    rows = friction_rows([r for r in records if r["parameters"]["pulling_force"] > 0])
-    groups: dict[tuple, list[dict]] = {}
-    for r in records:
-        groups.setdefault(point_of(r["parameters"]), []).append(r)
-    out = []
-    for row in rows:
-        if row["force"] < ERROR_TARGET_FROM_FORCE:
-            continue
-        rel = row["friction_error"] / row["friction"] if row["friction"] > 0 else math.inf
-        if math.isfinite(rel) and rel <= ERROR_TARGET:
-            continue
-        runs = groups[tuple(row[k] for k in ("packing_fraction", "restitution", "bare_friction", "force",
-                                             "particles", "pull_slope"))]
-        length = max(r["parameters"]["duration"] for r in runs)
-        eq = max(r["parameters"]["equilibration"] for r in runs)
-        rate = sum(r["wall_seconds"] for r in runs) / sum(r["parameters"]["duration"] + r["parameters"]["equilibration"]
-                                                        for r in runs)
-        extra = row["simulated_time"] * ((rel / ERROR_TARGET) ** 2 - 1.0) if math.isfinite(rel) else math.nan
-        n = math.ceil(extra / length) if math.isfinite(extra) else math.nan
-        out.append(dict(row, relative_error=rel, extra_time=extra, extra_runs=n, run_length=length,
-                        extra_cpu_hours=n * (length + eq) * rate / 3600 if math.isfinite(extra) else math.nan))
-    return out
-
-
-def error_target_report(records: list[dict]) -> str:
-    """The lines of ``--status`` on the state points above the error target ("" if none)."""
-    above = above_error_target(records)
-    if not above:
-        return ""
-    lines = [f"state points above the error target ({100 * ERROR_TARGET:g} % at F >= {ERROR_TARGET_FROM_FORCE:g}; "
-             f"{len(above)}), with the runs that would bring each under it:"]
-    for r in above:
-        err = f"{100 * r['relative_error']:.1f} %" if math.isfinite(r["relative_error"]) else "undefined"
-        more = (f"~{r['extra_runs']} more run(s) of {r['run_length']:g} time units, ~{r['extra_cpu_hours']:.2f} CPU h"
-                if math.isfinite(r["extra_time"]) else "more runs (error undefined)")
-        lines.append(f"  phi {r['packing_fraction']:g} eps {r['restitution']:g} zeta0 {r['bare_friction']:g} "
-                     f"F {r['force']:g} N {r['particles']}{' tilted' if r['pull_slope'] else ''}: friction "
-                     f"{r['friction']:.4g} +- {r['friction_error']:.2g} ({err}), seeds {r['seeds']}; {more}")
-    return "\n".join(lines)

@@ -2,8 +2,8 @@
 ``StatePoint`` type, the six parameters that name one row of friction.csv.
 
 Every sweep but ``density`` (other phi) and ``bare_friction`` (other zeta0) runs at the main host;
-the sweeps (``plan``), the correlator table (``tables``), the correlator fits (``fit``) and the
-claims read it from here. The number of disks of the main sweep is ``plan.FULL.particles``.
+the sweeps (``plan``), the tables (``tables``), the correlator fits (``fit``), the claims and the
+track study read it from here. The number of disks of the main sweep is ``plan.FULL.particles``.
 """
 from __future__ import annotations
 
@@ -11,13 +11,31 @@ from typing import Mapping, NamedTuple
 
 PACKING_FRACTION = 0.8
 BARE_FRICTION = 1.0
+#: the restitution of the sweeps that vary something else (density, zeta0, box size, the track
+#: and the dilute hosts): the paper's Fig. 2 host
+REFERENCE_RESTITUTION = 0.9
 #: the pull slope of a pull along x, also of the runs recorded before the tilted pull existed
 #: (their parameters have no pull_slope)
 AXIAL_SLOPE = 0.0
+#: the simulator parameter of a state-point field where the two names differ (the parameter's name
+#: is part of every content key; the tables and the state point call it ``force``)
+PARAMETER_NAMES = {"force": "pulling_force"}
+
+
+def axial(pull_slope: float) -> bool:
+    """Pulled along x (the paper's geometry), not along a tilted direction: the one test of it."""
+    return pull_slope == AXIAL_SLOPE
+
+
+def slope_of(parameters: Mapping) -> float:
+    """The pull slope of a run's parameters (``AXIAL_SLOPE`` where they lack it: along x, and the
+    records made before the tilted pull existed)."""
+    return parameters.get("pull_slope", AXIAL_SLOPE)
 
 
 class StatePoint(NamedTuple):
-    """The six parameters that name a state point (one row of friction.csv), in the table's order.
+    """The six parameters that name a state point (one row of friction.csv), in the table's order
+    and under the table's column names.
 
     A tuple: it sorts and compares as the plain tuples of the same six values do.
     """
@@ -25,15 +43,36 @@ class StatePoint(NamedTuple):
     packing_fraction: float
     restitution: float
     bare_friction: float
-    pulling_force: float
+    force: float
     particles: int
     pull_slope: float = AXIAL_SLOPE
 
     @classmethod
     def of(cls, parameters: Mapping) -> "StatePoint":
-        """The state point of a run's parameters (``SimulationParameters.to_dict()``)."""
-        return cls(*(parameters[k] for k in cls._fields[:-1]), parameters.get("pull_slope", AXIAL_SLOPE))
+        """The state point of a run's parameters (``SimulationParameters.to_dict()``); a field with
+        a default (the pull slope) takes it where the parameters lack it (older records)."""
+        return cls(*(_get(parameters, PARAMETER_NAMES.get(k, k), cls._field_defaults, k) for k in cls._fields))
+
+    @classmethod
+    def of_row(cls, row: Mapping) -> "StatePoint":
+        """The state point of a table row (friction.csv, runs.csv: the column names are the fields)."""
+        return cls(*(_get(row, k, cls._field_defaults, k) for k in cls._fields))
 
     def is_axial(self) -> bool:
-        """Pulled along x (the paper's geometry), not along a tilted direction."""
-        return self.pull_slope == AXIAL_SLOPE
+        """Pulled along x (``axial``), not along a tilted direction."""
+        return axial(self.pull_slope)
+
+    def parameters(self) -> dict:
+        """The simulator parameters of this state point (``of``'s inverse)."""
+        return {PARAMETER_NAMES.get(k, k): v for k, v in self._asdict().items()}
+
+    def label(self) -> str:
+        """One line for people: phi 0.8 eps 0.9 zeta0 1 F 5 N 1000 (and ' tilted' off the x axis)."""
+        return (f"phi {self.packing_fraction:g} eps {self.restitution:g} zeta0 {self.bare_friction:g} "
+                f"F {self.force:g} N {self.particles}{'' if self.is_axial() else ' tilted'}")
+
+
+def _get(mapping: Mapping, name: str, defaults: Mapping, field: str):
+    if field in defaults:
+        return mapping.get(name, defaults[field])
+    return mapping[name]

@@ -10,7 +10,7 @@ key, says ``"complete": true`` and every listed file exists with the recorded ha
 
 Runners are looked up by name in ``RUNNERS`` ("module:function" strings, imported on the worker),
 so tasks pickle as plain data and the same sweep runs on a local process pool or a Dask cluster
-(``executor_for(scheduler_address)``, the ``Client.get_executor()`` interface).
+(``executors.executor_for(scheduler_address)``, the ``Client.get_executor()`` interface).
 
 A runner is ``f(parameters: dict, seed: int, out_stem: pathlib.Path) -> dict``: it writes whatever
 array files it wants as ``out_stem.<suffix>`` (atomically) and returns a JSON-ready summary with a
@@ -18,7 +18,6 @@ array files it wants as ``out_stem.<suffix>`` (atomically) and returns a JSON-re
 """
 from __future__ import annotations
 
-import concurrent.futures as cf
 import contextlib
 import fcntl
 import hashlib
@@ -26,15 +25,13 @@ import importlib
 import json
 import numbers
 import os
-import sys
-import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 from microrheology import paths
-from microrheology.provenance import (RecordError, atomic_write_json, content_hash, progress, provenance,
+from microrheology.provenance import (RecordError, atomic_write_json, content_hash, provenance,
                                       read_record, to_json)
 
 #: runner name -> ("module:function", "module:VERSION_CONSTANT"[, "module:fingerprint function"]);
@@ -128,7 +125,7 @@ def check_record(cache_dir: Path, key: str) -> tuple[dict | None, str | None]:
     parameters were edited, or that belongs to another task, is refused), whose array files match
     their recorded hashes and, for records that carry one, that matches its ``content_sha256``
     (records made before that existed are covered by the committed checksums, see
-    ``tables.changed_inputs``)."""
+    ``checksums.changed_inputs``)."""
     path = Path(cache_dir) / f"{key}.json"
     if not path.exists():
         return None, "missing"
@@ -243,208 +240,6 @@ def _run_claimed(task: Task, cache_dir: Path, key: str, version: str) -> dict:
     return dict(record, cached=False)
 
 
-def executor_for(scheduler: str | None = None, max_workers: int | None = None) -> cf.Executor:
-    """A local process pool (all cores by default), or a Dask cluster's executor at ``scheduler``.
-
-    ``scheduler`` is a Dask scheduler address such as ``tls://10.0.0.5:8786``; see README
-    ("Running a campaign on a cluster") for starting a scheduler and workers, also under SLURM.
-    """
-    if scheduler is not None:
-        return DaskExecutor(scheduler)
-    return cf.ProcessPoolExecutor(max_workers=max_workers or os.cpu_count() or 1,
-                                  initializer=die_with_parent, initargs=(os.getpid(),))
-
-
-def die_with_parent(parent_pid: int, poll_seconds: float = 1.0) -> None:
-    """Pool initializer: the worker ends when the process that started the pool dies.
-
-    Without it a ``kill -9`` of the campaign left its workers computing their tasks for hours.
-    Linux: the kernel sends SIGKILL on the parent's death (prctl PR_SET_PDEATHSIG; note it fires
-    when the *thread* that started the workers ends, the one that first submits, the main thread
-    in the campaign). Everywhere: a daemon thread polls ``os.getppid()`` as a fallback (it can wait
-    for a compiled kernel call to return, which holds the GIL).
-    """
-    if sys.platform.startswith("linux"):
-        try:
-            import ctypes
-            import signal
-
-            libc = ctypes.CDLL(None, use_errno=True)
-            libc.prctl(1, int(signal.SIGKILL), 0, 0, 0)  # 1 = PR_SET_PDEATHSIG
-        except (OSError, AttributeError):
-            pass
-    if os.getppid() != parent_pid:  # the parent died before the signal was armed
-        os._exit(1)
-
-    def watch():
-        while os.getppid() == parent_pid:
-            time.sleep(poll_seconds)
-        os._exit(1)
-
-    threading.Thread(target=watch, name="die-with-parent", daemon=True).start()
-
-
-class DaskExecutor(cf.Executor):
-    """``Client(address).get_executor()`` that also closes its client on ``shutdown``.
-
-    Before the client is made, the address is checked against the Dask configuration (a tls://
-    address needs the certificates, a configuration that requires encryption needs tls://), and
-    the scheduler must answer Dask's handshake (an identity request) within CONNECT_TIMEOUT:
-    something that accepts the connection and stays silent, or answers garbage (an HTTP server),
-    is a one-line error, not a hang or a MemoryError (a garbage length read as a message size)."""
-
-    #: seconds to wait for the connection (Dask's default 30 s ended in a 57-line traceback), and
-    #: for the connection and the scheduler's answer to the handshake together
-    CONNECT_TIMEOUT = 3.0
-    HANDSHAKE_TIMEOUT = 10.0
-
-    def __init__(self, address: str):
-        from distributed import Client
-
-        security = check_scheduler(address)
-        probe_scheduler(address, security, self.CONNECT_TIMEOUT, self.HANDSHAKE_TIMEOUT)
-        try:
-            self._client = Client(address, timeout=self.CONNECT_TIMEOUT, security=security)
-        except (OSError, TimeoutError) as exc:
-            raise ValueError(f"scheduler: cannot connect to {address} within {self.CONNECT_TIMEOUT:g} s "
-                             f"({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''})") from None
-        self._executor = self._client.get_executor(pure=False)
-
-    def submit(self, fn, /, *args, **kwargs):
-        return self._executor.submit(fn, *args, **kwargs)
-
-    def shutdown(self, wait=True, *, cancel_futures=False):
-        try:
-            self._executor.shutdown(wait=wait)
-        finally:
-            self._client.close()
-
-
-def check_scheduler(address: str):
-    """The ``distributed.Security`` of the Dask configuration for ``address``, checked: a
-    tls:// address needs a CA file and a client certificate (README: the cluster recipe), and a
-    configuration that requires encryption refuses any other protocol."""
-    from distributed import Security
-
-    if not isinstance(address, str) or "://" not in address or not address.split("://", 1)[1].strip():
-        raise ValueError(f"scheduler must be a Dask scheduler address such as tls://host:8786, got {address!r}")
-    security = Security()
-    protocol = address.split("://", 1)[0]
-    if protocol == "tls" and not (security.tls_ca_file and security.tls_client_cert):
-        raise ValueError(f"scheduler {address}: tls:// needs the certificates in the Dask configuration "
-                         "(DASK_DISTRIBUTED__COMM__TLS__CA_FILE, ..._TLS__CLIENT__CERT, ..._TLS__CLIENT__KEY; "
-                         "README, 'On a cluster')")
-    if protocol == "tls":  # a missing file was a FileNotFoundError without its name, from inside ssl
-        for name, variable in (("tls_ca_file", "CA_FILE"), ("tls_client_cert", "CLIENT__CERT"),
-                               ("tls_client_key", "CLIENT__KEY")):
-            file = getattr(security, name, None)
-            if file and not Path(file).is_file():
-                raise ValueError(f"scheduler {address}: the TLS file {file} (DASK_DISTRIBUTED__COMM__TLS__{variable}) "
-                                 f"{'is not a file' if Path(file).exists() else 'does not exist'}")
-    if security.require_encryption and protocol != "tls":
-        raise ValueError(f"scheduler {address}: the Dask configuration requires encryption "
-                         "(distributed.comm.require-encryption): use a tls:// address")
-    return security
-
-
-def probe_scheduler(address: str, security, connect_timeout: float, timeout: float) -> None:
-    """Connect to ``address`` (within ``connect_timeout`` s) and ask for its identity, all within
-    ``timeout`` seconds; anything but a Dask scheduler's answer is a ValueError naming the address."""
-    import asyncio
-
-    async def identity():
-        from distributed.comm import connect
-
-        comm = await connect(address, timeout=connect_timeout, **security.get_connection_args("client"))
-        try:
-            await comm.write({"op": "identity", "reply": True})
-            return await comm.read()
-        finally:
-            comm.abort()
-
-    try:
-        reply = asyncio.run(asyncio.wait_for(identity(), timeout))
-    except (asyncio.TimeoutError, TimeoutError):
-        raise ValueError(f"scheduler: {address} did not answer the Dask handshake within {timeout:g} s "
-                         "(is it a Dask scheduler, and the protocol right?)") from None
-    except OSError as exc:
-        text = str(exc).splitlines()[0] if str(exc) else ""
-        raise ValueError(f"scheduler: cannot connect to {address} within {connect_timeout:g} s "
-                         f"({type(exc).__name__}: {text[:200]})") from None
-    except (Exception, MemoryError) as exc:  # noqa: BLE001 - whatever the other end sent, one line
-        text = str(exc).splitlines()[0] if str(exc) else ""
-        raise ValueError(f"scheduler: {address} did not answer as a Dask scheduler "
-                         f"({type(exc).__name__}: {text[:200]})") from None
-    if not isinstance(reply, dict) or reply.get("type") != "Scheduler":
-        raise ValueError(f"scheduler: {address} answered, but not as a Dask scheduler ({str(reply)[:80]!r})")
-
-
-def run_sweep(tasks: Sequence[Task], cache_dir: str | os.PathLike, executor: cf.Executor | None = None,
-              description: str = "sweep", on_error: str = "raise", log_runs: bool = False) -> list[dict]:
-    """Run every task (skipping valid cache entries) and return the records in task order.
-
-    ``log_runs``: print one line per finished run to stdout, flushed (state point, wall seconds,
-    runs done / total, ETA), so that a campaign in a log file is not silent for hours.
-
-    With ``executor=None`` a local process pool over all cores is used and shut down afterwards.
-    A task that raises is reported with its parameters after the others finish: re-raised
-    (``on_error="raise"``) or returned as ``{"failed": True, "error": ..., "parameters": ...,
-    "seed": ...}`` in its place (``on_error="report"``).
-    """
-    if on_error not in ("raise", "report"):
-        raise ValueError(f"on_error must be 'raise' or 'report', got {on_error!r}")
-    cache_dir = Path(cache_dir)
-    records: list[dict | None] = [None] * len(tasks)
-    pending = []
-    for i, task in enumerate(tasks):
-        cached = load_valid(cache_dir, task.key())
-        if cached is not None:
-            records[i] = dict(cached, cached=True)
-        else:
-            pending.append(i)
-    own = executor is None
-    pool = executor_for() if own else executor
-    errors: list[tuple[Task, BaseException]] = []
-    try:
-        futures = {pool.submit(run_task, tasks[i], cache_dir): i for i in pending}
-        bar = progress(total=len(tasks), initial=len(tasks) - len(pending), desc=description, unit="pt")
-        t_start = time.perf_counter()
-        for n_done, fut in enumerate(cf.as_completed(futures), start=1):
-            i = futures[fut]
-            try:
-                records[i] = fut.result()
-            except Exception as exc:  # noqa: BLE001 - collect, report (and re-raise) below
-                errors.append((tasks[i], exc))
-                records[i] = {"failed": True, "error": f"{type(exc).__name__}: {exc}",
-                              "parameters": tasks[i].parameters, "seed": tasks[i].seed}
-            if log_runs:
-                bar.write(run_line(description, tasks[i], records[i], n_done, len(pending),
-                                   time.perf_counter() - t_start), file=sys.stdout)
-                sys.stdout.flush()
-            bar.update(1)
-        bar.close()
-    finally:
-        if own:
-            pool.shutdown()
-    if errors and on_error == "raise":
-        task, exc = errors[0]
-        raise RuntimeError(f"{len(errors)} state point(s) failed; first: {task.parameters} "
-                           f"seed {task.seed}: {type(exc).__name__}: {exc}") from exc
-    return records  # type: ignore[return-value]
-
-
-def run_line(sweep: str, task: Task, record: dict, done: int, total: int, elapsed: float) -> str:
-    """One progress line: state point, wall seconds, runs done / total of this sweep, ETA."""
-    p = task.parameters
-    point = " ".join(f"{short} {p[k]:g}" for k, short in (("packing_fraction", "phi"), ("restitution", "eps"),
-                                                           ("bare_friction", "zeta0"), ("pulling_force", "F"),
-                                                           ("particles", "N")) if isinstance(p.get(k), (int, float)))
-    wall = "FAILED" if record.get("failed") else f"{record.get('wall_seconds', float('nan')):.0f} s"
-    eta = elapsed / done * (total - done)
-    eta_text = f"{eta / 3600:.1f} h" if eta >= 3600 else f"{eta / 60:.0f} min" if eta >= 60 else f"{eta:.0f} s"
-    return f"{sweep}: {point} seed {task.seed}: {wall}, {done}/{total} runs done, ETA {eta_text}"
-
-
 def simulate_point(parameters: dict, seed: int, out_stem: Path) -> dict:
     """Runner ``"simulate"``: one event-driven simulation, written as ``<stem>.sim.npz/.sim.json``."""
     from microrheology.simulator import SimulationParameters, simulate
@@ -460,3 +255,14 @@ def simulate_point(parameters: dict, seed: int, out_stem: Path) -> dict:
     summary["files"] = [stem.name + ".npz", stem.name + ".json"]
     return summary
 
+
+def stale_entries(cache: Path, plan: dict) -> list[Path]:
+    """Files in ``cache`` whose content key belongs to no task of ``plan`` (old versions, old plans).
+    A file's key is its name up to the first dot, a leading dot aside: the temporary files
+    ``.KEY.json.XXXX.tmp`` and claims ``.KEY.claim`` of a planned task in flight are not stale;
+    the cache's lock file is no entry."""
+    keys = {t.key() for tasks in plan.values() for t in tasks}
+    if not cache.is_dir():
+        return []
+    return sorted(f for f in cache.iterdir() if f.is_file() and f.name != LOCK_NAME
+                  and f.name.lstrip(".").split(".")[0] not in keys)

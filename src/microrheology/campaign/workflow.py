@@ -10,7 +10,7 @@ The rules they keep:
 
 * the tables cover every cached state point of the plan, whichever sweeps were run;
 * before any table is written, the inputs are checked against what was committed: git HEAD
-  (data/SHA256SUMS without git, when the git check is off), ``tables.require_unchanged``, the
+  (data/SHA256SUMS without git, when the git check is off), ``checksums.require_unchanged``, the
   one place that refuses a changed, missing or new input; a new record is taken without
   ``accept_changed`` only when this campaign process just made it with the current engine;
 * a replaced record (``verify --replace``) is accepted into the checksums by ``verify`` with
@@ -29,7 +29,8 @@ from pathlib import Path
 from typing import Callable
 
 from microrheology import paths, provenance
-from microrheology.campaign import plan as sweeps, tables, tasks as runs
+from microrheology.campaign import checksums, executors, plan as sweeps, status as campaign_status, sweep, tables
+from microrheology.campaign import tasks as runs
 from microrheology.provenance import check_writable
 
 Say = Callable[[str], None]
@@ -83,13 +84,13 @@ def status(quick: bool = False, workers: int | None = None) -> str:
             found.append(record)
         elif why != "missing":
             damaged.append((key, why))
-    text = "".join(n + "\n" for n in notes) + sweeps.status_report(plan, found, workers or os.cpu_count() or 1)
+    text = "".join(n + "\n" for n in notes) + campaign_status.status_report(plan, found, workers or os.cpu_count() or 1)
     old = tables.superseded_runs(found, sweeps.superseding_keys(plan))
-    above = sweeps.error_target_report([r for r in found if r["key"] not in old])
+    above = campaign_status.error_target_report([r for r in found if r["key"] not in old])
     if above:
         text += "\n" + above
     if old:
-        text += "\n" + superseded_report(found, old)
+        text += "\n" + campaign_status.superseded_report(found, old)
     if damaged:
         text += (f"\ndamaged cache entries ({len(damaged)}; counted as not cached, redone by the next "
                  "campaign, or restore them with git checkout):")
@@ -101,33 +102,18 @@ def status(quick: bool = False, workers: int | None = None) -> str:
     return text
 
 
-def superseded_report(records: list[dict], superseded: dict[str, list[str]]) -> str:
-    """The lines of ``status`` naming the superseded runs (``tables.superseded_runs``), per state
-    point: how many, their keys and how many reruns supersede them."""
-    by_key = {r["key"]: r for r in records}
-    points: dict[tuple, list[str]] = {}
-    for key in sorted(superseded):
-        points.setdefault(tables.point_of(by_key[key]["parameters"]), []).append(key)
-    lines = [f"superseded runs ({len(superseded)} at {len(points)} state point(s); kept in the cache and in "
-             "runs.csv with superseded True, not in friction.csv):"]
-    for (phi, eps, z0, force, n, slope), keys in sorted(points.items()):
-        lines.append(f"  phi {phi:g} eps {eps:g} zeta0 {z0:g} F {force:g} N {n}{' tilted' if slope else ''}: "
-                     f"{len(keys)} run(s) superseded by {len(superseded[keys[0]])} rerun(s): {' '.join(keys)}")
-    return "\n".join(lines)
-
-
 def _checksum_report(keys: list[str]) -> str:
     """The tables' inputs that changed, went missing or (with git) are new since what was
     committed (what ``--tables-only`` would refuse), and a data/SHA256SUMS that differs from git
     HEAD, for ``status``; without git, that the git check is off."""
-    state = tables.committed(paths.DATA_DIR)
+    state = checksums.committed(paths.DATA_DIR)
     text = "" if state.git else "\n" + provenance.GIT_OFF.format(data=paths.DATA_DIR)
     sums = paths.DATA_DIR / "SHA256SUMS"
     if state.git and state.matches("SHA256SUMS", sums.read_bytes() if sums.is_file() else b"") is False:
         text += f"\n{sums} differs from git HEAD (--tables-only writes it anew from the checked inputs)"
-    changed = tables.changed_inputs(paths.DATA_DIR)
-    missing = tables.missing_inputs(paths.DATA_DIR, keys)
-    new = tables.new_inputs(paths.DATA_DIR, keys)
+    changed = checksums.changed_inputs(paths.DATA_DIR)
+    missing = checksums.missing_inputs(paths.DATA_DIR, keys)
+    new = checksums.new_inputs(paths.DATA_DIR, keys)
     if not changed and not missing and not new:
         return text
     text += (f"\ninputs that differ from {state.source()} ({len(changed)} changed, {len(missing)} missing, "
@@ -144,7 +130,7 @@ def prune(quick: bool = False, dry_run: bool = False, say: Say = print) -> list[
     Refuses while a campaign holds the cache (its in-flight temporary files are not stale)."""
     plan, cache = sweeps.plan(quick=quick), cache_folder(quick)
     with runs.cache_lock(cache, exclusive=True, purpose="--prune"):
-        stale = tables.stale_entries(cache, plan)
+        stale = runs.stale_entries(cache, plan)
         left = leftovers(cache, stale)
         for f in stale + left:
             say(f"{'would delete' if dry_run else 'deleting'} {f}{' (left by a killed run)' if f in left else ''}")
@@ -217,20 +203,20 @@ def run(quick: bool = False, sweep_names: list[str] | None = None, scheduler: st
         workers: int | None = None, accept_changed: bool = False, say: Say = print) -> Outcome:
     """Run the missing runs of the selected sweeps (all by default), then rebuild the tables from
     every cached state point of the plan (and data/SHA256SUMS in the full campaign). The full
-    campaign checks its inputs against what was committed first (``tables.require_unchanged``),
+    campaign checks its inputs against what was committed first (``checksums.require_unchanged``),
     before any run: a change it would refuse at the end is refused before the hours of runs."""
     check_accept_changed(quick, accept_changed)
     workers = check_workers(workers, say)
     plan, cache = sweeps.plan(quick=quick), cache_folder(quick)
     names = check_sweeps(quick, sweep_names, plan, say)
     if not quick:  # what the tables would refuse at the end, refused before hours of runs
-        tables.require_unchanged(paths.DATA_DIR, planned_keys(plan), accept_changed)
+        checksums.require_unchanged(paths.DATA_DIR, planned_keys(plan), accept_changed)
     out = Outcome()
     with runs.cache_lock(cache, purpose="campaign"):
-        executor = runs.executor_for(scheduler, workers)
+        executor = executors.executor_for(scheduler, workers)
         try:
             for name in names:
-                done = runs.run_sweep(plan[name], cache, executor=executor, description=name, on_error="report",
+                done = sweep.run_sweep(plan[name], cache, executor=executor, description=name, on_error="report",
                                       log_runs=True)
                 out.failed += [r for r in done if r.get("failed")]
                 done = [r for r in done if not r.get("failed")]
@@ -243,13 +229,13 @@ def run(quick: bool = False, sweep_names: list[str] | None = None, scheduler: st
         out.records += [r for name in plan if name not in names for t in plan[name]
                         if (r := runs.load_valid(cache, t.key())) is not None and r["key"] not in swept]
         out.written = write_tables(out.records, quick, accept_changed, planned_keys(plan), say=say,
-                                   fresh=tables.made_now(made_here(out.records)))
+                                   fresh=checksums.made_now(made_here(out.records)))
     return out
 
 
 def made_here(records: list[dict]) -> list[dict]:
     """The records this campaign process just ran (not found cached) with the current engine:
-    the new inputs the tables take without ``accept_changed`` (``tables.new_inputs``)."""
+    the new inputs the tables take without ``accept_changed`` (``checksums.new_inputs``)."""
     engine = runs.engine_fingerprint("simulate")
     return [r for r in records if r.get("cached") is False and r.get("engine_fingerprint") == engine]
 
@@ -284,7 +270,7 @@ def rebuild_tables(quick: bool = False, accept_changed: bool = False, replacemen
     check_accept_changed(quick, accept_changed)
     plan, cache = sweeps.plan(quick=quick), cache_folder(quick)
     with runs.cache_lock(cache, purpose="campaign --tables-only"):
-        if not quick and not tables.committed(paths.DATA_DIR).git:
+        if not quick and not checksums.committed(paths.DATA_DIR).git:
             say(provenance.GIT_OFF.format(data=paths.DATA_DIR))
         records = collect(quick, say)
         _say_stale(cache, plan, say)
@@ -292,7 +278,7 @@ def rebuild_tables(quick: bool = False, accept_changed: bool = False, replacemen
 
 
 def _say_stale(cache: Path, plan: dict, say: Say) -> None:
-    stale = tables.stale_entries(cache, plan)
+    stale = runs.stale_entries(cache, plan)
     if stale:
         say(f"{len(stale)} cache file(s) in {cache} belong to no state point of the current plan "
             f"(older simulator version or plan); --prune deletes them (--prune --dry-run lists them)")
@@ -301,11 +287,11 @@ def _say_stale(cache: Path, plan: dict, say: Say) -> None:
 def write_tables(records: list[dict], quick: bool, accept_changed: bool, keys: list[str],
                  replacements: bool = False, say: Say = print, fresh: set[str] = frozenset()) -> list[Path]:
     """friction.csv, runs.csv, correlators.csv from ``records``, then (full campaign) SHA256SUMS;
-    the inputs are checked against what was committed first (``tables.require_unchanged``;
-    ``fresh``: the inputs this campaign just made, ``tables.made_now``), so a changed or forged
+    the inputs are checked against what was committed first (``checksums.require_unchanged``;
+    ``fresh``: the inputs this campaign just made, ``checksums.made_now``), so a changed or forged
     record cannot poison a table."""
     if not quick:
-        tables.require_unchanged(paths.DATA_DIR, keys, accept_changed, replacements, fresh)
+        checksums.require_unchanged(paths.DATA_DIR, keys, accept_changed, replacements, fresh)
         check_writable(paths.DATA_DIR / "SHA256SUMS", "data/SHA256SUMS")  # before any table is written
     written = []
     if records:
@@ -316,7 +302,7 @@ def write_tables(records: list[dict], quick: bool, accept_changed: bool, keys: l
             say(f"wrote {path}")
             written.append(path)
     if not quick:
-        path = tables.write_checksums(paths.DATA_DIR, accept_changed, keys, replacements, fresh)
+        path = checksums.write_checksums(paths.DATA_DIR, accept_changed, keys, replacements, fresh)
         say(f"wrote {path}")
         written.append(path)
         if accept_changed:
@@ -400,7 +386,7 @@ def _resimulate(chosen: list[dict], cache: Path, replace: bool, workers: int | N
     total = sum(r["wall_seconds"] for r in chosen)
     done_cost, t0 = 0.0, time.perf_counter()
     cost = {r["key"]: r["wall_seconds"] for r in chosen}
-    executor = runs.executor_for(None, workers) if len(chosen) > 1 and workers != 1 else None
+    executor = executors.executor_for(None, workers) if len(chosen) > 1 and workers != 1 else None
     try:
         if executor is None:
             results = (check.verify_record(r, cache, replace) for r in chosen)

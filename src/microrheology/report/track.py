@@ -16,6 +16,7 @@ import numpy as np
 from microrheology import large_force, track, track_study
 from microrheology.campaign import plan as campaign_plan, tables, tasks
 from microrheology.campaign.tables import select
+from microrheology.campaign.point import AXIAL_SLOPE
 from microrheology.paths import FRICTION_TABLE, FULL_CACHE, RUNS_TABLE
 from microrheology.report import latex
 from microrheology.simulator.observables import Z_STATIONARY
@@ -326,8 +327,8 @@ def dilute_rates(study: TrackStudy) -> str:
     runs = {r["key"]: r for r in study.records + study.axial_dilute}.values()  # a run listed in both counts once
     ratios = dilute_host.rate_ratios(list(runs), packing_fractions=DILUTE_PHIS)
     parts = []
-    for key in sorted(k for k in ratios if k.particles == 16000 and k.pull_slope):
-        axial = dilute_host.StatePoint(key.packing_fraction, key.force, key.particles, 0.0)
+    for key in sorted(k for k in ratios if k.particles == 16000 and not k.is_axial()):
+        axial = key._replace(pull_slope=AXIAL_SLOPE)
         if axial not in ratios:
             continue
         zeta = {}

@@ -18,7 +18,7 @@ from microrheology.campaign import plan as campaign_plan, tables
 from microrheology.campaign import tasks as campaign_tasks
 from microrheology.paths import DATA_DIR
 
-RESTITUTIONS = (0.9, 0.7, 0.1)
+RESTITUTIONS = campaign_plan.RESTITUTIONS  # the main sweep's (Fig. 3)
 EPS_NAMES = {0.9: "Nine", 0.7: "Seven", 0.1: "One"}  # LaTeX macro names take letters only
 MIN_FORCES_FOR_FIT = 6  # a (v_A, sigma) friction fit needs the plateau/thinning regime too
 

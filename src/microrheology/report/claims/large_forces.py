@@ -31,9 +31,10 @@ EXPONENT_FORCE = 500.0  # N = 1000: the log-log fit over the forces >= this that
 #: "independent of zeta0" in one box (own rows): within 10 %, about what a = 0.1 (the sqrt rows'
 #: tolerance) gives between zeta0 = 1 and 0.5 or 2 (2^0.1 - 1 = 7 %)
 ZETA0_TOL = 0.1
-ZETA0_OTHERS = (0.5, 2.0)
 NU_RATIO_MIN = dilute_host.UNDISTURBED_RATE  # a dilute box meets an undisturbed host
-DILUTE = (0.05, 0.2)
+DILUTE = campaign_plan.DILUTE_HOST.packing_fractions
+#: the restitution of every row but the large-force sweep's own (density, zeta0, dilute hosts)
+EPS = point.REFERENCE_RESTITUTION
 DENSITY_WINDOW = (1000.0, 5000.0)  # N = 1000: the forces every density has (own row)
 PREFACTOR_TOL = 0.1  # a theory's prefactor "is" the simulation's within 10 %
 
@@ -43,7 +44,7 @@ def near_half(exponent: float, error: float, tolerance: float = SQRT_TOL) -> mar
     return margins.within(Estimate(exponent, error), 0.5, tolerance)  # own rows: one box or one limit
 
 
-def limits(table, eps: float = 0.9, **kw) -> list[dict]:
+def limits(table, eps: float = EPS, **kw) -> list[dict]:
     """``large_force.limit_table`` of the stationary state points."""
     return large_force.limit_table(stationary(table), eps, **kw)
 
@@ -110,17 +111,18 @@ def shared_cross(table, entries) -> tuple[float, int] | None:
 
 
 def sqrt_law_claims(table) -> list[Claim]:
-    """zeta ~ sqrt(F) for N -> infinity (eps = 0.9, 0.1), and the force above which the justified
-    limits' local exponent is within SQRT_TOL of 1/2 (a note)."""
+    """zeta ~ sqrt(F) for N -> infinity (each restitution of the large_force sweep), and the force
+    above which the justified limits' local exponent is within SQRT_TOL of 1/2 (a note)."""
     per, parts, onset = {}, [], []
-    for eps in (0.9, 0.1):
+    for eps in campaign_plan.LARGE_FORCE.restitutions:
         entries = limits(table, eps)
         if not entries:
             continue
         cross = shared_cross(table, entries)
         per[eps] = law_in_window(entries, cross)
         just = justified_exponents(entries)
-        crossing = f"justified limits end at $F={just[0][-1]:g}$ ({just[2][-1]:.2f}$\\pm${just[3][-1]:.2f}); " if just else ""
+        crossing = (f"justified limits end at $F={just[0][-1]:g}$ ({just[2][-1]:.2f}$\\pm${just[3][-1]:.2f}); "
+                    if just else "")
         parts.append(f"$\\varepsilon={eps}$: {crossing}{per[eps][1]}")
         if just is not None:
             close = np.abs(just[2] - 0.5) <= SQRT_TOL
@@ -132,16 +134,18 @@ def sqrt_law_claims(table) -> list[Claim]:
                       "no large-box runs cached", "open", r"\texttt{make data SWEEPS=large\_force}", OWN)]
     rows = [Claim("lf.sqrt-axial", PART, "Sec.~\\ref{sec:large-force}", r"$\zeta\propto\sqrt{F_{ex}}$, $N\to\infty$,"
                   r" pulled along $x$ (the intruder meets its own track)", "; ".join(parts) + unstationary_note(
-                      [r for r in table if r["packing_fraction"] == point.PACKING_FRACTION and r["force"] >= 250
+                      [r for r in table if r["packing_fraction"] == point.PACKING_FRACTION
+                       and r["force"] >= min(campaign_plan.LARGE_FORCE.forces)
                        and r["bare_friction"] == point.BARE_FRICTION and r["particles"] > campaign_plan.FULL.particles
-                       and r["pull_slope"] == 0]),
+                       and point.axial(r["pull_slope"])]),
                   combine(v for v, _ in per.values()),
                   "above the crossover $F_x$ of the paper's system (tilted limits; else the three largest forces):"
                   f" on justified limits, the margin of $|s-1/2|<{SQRT_TOL:g}$; partly if only"
                   " the largest box is near 1/2 (two largest forces) and the exponent over the three largest forces"
                   " rises with $N$; no if neither, in two boxes or more; open otherwise", OWN)]
     if onset:
-        rows.append(Claim("lf.onset", PART, "--", r"force above which $d\ln\zeta/d\ln F$ of the limit is within 0.05 of 1/2",
+        rows.append(Claim("lf.onset", PART, "--",
+                          r"force above which $d\ln\zeta/d\ln F$ of the limit is within 0.05 of 1/2",
                           "; ".join(onset), "note", "on the justified limits only", OWN))
     return rows + exponent_bound_claims(table)
 
@@ -150,7 +154,7 @@ def exponent_bound_claims(table) -> list[Claim]:
     """An upper bound on the N -> infinity exponent from a justified limit above the crossover to a
     larger force whose friction still falls with N (``large_force.exponent_bounds``); none without
     such a limit (a bound from inside the crossover is below 1/2 whatever the asymptote)."""
-    entries = limits(table, 0.9)
+    entries = limits(table, EPS)
     cross = shared_cross(table, entries)
     bounds = large_force.exponent_bounds([t for t in entries if t["force"] >= cross[0]]) if cross else []
     if not bounds:
@@ -159,7 +163,8 @@ def exponent_bound_claims(table) -> list[Claim]:
                   "; ".join(f"$F={b['from_force']:g}\\to{b['force']:g}$: $<${b['bound']:.2f}$\\pm${b['error']:.2f}"
                             f" ($N={b['size']}$)" for b in bounds),
                   "no" if all(b["bound"] + 2 * b["error"] < 0.5 - SQRT_TOL for b in bounds) else "open",
-                  f"$\\varepsilon=0.9$, from the largest justified limit above $F_x={cross[0]:g}$; no if every bound"
+                  f"$\\varepsilon={EPS:g}$, from the largest justified limit above $F_x={cross[0]:g}$; no if every"
+                  f" bound"
                   f" $+2\\sigma<{0.5 - SQRT_TOL:g}$", OWN)]
 
 
@@ -179,11 +184,11 @@ def zeta0_infinite_claim(table) -> list[Claim]:
     """zeta at zeta0 = 0.5, 2 against zeta0 = 1 for N -> infinity, judged above the crossover:
     yes if every such force has justified limits within ZETA0_TOL, no if one differs by more (by
     2 sigma), partly if only the largest boxes agree there; the crossover's numbers beside it."""
-    ref = {t["force"]: t for t in limits(table, 0.9)}
+    ref = {t["force"]: t for t in limits(table, EPS)}
     cross = shared_cross(table, list(ref.values()))
     parts, above = [], []
-    for z0 in ZETA0_OTHERS:
-        for t in limits(table, 0.9, bare_friction=z0):
+    for z0 in campaign_plan.BARE_FRICTION_LARGE.bare_frictions:
+        for t in limits(table, EPS, bare_friction=z0):
             r = ref.get(t["force"])
             if r is None or len(t["sizes"]) < 2:
                 continue
@@ -206,8 +211,10 @@ def zeta0_infinite_claim(table) -> list[Claim]:
         verdict = "no" if all(w == "limit" for *_, w in above) else "open"
     return [Claim("lf.zeta0-axial", PART, "--", r"\ldots independent of $\zeta_0$, $N\to\infty$, pulled along $x$",
                   "; ".join(parts), verdict,
-                  f"relative to $\\zeta_0=1$ above the crossover ($F_x={cross[0]:g}$): yes if justified limits agree within"
-                  f" {100 * ZETA0_TOL:.0f}\\%, no if one differs by more ($2\\sigma$), partly if only the largest boxes agree"
+                  f"relative to $\\zeta_0=1$ above the crossover ($F_x={cross[0]:g}$): yes if justified limits agree"
+                  f" within"
+                  f" {100 * ZETA0_TOL:.0f}\\%, no if one differs by more ($2\\sigma$), partly if only the largest"
+                  f" boxes agree"
                   if cross else "no crossover resolved", OWN)]
 
 
@@ -215,11 +222,11 @@ def zeta0_small_box_claims(table) -> list[Claim]:
     """zeta at zeta0 = 0.5, 2 against zeta0 = 1 at N = 1000, in the lab and the host frame (the
     host's drift u/v ~ zeta/(zeta0 N) is larger for smaller zeta0)."""
     zdep = []
-    for z0 in ZETA0_OTHERS:
+    for z0 in campaign_plan.FULL.bare_frictions:
         for F in campaign_plan.FULL.large_forces:
-            a = stationary(tables.select(table, packing_fraction=point.PACKING_FRACTION, restitution=0.9, bare_friction=z0,
-                                         force=F, particles=campaign_plan.FULL.particles))
-            b = stationary(tables.select(campaign_plan.main_sweep(table, 0.9), force=F))
+            a = stationary(tables.select(table, packing_fraction=point.PACKING_FRACTION, restitution=EPS,
+                                         bare_friction=z0, force=F, particles=campaign_plan.FULL.particles))
+            b = stationary(tables.select(campaign_plan.main_sweep(table, EPS), force=F))
             if a and b:
                 zdep.append((z0, F, a[0]["friction"] / b[0]["friction"] - 1,
                              a[0]["friction_host_frame"] / b[0]["friction_host_frame"] - 1))
@@ -242,7 +249,7 @@ def density_small_box_claim(table) -> list[Claim]:
     are not the paper's system)."""
     expo = {}
     for phi in sorted({r["packing_fraction"] for r in table}, reverse=True):
-        sel = {r["force"]: r for r in stationary(tables.select(table, packing_fraction=phi, restitution=0.9,
+        sel = {r["force"]: r for r in stationary(tables.select(table, packing_fraction=phi, restitution=EPS,
                bare_friction=point.BARE_FRICTION, particles=campaign_plan.FULL.particles))}
         f0, f1 = DENSITY_WINDOW
         if f0 in sel and f1 in sel:
@@ -259,15 +266,16 @@ def density_small_box_claim(table) -> list[Claim]:
     return [Claim("lf.density-1000", PART, "--", r"\ldots independent of packing fraction in the $N=1000$ boxes",
                   ", ".join(f"$\\varphi={p:g}$: {e:.2f}$\\pm${d:.2f}" for p, (e, d) in expo.items()),
                   "no" if differ else "yes",
-                  f"exponent $F={DENSITY_WINDOW[0]:g}\\to{DENSITY_WINDOW[1]:g}$, {where}, $\\varepsilon=0.9$; the dilute"
+                  f"exponent $F={DENSITY_WINDOW[0]:g}\\to{DENSITY_WINDOW[1]:g}$, {where}, $\\varepsilon={EPS:g}$; the"
+                  f" dilute"
                   f" $N=1000$ boxes are hot (Sec.~\\ref{{sec:large-force}}); no if two $\\varphi$ differ by more than"
                   f" $2\\sigma$ and {SQRT_TOL:g}", OWN)]
 
 
 def rate_ratios(records) -> dict:
-    """nu/nu_B per (phi, F, N) of eps = 0.9, zeta0 = 1, pulled along x (``dilute_host.rate_ratios``)."""
+    """nu/nu_B per (phi, F, N) of eps = EPS, zeta0 = 1, pulled along x (``dilute_host.rate_ratios``)."""
     return {(k.packing_fraction, k.force, k.particles): v.mean
-            for k, v in dilute_host.rate_ratios(records).items() if k.pull_slope == 0.0}
+            for k, v in dilute_host.rate_ratios(records).items() if k.is_axial()}
 
 
 def undisturbed_values(table, records, phi: float) -> dict:
@@ -276,9 +284,9 @@ def undisturbed_values(table, records, phi: float) -> dict:
     more), else the largest box if it has that ratio; forces with neither are left out."""
     ratio = rate_ratios(records)
     ok = [r for r in table if ratio.get((r["packing_fraction"], r["force"], r["particles"]), 0.0) >= NU_RATIO_MIN]
-    full = {t["force"]: t for t in limits(table, 0.9, packing_fraction=phi)}
+    full = {t["force"]: t for t in limits(table, EPS, packing_fraction=phi)}
     out = {}
-    for t in limits(ok, 0.9, packing_fraction=phi):
+    for t in limits(ok, EPS, packing_fraction=phi):
         if t["justified"] is not None:
             out[t["force"]] = (t["justified"].intercept, t["justified"].intercept_error, "limit")
     for f, t in full.items():
@@ -294,14 +302,15 @@ def undisturbed_sys(table, records, phi: float) -> dict:
     extrapolation forms for a limit (``large_force.limit_estimate``), 0 for a single box."""
     ratio = rate_ratios(records)
     ok = [r for r in table if ratio.get((r["packing_fraction"], r["force"], r["particles"]), 0.0) >= NU_RATIO_MIN]
-    sys = {t["force"]: t["estimate"].sys for t in limits(ok, 0.9, packing_fraction=phi)
+    sys = {t["force"]: t["estimate"].sys for t in limits(ok, EPS, packing_fraction=phi)
            if t["justified"] is not None and t["estimate"] is not None}
-    return {f: (sys.get(f, 0.0) if w == "limit" else 0.0) for f, (_, _, w) in undisturbed_values(table, records, phi).items()}
+    return {f: (sys.get(f, 0.0) if w == "limit" else 0.0)
+            for f, (_, _, w) in undisturbed_values(table, records, phi).items()}
 
 
 def _large_boxes(table, phi: float) -> list:
     """The rows along x at ``phi`` (eps 0.9, zeta0 1) in boxes larger than the campaign's N = 1000."""
-    return [r for r in tables.select(table, packing_fraction=phi, restitution=0.9, bare_friction=point.BARE_FRICTION)
+    return [r for r in tables.select(table, packing_fraction=phi, restitution=EPS, bare_friction=point.BARE_FRICTION)
             if r["particles"] > campaign_plan.FULL.particles]
 
 
@@ -315,7 +324,7 @@ def density_infinite_claim(table, records) -> list[Claim]:
     """The large-force law against density for N -> infinity, above phi = 0.8's crossover: the dense
     host on justified limits, the dilute ones on ``undisturbed_values``; open without two common
     forces above the crossover."""
-    dense = limits(table, 0.9)
+    dense = limits(table, EPS)
     if not any(max(t["sizes"]) > campaign_plan.FULL.particles for t in dense):
         return []
     cross = paper_crossover(table)
@@ -335,16 +344,17 @@ def density_infinite_claim(table, records) -> list[Claim]:
     expo = {phi: two_force_exponent(v, common[0], common[-1]) for phi, v in values.items()}
     differ = any(abs(expo[p][0] - expo[q][0]) > max(2 * math.hypot(expo[p][1], expo[q][1]), SQRT_TOL)
                  for p in expo for q in expo if p < q)
-    return [Claim("lf.density-axial", PART, "--", r"\ldots independent of packing fraction, $N\to\infty$, pulled along $x$",
+    return [Claim("lf.density-axial", PART, "--",
+                  r"\ldots independent of packing fraction, $N\to\infty$, pulled along $x$",
                   f"$F={common[0]:g}\\to{common[-1]:g}$: " + ", ".join(f"$\\varphi={p:g}$: {e:.2f}$\\pm${d:.2f}"
                                                                        for p, (e, d) in expo.items()),
-                  "no" if differ else "yes", f"above the crossover; no if two $\\varphi$ differ by more than $2\\sigma$ and"
-                  f" {SQRT_TOL:g}", OWN)]
+                  "no" if differ else "yes",
+                  f"above the crossover; no if two $\\varphi$ differ by more than $2\\sigma$ and {SQRT_TOL:g}", OWN)]
 
 
 def theory_exponent(phi: float, f0: float, f1: float, n: int, which: str) -> float:
-    z = [cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=0.9, pulling_force=f, particles=n))[which]
-         for f in (f0, f1)]
+    z = [cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=EPS, pulling_force=f,
+                                                  particles=n))[which] for f in (f0, f1)]
     return math.log(z[1] / z[0]) / math.log(f1 / f0)
 
 
@@ -359,9 +369,9 @@ def dilute_law_claim(table, records, phi: float = DILUTE[0]) -> list[Claim]:
         return []
     f0, f1 = min(values), max(values)
     e, de = two_force_exponent(values, f0, f1)
-    n = max(t["sizes"][-1] for t in limits(table, 0.9, packing_fraction=phi))
+    n = max(t["sizes"][-1] for t in limits(table, EPS, packing_fraction=phi))
     th = {w: theory_exponent(phi, f0, f1, n, w) for w in ("kinetic theory", "Boltzmann")}
-    ratio = [values[f][0] / cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=0.9,
+    ratio = [values[f][0] / cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=EPS,
              pulling_force=f, particles=n))["kinetic theory"] for f in (f0, f1)]
     prefactor = all(abs(r - 1) < PREFACTOR_TOL for r in ratio)
     # the law decides between the two verdicts the prefactor leaves (margin rule)
@@ -373,13 +383,17 @@ def dilute_law_claim(table, records, phi: float = DILUTE[0]) -> list[Claim]:
     verdict = law.verdict
     return [Claim("lf.dilute-law", PART, "Sec.~III, abstract", r"for dilute systems $\zeta\propto\sqrt{F_{ex}}$ exactly"
                   r" (the paper's kinetic theory)",
-                  f"$\\varphi={phi:g}$, $F={f0:g}\\to{f1:g}$ ({values[f0][2]}, {values[f1][2]}): exponent {law.estimate.text()}"
+                  f"$\\varphi={phi:g}$, $F={f0:g}\\to{f1:g}$ ({values[f0][2]}, {values[f1][2]}): exponent"
+                  f" {law.estimate.text()}"
                   f" vs Boltzmann {th['Boltzmann']:.3f}, kinetic theory {th['kinetic theory']:.3f}; simulated/kinetic"
                   f" theory {ratio[0]:.2f}, {ratio[1]:.2f}; the law: {law.text('|s-s_{KT}|<')}"
                   + unstationary_note(_large_boxes(table, phi)), verdict,
-                  f"host undisturbed ($\\nu/\\nu_B\\ge{NU_RATIO_MIN:g}$); the law: exponent within {SQRT_TOL:g} of the paper's"
-                  f" kinetic theory's (same window, cold host; margin rule); the prefactor: within {100 * PREFACTOR_TOL:.0f}\\% of"
-                  " the kinetic theory's; yes if both hold, partly if one, no if neither; the Boltzmann drag (our extension)"
+                  f"host undisturbed ($\\nu/\\nu_B\\ge{NU_RATIO_MIN:g}$); the law: exponent within {SQRT_TOL:g} of the"
+                  f" paper's"
+                  f" kinetic theory's (same window, cold host; margin rule); the prefactor: within"
+                  f" {100 * PREFACTOR_TOL:.0f}\\% of"
+                  " the kinetic theory's; yes if both hold, partly if one, no if neither; the Boltzmann drag (our"
+                  " extension)"
                   " beside it")]
 
 
@@ -387,7 +401,8 @@ def sqrt_small_box_claims(main: dict) -> list[Claim]:
     """Own rows: zeta ~ sqrt(F) in the N = 1000 box (lab and host frame), each eps fitted over the
     same forces (>= EXPONENT_FORCE, stationary at every eps), so that no eps is judged on a
     window the others lack."""
-    sets = [{r["force"] for r in stationary(main[eps]) if r["force"] >= EXPONENT_FORCE and r["friction"] > 0} for eps in main]
+    sets = [{r["force"] for r in stationary(main[eps]) if r["force"] >= EXPONENT_FORCE and r["friction"] > 0}
+            for eps in main]
     common = sorted(set.intersection(*sets)) if sets else []
     expo, expo_host = {}, {}
     for eps in main:
@@ -400,16 +415,18 @@ def sqrt_small_box_claims(main: dict) -> list[Claim]:
         return combine(near_half(a, b).verdict for a, b in values)
 
     def number(values):
-        return ", ".join(f"$\\varepsilon={e:g}$: {a:.3f}$\\pm${b:.3f} ({near_half(a, b).verdict})" for e, (a, b) in values.items())
+        return ", ".join(f"$\\varepsilon={e:g}$: {a:.3f}$\\pm${b:.3f} ({near_half(a, b).verdict})"
+                         for e, (a, b) in values.items())
     window = f"$F={common[0]:g}$--{common[-1]:g}" if common else "no common forces"
-    rule = (f"weighted log-log fit per $\\varepsilon$ over the same forces ({window}); margin of $|s-1/2|<{SQRT_TOL:g}$;"
-            " the heated $N=1000$ box is not the paper's system")
+    rule = (f"weighted log-log fit per $\\varepsilon$ over the same forces ({window}); margin of"
+            f" $|s-1/2|<{SQRT_TOL:g}$; the heated $N=1000$ box is not the paper's system")
     rows = [Claim("lf.sqrt-1000", PART, "--", r"$\zeta\propto\sqrt{F_{ex}}$ in the campaign's $N=1000$ box",
                   number(expo), verdict(expo.values()), rule, OWN)] if expo else []
     if expo_host:
         rows.append(Claim("lf.sqrt-1000-host", PART, "Sec.~\\ref{sec:drift}", r"\ldots in the host frame",
                           number(expo_host), verdict(expo_host.values()),
-                          rule + "; the drift share grows with $\\zeta$ and lowers the lab exponent; the host heats too",
+                          rule + "; the drift share grows with $\\zeta$ and lowers the lab exponent;"
+                          " the host heats too",
                           OWN))
     return rows
 
@@ -420,21 +437,23 @@ def dilute_theory_notes(table) -> list[Claim]:
     rows = []
     for phi in DILUTE:
         parts = []
-        for t in limits(table, 0.9, packing_fraction=phi):
+        for t in limits(table, EPS, packing_fraction=phi):
             if max(t["sizes"]) <= campaign_plan.FULL.particles:
                 continue
             value, error, what = large_force.best_estimate(t)
-            p = SimulationParameters(packing_fraction=phi, restitution=0.9, bare_friction=point.BARE_FRICTION,
+            p = SimulationParameters(packing_fraction=phi, restitution=EPS, bare_friction=point.BARE_FRICTION,
                                      pulling_force=t["force"], particles=max(t["sizes"]))
             theory = " / ".join(f"{v:.3g}" for v in cold_host_frictions(p).values())
-            parts.append(f"$F={t['force']:g}$: {value:.3g}$\\pm${error:.2g} ({what if what == 'limit' else f'${what}$'})"
-                         f" vs {theory}")
+            where = what if what == "limit" else f"${what}$"
+            parts.append(f"$F={t['force']:g}$: {value:.3g}$\\pm${error:.2g} ({where}) vs {theory}")
         if parts:
             rows.append(Claim(f"lf.dilute-theories.{phi:g}", PART, "--",
                               rf"$\varphi={phi:g}$, large boxes: $\zeta$ vs kinetic theory / Boltzmann / Enskog",
-                              "; ".join(parts) + unstationary_note(_large_boxes(table, phi)), "note", "simulated: the justified $N\\to\\infty$ limit (limit), else the"
+                              "; ".join(parts) + unstationary_note(_large_boxes(table, phi)), "note",
+                              "simulated: the justified $N\\to\\infty$ limit (limit), else the"
                               " largest box; theories for a cold host; where the intruder still meets its own track"
-                              f" ($\\nu/\\nu_B<{NU_RATIO_MIN:g}$, Sec.~\\ref{{sec:large-force}}) the value is the track's", OWN))
+                              f" ($\\nu/\\nu_B<{NU_RATIO_MIN:g}$, Sec.~\\ref{{sec:large-force}}) the value is the"
+                              f" track's", OWN))
     return rows
 
 
@@ -443,19 +462,21 @@ def dilute_small_box_notes(table) -> list[Claim]:
     box is hot: the intruder heats N = 1000 disks)."""
     rows = []
     for phi in DILUTE:
-        sel = [r for r in tables.select(table, packing_fraction=phi, restitution=0.9, bare_friction=point.BARE_FRICTION,
+        sel = [r for r in tables.select(table, packing_fraction=phi, restitution=EPS, bare_friction=point.BARE_FRICTION,
                                         particles=campaign_plan.FULL.particles) if np.isfinite(r["friction"])]
         if not sel:
             continue
         r = sel[-1]
-        th = cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=0.9, pulling_force=r["force"],
+        th = cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=EPS, pulling_force=r["force"],
                                                       particles=campaign_plan.FULL.particles))
         kt, bz, en = th["kinetic theory"], th["Boltzmann"], th["Enskog"]
         rows.append(Claim(f"lf.dilute-1000.{phi:g}", PART, "--",
-                          rf"$\varphi={phi:g}$, $F={r['force']:g}$, $N=1000$: simulated $\zeta$ vs kinetic theory / Boltzmann / Enskog",
+                          rf"$\varphi={phi:g}$, $F={r['force']:g}$, $N=1000$: simulated $\zeta$ vs kinetic theory /"
+                          rf" Boltzmann / Enskog",
                           f"{r['friction']:.3g} vs {kt:.3g} / {bz:.3g} / {en:.3g}", "note",
                           f"sim/KT {r['friction'] / kt:.2f}, sim/Boltzmann {r['friction'] / bz:.2f}, sim/Enskog"
-                          f" {r['friction'] / en:.2f}; host $T$={r['temperature']:.3g} (not cold: the intruder heats the"
+                          f" {r['friction'] / en:.2f}; host $T$={r['temperature']:.3g} (not cold: the intruder heats"
+                          f" the"
                           " $N=1000$ box)", OWN))
     return rows
 
@@ -464,7 +485,8 @@ def claims(c) -> list[Claim]:
     """The paper's large-force claims on the paper's system (``track``: sqrt(F), zeta0, density),
     the dilute law, then the own rows: N = 1000, the pull along x for N -> infinity, the theories."""
     t = c.table
-    return (track.sqrt_claim(t) + track.zeta0_claim(t) + track.density_claim(t, c.records) + dilute_law_claim(t, c.records)
+    return (track.sqrt_claim(t) + track.zeta0_claim(t) + track.density_claim(t, c.records)
+            + dilute_law_claim(t, c.records)
             + sqrt_small_box_claims(c.main) + sqrt_law_claims(t) + density_small_box_claim(t)
             + density_infinite_claim(t, c.records) + zeta0_small_box_claims(t) + zeta0_infinite_claim(t)
             + track.track_fall_claim(t) + dilute_theory_notes(t) + dilute_small_box_notes(t))

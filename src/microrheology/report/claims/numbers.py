@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from microrheology import fit
-from microrheology.campaign import plan as campaign_plan, point, tables
+from microrheology.campaign import plan as campaign_plan, point, status as campaign_status, tables
 from microrheology.paths import DATA_DIR
 from microrheology.report import latex
 from microrheology.report.claims.data import EPS_NAMES, RESTITUTIONS, Campaign, runs_at
@@ -159,10 +159,10 @@ def small_force_numbers(c: Campaign, more_hours: float) -> dict:
 
 
 def campaign_cost(records, plan=None, workers: int = 2) -> tuple[str, dict]:
-    """CPU hours of ``make data`` by sweep, cached and still to run (``campaign_plan.plan_status``), as a
+    """CPU hours of ``make data`` by sweep, cached and still to run (``campaign_status.plan_status``), as a
     table, and the wall hours on ``workers`` cores of the core sweeps and of all (``COST_NUMBERS``)."""
     plan = campaign_plan.plan() if plan is None else plan
-    status = campaign_plan.plan_status(plan, records)
+    status = campaign_status.plan_status(plan, records)
     rows, core, all_cpu, all_left = [], 0.0, 0.0, 0.0
     for name, tasks in plan.items():
         rows_ = [r for r in status if r["sweep"] == name]
@@ -189,7 +189,7 @@ def error_check(records) -> str:
         out = {}
         for r in recs:
             q = r["parameters"]
-            if tables.steady_state(r) and q.get("pull_slope", 0.0) == 0.0:
+            if tables.steady_state(r) and point.StatePoint.of(q).is_axial():
                 out.setdefault((q["packing_fraction"], q["restitution"], q["bare_friction"], q["pulling_force"],
                                 q["particles"], q["duration"]), []).append(r["summary"])
         return out

@@ -46,6 +46,8 @@ MIN_PARTICLES = 4000  # the tilted limits use boxes from N = 4000 on (N = 1000 i
 #: Phi(0) = lim zeta / sqrt(F) is finite and nonzero; "yes" if Phi(0) lies above this by more than
 #: one total error (statistical and the spread between the fit forms of Phi(x))
 PHI0_MIN = 0.0
+#: the reference host's restitution and bare friction, as ``select`` keywords (the dense tilted runs)
+HOST = dict(restitution=point.REFERENCE_RESTITUTION, bare_friction=point.BARE_FRICTION)
 
 
 def crossover_end(entries) -> tuple[float, int] | None:
@@ -85,7 +87,7 @@ class BallisticMeasurement:
 def zeta0_checks(table) -> list[tuple]:
     """a from the friction at neighbouring bare frictions, F = TRACK_WINDOW, in the largest stationary
     tilted box with zeta0 = 1 and another zeta0: (z0 from, z0 to, N, Estimate a, x range)."""
-    match = dict(packing_fraction=point.PACKING_FRACTION, restitution=0.9, force=TRACK_WINDOW)
+    match = dict(packing_fraction=point.PACKING_FRACTION, restitution=point.REFERENCE_RESTITUTION, force=TRACK_WINDOW)
     rows = {(r["bare_friction"], r["particles"]): r for r in _tilted(table, **match)}
     sizes = sorted({n for z0, n in rows if z0 != 1.0 and (1.0, n) in rows})
     if not sizes:
@@ -141,14 +143,16 @@ def _asymptote_text(table, m) -> tuple[str, str] | None:
     margin = g.text("\\Phi(0)>")
     window = (f"; the measured window ({m.source}): exponent {m.exponent.text()}, $a$ = {m.a.text()}"
               f" ({_x(m.x_range)}), inside the crossover to it" if m else "")
-    return (f"$\\Phi(0)$ = {phi0.text()} through the tilted $N\\to\\infty$ limits ($\\Phi(0)+cx$, $c={fit.fits['linear'].params[1]:.1f}$;"
-            f" $Ax^a$, no finite limit, worse by $\\Delta\\chi^2={fit.power_delta_chi2:.1f}$); {margin}" + window,
+    return (f"$\\Phi(0)$ = {phi0.text()} through the tilted $N\\to\\infty$ limits ($\\Phi(0)+cx$,"
+            f" $c={fit.fits['linear'].params[1]:.1f}$; $Ax^a$, no finite limit, worse by"
+            f" $\\Delta\\chi^2={fit.power_delta_chi2:.1f}$); {margin}" + window,
             g.verdict)
 
 
 def _asymptote_rule(what: str) -> str:
-    return (f"{what}, judged as the asymptote: with $\\zeta=\\sqrt{{F}}\\,\\Phi(x)$, $x=\\zeta_0/\\sqrt{{F}}$, the law holds"
-            f" for $F\\to\\infty$ exactly when $\\Phi(0)$ is finite and nonzero (then $a=d\\ln\\Phi/d\\ln x\\to0$ and"
+    return (f"{what}, judged as the asymptote: with $\\zeta=\\sqrt{{F}}\\,\\Phi(x)$, $x=\\zeta_0/\\sqrt{{F}}$,"
+            f" the law holds for $F\\to\\infty$ exactly when $\\Phi(0)$ is finite and nonzero"
+            f" (then $a=d\\ln\\Phi/d\\ln x\\to0$ and"
             f" $\\zeta_0$ drops out): yes if $\\Phi(0)>{PHI0_MIN:g}$ by more than {margins.AT_THRESHOLD_ERRORS:g} total"
             " error; the measured window's $a$ is context (one measurement for both rows)")
 
@@ -172,9 +176,13 @@ def _box_is_limit(entry, size) -> float | None:
 
 def _ballistic_rule(what: str) -> str:
     return (f"{what}; the paper's system (tilted, stationary, $N\\to\\infty$), above the crossover; with"
-            f" $\\zeta=\\sqrt{{F}}\\,\\Phi(\\zeta_0/\\sqrt{{F}})$ the $\\sqrt{{F}}$ law and the $\\zeta_0$ independence are"
-            f" one measurement, $a=d\\ln\\zeta/d\\ln\\zeta_0=1-2\\,d\\ln\\zeta/d\\ln F$: yes if $|a|<{A_TOL:g}$ (exponent"
-            f" within {SQRT_TOL:g} of 1/2) by more than {margins.AT_THRESHOLD_ERRORS:g} total error, no if above it by as much")
+            f" $\\zeta=\\sqrt{{F}}\\,\\Phi(\\zeta_0/\\sqrt{{F}})$ the $\\sqrt{{F}}$ law and the $\\zeta_0$"
+            f" independence are one measurement, $a=d\\ln\\zeta/d\\ln\\zeta_0=1-2\\,d\\ln\\zeta/d\\ln F$: yes if"
+            f" $|a|<{A_TOL:g}$ (exponent within {SQRT_TOL:g} of 1/2) by more than"
+            f" {margins.AT_THRESHOLD_ERRORS:g} total error, no if above it by as much")
+
+
+ZETA0_CLAIM = r"at large forces $\zeta$ is independent of the bare friction $\zeta_0$"
 
 
 def sqrt_claim(table, context: str = "") -> list[Claim]:
@@ -207,15 +215,15 @@ def zeta0_claim(table, context: str = "") -> list[Claim]:
                        f" {(e.value - m.a.value) / math.hypot(e.total, m.a.total):+.1f}$\\sigma$ from the limits' $a$)"
                        for a, b, n, e, x in m.zeta0_checks)
     if asym is not None:
-        return [Claim("lf.zeta0", PART, "Sec.~III", r"at large forces $\zeta$ is independent of the bare friction $\zeta_0$",
+        return [Claim("lf.zeta0", PART, "Sec.~III", ZETA0_CLAIM,
                       asym[0] + (f"; direct: {checks}" if checks else "") + context, asym[1],
                       _asymptote_rule("independent of $\\zeta_0$ at large forces"))]
-    return [Claim("lf.zeta0", PART, "Sec.~III", r"at large forces $\zeta$ is independent of the bare friction $\zeta_0$",
+    return [Claim("lf.zeta0", PART, "Sec.~III", ZETA0_CLAIM,
                   f"$a$ = {m.a.text()} ({m.source}, {_x(m.x_range)}); {g.text('|a|<')}"
                   + (f"; direct: {checks}" if checks else "") + context, g.verdict,
                   "the estimate and the rule of the $\\sqrt{F}$ row (one measurement, $a$; yes if $|a|<"
-                  f"{A_TOL:g}$ by more than {margins.AT_THRESHOLD_ERRORS:g} total error); the direct $\\zeta_0$ ratios in the"
-                  " largest tilted box check it")]
+                  f"{A_TOL:g}$ by more than {margins.AT_THRESHOLD_ERRORS:g} total error); the direct $\\zeta_0$"
+                  " ratios in the largest tilted box check it")]
 
 
 def density_claim(table, records, context: str = "") -> list[Claim]:
@@ -225,7 +233,7 @@ def density_claim(table, records, context: str = "") -> list[Claim]:
     DENSITY_TOL (``margins.within``; the worst pair decides)."""
     f0 = 1000.0
     rows = {}
-    for r in _tilted(table, restitution=0.9, bare_friction=1.0, particles=16000):
+    for r in _tilted(table, **HOST, particles=16000):
         rows.setdefault(r["packing_fraction"], {})[r["force"]] = r
     ratios = dilute_host.rate_ratios(records)
     expo, parts = {}, []
@@ -233,15 +241,15 @@ def density_claim(table, records, context: str = "") -> list[Claim]:
         if f0 in by_f and TRACK_WINDOW in by_f:
             a, b = by_f[f0], by_f[TRACK_WINDOW]
             span = math.log(TRACK_WINDOW / f0)
-            expo[phi] = Estimate(math.log(b["friction"] / a["friction"]) / span,
-                                 math.hypot(a["friction_error"] / a["friction"], b["friction_error"] / b["friction"]) / span)
+            rel = math.hypot(a["friction_error"] / a["friction"], b["friction_error"] / b["friction"])
+            expo[phi] = Estimate(math.log(b["friction"] / a["friction"]) / span, rel / span)
             nu = dilute_host.ratio_at(ratios, phi, TRACK_WINDOW, 16000, track_study.track.GOLDEN_SLOPE)
             parts.append(f"$\\varphi={phi:g}$: {expo[phi].text(2)}"
                          + (f", $\\nu/\\nu_B={nu:.2f}$" if phi < point.PACKING_FRACTION and math.isfinite(nu) else ""))
     if len(parts) < 2:
         return []
-    points = [r for r in select(table, pull_slope=track_study.track.GOLDEN_SLOPE, restitution=0.9, bare_friction=1.0,
-                                particles=16000) if r["force"] in (f0, TRACK_WINDOW)]
+    points = [r for r in select(table, pull_slope=track_study.track.GOLDEN_SLOPE, **HOST, particles=16000)
+              if r["force"] in (f0, TRACK_WINDOW)]
     cross = paper_crossover(table)
     rule = (f"tilted, stationary, $N=16000$ (the only box with every density), exponent $F={f0:g}\\to{TRACK_WINDOW:g}$;"
             f" open if the window starts inside the crossover ($F_x$, shared by every row), else yes if every pair"
@@ -249,7 +257,8 @@ def density_claim(table, records, context: str = "") -> list[Claim]:
     number = f"exponent $F={f0:g}\\to{TRACK_WINDOW:g}$: " + "; ".join(parts)
     if cross is None or f0 < cross[0]:
         verdict = "open"
-        number += (f"; the window starts inside the crossover ($F_x={cross[0]:g}$)" if cross else "; no crossover resolved")
+        number += (f"; the window starts inside the crossover ($F_x={cross[0]:g}$)" if cross
+                   else "; no crossover resolved")
     else:
         phis = sorted(expo)
         worst = min((margins.within(Estimate(expo[p].value - expo[q].value, math.hypot(expo[p].stat, expo[q].stat)),
@@ -263,7 +272,7 @@ def density_claim(table, records, context: str = "") -> list[Claim]:
 def track_fall_claim(table) -> list[Claim]:
     """Own check: the axial ln N fall at TRACK_WINDOW is the intruder's own track (tilted: no fall
     from N = 16000 to 64000; along x: a fall)."""
-    match = dict(packing_fraction=point.PACKING_FRACTION, restitution=0.9, bare_friction=1.0, force=TRACK_WINDOW)
+    match = dict(packing_fraction=point.PACKING_FRACTION, **HOST, force=TRACK_WINDOW)
     t = {r["particles"]: r for r in _tilted(table, **match)}
     x = {r["particles"]: r for r in select(table, **match)}
     if not ({16000, 64000} <= set(t) and {16000, 64000} <= set(x)):
@@ -276,11 +285,13 @@ def track_fall_claim(table) -> list[Claim]:
     zt, zx = z(t), z(x)
     verdict = "yes" if abs(zt) < FALL_Z and zx < -FALL_Z else "no"
     return [Claim("lf.track.fall", PART, "--", r"the $\ln N$ fall pulled along $x$ is the intruder's own track",
-                  f"$N=16000\\to64000$ at $F={TRACK_WINDOW:g}$: tilted {t[16000]['friction']:.1f}$\\to${t[64000]['friction']:.1f}"
-                  f" ($z={zt:+.1f}$), along $x$ {x[16000]['friction']:.1f}$\\to${x[64000]['friction']:.1f} ($z={zx:+.1f}$)"
-                  + unstationary_note([x[16000], x[64000]]).replace("left out, not stationary", "along $x$ not stationary"),
-                  verdict, f"yes if the tilted friction does not move ($|z|<{FALL_Z:g}$) while along $x$ it falls ($z<-{FALL_Z:g}$)",
-                  OWN)]
+                  f"$N=16000\\to64000$ at $F={TRACK_WINDOW:g}$: tilted {t[16000]['friction']:.1f}$\\to$"
+                  f"{t[64000]['friction']:.1f} ($z={zt:+.1f}$), along $x$ {x[16000]['friction']:.1f}$\\to$"
+                  f"{x[64000]['friction']:.1f} ($z={zx:+.1f}$)"
+                  + unstationary_note([x[16000], x[64000]]).replace("left out, not stationary",
+                                                                   "along $x$ not stationary"),
+                  verdict, f"yes if the tilted friction does not move ($|z|<{FALL_Z:g}$) while along $x$ it falls"
+                  f" ($z<-{FALL_Z:g}$)", OWN)]
 
 
 def claims(c) -> list[Claim]:
