@@ -39,7 +39,6 @@ A_TOL = 2 * SQRT_TOL
 #: the large-force law "independent of packing fraction": the exponents of two densities differ by
 #: less than SQRT_TOL (the same tolerance as the law itself)
 DENSITY_TOL = SQRT_TOL
-AGREE_Z = 2.0  # the largest box "is" the limit where they differ by less than this many errors
 FALL_Z = 3.0  # a fall with N is real beyond this many errors
 MIN_PARTICLES = 4000  # the tilted limits use boxes from N = 4000 on (N = 1000 is heated, Sec. host heating)
 #: the asymptote: zeta ~ sqrt(F) as F -> infinity (and a -> 0, so zeta0 drops out) exactly when
@@ -163,15 +162,6 @@ def _x(r) -> str:
 
 def _tilted(table, **match):
     return track_study.stationary_rows(select(table, pull_slope=track_study.track.GOLDEN_SLOPE, **match))
-
-
-def _box_is_limit(entry, size) -> float | None:
-    """z of the box ``size`` against the entry's justified limit (None without either)."""
-    lim = entry.get("justified") if entry else None
-    if lim is None or size not in entry["sizes"]:
-        return None
-    k = entry["sizes"].index(size)
-    return (entry["friction"][k] - lim.intercept) / math.hypot(entry["error"][k], lim.intercept_error)
 
 
 def _ballistic_rule(what: str) -> str:
