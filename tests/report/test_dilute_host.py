@@ -5,6 +5,7 @@ import math
 import pytest
 
 from microrheology import dilute_host
+from microrheology.campaign.point import StatePoint
 from microrheology.report import dilute_host as dilute_report
 from microrheology.report.references import boltzmann_collision_rate
 from microrheology.simulator import SimulationParameters
@@ -22,8 +23,8 @@ def run(ratio, phi=0.2, force=5000.0, n=16000, slope=0.0, seed=1, eq=10.0, v=50.
 def test_axial_and_tilted_runs_at_the_same_state_point_are_kept_apart():
     recs = [run(0.24, seed=1), run(0.26, seed=2), run(1.0, slope=GOLDEN_SLOPE, seed=3)]
     ratios = dilute_host.rate_ratios(recs)
-    axial = ratios[dilute_host.StatePoint(0.2, 5000.0, 16000, 0.0)]
-    tilted = ratios[dilute_host.StatePoint(0.2, 5000.0, 16000, GOLDEN_SLOPE)]
+    axial = ratios[StatePoint(0.2, 0.9, 1.0, 5000.0, 16000, 0.0)]
+    tilted = ratios[StatePoint(0.2, 0.9, 1.0, 5000.0, 16000, GOLDEN_SLOPE)]
     assert axial.mean == pytest.approx(0.25) and axial.runs == 2 and axial.error == pytest.approx(0.01)
     assert tilted.mean == pytest.approx(1.0) and tilted.runs == 1 and math.isnan(tilted.error)
     assert dilute_host.ratio_at(ratios, 0.2, 5000.0, 16000) == pytest.approx(0.25)  # not (0.24 + 0.26 + 1) / 3
@@ -32,10 +33,10 @@ def test_axial_and_tilted_runs_at_the_same_state_point_are_kept_apart():
 
 def test_switch_on_runs_other_states_and_bad_input():
     recs = [run(0.5, eq=0.0), run(0.7, phi=0.05), run(0.9)]
-    assert set(dilute_host.rate_ratios(recs)) == {dilute_host.StatePoint(0.05, 5000.0, 16000),
-                                                   dilute_host.StatePoint(0.2, 5000.0, 16000)}
-    assert set(dilute_host.rate_ratios(recs, packing_fractions=(0.05,))) == {dilute_host.StatePoint(0.05, 5000.0, 16000)}
-    assert dilute_host.rate_ratios(recs)[dilute_host.StatePoint(0.2, 5000.0, 16000)].mean == pytest.approx(0.9)
+    assert set(dilute_host.rate_ratios(recs)) == {StatePoint(0.05, 0.9, 1.0, 5000.0, 16000),
+                                                   StatePoint(0.2, 0.9, 1.0, 5000.0, 16000)}
+    assert set(dilute_host.rate_ratios(recs, packing_fractions=(0.05,))) == {StatePoint(0.05, 0.9, 1.0, 5000.0, 16000)}
+    assert dilute_host.rate_ratios(recs)[StatePoint(0.2, 0.9, 1.0, 5000.0, 16000)].mean == pytest.approx(0.9)
     with pytest.raises(ValueError, match="restitution"):
         dilute_host.rate_ratios(recs, restitution=1.5)
     with pytest.raises(ValueError, match="bare_friction"):
