@@ -52,7 +52,8 @@ class Campaign:
 
 
 def campaign_paths(data_dir: Path = DATA_DIR) -> tuple[Path, Path]:
-    return data_dir / "campaign" / paths.TABLE_NAMES["friction"], data_dir / "campaign" / paths.TABLE_NAMES["correlators"]
+    return (data_dir / "campaign" / paths.TABLE_NAMES["friction"],
+            data_dir / "campaign" / paths.TABLE_NAMES["correlators"])
 
 
 def campaign_records(cache_dir: Path = paths.FULL_CACHE) -> list[dict]:
@@ -112,7 +113,8 @@ def friction_fit(rows, restitution: float):
 
 def runs_at(records, restitution: float, force: float) -> list[dict]:
     """Runs of the main sweep at one (eps, F)."""
-    return [r for r in campaign_plan.main_sweep_records(records, restitution) if r["parameters"]["pulling_force"] == force]
+    return [r for r in campaign_plan.main_sweep_records(records, restitution)
+            if r["parameters"]["pulling_force"] == force]
 
 
 def combine(verdicts) -> str:

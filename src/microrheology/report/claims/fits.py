@@ -47,8 +47,10 @@ def _quality(f, name: str) -> tuple[str, str]:
     r1, r250 = f.rms_by_force[1.0], f.rms_by_force[250.0]
     good = r250 < r1 and r250 < FIT_RMS_MAX
     rescaled = name == "time-scale" and abs(math.log(f.time_scale)) > math.log(TIME_SCALE_FACTOR)
-    scale = f", $s={f.time_scale:.2g}$: model time $\\times{latex.sig(1 / f.time_scale, 2)}$" if name == "time-scale" else ""
-    return ("partly" if rescaled else "yes") if good else "no", f"rms {r250:.3f} at 250, {r1:.3f} at 1 ({VARIANTS[name]}{scale})"
+    scale = (f", $s={f.time_scale:.2g}$: model time $\\times{latex.sig(1 / f.time_scale, 2)}$"
+             if name == "time-scale" else "")
+    return (("partly" if rescaled else "yes") if good else "no",
+            f"rms {r250:.3f} at 250, {r1:.3f} at 1 ({VARIANTS[name]}{scale})")
 
 
 def fit_quality_claim(fits_09: dict) -> Claim:
@@ -84,13 +86,15 @@ def parameter_claim(fits: dict) -> list[Claim]:
                                       if math.isfinite(x.v_A_error) else math.inf), 0.0, math.log(V_A_FACTOR))
            for e, x in f["two-parameter"].items()}
     worst = min(per.values(), key=lambda g: g.errors if math.isfinite(g.errors) else -math.inf)
-    number = "; ".join(f"{name}: $v_A$ " + ", ".join(f"{x.v_A:.3g}" for x in f[name].values()) + f", $\\sigma$ {_sigmas(f[name])}"
+    number = "; ".join(f"{name}: $v_A$ " + ", ".join(f"{x.v_A:.3g}" for x in f[name].values())
+                       + f", $\\sigma$ {_sigmas(f[name])}"
                        for name in VARIANTS if f[name])
     return [Claim("fit.parameters", PART, "Sec.~II\\,B",
                   r"fitted $v_A$ = 200, 300, 600 ($\sigma=-0.05,-0.09,-0.13$) for $\varepsilon=0.9, 0.7, 0.1$",
                   number + "; worst: " + worst.text(r"|\ln(v_A/v_A^{\rm paper})|<", 3),
                   worst.verdict if complete else "open",
-                  f"on the paper's two-parameter fit: yes if every $v_A$ is within a factor {V_A_FACTOR:g} of the paper's"
+                  f"on the paper's two-parameter fit: yes if every $v_A$ is within a factor {V_A_FACTOR:g}"
+                  " of the paper's"
                   " (margin rule on $\\ln v_A$)" + missing)]
 
 
@@ -104,7 +108,8 @@ def sigma_order_claim(ffits: dict, fits: dict, main: dict | None = None, ffits_a
     f = [ffits[e] for e in RESTITUTIONS]
     parts = [_sigmas(dict(enumerate(f))) + r" ($v_A$ " + ", ".join(f"{x.v_A:.3g}" for x in f) + ")"]
     if ffits_all and all(e in ffits_all for e in RESTITUTIONS):
-        used = [r for e in RESTITUTIONS for r in (main or {}).get(e, []) if math.isfinite(r["friction"]) and r["friction"] > 0]
+        used = [r for e in RESTITUTIONS for r in (main or {}).get(e, [])
+                if math.isfinite(r["friction"]) and r["friction"] > 0]
         g = [ffits_all[e] for e in RESTITUTIONS]
         parts.append("with every point: " + _sigmas(dict(enumerate(g))) + ": "
                      + ordered_verdict([x.sigma for x in g], [x.sigma_error for x in g])
@@ -117,8 +122,10 @@ def sigma_order_claim(ffits: dict, fits: dict, main: dict | None = None, ffits_a
     return [Claim("fit.sigma-order", PART, "Sec.~II\\,B, Fig.~3",
                   r"fitted $|\sigma|$ grows as $\varepsilon$ decreases (0.9, 0.7, 0.1): closer to the transition",
                   "; ".join(parts), ordered_verdict([x.sigma for x in f], [x.sigma_error for x in f]),
-                  f"fit of $\\zeta(F_{{ex}})$ (Fig.~3) on the stationary points, relative errors floored at 10\\%; yes if"
-                  f" each step is resolved (${ORDER_SIGMAS:g}\\sigma$), partly if ordered with some resolved, open if none")]
+                  f"fit of $\\zeta(F_{{ex}})$ (Fig.~3) on the stationary points, relative errors floored at"
+                  " 10\\%; yes if"
+                  f" each step is resolved (${ORDER_SIGMAS:g}\\sigma$), partly if ordered with some resolved,"
+                  " open if none")]
 
 
 def decay_time(rows, restitution: float, force: float, q=fit.Q_ALONG_FORCE) -> float:
@@ -136,7 +143,8 @@ def decay_claim(rows) -> list[Claim]:
         return []
     ratio = t[1] / t[0]
     return [Claim("fit.decay", PART, "Sec.~III, Fig.~2", r"for large forces $\phi_s$ decays relatively quickly",
-                  f"1/e time of $|\\phi_s|$: {t[1]:.2g} at $F={DECAY_FORCES[1]:g}$, {t[0]:.3g} at $F={DECAY_FORCES[0]:g}$"
+                  f"1/e time of $|\\phi_s|$: {t[1]:.2g} at $F={DECAY_FORCES[1]:g}$,"
+                  f" {t[0]:.3g} at $F={DECAY_FORCES[0]:g}$"
                   f" (ratio {ratio:.2g})", "yes" if ratio < DECAY_RATIO_MAX else "no",
                   f"simulation, $\\varepsilon=0.9$, $q=\\pi$ along $F$; yes if the ratio is below {DECAY_RATIO_MAX:g}")]
 
@@ -144,4 +152,5 @@ def decay_claim(rows) -> list[Claim]:
 def claims(c) -> list[Claim]:
     out = [fit_quality_claim(c.fits[0.9])] if 0.9 in c.fits and "two-parameter" in c.fits[0.9] else []
     out += parameter_claim(c.fits) if c.fits else []
-    return out + sigma_order_claim(c.stationary_friction_fits(), c.fits, c.main, c.friction_fits()) + decay_claim(c.correlators)
+    return (out + sigma_order_claim(c.stationary_friction_fits(), c.fits, c.main, c.friction_fits())
+            + decay_claim(c.correlators))
