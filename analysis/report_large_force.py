@@ -44,7 +44,8 @@ from microrheology.simulator import SimulationParameters
 from microrheology.system import HOST_RADII, M_INTRUDER, R_INTRUDER, host_number_densities
 
 rows = tables.read_table(FRICTION_TABLE) if FRICTION_TABLE.exists() else []
-table = {eps: lf.limit_table(rows, eps) for eps in (0.9, 0.1)}
+RESTITUTIONS = campaign_plan.LARGE_FORCE.restitutions  # the sweep's (campaign/plan.py)
+table = {eps: lf.limit_table(rows, eps) for eps in RESTITUTIONS}
 big = any(max(t["sizes"]) > 1000 for eps in table for t in table[eps])
 if not big:
     print("no large-force runs beyond N = 1000 yet (make data SWEEPS=large_force)")
@@ -59,8 +60,8 @@ if big:
     fig = figure(4.6)
     forces = np.logspace(np.log10(200), np.log10(25000), 60)
     l0 = kinetic.free_path(host_number_densities(0.8), R_INTRUDER, list(HOST_RADII))
-    for k, eps in enumerate((0.9, 0.1)):
-        ax = fig.add_subplot(2, 1, k + 1)
+    for k, eps in enumerate(RESTITUTIONS):
+        ax = fig.add_subplot(len(RESTITUTIONS), 1, k + 1)
         for n, m in MARK.items():
             f, z, e = report.size_points(table[eps], n)
             if f.size:
@@ -84,7 +85,7 @@ if big:
 if big:
     fig = figure(2.6)
     ax = fig.add_subplot(111)
-    for eps, c in ((0.9, "C0"), (0.1, "C2")):
+    for eps, c in zip(RESTITUTIONS, ("C0", "C2", "C1", "C3")):
         for n, m in MARK.items():
             series = report.exponent_series(table[eps], n)
             if series is not None:

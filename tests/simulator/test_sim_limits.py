@@ -315,16 +315,17 @@ def test_a_long_chunk_reports_inside_it_with_unchanged_results(monkeypatch, caps
     assert "simulate: growth, chunk 1/" in err  # and at the chunk ends, as before
 
 
-def _runs_table(path, rates):
-    """A runs.csv whose runs (phi 0.8, eps 0.9, zeta0 1, F 250, N 1000, 50 + 200 time units) took
-    ``rate`` seconds per particle and time unit, the growth of the packing counted."""
+def _runs_table(path, rates, frictions=None):
+    """A runs.csv whose runs (phi 0.8, eps 0.9, zeta0 1 or ``frictions``, F 250, N 1000, 50 + 200
+    time units) took ``rate`` seconds per particle and time unit, the growth of the packing counted."""
     from microrheology.campaign import tables
     from microrheology.simulator.limits import growth_time
 
     p = SimulationParameters(packing_fraction=0.8, particles=1000)
     units = 1000 * (growth_time(p) + 50.0 + 200.0)
     rows = [{c: 1.0 for c in tables.RUN_COLUMNS} | dict(
-        key=f"k{i}", packing_fraction=0.8, restitution=0.9, bare_friction=1.0, force=250.0, particles=1000,
+        key=f"k{i}", packing_fraction=0.8, restitution=0.9, bare_friction=(frictions or [1.0] * len(rates))[i],
+        force=250.0, particles=1000,
         pull_slope=0.0, seed=i, equilibration=50.0, simulated_time=200.0, stationary=True, superseded=False,
         wall_seconds=rate * units) for i, rate in enumerate(rates)]
     path.write_text(tables.rows_to_csv(rows, tables.RUN_COLUMNS))
@@ -351,5 +352,27 @@ def test_a_run_is_priced_at_the_least_loaded_of_the_similar_runs(tmp_path, monke
         expected = f"^{tmp_path / 'runs.csv'} line 2, column wall_seconds: 'fast' is not a number"
         with pytest.raises(ValueError, match=expected):
             cost.seconds(p)
+    finally:
+        cost.measured_rates.cache_clear()
+
+
+def test_a_run_is_priced_from_runs_at_its_own_bare_friction_where_there_are_any(tmp_path, monkeypatch):
+    """A low bare friction lets the intruder heat the host and costs more per time unit: the cheap
+    runs at zeta0 = 1 must not price a run at zeta0 = 0.25 when the campaign has one there; a bare
+    friction without runs is priced from the others and says so."""
+    from microrheology.simulator.limits import growth_time
+
+    table = _runs_table(tmp_path / "runs.csv", [3e-5, 3.5e-5, 4e-5, 2.4e-4], frictions=[1.0, 1.0, 1.0, 0.25])
+    monkeypatch.setattr(paths, "RUNS_TABLE", table)
+    cost.measured_rates.cache_clear()
+    try:
+        def priced(z0):
+            p = SimulationParameters(packing_fraction=0.8, restitution=0.9, bare_friction=z0, pulling_force=250.0,
+                                     duration=200.0, equilibration=50.0, particles=1000, driving_temperature=1.0)
+            estimate, basis = cost.seconds(p)
+            return estimate / (1000 * (growth_time(p) + 250.0)), basis
+        assert priced(0.25)[0] == pytest.approx(2.4e-4) and "at its bare friction" in priced(0.25)[1]
+        assert priced(1.0)[0] == pytest.approx(3e-5)
+        assert priced(0.125)[0] == pytest.approx(3e-5) and "may be low" in priced(0.125)[1]
     finally:
         cost.measured_rates.cache_clear()

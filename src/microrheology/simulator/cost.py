@@ -79,8 +79,16 @@ def _distance(p, row) -> float:
 
 
 def rate(p) -> tuple[float, str]:
-    """(seconds per particle and time unit, what it is based on) for the run ``p``."""
-    rows = sorted(measured_rates(), key=lambda row: _distance(p, row))[:NEAREST]
+    """(seconds per particle and time unit, what it is based on) for the run ``p``.
+
+    Runs at the target's own bare friction go first where the campaign has any: a lower bare
+    friction lets the pulled intruder heat the host (T = 7.8 at zeta0 = 0.25, F = 5000, N = 16000,
+    against 5.7 at zeta0 = 0.5) and costs several times more per time unit (61 against 7.9 s per
+    time unit there), which the distance alone, weighing all five parameters, priced at the cheapest
+    neighbour of another bare friction."""
+    measured = measured_rates()
+    same = [row for row in measured if math.isclose(row[2], p.bare_friction)]
+    rows = sorted(same or measured, key=lambda row: _distance(p, row))[:NEAREST]
     if not rows:
         return DEFAULT_RATE, "no measured runs (data/campaign/runs.csv): a typical rate"
     value = min(r[5] for r in rows)  # the least stretched by load and older engines (module docstring)
@@ -91,7 +99,8 @@ def rate(p) -> tuple[float, str]:
     td = p.driving_temperature if not isinstance(p.driving_temperature, str) else 1.0
     if p.bare_friction > 0 and td > 1.0:
         value *= math.sqrt(td)
-    return value, f"the lowest of the campaign's measured rates at the {len(rows)} most similar runs"
+    where = "at its bare friction" if same else "(none at its bare friction: may be low)"
+    return value, f"the lowest of the campaign's measured rates at the {len(rows)} most similar runs {where}"
 
 
 def seconds(p) -> tuple[float, str]:
