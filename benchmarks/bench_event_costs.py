@@ -1,8 +1,10 @@
 """Where the simulator's time goes, per event, on the campaign's workloads.
 
-For each workload (``WORKLOADS``: the driven inelastic host at phi = 0.8 with the pulled intruder at a
-small and a large force, along x and tilted by the golden slope; the dilute host phi = 0.05 pulled
-tilted; eps = 0.9, zeta0 = 1, the calibrated T_dr) and each N, a packing is grown and equilibrated,
+For each workload (``WORKLOADS``: the elastic box, hard disks at phi = 0.8 without driving or
+intruder, the engine's own speed and the one to compare with other event-driven codes; the driven
+inelastic host at phi = 0.8 with the pulled intruder at a small and a large force, along x and
+tilted by the golden slope; the dilute host phi = 0.05 pulled tilted; eps = 0.9, zeta0 = 1, the
+calibrated T_dr) and each N, a packing is grown and equilibrated,
 then its measurement stage is run as a campaign run runs it (``Run.step``) and timed: the whole stage
 and, inside it, the compiled event loop (``advance``). On a copy of the final state every kernel is
 then timed alone, one call per particle in storage order (spatially sorted, so mostly from the
@@ -57,14 +59,18 @@ from microrheology.simulator.heap import heap_update  # noqa: E402
 from microrheology.simulator.neighbours import rebuild  # noqa: E402
 from microrheology.track import GOLDEN_SLOPE  # noqa: E402
 
-#: (name, packing fraction, pulling force, pull slope): the campaign's kinds of runs (eps = 0.9, zeta0 = 1)
-WORKLOADS = (("phi0.8 F250 x", 0.8, 250.0, 0.0),
+#: (name, packing fraction, pulling force, pull slope): the elastic box (force None: eps = 1, no
+#: driving, no intruder) and the campaign's kinds of runs (eps = 0.9, zeta0 = 1)
+ELASTIC = "phi0.8 elastic"
+WORKLOADS = ((ELASTIC, 0.8, None, 0.0),
+             ("phi0.8 F250 x", 0.8, 250.0, 0.0),
              ("phi0.8 F250 tilted", 0.8, 250.0, GOLDEN_SLOPE),
              ("phi0.8 F20000 x", 0.8, 20000.0, 0.0),
              ("phi0.8 F20000 tilted", 0.8, 20000.0, GOLDEN_SLOPE),
              ("phi0.05 F1000 tilted", 0.05, 1000.0, GOLDEN_SLOPE))
 #: events per particle and time unit, to size the timed span: 50 kicks (dt = 0.02) plus collisions
-EVENT_RATE = {0.8: 50.0 + 16.0, 0.05: 50.0 + 1.0}
+#: (the elastic box: collisions and their invalid events only)
+EVENT_RATE = {0.8: 50.0 + 16.0, 0.05: 50.0 + 1.0, ELASTIC: 21.0}
 #: kernel calls per particle in the single-kernel loops (enough for a stable ns per call)
 REPS = 4
 #: timings of each kernel loop, the least kept (another job's time slice only ever adds)
@@ -180,7 +186,8 @@ def kernel_costs(st, event_interval: float, seed: int = 0) -> dict:
     if intr >= 0:
         one = np.full(max(1, 2000), intr, dtype=np.int64)
         timed("predict_intruder", _predict_loop, one.size,
-              lambda: [one, 1, *on(("P", "I", "NB", "par", "ipar"))], [one[:4], 1, *on(("P", "I", "NB", "par", "ipar"))])
+              lambda: [one, 1, *on(("P", "I", "NB", "par", "ipar"))],
+              [one[:4], 1, *on(("P", "I", "NB", "par", "ipar"))])
     else:
         out["predict_intruder"] = out["predict"]
     a = _copy(st)
@@ -191,7 +198,8 @@ def kernel_costs(st, event_interval: float, seed: int = 0) -> dict:
     timed("collide", _collide_loop, REPS * hosts.size,
           lambda: [hosts, REPS, *on(("P", "I", "NB", "par", "ipar"))], [small, 1, *on(("P", "I", "NB", "par", "ipar"))])
     timed("kick", _kick_loop, REPS * hosts.size,
-          lambda: [hosts, REPS, *on(("P", "I", "par", "ipar", "rng"))], [small, 1, *on(("P", "I", "par", "ipar", "rng"))])
+          lambda: [hosts, REPS, *on(("P", "I", "par", "ipar", "rng"))],
+          [small, 1, *on(("P", "I", "par", "ipar", "rng"))])
     timed("rebuild", _rebuild_loop, REPS * hosts.size,
           lambda: [hosts, REPS, *on(("P", "I", "NB", "head", "par", "ipar"))],
           [small, 1, *on(("P", "I", "NB", "head", "par", "ipar"))])
@@ -212,11 +220,15 @@ def driving_temperature(phi: float) -> float:
 
 def measure(name: str, phi: float, force: float, slope: float, n: int, events: float) -> dict:
     """The counted calls and timed kernels of one workload at N = n (about ``events`` events timed)."""
-    duration = events / (n * EVENT_RATE[phi])
-    p = SimulationParameters(packing_fraction=phi, restitution=0.9, bare_friction=1.0,
-                             driving_temperature=driving_temperature(phi), pulling_force=force, pull_slope=slope,
-                             particles=n, intruder=True, duration=duration, equilibration=1.0 if n <= 8192 else 0.3,
-                             seed=1, growth_rate=0.02, block_time=duration / 4, max_lag=duration / 5)
+    duration = events / (n * EVENT_RATE[name if force is None else phi])
+    if force is None:
+        host = dict(restitution=1.0, bare_friction=0.0, intruder=False)
+    else:
+        host = dict(restitution=0.9, bare_friction=1.0, driving_temperature=driving_temperature(phi),
+                    pulling_force=force, pull_slope=slope, intruder=True)
+    p = SimulationParameters(packing_fraction=phi, **host, particles=n, duration=duration,
+                             equilibration=1.0 if n <= 8192 else 0.3, seed=1, growth_rate=0.02,
+                             block_time=duration / 4, max_lag=duration / 5)
     run = run_module.Run(p, None)
     while run.stage < 2:
         run.step()
@@ -242,10 +254,12 @@ def measure(name: str, phi: float, force: float, slope: float, n: int, events: f
     ip = run.st["ipar"] - ipar0
     span = float(run.st["par"][S.TNOW]) - t0
     ev = int(ip[S.NEVENT])
-    rec = {"workload": name, "N": n, "packing_fraction": phi, "force": force, "pull_slope": slope,
+    rec = {"workload": name, "N": n, "packing_fraction": phi, "force": 0.0 if force is None else force,
+           "pull_slope": slope,
            "events": ev, "collisions": int(ip[S.NCOLL]), "intruder_collisions": int(ip[S.NCOLL_INTR]),
            "invalid": int(ip[S.NINVAL]), "rebuilds": int(ip[S.NREBUILD]), "kicks": int(ip[S.NKICK]),
-           "samples": int(round(span / p.sample_interval)), "intruder_kicks": int(round(span / p.kick_interval)),
+           "samples": int(round(span / p.sample_interval)),
+           "intruder_kicks": int(round(span / p.kick_interval)) if p.intruder and p.bare_friction > 0 else 0,
            "loop_seconds": loop[0], "stage_seconds": stage}
     rec["kernels_ns"] = kernel_costs(run.st, span / max(ev, 1))
     return rec
