@@ -396,9 +396,49 @@ def positions_at(t, P, I, L, unwrapped):
     return pos, vel
 
 
+@njit(cache=True, inline="always")
+def _overlap(i, j, pos, P, L, s):
+    """(contact distance - distance) of the pair i, j (the same bits for j, i)."""
+    dx = pos[i, 0] - pos[j, 0]
+    dy = pos[i, 1] - pos[j, 1]
+    dx -= L * np.rint(dx / L)
+    dy -= L * np.rint(dy / L)
+    return (P[i, R] + P[j, R]) * s - math.sqrt(dx * dx + dy * dy)
+
+
+#: the cells a host disk's overlap scan pairs it with besides its own: half of the 8 around it, so
+#: that each two neighbouring cells meet once (the other half meets it from their side)
+_FORWARD_X = (1, -1, 0, 1)
+_FORWARD_Y = (0, 1, 1, 1)
+
+
+@njit(cache=True, inline="always")
+def _stencil_overlap(i, worst, pos, P, I, head, nc, k, intr, L, s):
+    """``worst`` raised to the largest overlap of particle i with each later particle (the intruder:
+    with every other) in the cells within k cells of its own."""
+    cx, cy, w, k0 = stencil(I[i, CELL], nc, k)
+    for oy in range(w):
+        for ox in range(w):
+            j = head[((cy + k0 + oy) % nc) * nc + (cx + k0 + ox) % nc]
+            while j >= 0:
+                if j > i or (i == intr and j != i):
+                    ov = _overlap(i, j, pos, P, L, s)
+                    if ov > worst:
+                        worst = ov
+                j = I[j, NXT]
+    return worst
+
+
 @njit(cache=True)
 def worst_overlap(t, P, I, head, par, ipar):
-    """max over pairs of (contact distance - distance) at time t, via the cell lists (state unchanged)."""
+    """max over pairs of (contact distance - distance) at time t, via the cell lists (state unchanged).
+
+    The pairs: every host disk with each other in its own and the 8 cells around it, the intruder
+    with every particle within KINTR cells. Each host pair is taken once, from the cell that has
+    the other one in its forward half (``_FORWARD_X``, ``_FORWARD_Y``; in its own cell from the
+    lower index): half the cells a 3 x 3 scan from both sides walks, and the same maximum, bit for
+    bit (a pair's value does not depend on its order). Boxes of fewer than 3 cells, or host
+    stencils other than one cell, take every particle's full stencil."""
     pos, _ = positions_at(t, P, I, par[L_], False)
     n = P.shape[0]
     nc = ipar[NCELL]
@@ -406,22 +446,28 @@ def worst_overlap(t, P, I, head, par, ipar):
     s = par[SREF] + par[GROW] * (t - par[TREF])
     worst = -INF
     intr = ipar[INTR]
+    if nc < 3 or ipar[KHOSTN] != 1 or (intr >= 0 and ipar[KINTR] < 1):
+        for i in range(n):
+            worst = _stencil_overlap(i, worst, pos, P, I, head, nc, ipar[KINTR] if i == intr else ipar[KHOSTN],
+                                     intr, L, s)
+        return worst
     for i in range(n):
-        cx, cy, w, k0 = stencil(I[i, CELL], nc, ipar[KINTR] if i == intr else ipar[KHOSTN])
-        for oy in range(w):
-            for ox in range(w):
-                cc = ((cy + k0 + oy) % nc) * nc + (cx + k0 + ox) % nc
-                j = head[cc]
-                while j >= 0:
-                    if j > i or (i == intr and j != i):
-                        dx = pos[i, 0] - pos[j, 0]
-                        dy = pos[i, 1] - pos[j, 1]
-                        dx -= L * np.rint(dx / L)
-                        dy -= L * np.rint(dy / L)
-                        ov = (P[i, R] + P[j, R]) * s - math.sqrt(dx * dx + dy * dy)
-                        if ov > worst:
-                            worst = ov
-                    j = I[j, NXT]
+        if i == intr:
+            continue
+        c = I[i, CELL]
+        cx = c % nc
+        cy = c // nc
+        for q in range(5):
+            cc = c if q == 0 else ((cy + _FORWARD_Y[q - 1]) % nc) * nc + (cx + _FORWARD_X[q - 1]) % nc
+            j = head[cc]
+            while j >= 0:
+                if (q > 0 or j > i) and j != intr:
+                    ov = _overlap(i, j, pos, P, L, s)
+                    if ov > worst:
+                        worst = ov
+                j = I[j, NXT]
+    if intr >= 0:  # its stencil holds every pair it forms in a host's (KINTR >= 1)
+        worst = _stencil_overlap(intr, worst, pos, P, I, head, nc, ipar[KINTR], intr, L, s)
     return worst
 
 

@@ -122,7 +122,11 @@ def trend(times: np.ndarray, series: np.ndarray, nbatch: int = 10) -> tuple[floa
 @njit(cache=True)
 def local_psi6(pos, radii, L, skip, cutoff):
     """psi6_j = <exp(6 i theta_jk)> over the neighbours k of each disk j != skip (distance < cutoff
-    (R_j + R_k)), as (real, imaginary) arrays; 0 for the disk ``skip`` and for disks without neighbours."""
+    (R_j + R_k)), as (real, imaginary) arrays; 0 for the disk ``skip`` and for disks without neighbours.
+
+    The neighbours of a disk are first collected (their separations, in the order of the cell walk)
+    without a branch on the distance test, then summed: the test passes for about one candidate in
+    four, and a branch on it is mispredicted often enough to cost more than the collection."""
     n = pos.shape[0]
     rmax = radii.max() if skip < 0 else 0.0
     for i in range(n):
@@ -147,29 +151,35 @@ def local_psi6(pos, radii, L, skip, cutoff):
     out_im = np.zeros(n)
     w = min(3, nc)
     k0 = -1 if nc >= 3 else 0
+    sep_x = np.empty(n)   # the separations of disk i's neighbours (each disk is a candidate once)
+    sep_y = np.empty(n)
     for i in range(n):
         if i == skip:
             continue
         cx = cell[i] % nc
         cy = cell[i] // nc
-        re = 0.0
-        im = 0.0
+        xi = pos[i, 0]
+        yi = pos[i, 1]
+        ri = radii[i]
         nn = 0
         for oy in range(w):
             for ox in range(w):
                 j = head[((cy + k0 + oy) % nc) * nc + (cx + k0 + ox) % nc]
                 while j >= 0:
-                    if j != i:
-                        dx = pos[j, 0] - pos[i, 0]
-                        dy = pos[j, 1] - pos[i, 1]
-                        dx -= L * np.rint(dx / L)
-                        dy -= L * np.rint(dy / L)
-                        if dx * dx + dy * dy < (cutoff * (radii[i] + radii[j])) ** 2:
-                            th = math.atan2(dy, dx)
-                            re += math.cos(6.0 * th)
-                            im += math.sin(6.0 * th)
-                            nn += 1
+                    dx = pos[j, 0] - xi
+                    dy = pos[j, 1] - yi
+                    dx -= L * np.rint(dx / L)
+                    dy -= L * np.rint(dy / L)
+                    sep_x[nn] = dx
+                    sep_y[nn] = dy
+                    nn += (j != i) & (dx * dx + dy * dy < (cutoff * (ri + radii[j])) ** 2)
                     j = nxt[j]
+        re = 0.0
+        im = 0.0
+        for k in range(nn):
+            th = math.atan2(sep_y[k], sep_x[k])
+            re += math.cos(6.0 * th)
+            im += math.sin(6.0 * th)
         if nn > 0:
             re /= nn
             im /= nn
