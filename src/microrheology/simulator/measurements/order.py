@@ -23,7 +23,9 @@ class Order(Measurement):
     def chunk_end(self, run, t, pos, vel):
         P, ipar = run.st["P"], run.st["ipar"]
         if P.shape[0] - (1 if ipar[S.INTR] >= 0 else 0) >= 2:
-            g, loc = hexatic_order(pos, P[:, S.R], run.st["par"][S.L_], ipar[S.INTR], PSI6_CUTOFF)
+            # radii as a contiguous copy: read from P's rows, each neighbour's radius costs a cache line
+            g, loc = hexatic_order(pos, np.ascontiguousarray(P[:, S.R]), run.st["par"][S.L_], ipar[S.INTR],
+                                   PSI6_CUTOFF)
             run.obs["psi6"] = np.vstack([run.obs["psi6"], [[g, loc]]])
 
     def reduce(self, run):
