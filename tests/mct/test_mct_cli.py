@@ -234,3 +234,27 @@ def test_csv_and_plot_on_one_file_are_refused(tmp_path, capsys, monkeypatch):
     assert main(["mct-friction", "--sigma", "-0.3", "--v-a", "5", "--closure", "linear", "--csv", same,
                  "--plot", same]) == 2
     assert capsys.readouterr().err.startswith("error: --csv and --plot name the same file")
+
+
+def test_a_ctrl_c_dropped_in_a_finalizer_still_interrupts_the_sweep(monkeypatch, capsys):
+    """A Ctrl-C that lands while numba compiles the solver can fall into an llvmlite finalizer,
+    where Python prints and drops it: the sweep went on and exited 0."""
+    import signal
+
+    import microrheology.mct as mct
+
+    class LandsInAFinalizer:
+        def __del__(self):
+            signal.raise_signal(signal.SIGINT)
+
+    real = mct.friction_curve
+
+    def dropped_once(*args, **kwargs):
+        LandsInAFinalizer()  # made and freed at once: the interrupt cannot leave __del__
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(mct, "friction_curve", dropped_once)
+    assert main(["mct-friction", "--sigma", "-0.3", "--v-a", "5", "--closure", "linear", "--forces", "1,2"]) == 130
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("mct-friction: interrupted at force 1/2"), err
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler

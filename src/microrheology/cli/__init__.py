@@ -10,17 +10,21 @@ as one line with exit code 1. Options must be spelled out (no abbreviations: ``-
 ``--duration 3``), and each given once (``given_once``: ``--duration 1 ... --duration 5`` is an
 error, not the last one winning), except those that collect a list (``--measure``). Ctrl-C is
 one line too (``interrupted``, exit 130), and so is SIGTERM for the subcommands that set
-``sigterm_is_interrupt`` (exit 143), never a traceback.
+``sigterm_is_interrupt`` (exit 143), never a traceback; for those, every one counts, also one
+that lands while numba compiles (``interrupts.counted``).
 """
 from __future__ import annotations
 
 import argparse
+import contextlib
 import errno
 import importlib
 import re
 import signal
 import sys
-import threading
+
+from microrheology import interrupts
+from microrheology.interrupts import Terminated
 
 #: what an argument that starts with '-' must look like to be a value, not an option: argparse's
 #: own pattern takes -5 and -0.5 but not -1e3 or -inf ("expected one argument")
@@ -65,15 +69,6 @@ def given_once(parser: argparse.ArgumentParser, argv: list[str]) -> None:
         seen.add(action.dest)
 
 
-class Terminated(KeyboardInterrupt):
-    """SIGTERM (a batch scheduler's time limit, ``kill``), raised in the main thread so that the
-    clean-ups of an interrupted write run (temporary files removed) as for Ctrl-C."""
-
-
-def _terminate(signum, frame):
-    raise Terminated()
-
-
 def interrupted(command: str, exc: KeyboardInterrupt) -> int:
     """The one line of an interrupted command: where it was and what is kept (the ``interrupted_at``
     and ``kept`` a command attaches to the exception on its way out), exit 130 (Ctrl-C) or 143
@@ -84,17 +79,6 @@ def interrupted(command: str, exc: KeyboardInterrupt) -> int:
     return 128 + (signal.SIGTERM if isinstance(exc, Terminated) else signal.SIGINT)
 
 
-def _interrupt_in(exc: BaseException) -> KeyboardInterrupt | None:
-    """The KeyboardInterrupt among the causes of ``exc``, if any."""
-    seen = set()
-    while exc is not None and id(exc) not in seen:
-        if isinstance(exc, KeyboardInterrupt):
-            return exc
-        seen.add(id(exc))
-        exc = exc.__cause__ or exc.__context__
-    return None
-
-
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     argv = sys.argv[1:] if argv is None else list(argv)
@@ -102,18 +86,14 @@ def main(argv: list[str] | None = None) -> int:
     if getattr(args, "func", None) is None:
         parser.print_help()
         return 2
-    # not for the campaign: its forked pool workers would inherit the handler
-    on_term = getattr(args, "sigterm_is_interrupt", False) and threading.current_thread() is threading.main_thread()
-    previous = signal.getsignal(signal.SIGTERM) if on_term else None
+    # not for the campaign: its forked pool workers would inherit the handlers
+    guarded = getattr(args, "sigterm_is_interrupt", False)
     try:
         given_once(parser._subparsers._group_actions[0].choices[args.command], argv[argv.index(args.command) + 1:])
-        if on_term:
-            signal.signal(signal.SIGTERM, _terminate)
-        return int(args.func(args) or 0)
-    except KeyboardInterrupt as exc:
-        return interrupted(args.command, exc)
-    except SystemError as exc:  # numba turns a Ctrl-C while it loads a cached kernel into a SystemError
-        cause = _interrupt_in(exc)
+        with interrupts.counted(sigterm=True) if guarded else contextlib.nullcontext():
+            return int(args.func(args) or 0)
+    except (KeyboardInterrupt, SystemError) as exc:  # numba turns a Ctrl-C as it loads a kernel into a SystemError
+        cause = interrupts.interrupt_in(exc)
         if cause is None:
             raise
         return interrupted(args.command, cause)
@@ -125,9 +105,6 @@ def main(argv: list[str] | None = None) -> int:
             raise
         print(f"error: {exc.strerror}{': ' + str(exc.filename) if exc.filename else ''}", file=sys.stderr)
         return 1
-    finally:
-        if on_term:
-            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

@@ -115,9 +115,11 @@ PROGRESS_SECONDS = 30.0
 def curve(args, forces: np.ndarray, host, first: int = 5, chunk: int = 50) -> tuple[np.ndarray, np.ndarray]:
     """``friction_curve`` over ``forces`` in chunks: after the first few forces the measured rate
     gives the cost; a sweep expected to take over LOUD_SECONDS says so on stderr and prints its
-    progress every PROGRESS_SECONDS (``--forces 1:1e8:100000`` ran ~20 min without a word)."""
+    progress every PROGRESS_SECONDS (``--forces 1:1e8:100000`` ran ~20 min without a word). A Ctrl-C
+    that numba dropped while it compiled (``interrupts``) is raised between the chunks."""
     import time
 
+    from microrheology import interrupts
     from microrheology.mct import friction_curve
 
     zeta, t_div = np.empty(forces.size), np.empty(forces.size)
@@ -126,8 +128,10 @@ def curve(args, forces: np.ndarray, host, first: int = 5, chunk: int = 50) -> tu
     while i < forces.size:
         j = min(forces.size, i + (first if i == 0 else chunk))
         try:
+            interrupts.check()  # one dropped while the host's or the last chunk's kernels compiled
             zeta[i:j], t_div[i:j] = friction_curve(args.sigma, args.v_a, forces[i:j], args.closure,
                                                    args.formulation, host=host, return_status=True)
+            interrupts.check()
         except KeyboardInterrupt as exc:  # the one line of ``cli.interrupted``
             exc.interrupted_at = f"force {i + 1}/{forces.size} (F = {forces[i]:.4g})"
             exc.kept = "nothing was written (the table is written at the end); rerun the same command to start again"

@@ -73,41 +73,34 @@ KEYS = ("particles", "simulated_time", "collisions", "kicks", "wall_seconds", "c
 
 
 def run(args) -> int:
-    from microrheology.simulator import simulate
     from microrheology.simulator.parameters import INPUTS
+    from microrheology.simulator.simulation import check_inputs, run_checked
 
-    params = parameters(args)
-    params.validate(fixed={name for name, inp in INPUTS.items() if not inp.flag})  # an error offers only flags
-    check_out_flags(args)
-    from microrheology.simulator.outputs import check_out
-
-    check_out(args.out)  # before reading OUT.json: --out '' or an over-long name is one line naming out
-    if args.out is not None and not args.force:
-        done = finished(args.out, params)
+    needs_out(args)
+    # each input checked once, here (``check_inputs``); an error offers only flags
+    inputs = check_inputs(parameters(args), out=args.out, checkpoint_seconds=args.checkpoint_seconds,
+                          fixed={name for name, inp in INPUTS.items() if not inp.flag})
+    if args.out is not None and not args.force:  # read after the checks: --out '' is one line naming out
+        done = finished(args.out, inputs.params)
         if done is not None:
             print(f"simulate: {args.out}.npz and {args.out}.json are complete (this run); nothing to do "
                   "(--force recomputes it)", file=sys.stderr)
             show(done, args.json)
             return 0
-    result = simulate(params, out=args.out, restart=args.restart, checkpoint_seconds=args.checkpoint_seconds)
+    result = run_checked(inputs, restart=args.restart)
     show(result.summary, args.json)
     return 0
 
 
-def check_out_flags(args) -> None:
-    """The flags that act on --out's files need --out, and --checkpoint-seconds is a number of
-    seconds, checked before --out's completeness (``--checkpoint-seconds -1`` was accepted on a
-    complete --out, refused on a fresh one) or any work."""
-    from microrheology.simulator.outputs import checkpoint_period
-
+def needs_out(args) -> None:
+    """The flags that act on --out's files need --out (``--checkpoint-seconds 5`` without it
+    was accepted without a word)."""
     given = {"--force": args.force, "--restart": args.restart,
              "--checkpoint-seconds": args.checkpoint_seconds is not None}
     for flag, on in given.items():
         if on and args.out is None:
             raise ValueError(f"{flag} needs --out: it acts on OUT.npz, OUT.json and OUT.checkpoint.npz, and "
                              "without --out nothing is written; add --out OUT or drop the flag")
-    if args.out is not None:
-        checkpoint_period(args.checkpoint_seconds)
 
 
 def parameters(args):

@@ -25,6 +25,8 @@ from typing import Any, Callable
 
 import numpy as np
 
+from microrheology import interrupts
+
 from . import calibration, layout as S, measurements
 from .events import advance_state, positions_at, reorder_state, synchronise_state
 from .layout import NSCOL
@@ -61,6 +63,7 @@ class Run:
         self.p = p
         self.td = driving_temperature
         self.st = initial_state(p, report)
+        interrupts.check()  # a Ctrl-C dropped while the insertion compiled (``interrupts``)
         par = self.st["par"]
         s0 = par[S.SREF]
         self.t_growth = (1.0 - s0) / p.growth_rate if par[S.GROW] > 0 else 0.0
@@ -89,21 +92,37 @@ class Run:
 
     def _begin_measurement(self):
         st = self.st
-        par, ipar = st["par"], st["ipar"]
+        par = st["par"]
         t0 = par[S.TNOW]
         par[S.NEXTS] = t0
         self.t_meas0 = t0
         pos, vel = positions_at(t0, st["P"], st["I"], par[S.L_], True)
-        m = st["P"][:, S.M]
-        self.obs = {"t_meas0": np.array(t0), "nsamples": np.array(0, dtype=np.int64), "par0": par.copy(),
-                    "ipar0": ipar.copy(), "momentum0": (m[:, None] * vel).sum(0),
-                    "energy0": np.array(0.5 * np.sum(m[:, None] * vel**2))}
-        for meas in self.measurements:
-            self.obs.update(meas.begin(self, t0, pos, vel))
+        self.obs = self.first_observations(t0, pos, vel)
         self.stage, self.chunk = 2, 0
+
+    def first_observations(self, t0: float, pos: np.ndarray, vel: np.ndarray) -> dict[str, np.ndarray]:
+        """The measured-data arrays (``obs``, checkpointed as ``obs_<key>``) as the measurement stage
+        begins at ``t0`` with positions ``pos`` and velocities ``vel``: the run's own (clock,
+        sample count, the state's parameters, momentum, energy) and every measurement's ``begin``.
+        Without side effects: ``outputs.check_checkpoint`` takes their dtypes and shapes from it."""
+        st = self.st
+        m = st["P"][:, S.M]
+        obs = {"t_meas0": np.array(t0), "nsamples": np.array(0, dtype=np.int64), "par0": st["par"].copy(),
+               "ipar0": st["ipar"].copy(), "momentum0": (m[:, None] * vel).sum(0),
+               "energy0": np.array(0.5 * np.sum(m[:, None] * vel**2))}
+        for meas in self.measurements:
+            obs.update(meas.begin(self, t0, pos, vel))
+        return obs
 
     # -- one chunk
     def step(self) -> None:
+        """One chunk of the current stage. An interrupt that Python dropped (``interrupts``) is raised
+        after the compiled call it arrived in, at the latest here at the chunk's end (the run is
+        resumed from its last checkpoint, taken at a chunk's end)."""
+        self._step()
+        interrupts.check()
+
+    def _step(self) -> None:
         p, st = self.p, self.st
         P, I, par, ipar = st["P"], st["I"], st["par"], st["ipar"]
         t0w = time.perf_counter()
@@ -173,6 +192,7 @@ class Run:
         while True:
             t_before = float(st["par"][S.TNOW])
             code = advance_state(st, t_stop, MAX_EVENTS_PER_CALL, buf)
+            interrupts.check()  # after each compiled call: a Ctrl-C numba dropped while compiling it
             if code != 0 and float(st["par"][S.TNOW]) <= t_before:
                 raise SimulationStuckError(
                     f"simulated time stuck at t = {t_before!r} after {MAX_EVENTS_PER_CALL} events "

@@ -5,10 +5,11 @@ import dataclasses
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Collection
 
 import numpy as np
 
+from microrheology import interrupts
 from microrheology.provenance import check_space, provenance
 
 from . import cost, limits
@@ -29,20 +30,48 @@ class SimulationResult:
     arrays: dict[str, np.ndarray]
 
 
+@dataclass(frozen=True)
+class CheckedInputs:
+    """The inputs of one run, each checked once where it enters (``check_inputs``): what
+    ``run_checked`` runs."""
+    params: SimulationParameters
+    out: Path | None
+    checkpoint_seconds: float
+
+
+def check_inputs(params: SimulationParameters | None = None, out: str | os.PathLike | None = None,
+                 checkpoint_seconds: float | None = None, fixed: Collection[str] = (), **kwargs) -> CheckedInputs:
+    """Check the inputs of ``simulate`` (same arguments), without computing anything: the parameters
+    (``validate``; ``fixed``: the fields the caller cannot set, as there), the clock of an "auto"
+    run at the Enskog estimate its calibration starts from, ``out`` (``check_out``) and the
+    checkpoint period (``checkpoint_period``). ``params`` is a ``SimulationParameters`` (a dict is
+    a TypeError: pass its fields as keywords)."""
+    if params is not None and not isinstance(params, SimulationParameters):
+        raise TypeError(f"simulate takes a SimulationParameters (or its fields as keyword arguments), got "
+                        f"{type(params).__name__}: simulate(SimulationParameters(**d)) or simulate(**d)")
+    p = params if params is not None else SimulationParameters(**kwargs)
+    if params is not None and kwargs:
+        p = dataclasses.replace(p, **kwargs)
+    p.validate(fixed)
+    if p.driving_temperature == "auto" and p.bare_friction > 0:  # before the calibration's runs
+        limits.check_auto_clock(p, float(enskog_driving_temperature(p.packing_fraction, p.restitution,
+                                                                    p.bare_friction, p.small_fraction)))
+    return CheckedInputs(p, check_out(out), checkpoint_period(checkpoint_seconds))
+
+
 def simulate(params: SimulationParameters | None = None, out: str | os.PathLike | None = None,
              checkpoint_seconds: float | None = None, show_progress: bool = True, restart: bool = False,
              calibrate_into: str | os.PathLike | None = None, **kwargs) -> SimulationResult:
     """Run one simulation; with ``out``, write OUT.npz + OUT.json (checkpoint OUT.checkpoint.npz).
 
-    A checkpoint left by an interrupted run with the same parameters is resumed; the output is then
-    bit-identical to an uninterrupted run (wall times aside). ``restart=True`` discards it (an
-    unreadable checkpoint, or one that fails ``check_checkpoint``, is an error naming the file, not
-    silently replaced). The run holds OUT's lock (``output_lock``: a second writer of the same
-    ``out`` is refused) and first removes the temporary files a killed run left beside OUT; an
-    interrupt (Ctrl-C, or SIGTERM through ``cli``) leaves the last checkpoint and says where the
-    run was (``interrupted_at`` and ``kept`` on the exception). ``params`` is a
-    ``SimulationParameters`` (a dict is a TypeError: pass its fields as keywords). The parameters,
-    ``out``, the memory and the disk space the run needs are checked before anything is computed.
+    The inputs are checked first (``check_inputs``), then run (``run_checked``). A checkpoint left
+    by an interrupted run with the same parameters is resumed; the output is then bit-identical to
+    an uninterrupted run (wall times aside). ``restart=True`` discards it (an unreadable
+    checkpoint, or one that fails ``check_checkpoint``, is an error naming the file, not silently
+    replaced). The run holds OUT's lock (``output_lock``: a second writer of the same ``out`` is
+    refused) and first removes the temporary files a killed run left beside OUT; an interrupt
+    (Ctrl-C, or SIGTERM through ``cli``; every one counts, ``interrupts``) leaves the last
+    checkpoint and says where the run was (``interrupted_at`` and ``kept`` on the exception).
     ``checkpoint_seconds``: between checkpoints (default $MICRORHEOLOGY_CHECKPOINT_SECONDS, else
     60; 0: after every chunk). OUT.npz and OUT.json appear together or not at all; a checkpoint
     that a full disk refuses keeps the previous one and the run goes on. With ``show_progress``,
@@ -50,22 +79,19 @@ def simulate(params: SimulationParameters | None = None, out: str | os.PathLike 
     ``calibrate_into``: where a missing calibration of an "auto" run is written (the campaign's
     data/calibration/; default the user's calibration folder, ``calibration``).
     """
-    if params is not None and not isinstance(params, SimulationParameters):
-        raise TypeError(f"simulate takes a SimulationParameters (or its fields as keyword arguments), got "
-                        f"{type(params).__name__}: simulate(SimulationParameters(**d)) or simulate(**d)")
-    p = params if params is not None else SimulationParameters(**kwargs)
-    if params is not None and kwargs:
-        p = dataclasses.replace(p, **kwargs)
-    p.validate()
-    if p.driving_temperature == "auto" and p.bare_friction > 0:  # before the calibration's runs
-        limits.check_auto_clock(p, float(enskog_driving_temperature(p.packing_fraction, p.restitution,
-                                                                    p.bare_friction, p.small_fraction)))
+    return run_checked(check_inputs(params, out, checkpoint_seconds, **kwargs), show_progress, restart,
+                       calibrate_into)
+
+
+def run_checked(inputs: CheckedInputs, show_progress: bool = True, restart: bool = False,
+                calibrate_into: str | os.PathLike | None = None) -> SimulationResult:
+    """``simulate`` of inputs that ``check_inputs`` has checked: the memory and the disk space the
+    run needs are checked before anything is computed, then it runs (``simulate``'s docstring)."""
+    p, out, every = inputs.params, inputs.out, inputs.checkpoint_seconds
     check_memory(p)
-    out = check_out(out)
-    every = checkpoint_period(checkpoint_seconds)
     if out is not None:
         check_space(out.parent, cost.disk_bytes(p, memory_estimate(p)), "out")
-    with output_lock(out):
+    with interrupts.counted(), output_lock(out):
         if out is not None:
             remove_temporaries(out)
         ck = Path(str(out) + ".checkpoint.npz") if out is not None else None
@@ -100,15 +126,21 @@ def simulate(params: SimulationParameters | None = None, out: str | os.PathLike 
                                                max_overlap=summary["max_overlap"],
                                                simulator_version=SIMULATOR_VERSION,
                                                engine_fingerprint=engine_fingerprint())
+            interrupts.check()  # the results' and the fingerprint's compiled calls are done
             if out is not None:
                 write_outputs(out, summary, arrays)
                 if ck is not None and ck.exists():
                     ck.unlink()
-        except KeyboardInterrupt as exc:  # Ctrl-C, SIGTERM (``cli.Terminated``): the one line of ``cli.interrupted``
+        except BaseException as caught:  # Ctrl-C, SIGTERM: the one line of ``cli.interrupted``
+            exc = interrupts.raised_for(caught)  # also a SystemError or compiler error that one caused
+            if exc is None:
+                raise
             exc.interrupted_at = (f"{('growth', 'equilibration', 'measurement', 'the results')[run.stage]}, chunk "
                                   f"{run.chunks_done()}/{run.total_chunks()}" if run is not None else "the set-up")
             exc.kept = (f"the checkpoint {ck} is kept, rerun the same command to resume" if ck is not None
                         and ck.exists() else "no checkpoint was written yet, rerun the same command to start again"
                         if ck is not None else "nothing is kept without --out, rerun the same command to start again")
-            raise
+            if exc is caught:
+                raise
+            raise exc from None
     return SimulationResult(summary, arrays)
