@@ -133,9 +133,9 @@ def test_leftover_temporary_files_are_removed_at_the_next_start(tmp_path):
 
 
 # ---------------------------------------------------------------- corrupted checkpoints
-def _checkpoint(tmp_path, chunks=3):
+def _checkpoint(tmp_path, chunks=3, measure=()):
     """A real checkpoint of TINY after ``chunks`` chunks, as ``simulate`` writes it, and its arrays."""
-    p = SimulationParameters(**TINY)
+    p = SimulationParameters(**TINY, measure=measure)
     run = Run(p, 1.0)  # TINY: driving_temperature 1
     for _ in range(chunks):
         run.step()
@@ -156,17 +156,30 @@ CORRUPTIONS = {
     "missing array": (lambda a: a.pop("st_rng"), "st_rng is missing"),
     "stage out of range": (lambda a: a.update(run_stage=np.array(7)), "stage 7"),
     "other radii": (lambda a: a["st_P"].__setitem__((slice(None), S.R), 1.0), "radii or masses"),
-    "text as a measurement": (lambda a: a.update(obs_nsamples=np.array("x")), "obs_nsamples holds"),
+    "text as a measurement": (lambda a: a.update(obs_nsamples=np.array("x")), "obs_nsamples is <U1 ()"),
+    # the measured data against what this run's measurements keep (they were checked for numbers only)
+    "measured array of a wrong shape": (lambda a: a.update(obs_vsums=a["obs_vsums"][:3]),
+                                        "obs_vsums is float64 (3,), a run of these parameters holds float64 (5,)"),
+    "measured array of a wrong dtype": (lambda a: a.update(obs_cre=a["obs_cre"].astype(np.float32)),
+                                        "obs_cre is float32"),
+    "measured rows of a wrong width": (lambda a: a.update(obs_psi6=np.zeros((2, 3))),
+                                       "obs_psi6 is float64 (2, 3), a run of these parameters holds float64 (any, 2)"),
+    "measured integer of a wrong dtype": (lambda a: a.update(obs_nsamples=a["obs_nsamples"].astype(np.float64)),
+                                          "obs_nsamples is float64 ()"),
+    "measured array missing": (lambda a: a.pop("obs_hist"), "obs_hist is missing (it is measuring)"),
+    "measured data of another run": (lambda a: a.update(obs_map_box=np.zeros((4, 4, 3))),
+                                     "measured data this run does not keep: obs_map_box"),
 }
+MEASURING = {name for name in CORRUPTIONS if "measure" in name}
 
 
 @pytest.mark.parametrize("name", sorted(CORRUPTIONS))
 def test_a_corrupted_checkpoint_is_one_line_naming_restart(tmp_path, name):
     """Each was resumed silently or ended in an IndexError, ZeroDivisionError or KeyError."""
-    p, ck, arrays = _checkpoint(tmp_path, chunks=4 if name == "text as a measurement" else 3)
+    p, ck, arrays = _checkpoint(tmp_path, chunks=4 if name in MEASURING else 3)
     corrupt, message = CORRUPTIONS[name]
-    if name == "text as a measurement" and "obs_nsamples" not in arrays:
-        pytest.fail("the checkpoint is not measuring yet: take it later")
+    if name in MEASURING and int(arrays["run_stage"]) != 2:
+        pytest.fail("the checkpoint is not measuring: take it later")
     corrupt(arrays)
     np.savez(ck, **arrays)
     with pytest.raises(ValueError) as err:
@@ -177,8 +190,12 @@ def test_a_corrupted_checkpoint_is_one_line_naming_restart(tmp_path, name):
     simulate(p, out=tmp_path / "run", show_progress=False, restart=True)  # what the line says works
 
 
-def test_a_sound_checkpoint_passes_the_check_and_resumes_bit_identically(tmp_path):
-    p, ck, _ = _checkpoint(tmp_path)
+@pytest.mark.parametrize("chunks, measure", [(0, ()), (3, ("maps", "transverse_current"))])
+def test_a_sound_checkpoint_passes_the_check_and_resumes_bit_identically(tmp_path, chunks, measure):
+    """Also one taken while measuring, with every optional measurement (the rows of the motion
+    blocks and of psi6 grow as it measures: only their width is fixed)."""
+    p, ck, saved = _checkpoint(tmp_path, chunks, measure)
+    assert (int(saved["run_stage"]) == 2) == bool(measure) and (not measure or saved["obs_psi6"].shape[0] > 0)
     resumed = simulate(p, out=tmp_path / "run", show_progress=False)
     whole = simulate(p, show_progress=False)
     assert resumed.arrays.keys() == whole.arrays.keys()

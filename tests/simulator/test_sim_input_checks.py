@@ -116,3 +116,27 @@ def test_negative_numbers_in_any_notation_are_values_and_the_options_are_describ
     sub = build_parser()._subparsers._group_actions[0].choices["simulate"]
     assert sub.description and "checkpoint" in sub.description
     assert next(a for a in sub._actions if a.dest == "seed").help
+
+
+def test_each_input_is_checked_once(tmp_path, monkeypatch):
+    """Each input checked once, where it enters (issue 32): validate(), check_out and
+    checkpoint_period ran in the command line and again in simulate()."""
+    from microrheology.simulator import outputs
+
+    calls = collections.Counter()
+
+    def counting(name, f):
+        def wrapped(*args, **kwargs):
+            calls[name] += 1
+            return f(*args, **kwargs)
+        return wrapped
+
+    monkeypatch.setattr(SimulationParameters, "validate", counting("validate", SimulationParameters.validate))
+    for module in (outputs, simulation):
+        for name in ("check_out", "checkpoint_period"):
+            monkeypatch.setattr(module, name, counting(name, getattr(module, name)))
+    assert main([*CLI_TINY, "--out", str(tmp_path / "run"), "--checkpoint-seconds", "0"]) == 0
+    assert calls == {"validate": 1, "check_out": 1, "checkpoint_period": 1}
+    calls.clear()
+    simulate(SimulationParameters(**TINY), out=tmp_path / "lib", show_progress=False)
+    assert calls == {"validate": 1, "check_out": 1, "checkpoint_period": 1}

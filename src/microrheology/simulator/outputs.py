@@ -260,38 +260,56 @@ FINITE_COLUMNS = (S.X, S.Y, S.VX, S.VY, S.AX, S.AY, S.R, S.M, S.PT)
 
 
 def check_checkpoint(ck: Path, saved: dict[str, np.ndarray], run) -> None:
-    """A checkpoint (``read_checkpoint``) whose key matches is checked before ``run`` (a new
-    ``run.Run`` of the same parameters) loads it: every array the run holds present with its dtype
-    and shape, its stage and chunk in range, the measured arrays numbers, positions, velocities
-    and the clock finite, and its box, radii and masses those of this run. A bad one is a
-    ValueError naming the file, the first fault and --restart (it was resumed silently with a
-    wrong dtype, or ended in an IndexError, ZeroDivisionError or KeyError)."""
+    """The one checker of a checkpoint (``read_checkpoint``) whose key matches, before ``run`` (a
+    new ``run.Run`` of the same parameters) loads it: every array the run holds present with its
+    dtype and shape, its stage and chunk in range, its measured data (``obs_*``) exactly the
+    arrays this run's measurements keep (``expected_arrays``), positions, velocities and the
+    clock finite, and its box, radii and masses those of this run. A bad one is a ValueError
+    naming the file, the first fault and --restart (it was resumed silently with a wrong dtype,
+    or ended in an IndexError, ZeroDivisionError or KeyError)."""
     def bad(why: str):
         raise ValueError(f"checkpoint {ck} is not a valid checkpoint of this run: {why}; delete it, or rerun with "
                          f"{RESTART}")
 
-    fresh = run.state_arrays()
-    for name, ref in fresh.items():
-        if name.startswith("obs_"):  # a new run has not begun measuring: checked below
-            continue
+    for name in ("run_stage", "run_chunk"):
         if name not in saved:
             bad(f"{name} is missing")
-        a = saved[name]
-        if a.dtype != ref.dtype or a.shape != ref.shape:
-            bad(f"{name} is {a.dtype} {a.shape}, a run of these parameters holds {ref.dtype} {ref.shape}")
+        if saved[name].shape != () or saved[name].dtype.kind not in "iu":
+            bad(f"{name} is {saved[name].dtype} {saved[name].shape}, not one integer")
     stage, chunk = int(saved["run_stage"]), int(saved["run_chunk"])
     chunks = (run.n_growth, run.n_eq, run.n_meas, 0)
     if not 0 <= stage <= 3 or not 0 <= chunk <= chunks[stage]:
         bad(f"stage {stage}, chunk {chunk} is outside the run's stages and chunks {chunks}")
-    for name, a in saved.items():
-        if name.startswith("obs_") and a.dtype.kind not in "biuf":
-            bad(f"{name} holds {a.dtype}, not numbers")
-    if stage >= 2 and "obs_nsamples" not in saved:
-        bad("it is measuring but obs_nsamples is missing")
+    expected = expected_arrays(run, measuring=stage >= 2)
+    for name, ref in expected.items():
+        if name not in saved:
+            bad(f"{name} is missing" + (" (it is measuring)" if name.startswith("obs_") else ""))
+        a = saved[name]
+        grows = name.startswith("obs_") and ref.ndim > 0 and ref.shape[0] == 0  # rows appended as it measures
+        shape_ok = a.shape[1:] == ref.shape[1:] and a.ndim == ref.ndim if grows else a.shape == ref.shape
+        if a.dtype != ref.dtype or not shape_ok:
+            held = f"{ref.dtype} (any, {', '.join(map(str, ref.shape[1:]))})" if grows else f"{ref.dtype} {ref.shape}"
+            bad(f"{name} is {a.dtype} {a.shape}, a run of these parameters holds {held}")
+    extra = sorted(k for k in saved if k.startswith("obs_") and k not in expected)
+    if extra:
+        bad(f"it holds measured data this run does not keep{' before measuring' if stage < 2 else ''}: "
+            f"{', '.join(extra[:3])}{' ...' if len(extra) > 3 else ''}")
     P, par = saved["st_P"], saved["st_par"]
     if not np.isfinite(P[:, FINITE_COLUMNS]).all() or not np.isfinite(par[S.TNOW]):
         bad("positions, velocities or the clock are not finite")
-    ref_P = fresh["st_P"]
-    if (par[S.L_] != fresh["st_par"][S.L_] or not np.array_equal(np.sort(P[:, S.R]), np.sort(ref_P[:, S.R]))
-            or not np.array_equal(np.sort(P[:, S.M]), np.sort(ref_P[:, S.M]))):
+    fresh_P, fresh_par = run.st["P"], run.st["par"]
+    if (par[S.L_] != fresh_par[S.L_] or not np.array_equal(np.sort(P[:, S.R]), np.sort(fresh_P[:, S.R]))
+            or not np.array_equal(np.sort(P[:, S.M]), np.sort(fresh_P[:, S.M]))):
         bad("its box, radii or masses are not those of this run's parameters")
+
+
+def expected_arrays(run, measuring: bool) -> dict[str, np.ndarray]:
+    """What a checkpoint of ``run`` (a new ``run.Run``) holds: its state arrays (``state_arrays``)
+    and, once ``measuring``, the measured data as the measurement stage begins
+    (``Run.first_observations``: the dtypes, and the shapes but the length of those that grow)."""
+    fresh = {k: v for k, v in run.state_arrays().items() if not k.startswith("obs_")}
+    if measuring:
+        P = run.st["P"]
+        obs = run.first_observations(float(run.st["par"][S.TNOW]), P[:, [S.X, S.Y]], P[:, [S.VX, S.VY]])
+        fresh.update({f"obs_{k}": np.asarray(v) for k, v in obs.items()})
+    return fresh
