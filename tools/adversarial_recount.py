@@ -84,6 +84,12 @@ class Case:
     alone: bool = False
     #: undoes what ``prepare`` did outside the tampered paths (called with the Context)
     cleanup: Callable | None = None
+    #: what the output of an exit 0 must contain (a case that only succeeds: ``says``)
+    output: str | None = None
+
+    def __post_init__(self):
+        if self.codes == (0,) and self.output is None:
+            self.output, self.says = self.says, None
 
 
 @dataclasses.dataclass
@@ -220,7 +226,7 @@ def value_cases() -> list[Case]:
         for value in BAD_VALUES:
             # a value the run can honour (a pull along -x, a slope of -1) is run: exit 0
             cases.append(Case("bad value", f"simulate {flag} {value!r}", sim({flag: value}), (0, 2),
-                              (name, flag, "driving_temperature" if flag == "--bare-friction" else name)))
+                              (name, flag, flag[2:], "driving_temperature" if flag == "--bare-friction" else name)))
     for value in BAD_VALUES:
         cases.append(Case("bad value", f"simulate --checkpoint-seconds {value!r}",
                           sim({}, "--out", "run", "--checkpoint-seconds", value), (2,),
@@ -763,8 +769,8 @@ def classify(case: Case, code: int, out: str, err: str, changed: list[str]) -> s
             return f"{len(lines)} lines on stderr: " + " | ".join(lines[:3])[:200]
         if says and not any(s in (lines[-1] if lines else "") for s in says):
             return f"does not name {says}: " + (lines[-1] if lines else "(nothing said)")[:150]
-    elif says and not any(s in text for s in says):
-        return f"exit 0 without {says}: " + text.strip()[-150:]
+    elif case.output and case.output not in text:
+        return f"exit 0 without {case.output!r}: " + text.strip()[-150:]
     tampered = [c for c in changed if not any(c.startswith(t) for t in case.tampers)]
     if tampered:
         return "changed committed files: " + ", ".join(tampered[:3])

@@ -309,3 +309,13 @@ def test_a_calibrated_driving_temperature_the_clock_cannot_honour_is_refused_bef
     refused = "^driving_temperature 'auto' is calibrated to 1e[+]300 .*driving_temperature: "
     with pytest.raises(ValueError, match=refused):
         simulate(SimulationParameters(**dict(TINY, driving_temperature="auto")), show_progress=False)
+
+
+def test_a_pull_so_strong_that_its_friction_overflows_names_pulling_force(capsys, no_run):
+    """``--pulling-force 1e308``: a ZeroDivisionError traceback in the clock check (the friction
+    overflowed to inf, the velocity F / zeta to 0); found by tools/adversarial_recount.py."""
+    args = list(CLI_TINY)
+    args[args.index("--pulling-force") + 1] = "1e308"
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: pulling_force: the run's clock"), err
