@@ -9,6 +9,7 @@ import signal
 import subprocess
 import sys
 import time
+import warnings
 
 import numpy as np
 import pytest
@@ -316,6 +317,8 @@ def test_a_pull_so_strong_that_its_friction_overflows_names_pulling_force(capsys
     overflowed to inf, the velocity F / zeta to 0); found by tools/adversarial_recount.py."""
     args = list(CLI_TINY)
     args[args.index("--pulling-force") + 1] = "1e308"
-    assert main(args) == 2
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # an overflow warning was a second and third line
+        assert main(args) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("error: pulling_force: the run's clock"), err

@@ -88,8 +88,9 @@ def event_times(p, auto_temperature: float = 1.0) -> list[tuple[float, str, str]
     if p.intruder and force > 0:
         l0 = float(free_path(host_number_densities(p.packing_fraction, p.small_fraction), R_INTRUDER,
                              np.array(HOST_RADII)))
-        zeta = float(friction(force, p.bare_friction, M_INTRUDER, l0))
-        # a force so large that the friction overflows (1e308): the intruder's free time is 0, refused
+        with np.errstate(over="ignore"):  # a force so large that the friction overflows (1e308): said below
+            zeta = float(friction(force, p.bare_friction, M_INTRUDER, l0))
+        # then the intruder's free time is 0, and the run is refused naming pulling_force
         velocity = force / zeta if math.isfinite(zeta) and zeta > 0 else math.inf
         out.append((l0 / velocity, f"the intruder's mean free time at v ~ {velocity:.3g}", "pulling_force"))
         if p.min_bounce > 0:
