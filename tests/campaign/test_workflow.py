@@ -12,7 +12,6 @@ from microrheology import paths
 from microrheology.campaign import checksums, plan as campaign_plan, status as campaign_status, tables, verify, workflow
 from microrheology.campaign import executors, sweep, tasks as campaign
 from microrheology.cli import main
-from microrheology.simulator import SimulationParameters, cost
 
 
 def _tiny(force=5.0, seed=1, **kw):
@@ -304,9 +303,8 @@ def test_status_flags_the_state_points_above_their_error_target():
     assert row["relative_error"] > campaign_status.ERROR_TARGET
     need = 400.0 * ((row["relative_error"] / 0.05) ** 2 - 1)
     assert row["extra_time"] == pytest.approx(need) and row["extra_runs"] == -(-need // 300.0)
-    # each extra run priced by the cost model as a run of the point's longest length and equilibration
-    run = SimulationParameters(**dict(records[2]["parameters"], duration=300.0, equilibration=10.0), seed=1)
-    assert row["extra_cpu_hours"] == pytest.approx(row["extra_runs"] * cost.seconds(run)[0] / 3600)
+    # each extra run priced at the point's own wall seconds per particle-time unit
+    assert row["extra_cpu_hours"] == pytest.approx(row["extra_runs"] * 310.0 * (200.0 / 420.0) / 3600)
     text = campaign_status.error_target_report(records)
     assert "above the error target (5 % at F >= 2; 1)" in text and "F 20 N 100" in text
     assert campaign_status.error_target_report(records[:1]) == ""

@@ -138,23 +138,19 @@ def test_small_force_budget(tmp_path):
     assert nums["CampNoiseRatioNine"] == f"{(2 / zeta_model(2)) ** 2 / (5 / zeta_model(5)) ** 2:.2f}"
 
 
-def test_campaign_cost_accounting(monkeypatch):
-    """Cached runs count their wall seconds; missing ones are priced by the cost model
-    (simulator/cost.py, here a price of known answer: N x (duration + equilibration) x 1e-3 s)."""
-    from microrheology.simulator import cost
-
-    monkeypatch.setattr(cost, "seconds", lambda p: (1e-3 * p.particles * (p.duration + p.equilibration), "test"))
+def test_campaign_cost_accounting():
+    """Cached runs count their wall seconds; missing ones are priced from the cached runs most like
+    them (campaign/status.py)."""
     plan = {"friction": campaign_plan.plan()["friction"][:4], "density": campaign_plan.plan()["density"][:2]}
     done = plan["friction"][:2]
     recs = [dict(key=t.key(), parameters=t.parameters, wall_seconds=3600.0) for t in done]
     table, numbers = claims.campaign_cost(recs, plan, workers=2)
-
-    def price(tasks):  # CPU hours
-        return sum(1e-3 * t.parameters["particles"] * (t.parameters["duration"] + t.parameters["equilibration"])
-                   for t in tasks) / 3600
-
-    left, left_d = price(plan["friction"][2:]), price(plan["density"])
+    length = lambda t: t.parameters["duration"] + t.parameters["equilibration"]  # noqa: E731
+    left = sum(length(t) for t in plan["friction"][2:]) * 7200.0 / sum(length(t) for t in done) / 3600
     assert f"\\texttt{{friction}} & 4 & 2 & 2.00 & {left:.3g}\\\\" in table
+    # density has no cached run of its own: priced per particle-time unit from the cached runs of
+    # the same restitution in the other sweep (same N here, so in time units)
+    left_d = sum(length(t) for t in plan["density"]) * 7200.0 / sum(length(t) for t in done) / 3600
     assert f"\\texttt{{density}} & 2 & 0 & 0.00 & {left_d:.3g}\\\\" in table
     assert numbers["CampCoreWallHours"] == f"{(2 + left + left_d) / 2:.2g}"
     assert numbers["CampAllWallHours"] == f"{(2 + left + left_d) / 2:.3g}"

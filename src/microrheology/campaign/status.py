@@ -108,7 +108,7 @@ def status_report(plan: dict, records: list[dict], workers: int) -> str:
     todo = [r for r in status if r["cached"] < r["planned"]]
     if todo:
         lines.append("unfinished state points (friction error from all cached runs of the point; CPU h left:"
-                     " the cached runs most like it):")
+                     " the cached runs most like it, else simulator/cost.py's estimate):")
     for r in todo:
         point = StatePoint.of_row(r)
         row = table.get(point)
