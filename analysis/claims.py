@@ -35,7 +35,7 @@
 
 # %%
 from microrheology import paths
-from microrheology.campaign import verify
+from microrheology.campaign import reader as campaign_data
 from microrheology.plotting import write_generated
 from microrheology.report import audit, claims, latex
 
@@ -77,7 +77,7 @@ if HAVE_DATA:
         "error_check.tex": claims.error_check(camp.records),
         "fits_table.tex": claims.fits_table(camp),
     }
-    verification = verify.read_verification(paths.VERIFICATION_TABLE)
+    verification = campaign_data.read_verification(paths.VERIFICATION_TABLE)
     texts["provenance_audit.tex"] = audit.audit_table(audit.audit_rows(camp.records, verification))
     texts["provenance_audit_numbers.tex"] = audit.AUDIT_NUMBERS.text(audit.audit_numbers(camp.records, verification))
 else:

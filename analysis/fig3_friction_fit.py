@@ -34,7 +34,7 @@
 import numpy as np
 
 from microrheology import fit, mct
-from microrheology.campaign import plan as campaign_plan, tables
+from microrheology.campaign import reader as campaign_data
 from microrheology import paths
 from microrheology.paths import DATA_DIR
 from microrheology.plotting import figure, placeholder_figure, save_figure, write_generated
@@ -58,7 +58,7 @@ if missing:
 
 # %%
 if not missing:
-    rows = tables.read_table(FRICTION)
+    rows = campaign_data.read_table(FRICTION)
     forces_model = np.logspace(-1, np.log10(5000), 40)
     colors = {0.9: "C0", 0.7: "C1", 0.1: "C2"}
     fig = figure(2.8)
@@ -66,7 +66,7 @@ if not missing:
     lines, dropped = [], []
     friction_fits = {}
     for eps, c in colors.items():
-        main = campaign_plan.main_sweep(rows, eps)
+        main = campaign_data.main_sweep(rows, eps)
         if not main:
             print(f"no campaign data for eps = {eps} yet")
             continue

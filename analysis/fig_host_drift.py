@@ -29,7 +29,7 @@
 # %%
 import numpy as np
 
-from microrheology.campaign import plan as campaign_plan, tables
+from microrheology.campaign import reader as campaign_data
 from microrheology import paths
 from microrheology.plotting import figure, placeholder_figure, save_figure
 
@@ -40,11 +40,11 @@ if not FRICTION.exists():
 
 # %%
 if FRICTION.exists():
-    rows = tables.read_table(FRICTION)
+    rows = campaign_data.read_table(FRICTION)
     fig = figure(2.8)
     ax = fig.add_subplot(111)
     for eps, c in {0.9: "C0", 0.7: "C1", 0.1: "C2"}.items():
-        sel = [r for r in campaign_plan.main_sweep(rows, eps) if r["friction"] > 0]
+        sel = [r for r in campaign_data.main_sweep(rows, eps) if r["friction"] > 0]
         F = np.array([r["force"] for r in sel])
         z, dz = np.array([r["friction"] for r in sel]), np.array([r["friction_error"] for r in sel])
         zh = np.array([r["friction_host_frame"] for r in sel])
@@ -53,11 +53,11 @@ if FRICTION.exists():
         ax.errorbar(F, z, yerr=np.minimum(dz, 0.95 * z), fmt="o", color=c, ms=3, capsize=1.5,
                     label=rf"$\varepsilon={eps}$")
         ax.errorbar(F[ok], zh[ok], yerr=dzh[ok], fmt="o", mfc="none", color=c, ms=3.5, capsize=1.5)
-        small = tables.select(rows, packing_fraction=0.8, restitution=eps, bare_friction=1.0,
-                              particles=campaign_plan.SMALL_BOX_PARTICLES)
+        small = campaign_data.select(rows, packing_fraction=0.8, restitution=eps, bare_friction=1.0,
+                                     particles=campaign_data.SMALL_BOX_PARTICLES)
         for r in small:
             ax.errorbar([r["force"] * 1.08], [r["friction"]], yerr=[r["friction_error"]], fmt="x", color=c, ms=4)
-    ax.axhline(campaign_plan.FULL.particles * 1.0, ls="--", color="0.5", lw=0.8)  # N zeta0, zeta0 = 1
+    ax.axhline(campaign_data.FULL.particles * 1.0, ls="--", color="0.5", lw=0.8)  # N zeta0, zeta0 = 1
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel(r"$F_{ex}$")

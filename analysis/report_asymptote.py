@@ -32,7 +32,7 @@
 import numpy as np
 
 from microrheology import kinetic, large_force
-from microrheology.campaign import tables
+from microrheology.campaign import reader as campaign_data
 from microrheology.paths import FRICTION_TABLE
 from microrheology.plotting import figure, placeholder_figure, save_figure, write_generated
 from microrheology.report import asymptote as report, latex
@@ -40,7 +40,7 @@ from microrheology.report.references import boltzmann_drag
 from microrheology.simulator import SimulationParameters
 
 NUMBERS = latex.MacroFile(report.NUMBER_NAMES)
-study = report.study(tables.read_table(FRICTION_TABLE) if FRICTION_TABLE.exists() else [])
+study = report.study(campaign_data.read_table(FRICTION_TABLE) if FRICTION_TABLE.exists() else [])
 if not study.points:
     print("no tilted dense-host runs yet (make data SWEEPS=\"track zeta0_ladder track_free\")")
     for name in ("report_asymptote", "report_tilted"):

@@ -35,7 +35,7 @@ import numpy as np
 
 from microrheology import dilute_host
 from microrheology import large_force as lf
-from microrheology.campaign import plan as campaign_plan, tables
+from microrheology.campaign import reader as campaign_data
 from microrheology import paths
 from microrheology.paths import FULL_CACHE
 from microrheology.plotting import figure, placeholder_figure, save_figure, write_generated
@@ -44,9 +44,9 @@ from microrheology.report import dilute_host as dilute_report
 
 FRICTION = paths.FRICTION_TABLE
 PHIS = claims.DILUTE_PACKING_FRACTIONS
-rows = tables.read_table(FRICTION) if FRICTION.exists() else []
+rows = campaign_data.read_table(FRICTION) if FRICTION.exists() else []
 table = {phi: lf.limit_table(rows, 0.9, packing_fraction=phi) for phi in PHIS}
-big = [t for phi in PHIS for t in table[phi] if max(t["sizes"]) > campaign_plan.FULL.particles]
+big = [t for phi in PHIS for t in table[phi] if max(t["sizes"]) > campaign_data.FULL.particles]
 if not big:
     print("no dilute-host runs beyond N = 1000 yet (make data SWEEPS=dilute_host)")
     placeholder_figure("report_dilute_host", "dilute hosts vs N", "make data SWEEPS=dilute_host")
@@ -89,7 +89,7 @@ if big:
 
 # %%
 if big:
-    keys = {t.key() for t in campaign_plan.plan()["dilute_host"]}
+    keys = {t.key() for t in campaign_data.plan()["dilute_host"]}
     records = claims.campaign_records()
     dilute = dilute_host.table_rows(rows, records, PHIS)
     cache_bytes = dilute_host.cache_bytes(FULL_CACHE, keys)

@@ -33,13 +33,13 @@
 from microrheology import large_force as lf
 from microrheology import paths
 from microrheology.plotting import write_generated
-from microrheology.campaign import tables
+from microrheology.campaign import reader as campaign_data
 from microrheology.report import claims, latex
 
 FRICTION = paths.FRICTION_TABLE
 NUMBERS = latex.MacroFile(("HHDiluteRatioLow", "HHDiluteRatioHigh", "HHMaxRatio", "HHAffordable"),
                           {"HHAffordable": "(no campaign data)"})
-rows = ([r for r in tables.read_table(FRICTION) if r["force"] >= 250 and r["pull_slope"] == 0]
+rows = ([r for r in campaign_data.read_table(FRICTION) if r["force"] >= 250 and r["pull_slope"] == 0]
         if FRICTION.exists() else [])
 
 # %%

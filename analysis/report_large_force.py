@@ -36,15 +36,15 @@ from microrheology import kinetic
 from microrheology import large_force as lf
 from microrheology.paths import FRICTION_TABLE, FULL_CACHE
 from microrheology.plotting import figure, placeholder_figure, save_figure, write_generated
-from microrheology.campaign import plan as campaign_plan, tables
+from microrheology.campaign import reader as campaign_data
 from microrheology.report import claims, large_force as report
 from microrheology.report.claims.track import paper_crossover
 from microrheology.report.references import boltzmann_drag
 from microrheology.simulator import SimulationParameters
 from microrheology.system import HOST_RADII, M_INTRUDER, R_INTRUDER, host_number_densities
 
-rows = tables.read_table(FRICTION_TABLE) if FRICTION_TABLE.exists() else []
-RESTITUTIONS = campaign_plan.LARGE_FORCE.restitutions  # the sweep's (campaign/plan.py)
+rows = campaign_data.read_table(FRICTION_TABLE) if FRICTION_TABLE.exists() else []
+RESTITUTIONS = campaign_data.LARGE_FORCE.restitutions  # the sweep's (campaign/plan.py)
 table = {eps: lf.limit_table(rows, eps) for eps in RESTITUTIONS}
 big = any(max(t["sizes"]) > 1000 for eps in table for t in table[eps])
 if not big:
@@ -108,7 +108,7 @@ if big:
 # %%
 if big:
     write_generated("large_force_table.tex", report.table_tex(table))
-    tasks = campaign_plan.plan()["large_force"]
+    tasks = campaign_data.plan()["large_force"]
     share = lf.set_up_share(report.sweep_records(claims.campaign_records(), tasks))
     numbers = report.numbers(table, (paper_crossover(rows) or (None,))[0], report.cached_megabytes(tasks, FULL_CACHE),
                              share)

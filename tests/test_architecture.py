@@ -1,4 +1,5 @@
-"""The package's shape: no import cycles (function-level imports included), notebooks stay thin."""
+"""The package's shape: no import cycles (function-level imports included), the report and the notebooks
+read the campaign through one module, notebooks stay thin."""
 from __future__ import annotations
 
 import ast
@@ -14,30 +15,33 @@ def module_name(path: Path, package: Path = PACKAGE) -> str:
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
 
 
+def module_imports(source: str, mod: str, modules, is_pkg: bool = False) -> set[str]:
+    """The ``modules`` that the source of module ``mod`` imports anywhere (top level or inside functions)."""
+    found = set()
+    for node in ast.walk(ast.parse(source)):
+        targets = []
+        if isinstance(node, ast.Import):
+            targets = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = mod.split(".")[: len(mod.split(".")) - node.level + (1 if is_pkg else 0)]
+                stem = ".".join(base + ([node.module] if node.module else []))
+            else:
+                stem = node.module or ""
+            # "from pkg import sub" imports the submodule sub when there is one
+            targets = [f"{stem}.{a.name}" if f"{stem}.{a.name}" in modules else stem for a in node.names]
+        for t in targets:
+            while t and t not in modules:  # a.b.c where a.b is the module
+                t = t.rpartition(".")[0]
+            if t and t != mod:
+                found.add(t)
+    return found
+
+
 def import_graph(package: Path = PACKAGE) -> dict[str, set[str]]:
     """module -> the package modules it imports anywhere in its source (top level or inside functions)."""
     files = {module_name(f, package): f for f in package.rglob("*.py")}
-    graph: dict[str, set[str]] = {m: set() for m in files}
-    for mod, f in files.items():
-        is_pkg = f.name == "__init__.py"
-        for node in ast.walk(ast.parse(f.read_text())):
-            targets = []
-            if isinstance(node, ast.Import):
-                targets = [a.name for a in node.names]
-            elif isinstance(node, ast.ImportFrom):
-                if node.level:
-                    base = mod.split(".")[: len(mod.split(".")) - node.level + (1 if is_pkg else 0)]
-                    stem = ".".join(base + ([node.module] if node.module else []))
-                else:
-                    stem = node.module or ""
-                # "from pkg import sub" imports the submodule sub when there is one
-                targets = [f"{stem}.{a.name}" if f"{stem}.{a.name}" in files else stem for a in node.names]
-            for t in targets:
-                while t and t not in files:  # a.b.c where a.b is the module
-                    t = t.rpartition(".")[0]
-                if t and t != mod:
-                    graph[mod].add(t)
-    return graph
+    return {mod: module_imports(f.read_text(), mod, files, f.name == "__init__.py") for mod, f in files.items()}
 
 
 def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
@@ -93,6 +97,85 @@ def test_package_has_no_import_cycle():
     graph = import_graph()
     assert "microrheology.simulator.run" in graph
     assert cycles(graph) == []
+
+
+#: the one campaign module the report and the notebooks read the campaign through, so that the
+#: campaign's internals (plan, tables, tasks, ...) can move without touching them
+CAMPAIGN = "microrheology.campaign"
+CAMPAIGN_READER = "microrheology.campaign.reader"
+
+
+def bypasses(graph: dict[str, set[str]], reader: str = CAMPAIGN_READER, campaign: str = CAMPAIGN) -> dict:
+    """module -> the modules of ``campaign`` (the package itself included) it imports other than ``reader``."""
+    inside = {m: {t for t in ts if (t == campaign or t.startswith(campaign + ".")) and t != reader}
+              for m, ts in graph.items()}
+    return {m: ts for m, ts in inside.items() if ts}
+
+
+def test_the_bypass_finder_sees_a_direct_import(tmp_path):
+    pkg = tmp_path / "pkg"
+    for d in ("campaign", "report"):
+        (pkg / d).mkdir(parents=True)
+        (pkg / d / "__init__.py").write_text("")
+    (pkg / "__init__.py").write_text("")
+    (pkg / "campaign" / "plan.py").write_text("")
+    (pkg / "campaign" / "reader.py").write_text("from pkg.campaign.plan import FULL\n")
+    (pkg / "report" / "good.py").write_text("from pkg.campaign import reader\n")
+    (pkg / "report" / "bad.py").write_text("from pkg.campaign import reader\n"
+                                           "def f():\n    from ..campaign import plan\n")
+    (pkg / "report" / "worse.py").write_text("import pkg.campaign\n")
+    g = {m: ts for m, ts in import_graph(pkg).items() if m.startswith("pkg.report")}
+    assert bypasses(g, "pkg.campaign.reader", "pkg.campaign") == {"pkg.report.bad": {"pkg.campaign.plan"},
+                                                                  "pkg.report.worse": {"pkg.campaign"}}
+
+
+def test_the_report_reads_the_campaign_through_the_reader_only():
+    graph = import_graph()
+    assert CAMPAIGN_READER in graph and graph["microrheology.report.claims.data"] >= {CAMPAIGN_READER}
+    report = {m: ts for m, ts in graph.items() if m == "microrheology.report" or m.startswith("microrheology.report.")}
+    assert not bypasses(report), f"report modules importing the campaign past {CAMPAIGN_READER}: {bypasses(report)}"
+
+
+def test_the_notebooks_read_the_campaign_through_the_reader_only():
+    modules = set(import_graph())
+    graph = {f.name: module_imports(f.read_text(), f"analysis.{f.stem}", modules)
+             for f in sorted((REPO_ROOT / "analysis").glob("*.py"))}
+    assert any(CAMPAIGN_READER in ts for ts in graph.values())
+    assert not bypasses(graph), f"notebooks importing the campaign past {CAMPAIGN_READER}: {bypasses(graph)}"
+
+
+def reader_names(source: str, reader: str = CAMPAIGN_READER) -> set[str]:
+    """The names a source reads from ``reader``: attributes of the name it binds the module to
+    (``from pkg import reader as r``: ``r.x``) and the names it imports from it."""
+    tree = ast.parse(source)
+    package, _, leaf = reader.rpartition(".")
+    bound, names = set(), set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and not node.level and node.module == reader:
+            names |= {a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom) and not node.level and node.module == package:
+            bound |= {a.asname or a.name for a in node.names if a.name == leaf}
+        elif isinstance(node, ast.Import):
+            bound |= {a.asname for a in node.names if a.name == reader and a.asname}
+    return names | {n.attr for n in ast.walk(tree) if isinstance(n, ast.Attribute)
+                    and isinstance(n.value, ast.Name) and n.value.id in bound}
+
+
+def test_reader_names_sees_attributes_and_imported_names():
+    src = ("from microrheology.campaign import reader as c\nfrom microrheology.campaign.reader import FULL\n"
+           "x = c.select(c.read_table(p), force=c.FULL.particles)\nother.plan()\n")
+    assert reader_names(src) == {"FULL", "select", "read_table"}
+    assert reader_names("import microrheology.campaign.reader as r\nr.plan()\n") == {"plan"}
+
+
+def test_the_reader_exports_exactly_what_the_report_and_the_notebooks_read():
+    from microrheology.campaign import reader
+
+    files = [*(PACKAGE / "report").rglob("*.py"), *(REPO_ROOT / "analysis").glob("*.py")]
+    read = set().union(*(reader_names(f.read_text()) for f in files))
+    assert read <= set(reader.__all__), f"read past the reader's __all__: {read - set(reader.__all__)}"
+    assert set(reader.__all__) <= read, f"exported, read by no one: {set(reader.__all__) - read}"
+    assert all(hasattr(reader, n) for n in reader.__all__)
 
 
 def _script_lines(text: str) -> int:

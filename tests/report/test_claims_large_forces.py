@@ -127,15 +127,16 @@ def test_density_and_dilute_law_need_an_undisturbed_host(monkeypatch):
 
 
 def test_the_sqrt_law_row_judges_every_restitution_of_the_large_force_sweep(monkeypatch):
-    """The restitutions come from the sweep's settings (plan.LARGE_FORCE): a sweep with eps 0.7 gets
-    its own part of the row, one without eps 0.1 none."""
+    """The restitutions come from the sweep's settings (plan.LARGE_FORCE, as the report reads it:
+    campaign.reader.LARGE_FORCE): a sweep with eps 0.7 gets its own part of the row, one without eps
+    0.1 none."""
     import dataclasses
 
-    from microrheology.campaign import plan as campaign_plan
+    from microrheology.campaign import reader as campaign_data
 
     table = both(sqrt_table()) + [dict(r, restitution=0.7) for r in sqrt_table()]
     assert "\\varepsilon=0.7" not in lf.sqrt_law_claims(table)[0].number
-    monkeypatch.setattr(campaign_plan, "LARGE_FORCE", dataclasses.replace(campaign_plan.LARGE_FORCE,
+    monkeypatch.setattr(campaign_data, "LARGE_FORCE", dataclasses.replace(campaign_data.LARGE_FORCE,
                                                                           restitutions=(0.9, 0.7)))
     law = lf.sqrt_law_claims(table)[0]
     assert "$\\varepsilon=0.7$" in law.number and "\\varepsilon=0.1" not in law.number and law.verdict == "yes"

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from microrheology import drift
-from microrheology.campaign import plan as campaign_plan, tables
+from microrheology.campaign import plan as campaign_plan, reader as campaign_data, tables
 from microrheology.campaign import tasks as campaign_tasks
 from microrheology.report import claims
 from microrheology.report.claims import host
@@ -78,6 +78,16 @@ def test_campaign_records_are_the_plans_valid_entries(tmp_path):
     (tmp_path / f"{keys[2]}.json").write_text(json.dumps(_cache_record(tasks[2], complete=False)))
     assert [r["key"] for r in claims.campaign_records(tmp_path)] == keys[:2]
     assert campaign_tasks.load_valid(tmp_path, other.key()) is not None  # valid, but no task of the plan
+
+
+def test_cached_records_are_the_valid_entries_of_the_tasks_in_order_each_once(tmp_path):
+    tasks = campaign_plan.plan()["friction"][:4]
+    for t in tasks[:3]:
+        (tmp_path / f"{t.key()}.json").write_text(json.dumps(_cache_record(t)))
+    (tmp_path / f"{tasks[1].key()}.json").write_text(json.dumps(_cache_record(tasks[1], complete=False)))
+    found = campaign_data.cached_records([tasks[2], tasks[0], tasks[1], tasks[3], tasks[0]], tmp_path)
+    keys = [r["key"] for r in found]
+    assert keys == [tasks[2].key(), tasks[0].key()]  # task order, the repeated task once, invalid and missing out
 
 
 def test_friction_points_and_fit_needs_six_forces():

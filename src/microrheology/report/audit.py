@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 
-from microrheology.campaign import verify
+from microrheology.campaign import reader as campaign_data
 from microrheology.report import latex
 
 AUDIT_NUMBERS = latex.MacroFile(
@@ -25,7 +25,7 @@ def _engine(record: dict) -> str:
 
 
 def _tree(git: dict | None) -> str:
-    return {True: "dirty", False: "clean"}.get(verify.dirty_flag(git), "unknown")
+    return {True: "dirty", False: "clean"}.get(campaign_data.dirty_flag(git), "unknown")
 
 
 def audit_rows(records: list[dict], verification: dict[str, dict]) -> list[dict]:

@@ -14,9 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from microrheology import large_force, track, track_study
-from microrheology.campaign import plan as campaign_plan, tables, tasks
-from microrheology.campaign.tables import select
-from microrheology.campaign.point import AXIAL_SLOPE
+from microrheology.campaign import reader as campaign_data
 from microrheology.paths import FRICTION_TABLE, FULL_CACHE, RUNS_TABLE
 from microrheology.report import latex
 from microrheology.simulator.observables import Z_STATIONARY
@@ -58,15 +56,16 @@ def arrays(record: dict, cache: Path = FULL_CACHE) -> dict:
 
 def load(friction: Path = FRICTION_TABLE, cache: Path = FULL_CACHE) -> TrackStudy:
     """The friction rows and the track sweep's cached records, reduced (``track_study``)."""
-    rows = tables.read_table(friction) if Path(friction).exists() else []
-    records = [r for t in campaign_plan.track_tasks() if (r := tasks.load_valid(cache, t.key())) is not None]
+    rows = campaign_data.read_table(friction) if Path(friction).exists() else []
+    records = campaign_data.cached_records(campaign_data.track_tasks(), cache)
     study = TrackStudy(rows, records)
     # every cached dilute-host run of the plan (the dilute_host sweep and the extra seeds of other sweeps)
-    keys = dict.fromkeys(t.key() for ts in campaign_plan.plan().values() for t in ts
-                         if t.parameters.get("packing_fraction") in DILUTE_PHIS)
-    study.axial_dilute = [r for k in keys if (r := tasks.load_valid(cache, k)) is not None]
+    study.axial_dilute = campaign_data.cached_records(
+        (t for ts in campaign_data.plan().values() for t in ts if t.parameters.get("packing_fraction") in DILUTE_PHIS),
+        cache)
     runs = Path(friction).with_name(RUNS_TABLE.name)
-    control = [r for r in (tables.read_table(runs) if runs.exists() else []) if r.pull_slope == 0 and r.seed == 601
+    control = [r for r in (campaign_data.read_table(runs) if runs.exists() else [])
+               if r.pull_slope == 0 and r.seed == 601
                and (r.force, r.particles, r.packing_fraction) == (DECISIVE_FORCE, DECISIVE_SIZE, 0.8)]
     study.control = control[0] if control else None
     study.pairs = track_study.direction_pairs(rows)
@@ -102,8 +101,9 @@ def load(friction: Path = FRICTION_TABLE, cache: Path = FULL_CACHE) -> TrackStud
 def report_forces(study: TrackStudy, particles: int) -> list[float]:
     """The forces of the stationary tilted rows at N = ``particles`` from 1000 on (those of ``exponents``)."""
     return sorted(r["force"] for r in track_study.stationary_rows(
-        select(study.rows, packing_fraction=0.8, restitution=0.9, bare_friction=1.0, particles=particles,
-               pull_slope=track.GOLDEN_SLOPE)) if r["force"] >= 1000.0 and r["friction"] > 0)
+        campaign_data.select(study.rows, packing_fraction=0.8, restitution=0.9, bare_friction=1.0,
+                             particles=particles, pull_slope=track.GOLDEN_SLOPE))
+        if r["force"] >= 1000.0 and r["friction"] > 0)
 
 
 def entry(limits: list[dict], force: float) -> dict | None:
@@ -125,13 +125,14 @@ def table(study: TrackStudy) -> str:
 
 def inelastic(study: TrackStudy) -> str:
     """eps = 0.1, tilted: the friction at each force against N (stationary rows; text)."""
-    rows = track_study.stationary_rows(select(study.rows, packing_fraction=0.8, restitution=0.1, bare_friction=1.0,
-                                              pull_slope=track.GOLDEN_SLOPE))
+    rows = track_study.stationary_rows(campaign_data.select(study.rows, packing_fraction=0.8, restitution=0.1,
+                                                            bare_friction=1.0, pull_slope=track.GOLDEN_SLOPE))
     by_f: dict = {}
     for r in rows:
         by_f.setdefault(r["force"], []).append(r)
-    nine = {(r["force"], r["particles"]): r for r in select(study.rows, packing_fraction=0.8, restitution=0.9,
-                                                             bare_friction=1.0, pull_slope=track.GOLDEN_SLOPE)}
+    nine = {(r["force"], r["particles"]): r
+            for r in campaign_data.select(study.rows, packing_fraction=0.8, restitution=0.9, bare_friction=1.0,
+                                          pull_slope=track.GOLDEN_SLOPE)}
 
     def cell(r):
         other = nine.get((r["force"], r["particles"]))
@@ -228,7 +229,7 @@ def _flow_text(study: TrackStudy) -> str:
 
 def numbers(study: TrackStudy) -> dict[str, str]:
     """The macros of the large-force section's track paragraphs (``latex.MacroFile`` names in order)."""
-    runs = tables.read_table(RUNS_TABLE) if RUNS_TABLE.exists() else []
+    runs = campaign_data.read_table(RUNS_TABLE) if RUNS_TABLE.exists() else []
     tested = [r for r in runs if r.stationary is not None]
     out = {**lane_numbers(study), **_limit_numbers(study), **_decisive_numbers(study),
            "TRViscosity": _viscosity_text(study.viscosity), "TRFlow": _flow_text(study),
@@ -243,7 +244,8 @@ def numbers(study: TrackStudy) -> dict[str, str]:
 
 def failing(runs_table: Path = RUNS_TABLE) -> list:
     """The runs (runs.csv rows) whose stationarity test fails."""
-    return [r for r in (tables.read_table(runs_table) if Path(runs_table).exists() else []) if r.stationary is False]
+    return [r for r in (campaign_data.read_table(runs_table) if Path(runs_table).exists() else [])
+            if r.stationary is False]
 
 
 def failing_text(tested: list) -> str:
@@ -291,7 +293,8 @@ def failing_table(runs_table: Path = RUNS_TABLE) -> str:
 def lane_numbers(study: TrackStudy) -> dict[str, str]:
     """The numbers of the maps paragraph and of the lap-by-lap comparison (text, in order of LANE_NAMES)."""
     out = {k: "not measured yet" for k in LANE_NAMES}
-    x_rows = select(study.rows, packing_fraction=0.8, restitution=0.9, bare_friction=1.0, force=DECISIVE_FORCE)
+    x_rows = campaign_data.select(study.rows, packing_fraction=0.8, restitution=0.9, bare_friction=1.0,
+                                  force=DECISIVE_FORCE)
     laps = [(r["particles"], r["lap_time"]) for r in x_rows if r.get("lap_time") and math.isfinite(r["lap_time"])]
     if laps:
         out["TRLapTimes"] = ", ".join(f"{t:.1f}" for _, t in laps) + " time units for $N=" + ", ".join(
@@ -340,13 +343,14 @@ def dilute_rates(study: TrackStudy) -> str:
     ratios = dilute_host.rate_ratios(list(runs), packing_fractions=DILUTE_PHIS)
     parts = []
     for key in sorted(k for k in ratios if k.particles == 16000 and not k.is_axial()):
-        axial = key._replace(pull_slope=AXIAL_SLOPE)
+        axial = key._replace(pull_slope=campaign_data.AXIAL_SLOPE)
         if axial not in ratios:
             continue
         zeta = {}
         for k in (axial, key):
-            rows = select(study.rows, packing_fraction=k.packing_fraction, restitution=0.9, bare_friction=1.0,
-                          force=k.force, particles=k.particles, pull_slope=k.pull_slope)
+            rows = campaign_data.select(study.rows, packing_fraction=k.packing_fraction, restitution=0.9,
+                                        bare_friction=1.0, force=k.force, particles=k.particles,
+                                        pull_slope=k.pull_slope)
             zeta[k] = (latex.measured(rows[0]["friction"], rows[0]["friction_error"])
                        + ("" if rows[0]["stationary"] is True else "$^*$")) if rows else "--"
         parts.append(f"$\\varphi={key.packing_fraction:g}$,"

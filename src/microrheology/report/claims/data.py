@@ -1,4 +1,4 @@
-"""The committed campaign as the claims read it: friction.csv rows (``tables.read_table``), the
+"""The committed campaign as the claims read it: friction.csv rows (``campaign_data.read_table``), the
 main sweep per eps, the correlator fits and the cached run records; helpers shared by the parts.
 
 Frictions are in units of zeta0, forces in the paper's units. A state point enters a verdict or
@@ -14,11 +14,10 @@ from pathlib import Path
 import numpy as np
 
 from microrheology import fit, paths
-from microrheology.campaign import plan as campaign_plan, tables
-from microrheology.campaign import tasks as campaign_tasks
+from microrheology.campaign import reader as campaign_data
 from microrheology.paths import DATA_DIR
 
-RESTITUTIONS = campaign_plan.RESTITUTIONS  # the main sweep's (Fig. 3)
+RESTITUTIONS = campaign_data.RESTITUTIONS  # the main sweep's (Fig. 3)
 EPS_NAMES = {0.9: "Nine", 0.7: "Seven", 0.1: "One"}  # LaTeX macro names take letters only
 MIN_FORCES_FOR_FIT = 6  # a (v_A, sigma) friction fit needs the plateau/thinning regime too
 
@@ -57,20 +56,19 @@ def campaign_paths(data_dir: Path = DATA_DIR) -> tuple[Path, Path]:
 
 
 def campaign_records(cache_dir: Path = paths.FULL_CACHE) -> list[dict]:
-    """The valid cached runs of the full campaign plan, in plan order (``campaign_tasks.load_valid``)."""
-    keys = dict.fromkeys(t.key() for tasks in campaign_plan.plan().values() for t in tasks)
-    return [r for k in keys if (r := campaign_tasks.load_valid(cache_dir, k)) is not None]
+    """The valid cached runs of the full campaign plan, in plan order (``campaign_data.cached_records``)."""
+    return campaign_data.cached_records((t for tasks in campaign_data.plan().values() for t in tasks), cache_dir)
 
 
 def main_by_restitution(table) -> dict:
-    return {eps: rows for eps in RESTITUTIONS if (rows := campaign_plan.main_sweep(table, eps))}
+    return {eps: rows for eps in RESTITUTIONS if (rows := campaign_data.main_sweep(table, eps))}
 
 
 def load_campaign(data_dir: Path = DATA_DIR) -> Campaign:
     friction, correlators = campaign_paths(data_dir)
-    table = tables.read_table(friction)
+    table = campaign_data.read_table(friction)
     return Campaign(table, main_by_restitution(table), fit.campaign_fits(correlators),
-                    campaign_records(data_dir / "campaign" / "runs"), tables.read_table(correlators))
+                    campaign_records(data_dir / "campaign" / "runs"), campaign_data.read_table(correlators))
 
 
 def stationary(rows) -> list:
@@ -113,7 +111,7 @@ def friction_fit(rows, restitution: float):
 
 def runs_at(records, restitution: float, force: float) -> list[dict]:
     """Runs of the main sweep at one (eps, F)."""
-    return [r for r in campaign_plan.main_sweep_records(records, restitution)
+    return [r for r in campaign_data.main_sweep_records(records, restitution)
             if r["parameters"]["pulling_force"] == force]
 
 

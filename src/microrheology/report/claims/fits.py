@@ -9,7 +9,7 @@ import math
 import numpy as np
 
 from microrheology import fit
-from microrheology.campaign.plan import CORRELATOR_FORCES
+from microrheology.campaign import reader as campaign_data
 from microrheology.report import latex
 from microrheology.report.claims import margins
 from microrheology.report.claims.data import RESTITUTIONS, unstationary_points_note
@@ -24,7 +24,7 @@ ORDER_SIGMAS = 2.0  # an ordering of fitted |sigma| is decided where neighbours 
 V_A_FACTOR = 1.5  # fitted v_A "equals" the paper's within this factor
 #: "phi_s decays relatively quickly at large forces" (Fig. 2, eps = 0.9): the 1/e time of |phi_s|
 #: (q = pi along F) at F = DECAY_FORCES[1] below DECAY_RATIO_MAX times the one at DECAY_FORCES[0]
-DECAY_FORCES = CORRELATOR_FORCES  # Fig. 2's two forces, those the campaign records phi_s at
+DECAY_FORCES = campaign_data.CORRELATOR_FORCES  # Fig. 2's two forces, those the campaign records phi_s at
 DECAY_RATIO_MAX = 0.1
 VARIANTS = {"two-parameter": "model time = simulation time", "time-scale": "free time scale"}
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 
 from microrheology import drift as drift_model
-from microrheology.campaign import plan as campaign_plan, point, tables
+from microrheology.campaign import reader as campaign_data
 from microrheology.report.claims import margins
 from microrheology.report.claims.data import RESTITUTIONS
 from microrheology.report.claims.margins import Estimate
@@ -30,13 +30,13 @@ def drift_share(row) -> float:
 def drift_comparisons(table) -> list[dict]:
     """The lab friction at another N (small box at SMALL_BOX_FORCE, N = 4000 at 250, 5000) against
     the drift model's prediction from the N = 1000 friction (zeta_host does not depend on N)."""
-    pairs = [(eps, campaign_plan.SMALL_BOX_FORCE, campaign_plan.SMALL_BOX_PARTICLES) for eps in RESTITUTIONS]
+    pairs = [(eps, campaign_data.SMALL_BOX_FORCE, campaign_data.SMALL_BOX_PARTICLES) for eps in RESTITUTIONS]
     pairs += [(0.9, F, 4000) for F in (250.0, 5000.0)]
     out = []
     for eps, F, n_other in pairs:
-        a = tables.select(campaign_plan.main_sweep(table, eps), force=F)
-        b = tables.select(table, packing_fraction=point.PACKING_FRACTION, restitution=eps,
-                          bare_friction=point.BARE_FRICTION, force=F, particles=n_other)
+        a = campaign_data.select(campaign_data.main_sweep(table, eps), force=F)
+        b = campaign_data.select(table, packing_fraction=campaign_data.PACKING_FRACTION, restitution=eps,
+                                 bare_friction=campaign_data.BARE_FRICTION, force=F, particles=n_other)
         if a and b and a[0]["friction_host_frame"] > 0 and b[0]["friction"] > 0:
             zh, dzh = a[0]["friction_host_frame"], a[0]["friction_host_frame_error"]
             pred, dpred = drift_model.lab_friction(zh, dzh, F, n_other, 1.0)
@@ -52,7 +52,7 @@ def drift_sigma(d: dict) -> float:
 
 
 def small_box(drift: list[dict]) -> list[dict]:
-    return [d for d in drift if d["F"] == campaign_plan.SMALL_BOX_FORCE]
+    return [d for d in drift if d["F"] == campaign_data.SMALL_BOX_FORCE]
 
 
 def drift_residuals(small: list[dict]) -> tuple[float, list[float]]:
@@ -71,7 +71,7 @@ def drift_claims(drift: list[dict]) -> list[Claim]:
     pooled, resid = drift_residuals(small)
     verdict = ("yes" if abs(pooled) < POOLED_SIGMA_MAX else
                "partly" if all(abs(r) < RESIDUAL_PARTLY for r in resid) else "no")
-    n, f = campaign_plan.SMALL_BOX_PARTICLES, campaign_plan.SMALL_BOX_FORCE
+    n, f = campaign_data.SMALL_BOX_PARTICLES, campaign_data.SMALL_BOX_FORCE
     def rel(d):  # the small box's friction over N = 1000's, minus 1, with its error
         q = d["other"]["friction"] / d["ref"]["friction"]
         return Estimate(q - 1, q * math.hypot(d["other"]["friction_error"] / d["other"]["friction"],
@@ -97,9 +97,9 @@ def finite_size_claims(table) -> list[Claim]:
     """N = 4000 against N = 1000 at F = 250 and 5000 (eps = 0.9), with the box temperatures."""
     fs = []
     for F in FINITE_SIZE_FORCES:
-        a = tables.select(campaign_plan.main_sweep(table, 0.9), force=F)
-        b = tables.select(table, packing_fraction=point.PACKING_FRACTION, restitution=0.9,
-                          bare_friction=point.BARE_FRICTION, force=F, particles=4000)
+        a = campaign_data.select(campaign_data.main_sweep(table, 0.9), force=F)
+        b = campaign_data.select(table, packing_fraction=campaign_data.PACKING_FRACTION, restitution=0.9,
+                                 bare_friction=campaign_data.BARE_FRICTION, force=F, particles=4000)
         if a and b:
             fs.append((F, b[0]["friction"] / a[0]["friction"] - 1, a[0]["temperature"], b[0]["temperature"]))
     if not fs:

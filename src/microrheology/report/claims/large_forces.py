@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 from microrheology import dilute_host, large_force
-from microrheology.campaign import plan as campaign_plan, point, tables
+from microrheology.campaign import reader as campaign_data
 from microrheology.report.claims import margins, track
 from microrheology.report.claims.data import combine, log_slope, stationary, unstationary_note
 from microrheology.report.claims.margins import Estimate
@@ -32,9 +32,9 @@ EXPONENT_FORCE = 500.0  # N = 1000: the log-log fit over the forces >= this that
 #: tolerance) gives between zeta0 = 1 and 0.5 or 2 (2^0.1 - 1 = 7 %)
 ZETA0_TOL = 0.1
 NU_RATIO_MIN = dilute_host.UNDISTURBED_RATE  # a dilute box meets an undisturbed host
-DILUTE = campaign_plan.DILUTE_HOST.packing_fractions
+DILUTE = campaign_data.DILUTE_HOST.packing_fractions
 #: the restitution of every row but the large-force sweep's own (density, zeta0, dilute hosts)
-EPS = point.REFERENCE_RESTITUTION
+EPS = campaign_data.REFERENCE_RESTITUTION
 DENSITY_WINDOW = (1000.0, 5000.0)  # N = 1000: the forces every density has (own row)
 PREFACTOR_TOL = 0.1  # a theory's prefactor "is" the simulation's within 10 %
 
@@ -114,7 +114,7 @@ def sqrt_law_claims(table) -> list[Claim]:
     """zeta ~ sqrt(F) for N -> infinity (each restitution of the large_force sweep), and the force
     above which the justified limits' local exponent is within SQRT_TOL of 1/2 (a note)."""
     per, parts, onset = {}, [], []
-    for eps in campaign_plan.LARGE_FORCE.restitutions:
+    for eps in campaign_data.LARGE_FORCE.restitutions:
         entries = limits(table, eps)
         if not entries:
             continue
@@ -134,10 +134,11 @@ def sqrt_law_claims(table) -> list[Claim]:
                       "no large-box runs cached", "open", r"\texttt{make data SWEEPS=large\_force}", OWN)]
     rows = [Claim("lf.sqrt-axial", PART, "Sec.~\\ref{sec:large-force}", r"$\zeta\propto\sqrt{F_{ex}}$, $N\to\infty$,"
                   r" pulled along $x$ (the intruder meets its own track)", "; ".join(parts) + unstationary_note(
-                      [r for r in table if r["packing_fraction"] == point.PACKING_FRACTION
-                       and r["force"] >= min(campaign_plan.LARGE_FORCE.forces)
-                       and r["bare_friction"] == point.BARE_FRICTION and r["particles"] > campaign_plan.FULL.particles
-                       and point.axial(r["pull_slope"])]),
+                      [r for r in table if r["packing_fraction"] == campaign_data.PACKING_FRACTION
+                       and r["force"] >= min(campaign_data.LARGE_FORCE.forces)
+                       and r["bare_friction"] == campaign_data.BARE_FRICTION
+                       and r["particles"] > campaign_data.FULL.particles
+                       and campaign_data.axial(r["pull_slope"])]),
                   combine(v for v, _ in per.values()),
                   "above the crossover $F_x$ of the paper's system (tilted limits; else the three largest forces):"
                   f" on justified limits, the margin of $|s-1/2|<{SQRT_TOL:g}$; partly if only"
@@ -187,7 +188,7 @@ def zeta0_infinite_claim(table) -> list[Claim]:
     ref = {t["force"]: t for t in limits(table, EPS)}
     cross = shared_cross(table, list(ref.values()))
     parts, above = [], []
-    for z0 in campaign_plan.BARE_FRICTION_LARGE.bare_frictions:
+    for z0 in campaign_data.BARE_FRICTION_LARGE.bare_frictions:
         for t in limits(table, EPS, bare_friction=z0):
             r = ref.get(t["force"])
             if r is None or len(t["sizes"]) < 2:
@@ -222,11 +223,12 @@ def zeta0_small_box_claims(table) -> list[Claim]:
     """zeta at zeta0 = 0.5, 2 against zeta0 = 1 at N = 1000, in the lab and the host frame (the
     host's drift u/v ~ zeta/(zeta0 N) is larger for smaller zeta0)."""
     zdep = []
-    for z0 in campaign_plan.FULL.bare_frictions:
-        for F in campaign_plan.FULL.large_forces:
-            a = stationary(tables.select(table, packing_fraction=point.PACKING_FRACTION, restitution=EPS,
-                                         bare_friction=z0, force=F, particles=campaign_plan.FULL.particles))
-            b = stationary(tables.select(campaign_plan.main_sweep(table, EPS), force=F))
+    for z0 in campaign_data.FULL.bare_frictions:
+        for F in campaign_data.FULL.large_forces:
+            a = stationary(campaign_data.select(table, packing_fraction=campaign_data.PACKING_FRACTION,
+                                                restitution=EPS, bare_friction=z0, force=F,
+                                                particles=campaign_data.FULL.particles))
+            b = stationary(campaign_data.select(campaign_data.main_sweep(table, EPS), force=F))
             if a and b:
                 zdep.append((z0, F, a[0]["friction"] / b[0]["friction"] - 1,
                              a[0]["friction_host_frame"] / b[0]["friction_host_frame"] - 1))
@@ -249,8 +251,8 @@ def density_small_box_claim(table) -> list[Claim]:
     are not the paper's system)."""
     expo = {}
     for phi in sorted({r["packing_fraction"] for r in table}, reverse=True):
-        sel = {r["force"]: r for r in stationary(tables.select(table, packing_fraction=phi, restitution=EPS,
-               bare_friction=point.BARE_FRICTION, particles=campaign_plan.FULL.particles))}
+        sel = {r["force"]: r for r in stationary(campaign_data.select(table, packing_fraction=phi, restitution=EPS,
+               bare_friction=campaign_data.BARE_FRICTION, particles=campaign_data.FULL.particles))}
         f0, f1 = DENSITY_WINDOW
         if f0 in sel and f1 in sel:
             a, b, dl = sel[f0], sel[f1], math.log(f1 / f0)
@@ -310,8 +312,9 @@ def undisturbed_sys(table, records, phi: float) -> dict:
 
 def _large_boxes(table, phi: float) -> list:
     """The rows along x at ``phi`` (eps 0.9, zeta0 1) in boxes larger than the campaign's N = 1000."""
-    return [r for r in tables.select(table, packing_fraction=phi, restitution=EPS, bare_friction=point.BARE_FRICTION)
-            if r["particles"] > campaign_plan.FULL.particles]
+    return [r for r in campaign_data.select(table, packing_fraction=phi, restitution=EPS,
+                                            bare_friction=campaign_data.BARE_FRICTION)
+            if r["particles"] > campaign_data.FULL.particles]
 
 
 def two_force_exponent(values: dict, f0: float, f1: float) -> tuple[float, float]:
@@ -325,11 +328,12 @@ def density_infinite_claim(table, records) -> list[Claim]:
     host on justified limits, the dilute ones on ``undisturbed_values``; open without two common
     forces above the crossover."""
     dense = limits(table, EPS)
-    if not any(max(t["sizes"]) > campaign_plan.FULL.particles for t in dense):
+    if not any(max(t["sizes"]) > campaign_data.FULL.particles for t in dense):
         return []
     cross = paper_crossover(table)
-    values = {point.PACKING_FRACTION: {t["force"]: (t["justified"].intercept, t["justified"].intercept_error, "limit")
-                                       for t in dense if t["justified"] is not None}}
+    values = {campaign_data.PACKING_FRACTION: {t["force"]: (t["justified"].intercept, t["justified"].intercept_error,
+                                                            "limit")
+                                               for t in dense if t["justified"] is not None}}
     values.update({phi: undisturbed_values(table, records, phi) for phi in DILUTE})
     fx = cross[0] if cross else math.inf
     common = sorted(set.intersection(*(set(f for f in v if f >= fx) for v in values.values())))
@@ -438,10 +442,10 @@ def dilute_theory_notes(table) -> list[Claim]:
     for phi in DILUTE:
         parts = []
         for t in limits(table, EPS, packing_fraction=phi):
-            if max(t["sizes"]) <= campaign_plan.FULL.particles:
+            if max(t["sizes"]) <= campaign_data.FULL.particles:
                 continue
             value, error, what = large_force.best_estimate(t)
-            p = SimulationParameters(packing_fraction=phi, restitution=EPS, bare_friction=point.BARE_FRICTION,
+            p = SimulationParameters(packing_fraction=phi, restitution=EPS, bare_friction=campaign_data.BARE_FRICTION,
                                      pulling_force=t["force"], particles=max(t["sizes"]))
             theory = " / ".join(f"{v:.3g}" for v in cold_host_frictions(p).values())
             where = what if what == "limit" else f"${what}$"
@@ -462,13 +466,14 @@ def dilute_small_box_notes(table) -> list[Claim]:
     box is hot: the intruder heats N = 1000 disks)."""
     rows = []
     for phi in DILUTE:
-        sel = [r for r in tables.select(table, packing_fraction=phi, restitution=EPS, bare_friction=point.BARE_FRICTION,
-                                        particles=campaign_plan.FULL.particles) if np.isfinite(r["friction"])]
+        sel = [r for r in campaign_data.select(table, packing_fraction=phi, restitution=EPS,
+                                               bare_friction=campaign_data.BARE_FRICTION,
+                                               particles=campaign_data.FULL.particles) if np.isfinite(r["friction"])]
         if not sel:
             continue
         r = sel[-1]
         th = cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=EPS, pulling_force=r["force"],
-                                                      particles=campaign_plan.FULL.particles))
+                                                      particles=campaign_data.FULL.particles))
         kt, bz, en = th["kinetic theory"], th["Boltzmann"], th["Enskog"]
         rows.append(Claim(f"lf.dilute-1000.{phi:g}", PART, "--",
                           rf"$\varphi={phi:g}$, $F={r['force']:g}$, $N=1000$: simulated $\zeta$ vs kinetic theory /"

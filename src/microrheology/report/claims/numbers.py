@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from microrheology import fit
-from microrheology.campaign import plan as campaign_plan, point, status as campaign_status, tables
+from microrheology.campaign import reader as campaign_data
 from microrheology.paths import DATA_DIR
 from microrheology.report import latex
 from microrheology.report.claims.data import EPS_NAMES, RESTITUTIONS, Campaign, runs_at
@@ -73,7 +73,7 @@ def campaign_numbers(c: Campaign, data_dir: Path = DATA_DIR) -> dict:
     def tc_frac(eps, force):
         v = [r["summary"]["tc_fraction"] for r in recs if r["parameters"]["restitution"] == eps
              and r["parameters"]["pulling_force"] == force
-             and r["parameters"]["packing_fraction"] == point.PACKING_FRACTION]
+             and r["parameters"]["packing_fraction"] == campaign_data.PACKING_FRACTION]
         return float(np.mean(v)) if v else math.nan
 
     big_err = max((r["friction_error"] / r["friction"] for rs in main.values() for r in rs
@@ -88,7 +88,7 @@ def campaign_numbers(c: Campaign, data_dir: Path = DATA_DIR) -> dict:
     # resting-contact floor: largest fraction of collisions it raised in any eps = 0.1 run
     floor_frac = max((r["summary"].get("floor_collisions", 0) / r["summary"]["collisions"] for r in recs
                       if r["parameters"]["restitution"] == 0.1 and r["summary"]["collisions"]), default=math.nan)
-    both = [f for f in campaign_plan.FORCES if np.isfinite(coll_rate(0.1, f) / coll_rate(0.9, f))]
+    both = [f for f in campaign_data.FORCES if np.isfinite(coll_rate(0.1, f) / coll_rate(0.9, f))]
     f_lo, f_hi = (min(both), max(both)) if both else (math.nan, math.nan)
     ratio_lo = coll_rate(0.1, f_lo) / coll_rate(0.9, f_lo) if both else math.nan
     ratio_hi = coll_rate(0.1, f_hi) / coll_rate(0.9, f_hi) if both else math.nan
@@ -157,16 +157,16 @@ def small_force_numbers(c: Campaign, more_hours: float) -> dict:
         return r[0]["intruder_velocity_error"] ** 2 * r[0]["simulated_time"] if r else math.nan
 
     extra = sum(1 for r in c.records
-                if r["seed"] > 100 and r["parameters"]["packing_fraction"] == point.PACKING_FRACTION)
+                if r["seed"] > 100 and r["parameters"]["packing_fraction"] == campaign_data.PACKING_FRACTION)
     return {"CampExtraRuns": extra, "CampFiveMoreHours": f"{more_hours:.2g}",
             **{f"CampNoiseRatio{name}": f"{noise(eps, 2.0) / noise(eps, 5.0):.2f}" for eps, name in EPS_NAMES.items()}}
 
 
 def campaign_cost(records, plan=None, workers: int = 2) -> tuple[str, dict]:
-    """CPU hours of ``make data`` by sweep, cached and still to run (``campaign_status.plan_status``), as a
+    """CPU hours of ``make data`` by sweep, cached and still to run (``campaign_data.plan_status``), as a
     table, and the wall hours on ``workers`` cores of the core sweeps and of all (``COST_NUMBERS``)."""
-    plan = campaign_plan.plan() if plan is None else plan
-    status = campaign_status.plan_status(plan, records)
+    plan = campaign_data.plan() if plan is None else plan
+    status = campaign_data.plan_status(plan, records)
     rows, core, all_cpu, all_left = [], 0.0, 0.0, 0.0
     for name, tasks in plan.items():
         rows_ = [r for r in status if r["sweep"] == name]
@@ -174,7 +174,7 @@ def campaign_cost(records, plan=None, workers: int = 2) -> tuple[str, dict]:
         left = 3600 * sum(r["cpu_hours_left"] for r in rows_)
         all_cpu += cpu
         all_left += left
-        if name in campaign_plan.CORE_SWEEPS:
+        if name in campaign_data.CORE_SWEEPS:
             core += cpu + left
         rows.append(f"{latex.tt(name)} & {len(tasks)} & {sum(r['cached'] for r in rows_)} & {cpu / 3600:.2f}"
                     f" & {left / 3600:.3g}\\\\")
@@ -193,7 +193,7 @@ def error_check(records) -> str:
         out = {}
         for r in recs:
             q = r["parameters"]
-            if tables.steady_state(r) and point.StatePoint.of(q).is_axial():
+            if campaign_data.steady_state(r) and campaign_data.StatePoint.of(q).is_axial():
                 out.setdefault((q["packing_fraction"], q["restitution"], q["bare_friction"], q["pulling_force"],
                                 q["particles"], q["duration"]), []).append(r["summary"])
         return out
@@ -209,7 +209,7 @@ def error_check(records) -> str:
         rows.append(f"{eps:g} & {f:g} & {n} & {len(v)} & {dur:g} & {ratio:.2f} $\\pm$ {ratio * spread:.2f}\\\\")
     pooled = [(np.var([x["intruder_velocity"] for x in ss], ddof=1),
                np.mean([x["intruder_velocity_error"] ** 2 for x in ss]), dur)
-              for (_, _, _, f, _, dur), ss in groups(campaign_plan.main_sweep_records(records)).items()
+              for (_, _, _, f, _, dur), ss in groups(campaign_data.main_sweep_records(records)).items()
               if len(ss) == 2 and f >= 50]
     if pooled:
         ratio = float(np.sqrt(np.mean([a / b for a, b, _ in pooled])))

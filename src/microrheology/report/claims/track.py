@@ -18,8 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from microrheology import dilute_host, large_force, track_study
-from microrheology.campaign import point
-from microrheology.campaign.tables import select
+from microrheology.campaign import reader as campaign_data
 from microrheology.report.claims import margins
 from microrheology.report.claims.data import unstationary_note, unstationary_points_note
 from microrheology.report.claims.margins import Estimate
@@ -46,7 +45,7 @@ MIN_PARTICLES = 4000  # the tilted limits use boxes from N = 4000 on (N = 1000 i
 #: one total error (statistical and the spread between the fit forms of Phi(x))
 PHI0_MIN = 0.0
 #: the reference host's restitution and bare friction, as ``select`` keywords (the dense tilted runs)
-HOST = dict(restitution=point.REFERENCE_RESTITUTION, bare_friction=point.BARE_FRICTION)
+HOST = dict(restitution=campaign_data.REFERENCE_RESTITUTION, bare_friction=campaign_data.BARE_FRICTION)
 
 
 def crossover_end(entries) -> tuple[float, int] | None:
@@ -86,7 +85,8 @@ class BallisticMeasurement:
 def zeta0_checks(table) -> list[tuple]:
     """a from the friction at neighbouring bare frictions, F = TRACK_WINDOW, in the largest stationary
     tilted box with zeta0 = 1 and another zeta0: (z0 from, z0 to, N, Estimate a, x range)."""
-    match = dict(packing_fraction=point.PACKING_FRACTION, restitution=point.REFERENCE_RESTITUTION, force=TRACK_WINDOW)
+    match = dict(packing_fraction=campaign_data.PACKING_FRACTION, restitution=campaign_data.REFERENCE_RESTITUTION,
+                 force=TRACK_WINDOW)
     rows = {(r["bare_friction"], r["particles"]): r for r in _tilted(table, **match)}
     sizes = sorted({n for z0, n in rows if z0 != 1.0 and (1.0, n) in rows})
     if not sizes:
@@ -161,7 +161,7 @@ def _x(r) -> str:
 
 
 def _tilted(table, **match):
-    return track_study.stationary_rows(select(table, pull_slope=track_study.track.GOLDEN_SLOPE, **match))
+    return track_study.stationary_rows(campaign_data.select(table, pull_slope=track_study.track.GOLDEN_SLOPE, **match))
 
 
 def _ballistic_rule(what: str) -> str:
@@ -235,10 +235,11 @@ def density_claim(table, records, context: str = "") -> list[Claim]:
             expo[phi] = Estimate(math.log(b["friction"] / a["friction"]) / span, rel / span)
             nu = dilute_host.ratio_at(ratios, phi, TRACK_WINDOW, 16000, track_study.track.GOLDEN_SLOPE)
             parts.append(f"$\\varphi={phi:g}$: {expo[phi].text(2)}"
-                         + (f", $\\nu/\\nu_B={nu:.2f}$" if phi < point.PACKING_FRACTION and math.isfinite(nu) else ""))
+                         + (f", $\\nu/\\nu_B={nu:.2f}$" if phi < campaign_data.PACKING_FRACTION and math.isfinite(nu)
+                            else ""))
     if len(parts) < 2:
         return []
-    points = [r for r in select(table, pull_slope=track_study.track.GOLDEN_SLOPE, **HOST, particles=16000)
+    points = [r for r in campaign_data.select(table, pull_slope=track_study.track.GOLDEN_SLOPE, **HOST, particles=16000)
               if r["force"] in (f0, TRACK_WINDOW)]
     cross = paper_crossover(table)
     rule = (f"tilted, stationary, $N=16000$ (the only box with every density), exponent $F={f0:g}\\to{TRACK_WINDOW:g}$;"
@@ -262,9 +263,9 @@ def density_claim(table, records, context: str = "") -> list[Claim]:
 def track_fall_claim(table) -> list[Claim]:
     """Own check: the axial ln N fall at TRACK_WINDOW is the intruder's own track (tilted: no fall
     from N = 16000 to 64000; along x: a fall)."""
-    match = dict(packing_fraction=point.PACKING_FRACTION, **HOST, force=TRACK_WINDOW)
+    match = dict(packing_fraction=campaign_data.PACKING_FRACTION, **HOST, force=TRACK_WINDOW)
     t = {r["particles"]: r for r in _tilted(table, **match)}
-    x = {r["particles"]: r for r in select(table, **match)}
+    x = {r["particles"]: r for r in campaign_data.select(table, **match)}
     if not ({16000, 64000} <= set(t) and {16000, 64000} <= set(x)):
         return []
 
