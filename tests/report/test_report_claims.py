@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from microrheology import drift
-from microrheology.campaign import plan as campaign_plan, tables
+from microrheology.campaign import plan as campaign_plan, reader as campaign_data, tables
 from microrheology.campaign import tasks as campaign_tasks
 from microrheology.report import claims
 from microrheology.report.claims import host
@@ -80,6 +80,16 @@ def test_campaign_records_are_the_plans_valid_entries(tmp_path):
     assert campaign_tasks.load_valid(tmp_path, other.key()) is not None  # valid, but no task of the plan
 
 
+def test_cached_records_are_the_valid_entries_of_the_tasks_in_order_each_once(tmp_path):
+    tasks = campaign_plan.plan()["friction"][:4]
+    for t in tasks[:3]:
+        (tmp_path / f"{t.key()}.json").write_text(json.dumps(_cache_record(t)))
+    (tmp_path / f"{tasks[1].key()}.json").write_text(json.dumps(_cache_record(tasks[1], complete=False)))
+    found = campaign_data.cached_records([tasks[2], tasks[0], tasks[1], tasks[3], tasks[0]], tmp_path)
+    keys = [r["key"] for r in found]
+    assert keys == [tasks[2].key(), tasks[0].key()]  # task order, the repeated task once, invalid and missing out
+
+
 def test_friction_points_and_fit_needs_six_forces():
     rows = [dict(force=f, friction=z, friction_error=0.1) for f, z in ((1.0, 2.0), (2.0, math.nan), (3.0, -1.0))]
     F, z, dz = claims.friction_points(rows)
@@ -138,19 +148,29 @@ def test_small_force_budget(tmp_path):
     assert nums["CampNoiseRatioNine"] == f"{(2 / zeta_model(2)) ** 2 / (5 / zeta_model(5)) ** 2:.2f}"
 
 
-def test_campaign_cost_accounting():
-    """Cached runs count their wall seconds; missing ones are priced from the cached runs most like
-    them (campaign/status.py)."""
+def test_campaign_cost_accounting(monkeypatch):
+    """Cached runs count their wall seconds; a missing one costs its size N (duration + equilibration)
+    times the wall seconds per particle-time unit of the cached runs most like it
+    (``campaign.status.plan_status``): here the two cached friction runs (eps 0.9, F = 0.5) price
+    the friction runs at F = 1 (same sweep and eps) and the density runs (phi 0.5: same eps)."""
+    from microrheology.simulator import cost
+
+    # the cost model prices a run only where nothing cached is like it (none here); a price of known
+    # answer, so that the table would show it if it were used
+    monkeypatch.setattr(cost, "seconds", lambda p: (1e-3 * p.particles * (p.duration + p.equilibration), "test"))
     plan = {"friction": campaign_plan.plan()["friction"][:4], "density": campaign_plan.plan()["density"][:2]}
     done = plan["friction"][:2]
     recs = [dict(key=t.key(), parameters=t.parameters, wall_seconds=3600.0) for t in done]
     table, numbers = claims.campaign_cost(recs, plan, workers=2)
-    length = lambda t: t.parameters["duration"] + t.parameters["equilibration"]  # noqa: E731
-    left = sum(length(t) for t in plan["friction"][2:]) * 7200.0 / sum(length(t) for t in done) / 3600
+
+    def size(tasks):  # particle-time units
+        return sum(t.parameters["particles"] * (t.parameters["duration"] + t.parameters["equilibration"])
+                   for t in tasks)
+
+    rate = 2 * 3600.0 / size(done)  # wall seconds per particle-time unit of the cached runs
+    left, left_d = size(plan["friction"][2:]) * rate / 3600, size(plan["density"]) * rate / 3600
+    assert left == pytest.approx(2.0)  # the same N and length as the cached runs: their 2 h again
     assert f"\\texttt{{friction}} & 4 & 2 & 2.00 & {left:.3g}\\\\" in table
-    # density has no cached run of its own: priced per particle-time unit from the cached runs of
-    # the same restitution in the other sweep (same N here, so in time units)
-    left_d = sum(length(t) for t in plan["density"]) * 7200.0 / sum(length(t) for t in done) / 3600
     assert f"\\texttt{{density}} & 2 & 0 & 0.00 & {left_d:.3g}\\\\" in table
     assert numbers["CampCoreWallHours"] == f"{(2 + left + left_d) / 2:.2g}"
     assert numbers["CampAllWallHours"] == f"{(2 + left + left_d) / 2:.3g}"
