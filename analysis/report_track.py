@@ -25,7 +25,7 @@
 # pulls along the golden slope (`track.GOLDEN_SLOPE`), whose straight path stays away from its
 # earlier laps for ~L/w laps, and repeats the decisive box along x for 200 time units; switch-on
 # runs give the friction lap by lap from the moment the pull starts; maps of the host show the
-# track; a host-only run gives the viscosity. The reductions are `microrheology.track_study` and
+# track; a host-only run gives the viscosity. The reductions are `microrheology.track.study` and
 # `microrheology.report.track`.
 
 # %%

@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from microrheology import track, track_study
+from microrheology import track
+from microrheology.track import study as track_study
 from microrheology.simulator.forcing import pull_direction
 from microrheology.simulator.measurements import maps
 

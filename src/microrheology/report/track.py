@@ -13,7 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
-from microrheology import large_force, track, track_study
+from microrheology import large_force, track
+from microrheology.track import study as track_study
 from microrheology.campaign import reader as campaign_data
 from microrheology.paths import FRICTION_TABLE, FULL_CACHE, RUNS_TABLE
 from microrheology.report import latex

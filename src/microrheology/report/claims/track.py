@@ -17,7 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from microrheology import dilute_host, large_force, track_study
+from microrheology import dilute_host, large_force
+from microrheology.track import study as track_study
 from microrheology.campaign import reader as campaign_data
 from microrheology.report.claims import margins
 from microrheology.report.claims.data import unstationary_note, unstationary_points_note

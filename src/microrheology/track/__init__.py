@@ -13,6 +13,11 @@ The real intruder wanders sideways; ``first_approach`` measures the path length 
 it first comes within w of a point of its own earlier path (minimum image), from its positions at
 the block ends. ``lap_means`` cuts a run's block series into laps (L / V_x, the time between two
 crossings of x = const). Units: R_s = 1; lengths and the box side L in R_s.
+
+The package holds the track in one place: this module the geometry of the pull, the maps' fields
+(``map_fields``) and the viscosity from the transverse current; ``track.study`` the track sweep's
+analysis (friction rows and run records). The report's part is ``report.track`` (its table and
+numbers) and ``report.claims.track`` (the claims judged on the tilted runs).
 """
 from __future__ import annotations
 
