@@ -4,7 +4,7 @@ Every CURRENT_INTERVAL: j_perp(k) = sum_i m_i v_i,perp exp(i k . r_i) over the h
 wave vectors k = 2 pi j / L (j = 1 .. CURRENT_MODES) along x (v_perp = v_y) and along y
 (v_perp = -v_x), stored as a time series. At small k its autocorrelation decays as
 exp(-(zeta0/<m> + nu k^2) t) (bare friction plus shear diffusion, nu = eta / rho: physics notes
-Sec. 6); ``track.transverse_current_rates`` and ``track.kinematic_viscosity`` read it.
+Sec. 6); ``track.decay_rates`` and ``track.kinematic_viscosity`` read it.
 """
 from __future__ import annotations
 
