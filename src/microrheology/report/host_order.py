@@ -3,6 +3,7 @@ psi6 per box size and over time, the structure of their final configurations and
 text quotes; reductions of ``microrheology.host_order``'s measurements."""
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 from typing import Sequence
 
@@ -45,7 +46,9 @@ def structure(snaps: Sequence, bins=BINS) -> dict:
     """Averages over the snapshots: g6(r), the species-resolved g(r) ("ss", "sb", "bb"), the
     like-neighbour share (measured, random assignment), the bin centres ``r`` and the correlation
     length of g6 (``xi``, ``xi_error``) from XI_FROM on."""
-    g6 = np.nanmean([ho.orientational_correlation(*s, bins) for s in snaps], axis=0)
+    with warnings.catch_warnings():  # a bin with no pair in any snapshot stays nan, without a warning
+        warnings.simplefilter("ignore", RuntimeWarning)
+        g6 = np.nanmean([ho.orientational_correlation(*s, bins) for s in snaps], axis=0)
     gr = {k: np.mean([ho.pair_correlations(*s, bins)[k] for s in snaps], axis=0) for k in ("ss", "sb", "bb")}
     like = np.mean([ho.like_neighbour_fraction(*s) for s in snaps], axis=0)
     r = 0.5 * (bins[1:] + bins[:-1])
