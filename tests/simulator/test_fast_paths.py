@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from microrheology.simulator.collisions import quadratic_time, quadratic_time_fixed
-from microrheology.simulator.flights import NO_ROUNDING_HIGH, NO_ROUNDING_LOW, _reach
+from microrheology.simulator.flights import NO_ROUNDING_HIGH, NO_ROUNDING_LOW, _reach, exit_time
 
 
 def _reach_general(d, v, a):
@@ -62,3 +62,29 @@ def test_fixed_size_pair_time_is_the_general_one():
         assert _same(fast, general), (args, horizon[k], fast, general)
         hits += 0.0 < fast < math.inf
     assert hits > 1000  # the comparison covered real collisions, not only rejections
+
+
+def test_exit_time_is_the_earlier_reach_of_the_two_ends():
+    """exit_time's select form against min(_reach(hi - x, v, a), _reach(x - lo, -v, -a)), the
+    formula it replaces: inside, on and outside either end, both signs and every magnitude of v."""
+    rng = np.random.default_rng(7)
+    n = 20000
+    lo = rng.uniform(-1.0, 1.0, n)
+    hi = lo + 0.6
+    x = lo + rng.uniform(-0.1, 0.7, n)  # ~1/4 at or beyond an end
+    x[:200] = lo[:200]
+    x[200:400] = hi[200:400]
+    v = rng.standard_normal(n) * 10.0 ** rng.uniform(-160, 160, n)
+    v[400:450] = 0.0
+    v[450:500] = -0.0
+    v[500:520] = NO_ROUNDING_LOW
+    v[520:540] = -NO_ROUNDING_HIGH
+    for a in (0.0, -0.0, 3.0, -250.0):
+        bad = [(x[k], v[k], a, lo[k], hi[k]) for k in range(n)
+               if not _same(exit_time(x[k], v[k], a, lo[k], hi[k]),
+                            min(_reach(hi[k] - x[k], v[k], a), _reach(x[k] - lo[k], -v[k], -a)))]
+        assert not bad, bad[:5]
+    assert exit_time(0.1, 2.0, 0.0, 0.0, 0.6) == 0.5 / 2.0
+    assert exit_time(0.1, -2.0, 0.0, 0.0, 0.6) == 0.1 / 2.0
+    assert exit_time(-0.01, 2.0, 0.0, 0.0, 0.6) == 0.0
+

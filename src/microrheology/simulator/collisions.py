@@ -52,20 +52,24 @@ def quadratic_time(drx, dry, dvx, dvy, A, B, horizon=INF):
 @njit(cache=True, inline="always")
 def quadratic_time_fixed(drx, dry, dvx, dvy, A, horizon):
     """``quadratic_time`` at fixed size (B = 0), bit for bit: without the growth terms (x - A * 0
-    is x exactly) and with a = |dv|^2 >= 0, so a receding pair (b >= 0) is rejected before c and a."""
+    is x exactly) and with a = |dv|^2 >= 0, so a receding pair (b >= 0) never collides. Receding,
+    overlapping and beyond the horizon are combined into one test without branches (for about
+    half the pairs b >= 0, at random: each its own branch was a mispredicted jump); only the few
+    pairs that pass it take the branch to the square root."""
     b = drx * dvx + dry * dvy
-    if b >= 0.0:
-        return INF
     c = drx * drx + dry * dry - A * A
-    if c <= 0.0:
-        return 0.0
-    if c > -2.0 * b * horizon * (1.0 + 1e-12):
-        return INF
-    a = dvx * dvx + dvy * dvy
-    disc = b * b - a * c
-    if disc < 0.0:
-        return INF
-    return c / (-b + math.sqrt(disc))
+    approaching = not (b >= 0.0)
+    touching = c <= 0.0
+    within = not (c > -2.0 * b * horizon * (1.0 + 1e-12))
+    if approaching & (touching | within):
+        if touching:
+            return 0.0
+        a = dvx * dvx + dvy * dvy
+        disc = b * b - a * c
+        if disc < 0.0:
+            return INF
+        return c / (-b + math.sqrt(disc))
+    return INF
 
 
 @njit(cache=True)
