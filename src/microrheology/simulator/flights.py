@@ -69,5 +69,15 @@ def _reach(d, v, a):
 
 @njit(cache=True, inline="always")
 def exit_time(x, v, a, lo, hi):
-    """Time until x + v t + a t^2/2 leaves [lo, hi] (through either end), inf if never."""
-    return min(_reach(hi - x, v, a), _reach(x - lo, -v, -a))
+    """Time until x + v t + a t^2/2 leaves [lo, hi] (through either end), inf if never.
+
+    min(_reach(hi - x, v, a), _reach(x - lo, -v, -a)), bit for bit. Where ``_reach`` takes its
+    d / v path (a = 0, |v| in the no-rounding range) the end the particle flies towards gives
+    d / |v| and the other inf, unless either d <= 0 (then 0): written as selects, so the sign of v,
+    random from one particle to the next, costs no mispredicted branch."""
+    d_hi = hi - x
+    d_lo = x - lo
+    if a == 0.0 and NO_ROUNDING_LOW < abs(v) < NO_ROUNDING_HIGH:
+        q = (d_hi if v > 0.0 else d_lo) / abs(v)
+        return 0.0 if (d_hi <= 0.0) | (d_lo <= 0.0) else q
+    return min(_reach(d_hi, v, a), _reach(d_lo, -v, -a))
