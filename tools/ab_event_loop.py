@@ -17,7 +17,7 @@ no intruder; ``N:F250x``, ``N:F250t``, ``N:F20000x``, ``N:F20000t`` the driven h
 the pulled intruder (F = 250 or 20000, along x or tilted by the golden slope) and ``N:dilute`` the
 dilute host phi = 0.05 pulled with F = 1000 tilted: the campaign's workloads
 (benchmarks/bench_event_costs.py). Printed: median M events/s per version and the median (min-max)
-ratio to this checkout.
+ratio to this checkout, timed by the process's CPU time (``--clock wall`` for wall-clock time).
 Each version is copied under a new package name (``abv0``, ``abv1``, ...) into a temporary folder,
 so it is compiled afresh (numba cache keyed by its sources, see ``microrheology/__init__.py``).
 """
@@ -80,13 +80,18 @@ def _copier(layout_module):
     return lambda k, a: al(a, layout_module.HEAP_OFFSET) if k == "HK" else al(a)
 
 
-def timed(events_module, base: dict, span: float, buf: np.ndarray) -> tuple[float, bytes]:
+#: the clocks ``--clock`` can time with: the process's CPU time (default: on a loaded machine the
+#: time slices of other jobs do not count, their cache pollution still does) or wall-clock time
+CLOCKS = {"cpu": time.process_time, "wall": time.perf_counter}
+
+
+def timed(events_module, base: dict, span: float, buf: np.ndarray, clock=time.process_time) -> tuple[float, bytes]:
     a = {k: events_module.copy_array(k, base[k]) for k in KEYS}
     ne0 = a["ipar"][S.NEVENT]
-    t = time.perf_counter()
+    t = clock()
     events_module.advance(a["par"][S.TNOW] + span, 1 << 40, a["P"], a["I"], a["NB"], a["head"], a["par"],
                           a["ipar"], a["rng"], buf, a["H"], a["HK"])
-    dt = time.perf_counter() - t
+    dt = clock() - t
     return (a["ipar"][S.NEVENT] - ne0) / dt / 1e6, b"".join(a[k].tobytes() for k in KEYS)
 
 
@@ -95,6 +100,8 @@ def main() -> int:
     ap.add_argument("--version", action="append", required=True, help="path of a microrheology package copy")
     ap.add_argument("--rounds", type=int, default=8)
     ap.add_argument("--collisions", type=float, default=1e6, help="collisions per timed call (about)")
+    ap.add_argument("--clock", choices=sorted(CLOCKS), default="cpu",
+                    help="time the calls by the process's CPU time (default) or wall-clock time")
     ap.add_argument("cases", nargs="+", help="N:e (elastic) or N:d (driven)")
     args = ap.parse_args()
     if args.rounds < 1:
@@ -131,7 +138,7 @@ def main() -> int:
         for r in range(args.rounds):
             ref = None
             for name, mod in versions if r % 2 == 0 else versions[::-1]:
-                rate, final = timed(mod, base, span, buf)
+                rate, final = timed(mod, base, span, buf, CLOCKS[args.clock])
                 rates[name].append(rate)
                 if ref is None:
                     ref = final
@@ -139,7 +146,7 @@ def main() -> int:
                     raise SystemExit(f"{name}: final state differs from the other versions (not bit-identical)")
         a = np.array(rates["this"])
         print(f"N = {n} {workload or ('driven' if driven else 'elastic')}: this checkout "
-              f"{np.median(a):.3f} M events/s")
+              f"{np.median(a):.3f} M events/s ({args.clock} time, {args.rounds} rounds)")
         for name, _ in versions[1:]:
             ratio = np.array(rates[name]) / a
             print(f"  {name}: {np.median(rates[name]):.3f} M events/s, ratio {np.median(ratio):.3f} "
