@@ -83,6 +83,28 @@ def simulate(params: SimulationParameters | None = None, out: str | os.PathLike 
                        calibrate_into)
 
 
+def _driving_temperature(p, calibrate_into):
+    """The run's driving temperature (``resolve_driving_temperature``); a calibrated 'auto' value
+    is checked against the clock bound before any run."""
+    td = resolve_driving_temperature(p, calibrate_into)
+    if p.driving_temperature == "auto" and td is not None:
+        try:
+            limits.check_clock(dataclasses.replace(p, driving_temperature=td))
+        except ValueError as exc:
+            raise ValueError(f"driving_temperature 'auto' is calibrated to {td:.3g} for this state point, "
+                             f"which the run cannot honour ({exc}); check the calibration file") from None
+    return td
+
+
+def _say_where(exc: BaseException, run, ck) -> None:
+    """Mark an interrupt with where it landed and what is kept (the one line of ``cli.interrupted``)."""
+    exc.interrupted_at = (f"{('growth', 'equilibration', 'measurement', 'the results')[run.stage]}, chunk "
+                          f"{run.chunks_done()}/{run.total_chunks()}" if run is not None else "the set-up")
+    exc.kept = (f"the checkpoint {ck} is kept, rerun the same command to resume" if ck is not None
+                and ck.exists() else "no checkpoint was written yet, rerun the same command to start again"
+                if ck is not None else "nothing is kept without --out, rerun the same command to start again")
+
+
 def run_checked(inputs: CheckedInputs, show_progress: bool = True, restart: bool = False,
                 calibrate_into: str | os.PathLike | None = None) -> SimulationResult:
     """``simulate`` of inputs that ``check_inputs`` has checked: the memory and the disk space the
@@ -99,13 +121,7 @@ def run_checked(inputs: CheckedInputs, show_progress: bool = True, restart: bool
         try:
             saved = read_checkpoint(ck, restart)
             loud = show_progress and announce(p)
-            td = resolve_driving_temperature(p, calibrate_into)
-            if p.driving_temperature == "auto" and td is not None:  # the calibrated value, before any run
-                try:
-                    limits.check_clock(dataclasses.replace(p, driving_temperature=td))
-                except ValueError as exc:
-                    raise ValueError(f"driving_temperature 'auto' is calibrated to {td:.3g} for this state point, "
-                                     f"which the run cannot honour ({exc}); check the calibration file") from None
+            td = _driving_temperature(p, calibrate_into)
             if loud:
                 say(f"simulate: placing {p.particles} disks (random insertion at phi "
                     f"{min(p.packing_fraction, INSERTION_PACKING):g})")
@@ -135,11 +151,7 @@ def run_checked(inputs: CheckedInputs, show_progress: bool = True, restart: bool
             exc = interrupts.raised_for(caught)  # also a SystemError or compiler error that one caused
             if exc is None:
                 raise
-            exc.interrupted_at = (f"{('growth', 'equilibration', 'measurement', 'the results')[run.stage]}, chunk "
-                                  f"{run.chunks_done()}/{run.total_chunks()}" if run is not None else "the set-up")
-            exc.kept = (f"the checkpoint {ck} is kept, rerun the same command to resume" if ck is not None
-                        and ck.exists() else "no checkpoint was written yet, rerun the same command to start again"
-                        if ck is not None else "nothing is kept without --out, rerun the same command to start again")
+            _say_where(exc, run, ck)
             if exc is caught:
                 raise
             raise exc from None
