@@ -23,8 +23,6 @@ that a test can replace the setting here.
 """
 from __future__ import annotations
 
-from pathlib import Path
-from typing import Iterable
 
 from microrheology.campaign.plan import (BARE_FRICTION_LARGE, CORE_SWEEPS, CORRELATOR_FORCES, DILUTE_HOST, FORCES,
                                          FULL, LARGE_FORCE, RESTITUTIONS, SMALL_BOX_FORCE, SMALL_BOX_PARTICLES,
@@ -34,7 +32,7 @@ from microrheology.campaign.point import (AXIAL_SLOPE, BARE_FRICTION, PACKING_FR
 from microrheology.campaign.rows import read_table, select
 from microrheology.campaign.status import plan_status
 from microrheology.campaign.tables import steady_state
-from microrheology.campaign.tasks import Task, load_valid
+from microrheology.campaign.tasks import cached_records
 from microrheology.campaign.verify import dirty_flag, read_verification
 
 __all__ = ["read_table", "select", "steady_state",
@@ -45,8 +43,3 @@ __all__ = ["read_table", "select", "steady_state",
            "cached_records", "plan_status", "read_verification", "dirty_flag"]
 
 
-def cached_records(tasks: Iterable[Task], cache_dir: Path) -> list[dict]:
-    """The valid cached records (``load_valid``) of ``tasks``, in task order, each content key once
-    (two sweeps may plan the same run)."""
-    keys = dict.fromkeys(t.key() for t in tasks)
-    return [r for k in keys if (r := load_valid(cache_dir, k)) is not None]

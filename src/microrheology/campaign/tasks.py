@@ -28,7 +28,7 @@ import os
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterable
 
 from microrheology import paths
 from microrheology.provenance import (RecordError, atomic_write_json, content_hash, provenance,
@@ -205,6 +205,13 @@ def claim(cache_dir: Path, key: str):
 def load_valid(cache_dir: Path, key: str) -> dict | None:
     """The cached record of ``key`` if it is complete and intact (``check_record``), else None."""
     return check_record(cache_dir, key)[0]
+
+
+def cached_records(tasks: Iterable[Task], cache_dir: Path) -> list[dict]:
+    """The valid cached records (``load_valid``) of ``tasks``, in task order, each content key once
+    (two sweeps may plan the same run)."""
+    keys = dict.fromkeys(t.key() for t in tasks)
+    return [r for k in keys if (r := load_valid(cache_dir, k)) is not None]
 
 
 def run_task(task: Task, cache_dir: str | os.PathLike) -> dict:

@@ -348,7 +348,7 @@ def verify(quick: bool = False, sample: int | None = None, max_seconds: float | 
         raise ValueError("--replace needs a clean src/ in a git checkout (a replacement must be "
                          "reproducible): commit or stash first")
     plan, cache = sweeps.plan(quick=quick), cache_folder(quick)
-    records = [r for k in planned_keys(plan) if (r := runs.load_valid(cache, k)) is not None]
+    records = runs.cached_records((t for tasks in plan.values() for t in tasks), cache)
     for row in check.audit(records):
         say(f"engine {row['engine']:<16} dirty tree {str(row['dirty']):<5} {row['records']:>5} records")
     chosen = check.choose(records, sample, dirty_only=dirty, max_seconds=max_seconds)
