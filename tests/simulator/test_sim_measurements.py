@@ -51,6 +51,7 @@ def test_one_friction_for_a_run_and_for_a_state_point():
     from microrheology.simulator.measurements.motion import friction
 
     assert friction(3.0, 1.5, 0.15) == (2.0, 3.0 * 0.15 / 1.5**2)
+    assert friction(-3.0, -1.5, 0.15) == (2.0, 3.0 * 0.15 / 1.5**2)  # pulled against -x: the same zeta, error > 0
     for force, v in ((3.0, -1.5), (0.0, 1.5), (3.0, 0.0), (3.0, math.nan)):
         assert all(math.isnan(x) for x in friction(force, v, 0.1)), (force, v)
     run = {"summary": {"intruder_velocity": 1.5, "intruder_velocity_error": 0.15, "simulated_time": 10.0,

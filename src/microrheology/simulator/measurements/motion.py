@@ -21,11 +21,12 @@ from .base import Column, Measurement, combined_error, weighted_mean
 
 
 def friction(force: float, velocity: float, velocity_error: float) -> tuple[float, float]:
-    """(zeta, its error) = (F / <v>, F d<v> / <v>^2) of a pull ``force`` and the mean velocity along
+    """(zeta, its error) = (F / <v>, |F| d<v> / <v>^2) of a pull ``force`` and the mean velocity along
     it, defined where the intruder moves the way it is pulled (F <v> > 0), else (nan, nan): a run
-    and a state point's combined runs (``campaign.tables.friction_rows``) both use it."""
+    and a state point's combined runs (``campaign.tables.friction_rows``) both use it. The error is
+    positive for a pull against -x too (F < 0, <v> < 0)."""
     if force != 0 and velocity * force > 0:
-        return force / velocity, force * velocity_error / velocity**2
+        return force / velocity, abs(force) * velocity_error / velocity**2
     return math.nan, math.nan
 
 
