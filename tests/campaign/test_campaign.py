@@ -197,40 +197,30 @@ def test_make_data_passes_the_selected_sweeps_to_the_campaign():
 
 
 def test_plan_status_counts_runs_and_prices_the_missing_ones(monkeypatch):
-    """Missing runs cost their size (N x length) times the seconds per particle-time unit of the
-    cached runs of the same sweep, restitution and force, else the same sweep and restitution,
-    else the same sweep, else the same packing fraction, restitution and force anywhere, else the
-    same packing fraction and restitution, else the same restitution anywhere; with nothing to go
-    by, the simulator's cost model (here replaced by a price of known answer)."""
+    """Cached runs count their wall seconds; every missing run is priced by the one cost model
+    (``cost.seconds``, here a price of known answer) on the model of the records given (one of
+    them has the event counts: a model of one state point)."""
     from microrheology.simulator import cost
 
-    monkeypatch.setattr(cost, "seconds", lambda p: (1e-3 * p.particles * (p.duration + p.equilibration), "test"))
+    def price(p, model=None):
+        return 1e-3 * p.particles * (p.duration + p.equilibration) * (1 + len(model.points)), "test"
+
+    monkeypatch.setattr(cost, "seconds", price)
     a1, a2, a3 = _tiny(force=5.0, seed=1), _tiny(force=5.0, seed=2), _tiny(force=5.0, seed=1, restitution=0.7)
-    b1 = _tiny(force=7.0)
     a4 = _tiny(force=5.0, seed=3, duration=8.0)  # 8.5 time units instead of 2.5
-    c1 = _tiny(force=7.0, restitution=0.5, particles=60)
-    a5 = _tiny(force=9.0, seed=1, particles=60)  # same sweep and eps, other force and twice the N
-    d1, d2 = _tiny(force=11.0, packing_fraction=0.05), _tiny(force=5.0, packing_fraction=0.05, seed=9)
-    d3 = _tiny(force=11.0, seed=4)  # phi 0.3: no run of phi 0.3 at F = 11 anywhere
-    plan = {"a": [a1, a2, a4, a3, a5], "b": [b1], "c": [c1], "d": [d1, d2, d3],
-            "e": [_tiny(force=11.0, seed=7, packing_fraction=0.05)]}
-    records = [{"key": a1.key(), "wall_seconds": 36.0, "parameters": a1.parameters},
-               {"key": "not-planned", "wall_seconds": 1e6, "parameters": b1.parameters},
-               {"key": d1.key(), "wall_seconds": 7.5, "parameters": d1.parameters}]
+    b1 = _tiny(force=7.0, particles=60)
+    plan = {"a": [a1, a2, a4, a3], "b": [b1]}
+    counts = dict(events=1e5, events_total=1.2e5, kicks=3e3, simulated_time=2.0, growth_time=0.0,
+                  equilibration_time=0.5, wall_seconds=30.0, driving_temperature=1.0)
+    records = [{"key": a1.key(), "wall_seconds": 36.0, "parameters": a1.parameters, "summary": counts},
+               {"key": "not-planned", "wall_seconds": 1e6, "parameters": b1.parameters}]
     rows = campaign_status.plan_status(plan, records)
     assert [(r["sweep"], r["restitution"], r["force"], r["planned"], r["cached"]) for r in rows] == [
-        ("a", 0.9, 5.0, 3, 1), ("a", 0.7, 5.0, 1, 0), ("a", 0.9, 9.0, 1, 0), ("b", 0.9, 7.0, 1, 0),
-        ("c", 0.5, 7.0, 1, 0), ("d", 0.9, 11.0, 1, 1), ("d", 0.9, 5.0, 1, 0), ("d", 0.9, 11.0, 1, 0),
-        ("e", 0.9, 11.0, 1, 0)]
-    rate = 36.0 / (30 * 2.5)  # wall seconds per particle-time unit of the one cached run
-    assert rows[0]["cpu_hours"] == pytest.approx(36.0 / 3600)
-    assert rows[0]["cpu_hours_left"] == pytest.approx(30 * (2.5 + 8.5) * rate / 3600)
-    assert rows[1]["cpu_hours_left"] == pytest.approx(30 * 2.5 * rate / 3600)  # whole-sweep fallback
-    assert rows[2]["cpu_hours_left"] == pytest.approx(60 * 2.5 * rate / 3600)  # twice the particles
-    assert rows[3]["cpu_hours_left"] == pytest.approx(30 * 2.5 * rate / 3600)  # same eps, other sweep
-    assert rows[4]["cpu_hours_left"] == pytest.approx(1e-3 * 60 * 2.5 / 3600) and rows[4]["cpu_hours"] == 0.0
-    # sweep e has no run: priced at the runs of its packing fraction, eps and force in sweep d
-    assert rows[8]["cpu_hours_left"] == pytest.approx(30 * 2.5 * (7.5 / (30 * 2.5)) / 3600)
+        ("a", 0.9, 5.0, 3, 1), ("a", 0.7, 5.0, 1, 0), ("b", 0.9, 7.0, 1, 0)]
+    assert rows[0]["cpu_hours"] == pytest.approx(36.0 / 3600) and rows[2]["cpu_hours"] == 0.0
+    assert rows[0]["cpu_hours_left"] == pytest.approx(2e-3 * 30 * (2.5 + 8.5) / 3600)
+    assert rows[1]["cpu_hours_left"] == pytest.approx(2e-3 * 30 * 2.5 / 3600)
+    assert rows[2]["cpu_hours_left"] == pytest.approx(2e-3 * 60 * 2.5 / 3600)
 
 
 def test_status_reports_progress_and_writes_nothing(tmp_path, monkeypatch):
@@ -432,7 +422,8 @@ def test_a_new_restitution_in_the_large_force_sweep_runs_the_default_durations_c
     assert s.duration(0.1, 250.0) == s.longer[0.1][0] != s.duration(0.7, 250.0)
     assert {t.key() for t in campaign_plan.large_force_tasks(campaign_plan.LARGE_FORCE)} < {t.key() for t in tasks}
     # the order is the cost model's: a price of known answer (the larger N, the dearer; then eps 0.1)
-    monkeypatch.setattr(cost, "seconds", lambda p: (p.particles * (p.duration + 10 * (p.restitution < 0.5)), "test"))
+    monkeypatch.setattr(cost, "seconds",
+                        lambda p, model=None: (p.particles * (p.duration + 10 * (p.restitution < 0.5)), "test"))
     priced = campaign_plan.large_force_tasks(s)
     price = [t.parameters["particles"] * (t.parameters["duration"] + 10 * (t.parameters["restitution"] < 0.5))
              for t in priced]

@@ -80,13 +80,3 @@ def test_every_field_keeps_state_points_apart_everywhere(field, tmp_path):
     assert tables.superseded_runs(recs + [dict(record("c", **{field: OTHER[field]}), key="new",
                                                parameters=dict(recs[1]["parameters"], equilibration=5.0))],
                                   {"new"}) == {"b": ["new"]}  # only the rerun's own point
-
-
-def test_the_cost_model_reads_runs_csv_columns_as_the_table_types_them():
-    """simulator/cost.py reads runs.csv through the one CSV reader (the simulator cannot import the
-    campaign); the columns it names must be runs.csv's, typed as RunRow types them."""
-    from microrheology.campaign import rows
-    from microrheology.simulator import cost
-
-    types = {f.name: f.type for f in dataclasses.fields(rows.RunRow)}
-    assert {c: types[c] for c in cost.RATE_COLUMNS} == cost.RATE_COLUMNS

@@ -285,8 +285,12 @@ def test_two_campaigns_on_one_cache_run_each_task_once(tmp_path, monkeypatch):
     assert not list(tmp_path.glob(".*.claim"))
 
 
-def test_status_flags_the_state_points_above_their_error_target():
+def test_status_flags_the_state_points_above_their_error_target(monkeypatch):
     """eps 0.9, F 20 was at 9.2 % against the 5 % target at F >= 2, and nobody noticed."""
+    from microrheology.simulator import cost
+
+    monkeypatch.setattr(cost, "seconds", lambda p, model=None: (1e-3 * p.particles * (p.duration + p.equilibration),
+                                                                "test"))
     def rec(force, seed, verr, duration=100.0, wall=50.0):
         p = {"packing_fraction": 0.8, "restitution": 0.9, "bare_friction": 1.0, "pulling_force": force,
              "particles": 100, "duration": duration, "equilibration": 10.0}
@@ -303,8 +307,8 @@ def test_status_flags_the_state_points_above_their_error_target():
     assert row["relative_error"] > campaign_status.ERROR_TARGET
     need = 400.0 * ((row["relative_error"] / 0.05) ** 2 - 1)
     assert row["extra_time"] == pytest.approx(need) and row["extra_runs"] == -(-need // 300.0)
-    # each extra run priced at the point's own wall seconds per particle-time unit
-    assert row["extra_cpu_hours"] == pytest.approx(row["extra_runs"] * 310.0 * (200.0 / 420.0) / 3600)
+    # each extra run (the point's longest, 300 + 10 time units) priced by the one cost model
+    assert row["extra_cpu_hours"] == pytest.approx(row["extra_runs"] * 1e-3 * 100 * 310.0 / 3600)
     text = campaign_status.error_target_report(records)
     assert "above the error target (5 % at F >= 2; 1)" in text and "F 20 N 100" in text
     assert campaign_status.error_target_report(records[:1]) == ""

@@ -149,15 +149,12 @@ def test_small_force_budget(tmp_path):
 
 
 def test_campaign_cost_accounting(monkeypatch):
-    """Cached runs count their wall seconds; a missing one costs its size N (duration + equilibration)
-    times the wall seconds per particle-time unit of the cached runs most like it
-    (``campaign.status.plan_status``): here the two cached friction runs (eps 0.9, F = 0.5) price
-    the friction runs at F = 1 (same sweep and eps) and the density runs (phi 0.5: same eps)."""
+    """Cached runs count their wall seconds; a missing one is priced by the one cost model
+    (``cost.seconds`` through ``campaign.status.plan_status``; here a price of known answer)."""
     from microrheology.simulator import cost
 
-    # the cost model prices a run only where nothing cached is like it (none here); a price of known
-    # answer, so that the table would show it if it were used
-    monkeypatch.setattr(cost, "seconds", lambda p: (1e-3 * p.particles * (p.duration + p.equilibration), "test"))
+    monkeypatch.setattr(cost, "seconds", lambda p, model=None: (1e-3 * p.particles * (p.duration + p.equilibration),
+                                                                "test"))
     plan = {"friction": campaign_plan.plan()["friction"][:4], "density": campaign_plan.plan()["density"][:2]}
     done = plan["friction"][:2]
     recs = [dict(key=t.key(), parameters=t.parameters, wall_seconds=3600.0) for t in done]
@@ -167,9 +164,7 @@ def test_campaign_cost_accounting(monkeypatch):
         return sum(t.parameters["particles"] * (t.parameters["duration"] + t.parameters["equilibration"])
                    for t in tasks)
 
-    rate = 2 * 3600.0 / size(done)  # wall seconds per particle-time unit of the cached runs
-    left, left_d = size(plan["friction"][2:]) * rate / 3600, size(plan["density"]) * rate / 3600
-    assert left == pytest.approx(2.0)  # the same N and length as the cached runs: their 2 h again
+    left, left_d = 1e-3 * size(plan["friction"][2:]) / 3600, 1e-3 * size(plan["density"]) / 3600
     assert f"\\texttt{{friction}} & 4 & 2 & 2.00 & {left:.3g}\\\\" in table
     assert f"\\texttt{{density}} & 2 & 0 & 0.00 & {left_d:.3g}\\\\" in table
     assert numbers["CampCoreWallHours"] == f"{(2 + left + left_d) / 2:.2g}"

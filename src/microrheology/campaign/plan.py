@@ -319,17 +319,18 @@ def _task(phi, eps, force, n, duration, equilibration, seed, bare_friction=BARE_
     return Task("simulate", params, int(seed))
 
 
-def run_seconds(parameters: dict, seed: int) -> float:
-    """The estimated CPU seconds of one run, by the one cost model (``simulator.cost.seconds``:
-    growth, equilibration and measurement at the committed campaign's measured rates)."""
+def run_seconds(parameters: dict, seed: int, model=None) -> float:
+    """The estimated seconds of one run by the one cost model (``simulator.cost.seconds``: its
+    events x seconds per event, from ``model``'s run records, the committed campaign's unless
+    given): what the plan sorts by and the status prices what is left with."""
     from microrheology.simulator import SimulationParameters, cost
 
-    return cost.seconds(SimulationParameters(**parameters, seed=seed))[0]
+    return cost.seconds(SimulationParameters(**parameters, seed=seed), model)[0]
 
 
-def task_seconds(task: Task) -> float:
-    """The estimated CPU seconds of one task of the plan (``run_seconds``)."""
-    return run_seconds(task.parameters, task.seed)
+def task_seconds(task: Task, model=None) -> float:
+    """The estimated seconds of one task of the plan (``run_seconds``)."""
+    return run_seconds(task.parameters, task.seed, model)
 
 
 def track_points_tasks(points: list[TrackPoint]) -> list[Task]:

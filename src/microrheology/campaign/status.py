@@ -2,23 +2,21 @@
 state point the runs planned and cached, the CPU hours spent and left, the friction error so far,
 the state points above the error target, the superseded runs.
 
-The CPU hours a missing run will take: the wall seconds per particle-time unit of the cached runs
-most like it (its sweep's first), else the simulator's cost model (``simulator.cost``, which prices
-a run before it starts). Not one model yet: ``simulator.cost`` takes the lowest rate of the ten
-most similar committed runs, right within ~1.3x at N = 1000 but up to 10x low at N >= 64000, where
-the committed rates of one state point scatter tenfold (F = 5000, N = 64000: 1.9e-5 to 2.0e-4 s
-per particle and time unit), e.g. 0.14 CPU h for the tilted N = 256000, F = 20000 run that took
-more than 2.5 h. The CPU hours spent are the cached runs' own wall seconds.
+The hours spent are the cached runs' own wall seconds; the hours left, and those the error target
+asks for, are priced by the one cost model (``plan.task_seconds``, ``simulator.cost``: events x
+seconds per event) on the cached records given, in the same unit: wall seconds of one campaign
+worker.
 """
 from __future__ import annotations
 
 import math
 from typing import Iterable
 
-from microrheology.campaign.plan import superseding_keys, task_seconds
+from microrheology.campaign.plan import run_seconds, superseding_keys, task_seconds
 from microrheology.campaign.point import StatePoint
 from microrheology.campaign.tables import friction_rows, superseded_runs
 from microrheology.campaign.tasks import Task
+from microrheology.simulator import cost
 
 #: the campaign's error target (README): a relative friction error of at most 5 percent at F >= 2;
 #: F < 2 is reported with the error it has
@@ -31,18 +29,16 @@ def plan_status(plan: dict[str, list[Task]], records: Iterable[dict]) -> list[di
 
     ``records`` are cached run records (``tasks.load_valid``; any with a ``key``). Each row:
     ``sweep``, the state point's fields, ``planned`` and ``cached`` runs, ``cpu_hours`` spent (the
-    runs' wall seconds) and ``cpu_hours_left``, an estimate: a missing run costs its size, N
-    (duration + equilibration) particle-time units, times the wall seconds per particle-time unit
-    of the cached runs most like it (``_sweep_rates``), else ``run_seconds`` (the simulator's cost
-    model, whose lowest-of-the-nearest rate is up to 10x low at N >= 64000: module docstring).
-    Rows in plan order."""
+    runs' wall seconds) and ``cpu_hours_left``: each missing run as the cost model prices it on
+    these records (``task_seconds``). Rows in plan order."""
+    records = list(records)
     by_key = {r["key"]: r for r in records}
-    found = {name: [(t, by_key.get(t.key())) for t in ts] for name, ts in plan.items()}  # one key per task
-    rate = _sweep_rates([(name, r) for name, pairs in found.items() for _, r in pairs if r is not None])
+    model = cost.Model(cost.observations(records))
     rows = []
-    for name, pairs in found.items():
+    for name, tasks in plan.items():
         points: dict[StatePoint, dict] = {}
-        for t, record in pairs:
+        for t in tasks:
+            record = by_key.get(t.key())  # one key per task
             point = StatePoint.of(t.parameters)
             row = points.setdefault(point, dict(point._asdict(), sweep=name, planned=0, cached=0,
                                                 cpu_hours=0.0, cpu_hours_left=0.0))
@@ -51,40 +47,9 @@ def plan_status(plan: dict[str, list[Task]], records: Iterable[dict]) -> list[di
                 row["cached"] += 1
                 row["cpu_hours"] += record["wall_seconds"] / 3600
             else:
-                r = rate(name, t.parameters)
-                row["cpu_hours_left"] += (_size(t.parameters) * r if math.isfinite(r) else task_seconds(t)) / 3600
+                row["cpu_hours_left"] += task_seconds(t, model) / 3600
         rows += points.values()
     return rows
-
-
-def _size(p: dict) -> float:
-    """The particle-time units of a run's equilibration and measurement."""
-    return p["particles"] * (p["duration"] + p["equilibration"])
-
-
-def _sweep_rates(cached: list[tuple[str, dict]]):
-    """rate(sweep, parameters): wall seconds per particle-time unit (``_size``) of the cached runs
-    most like a task: of the same sweep, restitution and force, else the same sweep and
-    restitution, else the same sweep, else (any sweep) the same packing fraction, restitution and
-    force, else the same packing fraction and restitution, else the same restitution, else nan."""
-    rates: dict[tuple, float] = {}
-
-    def rate(name: str, p: dict) -> float:
-        phi, eps, force = p["packing_fraction"], p["restitution"], p["pulling_force"]
-        if (name, phi, eps, force) not in rates:
-            rates[name, phi, eps, force] = math.nan
-            for sweep, ph, e, f in ((name, None, eps, force), (name, None, eps, None), (name, None, None, None),
-                                    (None, phi, eps, force), (None, phi, eps, None), (None, None, eps, None)):
-                runs = [r for s, r in cached if (sweep is None or s == sweep)
-                        and (ph is None or r["parameters"]["packing_fraction"] == ph)
-                        and (e is None or r["parameters"]["restitution"] == e)
-                        and (f is None or r["parameters"]["pulling_force"] == f)]
-                if runs:
-                    rates[name, phi, eps, force] = (sum(r["wall_seconds"] for r in runs)
-                                                    / sum(_size(r["parameters"]) for r in runs))
-                    break
-        return rates[name, phi, eps, force]
-    return rate
 
 
 def _sweep_line(name: str, rows: list[dict], width: int) -> str:
@@ -108,7 +73,7 @@ def status_report(plan: dict, records: list[dict], workers: int) -> str:
     todo = [r for r in status if r["cached"] < r["planned"]]
     if todo:
         lines.append("unfinished state points (friction error from all cached runs of the point; CPU h left:"
-                     " the cached runs most like it, else simulator/cost.py's estimate):")
+                     " simulator/cost.py's estimate, events x seconds per event):")
     for r in todo:
         point = StatePoint.of_row(r)
         row = table.get(point)
@@ -124,8 +89,10 @@ def above_error_target(records: list[dict]) -> list[dict]:
     relative friction error exceeds ERROR_TARGET (or is undefined), each with what would bring it
     under: ``extra_time`` simulated time units (a relative error e after T time units needs
     T (e / target)^2), ``extra_runs`` of the point's longest run length (with its longest
-    equilibration), ``extra_cpu_hours`` as the cost model prices them (``run_seconds``)."""
+    equilibration), ``extra_cpu_hours`` as the cost model prices them on ``records``
+    (``run_seconds``)."""
     rows = friction_rows([r for r in records if r["parameters"]["pulling_force"] > 0])
+    model = cost.Model(cost.observations(records))
     groups: dict[StatePoint, list[dict]] = {}
     for r in records:
         groups.setdefault(StatePoint.of(r["parameters"]), []).append(r)
@@ -141,8 +108,7 @@ def above_error_target(records: list[dict]) -> list[dict]:
         eq = max(r["parameters"]["equilibration"] for r in runs)
         extra = row["simulated_time"] * ((rel / ERROR_TARGET) ** 2 - 1.0) if math.isfinite(rel) else math.nan
         n = math.ceil(extra / length) if math.isfinite(extra) else math.nan
-        rate = sum(r["wall_seconds"] for r in runs) / sum(_size(r["parameters"]) for r in runs)
-        one = runs[0]["parameters"]["particles"] * (length + eq) * rate
+        one = run_seconds(dict(runs[0]["parameters"], duration=length, equilibration=eq), runs[0]["seed"], model)
         out.append(dict(row, relative_error=rel, extra_time=extra, extra_runs=n, run_length=length,
                         extra_cpu_hours=n * one / 3600 if math.isfinite(extra) else math.nan))
     return out

@@ -1,112 +1,241 @@
-"""What a run will cost, before it starts: CPU seconds from the campaign's measured rates, and the
-disk space of its checkpoints and outputs.
+"""What a run will cost, before it starts: its seconds, and the disk space of its checkpoints and
+outputs. The one cost model of the package: ``simulate`` announces it, the campaign's plan sorts
+by it and ``campaign --status`` prices what is left with it.
 
-The rates are those of the committed campaign (data/campaign/runs.csv, read by the package's
-one table reader: wall seconds per particle and simulated time unit of every cached
-run, the growth of the packing included). A run is priced at the lowest rate of the ``NEAREST``
-runs most like it (packing fraction, restitution, bare friction, force, N), times sqrt(F /
-F_measured) above the largest measured force (the intruder's collisions and those of the
-resting-contact floor grow like sqrt(F)) and sqrt(T_dr) above T_dr = 1 (collision rates grow like
-the thermal speed).
+The seconds of a run are (the events it will take) x (seconds per event at its N):
 
-Why the lowest, not the median: a run's wall seconds are its CPU seconds stretched by whatever
-shared the machine (the campaign runs two workers on two cores beside other jobs) and by the
-engine that made it (older engines were slower); both only ever make a run slower. Measured
-against the CPU seconds of six runs of today's engine (default N 1000 unless said; at a load of
-8 on 2 cores): the README's ``simulate`` example (phi 0.8, eps 0.9, F 250, 200 time units) took
-11.1 s (two runs: 10.6, 11.6); eps 0.7 F 2 (100 t.u.) 6.6 s; phi 0.2 F 1000 N 4000 (50 t.u.)
-9.5 s; F 20 N 4000 (50 t.u.) 19.2 s; phi 0.05 F 1000 (200 t.u.) 4.8 s; eps 0.1 F 50 (50 t.u.)
-11.7 s. The median of the five most similar runs, with the growth counted twice (in the rate's
-wall seconds and again in the time priced), gave 3.98, 0.80, 1.47, 1.96, 1.42 and 2.44 times
-those (geometric mean 1.8x); the lowest of the ten most similar, the growth counted once, gives
-1.25, 0.72, 0.81, 0.63, 0.78 and 1.46 (0.90x).
+* the events are physics, not load: fixed by the parameters and seed (the runs of one state point
+  agree within a few percent). The measurement's kicks are exact, N / kick_interval per time unit
+  while zeta0 > 0; its other events (collisions, invalid predictions, neighbour rebuilds) per
+  particle and time unit, and those of the growth and equilibration, come from the cached run
+  records (``Observation``): the median over the runs of the task's own state point where it has
+  any; else those of the most similar state point, scaled along each parameter in which it
+  differs by the ratio the campaign measured along that parameter (``_along``: the line of cached
+  state points that differ in it alone, nearest the task, interpolated in log rate and held at
+  the line's ends: an extended end slope made the worst leave-one-out misses worse, 2.98x against
+  2.13x), and by sqrt(T_dr) for an explicit driving temperature (collisions grow like the thermal
+  speed). No closed law in T does instead: at phi = 0.8, F = 5000 the collisions per particle and
+  time unit are 315 at N = 1000 (host at T = 34), 470 at N = 4000 (T = 10), 33 at N = 64000
+  (T = 1.75), and grow fourfold from zeta0 = 2 to 0.25 (a heated inelastic host clusters).
+* the seconds per event are the median at each N over the committed runs that were not resumed
+  (a resumed run's record times only its last process; its summary's run time adds up all of
+  them), interpolated in log N between the sizes with ``MIN_TIMED_RUNS`` such runs or more and
+  held beyond them. The median, not the minimum: wall seconds of two workers beside other jobs
+  scatter tenfold at one state point; the median is the campaign's typical condition. An event
+  costs more at large N, where the state leaves the caches: ~320 ns at N = 1000, ~2.1 us at 64000.
+
+So the seconds are wall seconds of one campaign worker, the unit of the records' ``wall_seconds``
+that ``--status`` counts as spent (on an idle machine a run takes less: the benchmark's CPU time
+per event, benchmarks/event_costs.json, is 1.3-2x lower). Leave-one-state-point-out over the
+committed runs not resumed, predicted / recorded wall seconds, median (10-90 %): N = 1000 1.01
+(0.34-1.30), 4000 1.06 (0.34-1.76), 16000 1.11 (0.33-2.83), >= 64000 0.94 (0.74-2.03); the events
+alone 1.00 (1.00-1.00), 1.00 (0.82-1.18), 1.01 (0.77-1.04), 1.01 (0.91-1.32): the spread is the
+machine's load, which no estimate made before a run can know.
 """
 from __future__ import annotations
 
 import functools
+import json
 import math
+from statistics import median
+from typing import Iterable, Mapping, NamedTuple
+
+import numpy as np
 
 from microrheology import paths
-from microrheology.provenance import read_csv_table
 
 from .limits import growth_time
 
-#: seconds per particle and time unit without any measured run to go by (phi = 0.8, eps = 0.9,
+#: seconds per particle and time unit without any run record to go by (phi = 0.8, eps = 0.9,
 #: F = 250: the README example's CPU seconds, 11.1 s, over N (growth + equilibration + duration))
 DEFAULT_RATE = 3.5e-5
-#: how many of the most similar committed runs a run is priced from (their lowest rate)
-NEAREST = 10
+#: the parameters that name a state point (``campaign.point.StatePoint``'s fields under the
+#: simulator's names; the force as its magnitude)
+POINT_PARAMETERS = ("packing_fraction", "restitution", "bare_friction", "pulling_force", "particles", "pull_slope")
+#: the bare friction an undriven host (zeta0 = 0) is compared at, on the logarithmic scale of zeta0
+ZETA0_FLOOR = 1e-3
+#: the fewest runs not resumed at one N whose median seconds per event is used (fewer: one run's
+#: load would set the price of every run of that size)
+MIN_TIMED_RUNS = 5
+#: the summary fields an ``Observation`` is made of (records without them price nothing)
+SUMMARY_FIELDS = ("events", "events_total", "kicks", "simulated_time", "growth_time", "equilibration_time",
+                  "wall_seconds", "driving_temperature")
+#: the coordinate each of POINT_PARAMETERS is compared and interpolated in, and its weight in the
+#: distance that picks the most similar state point (phi and eps change the host itself; N least,
+#: its effect is scaled along N)
+_COORDINATES = (math.log, float, lambda z: math.log(max(z, ZETA0_FLOOR)), lambda f: math.log1p(abs(f)),
+                math.log, float)
+_WEIGHTS = (4.0, 4.0, 1.0, 1.0, 0.5, 1.0)
 
 
-#: the columns of runs.csv (``campaign.tables.RUN_COLUMNS``) a rate is made of, with their types
-RATE_COLUMNS = {"packing_fraction": float, "restitution": float, "bare_friction": float, "force": float,
-                "particles": int, "equilibration": float, "simulated_time": float, "wall_seconds": float}
+def point_of(parameters: Mapping) -> tuple:
+    """The state point (POINT_PARAMETERS values) of a run's parameters (a dict; records made
+    before the tilted pull have no pull_slope: along x)."""
+    return tuple(abs(parameters[k]) if k == "pulling_force" else parameters.get(k, 0.0) if k == "pull_slope"
+                 else parameters[k] for k in POINT_PARAMETERS)
+
+
+class Observation(NamedTuple):
+    """What one run record says of the cost: its state point (``point_of``), its driving
+    temperature, its events other than kicks per particle and time unit of the measurement, its
+    events per particle and time unit of the growth and equilibration (nan without either), and
+    its wall seconds per event (nan when it was resumed: its record times only its last process,
+    while the summary's run time adds up all of them)."""
+    point: tuple
+    driving_temperature: float
+    measured: float
+    before: float
+    seconds_per_event: float
+
+    @classmethod
+    def of(cls, record: Mapping) -> "Observation | None":
+        """The observation of a run record (``parameters``, ``summary``, ``wall_seconds``), None
+        for a record without the counts (a failed run, another runner)."""
+        p, s = record.get("parameters") or {}, record.get("summary") or {}
+        if any(not isinstance(s.get(k), (int, float)) for k in SUMMARY_FIELDS) or "wall_seconds" not in record:
+            return None
+        n, duration = p.get("particles", 0), s["simulated_time"]
+        if n <= 0 or duration <= 0:
+            return None
+        before_time = s["growth_time"] + s["equilibration_time"]
+        before = (s["events_total"] - s["events"]) / (n * before_time) if before_time > 0 else math.nan
+        resumed = record["wall_seconds"] < s["wall_seconds"]
+        per_event = record["wall_seconds"] / s["events_total"] if s["events_total"] > 0 and not resumed else math.nan
+        return cls(point_of(p), float(s["driving_temperature"]), (s["events"] - s["kicks"]) / (n * duration),
+                   before, per_event)
+
+
+def observations(records: Iterable[Mapping]) -> list[Observation]:
+    """The observations of the run records that have the counts (``Observation.of``)."""
+    return [o for r in records if (o := Observation.of(r)) is not None]
+
+
+def _distance(a: tuple, b: tuple, skip: int | None = None) -> float:
+    """How unlike two state points are (weighted coordinate differences), or two points less the
+    parameter ``skip`` (the keys of a line)."""
+    kept = [d for d in range(len(POINT_PARAMETERS)) if d != skip]
+    return sum(_WEIGHTS[d] * abs(_COORDINATES[d](x) - _COORDINATES[d](y)) for d, x, y in zip(kept, a, b))
+
+
+class Model:
+    """The cost model on a set of ``Observation``s (module docstring): ``seconds(p)``."""
+
+    def __init__(self, observed: Iterable[Observation]):
+        groups: dict[tuple, list[Observation]] = {}
+        for o in observed:
+            groups.setdefault(o.point, []).append(o)
+        #: per state point: (median measured rate, median rate before, median T_dr, runs)
+        self.points = {pt: (median(o.measured for o in g), _median([o.before for o in g]),
+                            median(o.driving_temperature for o in g), len(g)) for pt, g in groups.items()}
+        timed: dict[int, list[float]] = {}
+        for o in (o for g in groups.values() for o in g if math.isfinite(o.seconds_per_event)):
+            timed.setdefault(o.point[4], []).append(o.seconds_per_event)
+        #: (N, median seconds per event, runs) at each N with MIN_TIMED_RUNS timed runs or more
+        self.sizes = [(n, median(v), len(v)) for n, v in sorted(timed.items()) if len(v) >= MIN_TIMED_RUNS]
+        #: per rate (0: measured, 1: before), per parameter: the lines of state points that differ
+        #: in that parameter alone, keyed by the other five, as (coordinates, log rates)
+        self.lines = [[self._lines(k, d) for d in range(len(POINT_PARAMETERS))] for k in (0, 1)]
+
+    def _known(self, k: int) -> dict[tuple, float]:
+        return {pt: v[k] for pt, v in self.points.items() if math.isfinite(v[k]) and v[k] > 0}
+
+    def _lines(self, k: int, d: int) -> dict[tuple, tuple[np.ndarray, np.ndarray]]:
+        lines: dict[tuple, list] = {}
+        for pt, rate in self._known(k).items():
+            lines.setdefault(pt[:d] + pt[d + 1:], []).append((_COORDINATES[d](pt[d]), math.log(rate)))
+        return {others: (np.array([x for x, _ in sorted(v)]), np.array([y for _, y in sorted(v)]))
+                for others, v in lines.items() if len(v) > 1}
+
+    def _along(self, k: int, d: int, start: tuple, target: tuple) -> float | None:
+        """The change of log rate ``k`` from ``start`` to ``target`` in parameter ``d`` alone, along
+        the line nearest the target (held at the line's ends beyond them); None without a line."""
+        lines = self.lines[k][d]
+        if not lines:
+            return None
+        rest = target[:d] + target[d + 1:]
+        xs, ys = min(lines.items(), key=lambda item: _distance(item[0], rest, d))[1]
+        c = _COORDINATES[d]
+        return float(np.interp(c(target[d]), xs, ys) - np.interp(c(start[d]), xs, ys))
+
+    def rate(self, k: int, target: tuple) -> tuple[float, tuple | None, list[str]]:
+        """(rate ``k`` at ``target``, the state point it is scaled from (the target itself where it
+        has runs), the parameters it is scaled along); nan without observations."""
+        known = self._known(k)
+        if not known:
+            return math.nan, None, []
+        if target in known:
+            return known[target], target, []
+        start = min(known, key=lambda pt: _distance(pt, target))
+        log_rate, along = math.log(known[start]), []
+        for d in range(len(POINT_PARAMETERS)):
+            step = self._along(k, d, start, target) if start[d] != target[d] else None
+            if step is not None:
+                log_rate += step
+                along.append(POINT_PARAMETERS[d])
+        return math.exp(log_rate), start, along
+
+    def seconds_per_event(self, n: int) -> float:
+        """The median wall seconds per event at N = ``n`` (interpolated in log N between the timed
+        sizes, held beyond them); nan without any."""
+        if not self.sizes:
+            return math.nan
+        x = np.log([s[0] for s in self.sizes])
+        return float(np.exp(np.interp(math.log(n), x, np.log([s[1] for s in self.sizes]))))
+
+    def seconds(self, p) -> tuple[float, str]:
+        """(wall seconds of the run ``p`` (a ``SimulationParameters``): growth, equilibration and
+        measurement; what the estimate is based on)."""
+        target = point_of(p.to_dict())
+        measured, start, along = self.rate(0, target)
+        per_event = self.seconds_per_event(p.particles)
+        before_time = growth_time(p) + p.equilibration
+        if not (math.isfinite(measured) and math.isfinite(per_event)):
+            return (DEFAULT_RATE * p.particles * (before_time + p.duration),
+                    "no run records with event counts and times to go by: a typical rate")
+        if not isinstance(p.driving_temperature, str) and p.bare_friction > 0 and self.points[start][2] > 0:
+            measured *= math.sqrt(p.driving_temperature / self.points[start][2])
+        kicks = 1.0 / p.kick_interval if p.bare_friction > 0 else 0.0
+        before = self.rate(1, target)[0] if before_time > 0 else 0.0
+        before = before if math.isfinite(before) else measured + kicks
+        events = p.particles * ((measured + kicks) * p.duration + before * before_time)
+        where = ("the measured rates of its state point" if start == target else
+                 f"the measured rates of {_label(start)}" + (f", scaled along {', '.join(along)}" if along else ""))
+        timed = min(self.sizes, key=lambda s: abs(math.log(s[0] / p.particles)))
+        return events * per_event, (f"{events:.3g} events ({where}) x {1e9 * per_event:.0f} ns per event (the median"
+                                    f" of the runs not resumed at N = {timed[0]}: {timed[2]})")
+
+
+def _median(values: list[float]) -> float:
+    finite = [v for v in values if math.isfinite(v)]
+    return median(finite) if finite else math.nan
+
+
+def _label(point: tuple) -> str:
+    return " ".join(f"{k} {v:.4g}" for k, v in zip(("phi", "eps", "zeta0", "F", "N", "slope"), point))
 
 
 @functools.lru_cache(maxsize=1)
-def measured_rates() -> tuple[tuple[float, ...], ...]:
-    """(phi, eps, zeta0, F, N, seconds per particle-time unit) of every committed campaign run;
-    the time units are the growth of its packing (at the default growth rate, the campaign's),
-    the equilibration and the measurement, as ``seconds`` counts them. runs.csv is read by the
-    package's one table reader (``provenance.read_csv_table``, which ``campaign.tables.read_table``
-    uses too; the simulator cannot import the campaign, which imports it): a table that cannot be
-    read is a ValueError naming it and what is wrong."""
-    from .parameters import SimulationParameters
-
-    if not paths.RUNS_TABLE.is_file():
-        return ()
-    _, rows = read_csv_table(paths.RUNS_TABLE, lambda header: RATE_COLUMNS if set(RATE_COLUMNS) <= set(header)
-                             else None, "the campaign's runs.csv (a column a rate needs is missing)")
-    out = []
-    for r in rows:
-        try:
-            growth = growth_time(SimulationParameters(packing_fraction=r["packing_fraction"], particles=r["particles"]))
-        except ValueError:  # a packing fraction the simulator refuses now: no rate of a run it can make
+def committed_model() -> Model:
+    """The model on the committed campaign's run records (``paths.FULL_CACHE``: every complete
+    ``<key>.json``); a record that is not JSON is a ValueError naming it."""
+    records = []
+    folder = paths.FULL_CACHE
+    for path in sorted(folder.glob("*.json")) if folder.is_dir() else ():
+        if path.name.endswith(".sim.json"):
             continue
-        units = r["particles"] * (growth + r["equilibration"] + r["simulated_time"])
-        if units > 0 and math.isfinite(r["wall_seconds"]):
-            out.append((r["packing_fraction"], r["restitution"], r["bare_friction"], abs(r["force"]),
-                        float(r["particles"]), r["wall_seconds"] / units))
-    return tuple(out)
+        try:
+            record = json.loads(path.read_text())
+        except (OSError, ValueError) as exc:
+            raise ValueError(f"{path}: not a readable run record ({exc})") from None
+        if isinstance(record, dict) and record.get("complete") is True:
+            records.append(record)
+    return Model(observations(records))
 
 
-def _distance(p, row) -> float:
-    phi, eps, z0, force, n, _ = row
-    return (4 * abs(math.log(p.packing_fraction / phi)) + 4 * abs(p.restitution - eps)
-            + abs(math.log((p.bare_friction + 0.1) / (z0 + 0.1)))
-            + abs(math.log((abs(p.pulling_force) + 1) / (force + 1)))
-            + 0.5 * abs(math.log(p.particles / n)))
-
-
-def rate(p) -> tuple[float, str]:
-    """(seconds per particle and time unit, what it is based on) for the run ``p``.
-
-    Runs at the target's own bare friction go first where the campaign has any: a lower bare
-    friction lets the pulled intruder heat the host (T = 7.8 at zeta0 = 0.25, F = 5000, N = 16000,
-    against 5.7 at zeta0 = 0.5) and costs several times more per time unit (61 against 7.9 s per
-    time unit there), which the distance alone, weighing all five parameters, priced at the cheapest
-    neighbour of another bare friction."""
-    measured = measured_rates()
-    same = [row for row in measured if math.isclose(row[2], p.bare_friction)]
-    rows = sorted(same or measured, key=lambda row: _distance(p, row))[:NEAREST]
-    if not rows:
-        return DEFAULT_RATE, "no measured runs (data/campaign/runs.csv): a typical rate"
-    value = min(r[5] for r in rows)  # the least stretched by load and older engines (module docstring)
-    top = max(r[3] for r in rows)
-    force = abs(p.pulling_force) if p.intruder else 0.0
-    if force > top > 0:
-        value *= math.sqrt(force / top)
-    td = p.driving_temperature if not isinstance(p.driving_temperature, str) else 1.0
-    if p.bare_friction > 0 and td > 1.0:
-        value *= math.sqrt(td)
-    where = "at its bare friction" if same else "(none at its bare friction: may be low)"
-    return value, f"the lowest of the campaign's measured rates at the {len(rows)} most similar runs {where}"
-
-
-def seconds(p) -> tuple[float, str]:
-    """(estimated CPU seconds of the run ``p``: growth, equilibration and measurement; basis)."""
-    r, basis = rate(p)
-    return r * p.particles * (growth_time(p) + p.equilibration + p.duration), basis
+def seconds(p, model: Model | None = None) -> tuple[float, str]:
+    """(estimated wall seconds of the run ``p``: growth, equilibration and measurement; basis) by
+    ``model``, the committed campaign's (``committed_model``) unless given."""
+    return (committed_model() if model is None else model).seconds(p)
 
 
 def disk_bytes(p, memory: int) -> int:
