@@ -30,7 +30,7 @@
 import numpy as np
 
 from microrheology.campaign import reader as campaign_data
-from microrheology import paths
+from microrheology import drift, paths
 from microrheology.plotting import figure, placeholder_figure, save_figure
 
 FRICTION = paths.FRICTION_TABLE
@@ -44,19 +44,17 @@ if FRICTION.exists():
     fig = figure(2.8)
     ax = fig.add_subplot(111)
     for eps, c in {0.9: "C0", 0.7: "C1", 0.1: "C2"}.items():
-        sel = [r for r in campaign_data.main_sweep(rows, eps) if r["friction"] > 0]
-        F = np.array([r["force"] for r in sel])
-        z, dz = np.array([r["friction"] for r in sel]), np.array([r["friction_error"] for r in sel])
-        zh = np.array([r["friction_host_frame"] for r in sel])
-        dzh = np.array([r["friction_host_frame_error"] for r in sel])
-        ok = np.isfinite(zh) & (zh > 0) & (dzh < 0.5 * zh)  # drop points whose v - u is lost in noise
+        pts = drift.frame_points(campaign_data.main_sweep(rows, eps))
+        F, z, dz = pts["force"], pts["friction"], pts["friction_error"]
+        zh, dzh, ok = pts["friction_host_frame"], pts["friction_host_frame_error"], pts["resolved"]
         ax.errorbar(F, z, yerr=np.minimum(dz, 0.95 * z), fmt="o", color=c, ms=3, capsize=1.5,
                     label=rf"$\varepsilon={eps}$")
         ax.errorbar(F[ok], zh[ok], yerr=dzh[ok], fmt="o", mfc="none", color=c, ms=3.5, capsize=1.5)
-        small = campaign_data.select(rows, packing_fraction=0.8, restitution=eps, bare_friction=1.0,
-                                     particles=campaign_data.SMALL_BOX_PARTICLES)
-        for r in small:
-            ax.errorbar([r["force"] * 1.08], [r["friction"]], yerr=[r["friction_error"]], fmt="x", color=c, ms=4)
+        small = drift.frame_points(campaign_data.select(
+            rows, packing_fraction=campaign_data.PACKING_FRACTION, restitution=eps,
+            bare_friction=campaign_data.BARE_FRICTION, particles=campaign_data.SMALL_BOX_PARTICLES))
+        for f, zs, dzs in zip(small["force"], small["friction"], small["friction_error"]):
+            ax.errorbar([f * 1.08], [zs], yerr=[dzs], fmt="x", color=c, ms=4)
     ax.axhline(campaign_data.FULL.particles * 1.0, ls="--", color="0.5", lw=0.8)  # N zeta0, zeta0 = 1
     ax.set_xscale("log")
     ax.set_yscale("log")

@@ -39,33 +39,29 @@ from microrheology.report import claims, latex
 FRICTION = paths.FRICTION_TABLE
 NUMBERS = latex.MacroFile(("HHDiluteRatioLow", "HHDiluteRatioHigh", "HHMaxRatio", "HHAffordable"),
                           {"HHAffordable": "(no campaign data)"})
-rows = ([r for r in campaign_data.read_table(FRICTION) if r["force"] >= 250 and r["pull_slope"] == 0]
-        if FRICTION.exists() else [])
+rows = campaign_data.read_table(FRICTION) if FRICTION.exists() else []
+check = lf.heating_check(rows)
 
 # %%
-if rows:
-    ratio = {(r["packing_fraction"], r["restitution"], r["force"], r["particles"], r["bare_friction"]):
-             (r["temperature"] - r["driving_temperature"])
-             / lf.heating_bound(r["force"], r["friction"], r["bare_friction"], r["particles"] - 1) for r in rows}
-    dilute = [v for k, v in ratio.items() if k[0] <= 0.2]
-    print("largest ratio measured/bound:", max(ratio.values()), "dilute:", min(dilute), max(dilute))
+if check:
+    print("largest ratio measured/bound:", check.largest, "dilute:", check.dilute_low, check.dilute_high)
 
 # %%
-if rows:
+if check:
     records = claims.campaign_records()
-    points = [r for r in rows if r["packing_fraction"] in (0.05, 0.2) and r["restitution"] == 0.9
-              and r["particles"] == 1000 and r["bare_friction"] == 1.0]
+    points = lf.heated_rows(rows, packing_fractions=campaign_data.DILUTE_HOST.packing_fractions,
+                            restitution=campaign_data.REFERENCE_RESTITUTION,
+                            particles=campaign_data.FULL.particles, bare_friction=campaign_data.BARE_FRICTION)
     plan = lf.host_size_plan(points, records, excess=0.1, target_error=0.01)
     lines = [f"{p['packing_fraction']:g} & {p['force']:g} & {p['friction']:.3g} & ${latex.sci(p['size'])}$ & "
              f"{p['duration']:.0f} & {latex.sig(p['cpu_hours'], 2)}\\\\" for p in plan]
     write_generated("host_heating_table.tex", latex.booktabs(
         "llllll", r"$\varphi$ & $F_{ex}$ & $\zeta$ ($N=1000$) & $N$ for $T\le1.1$ & time units for 1\% & CPU h",
         lines))
-    cheap = [p for p in plan if p["cpu_hours"] <= 2.0]
-    top = max(cheap, key=lambda p: (p["force"], -p["size"])) if cheap else None
+    top = lf.largest_affordable(plan)
     write_generated("host_heating_numbers.tex", NUMBERS.text({
-        "HHDiluteRatioLow": f"{min(dilute):.2f}", "HHDiluteRatioHigh": f"{max(dilute):.2f}",
-        "HHMaxRatio": f"{max(ratio.values()):.2f}",
+        "HHDiluteRatioLow": f"{check.dilute_low:.2f}", "HHDiluteRatioHigh": f"{check.dilute_high:.2f}",
+        "HHMaxRatio": f"{check.largest:.2f}",
         "HHAffordable": (rf"up to $F_{{ex}}={top['force']:g}$ ($N\approx{latex.sci(top['size'])}$, "
                          rf"{latex.sig(top['cpu_hours'], 2)} CPU hours)" if top else "at none of the"
                                                                                      " forces of the table")}))

@@ -193,27 +193,69 @@ def test_notebooks_are_thin():
     assert not long, f"notebooks over 150 lines (logic belongs in src/): {long}"
 
 
-#: notebooks that still define functions or loop over run records (to be moved into src/); the
+#: notebooks that still define functions or loop over campaign data (to be moved into src/); the
 #: test below fails when one of them no longer does, so the list can only shrink
 NOT_YET_THIN: set[str] = set()
+#: names that hold run records wherever a notebook uses them
 RECORD_NAMES = {"records", "recs", "runs"}
+#: the functions (the reader's, and ``claims.campaign_records``) that return campaign rows or run records
+CAMPAIGN_DATA_CALLS = {"read_table", "select", "main_sweep", "main_sweep_records", "cached_records",
+                       "campaign_records"}
+#: builtins whose result holds what their arguments hold (sorted(rows) is rows)
+PASS_THROUGH = {"sorted", "list", "tuple", "set", "dict", "reversed", "enumerate", "zip", "filter", "iter"}
+
+
+def _holds_campaign_data(node: ast.AST, bound: set[str]) -> bool:
+    """Whether an expression holds campaign rows or run records: it names ``RECORD_NAMES`` or a name
+    in ``bound``, or calls one of ``CAMPAIGN_DATA_CALLS``, or is built from such an expression by a
+    subscript, a comprehension, a ``PASS_THROUGH`` builtin or a method of it (rows.items()). A call
+    of any other function does not pass the data on: its result is what src/ computed."""
+    if isinstance(node, ast.Name):
+        return node.id in bound or node.id in RECORD_NAMES
+    if isinstance(node, ast.Call):
+        f = node.func
+        name = f.id if isinstance(f, ast.Name) else f.attr if isinstance(f, ast.Attribute) else None
+        if name in CAMPAIGN_DATA_CALLS:
+            return True
+        if isinstance(f, ast.Name) and name in PASS_THROUGH:
+            return any(_holds_campaign_data(a, bound) for a in node.args)
+        return isinstance(f, ast.Attribute) and _holds_campaign_data(f.value, bound)
+    if isinstance(node, (ast.ListComp, ast.SetComp, ast.GeneratorExp, ast.DictComp)):
+        return any(_holds_campaign_data(g.iter, bound) for g in node.generators)
+    return any(_holds_campaign_data(c, bound) for c in ast.iter_child_nodes(node))
+
+
+def campaign_data_names(tree: ast.AST) -> set[str]:
+    """The names a notebook binds (anywhere, in any order) to an expression holding campaign data."""
+    assigns = [n for n in ast.walk(tree) if isinstance(n, (ast.Assign, ast.AnnAssign, ast.AugAssign, ast.NamedExpr))]
+    bound: set[str] = set()
+    while True:
+        grown = set(bound)
+        for a in assigns:
+            if a.value is not None and _holds_campaign_data(a.value, bound):
+                for t in (a.targets if isinstance(a, ast.Assign) else [a.target]):
+                    grown |= {n.id for n in ast.walk(t) if isinstance(n, ast.Name)}
+        if grown == bound:
+            return bound
+        bound = grown
 
 
 def notebook_reductions(text: str) -> list[str]:
     """What a notebook computes that belongs in src/: function definitions, and loops or
-    comprehensions over run records (an iterable naming ``records``/``runs`` or calling
-    ``campaign_records``)."""
+    comprehensions (list, set, dict, generator) over campaign data (``_holds_campaign_data``:
+    rows of the campaign tables, run records, and what the notebook built from them without
+    calling src/). A loop over what a src/ function returned (its reduced values, e.g. to format
+    them as LaTeX) is no reduction."""
+    tree = ast.parse(text)
+    bound = campaign_data_names(tree)
     found = []
-    for node in ast.walk(ast.parse(text)):
+    for node in ast.walk(tree):
         if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):  # a sort key lambda is no reduction
             found.append(f"line {node.lineno}: a function")
-        iters = [node.iter] if isinstance(node, ast.For) else [g.iter for g in node.generators] \
+        iters = [node.iter] if isinstance(node, (ast.For, ast.AsyncFor)) else [g.iter for g in node.generators] \
             if isinstance(node, (ast.ListComp, ast.SetComp, ast.DictComp, ast.GeneratorExp)) else []
-        for it in iters:
-            names = {n.id for n in ast.walk(it) if isinstance(n, ast.Name)} | \
-                    {n.attr for n in ast.walk(it) if isinstance(n, ast.Attribute)}
-            if names & (RECORD_NAMES | {"campaign_records"}):
-                found.append(f"line {it.lineno}: a loop over run records")
+        found += [f"line {it.lineno}: a loop over campaign data ({ast.unparse(it)})"
+                  for it in iters if _holds_campaign_data(it, bound)]
     return found
 
 
@@ -224,7 +266,40 @@ def test_the_reduction_finder_sees_functions_and_loops_over_records():
     assert len(notebook_reductions("for r in records:\n    pass\n")) == 1
 
 
-def test_notebooks_define_no_function_and_loop_over_no_run_records():
+#: a notebook that reduces the campaign's rows itself: each marked line must be found
+REDUCING_NOTEBOOK = """\
+from microrheology.campaign import reader as campaign_data
+rows = campaign_data.read_table(FRICTION) if FRICTION.exists() else []
+ratio = {(r["force"], r["particles"]): r["temperature"] - 1 for r in rows}  # found
+dilute = [v for k, v in ratio.items() if k[0] <= 0.2]  # found: built from the rows
+best = max(r["friction"] for r in sorted(rows, key=len))  # found
+sel = campaign_data.select(rows, restitution=0.9)
+F = np.array([r["force"] for r in sel])  # found
+for r in campaign_data.main_sweep(rows, 0.9):  # found
+    pass
+"""
+#: the same notebook with the reductions in src/: loops over PHIS, over what src/ returned, and
+#: comprehensions that format src/'s results, none of which is a reduction
+THIN_NOTEBOOK = """\
+from microrheology.campaign import reader as campaign_data
+rows = campaign_data.read_table(FRICTION) if FRICTION.exists() else []
+check = lf.heating_check(rows)
+plan = lf.host_size_plan(lf.heated_rows(rows, packing_fractions=PHIS), claims.campaign_records())
+lines = [f"{p['force']:g} & {p['size']:.3g}" for p in plan]
+table = {phi: lf.limit_table(rows, 0.9, packing_fraction=phi) for phi in PHIS}
+text = ", ".join(f"{v:.2f}" for v in check.ratios.values())
+"""
+
+
+def test_the_reduction_finder_tells_a_reducing_notebook_from_a_thin_one():
+    found = notebook_reductions(REDUCING_NOTEBOOK)
+    marked = [i for i, line in enumerate(REDUCING_NOTEBOOK.splitlines(), 1) if "# found" in line]
+    assert sorted({int(f.split(":")[0].split()[1]) for f in found}) == marked, found
+    assert campaign_data_names(ast.parse(REDUCING_NOTEBOOK)) == {"rows", "ratio", "dilute", "sel"}
+    assert notebook_reductions(THIN_NOTEBOOK) == []
+
+
+def test_notebooks_define_no_function_and_loop_over_no_campaign_data():
     found = {f.name: r for f in sorted((REPO_ROOT / "analysis").glob("*.py"))
              if (r := notebook_reductions(f.read_text()))}
     assert not {k: v for k, v in found.items() if k not in NOT_YET_THIN}, "reductions belong in src/ with a test"

@@ -1,6 +1,7 @@
 """The host-drift relations (microrheology.drift): exact identities and limits."""
 import math
 
+import numpy as np
 import pytest
 
 from microrheology import drift
@@ -46,3 +47,19 @@ def test_bad_input_names_the_parameter(kw, name):
     args = dict(force=5.0, velocity=0.01, particles=1000, bare_friction=1.0) | kw
     with pytest.raises(ValueError, match=name):
         drift.host_velocity(**args)
+
+
+def test_frame_points_keep_the_positive_frictions_and_mark_the_resolved_host_frame():
+    def row(f, z, zh, dzh):
+        return dict(force=f, friction=z, friction_error=0.1 * z, friction_host_frame=zh,
+                    friction_host_frame_error=dzh)
+
+    rows = [row(1.0, 50.0, 40.0, 10.0), row(2.0, -3.0, 1.0, 0.1), row(5.0, 20.0, 10.0, 6.0),
+            row(10.0, 10.0, math.nan, 1.0), row(20.0, 8.0, -1.0, 0.1)]
+    pts = drift.frame_points(rows)
+    assert pts["force"].tolist() == [1.0, 5.0, 10.0, 20.0]  # the negative lab friction dropped
+    assert pts["friction_error"].tolist() == pytest.approx([5.0, 2.0, 1.0, 0.8])
+    # resolved: error below half the value (10/40 yes, 6/10 no), finite, positive
+    assert pts["resolved"].tolist() == [True, False, False, False]
+    assert all(isinstance(v, np.ndarray) for v in pts.values())
+    assert drift.frame_points([])["force"].size == 0

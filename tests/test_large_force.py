@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from microrheology import large_force as lf
+from microrheology.campaign.point import StatePoint
 
 
 def test_extrapolation_recovers_the_limit_and_its_error():
@@ -154,6 +155,46 @@ def test_host_size_plan_prices_the_size_and_length_a_cold_host_needs():
     assert plan["duration"] == pytest.approx(200.0 * 16)  # 4 % -> 1 %: 16 times longer
     assert plan["cpu_hours"] == pytest.approx(3e-5 * plan["size"] * plan["duration"] / 3600)
     assert math.isnan(lf.cost_per_particle_time(records, pulling_force=7.0))
+
+
+def _heated_row(phi, force, share, slope=0.0, eps=0.9, n=1001):
+    """A friction-table row at F = ``force``, zeta = 10, zeta0 = 1 whose host (n - 1 disks) is heated
+    to ``share`` of its heating bound: V = F / 10, so the bound is F/10 (F - F/10) / (2 (n - 1) 0.82)."""
+    bound = (force / 10) * (force - force / 10) / (2 * (n - 1) * 0.82)
+    return dict(packing_fraction=phi, restitution=eps, bare_friction=1.0, force=force, particles=n,
+                pull_slope=slope, friction=10.0, driving_temperature=1.0, temperature=1.0 + share * bound)
+
+
+def test_heating_check_divides_each_heated_run_by_its_bound():
+    rows = [_heated_row(0.05, 250.0, 0.8), _heated_row(0.2, 1000.0, 0.3), _heated_row(0.8, 1000.0, 0.9),
+            _heated_row(0.8, 5000.0, 0.1),
+            _heated_row(0.05, 100.0, 2.0),  # below the smallest heated force: not checked
+            _heated_row(0.05, 1000.0, 5.0, slope=0.6)]  # tilted: not checked
+    ratios = lf.heating_ratios(rows)
+    assert sorted(ratios) == sorted(StatePoint.of_row(r) for r in rows[:4])
+    assert ratios[StatePoint(0.2, 0.9, 1.0, 1000.0, 1001)] == pytest.approx(0.3)
+    check = lf.heating_check(rows)
+    assert check.largest == pytest.approx(0.9)  # the dense host: the dilute range is its own
+    assert (check.dilute_low, check.dilute_high) == (pytest.approx(0.3), pytest.approx(0.8))
+    assert lf.heating_check(rows, min_force=50.0).dilute_high == pytest.approx(2.0)
+    assert lf.heating_check(rows[4:]) is None
+    assert math.isnan(lf.heating_check(rows[2:4]).dilute_low)
+
+
+def test_heated_rows_keep_the_table_order_and_match_the_columns():
+    rows = [_heated_row(0.2, 1000.0, 0.5), _heated_row(0.05, 250.0, 0.5), _heated_row(0.05, 250.0, 0.5, eps=0.1),
+            _heated_row(0.5, 250.0, 0.5), _heated_row(0.05, 20.0, 0.5)]
+    assert lf.heated_rows(rows, packing_fractions=(0.05, 0.2), restitution=0.9) == rows[:2]
+    assert lf.heated_rows(rows, particles=1001) == rows[:4]
+    assert lf.heated_rows(rows, min_force=10.0, packing_fractions=(0.05,), restitution=0.9) == [rows[1], rows[4]]
+
+
+def test_largest_affordable_takes_the_largest_force_within_the_budget():
+    plan = [dict(force=250.0, size=1e4, cpu_hours=0.5), dict(force=1000.0, size=1e6, cpu_hours=2.0),
+            dict(force=1000.0, size=1e5, cpu_hours=1.0), dict(force=5000.0, size=1e8, cpu_hours=900.0)]
+    assert lf.largest_affordable(plan) is plan[2]  # at F = 1000 the smaller host
+    assert lf.largest_affordable(plan, cpu_hours=0.6) is plan[0]
+    assert lf.largest_affordable(plan, cpu_hours=0.1) is None
 
 
 def _entry(f, sizes, z, t, rel=0.002):

@@ -17,6 +17,9 @@ below N zeta0 whenever zeta_host > 0. Units: R_s = m_s = 1, T = 1 at F = 0.
 from __future__ import annotations
 
 import math
+from typing import Sequence
+
+import numpy as np
 
 
 def _check(force, particles, bare_friction):
@@ -57,3 +60,21 @@ def lab_friction(zeta_host: float, zeta_host_error: float, force: float, particl
     v = (force / zeta_host + force / (bare_friction * nh)) / (1 + 1 / nh)
     dv = abs(force) * zeta_host_error / zeta_host**2 / (1 + 1 / nh)
     return force / v, abs(force) * dv / v**2
+
+
+#: a host-frame friction is resolved where its error is below this share of it (beyond, v - u is
+#: lost in the noise)
+RESOLVED_SHARE = 0.5
+
+
+def frame_points(rows: Sequence) -> dict[str, np.ndarray]:
+    """The friction-table rows with a positive lab friction, as arrays in the rows' order: ``force``,
+    the lab friction (``friction``, ``friction_error``), the host-frame friction
+    (``friction_host_frame``, ``friction_host_frame_error``) and ``resolved``: where the host-frame
+    friction is finite, positive and its error below ``RESOLVED_SHARE`` of it."""
+    keep = [r for r in rows if r["friction"] > 0]
+    names = ("force", "friction", "friction_error", "friction_host_frame", "friction_host_frame_error")
+    out = {k: np.array([r[k] for r in keep], dtype=float) for k in names}
+    zh, dzh = out["friction_host_frame"], out["friction_host_frame_error"]
+    out["resolved"] = np.isfinite(zh) & (zh > 0) & (dzh < RESOLVED_SHARE * zh)
+    return out

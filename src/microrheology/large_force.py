@@ -33,7 +33,7 @@ from typing import Sequence
 
 import numpy as np
 
-from microrheology.campaign.point import AXIAL_SLOPE, BARE_FRICTION, PACKING_FRACTION
+from microrheology.campaign.point import AXIAL_SLOPE, BARE_FRICTION, PACKING_FRACTION, StatePoint
 from microrheology.system import HOST_MASSES, SMALL_FRACTION
 
 
@@ -405,6 +405,61 @@ def size_for_heating(force, friction, bare_friction: float, excess: float,
                                                              * mean_inverse_host_mass(small_fraction))
 
 
+#: the bound is checked on the runs pulled this hard or harder: the large-force sweeps' smallest
+#: force, where the box heats measurably (at smaller forces T - T_dr is lost in the noise)
+HEATING_CHECK_MIN_FORCE = 250.0
+#: hosts at or below this packing fraction are "dilute" (the density sweep's 0.05 and 0.2): their
+#: collisions lose least, so the bound comes nearest to equality there
+DILUTE_PACKING_FRACTION = 0.2
+#: a run of the host-size plan is affordable on this machine at or below two CPU hours
+AFFORDABLE_CPU_HOURS = 2.0
+
+
+def heated_rows(rows: Sequence, min_force: float = HEATING_CHECK_MIN_FORCE,
+                packing_fractions: Sequence[float] | None = None, **match) -> list:
+    """The friction-table rows pulled along x at force >= ``min_force``, in the table's order; with
+    ``packing_fractions`` only those at one of them, with ``match`` (column=value) only those whose
+    columns equal the values (isclose)."""
+    def keep(r):
+        return (r["force"] >= min_force and StatePoint.of_row(r).is_axial()
+                and (packing_fractions is None
+                     or any(math.isclose(r["packing_fraction"], p) for p in packing_fractions))
+                and all(math.isclose(r[k], v) for k, v in match.items()))
+    return [r for r in rows if keep(r)]
+
+
+def heating_ratios(rows: Sequence, min_force: float = HEATING_CHECK_MIN_FORCE) -> dict:
+    """Per friction-table row of ``heated_rows``: the measured excess temperature T - T_dr over its
+    ``heating_bound`` (the bound holds where the ratio is <= 1), keyed by the row's ``StatePoint``;
+    the host is the N - 1 disks besides the intruder."""
+    return {StatePoint.of_row(r): (r["temperature"] - r["driving_temperature"])
+            / heating_bound(r["force"], r["friction"], r["bare_friction"], r["particles"] - 1)
+            for r in heated_rows(rows, min_force)}
+
+
+@dataclass(frozen=True)
+class HeatingCheck:
+    """The check of the heating bound on the friction table: ``ratios`` (``heating_ratios``), their
+    ``largest``, and their range over the dilute hosts (packing fraction <= ``DILUTE_PACKING_FRACTION``),
+    ``dilute_low`` .. ``dilute_high`` (NaN without a dilute host)."""
+
+    ratios: dict
+    largest: float
+    dilute_low: float
+    dilute_high: float
+
+
+def heating_check(rows: Sequence, min_force: float = HEATING_CHECK_MIN_FORCE,
+                  dilute: float = DILUTE_PACKING_FRACTION) -> HeatingCheck | None:
+    """The ``HeatingCheck`` of friction-table rows; None where no row is pulled along x at
+    force >= ``min_force``."""
+    ratios = heating_ratios(rows, min_force)
+    if not ratios:
+        return None
+    thin = [v for k, v in ratios.items() if k.packing_fraction <= dilute]
+    return HeatingCheck(ratios, max(ratios.values()), min(thin, default=math.nan), max(thin, default=math.nan))
+
+
 def set_up_share(records: Sequence[dict]) -> float:
     """Share of the runs' CPU time spent before the equilibration (growth of the packing and
     set-up): wall - measurement wall x (1 + equilibration / duration), the equilibration priced at
@@ -442,3 +497,11 @@ def host_size_plan(rows: Sequence[dict], records: Sequence[dict], excess: float 
                     "force": r["force"], "friction": r["friction"], "particles": r["particles"],
                     "size": size, "duration": duration, "cpu_hours": rate * size * duration / 3600})
     return out
+
+
+
+def largest_affordable(plan: Sequence[dict], cpu_hours: float = AFFORDABLE_CPU_HOURS) -> dict | None:
+    """The entry of a ``host_size_plan`` at the largest force (ties: the smallest host) among those
+    that cost at most ``cpu_hours``; None where none does."""
+    cheap = [p for p in plan if p["cpu_hours"] <= cpu_hours]
+    return max(cheap, key=lambda p: (p["force"], -p["size"])) if cheap else None
