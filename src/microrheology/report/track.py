@@ -13,7 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
-from microrheology import large_force, track
+from microrheology import large_force
+from microrheology.track import fields, geometry
 from microrheology.track import study as track_study
 from microrheology.campaign import reader as campaign_data
 from microrheology.paths import FRICTION_TABLE, FULL_CACHE, RUNS_TABLE
@@ -103,7 +104,7 @@ def report_forces(study: TrackStudy, particles: int) -> list[float]:
     """The forces of the stationary tilted rows at N = ``particles`` from 1000 on (those of ``exponents``)."""
     return sorted(r["force"] for r in track_study.stationary_rows(
         campaign_data.select(study.rows, packing_fraction=0.8, restitution=0.9, bare_friction=1.0,
-                             particles=particles, pull_slope=track.GOLDEN_SLOPE))
+                             particles=particles, pull_slope=geometry.GOLDEN_SLOPE))
         if r["force"] >= 1000.0 and r["friction"] > 0)
 
 
@@ -127,13 +128,13 @@ def table(study: TrackStudy) -> str:
 def inelastic(study: TrackStudy) -> str:
     """eps = 0.1, tilted: the friction at each force against N (stationary rows; text)."""
     rows = track_study.stationary_rows(campaign_data.select(study.rows, packing_fraction=0.8, restitution=0.1,
-                                                            bare_friction=1.0, pull_slope=track.GOLDEN_SLOPE))
+                                                            bare_friction=1.0, pull_slope=geometry.GOLDEN_SLOPE))
     by_f: dict = {}
     for r in rows:
         by_f.setdefault(r["force"], []).append(r)
     nine = {(r["force"], r["particles"]): r
             for r in campaign_data.select(study.rows, packing_fraction=0.8, restitution=0.9, bare_friction=1.0,
-                                          pull_slope=track.GOLDEN_SLOPE)}
+                                          pull_slope=geometry.GOLDEN_SLOPE)}
 
     def cell(r):
         other = nine.get((r["force"], r["particles"]))
@@ -379,7 +380,7 @@ def map_field(m: dict, frame: str, name: str) -> tuple[np.ndarray, list[float]]:
     s, a = m["record"]["summary"], m["arrays"]
     if frame == "window":
         a0, a1, c0, c1, b = s["map_window_geometry"]
-        return track.map_fields(a["map_window"], s["map_samples"], b * b)[name], [a0, a1, c0, c1]
+        return fields.map_fields(a["map_window"], s["map_samples"], b * b)[name], [a0, a1, c0, c1]
     L = s["box_side"]
     b = s["map_box_bin"]
-    return track.map_fields(a["map_box"], s["map_samples"], b * b)[name], [0.0, L, 0.0, L]
+    return fields.map_fields(a["map_box"], s["map_samples"], b * b)[name], [0.0, L, 0.0, L]

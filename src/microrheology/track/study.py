@@ -9,7 +9,7 @@ Reads friction-table rows (``campaign.tables.read_table``) and run records with 
   * ``track_width``: the width of the lane the intruder leaves behind, from the intruder-frame map
     (full width at half maximum of the excess temperature across the pull, behind it);
   * ``approach``: how far a tilted run's intruder travels before its path first comes within a track
-    width of its own earlier path, against the straight path (``track.approach_distance``);
+    width of its own earlier path, against the straight path (``track.geometry.approach_distance``);
   * ``tilted_limits`` / ``tilted_exponents``: the N -> infinity limit (``large_force.limit_table``,
     its justification rule) and the local exponent d ln zeta / d ln F, on stationary tilted runs.
 Units: R_s = m_s = 1, T = 1 at F = 0.
@@ -21,7 +21,9 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from microrheology import large_force, track
+from microrheology import large_force
+from microrheology.track import fields, geometry
+from microrheology.track import viscosity as host_viscosity
 from microrheology.campaign.point import (BARE_FRICTION, PACKING_FRACTION, REFERENCE_RESTITUTION, StatePoint, axial,
                                          slope_of)
 from microrheology.campaign.tables import select
@@ -29,7 +31,7 @@ from microrheology.campaign.tables import select
 
 def direction_pairs(rows: Sequence, restitution: float = REFERENCE_RESTITUTION,
                     packing_fraction: float = PACKING_FRACTION, bare_friction: float = BARE_FRICTION,
-                    slope: float = track.GOLDEN_SLOPE) -> list[dict]:
+                    slope: float = geometry.GOLDEN_SLOPE) -> list[dict]:
     """Per (force, N) cached both along x and along ``slope``: the two frictions with errors, the
     ratio tilted / axial, z = (tilted - axial) / combined error, and the stationarity flags."""
     match = dict(packing_fraction=packing_fraction, restitution=restitution, bare_friction=bare_friction)
@@ -48,7 +50,7 @@ def direction_pairs(rows: Sequence, restitution: float = REFERENCE_RESTITUTION,
 
 
 def lap_frictions(record: dict, arrays: dict, laps: int | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """(lap, friction): the friction F / <v . e_F> over each complete lap (L / V_x, ``track.lap_time``
+    """(lap, friction): the friction F / <v . e_F> over each complete lap (L / V_x, ``track.geometry.lap_time``
     at the run's mean velocity) of one run, from its block series, and the lap's middle in laps
     since the pull started (the dynamics start at t = 0; the measurement after the equilibration);
     the first ``laps`` laps of the measurement (all if None)."""
@@ -58,8 +60,8 @@ def lap_frictions(record: dict, arrays: dict, laps: int | None = None) -> tuple[
     slope = slope_of(p)
     ex, ey = pull_direction(slope)
     v = arrays["block_intruder_vx"] * ex + arrays["block_intruder_vy"] * ey
-    lap = track.lap_time(s["box_side"], s["intruder_velocity"], slope)
-    starts, means = track.lap_means(arrays["block_times"], v, lap)
+    lap = geometry.lap_time(s["box_side"], s["intruder_velocity"], slope)
+    starts, means = geometry.lap_means(arrays["block_times"], v, lap)
     k = means.size if laps is None else min(laps, means.size)
     return (starts[:k] + 0.5 * lap) / lap, p["pulling_force"] / means[:k]
 
@@ -93,7 +95,7 @@ def track_width(window_sums: np.ndarray, samples: int, geometry: Sequence[float]
     intruder-frame map (``simulator.measurements.maps``; geometry = [a0, a1, c0, c1, bin]); nan
     where the profile has no peak above its far level."""
     a0, a1, c0, c1, b = geometry
-    f = track.map_fields(window_sums, samples, b * b)["temperature"]  # (across, along)
+    f = fields.map_fields(window_sums, samples, b * b)["temperature"]  # (across, along)
     along = a0 + b * (np.arange(f.shape[1]) + 0.5)
     across = c0 + b * (np.arange(f.shape[0]) + 0.5)
     cols = (along >= behind[0]) & (along <= behind[1])
@@ -117,15 +119,15 @@ def track_width(window_sums: np.ndarray, samples: int, geometry: Sequence[float]
 
 def approach(record: dict, arrays: dict, width: float) -> dict:
     """For one tilted run: the path length its intruder travels before first coming within ``width``
-    of its own earlier path (``track.first_approach`` on the block-end positions; inf if not within
-    the run) and the straight path's (``track.approach_distance``), with the path length measured."""
+    of its own earlier path (``track.geometry.first_approach`` on the block-end positions; inf if not within
+    the run) and the straight path's (``track.geometry.approach_distance``), with the path length measured."""
     p, s = record["parameters"], record["summary"]
-    path = track.path_from_blocks(arrays["block_intruder_vx"], arrays["block_intruder_vy"], p["block_time"])
+    path = geometry.path_from_blocks(arrays["block_intruder_vx"], arrays["block_intruder_vy"], p["block_time"])
     L = s["box_side"]
     return {"force": p["pulling_force"], "particles": p["particles"], "seed": record["seed"],
             "restitution": p["restitution"], "bare_friction": p["bare_friction"],
-            "packing_fraction": p.get("packing_fraction"), "measured": track.first_approach(path, L, width),
-            "straight": track.approach_distance(slope_of(p), width, L),
+            "packing_fraction": p.get("packing_fraction"), "measured": geometry.first_approach(path, L, width),
+            "straight": geometry.approach_distance(slope_of(p), width, L),
             "travelled": float(np.sum(np.hypot(*np.diff(path, axis=0).T))), "box_side": L}
 
 
@@ -165,11 +167,11 @@ def equilibration_path(record: dict, arrays: dict) -> np.ndarray:
 
 def approach_block(record: dict, arrays: dict, width: float, with_equilibration: bool = False) -> tuple[float, int]:
     """(path length of the measurement travelled before the first approach within ``width`` of the
-    intruder's own earlier path (``track.first_approach``; inf if none), the number of whole
+    intruder's own earlier path (``track.geometry.first_approach``; inf if none), the number of whole
     blocks before it). ``with_equilibration``: the earlier path includes ``equilibration_path``
     (0 and 0 if the first approach came before the measurement started)."""
     p = record["parameters"]
-    path = track.path_from_blocks(arrays["block_intruder_vx"], arrays["block_intruder_vy"], p["block_time"])
+    path = geometry.path_from_blocks(arrays["block_intruder_vx"], arrays["block_intruder_vy"], p["block_time"])
     steps = np.hypot(*np.diff(path, axis=0).T)
     ends = np.cumsum(steps)  # the path length measured at each block end
     offset = 0.0
@@ -177,7 +179,7 @@ def approach_block(record: dict, arrays: dict, width: float, with_equilibration:
         before = equilibration_path(record, arrays)
         offset = float(np.hypot(*before[0]))
         path = np.vstack([before[:1], path])
-    d = track.first_approach(path, record["summary"]["box_side"], width) - offset
+    d = geometry.first_approach(path, record["summary"]["box_side"], width) - offset
     if d <= 0:
         return 0.0, 0
     return d, int(np.searchsorted(ends, d, side="right"))
@@ -257,7 +259,7 @@ def stationary_rows(rows: Sequence) -> list:
     return [r for r in rows if r["stationary"] is True]
 
 
-def tilted_limits(rows: Sequence, restitution: float = REFERENCE_RESTITUTION, slope: float = track.GOLDEN_SLOPE,
+def tilted_limits(rows: Sequence, restitution: float = REFERENCE_RESTITUTION, slope: float = geometry.GOLDEN_SLOPE,
                   **kw) -> list[dict]:
     """``large_force.limit_table`` of the stationary tilted rows (the N -> infinity limit where the
     data justify one, by its rule)."""
@@ -265,7 +267,7 @@ def tilted_limits(rows: Sequence, restitution: float = REFERENCE_RESTITUTION, sl
 
 
 def tilted_exponents(rows: Sequence, particles: int, restitution: float = REFERENCE_RESTITUTION,
-                     slope: float = track.GOLDEN_SLOPE, min_force: float = 1000.0):
+                     slope: float = geometry.GOLDEN_SLOPE, min_force: float = 1000.0):
     """The local exponent d ln zeta / d ln F between neighbouring forces >= ``min_force`` of the
     stationary tilted rows at N = ``particles`` (``large_force.local_exponent``): (forces, exponents,
     errors), or None with fewer than two forces."""
@@ -312,21 +314,21 @@ def viscosity_mean_mass() -> float:
 
 def viscosity(record: dict, arrays: dict) -> dict:
     """The host's kinematic viscosity from a run with the transverse current (F = 0): the decay
-    rate of each mode (``track.decay_rates``), the line rate = a + nu k^2 through them
-    (``track.kinematic_viscosity``; a should be near zeta0/<m>) and the Brinkman length, for all
+    rate of each mode (``track.viscosity.decay_rates``), the line rate = a + nu k^2 through them
+    (``track.viscosity.kinematic_viscosity``; a should be near zeta0/<m>) and the Brinkman length, for all
     modes and for the SMALL_K_MODES smallest (keys with ``_small_k``): a viscosity that falls with
     k shows as a larger small-k value."""
     s, p = record["summary"], record["parameters"]
-    rates, errors = track.decay_rates(arrays["transverse_current"], s["current_interval"])
+    rates, errors = host_viscosity.decay_rates(arrays["transverse_current"], s["current_interval"])
     k = arrays["current_wave_numbers"]
     mean_mass = viscosity_mean_mass()
     out = {"wave_numbers": k, "rates": rates, "errors": errors, "mean_mass": mean_mass,
            "bare_rate": p["bare_friction"] / mean_mass, "temperature": s["temperature"]}
     for tag, m in (("", k.size), ("_small_k", SMALL_K_MODES)):  # all modes, and the hydrodynamic end
-        nu, dnu, a, da, fit = track.kinematic_viscosity(k[:m], rates[:m], errors[:m])
+        nu, dnu, a, da, fit = host_viscosity.kinematic_viscosity(k[:m], rates[:m], errors[:m])
         out.update({f"nu{tag}": nu, f"nu_error{tag}": dnu, f"intercept{tag}": a, f"intercept_error{tag}": da,
                     f"chi2{tag}": fit.chi2, f"dof{tag}": fit.dof,
-                    f"brinkman_length{tag}": (track.brinkman_length(nu, mean_mass, p["bare_friction"])
+                    f"brinkman_length{tag}": (host_viscosity.brinkman_length(nu, mean_mass, p["bare_friction"])
                                               if nu > 0 else math.nan)})
     return out
 
@@ -339,17 +341,17 @@ def flow_comparison(map_run: dict, visc: dict, across: Sequence[float] = (15.0, 
                     along: Sequence[float] = (0.0, 20.0)) -> list[dict]:
     """The host's mean velocity along the pull, measured in the intruder frame (a maps run:
     {"record", "arrays"}), against the screened Stokes flow of the pull F in the periodic box
-    (``track.brinkman_flow`` with eta = nu rho from the small-k viscosity, alpha = n zeta0), at the
+    (``track.viscosity.brinkman_flow`` with eta = nu rho from the small-k viscosity, alpha = n zeta0), at the
     given distances ``across`` the pull (both sides averaged) and positions ``along`` it."""
     from microrheology.system import host_number_densities
 
     s, p = map_run["record"]["summary"], map_run["record"]["parameters"]
     a0, a1, c0, c1, b = s["map_window_geometry"]
-    v = track.map_fields(map_run["arrays"]["map_window"], s["map_samples"], b * b)["velocity_1"]
+    v = fields.map_fields(map_run["arrays"]["map_window"], s["map_samples"], b * b)["velocity_1"]
     n = float(np.sum(host_number_densities(p["packing_fraction"])))
     eta, alpha = visc["nu_small_k"] * n * visc["mean_mass"], n * p["bare_friction"]
     L = s["box_side"]
-    x, ux, _ = track.brinkman_flow(p["pulling_force"], eta, alpha, L, points=512)
+    x, ux, _ = host_viscosity.brinkman_flow(p["pulling_force"], eta, alpha, L, points=512)
     h = L / 512
     out = []
     for a in along:

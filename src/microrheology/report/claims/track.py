@@ -19,6 +19,7 @@ import numpy as np
 
 from microrheology import dilute_host, large_force
 from microrheology.track import study as track_study
+from microrheology.track.geometry import GOLDEN_SLOPE
 from microrheology.campaign import reader as campaign_data
 from microrheology.report.claims import margins
 from microrheology.report.claims.data import unstationary_note, unstationary_points_note
@@ -162,7 +163,7 @@ def _x(r) -> str:
 
 
 def _tilted(table, **match):
-    return track_study.stationary_rows(campaign_data.select(table, pull_slope=track_study.track.GOLDEN_SLOPE, **match))
+    return track_study.stationary_rows(campaign_data.select(table, pull_slope=GOLDEN_SLOPE, **match))
 
 
 def _ballistic_rule(what: str) -> str:
@@ -234,13 +235,13 @@ def density_claim(table, records, context: str = "") -> list[Claim]:
             span = math.log(TRACK_WINDOW / f0)
             rel = math.hypot(a["friction_error"] / a["friction"], b["friction_error"] / b["friction"])
             expo[phi] = Estimate(math.log(b["friction"] / a["friction"]) / span, rel / span)
-            nu = dilute_host.ratio_at(ratios, phi, TRACK_WINDOW, 16000, track_study.track.GOLDEN_SLOPE)
+            nu = dilute_host.ratio_at(ratios, phi, TRACK_WINDOW, 16000, GOLDEN_SLOPE)
             parts.append(f"$\\varphi={phi:g}$: {expo[phi].text(2)}"
                          + (f", $\\nu/\\nu_B={nu:.2f}$" if phi < campaign_data.PACKING_FRACTION and math.isfinite(nu)
                             else ""))
     if len(parts) < 2:
         return []
-    points = [r for r in campaign_data.select(table, pull_slope=track_study.track.GOLDEN_SLOPE, **HOST, particles=16000)
+    points = [r for r in campaign_data.select(table, pull_slope=GOLDEN_SLOPE, **HOST, particles=16000)
               if r["force"] in (f0, TRACK_WINDOW)]
     cross = paper_crossover(table)
     rule = (f"tilted, stationary, $N=16000$ (the only box with every density), exponent $F={f0:g}\\to{TRACK_WINDOW:g}$;"
