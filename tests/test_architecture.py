@@ -1,5 +1,5 @@
-"""The package's shape: no import cycles (function-level imports included), the report and the notebooks
-read the campaign through one module, notebooks stay thin."""
+"""The package's shape: no import cycles (function-level imports included), the report, the track
+analysis and the notebooks read the campaign through one module, notebooks stay thin."""
 from __future__ import annotations
 
 import ast
@@ -99,8 +99,8 @@ def test_package_has_no_import_cycle():
     assert cycles(graph) == []
 
 
-#: the one campaign module the report and the notebooks read the campaign through, so that the
-#: campaign's internals (plan, tables, tasks, ...) can move without touching them
+#: the one campaign module the report, the track analysis and the notebooks read the campaign
+#: through, so that the campaign's internals (plan, tables, tasks, ...) can move without touching them
 CAMPAIGN = "microrheology.campaign"
 CAMPAIGN_READER = "microrheology.campaign.reader"
 
@@ -129,11 +129,28 @@ def test_the_bypass_finder_sees_a_direct_import(tmp_path):
                                                                   "pkg.report.worse": {"pkg.campaign"}}
 
 
-def test_the_report_reads_the_campaign_through_the_reader_only():
+#: the packages that read the campaign only through ``CAMPAIGN_READER``
+READER_ONLY = ("microrheology.report", "microrheology.track")
+
+
+def test_the_report_and_the_track_read_the_campaign_through_the_reader_only():
     graph = import_graph()
     assert CAMPAIGN_READER in graph and graph["microrheology.report.claims.data"] >= {CAMPAIGN_READER}
-    report = {m: ts for m, ts in graph.items() if m == "microrheology.report" or m.startswith("microrheology.report.")}
-    assert not bypasses(report), f"report modules importing the campaign past {CAMPAIGN_READER}: {bypasses(report)}"
+    assert graph["microrheology.track.study"] >= {CAMPAIGN_READER}
+    inside = {m: ts for m, ts in graph.items() if any(m == p or m.startswith(p + ".") for p in READER_ONLY)}
+    assert not bypasses(inside), f"modules importing the campaign past {CAMPAIGN_READER}: {bypasses(inside)}"
+
+
+def test_the_track_package_only_names_its_modules():
+    """track/__init__ holds no concept of its own: it re-exports names its modules define."""
+    import microrheology.track as track
+
+    tree = ast.parse((PACKAGE / "track" / "__init__.py").read_text())
+    own = [n for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))
+           or isinstance(n, ast.Assign) and [t.id for t in n.targets if isinstance(t, ast.Name)] != ["__all__"]]
+    assert not own, [ast.unparse(n)[:60] for n in own]
+    assert all(getattr(track, n).__module__.startswith("microrheology.track.") for n in track.__all__
+               if callable(getattr(track, n)))
 
 
 def test_the_notebooks_read_the_campaign_through_the_reader_only():
@@ -168,10 +185,11 @@ def test_reader_names_sees_attributes_and_imported_names():
     assert reader_names("import microrheology.campaign.reader as r\nr.plan()\n") == {"plan"}
 
 
-def test_the_reader_exports_exactly_what_the_report_and_the_notebooks_read():
+def test_the_reader_exports_exactly_what_the_report_the_track_and_the_notebooks_read():
     from microrheology.campaign import reader
 
-    files = [*(PACKAGE / "report").rglob("*.py"), *(REPO_ROOT / "analysis").glob("*.py")]
+    files = [*(PACKAGE / "report").rglob("*.py"), *(PACKAGE / "track").rglob("*.py"),
+             *(REPO_ROOT / "analysis").glob("*.py")]
     read = set().union(*(reader_names(f.read_text()) for f in files))
     assert read <= set(reader.__all__), f"read past the reader's __all__: {read - set(reader.__all__)}"
     assert set(reader.__all__) <= read, f"exported, read by no one: {set(reader.__all__) - read}"

@@ -182,3 +182,76 @@ def test_pre_approach_rows_combine_the_seeds_and_track_free_rows_need_every_run_
     free = track_study.track_free_rows(table, appr)
     assert [(r["particles"], r["packing_fraction"]) for r in free] == [(256000, 0.8)]
     assert track_study.track_free_rows(table, appr[:1]) == []  # seed 2 unknown: not shown to be clear
+
+
+def _params(phi=0.8, eps=0.9, z0=1.0, force=5000.0, n=64000, slope=None, eq=15.0, measure=()):
+    p = {"packing_fraction": phi, "restitution": eps, "bare_friction": z0, "pulling_force": force,
+         "particles": n, "equilibration": eq}
+    if slope is not None:  # a run along x has no pull_slope in its parameters
+        p["pull_slope"] = slope
+    if measure:
+        p["measure"] = list(measure)
+    return p
+
+
+def _task(seed, **kw):
+    from types import SimpleNamespace
+
+    return SimpleNamespace(parameters=_params(**kw), seed=seed, key=lambda: f"key-{seed}")
+
+
+def test_the_sweep_settings_the_report_reads_come_from_its_tasks():
+    tasks = [_task(1, slope=S), _task(2, eps=0.1, slope=S), _task(3, eps=0.1, n=4000, slope=S),
+             _task(4, eps=0.7),  # along x: not a tilted restitution
+             _task(5, phi=0.2, eps=0.5, slope=S), _task(6, z0=2.0, eps=0.3, slope=S),  # another host
+             _task(7, eq=0.0), _task(8, measure=("maps",)), _task(9, eps=0.1),  # not the control
+             _task(10), _task(11)]
+    assert track_study.tilted_restitutions(tasks) == (0.9, 0.1)
+    control = track_study.control_task(tasks, 5000.0, 64000)
+    assert control.seed == 10 and control.key() == "key-10"
+    assert track_study.control_task(tasks, 5000.0, 16000) is None
+    assert track_study.tilted_restitutions(tasks[3:4]) == ()
+    assert [t.seed for t in track_study.tasks_at(tasks, (0.05, 0.2))] == [5]
+
+
+def _record(seed, **kw):
+    return {"parameters": _params(**kw), "seed": seed, "summary": {"map_samples": 3, "map_window_geometry": [0] * 5}}
+
+
+def test_the_runs_the_report_picks_from_the_records(monkeypatch):
+    recs = [_record(601), _record(601, slope=S), _record(611, eq=0.0), _record(631, measure=("maps",)),
+            _record(602, slope=S, measure=("maps",)), _record(601, n=16000, slope=S),
+            _record(641, force=0.0, n=4000, measure=("transverse_current",)),
+            _record(601, eps=0.1, n=4000, slope=S), _record(601, phi=0.2, n=16000, slope=S)]
+    loaded = []
+
+    def load(r):
+        loaded.append(r["seed"])
+        return {"map_window": r["seed"]}
+
+    monkeypatch.setattr(track_study, "lap_frictions", lambda r, a: ("laps", r["seed"]))
+    monkeypatch.setattr(track_study, "track_width", lambda sums, samples, geometry: 0.1 * sums)
+    monkeypatch.setattr(track_study, "viscosity", lambda r, a: {"seed": r["seed"]})
+    monkeypatch.setattr(track_study, "approach", lambda r, a, w: (r["seed"], r["parameters"]["particles"], w))
+    # the equilibrated runs at the decisive point, either direction, the maps run along x included
+    series = track_study.lap_series(recs, load, 5000.0, 64000)
+    assert series == {(False, 601): ("laps", 601), (True, 601): ("laps", 601), (False, 631): ("laps", 631),
+                      (True, 602): ("laps", 602)}
+    maps = track_study.maps_runs(recs, load)
+    assert sorted(maps) == [(False, 631), (True, 602)] and maps[(True, 602)]["width"] == pytest.approx(60.2)
+    assert track_study.viscosity_run(recs, load) == {"seed": 641}
+    assert track_study.viscosity_run(recs[:2], load) is None
+    # tilted, equilibrated, phi = 0.8 at any restitution, in the records' order
+    assert track_study.approaches(recs, load, 7.0) == [(601, 64000, 7.0), (602, 64000, 7.0), (601, 16000, 7.0),
+                                                       (601, 4000, 7.0)]
+
+
+def test_the_exponent_table_keeps_the_sizes_with_two_forces():
+    rows = [row(1000.0, 16000, 50.0, S), row(5000.0, 16000, 100.0, S), row(20000.0, 16000, 200.0, S),
+            row(500.0, 16000, 40.0, S),  # below the smallest force
+            row(5000.0, 64000, 90.0, S), row(1000.0, 4000, 60.0, S), row(5000.0, 4000, 120.0, S, stationary=False)]
+    assert [r["force"] for r in track_study.exponent_rows(rows, 16000)] == [1000.0, 5000.0, 20000.0]
+    table = track_study.tilted_exponent_table(rows, (4000, 16000, 64000))
+    assert list(table) == [16000]  # 4000: one stationary force; 64000: one force
+    f, k, _ = table[16000]
+    assert k == pytest.approx([math.log(2) / math.log(5), math.log(2) / math.log(4)])

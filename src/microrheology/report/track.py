@@ -21,9 +21,15 @@ from microrheology.paths import FRICTION_TABLE, FULL_CACHE, RUNS_TABLE
 from microrheology.report import latex
 from microrheology.simulator.observables import Z_STATIONARY
 
-DILUTE_PHIS = (0.05, 0.2)  # the dilute hosts the track section compares along x and tilted
-#: the decisive state point (phi 0.8, eps 0.9, zeta0 1): the largest box at the force of the ln N fall
+#: the decisive state point (main host, reference restitution): the largest box at the force of the ln N fall
 DECISIVE_FORCE, DECISIVE_SIZE = 5000.0, 64000
+#: the tilted boxes at phi 0.8 whose local exponents the report draws; the text quotes the first
+#: one's (N = 16000, the box with the most forces)
+EXPONENT_SIZES = (16000, 64000)
+#: the box in which the track sweep pulls the dilute hosts along x and tilted
+DILUTE_SIZE = 16000
+#: the smallest box of the N -> infinity limits, tilted and along x (N = 1000 runs in its own track)
+LIMIT_MIN_PARTICLES = 4000
 
 
 @dataclass
@@ -38,12 +44,15 @@ class TrackStudy:
     maps: dict = field(default_factory=dict)
     approaches: list[dict] = field(default_factory=list)
     viscosity: dict | None = None
-    #: the 200-time-unit run along x at the decisive point (runs.csv row), the control
+    #: the 200-time-unit run along x at the decisive point (runs.csv row), the control, and its seed
     control: object = None
+    control_seed: int | None = None
     #: (tilted, seed) -> (lap since the pull started, friction per lap) of the steady runs there
     lap_series: dict = field(default_factory=dict)
-    #: the plan's cached dilute-host records (phi in DILUTE_PHIS, every sweep: the runs beside the tilted ones)
+    #: the plan's cached dilute-host records (phi of ``dilute_phis``, every sweep: the runs beside the tilted ones)
     axial_dilute: list = field(default_factory=list)
+    #: the restitutions the sweep pulls tilted in the main host, largest first (the table's groups)
+    restitutions: tuple = ()
 
     def width(self) -> float:
         """The track width: the mean over the tilted runs with maps (nan without)."""
@@ -59,53 +68,52 @@ def arrays(record: dict, cache: Path = FULL_CACHE) -> dict:
 def load(friction: Path = FRICTION_TABLE, cache: Path = FULL_CACHE) -> TrackStudy:
     """The friction rows and the track sweep's cached records, reduced (``track_study``)."""
     rows = campaign_data.read_table(friction) if Path(friction).exists() else []
-    records = campaign_data.cached_records(campaign_data.track_tasks(), cache)
-    study = TrackStudy(rows, records)
+    tasks = campaign_data.track_tasks()
+    records = campaign_data.cached_records(tasks, cache)
+
+    def load_arrays(r):
+        return arrays(r, cache)
+
+    study = TrackStudy(rows, records, restitutions=track_study.tilted_restitutions(tasks))
     # every cached dilute-host run of the plan (the dilute_host sweep and the extra seeds of other sweeps)
     study.axial_dilute = campaign_data.cached_records(
-        (t for ts in campaign_data.plan().values() for t in ts if t.parameters.get("packing_fraction") in DILUTE_PHIS),
-        cache)
+        track_study.tasks_at([t for ts in campaign_data.plan().values() for t in ts], dilute_phis()), cache)
     runs = Path(friction).with_name(RUNS_TABLE.name)
-    control = [r for r in (campaign_data.read_table(runs) if runs.exists() else [])
-               if r.pull_slope == 0 and r.seed == 601
-               and (r.force, r.particles, r.packing_fraction) == (DECISIVE_FORCE, DECISIVE_SIZE, 0.8)]
-    study.control = control[0] if control else None
+    control = track_study.control_task(tasks, DECISIVE_FORCE, DECISIVE_SIZE)
+    if control is not None:
+        study.control_seed = control.seed
+        study.control = next((r for r in (campaign_data.read_table(runs) if runs.exists() else [])
+                              if r.key == control.key()), None)
     study.pairs = track_study.direction_pairs(rows)
-    study.laps = track_study.switch_on_laps(records, lambda r: arrays(r, cache))
-    for r in records:
-        p = r["parameters"]
-        if (p["pulling_force"], p["particles"], p["packing_fraction"]) == (DECISIVE_FORCE, DECISIVE_SIZE, 0.8) \
-                and p["equilibration"] > 0:
-            study.lap_series[(bool(p.get("pull_slope", 0.0)), r["seed"])] = track_study.lap_frictions(
-                r, arrays(r, cache))
-    study.limits = track_study.tilted_limits(rows, min_particles=4000)
-    study.axial_limits = large_force.limit_table(rows, 0.9, min_particles=4000)  # all: they run in their own track
-    for n in (16000, 64000):
-        if (e := track_study.tilted_exponents(rows, n)) is not None:
-            study.exponents[n] = e
-    for r in records:
-        p = r["parameters"]
-        if "maps" in p.get("measure", ()):
-            a = arrays(r, cache)
-            width = track_study.track_width(a["map_window"], r["summary"]["map_samples"],
-                                            r["summary"]["map_window_geometry"])
-            study.maps[(bool(p.get("pull_slope", 0.0)), r["seed"])] = {"record": r, "arrays": a, "width": width}
-        if "transverse_current" in p.get("measure", ()):
-            study.viscosity = track_study.viscosity(r, arrays(r, cache))
+    study.laps = track_study.switch_on_laps(records, load_arrays)
+    study.lap_series = track_study.lap_series(records, load_arrays, DECISIVE_FORCE, DECISIVE_SIZE)
+    study.limits = track_study.tilted_limits(rows, min_particles=LIMIT_MIN_PARTICLES)
+    # along x all boxes: they run in their own track
+    study.axial_limits = large_force.limit_table(rows, campaign_data.REFERENCE_RESTITUTION,
+                                                 min_particles=LIMIT_MIN_PARTICLES)
+    study.exponents = track_study.tilted_exponent_table(rows, EXPONENT_SIZES)
+    study.maps = track_study.maps_runs(records, load_arrays)
+    study.viscosity = track_study.viscosity_run(records, load_arrays)
     width = study.width()
     if math.isfinite(width):
-        study.approaches = [track_study.approach(r, arrays(r, cache), width) for r in records
-                            if r["parameters"].get("pull_slope") and r["parameters"]["equilibration"] > 0
-                            and r["parameters"]["packing_fraction"] == 0.8]
+        study.approaches = track_study.approaches(records, load_arrays, width)
     return study
 
 
+def dilute_phis() -> tuple[float, ...]:
+    """The dilute hosts the track section compares along x and tilted: the dilute_host sweep's."""
+    return campaign_data.DILUTE_HOST.packing_fractions
+
+
+def _host(restitution: float | None = None) -> dict:
+    """The main host's columns for ``campaign_data.select`` (with a restitution where given)."""
+    host = dict(packing_fraction=campaign_data.PACKING_FRACTION, bare_friction=campaign_data.BARE_FRICTION)
+    return host if restitution is None else {**host, "restitution": restitution}
+
+
 def report_forces(study: TrackStudy, particles: int) -> list[float]:
-    """The forces of the stationary tilted rows at N = ``particles`` from 1000 on (those of ``exponents``)."""
-    return sorted(r["force"] for r in track_study.stationary_rows(
-        campaign_data.select(study.rows, packing_fraction=0.8, restitution=0.9, bare_friction=1.0,
-                             particles=particles, pull_slope=geometry.GOLDEN_SLOPE))
-        if r["force"] >= 1000.0 and r["friction"] > 0)
+    """The forces of the stationary tilted rows at N = ``particles`` of ``exponents``."""
+    return sorted(r["force"] for r in track_study.exponent_rows(study.rows, particles))
 
 
 def entry(limits: list[dict], force: float) -> dict | None:
@@ -120,26 +128,28 @@ def table(study: TrackStudy) -> str:
     lines = [rf"{eps:g} & {p['force']:g} & {p['particles']} &"
              rf" {cell(p['axial'], p['axial_error'], p['axial_stationary'])} & "
              rf"{cell(p['tilted'], p['tilted_error'], p['tilted_stationary'])} & {p['ratio']:.3f} & {p['z']:+.1f}\\"
-             for eps in (0.9, 0.1) for p in track_study.direction_pairs(study.rows, restitution=eps)]
+             for eps in study.restitutions for p in track_study.direction_pairs(study.rows, restitution=eps)]
     return latex.booktabs("rrrllrr", r"$\varepsilon$ & $F_{ex}$ & $N$ & $\zeta$"
                                      r" along $x$ & $\zeta$ tilted & ratio & $z$", lines)
 
 
 def inelastic(study: TrackStudy) -> str:
-    """eps = 0.1, tilted: the friction at each force against N (stationary rows; text)."""
-    rows = track_study.stationary_rows(campaign_data.select(study.rows, packing_fraction=0.8, restitution=0.1,
-                                                            bare_friction=1.0, pull_slope=geometry.GOLDEN_SLOPE))
+    """The least elastic tilted host (eps = 0.1), tilted: the friction at each force against N
+    (stationary rows), beside the reference restitution's (text)."""
+    ref = campaign_data.REFERENCE_RESTITUTION
+    eps = min(study.restitutions, default=ref)
+    rows = track_study.stationary_rows(campaign_data.select(study.rows, pull_slope=geometry.GOLDEN_SLOPE,
+                                                            **_host(eps))) if eps != ref else []
     by_f: dict = {}
     for r in rows:
         by_f.setdefault(r["force"], []).append(r)
     nine = {(r["force"], r["particles"]): r
-            for r in campaign_data.select(study.rows, packing_fraction=0.8, restitution=0.9, bare_friction=1.0,
-                                          pull_slope=geometry.GOLDEN_SLOPE)}
+            for r in campaign_data.select(study.rows, pull_slope=geometry.GOLDEN_SLOPE, **_host(ref))}
 
     def cell(r):
         other = nine.get((r["force"], r["particles"]))
         return (f"{latex.measured(r['friction'], r['friction_error'])} ($N={r['particles']}$"
-                + (f"; $\\varepsilon=0.9$: {latex.measured(other['friction'], other['friction_error'])})"
+                + (f"; $\\varepsilon={ref:g}$: {latex.measured(other['friction'], other['friction_error'])})"
                    if other else ")"))
     parts = [f"$F_{{ex}}={f:g}$: " + ", ".join(cell(r) for r in sorted(rs, key=lambda r: r["particles"]))
              for f, rs in sorted(by_f.items())]
@@ -171,8 +181,8 @@ def _limit_numbers(study: TrackStudy) -> dict[str, str]:
     out["TRLimitExponent"] = (rf"{between[2]:.3f}$\pm${between[3]:.3f} (between the limits at $F_{{ex}}={between[0]:g}$"
                               rf" and {between[1]:g})" if between
                               else "not available (fewer than two justified limits)")
-    exps = study.exponents.get(16000)
-    forces = report_forces(study, 16000)
+    exps = study.exponents.get(EXPONENT_SIZES[0])
+    forces = report_forces(study, EXPONENT_SIZES[0])
     out["TRExponentTop"] = (rf"{exps[1][-1]:.3f}$\pm${exps[2][-1]:.3f} (between"
                             rf" $F_{{ex}}={forces[-2]:g}$ and {forces[-1]:g})"
                             if exps is not None else "not available")
@@ -256,10 +266,11 @@ def failing_text(tested: list) -> str:
     (phi < 0.8) whose friction falls from the first half to the second (the lane building up)."""
     fails = [r for r in tested if r.stationary is False]
     chance = len(tested) * math.erfc(Z_STATIONARY / math.sqrt(2.0))
-    dilute = [r for r in fails if r.packing_fraction < 0.8]
+    dilute = [r for r in fails if r.packing_fraction < campaign_data.PACKING_FRACTION]
     falling = sum(r.stationarity_z > 0 for r in dilute)
     return (f"{len(fails)} of the {len(tested)} runs fail, about {chance:.0f} expected by chance at"
-            f" ${Z_STATIONARY:g}\\sigma$; {len(dilute)} of them are dilute-host runs ($\\varphi<0.8$), {falling}"
+            f" ${Z_STATIONARY:g}\\sigma$; {len(dilute)} of them are dilute-host runs"
+            f" ($\\varphi<{campaign_data.PACKING_FRACTION:g}$), {falling}"
             " of those with the friction of the first half above that of the second")
 
 
@@ -295,8 +306,7 @@ def failing_table(runs_table: Path = RUNS_TABLE) -> str:
 def lane_numbers(study: TrackStudy) -> dict[str, str]:
     """The numbers of the maps paragraph and of the lap-by-lap comparison (text, in order of LANE_NAMES)."""
     out = {k: "not measured yet" for k in LANE_NAMES}
-    x_rows = campaign_data.select(study.rows, packing_fraction=0.8, restitution=0.9, bare_friction=1.0,
-                                  force=DECISIVE_FORCE)
+    x_rows = campaign_data.select(study.rows, force=DECISIVE_FORCE, **_host(campaign_data.REFERENCE_RESTITUTION))
     laps = [(r["particles"], r["lap_time"]) for r in x_rows if r.get("lap_time") and math.isfinite(r["lap_time"])]
     if laps:
         out["TRLapTimes"] = ", ".join(f"{t:.1f}" for _, t in laps) + " time units for $N=" + ", ".join(
@@ -324,7 +334,7 @@ def lane_numbers(study: TrackStudy) -> dict[str, str]:
                            f" {rows[2].max():.1f} (elsewhere {np.median(rows[2]):.2f})")
     out["TRDilute"] = dilute_rates(study)
     out["TRInelastic"] = inelastic(study)
-    control = study.lap_series.get((False, 601))
+    control = study.lap_series.get((False, study.control_seed))
     first = next((g for g in study.laps if not g["tilted"] and g["particles"] == DECISIVE_SIZE), None)
     if control is not None and first is not None:
         lap, z = control
@@ -342,17 +352,18 @@ def dilute_rates(study: TrackStudy) -> str:
     from microrheology import dilute_host
 
     runs = {r["key"]: r for r in study.records + study.axial_dilute}.values()  # a run listed in both counts once
-    ratios = dilute_host.rate_ratios(list(runs), packing_fractions=DILUTE_PHIS)
+    ratios = dilute_host.rate_ratios(list(runs), packing_fractions=dilute_phis())
     parts = []
-    for key in sorted(k for k in ratios if k.particles == 16000 and not k.is_axial()):
+    for key in sorted(k for k in ratios if k.particles == DILUTE_SIZE and not k.is_axial()):
         axial = key._replace(pull_slope=campaign_data.AXIAL_SLOPE)
         if axial not in ratios:
             continue
         zeta = {}
         for k in (axial, key):
-            rows = campaign_data.select(study.rows, packing_fraction=k.packing_fraction, restitution=0.9,
-                                        bare_friction=1.0, force=k.force, particles=k.particles,
-                                        pull_slope=k.pull_slope)
+            rows = campaign_data.select(study.rows, packing_fraction=k.packing_fraction,
+                                        restitution=campaign_data.REFERENCE_RESTITUTION,
+                                        bare_friction=campaign_data.BARE_FRICTION, force=k.force,
+                                        particles=k.particles, pull_slope=k.pull_slope)
             zeta[k] = (latex.measured(rows[0]["friction"], rows[0]["friction_error"])
                        + ("" if rows[0]["stationary"] is True else "$^*$")) if rows else "--"
         parts.append(f"$\\varphi={key.packing_fraction:g}$,"

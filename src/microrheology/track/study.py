@@ -1,6 +1,7 @@
 """The large-force friction without the intruder's own track: the track sweep's analysis.
 
-Reads friction-table rows (``campaign.tables.read_table``) and run records with their arrays:
+Reads friction-table rows, run records with their arrays and the plan's tasks, all through the
+campaign's one reader (``campaign.reader``):
   * ``direction_pairs``: per (F, N) the friction pulled along x against pulled along the golden
     slope, their difference in standard errors and whether each point is stationary;
   * ``lap_frictions`` / ``switch_on_laps``: the friction lap by lap from the moment the pull starts
@@ -11,7 +12,10 @@ Reads friction-table rows (``campaign.tables.read_table``) and run records with 
   * ``approach``: how far a tilted run's intruder travels before its path first comes within a track
     width of its own earlier path, against the straight path (``track.geometry.approach_distance``);
   * ``tilted_limits`` / ``tilted_exponents``: the N -> infinity limit (``large_force.limit_table``,
-    its justification rule) and the local exponent d ln zeta / d ln F, on stationary tilted runs.
+    its justification rule) and the local exponent d ln zeta / d ln F, on stationary tilted runs;
+  * what the report picks from the sweep: its tilted restitutions (``tilted_restitutions``), its
+    control along x (``control_key``), the lap series, maps runs, viscosity run and approaches of
+    its records (``lap_series``, ``maps_runs``, ``viscosity_run``, ``approaches``).
 Units: R_s = m_s = 1, T = 1 at F = 0.
 """
 from __future__ import annotations
@@ -24,9 +28,8 @@ import numpy as np
 from microrheology import large_force
 from microrheology.track import fields, geometry
 from microrheology.track import viscosity as host_viscosity
-from microrheology.campaign.point import (BARE_FRICTION, PACKING_FRACTION, REFERENCE_RESTITUTION, StatePoint, axial,
-                                         slope_of)
-from microrheology.campaign.tables import select
+from microrheology.campaign import reader as campaign_data
+from microrheology.campaign.reader import BARE_FRICTION, PACKING_FRACTION, REFERENCE_RESTITUTION, StatePoint, axial
 
 
 def direction_pairs(rows: Sequence, restitution: float = REFERENCE_RESTITUTION,
@@ -35,9 +38,9 @@ def direction_pairs(rows: Sequence, restitution: float = REFERENCE_RESTITUTION,
     """Per (force, N) cached both along x and along ``slope``: the two frictions with errors, the
     ratio tilted / axial, z = (tilted - axial) / combined error, and the stationarity flags."""
     match = dict(packing_fraction=packing_fraction, restitution=restitution, bare_friction=bare_friction)
-    axial = {(r["force"], r["particles"]): r for r in select(rows, **match)}
+    axial = {(r["force"], r["particles"]): r for r in campaign_data.select(rows, **match)}
     out = []
-    for t in select(rows, pull_slope=slope, **match):
+    for t in campaign_data.select(rows, pull_slope=slope, **match):
         a = axial.get((t["force"], t["particles"]))
         if a is None or not (a["friction"] > 0 and t["friction"] > 0):
             continue
@@ -57,7 +60,7 @@ def lap_frictions(record: dict, arrays: dict, laps: int | None = None) -> tuple[
     from microrheology.simulator.forcing import pull_direction
 
     p, s = record["parameters"], record["summary"]
-    slope = slope_of(p)
+    slope = campaign_data.slope_of(p)
     ex, ey = pull_direction(slope)
     v = arrays["block_intruder_vx"] * ex + arrays["block_intruder_vy"] * ey
     lap = geometry.lap_time(s["box_side"], s["intruder_velocity"], slope)
@@ -75,7 +78,7 @@ def switch_on_laps(records: Sequence[dict], load: Callable[[dict], dict], laps: 
         p = r["parameters"]
         if p["equilibration"] != 0 or p["pulling_force"] == 0:
             continue
-        key = (p["pulling_force"], p["particles"], not axial(slope_of(p)))
+        key = (p["pulling_force"], p["particles"], not axial(campaign_data.slope_of(p)))
         groups.setdefault(key, []).append(lap_frictions(r, load(r), laps)[1])
     out = []
     for (force, n, tilted), series in sorted(groups.items()):
@@ -127,7 +130,7 @@ def approach(record: dict, arrays: dict, width: float) -> dict:
     return {"force": p["pulling_force"], "particles": p["particles"], "seed": record["seed"],
             "restitution": p["restitution"], "bare_friction": p["bare_friction"],
             "packing_fraction": p.get("packing_fraction"), "measured": geometry.first_approach(path, L, width),
-            "straight": geometry.approach_distance(slope_of(p), width, L),
+            "straight": geometry.approach_distance(campaign_data.slope_of(p), width, L),
             "travelled": float(np.sum(np.hypot(*np.diff(path, axis=0).T))), "box_side": L}
 
 
@@ -135,7 +138,7 @@ def _along(record: dict, arrays: dict) -> np.ndarray:
     """The block velocities along the run's pull direction."""
     from microrheology.simulator.forcing import pull_direction
 
-    ex, ey = pull_direction(slope_of(record["parameters"]))
+    ex, ey = pull_direction(campaign_data.slope_of(record["parameters"]))
     return arrays["block_intruder_vx"] * ex + arrays["block_intruder_vy"] * ey
 
 
@@ -206,16 +209,15 @@ def pre_approach_rows(records: Sequence[dict], load: Callable[[dict], dict], wid
                       with_equilibration: bool = False, min_blocks: int = 10) -> list[dict]:
     """Friction-table-like rows (the keys ``large_force.limit_table`` reads) of the tilted runs'
     parts before their first approach (``approach_split``): per state point the runs' pre-approach
-    frictions combined over the seeds (``tables.combine_velocity``, weighted by their time), the
+    frictions combined over the seeds (``campaign.reader.combine_velocity``, weighted by their time), the
     host temperature of the block series before the approach, ``stationary``
     None (no halves test on a part) and ``track_free`` True where a run never met its track.
     Runs with fewer than ``min_blocks`` blocks before the approach are left out."""
-    from microrheology.campaign.tables import combine_velocity
     from microrheology.simulator.observables import batch_means
 
     groups: dict[tuple, list] = {}
     for r in records:
-        if axial(slope_of(r["parameters"])):
+        if axial(campaign_data.slope_of(r["parameters"])):
             continue
         a = load(r)
         d, k = approach_block(r, a, width, with_equilibration)
@@ -226,7 +228,7 @@ def pre_approach_rows(records: Sequence[dict], load: Callable[[dict], dict], wid
             (v, dv, k * r["parameters"]["block_time"], float(np.mean(a["block_host_temperature"][:k])), math.isinf(d)))
     rows = []
     for point, parts in sorted(groups.items()):
-        v, dv = combine_velocity([x[0] for x in parts], [x[1] for x in parts], [x[2] for x in parts])
+        v, dv = campaign_data.combine_velocity([x[0] for x in parts], [x[1] for x in parts], [x[2] for x in parts])
         force = point.force
         rows.append({**point._asdict(), "friction": force / v, "friction_error": force * dv / v**2,
                      "temperature": float(np.average([x[3] for x in parts], weights=[x[2] for x in parts])),
@@ -266,14 +268,21 @@ def tilted_limits(rows: Sequence, restitution: float = REFERENCE_RESTITUTION, sl
     return large_force.limit_table(stationary_rows(rows), restitution, pull_slope=slope, **kw)
 
 
+def exponent_rows(rows: Sequence, particles: int, restitution: float = REFERENCE_RESTITUTION,
+                  slope: float = geometry.GOLDEN_SLOPE, min_force: float = 1000.0) -> list:
+    """The stationary tilted rows of the main host at N = ``particles`` and F >= ``min_force`` with
+    a positive friction, by force: those ``tilted_exponents`` takes."""
+    here = campaign_data.select(rows, packing_fraction=PACKING_FRACTION, restitution=restitution,
+                                bare_friction=BARE_FRICTION, particles=particles, pull_slope=slope)
+    return [r for r in stationary_rows(here) if r["force"] >= min_force and r["friction"] > 0]
+
+
 def tilted_exponents(rows: Sequence, particles: int, restitution: float = REFERENCE_RESTITUTION,
                      slope: float = geometry.GOLDEN_SLOPE, min_force: float = 1000.0):
     """The local exponent d ln zeta / d ln F between neighbouring forces >= ``min_force`` of the
-    stationary tilted rows at N = ``particles`` (``large_force.local_exponent``): (forces, exponents,
-    errors), or None with fewer than two forces."""
-    sel = [r for r in stationary_rows(select(rows, packing_fraction=PACKING_FRACTION, restitution=restitution,
-                                             bare_friction=BARE_FRICTION, particles=particles, pull_slope=slope))
-           if r["force"] >= min_force and r["friction"] > 0]
+    stationary tilted rows at N = ``particles`` (``exponent_rows``, ``large_force.local_exponent``):
+    (forces, exponents, errors), or None with fewer than two forces."""
+    sel = exponent_rows(rows, particles, restitution, slope, min_force)
     if len(sel) < 2:
         return None
     return large_force.local_exponent([r["force"] for r in sel], [r["friction"] for r in sel],
@@ -361,3 +370,81 @@ def flow_comparison(map_run: dict, visc: dict, across: Sequence[float] = (15.0, 
             pred = float(ux[int(round(c / h)) + 256, int(round(a / h)) + 256])
             out.append({"along": a, "across": c, "measured": float(meas), "brinkman": pred})
     return out
+
+
+def _on_main_host(point: StatePoint, restitution: float = REFERENCE_RESTITUTION) -> bool:
+    return (math.isclose(point.packing_fraction, PACKING_FRACTION) and math.isclose(point.bare_friction, BARE_FRICTION)
+            and math.isclose(point.restitution, restitution))
+
+
+def tilted_restitutions(tasks: Sequence) -> tuple[float, ...]:
+    """The restitutions at which the track sweep (its ``tasks``: ``campaign.reader.track_tasks``)
+    pulls along a tilted direction in the main host (phi, zeta0), largest first."""
+    points = [StatePoint.of(t.parameters) for t in tasks]
+    return tuple(sorted({p.restitution for p in points if not p.is_axial() and _on_main_host(p, p.restitution)},
+                        reverse=True))
+
+
+def control_task(tasks: Sequence, force: float, particles: int):
+    """The track sweep's control at (F, N) among its ``tasks``: its run along x in the main host at
+    the reference restitution, after an equilibration, measuring nothing beside the friction (the
+    maps runs are its twins); the first such task, None where the plan has none."""
+    for t in tasks:
+        p, point = t.parameters, StatePoint.of(t.parameters)
+        if (point.is_axial() and _on_main_host(point) and point.force == force and point.particles == particles
+                and p["equilibration"] > 0 and not p.get("measure")):
+            return t
+    return None
+
+
+def lap_series(records: Sequence[dict], load: Callable[[dict], dict], force: float,
+               particles: int) -> dict[tuple[bool, int], tuple[np.ndarray, np.ndarray]]:
+    """(tilted, seed) -> ``lap_frictions`` of the runs with an equilibration at (F, N) in the main
+    host at the reference restitution (either direction)."""
+    out = {}
+    for r in records:
+        point = StatePoint.of(r["parameters"])
+        if (point.force, point.particles) == (force, particles) and _on_main_host(point) \
+                and r["parameters"]["equilibration"] > 0:
+            out[(not point.is_axial(), r["seed"])] = lap_frictions(r, load(r))
+    return out
+
+
+def maps_runs(records: Sequence[dict], load: Callable[[dict], dict]) -> dict[tuple[bool, int], dict]:
+    """(tilted, seed) -> {"record", "arrays", "width"} of the runs that measured maps (``width``:
+    ``track_width`` of the intruder-frame map)."""
+    out = {}
+    for r in records:
+        if "maps" in r["parameters"].get("measure", ()):
+            a = load(r)
+            width = track_width(a["map_window"], r["summary"]["map_samples"], r["summary"]["map_window_geometry"])
+            out[(not axial(campaign_data.slope_of(r["parameters"])), r["seed"])] = {"record": r, "arrays": a,
+                                                                                   "width": width}
+    return out
+
+
+def viscosity_run(records: Sequence[dict], load: Callable[[dict], dict]) -> dict | None:
+    """``viscosity`` of the run that recorded the transverse current (the last if several); None
+    without one."""
+    runs = [r for r in records if "transverse_current" in r["parameters"].get("measure", ())]
+    return viscosity(runs[-1], load(runs[-1])) if runs else None
+
+
+def approaches(records: Sequence[dict], load: Callable[[dict], dict], width: float,
+               packing_fraction: float = PACKING_FRACTION) -> list[dict]:
+    """``approach`` of every tilted run with an equilibration (a steady run, not a switch-on run) in
+    a host at ``packing_fraction``, any restitution and bare friction, in the records' order."""
+    return [approach(r, load(r), width) for r in records
+            if not axial(campaign_data.slope_of(p := r["parameters"])) and p["equilibration"] > 0
+            and math.isclose(p["packing_fraction"], packing_fraction)]
+
+
+def tilted_exponent_table(rows: Sequence, sizes: Sequence[int], **kw) -> dict[int, tuple]:
+    """N -> ``tilted_exponents`` at N for each of ``sizes`` where there are two forces or more."""
+    return {n: e for n in sizes if (e := tilted_exponents(rows, n, **kw)) is not None}
+
+
+def tasks_at(tasks: Sequence, packing_fractions: Sequence[float]) -> list:
+    """The tasks whose host has one of ``packing_fractions``."""
+    return [t for t in tasks if any(math.isclose(t.parameters.get("packing_fraction", math.nan), phi)
+                                    for phi in packing_fractions)]
