@@ -310,6 +310,8 @@ text = ", ".join(f"{v:.2f}" for v in check.ratios.values())
 
 
 def test_the_reduction_finder_tells_a_reducing_notebook_from_a_thin_one():
+    """A loop is a reduction when what it runs over came from the campaign without passing through a
+    src/ function; a loop over a src/ function's result (formatting reduced values) is not."""
     found = notebook_reductions(REDUCING_NOTEBOOK)
     marked = [i for i, line in enumerate(REDUCING_NOTEBOOK.splitlines(), 1) if "# found" in line]
     assert sorted({int(f.split(":")[0].split()[1]) for f in found}) == marked, found
