@@ -1,5 +1,6 @@
 """``interrupts``: every SIGINT (and SIGTERM where asked) counts, also one that Python drops
 because it landed in a finalizer; the handlers and the unraisable hook are restored after."""
+import json
 import signal
 import sys
 import threading
@@ -111,3 +112,50 @@ def test_outside_the_main_thread_nothing_changes():
     t.start()
     t.join()
     assert seen == [hook]
+
+
+def test_inside_deferred_an_interrupt_is_raised_when_the_block_ends():
+    before, done = _state(), []
+    with pytest.raises(KeyboardInterrupt):
+        with interrupts.counted():
+            with interrupts.deferred():
+                with interrupts.deferred():
+                    signal.raise_signal(signal.SIGINT)
+                    done.append("inner")
+                done.append("outer")  # an inner block's end does not raise it
+    assert done == ["inner", "outer"] and _state() == before
+    with interrupts.deferred():  # outside ``counted``: nothing remembered, nothing raised
+        pass
+
+
+@pytest.mark.parametrize("writer", ["json", "npz"])
+def test_an_atomic_write_hit_by_ctrl_c_right_after_mkstemp_is_whole_and_leaves_no_temporary(tmp_path, monkeypatch,
+                                                                                           writer):
+    """A signal that landed between mkstemp and the bookkeeping of the write left its .tmp behind
+    (seen as a flaky test_an_interrupted_run_is_one_line under load): the write now finishes, then
+    the interrupt is raised."""
+    import numpy as np
+
+    from microrheology import provenance
+
+    real = provenance.tempfile.mkstemp
+
+    def mkstemp_then_ctrl_c(*args, **kwargs):
+        made = real(*args, **kwargs)
+        signal.raise_signal(signal.SIGINT)
+        return made
+
+    monkeypatch.setattr(provenance.tempfile, "mkstemp", mkstemp_then_ctrl_c)
+    path = tmp_path / ("out.json" if writer == "json" else "out.npz")
+    with pytest.raises(KeyboardInterrupt):
+        with interrupts.counted():
+            if writer == "json":
+                provenance.atomic_write_json(path, {"a": 1})
+            else:
+                provenance.atomic_save_npz(path, a=np.arange(3))
+    assert sorted(p.name for p in tmp_path.iterdir()) == [path.name]
+    if writer == "json":
+        assert json.loads(path.read_text()) == {"a": 1}
+    else:
+        with np.load(path) as z:
+            assert z["a"].tolist() == [0, 1, 2]

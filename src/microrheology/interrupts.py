@@ -8,7 +8,9 @@ interrupt before raising it as Python would, and silences the dropped copy; ``ch
 remembered one. The long-running code calls ``check`` between its steps and after each compiled
 call, so an interrupt that was dropped takes effect there (at the latest when the compiled call
 it landed in returns), with the same one-line message as one that was not; an error raised
-while one is remembered (``raised_for``) is reported as that interrupt.
+while one is remembered (``raised_for``) is reported as that interrupt. Inside ``deferred`` (the
+atomic writes of ``provenance``) an interrupt is only remembered, and raised when the block ends:
+a write is whole or absent, and a signal leaves no temporary file and no half-built zip behind.
 """
 from __future__ import annotations
 
@@ -26,12 +28,32 @@ class Terminated(KeyboardInterrupt):
 
 #: the interrupt received inside ``counted`` and not yet raised by ``check`` (its class), or empty
 _pending: list[type[KeyboardInterrupt]] = []
+#: how many ``deferred`` blocks the main thread is in (an interrupt is then remembered, not raised)
+_deferring: list[int] = [0]
 
 
 def _handler(signum, frame) -> None:
     kind = Terminated if signum == signal.SIGTERM else KeyboardInterrupt
     _pending[:] = [kind]
-    raise kind()
+    if not _deferring[0]:
+        raise kind()
+
+
+@contextlib.contextmanager
+def deferred() -> Iterator[None]:
+    """Within the block an interrupt that ``counted`` catches is remembered, not raised; it is raised
+    when the outermost block ends (an error of the block itself goes first: ``counted`` reports it
+    as the interrupt). Outside ``counted`` and outside the main thread nothing changes."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    _deferring[0] += 1
+    try:
+        yield
+    finally:
+        _deferring[0] -= 1
+    if not _deferring[0]:
+        check()
 
 
 def _silence_dropped(previous):

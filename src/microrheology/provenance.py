@@ -37,7 +37,7 @@ from typing import Any
 
 import numpy as np
 
-from microrheology import __version__
+from microrheology import __version__, interrupts
 from microrheology.paths import REPO_ROOT
 
 _UMASK = os.umask(0)
@@ -95,16 +95,17 @@ def atomic_write_group(files: dict) -> list[Path]:
     are first written to temporary files (the step that needs the space), then renamed in the
     given order (no space needed; put the file whose presence means "complete" last)."""
     tmps: list[tuple[str, Path]] = []
-    try:
-        for path, data in files.items():
-            tmps.append((_write_temporary(Path(path), data), Path(path)))
-        for tmp, path in tmps:
-            os.replace(tmp, path)
-    except BaseException:
-        for tmp, _ in tmps:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-        raise
+    with interrupts.deferred():  # a Ctrl-C between mkstemp and the bookkeeping would leave a .tmp
+        try:
+            for path, data in files.items():
+                tmps.append((_write_temporary(Path(path), data), Path(path)))
+            for tmp, path in tmps:
+                os.replace(tmp, path)
+        except BaseException:
+            for tmp, _ in tmps:
+                if os.path.exists(tmp):
+                    os.unlink(tmp)
+            raise
     return [Path(p) for p in files]
 
 
@@ -401,9 +402,10 @@ def atomic_write_json(path: str | os.PathLike, obj: Any) -> Path:
 
 
 def atomic_save_npz(path: str | os.PathLike, **arrays: np.ndarray) -> Path:
-    buf = io.BytesIO()
-    np.savez_compressed(buf, **arrays)
-    return atomic_write_bytes(path, buf.getvalue())
+    with interrupts.deferred():  # interrupted, np.savez leaves a half-built ZipFile for its finalizer
+        buf = io.BytesIO()
+        np.savez_compressed(buf, **arrays)
+        return atomic_write_bytes(path, buf.getvalue())
 
 
 def git_commit() -> dict[str, Any]:

@@ -18,6 +18,7 @@ import zipfile
 from pathlib import Path
 import numpy as np
 
+from microrheology import interrupts
 from microrheology.provenance import atomic_save_npz, atomic_write_group, check_writable, progress, to_json
 
 from . import cost, layout as S, limits
@@ -227,10 +228,11 @@ def write_checkpoint(ck: Path, key: str, run) -> None:
 def write_outputs(out: Path, summary: dict, arrays: dict) -> list[Path]:
     """OUT.npz and OUT.json, together or not at all (``atomic_write_group``; the JSON, which says
     the run is complete, renamed last)."""
-    buf = io.BytesIO()
-    np.savez_compressed(buf, **arrays)
-    return atomic_write_group({out.with_name(out.name + ".npz"): buf.getvalue(),
-                               out.with_name(out.name + ".json"): (to_json(summary) + "\n").encode()})
+    with interrupts.deferred():  # as provenance.atomic_save_npz: no half-built zip left to a finalizer
+        buf = io.BytesIO()
+        np.savez_compressed(buf, **arrays)
+        return atomic_write_group({out.with_name(out.name + ".npz"): buf.getvalue(),
+                                   out.with_name(out.name + ".json"): (to_json(summary) + "\n").encode()})
 
 
 def read_checkpoint(ck: Path | None, restart: bool) -> dict[str, np.ndarray] | None:
