@@ -16,6 +16,7 @@ from typing import Sequence
 import numpy as np
 
 from microrheology import large_force
+from microrheology.campaign.status import in_use
 from microrheology.campaign.point import AXIAL_SLOPE, BARE_FRICTION, REFERENCE_RESTITUTION, StatePoint
 from microrheology.report.references import cold_host_frictions, collision_rate_ratio
 from microrheology.simulator import SimulationParameters
@@ -42,13 +43,14 @@ def rate_ratios(records: Sequence[dict], restitution: float = REFERENCE_RESTITUT
                 packing_fractions: Sequence[float] | None = None) -> dict[StatePoint, RateRatio]:
     """nu/nu_B (``references.collision_rate_ratio``) per ``StatePoint`` of the equilibrated runs
     at (``restitution``, ``bare_friction``) and, if given, ``packing_fractions``; axial and
-    tilted runs are separate state points."""
+    tilted runs are separate state points. Runs superseded by reruns are left out, as friction.csv
+    leaves them out (``campaign.status.in_use``; ``records`` must hold the reruns beside them)."""
     if not 0.0 <= restitution <= 1.0:
         raise ValueError(f"restitution must be in [0, 1], got {restitution}")
     if not bare_friction > 0:
         raise ValueError(f"bare_friction must be > 0, got {bare_friction}")
     groups: dict[StatePoint, list[float]] = {}
-    for r in records:
+    for r in in_use(records):
         p = r["parameters"]
         if not (math.isclose(p["restitution"], restitution) and math.isclose(p["bare_friction"], bare_friction)
                 and p.get("equilibration", 0.0) > 0):

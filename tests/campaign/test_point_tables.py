@@ -82,3 +82,20 @@ def test_status_errors_of_a_rerun_point_leave_its_superseded_runs_out():
     text = campaign_status.status_report({"dilute_host": [old], "dilute_lane": new}, records, 1)
     (line,) = [s for s in text.splitlines() if s.strip().startswith("dilute_lane") and "runs, error" in s]
     assert "1/2 runs, error 2.0 %" in line  # the rerun's own error, not the 0.9 % of both combined
+
+
+def test_the_readers_records_in_use_leave_out_what_friction_csv_leaves_out(monkeypatch):
+    """nu/nu_B and the run counts of the report counted the 15 superseded phi = 0.2, F = 5000 tilted
+    runs beside their 2 reruns ("tilted (17)"): ``status.in_use`` drops the superseded runs, as
+    friction.csv does, and keeps everything at a point without a cached rerun."""
+    from microrheology.campaign import status
+
+    old = [rec("old1", 1, 0.0), rec("old2", 2, 0.0), rec("long", 3, 0.0, eq=200.0)]
+    other = [rec("elsewhere", 1, 0.0, force=5000.0)]
+    new = [rec("new1", 701, 0.0, eq=150.0, v=40.0)]
+    monkeypatch.setattr(status, "superseding_keys", lambda plan: {"new1", "new2"})
+    assert [r["key"] for r in status.in_use(old + other)] == ["old1", "old2", "long", "elsewhere"]
+    kept = status.in_use(iter(old + other + new))
+    assert [r["key"] for r in kept] == ["long", "elsewhere", "new1"]
+    rows = tables.friction_rows(old + other + new, tables.superseded_runs(old + other + new, {"new1", "new2"}))
+    assert sorted(s for r in rows for s in r["seeds"].split()) == sorted(str(r["seed"]) for r in kept)

@@ -70,3 +70,22 @@ def test_table_rows_take_the_ratio_of_the_axial_runs_only():
     text = dilute_report.numbers_tex(n)
     assert "\\newcommand{\\DHRateLow}{0.24}" in text and "\\newcommand{\\DHUndisturbed}{none}" in text
     assert dilute_report.table_tex(table).count("\\\\") == 1 + 2  # the header line and two boxes
+
+
+def test_rate_ratios_leave_out_the_runs_reruns_superseded(monkeypatch):
+    """The 15 superseded phi = 0.2, F = 5000 tilted runs were counted beside their 2 reruns
+    ("tilted (17)" in the report): nu/nu_B is now of the runs friction.csv combines."""
+    from microrheology.campaign import status
+
+    def run(key, eq, rate):
+        return {"key": key, "seed": 1,
+                "parameters": {"packing_fraction": 0.2, "restitution": 0.9, "bare_friction": 1.0,
+                               "pulling_force": 5000.0, "particles": 16000, "equilibration": eq},
+                "summary": {"rate": rate}}
+
+    recs = [run("old", 10.0, 0.5), run("new", 150.0, 1.0)]
+    monkeypatch.setattr(dilute_host, "collision_rate_ratio", lambda p, s: s["rate"])
+    assert dilute_host.rate_ratios(recs)[StatePoint(0.2, 0.9, 1.0, 5000.0, 16000)].mean == 0.75
+    monkeypatch.setattr(status, "superseding_keys", lambda plan: {"new"})
+    ratio = dilute_host.rate_ratios(recs)[StatePoint(0.2, 0.9, 1.0, 5000.0, 16000)]
+    assert (ratio.mean, ratio.runs) == (1.0, 1)

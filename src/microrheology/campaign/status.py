@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from typing import Iterable
 
-from microrheology.campaign.plan import run_seconds, superseding_keys, task_seconds
+from microrheology.campaign.plan import plan as campaign_plan, run_seconds, superseding_keys, task_seconds
 from microrheology.campaign.point import StatePoint
 from microrheology.campaign.tables import friction_rows, superseded_runs
 from microrheology.campaign.tasks import Task
@@ -143,3 +143,12 @@ def superseded_report(records: list[dict], superseded: dict[str, list[str]]) -> 
         lines.append(f"  {point.label()}: {len(keys)} run(s) superseded by {len(superseded[keys[0]])} rerun(s): "
                      f"{' '.join(keys)}")
     return "\n".join(lines)
+
+
+def in_use(records: Iterable[dict]) -> list[dict]:
+    """``records`` without the runs that reruns superseded (``superseded_runs`` of the plan's
+    ``superseding_keys``; ``records`` must hold the reruns beside them): the runs friction.csv
+    combines, for a reader of the records (nu/nu_B) that must not mix in what the tables leave out."""
+    records = list(records)
+    old = superseded_runs(records, superseding_keys(campaign_plan()))
+    return [r for r in records if r["key"] not in old]
