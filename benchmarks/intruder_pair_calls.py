@@ -6,9 +6,9 @@ workloads of tools/ab_event_loop.py, N = 4096 by default) a packing is grown and
 there; then the same ``events`` events are run twice from that state:
 
 * in a child process with numba's JIT disabled (``NUMBA_DISABLE_JIT=1``: the same IEEE operations
-  in Python, so the same event sequence), with ``events.quartic_time`` wrapped so that every call's
-  inputs and result are recorded;
-* compiled, timed (CPU time): the loop's ns per event.
+  in Python), with ``events.quartic_time`` wrapped so that every call's inputs and result are recorded;
+* compiled, timed (CPU time): the loop's ns per event; both must end in the same state, byte for
+  byte (so the recorded calls are the compiled loop's).
 
 The recorded inputs are then timed through the compiled ``quartic_time`` (ns per call, best of
 ``TRIES``). Printed per workload: quartic calls per event, the share of calls without a collision
@@ -68,6 +68,7 @@ buf = np.zeros((200000, S.NSCOL))
 ev.advance(np.inf, events, st["P"], st["I"], st["NB"], st["head"], st["par"], st["ipar"], st["rng"], buf,
            st["H"], st["HK"])
 np.save(out, np.array(calls, dtype=float).reshape(-1, 9))
+np.savez(out + ".state.npz", **st)
 """
 
 
@@ -118,6 +119,7 @@ def measure(workload: str, n: int, events: int) -> dict:
         subprocess.run([sys.executable, "-c", _CHILD, state, str(events), out], check=True,
                        env=dict(os.environ, NUMBA_DISABLE_JIT="1"))
         calls = np.load(out)
+        replayed = dict(np.load(out + ".state.npz"))
     st = {k: v.copy() for k, v in base.items()}
     buf = np.zeros((200000, S.NSCOL))
     args = lambda a: (a["P"], a["I"], a["NB"], a["head"], a["par"], a["ipar"], a["rng"], buf, a["H"], a["HK"])  # noqa: E731
@@ -125,6 +127,8 @@ def measure(workload: str, n: int, events: int) -> dict:
     t = time.process_time()
     ev.advance(np.inf, events, *args(st))
     ns_event = (time.process_time() - t) / events * 1e9
+    if any(replayed[k].tobytes() != st[k].tobytes() for k in ab.KEYS):
+        raise SystemExit(f"{workload}: the Python replay ended in another state than the compiled loop")
 
     @njit
     def loop(a, passes):
