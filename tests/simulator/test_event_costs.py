@@ -84,3 +84,9 @@ def test_tables_carry_every_part(tmp_path):
     assert "1250" in body[0]  # ns per event
     txt = text_table(recs).splitlines()
     assert len(txt) == 3 and txt[1].startswith("w") and txt[2].startswith("v")
+
+
+def test_a_share_that_rounds_to_zero_prints_0_not_minus_0():
+    from microrheology.report.event_costs import _percent
+
+    assert [_percent(x) for x in (-0.001, -0.004, 0.0, 0.004, 0.25, -0.02)] == ["0", "0", "0", "0", "25", "-2"]

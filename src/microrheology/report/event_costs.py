@@ -92,6 +92,13 @@ def committed(path=None) -> dict:
     return json.loads(f.read_text())
 
 
+def _percent(share: float) -> str:
+    """A share in whole percent; a share that rounds to zero (a small negative remainder of the
+    loop, -0.1 %) prints 0, not -0."""
+    text = f"{100 * share:.0f}"
+    return "0" if text == "-0" else text
+
+
 def latex_table(costs: Mapping) -> str:
     """A booktabs tabular of ``shares`` of ``costs["records"]``: workload, N, ns per event and per
     collision, invalid events per collision, then each part's share of the time per event in
@@ -108,8 +115,8 @@ def latex_table(costs: Mapping) -> str:
         s = shares(r)
         rows.append(f"{r['workload']} & {r['N']} & {s['ns_per_event']:.0f} & {s['ns_per_collision']:.0f} & "
                     f"{s['invalid_per_collision']:.2f} & "
-                    + " & ".join(f"{100 * s['parts'][k]:.0f}" for k, _ in PARTS)
-                    + f" & {100 * s['invalid']:.0f}" + r" \\")
+                    + " & ".join(_percent(s['parts'][k]) for k, _ in PARTS)
+                    + f" & {_percent(s['invalid'])}" + r" \\")
     note = (rf"\multicolumn{{{len(cols)}}}{{l}}{{CPU time on {costs['machine']}, load average "
             rf"{costs['load_average']:g}--{costs['load_average_end']:g}; {costs['date']}, commit {costs['commit']}}}\\")
     return "\n".join([rf"\begin{{tabular}}{{{cols}}}\toprule", header + r" \midrule", *rows,
