@@ -99,7 +99,9 @@ def test_three_points_leave_the_quadratic_form_unfitted():
     assert est.value == pytest.approx(1.4) and est.failing == ()
     assert est.sys == pytest.approx(abs(est.fits["sqrt"].phi0 - 1.4)) and est.sys > 0.05
     tight = asymptote.phi0_estimate(x, phi_true(x), 0.0005 * phi_true(x))
-    assert tight.failing == ("sqrt",) and tight.sys == 0.0 and tight.sys_all == pytest.approx(est.sys)
+    assert tight.failing == ("sqrt",) and tight.sys_all == pytest.approx(est.sys)
+    # no second form passes: the spread to the failing one, not zero (one form left measures no spread)
+    assert tight.sys == tight.sys_all and tight.sys_from_failing and not est.sys_from_failing
 
 
 def collapsing_rows(n=16000, broken=None):

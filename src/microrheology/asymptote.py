@@ -174,7 +174,9 @@ class Phi0Estimate:
     """Phi(0) from the "linear" form (``value``, ``stat``); the systematic error ``sys`` = the
     largest distance of a second form's Phi(0) from it, over the second forms that pass their
     chi^2 test (``failing`` names those that do not, ``unfitted`` those with too few points for
-    dof >= 1; ``sys_all`` counts the failing too); ``total``; every fit in ``fits``;
+    dof >= 1; ``sys_all`` counts the failing too); where no second form passes, ``sys`` is
+    ``sys_all`` (``sys_from_failing``): with one form left the spread is unmeasured, not zero;
+    ``total``; every fit in ``fits``;
     ``power_delta_chi2`` = chi^2(power) - chi^2(linear) (both have two parameters: > 0 favours the
     finite Phi(0))."""
 
@@ -186,6 +188,7 @@ class Phi0Estimate:
     failing: tuple
     sys_all: float
     unfitted: tuple = ()
+    sys_from_failing: bool = False
 
     @property
     def total(self) -> float:
@@ -213,8 +216,10 @@ def phi0_estimate(x, phi, dphi) -> Phi0Estimate:
     second = [f for f in SECOND_FORMS if f in fits]
     failing = tuple(f for f in second if fits[f].p < FORM_P_MIN)
     dist = {f: abs(fits[f].phi0 - c.phi0) for f in second}
-    return Phi0Estimate(c.phi0, c.phi0_error, max([dist[f] for f in second if f not in failing], default=0.0),
-                        fits, fits["power"].chi2 - c.chi2, failing, max(dist.values(), default=0.0), unfitted)
+    passing = [dist[f] for f in second if f not in failing]
+    sys_all = max(dist.values(), default=0.0)
+    return Phi0Estimate(c.phi0, c.phi0_error, max(passing) if passing else sys_all, fits,
+                        fits["power"].chi2 - c.chi2, failing, sys_all, unfitted, sys_from_failing=not passing)
 
 
 def local_exponents(points: Sequence[dict]) -> list[dict]:

@@ -109,8 +109,10 @@ def numbers(s: Study) -> dict:
     """The section's macros (``NUMBER_NAMES``), ``--`` where the data do not give one."""
     xs = [p["x"] for p in s.points if not p["driven"]] or [math.nan]
     e = s.phi0
-    fits = "; ".join(f"{k}: {_fmt(f.phi0)} ($\\chi^2$ {f.chi2:.1f}/{f.dof})" for k, f in e.fits.items()
-                     if k != "power") if e else "--"
+    fits = "; ".join(f"{k}: {_fmt(f.phi0)} ($\\chi^2$ {f.chi2:.1f}/{f.dof}" + (", fails" if k in e.failing else "")
+                     + ")" for k, f in e.fits.items() if k != "power") if e else "--"
+    if e and e.sys_from_failing:
+        fits += " (no second form passes its $\\chi^2$ test: the systematic error is the spread to those that fail)"
     top = s.limit_exponents[-1] if s.limit_exponents else None
     n_spread = max(s.spread, default=None)  # the largest box with enough points
     sp = s.spread.get(n_spread)
