@@ -17,6 +17,7 @@
 # depends: data/campaign/friction.csv data/campaign/runs/*.json
 # outputs: paper/figures/report_track.pdf paper/figures/report_track_maps.pdf paper/generated/track_table.tex
 # outputs: paper/generated/track_approach.tex paper/generated/track_failing.tex paper/generated/track_numbers.tex
+# outputs: paper/generated/track_split.tex
 
 # %% [markdown]
 # # The intruder's own track (report section "Large forces")
@@ -42,6 +43,7 @@ if not study.pairs:
     placeholder_figure("report_track_maps", "maps of the host", "make data SWEEPS=track")
     write_generated("track_table.tex", "no track data\n")
     write_generated("track_approach.tex", "no track data\n")
+    write_generated("track_split.tex", "no track data\n")
     write_generated("track_failing.tex", report_track.failing_table())
     write_generated("track_numbers.tex", NUMBERS.placeholder())
 
@@ -126,6 +128,7 @@ elif study.pairs:
 if study.pairs:
     write_generated("track_table.tex", report_track.table(study))
     write_generated("track_approach.tex", report_track.approach_table(study))
+    write_generated("track_split.tex", report_track.split_table(study))
     write_generated("track_failing.tex", report_track.failing_table())
     write_generated("track_numbers.tex", NUMBERS.text(report_track.numbers(study)))
     print(report_track.numbers(study))

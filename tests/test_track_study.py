@@ -255,3 +255,21 @@ def test_the_exponent_table_keeps_the_sizes_with_two_forces():
     assert list(table) == [16000]  # 4000: one stationary force; 64000: one force
     f, k, _ = table[16000]
     assert k == pytest.approx([math.log(2) / math.log(5), math.log(2) / math.log(4)])
+
+
+def test_approach_splits_take_the_tilted_runs_that_met_their_track_in_the_small_boxes_only():
+    """Issue 28 part 3: the tilted N = 4000 and 16000 runs split at their first approach; a run that
+    never met its track, one in a larger box, one along x and a switch-on run are not split."""
+    osc = 0.01 * (-1.0) ** np.arange(1000)
+    near = _axial_run(np.concatenate([np.full(600, 1.0), np.full(400, 0.8)]) + osc, L=100.0, seed=1, slope=S,
+                      n=4000, eq=5.0)
+    big = _axial_run(np.full(1000, 1.0) + osc, L=100.0, seed=2, slope=S, n=64000, eq=5.0)
+    far = _axial_run(np.full(100, 2.0) + osc[:100], L=1e5, seed=3, slope=S, n=16000, eq=5.0)
+    along_x = _axial_run(np.full(1000, 1.0) + osc, L=100.0, seed=4, n=4000, eq=5.0)
+    switch_on = _axial_run(np.full(1000, 1.0) + osc, L=100.0, seed=5, slope=S, n=4000)
+    runs = [near, big, far, along_x, switch_on]
+    load = {id(r): a for r, a in runs}
+    splits = track_study.approach_splits([r for r, _ in runs], lambda r: load[id(r)], 10.0, 16000)
+    assert [s["seed"] for s in splits] == [1]
+    (s,) = splits
+    assert s == track_study.approach_split(*near, 10.0) and s["approach"] < 600 and s["difference"] > 0

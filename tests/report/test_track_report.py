@@ -47,3 +47,17 @@ def test_dilute_rates_average_the_seeds_and_count_a_run_once():
     text = report_track.dilute_rates(study)
     assert text.startswith("$\\varphi=0.2$, $F_{ex}=5000$: 0.25 along $x$ (2 runs) against 0.80 tilted (1)")
     assert "($\\zeta$ 12.84$\\pm$0.35$^*$ against 35.00$\\pm$0.35)" in text and text.endswith("$^*$: not stationary")
+
+
+def test_split_summary_counts_the_runs_the_range_of_the_change_and_those_beyond_3_sigma():
+    def split(before, after, z):
+        return {"before": {"friction": before}, "difference": after - before, "z": z}
+
+    study = report_track.TrackStudy([], [])
+    assert report_track.split_summary(study).startswith("no tilted run")
+    study.splits = [split(100.0, 98.0, -1.0), split(50.0, 52.0, 2.9)]
+    text = report_track.split_summary(study)
+    assert text.startswith("2 runs, changes from -2.0\\% to +4.0\\%") and "|z|$ 2.9" in text
+    assert text.endswith("none beyond $3\\sigma$")
+    study.splits.append(split(10.0, 12.0, -3.5))
+    assert report_track.split_summary(study).endswith("1 beyond $3\\sigma$")

@@ -30,6 +30,9 @@ EXPONENT_SIZES = (16000, 64000)
 DILUTE_SIZE = 16000
 #: the smallest box of the N -> infinity limits, tilted and along x (N = 1000 runs in its own track)
 LIMIT_MIN_PARTICLES = 4000
+#: the boxes whose tilted runs are split at their first approach: those below N = 64000, whose runs
+#: meet their own track (the N = 64000 and larger ones do not within their runs)
+SPLIT_MAX_PARTICLES = 16000
 
 
 @dataclass
@@ -43,6 +46,8 @@ class TrackStudy:
     exponents: dict = field(default_factory=dict)
     maps: dict = field(default_factory=dict)
     approaches: list[dict] = field(default_factory=list)
+    #: the runs that met their own track: friction before and after the first approach (``track.study.approach_splits``)
+    splits: list[dict] = field(default_factory=list)
     viscosity: dict | None = None
     #: the 200-time-unit run along x at the decisive point (runs.csv row), the control, and its seed
     control: object = None
@@ -97,6 +102,7 @@ def load(friction: Path = FRICTION_TABLE, cache: Path = FULL_CACHE) -> TrackStud
     width = study.width()
     if math.isfinite(width):
         study.approaches = track_study.approaches(records, load_arrays, width)
+        study.splits = track_study.approach_splits(records, load_arrays, width, SPLIT_MAX_PARTICLES)
     return study
 
 
@@ -167,6 +173,32 @@ def approach_table(study: TrackStudy) -> str:
     return latex.booktabs("rrrrrrrr", r"$\varepsilon$ & $\zeta_0$ & $F_{ex}$ & $N$"
                                       r" & seed & $L$ & straight path & measured",
                           lines)
+
+
+def split_table(study: TrackStudy) -> str:
+    """Per tilted run that met its own track (``TrackStudy.splits``): the path before the first
+    approach, the friction before and after it, and the change with its z-score."""
+    lines = [rf"{s['restitution']:g} & {s['bare_friction']:g} & {s['force']:g} & {s['particles']} & {s['seed']} & "
+             rf"{s['approach']:.0f} & {latex.measured(s['before']['friction'], s['before']['error'])} & "
+             rf"{latex.measured(s['after']['friction'], s['after']['error'])} & "
+             rf"{100 * s['difference'] / s['before']['friction']:+.1f}\% & {s['z']:+.1f}\\" for s in study.splits]
+    if not lines:
+        return "no tilted run met its own track\n"
+    return latex.booktabs("rrrrrrrrrr", r"$\varepsilon$ & $\zeta_0$ & $F_{ex}$ & $N$ & seed & approach"
+                                        r" & $\zeta$ before & $\zeta$ after & change & $z$", lines)
+
+
+def split_summary(study: TrackStudy) -> str:
+    """The split runs in one phrase: how many, the range of the relative change after the first
+    approach and the largest |z| (text)."""
+    if not study.splits:
+        return "no tilted run met its own track with 10 blocks or more on either side"
+    change = [100 * s["difference"] / s["before"]["friction"] for s in study.splits]
+    z = max(abs(s["z"]) for s in study.splits)
+    beyond = sum(abs(s["z"]) > Z_STATIONARY for s in study.splits)
+    return (f"{len(study.splits)} runs, changes from {min(change):+.1f}\\% to {max(change):+.1f}\\%,"
+            f" the largest $|z|$ {z:.1f}: " + (f"none beyond ${Z_STATIONARY:g}\\sigma$" if not beyond else
+                                              f"{beyond} beyond ${Z_STATIONARY:g}\\sigma$"))
 
 
 def _limit_numbers(study: TrackStudy) -> dict[str, str]:
@@ -333,6 +365,7 @@ def lane_numbers(study: TrackStudy) -> dict[str, str]:
                            f" {rows[1].max():.0f} against {np.median(rows[1]):.2f}, flowing along $x$ at up to"
                            f" {rows[2].max():.1f} (elsewhere {np.median(rows[2]):.2f})")
     out["TRDilute"] = dilute_rates(study)
+    out["TRSplit"] = split_summary(study)
     out["TRInelastic"] = inelastic(study)
     control = study.lap_series.get((False, study.control_seed))
     first = next((g for g in study.laps if not g["tilted"] and g["particles"] == DECISIVE_SIZE), None)
@@ -377,7 +410,7 @@ def dilute_rates(study: TrackStudy) -> str:
     return "; ".join(parts) + ("; $^*$: not stationary" if "$^*$" in "".join(parts) else "")
 
 
-LANE_NAMES = ("TRLapTimes", "TRLane", "TRSpeed", "TRStripe", "TRLapDrop", "TRDilute", "TRInelastic")
+LANE_NAMES = ("TRLapTimes", "TRLane", "TRSpeed", "TRStripe", "TRLapDrop", "TRDilute", "TRInelastic", "TRSplit")
 
 NUMBER_NAMES = LANE_NAMES + ("TRLimitOne", "TRLimitFive", "TRLimitTwenty",
                 "TRDecisiveAxial", "TRControlHalves", "TRDecisiveTilted", "TRExponents", "TRWidth",

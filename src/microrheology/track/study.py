@@ -439,6 +439,24 @@ def approaches(records: Sequence[dict], load: Callable[[dict], dict], width: flo
             and math.isclose(p["packing_fraction"], packing_fraction)]
 
 
+def approach_splits(records: Sequence[dict], load: Callable[[dict], dict], width: float, max_particles: int,
+                    packing_fraction: float = PACKING_FRACTION, min_blocks: int = 10) -> list[dict]:
+    """``approach_split`` of every steady tilted run (an equilibration, not a switch-on run) at
+    ``packing_fraction`` in a box of at most ``max_particles`` that came within ``width`` of its own
+    track during its measurement, with both parts of ``min_blocks`` blocks or more (as
+    ``pre_approach_rows``: fewer give no batch-means error); sorted by (eps, zeta0, F, N, seed)."""
+    out = []
+    for r in records:
+        p = r["parameters"]
+        if (axial(campaign_data.slope_of(p)) or not p["equilibration"] > 0 or p["particles"] > max_particles
+                or not math.isclose(p["packing_fraction"], packing_fraction)):
+            continue
+        s = approach_split(r, load(r), width)
+        if math.isfinite(s["approach"]) and min(s["before"]["blocks"], s["after"]["blocks"]) >= min_blocks:
+            out.append(s)
+    return sorted(out, key=lambda s: (s["restitution"], s["bare_friction"], s["force"], s["particles"], s["seed"]))
+
+
 def tilted_exponent_table(rows: Sequence, sizes: Sequence[int], **kw) -> dict[int, tuple]:
     """N -> ``tilted_exponents`` at N for each of ``sizes`` where there are two forces or more."""
     return {n: e for n in sizes if (e := tilted_exponents(rows, n, **kw)) is not None}
