@@ -273,3 +273,26 @@ def test_approach_splits_take_the_tilted_runs_that_met_their_track_in_the_small_
     assert [s["seed"] for s in splits] == [1]
     (s,) = splits
     assert s == track_study.approach_split(*near, 10.0) and s["approach"] < 600 and s["difference"] > 0
+
+
+def test_pre_approach_limits_extrapolate_the_parts_before_the_first_approach_and_tilted_tasks_are_found():
+    """Issue 28 part 2: the limit from the runs' parts before they meet their track; a run in a small
+    box that meets it slows after the approach, which the whole-run limit would see and this does not."""
+    osc = 0.01 * (-1.0) ** np.arange(1000)
+
+    def run(n, L, slow_after, seed):  # zeta = 50 + 2e5/N exactly (1/N is exact) until block slow_after
+        v = np.full(1000, 1000.0 / (50.0 + 2e5 / n))
+        v[slow_after:] *= 0.5
+        return _axial_run(v + osc, L=L, seed=seed, slope=S, n=n, eq=5.0, F=1000.0)
+
+    # the N = 4000 run meets its track (box 100) after ~588 length units, ~59 blocks, and slows from
+    # block 300 on; the large boxes never meet theirs and keep their speed
+    runs = [run(4000, 100.0, 300, 1), run(16000, 1e5, 1000, 2), run(64000, 1e5, 1000, 3)]
+    load = {id(r): a for r, a in runs}
+    (lim,) = track_study.pre_approach_limits([r for r, _ in runs], lambda r: load[id(r)], 10.0, min_particles=4000)
+    assert lim["sizes"] == [4000, 16000, 64000]
+    assert lim["estimate"].value == pytest.approx(50.0, rel=1e-3)
+    # the whole N = 4000 run (slowed after block 300) would sit far above the line
+    assert track_study.block_friction(*runs[0])["friction"] > 1.4 * (50.0 + 2e5 / 4000)
+    tasks = [_task(1, slope=S), _task(2), _task(3, slope=S, phi=0.2)]
+    assert [t.seed for t in track_study.tilted_tasks_at(tasks)] == [1]

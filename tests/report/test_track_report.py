@@ -61,3 +61,15 @@ def test_split_summary_counts_the_runs_the_range_of_the_change_and_those_beyond_
     assert text.endswith("none beyond $3\\sigma$")
     study.splits.append(split(10.0, 12.0, -3.5))
     assert report_track.split_summary(study).endswith("1 beyond $3\\sigma$")
+
+
+def test_pre_approach_text_quotes_each_limit_with_both_errors_and_its_boxes():
+    from microrheology.large_force import LimitEstimate
+
+    est = LimitEstimate(199.5, 0.7, 1.2, "1/N", {}, ("1/N", "T-1"), (), (16000, 64000), 1.2)
+    study = report_track.TrackStudy([], [])
+    assert report_track.pre_approach_text(study).startswith("not available")
+    study.pre_approach = [{"force": 20000.0, "estimate": est}, {"force": 1000.0, "estimate": est}]
+    text = report_track.pre_approach_text(study)
+    assert text.startswith("$F_{ex}=20000$: $\\zeta_\\infty=$199.50$\\pm$0.70 (stat) $\\pm$1.20 (sys, 1/N form")
+    assert text.endswith("$N=16000$, $64000$)") and "1000" not in text.replace("16000", "").replace("64000", "")

@@ -15,7 +15,8 @@ It names what they read and computes nothing of its own beyond ``cached_records`
   ``CORRELATOR_FORCES`` and ``FULL``; ``LARGE_FORCE``, ``DILUTE_HOST``, ``BARE_FRICTION_LARGE``, the
   small box (``SMALL_BOX_FORCE``, ``SMALL_BOX_PARTICLES``), ``CORE_SWEEPS``; ``plan`` and
   ``track_tasks`` (the tasks), ``main_sweep`` / ``main_sweep_records`` (its rows, its records);
-- the cached runs: ``cached_records`` (the valid records of a list of tasks);
+- the cached runs: ``cached_records`` (the valid records of a list of tasks), ``in_use`` (without the
+  runs that reruns superseded: those friction.csv combines);
 - how far the plan is: ``plan_status``; the provenance: ``read_verification``, ``dirty_flag``.
 
 A reader imports this module (``from microrheology.campaign import reader as campaign_data``) and
@@ -31,7 +32,7 @@ from microrheology.campaign.plan import (BARE_FRICTION_LARGE, CORE_SWEEPS, CORRE
 from microrheology.campaign.point import (AXIAL_SLOPE, BARE_FRICTION, PACKING_FRACTION, REFERENCE_RESTITUTION,
                                           StatePoint, axial, slope_of)
 from microrheology.campaign.rows import read_table, select
-from microrheology.campaign.status import plan_status
+from microrheology.campaign.status import in_use, plan_status
 from microrheology.campaign.tables import combine_velocity, steady_state
 from microrheology.campaign.tasks import cached_records
 from microrheology.campaign.verify import dirty_flag, read_verification
@@ -42,6 +43,6 @@ __all__ = ["read_table", "select", "steady_state",
            "RESTITUTIONS", "FORCES", "CORRELATOR_FORCES", "FULL", "LARGE_FORCE", "DILUTE_HOST",
            "BARE_FRICTION_LARGE", "SMALL_BOX_FORCE", "SMALL_BOX_PARTICLES", "CORE_SWEEPS",
            "plan", "track_tasks", "main_sweep", "main_sweep_records",
-           "cached_records", "plan_status", "read_verification", "dirty_flag"]
+           "cached_records", "in_use", "plan_status", "read_verification", "dirty_flag"]
 
 

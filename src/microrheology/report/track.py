@@ -48,6 +48,8 @@ class TrackStudy:
     approaches: list[dict] = field(default_factory=list)
     #: the runs that met their own track: friction before and after the first approach (``track.study.approach_splits``)
     splits: list[dict] = field(default_factory=list)
+    #: the N -> infinity limits of the tilted runs' parts before their first approach (``track.study.pre_approach_limits``)
+    pre_approach: list[dict] = field(default_factory=list)
     viscosity: dict | None = None
     #: the 200-time-unit run along x at the decisive point (runs.csv row), the control, and its seed
     control: object = None
@@ -103,6 +105,10 @@ def load(friction: Path = FRICTION_TABLE, cache: Path = FULL_CACHE) -> TrackStud
     if math.isfinite(width):
         study.approaches = track_study.approaches(records, load_arrays, width)
         study.splits = track_study.approach_splits(records, load_arrays, width, SPLIT_MAX_PARTICLES)
+        tilted = campaign_data.in_use(campaign_data.cached_records(  # every sweep's tilted runs in the main host
+            track_study.tilted_tasks_at([t for ts in campaign_data.plan().values() for t in ts]), cache))
+        study.pre_approach = track_study.pre_approach_limits(tilted, load_arrays, width,
+                                                             min_particles=LIMIT_MIN_PARTICLES)
     return study
 
 
@@ -186,6 +192,20 @@ def split_table(study: TrackStudy) -> str:
         return "no tilted run met its own track\n"
     return latex.booktabs("rrrrrrrrrr", r"$\varepsilon$ & $\zeta_0$ & $F_{ex}$ & $N$ & seed & approach"
                                         r" & $\zeta$ before & $\zeta$ after & change & $z$", lines)
+
+
+def pre_approach_text(study: TrackStudy) -> str:
+    """The N -> infinity limits at F = 5000 and 20000 from the parts before the first approach,
+    with their statistical and systematic errors and the boxes (text)."""
+    parts = []
+    for force in (5000.0, 20000.0):
+        t = entry(study.pre_approach, force)
+        e = t["estimate"] if t else None
+        if e is None:
+            continue
+        parts.append(rf"$F_{{ex}}={force:g}$: $\zeta_\infty=${e.value:.2f}$\pm${e.stat:.2f} (stat) $\pm${e.sys:.2f}"
+                     rf" (sys, {e.central} form; $N=" + "$, $".join(str(n) for n in e.sizes) + "$)")
+    return "; ".join(parts) if parts else "not available (fewer than two boxes)"
 
 
 def split_summary(study: TrackStudy) -> str:
@@ -366,6 +386,7 @@ def lane_numbers(study: TrackStudy) -> dict[str, str]:
                            f" {rows[2].max():.1f} (elsewhere {np.median(rows[2]):.2f})")
     out["TRDilute"] = dilute_rates(study)
     out["TRSplit"] = split_summary(study)
+    out["TRPreApproach"] = pre_approach_text(study)
     out["TRInelastic"] = inelastic(study)
     control = study.lap_series.get((False, study.control_seed))
     first = next((g for g in study.laps if not g["tilted"] and g["particles"] == DECISIVE_SIZE), None)
@@ -410,7 +431,8 @@ def dilute_rates(study: TrackStudy) -> str:
     return "; ".join(parts) + ("; $^*$: not stationary" if "$^*$" in "".join(parts) else "")
 
 
-LANE_NAMES = ("TRLapTimes", "TRLane", "TRSpeed", "TRStripe", "TRLapDrop", "TRDilute", "TRInelastic", "TRSplit")
+LANE_NAMES = ("TRLapTimes", "TRLane", "TRSpeed", "TRStripe", "TRLapDrop", "TRDilute", "TRInelastic", "TRSplit",
+              "TRPreApproach")
 
 NUMBER_NAMES = LANE_NAMES + ("TRLimitOne", "TRLimitFive", "TRLimitTwenty",
                 "TRDecisiveAxial", "TRControlHalves", "TRDecisiveTilted", "TRExponents", "TRWidth",

@@ -237,6 +237,20 @@ def pre_approach_rows(records: Sequence[dict], load: Callable[[dict], dict], wid
     return rows
 
 
+def pre_approach_limits(records: Sequence[dict], load: Callable[[dict], dict], width: float,
+                        restitution: float = REFERENCE_RESTITUTION, slope: float = geometry.GOLDEN_SLOPE,
+                        **kw) -> list[dict]:
+    """``large_force.limit_table`` of ``pre_approach_rows``: the N -> infinity limit of the tilted
+    friction from the parts of the runs before they first meet their own track (a run that never
+    does counts whole), with the same forms and rule as the limits of the whole runs."""
+    return large_force.limit_table(pre_approach_rows(records, load, width), restitution, pull_slope=slope, **kw)
+
+
+def tilted_tasks_at(tasks: Sequence, packing_fraction: float = PACKING_FRACTION) -> list:
+    """The tasks pulled tilted in a host at ``packing_fraction`` (any sweep: track, ladder, track_free)."""
+    return [t for t in tasks_at(tasks, (packing_fraction,)) if not axial(campaign_data.slope_of(t.parameters))]
+
+
 def track_free_rows(rows: Sequence, approaches: Sequence[dict]) -> list:
     """The tilted friction-table ``rows`` whose every run (``approach`` dicts, matched by phi, force,
     N, eps, zeta0 and seed) stays clear of its own track within the run (measured approach inf); a
