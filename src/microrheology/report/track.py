@@ -48,7 +48,8 @@ class TrackStudy:
     approaches: list[dict] = field(default_factory=list)
     #: the runs that met their own track: friction before and after the first approach (``track.study.approach_splits``)
     splits: list[dict] = field(default_factory=list)
-    #: the N -> infinity limits of the tilted runs' parts before their first approach (``track.study.pre_approach_limits``)
+    #: the N -> infinity limits of the tilted runs' parts before their first approach
+    #: (``track.study.pre_approach_limits``)
     pre_approach: list[dict] = field(default_factory=list)
     viscosity: dict | None = None
     #: the 200-time-unit run along x at the decisive point (runs.csv row), the control, and its seed
