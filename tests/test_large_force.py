@@ -285,6 +285,11 @@ def test_limit_estimate_quotes_the_spread_of_the_forms_as_a_systematic_error():
     est = lf.limit_estimate(bent)
     assert est.central == "T-1" and "1/N" in est.failing and est.value == pytest.approx(100.0)
     assert lf.limit_estimate(_entry(20000.0, n[:1], z[:1], heat[:1])) is None
+    # both heating forms bend (T = exp(k'/N)) and fail: 1/N is left alone, and its systematic error
+    # is the spread to the failing forms, not 0 (one form measures no spread)
+    alone = lf.limit_estimate(_entry(20000.0, n, z, np.exp(2e4 / n), rel=1e-5))
+    assert alone.admitted == ("1/N",) and set(alone.failing) == {"T-1", "sqrt(T)-1"} and alone.sys_from_failing
+    assert alone.sys == alone.sys_all > 0.1 and not lf.limit_estimate(tight).sys_from_failing
 
 
 def test_exponent_estimate_takes_one_form_at_both_forces():

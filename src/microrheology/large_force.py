@@ -284,11 +284,13 @@ class LimitEstimate:
     """An N -> infinity limit with a statistical and a systematic error.
 
     ``value`` and ``stat`` are the central form's intercept and its error; ``sys`` is the largest
-    distance of another admitted form's intercept from ``value`` (0 with one form): the choice of
-    extrapolation variable, which the boxes cannot decide; ``total`` = sqrt(stat^2 + sys^2).
-    ``forms`` maps every fitted form to its intercept; ``admitted`` are those that enter the spread
-    (passing their chi^2 test, or untested with two boxes), ``failing`` those that fail it (left
-    out of the spread, named); ``sys_all`` is the spread with the failing forms too."""
+    distance of another admitted form's intercept from ``value``: the choice of extrapolation
+    variable, which the boxes cannot decide; ``total`` = sqrt(stat^2 + sys^2). ``forms`` maps every
+    fitted form to its intercept; ``admitted`` are those that enter the spread (passing their chi^2
+    test, or untested with two boxes), ``failing`` those that fail it (left out of the spread,
+    named); ``sys_all`` is the spread with the failing forms too. Where the central form is the only
+    one admitted, ``sys`` is ``sys_all`` (``sys_from_failing``): one form left measures no spread,
+    and an unmeasured systematic error is not zero (as ``asymptote.Phi0Estimate``)."""
 
     value: float
     stat: float
@@ -299,6 +301,7 @@ class LimitEstimate:
     failing: tuple
     sizes: tuple
     sys_all: float
+    sys_from_failing: bool = False
 
     @property
     def total(self) -> float:
@@ -324,9 +327,10 @@ def limit_estimate(entry: dict, p_min: float = FORM_P_MIN) -> LimitEstimate | No
     def spread(names):
         return max(abs(fitted[k].intercept - c.intercept) for k in names)
 
-    return LimitEstimate(c.intercept, c.intercept_error, spread(admitted), central,
+    alone = len(admitted) == 1 and len(fitted) > 1
+    return LimitEstimate(c.intercept, c.intercept_error, spread(tuple(fitted) if alone else admitted), central,
                          {k: f.intercept for k, f in fitted.items()}, admitted, failing,
-                         tuple(int(n) for n in entry["sizes"]), spread(tuple(fitted)))
+                         tuple(int(n) for n in entry["sizes"]), spread(tuple(fitted)), sys_from_failing=alone)
 
 
 @dataclass(frozen=True)
