@@ -82,3 +82,12 @@ def test_host_on_grid_interpolation_is_consistent():
     # block 3 of the fine grid coincides with block 0 of the coarse grid; block 1 is interpolated
     assert np.max(np.abs(ext[1] - fine.blocks[1])) < 1e-9
     assert np.array_equal(ext[3], coarse.blocks[0])
+
+
+def test_a_host_or_output_with_fewer_blocks_than_the_run_is_refused():
+    """solve_host passed a one-row host to the F12 kernel, whose loop reads ext[b, i] at every block:
+    a read past the array (no bounds check) that crashed the claims notebook at random."""
+    out = np.zeros((3, 16), dtype=np.complex128)
+    for ext, o in ((np.zeros((1, 16)), out), (np.zeros((3, 8)), out), (np.zeros((3, 16)), out[:2])):
+        with pytest.raises(ValueError, match="n_blocks rows and N columns"):
+            solver.integrate(solver.KERNEL_F12, 1.0, 1 + 0j, 1 + 0j, np.zeros(2), ext, 16, 1e-3, 3, 1e6, 0.0, 1.0, o)

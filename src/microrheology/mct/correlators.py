@@ -105,9 +105,9 @@ def solve_host(sigma: float, *, block_size: int = BLOCK_SIZE, t_max: float | Non
     n_blocks = max(1, int(math.ceil(math.log2(t_end / ((block_size - 1) * h0)))) + 1)
     out = np.zeros((n_blocks, block_size), dtype=np.complex128)
     params = np.array([v1, v2])
-    dummy = np.zeros((1, block_size))
+    no_host = np.zeros((n_blocks, block_size))  # the F12 kernel reads no host; integrate's loop indexes it per block
     status, done, _, _, tau = solver.integrate(
-        solver.KERNEL_F12, 1.0, 1.0 + 0j, 1.0 + 0j, params, dummy, block_size, h0, n_blocks,
+        solver.KERNEL_F12, 1.0, 1.0 + 0j, 1.0 + 0j, params, no_host, block_size, h0, n_blocks,
         10.0, TAU_LEVEL if t_max is None else 0.0, TAU_FACTOR, out)
     if status != solver.STATUS_OK:  # the host is a bounded correlator: this is a solver failure
         raise ArithmeticError(f"host solve failed at sigma={sigma}")

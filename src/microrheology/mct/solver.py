@@ -115,6 +115,10 @@ def integrate(kind, nu, W, P, params, ext, N, h0, n_blocks, bound, tau_level, ta
     tau_factor * tau, tau being the first time Re phi <= tau_level.
     Returns (status, blocks_done, block_of_failure, index_of_failure, tau).
     """
+    # ext[b, i] and out[b, i] are read and written for every block and point (no bounds check in a
+    # compiled kernel: a host of one row read past its end and crashed the F12 host solve at random)
+    if ext.shape[0] < n_blocks or ext.shape[1] < N or out.shape[0] < n_blocks or out.shape[1] < N:
+        raise ValueError("ext and out must have n_blocks rows and N columns")
     phi = np.zeros(N, dtype=np.complex128)
     dphi_ = np.zeros(N, dtype=np.complex128)  # phi_k - phi_{k-1}
     m = np.zeros(N)  # real kernel; K = P m
