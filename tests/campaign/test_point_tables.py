@@ -99,3 +99,32 @@ def test_the_readers_records_in_use_leave_out_what_friction_csv_leaves_out(monke
     assert [r["key"] for r in kept] == ["long", "elsewhere", "new1"]
     rows = tables.friction_rows(old + other + new, tables.superseded_runs(old + other + new, {"new1", "new2"}))
     assert sorted(s for r in rows for s in r["seeds"].split()) == sorted(str(r["seed"]) for r in kept)
+
+
+def test_two_runs_that_disagree_fail_the_point_three_carry_their_scatter_in_the_error():
+    """phi 0.2, F 5000 tilted (two reruns 27.6 +- 0.7 and 33.9 +- 1.4, 4.1 sigma apart) was one
+    stationary point of 30.4 +- 0.7: with two runs the combined error is the propagated one alone."""
+    chi2, dof, agree = tables.seed_agreement([40.0, 50.0], [0.5, 0.5])
+    assert chi2 == pytest.approx(200.0) and dof == 1 and agree is False
+    assert tables.seed_agreement([40.0, 40.5], [0.5, 0.5])[2] is True  # 0.7 sigma apart
+    assert tables.seed_agreement([40.0], [0.5]) == (None, 0, None)
+    (row,) = tables.friction_rows([rec("a", 1, 0.0, v=40.0), rec("b", 2, 0.0, v=50.0)])
+    assert row["stationary"] is False and row["seed_chi2"] == pytest.approx(200.0) and row["seed_dof"] == 1
+    (row,) = tables.friction_rows([rec("a", 1, 0.0, v=40.0), rec("b", 2, 0.0, v=40.5)])
+    assert row["stationary"] is True
+    # three runs: the error includes their scatter (combine_velocity), the point stays as the runs say
+    three = [rec("a", 1, 0.0, v=40.0), rec("b", 2, 0.0, v=50.0), rec("c", 3, 0.0, v=45.0)]
+    (row,) = tables.friction_rows(three)
+    assert row["stationary"] is True and row["seed_dof"] == 2
+    assert row["intruder_velocity_error"] == pytest.approx(5.0 / math.sqrt(3))  # the scatter, not 0.5/sqrt(3)
+
+
+def test_runs_disagree_names_the_two_run_points_that_failed_by_their_disagreement():
+    (two,) = tables.friction_rows([rec("a", 1, 0.0, v=40.0), rec("b", 2, 0.0, v=50.0)])
+    (halves,) = tables.friction_rows([rec("a", 1, 3.5), rec("b", 2, -1.0)])
+    (three,) = tables.friction_rows([rec("a", 1, 0.0, v=40.0), rec("b", 2, 0.0, v=50.0), rec("c", 3, 0.0, v=45.0)])
+    assert tables.runs_disagree(two) and not tables.runs_disagree(halves) and not tables.runs_disagree(three)
+    from microrheology.report.claims.data import why_not_stationary
+
+    assert why_not_stationary(two).startswith("runs disagree, $\\chi^2=200.0/1$")
+    assert why_not_stationary(halves).startswith("$z=")

@@ -10,7 +10,8 @@ It names what they read and computes nothing of its own beyond ``cached_records`
   ``select`` (rows at a state point, along x unless told), ``steady_state`` (a run record's verdict);
 - the state point: ``StatePoint``, the main sweep's host (``PACKING_FRACTION``, ``BARE_FRICTION``),
   ``REFERENCE_RESTITUTION``, ``AXIAL_SLOPE``, ``axial`` and ``slope_of`` (a run's pull slope);
-- how friction.csv combines the runs of a state point: ``combine_velocity``;
+- how friction.csv combines the runs of a state point: ``combine_velocity``, and ``runs_disagree``
+  (a point that failed its test because its two runs disagree);
 - the plan's settings and sweeps the claims judge: the main sweep's ``RESTITUTIONS``, ``FORCES``,
   ``CORRELATOR_FORCES`` and ``FULL``; ``LARGE_FORCE``, ``DILUTE_HOST``, ``BARE_FRICTION_LARGE``, the
   small box (``SMALL_BOX_FORCE``, ``SMALL_BOX_PARTICLES``), ``CORE_SWEEPS``; ``plan`` and
@@ -33,13 +34,13 @@ from microrheology.campaign.point import (AXIAL_SLOPE, BARE_FRICTION, PACKING_FR
                                           StatePoint, axial, slope_of)
 from microrheology.campaign.rows import read_table, select
 from microrheology.campaign.status import in_use, plan_status
-from microrheology.campaign.tables import combine_velocity, steady_state
+from microrheology.campaign.tables import combine_velocity, runs_disagree, steady_state
 from microrheology.campaign.tasks import cached_records
 from microrheology.campaign.verify import dirty_flag, read_verification
 
 __all__ = ["read_table", "select", "steady_state",
            "StatePoint", "PACKING_FRACTION", "BARE_FRICTION", "REFERENCE_RESTITUTION", "AXIAL_SLOPE", "axial",
-           "slope_of", "combine_velocity",
+           "slope_of", "combine_velocity", "runs_disagree",
            "RESTITUTIONS", "FORCES", "CORRELATOR_FORCES", "FULL", "LARGE_FORCE", "DILUTE_HOST",
            "BARE_FRICTION_LARGE", "SMALL_BOX_FORCE", "SMALL_BOX_PARTICLES", "CORE_SWEEPS",
            "plan", "track_tasks", "main_sweep", "main_sweep_records",

@@ -15,14 +15,16 @@ from microrheology.simulator import measurements
 #: friction.csv: the state point, the friction combined over its runs and the host's drift (name ->
 #: cell type); then the columns the measurements declare (``simulator.measurements``: stationarity,
 #: partners, ...). Every column is a float unless listed in _TYPES.
-_TYPES = {"particles": int, "seeds": str, "key": str, "seed": int, "stationary": bool, "superseded": bool}
+_TYPES = {"particles": int, "seeds": str, "key": str, "seed": int, "stationary": bool, "superseded": bool,
+          "seed_dof": int}
 BASE_COLUMNS = ["packing_fraction", "restitution", "bare_friction", "force", "friction", "friction_error",
                 "intruder_velocity", "intruder_velocity_error", "temperature", "driving_temperature",
                 "particles", "simulated_time", "seeds", "tc_fraction", "max_overlap",
                 "host_velocity", "friction_host_frame", "friction_host_frame_error", "pull_slope"]
-#: the state point's combined stationarity test (``point_stationarity``; ``stationary`` then means
-#: every run passes and so does the point)
-POINT_STATIONARITY_COLUMNS = ["stationarity_combined_z", "stationarity_mean_z"]
+#: the state point's combined stationarity test (``point_stationarity``) and the chi^2 of its runs'
+#: velocities with its degrees of freedom (``seed_agreement``; two runs must agree); ``stationary``
+#: then means every run passes and so does the point
+POINT_STATIONARITY_COLUMNS = ["stationarity_combined_z", "stationarity_mean_z", "seed_chi2", "seed_dof"]
 FRICTION_COLUMNS = BASE_COLUMNS + [c.name for c in measurements.columns()] + POINT_STATIONARITY_COLUMNS
 #: one row per cached run (runs.csv): its state point, seed, friction and stationarity
 RUN_COLUMNS = ["key", "packing_fraction", "restitution", "bare_friction", "force", "particles", "pull_slope",

@@ -45,6 +45,39 @@ def point_stationarity(z_values: Sequence[float]) -> tuple[float | None, float |
     return combined, float(z.mean()), bool(abs(combined) <= POINT_Z_STATIONARY)
 
 
+#: from this many runs on, ``combine_velocity``'s error includes the seeds' scatter; below it (two
+#: runs) the error is the propagated one alone, so two runs that disagree must fail the point's test
+SCATTER_MIN_RUNS = 3
+#: two runs disagree if the chi^2 of their velocities about their weighted mean has a p-value below
+#: this: the two-sided 3 sigma of a single run's halves test (``Z_STATIONARY``)
+SEED_P_MIN = 0.0027
+
+
+def seed_agreement(velocities: Sequence[float], errors: Sequence[float]) -> tuple[float | None, int, bool | None]:
+    """(chi^2 of the runs' velocities about their inverse-variance mean, its degrees of freedom n - 1,
+    whether they agree: p >= SEED_P_MIN); (None, 0, None) with fewer than two finite runs."""
+    from scipy import stats
+
+    pairs = [(v, e) for v, e in zip(velocities, errors) if math.isfinite(v) and math.isfinite(e) and e > 0]
+    if len(pairs) < 2:
+        return None, 0, None
+    v, e = np.array(pairs).T
+    w = 1.0 / e**2
+    chi2 = float(np.sum(w * (v - np.sum(w * v) / np.sum(w)) ** 2))
+    return chi2, len(pairs) - 1, bool(stats.chi2.sf(chi2, len(pairs) - 1) >= SEED_P_MIN)
+
+
+def runs_disagree(row) -> bool:
+    """Whether a friction.csv row failed its point test because its runs disagree (``seed_agreement``
+    on fewer than SCATTER_MIN_RUNS runs), rather than by a run's or the combined halves test."""
+    from scipy import stats
+
+    chi2, dof = row.get("seed_chi2"), row.get("seed_dof")
+    if chi2 is None or not dof or not math.isfinite(chi2) or dof + 1 >= SCATTER_MIN_RUNS:
+        return False
+    return bool(stats.chi2.sf(chi2, dof) < SEED_P_MIN)
+
+
 def superseded_runs(records: Iterable[dict], superseding: Iterable[str]) -> dict[str, list[str]]:
     """The runs superseded by reruns: at every state point (``StatePoint``) where at least one record
     has its key in ``superseding`` (the reruns: ``plan.superseding_keys``), each other record whose
@@ -115,7 +148,8 @@ def friction_rows(records: Iterable[dict], superseded: Iterable[str] = ()) -> li
     ``superseded`` (keys, ``superseded_runs``): friction zeta = F/<v> with its error, seeds combined,
     the host's mean drift u with the friction F/(<v> - u) relative to it (``microrheology.drift``),
     the measurements' columns (``simulator.measurements``; ``complete`` first fills them in for runs
-    cached before them) and the point's combined stationarity test (``point_stationarity``):
+    cached before them) and the point's combined stationarity test (``point_stationarity``; two
+    runs must also agree, ``seed_agreement``: their combined error does not carry their scatter):
     ``stationary`` is True where every run passes its own test and the point passes the combined one,
     None where a run has no test."""
     rows = []
@@ -143,8 +177,12 @@ def friction_rows(records: Iterable[dict], superseded: Iterable[str] = ()) -> li
             **{c.name: c.aggregate(s) for c in measurements.columns()},
         })
         combined, mean_z, passes = point_stationarity([x.get("stationarity_z") for x in s])
+        chi2, dof, agree = seed_agreement([x["intruder_velocity"] for x in s],
+                                          [x["intruder_velocity_error"] for x in s])
+        if len(s) < SCATTER_MIN_RUNS and agree is False:  # the error does not carry the two runs' disagreement
+            passes = False
         every_run = rows[-1]["stationary"]
-        rows[-1].update(stationarity_combined_z=combined, stationarity_mean_z=mean_z,
+        rows[-1].update(stationarity_combined_z=combined, stationarity_mean_z=mean_z, seed_chi2=chi2, seed_dof=dof,
                         stationary=None if every_run is None else bool(every_run and passes))
     return rows
 

@@ -76,11 +76,19 @@ def stationary(rows) -> list:
     return [r for r in rows if r.get("stationary") is True]
 
 
+def why_not_stationary(row) -> str:
+    """The failed test of a row that is not stationary: its runs' disagreement (``runs_disagree``,
+    chi^2/dof) or the halves z-score."""
+    if campaign_data.runs_disagree(row):
+        return f"runs disagree, $\\chi^2={row['seed_chi2']:.1f}/{row['seed_dof']}$"
+    return f"$z={row.get('stationarity_z', math.nan):.1f}$"
+
+
 def unstationary_note(rows) -> str:
     """"; left out (not stationary): ..." for the rows that are not stationary, else ""."""
     bad = [r for r in rows if r.get("stationary") is not True]
     return ("; left out, not stationary: " + ", ".join(
-        f"$N={r['particles']}$, $F={r['force']:g}$ ($z={r.get('stationarity_z', math.nan):.1f}$)" for r in bad)
+        f"$N={r['particles']}$, $F={r['force']:g}$ ({why_not_stationary(r)})" for r in bad)
         if bad else "")
 
 
@@ -90,7 +98,7 @@ def unstationary_points_note(rows, what: str) -> str:
     bad = [r for r in rows if r.get("stationary") is not True]
     return (f"; {what}: " + ", ".join(
         f"$\\varphi={r['packing_fraction']:g}$, $\\varepsilon={r['restitution']:g}$, $F={r['force']:g}$"
-        f" ($z={r.get('stationarity_z', math.nan):.1f}$)" for r in bad) if bad else "")
+        f" ({why_not_stationary(r)})" for r in bad) if bad else "")
 
 
 def friction_points(rows) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
