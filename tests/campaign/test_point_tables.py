@@ -108,6 +108,7 @@ def test_two_runs_that_disagree_fail_the_point_three_carry_their_scatter_in_the_
     assert chi2 == pytest.approx(200.0) and dof == 1 and agree is False
     assert tables.seed_agreement([40.0, 40.5], [0.5, 0.5])[2] is True  # 0.7 sigma apart
     assert tables.seed_agreement([40.0], [0.5]) == (None, 0, None)
+    assert tables.seed_agreement([40.0, 41.0], [0.5, None]) == (None, 0, None)  # a run without an error
     (row,) = tables.friction_rows([rec("a", 1, 0.0, v=40.0), rec("b", 2, 0.0, v=50.0)])
     assert row["stationary"] is False and row["seed_chi2"] == pytest.approx(200.0) and row["seed_dof"] == 1
     (row,) = tables.friction_rows([rec("a", 1, 0.0, v=40.0), rec("b", 2, 0.0, v=40.5)])

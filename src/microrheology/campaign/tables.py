@@ -58,7 +58,8 @@ def seed_agreement(velocities: Sequence[float], errors: Sequence[float]) -> tupl
     whether they agree: p >= SEED_P_MIN); (None, 0, None) with fewer than two finite runs."""
     from scipy import stats
 
-    pairs = [(v, e) for v, e in zip(velocities, errors) if math.isfinite(v) and math.isfinite(e) and e > 0]
+    pairs = [(v, e) for v, e in zip(velocities, errors)
+             if v is not None and e is not None and math.isfinite(v) and math.isfinite(e) and e > 0]
     if len(pairs) < 2:
         return None, 0, None
     v, e = np.array(pairs).T
