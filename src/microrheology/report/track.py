@@ -79,8 +79,12 @@ def load(friction: Path = FRICTION_TABLE, cache: Path = FULL_CACHE) -> TrackStud
     tasks = campaign_data.track_tasks()
     records = campaign_data.cached_records(tasks, cache)
 
+    loaded: dict[str, dict] = {}  # the approaches, the splits and the pre-approach limits read the same runs
+
     def load_arrays(r):
-        return arrays(r, cache)
+        if r["key"] not in loaded:
+            loaded[r["key"]] = arrays(r, cache)
+        return loaded[r["key"]]
 
     study = TrackStudy(rows, records, restitutions=track_study.tilted_restitutions(tasks))
     # every cached dilute-host run of the plan (the dilute_host sweep and the extra seeds of other sweeps)
