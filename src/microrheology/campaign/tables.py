@@ -56,8 +56,6 @@ SEED_P_MIN = 0.0027
 def seed_agreement(velocities: Sequence[float], errors: Sequence[float]) -> tuple[float | None, int, bool | None]:
     """(chi^2 of the runs' velocities about their inverse-variance mean, its degrees of freedom n - 1,
     whether they agree: p >= SEED_P_MIN); (None, 0, None) with fewer than two finite runs."""
-    from scipy import stats
-
     pairs = [(v, e) for v, e in zip(velocities, errors)
              if v is not None and e is not None and math.isfinite(v) and math.isfinite(e) and e > 0]
     if len(pairs) < 2:
@@ -65,18 +63,23 @@ def seed_agreement(velocities: Sequence[float], errors: Sequence[float]) -> tupl
     v, e = np.array(pairs).T
     w = 1.0 / e**2
     chi2 = float(np.sum(w * (v - np.sum(w * v) / np.sum(w)) ** 2))
-    return chi2, len(pairs) - 1, bool(stats.chi2.sf(chi2, len(pairs) - 1) >= SEED_P_MIN)
+    return chi2, len(pairs) - 1, not _disagree(chi2, len(pairs) - 1)
+
+
+def _disagree(chi2: float, dof: int) -> bool:
+    """The runs' chi^2 about their mean has a p-value below SEED_P_MIN."""
+    from scipy import stats
+
+    return bool(stats.chi2.sf(chi2, dof) < SEED_P_MIN)
 
 
 def runs_disagree(row) -> bool:
     """Whether a friction.csv row failed its point test because its runs disagree (``seed_agreement``
     on fewer than SCATTER_MIN_RUNS runs), rather than by a run's or the combined halves test."""
-    from scipy import stats
-
     chi2, dof = row.get("seed_chi2"), row.get("seed_dof")
     if chi2 is None or not dof or not math.isfinite(chi2) or dof + 1 >= SCATTER_MIN_RUNS:
         return False
-    return bool(stats.chi2.sf(chi2, dof) < SEED_P_MIN)
+    return _disagree(chi2, dof)
 
 
 def superseded_runs(records: Iterable[dict], superseding: Iterable[str]) -> dict[str, list[str]]:
