@@ -17,6 +17,7 @@
 # depends: data/campaign/friction.csv data/campaign/runs/*.json
 # outputs: paper/figures/report_dilute_host.pdf
 # outputs: paper/generated/dilute_host_table.tex paper/generated/dilute_host_numbers.tex
+# outputs: paper/generated/dilute_lane_table.tex paper/generated/dilute_lane_numbers.tex
 
 # %% [markdown]
 # # Dilute hosts in growing boxes (report section "Large forces")
@@ -33,7 +34,7 @@
 # %%
 import numpy as np
 
-from microrheology import dilute_host
+from microrheology import dilute_host, dilute_lane
 from microrheology import large_force as lf
 from microrheology.campaign import reader as campaign_data
 from microrheology import paths
@@ -97,3 +98,27 @@ if big:
     write_generated("dilute_host_numbers.tex", dilute_report.numbers_tex(dilute_host.numbers(dilute, records, keys,
                                                                                             cache_bytes)))
     print(dilute_report.table_tex(dilute))
+
+# %% [markdown]
+# The lane: the dilute points rerun after a longer equilibration (sweep `dilute_lane`) against the
+# runs they superseded (`dilute_lane.rerun_rows`), how long the runs of each point need before their
+# velocity profile over the run is flat (`settling`, `dilute_lane.settling_rows`: seeds x windows),
+# and the dilute exponent between the reruns' two larger forces along x before and after.
+
+# %%
+lane_tasks = campaign_data.plan()["dilute_lane"]
+lane = dilute_lane.scope(lane_tasks)
+lane_records = claims.campaign_records() if FRICTION.exists() else []
+reruns = dilute_lane.rerun_rows(lane_records, cache_dir=FULL_CACHE)
+if reruns:
+    old, after = dilute_lane.split_settling(
+        dilute_lane.settling_rows(lane_records, dilute_lane.block_arrays(FULL_CACHE), lane.packing_fractions,
+                                  lane.min_force, lane.min_particles), lane.equilibration)
+    exponents = dilute_lane.exponents(reruns, lane)
+    write_generated("dilute_lane_table.tex", dilute_report.lane_table_tex(reruns, after))
+    write_generated("dilute_lane_numbers.tex", dilute_report.lane_numbers_tex(reruns, old, exponents,
+                                                                                 lane.equilibration))
+    print(dilute_report.lane_table_tex(reruns, after))
+else:
+    write_generated("dilute_lane_table.tex", "no dilute reruns yet\n")
+    write_generated("dilute_lane_numbers.tex", dilute_report.LANE_NUMBERS.placeholder())

@@ -89,3 +89,26 @@ def test_rate_ratios_leave_out_the_runs_reruns_superseded(monkeypatch):
     monkeypatch.setattr(status, "superseding_keys", lambda plan: {"new"})
     ratio = dilute_host.rate_ratios(recs)[StatePoint(0.2, 0.9, 1.0, 5000.0, 16000)]
     assert (ratio.mean, ratio.runs) == (1.0, 1)
+
+
+def test_the_lane_table_marks_points_that_fail_and_says_whether_the_reruns_are_flat():
+    from microrheology.campaign.point import StatePoint
+    from microrheology.dilute_lane import Exponent, Rerun, Settling, Side
+    from microrheology.report import dilute_host as report
+
+    point = StatePoint(0.2, 0.9, 1.0, 5000.0, 16000, 0.0)
+    tilted = point._replace(pull_slope=0.618)
+    reruns = [Rerun(point, Side(20.02, 0.71, True, 1.74, 0.24, 1), Side(16.23, 0.70, False, 1.65, 0.16, 2)),
+              Rerun(tilted, Side(35.8, 0.84, True, 2.5, 0.85, 15), Side(30.4, 0.69, True, 0.5, 0.61, 2))]
+    after = {point: Settling(point, 150.0, 150.0, 2, 2.0, 150.0, 0.9),  # flat from the start: 75 laps of eq.
+             tilted: Settling(tilted, 150.0, 150.0, 2, 5.0, 170.0, 0.9)}  # flat from 34 laps
+    lines = report.lane_table_tex(reruns, after).splitlines()
+    assert r"20.02$\pm$0.71 (1) & 16.23$\pm$0.70$^*$ (2)" in lines[2] and lines[2].endswith("& 75 & yes\\\\")
+    assert lines[3].endswith("& 30 & from 34 laps\\\\") and "$^*$" not in lines[3]
+    old = [Settling(point, 10.0, 120.0, 10, 7.0, 38.5, 0.73), Settling(tilted, 10.0, 60.0, 3, 4.0, None, 0.8)]
+    text = report.lane_numbers_tex(reruns, old, {0.2: (Exponent(0.31, 0.03, True), Exponent(0.44, 0.04, False))},
+                                   150.0)
+    assert "flat from 38 time units after the pull started (5.5 laps; the first window 27\\% below" in text
+    assert "not flat by their end" in text
+    assert r"0.31$\pm$0.03 before, 0.44$\pm$0.04 (a point not stationary) after" in text
+    assert "combined $Z=+2.15$ over 4 reruns" in text and r"\newcommand{\DLEquilibration}{150}" in text

@@ -145,10 +145,15 @@ def superseded_report(records: list[dict], superseded: dict[str, list[str]]) -> 
     return "\n".join(lines)
 
 
+def superseded(records: Iterable[dict]) -> dict[str, list[str]]:
+    """The runs of ``records`` that reruns superseded, {old key: the reruns' keys} (``superseded_runs``
+    of the plan's ``superseding_keys``; ``records`` must hold the reruns beside them)."""
+    return superseded_runs(records, superseding_keys(campaign_plan()))
+
+
 def in_use(records: Iterable[dict]) -> list[dict]:
-    """``records`` without the runs that reruns superseded (``superseded_runs`` of the plan's
-    ``superseding_keys``; ``records`` must hold the reruns beside them): the runs friction.csv
+    """``records`` without the runs that reruns superseded (``superseded``): the runs friction.csv
     combines, for a reader of the records (nu/nu_B) that must not mix in what the tables leave out."""
     records = list(records)
-    old = superseded_runs(records, superseding_keys(campaign_plan()))
+    old = superseded(records)
     return [r for r in records if r["key"] not in old]

@@ -66,7 +66,7 @@ def _all_stationary(summaries) -> bool | None:
     return None if any(f is None for f in flags) else all(flags)
 
 
-def _along_across(block_vx, block_vy, pull_slope: float) -> tuple[np.ndarray, np.ndarray]:
+def along_across(block_vx, block_vy, pull_slope: float) -> tuple[np.ndarray, np.ndarray]:
     """The block velocities along and across the pull e_F (x and y bit for bit for e_F = e_x)."""
     ex, ey = pull_direction(pull_slope)
     return block_vx * ex + block_vy * ey, -block_vx * ey + block_vy * ex
@@ -83,7 +83,7 @@ class Motion(Measurement):
 
     def backfill(self, record, arrays):
         p = record["parameters"]
-        along, across = _along_across(arrays["block_intruder_vx"], arrays["block_intruder_vy"],
+        along, across = along_across(arrays["block_intruder_vx"], arrays["block_intruder_vy"],
                                       p.get("pull_slope", 0.0))
         return {**stationarity_summary(p["pulling_force"], arrays["block_times"], along),
                 "intruder_velocity_perpendicular_error": batch_means(across)[1]}
@@ -125,7 +125,7 @@ class Motion(Measurement):
         z = 1.0 + virial / (2.0 * p.duration * n * temp) if nhost else math.nan
         ex, ey = pull_direction(p.pull_slope)
         block_times = run.t_meas0 + p.block_time * np.arange(1, blocks.shape[0] + 1)
-        v_along, v_across = _along_across(blocks[:, B_VX], blocks[:, B_VY], p.pull_slope)
+        v_along, v_across = along_across(blocks[:, B_VX], blocks[:, B_VY], p.pull_slope)
         if intr >= 0:  # along and across the pull e_F (x and y bit for bit when e_F = e_x)
             dx, dy = last[S_X] - first[S_X], last[S_Y] - first[S_Y]
             v = (dx * ex + dy * ey) / tau
