@@ -142,3 +142,9 @@ def test_block_arrays_read_a_run_and_scope_reads_the_plan(tmp_path):
     assert got.equilibration == max(t.parameters["equilibration"] for t in tasks)
     with pytest.raises(ValueError, match="dilute reruns"):
         dilute_lane.scope([])
+
+
+def test_finer_windows_move_the_settling_time_by_less_than_a_coarse_window():
+    series = runs(10, 80.0, tau=5.0, drop=0.3, seed=7)
+    coarse, fine = (settling.settled_from(settling.profile(series, BLOCK, w)) for w in (8, 16))
+    assert abs(coarse - fine) < 80.0 / 8
