@@ -167,3 +167,15 @@ def test_limit_points_are_the_n_to_infinity_limits_on_the_collapse():
         assert p["phi"] == pytest.approx(phi_true(p["x"])) and p["sizes"] == (4000, 16000, 64000)
         assert p["phi_error"] == pytest.approx(math.hypot(p["phi_stat"], p["phi_sys"]))
     assert sorted(p["x"] for p in pts) == [p["x"] for p in pts]
+
+
+def test_the_residuals_are_each_points_distance_from_the_line_in_its_errors():
+    x = np.array([0.005, 0.01, 0.02, 0.03])
+    dphi = np.full(4, 0.01)
+    phi = 1.3 + 14.0 * x
+    phi[2] += 0.05  # one point 5 errors up (before the fit pulls the line toward it)
+    est = asymptote.phi0_estimate(x, phi, dphi)
+    line = est.fits["linear"].params
+    assert est.residuals == pytest.approx(tuple((phi - line[0] - line[1] * x) / dphi))
+    assert int(np.argmax(np.abs(est.residuals))) == 2 and sum(r * r for r in est.residuals) == pytest.approx(
+        est.fits["linear"].chi2)

@@ -178,7 +178,7 @@ class Phi0Estimate:
     ``sys_all`` (``sys_from_failing``): with one form left the spread is unmeasured, not zero;
     ``total``; every fit in ``fits``;
     ``power_delta_chi2`` = chi^2(power) - chi^2(linear) (both have two parameters: > 0 favours the
-    finite Phi(0))."""
+    finite Phi(0)); ``residuals``: each point's (Phi - linear fit) / dPhi, in the order given."""
 
     value: float
     stat: float
@@ -189,6 +189,7 @@ class Phi0Estimate:
     sys_all: float
     unfitted: tuple = ()
     sys_from_failing: bool = False
+    residuals: tuple = ()
 
     @property
     def total(self) -> float:
@@ -218,8 +219,11 @@ def phi0_estimate(x, phi, dphi) -> Phi0Estimate:
     dist = {f: abs(fits[f].phi0 - c.phi0) for f in second}
     passing = [dist[f] for f in second if f not in failing]
     sys_all = max(dist.values(), default=0.0)
+    x, phi, dphi = _check_points(x, phi, dphi)
+    residuals = tuple(float(r) for r in (phi - c.params[0] - c.params[1] * x) / dphi)
     return Phi0Estimate(c.phi0, c.phi0_error, max(passing) if passing else sys_all, fits,
-                        fits["power"].chi2 - c.chi2, failing, sys_all, unfitted, sys_from_failing=not passing)
+                        fits["power"].chi2 - c.chi2, failing, sys_all, unfitted, sys_from_failing=not passing,
+                        residuals=residuals)
 
 
 def local_exponents(points: Sequence[dict]) -> list[dict]:

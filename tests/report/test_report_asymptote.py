@@ -64,3 +64,28 @@ def test_the_figure_series_are_the_boxes_of_the_study():
     forces, friction, error = report.box_series(s, 64000)
     assert forces == [1000.0, 5000.0, 20000.0] and len(friction) == len(error) == 3
     assert report.box_series(s, 256000) == ([], [], [])
+
+
+def test_a_limit_off_the_line_fails_the_central_form_and_the_numbers_say_which():
+    # the F = 5000, zeta0 = 1 boxes (x = 0.0141, inside the others' x range) 5 % above the law
+    rows = [dict(r, friction=r["friction"] * (1.05 if (r["force"], r["bare_friction"]) == (5000.0, 1.0) else 1.0))
+            for r in _rows()]
+    s = report.study(rows)
+    assert not s.phi0.valid
+    k, worst = report.worst_limit(s)
+    assert worst["force"] == 5000.0 and worst["bare_friction"] == 1.0
+    assert abs(s.phi0.residuals[k]) == max(abs(r) for r in s.phi0.residuals)
+    text = report.numbers(s)["AsPhiZeroForms"]
+    assert text.startswith("linear: ") and "/3, fails)" in text.split(";")[0]
+    assert "these limits give no $\\Phi(0)$" in text and "$F_{ex}=5000$, $\\zeta_0=1$" in text
+    assert "fails its" not in report.numbers(report.study(_rows()))["AsPhiZeroForms"]
+
+
+def test_the_verdict_clause_gives_phi0_only_where_the_line_holds():
+    good = report.numbers(report.study(_rows()))["AsPhiZeroVerdict"]
+    assert good.startswith(f"through the limits $\\Phi(0)={PHI0:.3f}\\pm")
+    rows = [dict(r, friction=r["friction"] * (1.05 if (r["force"], r["bare_friction"]) == (5000.0, 1.0) else 1.0))
+            for r in _rows()]
+    bad = report.numbers(report.study(rows))["AsPhiZeroVerdict"]
+    assert bad.startswith("the limits do not answer it yet") and "fails its $\\chi^2$ test" in bad
+    assert report.numbers(report.study([]))["AsPhiZeroVerdict"] == "--"

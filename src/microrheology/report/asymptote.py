@@ -22,7 +22,7 @@ MIN_LIMIT_PARTICLES = 4000
 NUMBER_NAMES = ("AsBoxPoints", "AsLimitPoints", "AsLeftOut", "AsXMin", "AsXMax", "AsEffectiveForce",
                 "AsPhiZero", "AsPhiZeroStat", "AsPhiZeroSys", "AsPhiZeroForms", "AsSlope", "AsPowerDeltaChi",
                 "AsSpreadRms", "AsSpreadChi", "AsSpreadWorst", "AsPairs", "AsPaperPhi", "AsBoltzmannPhi",
-                "AsEnskogPhi", "AsExpTop", "AsExpTopStat", "AsExpTopSys", "AsDriftMax")
+                "AsEnskogPhi", "AsExpTop", "AsExpTopStat", "AsExpTopSys", "AsDriftMax", "AsPhiZeroVerdict")
 
 
 @dataclass
@@ -83,6 +83,13 @@ def phi0_from_limits(limits: Sequence[dict]) -> asymptote.Phi0Estimate | None:
     return asymptote.phi0_estimate([p["x"] for p in kept], [p["phi"] for p in kept], [p["phi_error"] for p in kept])
 
 
+def worst_limit(s: Study) -> tuple[int, dict]:
+    """(index, limit) of the non-driven limit furthest from the linear fit, in its errors."""
+    kept = [p for p in s.limits if not p["driven"]]
+    k = max(range(len(s.phi0.residuals)), key=lambda i: abs(s.phi0.residuals[i]))
+    return k, kept[k]
+
+
 def box_points(s: Study, particles: int) -> list[dict]:
     """The collapse points of one box size (for the figure: one colour per box)."""
     return [p for p in s.points if p["particles"] == particles]
@@ -109,10 +116,17 @@ def numbers(s: Study) -> dict:
     """The section's macros (``NUMBER_NAMES``), ``--`` where the data do not give one."""
     xs = [p["x"] for p in s.points if not p["driven"]] or [math.nan]
     e = s.phi0
-    fits = "; ".join(f"{k}: {_fmt(f.phi0)} ($\\chi^2$ {f.chi2:.1f}/{f.dof}" + (", fails" if k in e.failing else "")
+    fits = "; ".join(f"{k}: {_fmt(f.phi0)} ($\\chi^2$ {f.chi2:.1f}/{f.dof}"
+                     + (", fails" if k in e.failing or (k == "linear" and not e.valid) else "")
                      + ")" for k, f in e.fits.items() if k != "power") if e else "--"
     if e and e.sys_from_failing:
         fits += " (no second form passes its $\\chi^2$ test: the systematic error is the spread to those that fail)"
+    if e and not e.valid:
+        k, worst = worst_limit(s)
+        fits += (f". The central form fails its $\\chi^2$ test, so these limits give no $\\Phi(0)$ and the claims"
+                 f" row judges the measured window only; the limit furthest from the line is that of"
+                 f" $F_{{ex}}={worst['force']:g}$, $\\zeta_0={worst['bare_friction']:g}$ ($x={worst['x']:.4f}$,"
+                 f" {e.residuals[k]:+.1f} errors)")
     top = s.limit_exponents[-1] if s.limit_exponents else None
     n_spread = max(s.spread, default=None)  # the largest box with enough points
     sp = s.spread.get(n_spread)
@@ -130,7 +144,18 @@ def numbers(s: Study) -> dict:
                   f"$z={p['z']:+.1f}$" for p in s.pairs) or "--",
         _fmt(s.theory["paper"], 2), _fmt(s.theory["boltzmann"], 2), _fmt(s.theory["enskog"], 2),
         _fmt(top.value) if top else "--", _fmt(top.stat) if top else "--", _fmt(top.sys) if top else "--",
-        f"{100 * max(p['drift_fraction'] for p in s.points):.1f}" if s.points else "--")))
+        f"{100 * max(p['drift_fraction'] for p in s.points):.1f}" if s.points else "--", phi0_verdict(e))))
+
+
+def phi0_verdict(e: asymptote.Phi0Estimate | None) -> str:
+    """Whether the limits give Phi(0), as a clause: the value with both errors, or why not."""
+    if e is None:
+        return "--"
+    if e.valid:
+        return rf"through the limits $\Phi(0)={_fmt(e.value)}\pm{_fmt(e.stat)}$ (stat.) $\pm{_fmt(e.sys)}$ (syst.)"
+    c = e.fits["linear"]
+    return (rf"the limits do not answer it yet: the line $\Phi(0)+cx$ through them fails its $\chi^2$ test"
+            rf" ({c.chi2:.1f}/{c.dof}; forced through them, $\Phi(0)={_fmt(e.value)}$)")
 
 
 def limit_table_text(s: Study) -> str:
