@@ -257,6 +257,15 @@ DIRECTIONS = (AXIAL_SLOPE, GOLDEN_SLOPE)
 TRACK_BLOCK_TIME = 0.1
 
 
+#: the track sweep's hosts (phi, eps, zeta0): the main one, and the main one at the campaign's
+#: least elastic restitution
+MAIN_HOST = (PACKING_FRACTION, REFERENCE_RESTITUTION, BARE_FRICTION)
+INELASTIC_HOST = (PACKING_FRACTION, min(RESTITUTIONS), BARE_FRICTION)
+#: the seed of a track-sweep point's first run; a point's further runs take the next seeds (the
+#: switch-on runs, the maps twin along x and the viscosity run have their own: 611-613, 621-622, 631, 641)
+TRACK_SEED = 601
+
+
 def _track_points(quick: bool) -> list[TrackPoint]:
     """The track sweep: the large-force friction without the intruder's own track.
 
@@ -270,37 +279,42 @@ def _track_points(quick: bool) -> list[TrackPoint]:
     F = 5000 pair (tilted, two seeds) and an along-x run there carry maps of the host; one host-only
     run at F = 0 (N = 4000, 1000 time units) records the transverse current for the viscosity."""
     if quick:
-        return [TrackPoint(0.8, 0.9, 1.0, 1000.0, 256, 10.0, 3.0, 601),
-                TrackPoint(0.8, 0.9, 1.0, 1000.0, 256, 10.0, 3.0, 601, pull_slope=AXIAL_SLOPE),
-                TrackPoint(0.8, 0.9, 1.0, 1000.0, 256, 5.0, 0.0, 611)]
-    dense = [TrackPoint(0.8, 0.9, 1.0, f, n, 50.0, 15.0, 601)
+        return [TrackPoint(*MAIN_HOST, 1000.0, 256, 10.0, 3.0, TRACK_SEED),
+                TrackPoint(*MAIN_HOST, 1000.0, 256, 10.0, 3.0, TRACK_SEED, pull_slope=AXIAL_SLOPE),
+                TrackPoint(*MAIN_HOST, 1000.0, 256, 5.0, 0.0, 611)]
+    dense = [TrackPoint(*MAIN_HOST, f, n, 50.0, 15.0, TRACK_SEED)
              for n, f in ((4000, 1000.0), (4000, 5000.0), (16000, 1000.0), (16000, 2000.0), (16000, 5000.0),
                           (16000, 10000.0))]
-    dense += [TrackPoint(0.8, 0.9, 1.0, 1000.0, 64000, 70.0, 20.0, 601)]
-    axial = [TrackPoint(0.8, 0.9, 1.0, 5000.0, 64000, 200.0, 15.0, 601, pull_slope=AXIAL_SLOPE)]
-    switch_on = [TrackPoint(0.8, 0.9, 1.0, 5000.0, 16000, 15.0, 0.0, s, pull_slope=t) for t in DIRECTIONS
+    dense += [TrackPoint(*MAIN_HOST, 1000.0, 64000, 70.0, 20.0, TRACK_SEED)]
+    axial = [TrackPoint(*MAIN_HOST, 5000.0, 64000, 200.0, 15.0, TRACK_SEED, pull_slope=AXIAL_SLOPE)]
+    switch_on = [TrackPoint(*MAIN_HOST, 5000.0, 16000, 15.0, 0.0, s, pull_slope=t) for t in DIRECTIONS
                  for s in (611, 612, 613)]
-    switch_on += [TrackPoint(0.8, 0.9, 1.0, 5000.0, 64000, 30.0, 0.0, s, pull_slope=t) for t in DIRECTIONS
+    switch_on += [TrackPoint(*MAIN_HOST, 5000.0, 64000, 30.0, 0.0, s, pull_slope=t) for t in DIRECTIONS
                   for s in (621, 622)]
     # the decisive box, tilted, with maps of the host (two seeds), and its along-x twin with maps
-    decisive = [TrackPoint(0.8, 0.9, 1.0, 5000.0, 64000, 100.0, 20.0, s, measure=("maps",)) for s in (601, 602)]
-    decisive += [TrackPoint(0.8, 0.9, 1.0, 5000.0, 64000, 40.0, 15.0, 631, pull_slope=AXIAL_SLOPE, measure=("maps",))]
+    decisive = [TrackPoint(*MAIN_HOST, 5000.0, 64000, 100.0, 20.0, s, measure=("maps",))
+                for s in (TRACK_SEED, TRACK_SEED + 1)]
+    decisive += [TrackPoint(*MAIN_HOST, 5000.0, 64000, 40.0, 15.0, 631, pull_slope=AXIAL_SLOPE, measure=("maps",))]
     # the host's viscosity: its transverse current at F = 0, no intruder
-    viscosity = [TrackPoint(0.8, 0.9, 1.0, 0.0, 4000, 1000.0, 30.0, 641, pull_slope=AXIAL_SLOPE, intruder=False,
+    viscosity = [TrackPoint(*MAIN_HOST, 0.0, 4000, 1000.0, 30.0, 641, pull_slope=AXIAL_SLOPE, intruder=False,
                             measure=("transverse_current",))]
-    others = [TrackPoint(phi, 0.9, 1.0, f, 16000, 60.0, 10.0, 601) for phi in (0.05, 0.2) for f in (1000.0, 5000.0)]
-    others += [TrackPoint(0.8, 0.9, z0, 5000.0, 16000, 50.0, 15.0, 601) for z0 in (0.5, 2.0)]
-    inelastic = [TrackPoint(0.8, 0.1, 1.0, f, n, 25.0, 8.0, 601) for n in (4000, 16000) for f in (1000.0, 5000.0)]
-    heavy = [TrackPoint(0.8, 0.9, 1.0, 20000.0, n, 40.0, 10.0, 601) for n in (4000, 16000)]
+    others = [TrackPoint(phi, REFERENCE_RESTITUTION, BARE_FRICTION, f, 16000, 60.0, 10.0, TRACK_SEED)
+              for phi in DILUTE_HOST.packing_fractions for f in (1000.0, 5000.0)]
+    others += [TrackPoint(PACKING_FRACTION, REFERENCE_RESTITUTION, z0, 5000.0, 16000, 50.0, 15.0, TRACK_SEED)
+               for z0 in (0.5, 2.0)]
+    inelastic = [TrackPoint(*INELASTIC_HOST, f, n, 25.0, 8.0, TRACK_SEED)
+                 for n in (4000, 16000) for f in (1000.0, 5000.0)]
+    heavy = [TrackPoint(*MAIN_HOST, 20000.0, n, 40.0, 10.0, TRACK_SEED) for n in (4000, 16000)]
     # a third box at F = 20000, so that its limit can be justified (three sizes) and the exponent
     # taken between limits above the crossover
-    heavy += [TrackPoint(0.8, 0.9, 1.0, 20000.0, 64000, 30.0, 15.0, 601)]
-    heavy += [TrackPoint(0.8, 0.1, 1.0, 20000.0, n, 20.0, 8.0, 601) for n in (4000, 16000)]
+    heavy += [TrackPoint(*MAIN_HOST, 20000.0, 64000, 30.0, 15.0, TRACK_SEED)]
+    heavy += [TrackPoint(*INELASTIC_HOST, 20000.0, n, 20.0, 8.0, TRACK_SEED) for n in (4000, 16000)]
     # more seeds where one run was not enough: phi 0.2, F 5000 (6.3 % error, above the 5 % target)
     # and eps 0.1, F 5000, N 4000 (its run failed the stationarity test)
     # (its three seeds scatter far beyond their own errors, 29.8, 41.6, 32.6: 12 more)
-    more = [TrackPoint(0.2, 0.9, 1.0, 5000.0, 16000, 60.0, 10.0, s) for s in range(602, 616)]
-    more += [TrackPoint(0.8, 0.1, 1.0, 5000.0, 4000, 25.0, 8.0, 602)]
+    more = [TrackPoint(0.2, REFERENCE_RESTITUTION, BARE_FRICTION, 5000.0, 16000, 60.0, 10.0, s)
+            for s in range(TRACK_SEED + 1, TRACK_SEED + 15)]
+    more += [TrackPoint(*INELASTIC_HOST, 5000.0, 4000, 25.0, 8.0, TRACK_SEED + 1)]
     return dense + axial + switch_on + decisive + viscosity + others + inelastic + heavy + more
 
 
