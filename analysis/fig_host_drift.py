@@ -43,7 +43,8 @@ if FRICTION.exists():
     rows = campaign_data.read_table(FRICTION)
     fig = figure(2.8)
     ax = fig.add_subplot(111)
-    for eps, c in {0.9: "C0", 0.7: "C1", 0.1: "C2"}.items():
+    for i, eps in enumerate(campaign_data.RESTITUTIONS):  # the main sweep's restitutions, a colour each
+        c = f"C{i}"
         pts = drift.frame_points(campaign_data.main_sweep(rows, eps))
         F, z, dz = pts["force"], pts["friction"], pts["friction_error"]
         zh, dzh, ok = pts["friction_host_frame"], pts["friction_host_frame_error"], pts["resolved"]
@@ -55,7 +56,7 @@ if FRICTION.exists():
             bare_friction=campaign_data.BARE_FRICTION, particles=campaign_data.SMALL_BOX_PARTICLES))
         for f, zs, dzs in zip(small["force"], small["friction"], small["friction_error"]):
             ax.errorbar([f * 1.08], [zs], yerr=[dzs], fmt="x", color=c, ms=4)
-    ax.axhline(campaign_data.FULL.particles * 1.0, ls="--", color="0.5", lw=0.8)  # N zeta0, zeta0 = 1
+    ax.axhline(campaign_data.FULL.particles * campaign_data.BARE_FRICTION, ls="--", color="0.5", lw=0.8)  # N zeta0
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel(r"$F_{ex}$")
