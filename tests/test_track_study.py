@@ -296,3 +296,74 @@ def test_pre_approach_limits_extrapolate_the_parts_before_the_first_approach_and
     assert track_study.block_friction(*runs[0])["friction"] > 1.4 * (50.0 + 2e5 / 4000)
     tasks = [_task(1, slope=S), _task(2), _task(3, slope=S, phi=0.2)]
     assert [t.seed for t in track_study.tilted_tasks_at(tasks)] == [1]
+
+
+def test_the_inelastic_rows_pair_each_stationary_tilted_row_with_the_reference_restitutions():
+    def at(eps, force, n, slope=S, stationary=True):
+        return dict(row(force, n, 50.0 + n / 1000, slope, stationary=stationary), restitution=eps)
+    rows = [at(0.1, 1000.0, 16000), at(0.1, 1000.0, 4000), at(0.1, 5000.0, 4000, stationary=False),
+            at(0.1, 5000.0, 16000), at(0.1, 1000.0, 4000, slope=0.0), at(0.9, 1000.0, 4000, stationary=False),
+            at(0.9, 5000.0, 16000, slope=0.0), dict(at(0.1, 1000.0, 1000), packing_fraction=0.2)]
+    assert track_study.inelastic_rows(rows, (0.9, 0.1)) == [
+        (1000.0, [(rows[1], rows[5]), (rows[0], None)]),  # by N; the reference row, stationary or not
+        (5000.0, [(rows[3], None)])]  # the reference's row at (5000, 16000) is along x: no pair
+    assert track_study.inelastic_rows(rows, (0.9,)) == [] and track_study.inelastic_rows(rows, ()) == []
+    assert track_study.main_host(0.1) == {"packing_fraction": 0.8, "bare_friction": 1.0, "restitution": 0.1}
+
+
+def test_the_perpendicular_velocity_of_the_tilted_rows():
+    def prow(slope, vp, err, v=100.0):
+        return {"pull_slope": slope, "intruder_velocity_perpendicular": vp,
+                "intruder_velocity_perpendicular_error": err, "intruder_velocity": v}
+    rows = [prow(S, 1.0, 1.0), prow(S, -2.0, 0.5, v=50.0), prow(S, 6.0, 3.0), prow(S, 9.0, 0.0), prow(0.0, 30.0, 1.0)]
+    p = track_study.perpendicular_velocity(rows)  # z = 1, -4, 2; the unmeasured and the along-x rows left out
+    assert p["points"] == 3 and p["rms"] == pytest.approx(math.sqrt(21 / 3)) and p["z"] == -4.0
+    assert p["top"] is rows[1] and p["top_fraction"] == pytest.approx(0.04) and p["max_fraction"] == pytest.approx(0.06)
+    assert track_study.perpendicular_velocity(rows[3:]) is None
+
+
+def test_stationarity_failures_count_the_tested_the_chance_and_the_falling_dilute_runs():
+    from types import SimpleNamespace
+
+    def run(phi, z, tested=True):
+        return SimpleNamespace(packing_fraction=phi, stationarity_z=z, stationary=abs(z) <= 3.0 if tested else None)
+    runs = [run(0.8, 0.1)] * 996 + [run(0.8, -3.5), run(0.2, 4.0), run(0.05, 3.3), run(0.2, -3.1)]
+    f = track_study.stationarity_failures(runs + [run(0.2, 5.0, tested=False)] * 5)
+    assert (f["tested"], f["failing"], f["dilute"], f["falling"]) == (1000, 4, 3, 2)
+    assert f["chance"] == pytest.approx(1000 * 0.0026998, rel=1e-4)  # P(|z| > 3) of a Gaussian: 0.27 %
+
+
+def test_split_changes_range_largest_z_and_those_beyond_3_sigma():
+    def split(before, after, z):
+        return {"before": {"friction": before}, "difference": after - before, "z": z}
+    c = track_study.split_changes([split(100.0, 98.0, -1.0), split(50.0, 52.0, 2.9), split(10.0, 12.0, -3.5)])
+    assert c == {"runs": 3, "change_min": pytest.approx(-2.0), "change_max": pytest.approx(20.0), "z_max": 3.5,
+                 "beyond": 1}
+    assert track_study.split_changes([]) is None
+
+
+def test_the_pair_and_the_approaches_at_one_point():
+    pairs = [{"force": 5000.0, "particles": 16000}, {"force": 5000.0, "particles": 64000}]
+    assert track_study.pair_at(pairs, 5000.0, 64000) is pairs[1] and track_study.pair_at(pairs, 1.0, 64000) is None
+
+    def a(n, measured, travelled, straight=14000.0):
+        return {"force": 5000.0, "particles": n, "measured": measured, "travelled": travelled, "straight": straight}
+    runs = [a(64000, math.inf, 4000.0), a(64000, 500.0, 3000.0), a(16000, math.inf, 100.0, 900.0)]
+    assert track_study.approach_summary(runs, 5000.0, 64000) == {"straight": 14000.0, "travelled": 3000.0,
+                                                                 "never": 2, "runs": 3}
+    assert track_study.approach_summary(runs, 20000.0, 64000) == {"straight": None, "travelled": None,
+                                                                  "never": 2, "runs": 3}
+
+
+def test_the_mean_track_width_of_the_tilted_maps_runs():
+    maps = {(True, 1): {"width": 10.0}, (True, 2): {"width": 14.0}, (True, 3): {"width": math.nan},
+            (False, 4): {"width": 100.0}}
+    assert track_study.mean_track_width(maps) == 12.0
+    assert math.isnan(track_study.mean_track_width({(False, 4): {"width": 100.0}}))
+
+
+def test_the_footprint_sums_the_wall_time_and_the_files_of_each_key(tmp_path):
+    for name, size in (("a.sim.npz", 100), ("a.json", 50), ("b.json", 7), ("ab.json", 1000), ("c.json", 1000)):
+        (tmp_path / name).write_bytes(b"x" * size)
+    records = [{"key": "a", "wall_seconds": 3600.0}, {"key": "b", "wall_seconds": 1800.0}]
+    assert track_study.records_footprint(records, tmp_path) == {"runs": 2, "wall_seconds": 5400.0, "bytes": 157}

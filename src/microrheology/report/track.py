@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from microrheology import large_force
-from microrheology.track import fields, geometry
+from microrheology.track import fields
 from microrheology.track import study as track_study
 from microrheology.campaign import reader as campaign_data
 from microrheology.paths import FRICTION_TABLE, FULL_CACHE, RUNS_TABLE
@@ -64,8 +64,7 @@ class TrackStudy:
 
     def width(self) -> float:
         """The track width: the mean over the tilted runs with maps (nan without)."""
-        w = [m["width"] for (tilted, _), m in self.maps.items() if tilted and math.isfinite(m["width"])]
-        return float(np.mean(w)) if w else math.nan
+        return track_study.mean_track_width(self.maps)
 
 
 def arrays(record: dict, cache: Path = FULL_CACHE) -> dict:
@@ -122,12 +121,6 @@ def dilute_phis() -> tuple[float, ...]:
     return campaign_data.DILUTE_HOST.packing_fractions
 
 
-def _host(restitution: float | None = None) -> dict:
-    """The main host's columns for ``campaign_data.select`` (with a restitution where given)."""
-    host = dict(packing_fraction=campaign_data.PACKING_FRACTION, bare_friction=campaign_data.BARE_FRICTION)
-    return host if restitution is None else {**host, "restitution": restitution}
-
-
 def report_forces(study: TrackStudy, particles: int) -> list[float]:
     """The forces of the stationary tilted rows at N = ``particles`` of ``exponents``."""
     return sorted(r["force"] for r in track_study.exponent_rows(study.rows, particles))
@@ -152,24 +145,15 @@ def table(study: TrackStudy) -> str:
 
 def inelastic(study: TrackStudy) -> str:
     """The least elastic tilted host (eps = 0.1), tilted: the friction at each force against N
-    (stationary rows), beside the reference restitution's (text)."""
+    (stationary rows), beside the reference restitution's (text, ``track_study.inelastic_rows``)."""
     ref = campaign_data.REFERENCE_RESTITUTION
-    eps = min(study.restitutions, default=ref)
-    rows = track_study.stationary_rows(campaign_data.select(study.rows, pull_slope=geometry.GOLDEN_SLOPE,
-                                                            **_host(eps))) if eps != ref else []
-    by_f: dict = {}
-    for r in rows:
-        by_f.setdefault(r["force"], []).append(r)
-    nine = {(r["force"], r["particles"]): r
-            for r in campaign_data.select(study.rows, pull_slope=geometry.GOLDEN_SLOPE, **_host(ref))}
 
-    def cell(r):
-        other = nine.get((r["force"], r["particles"]))
+    def cell(r, other):
         return (f"{latex.measured(r['friction'], r['friction_error'])} ($N={r['particles']}$"
                 + (f"; $\\varepsilon={ref:g}$: {latex.measured(other['friction'], other['friction_error'])})"
                    if other else ")"))
-    parts = [f"$F_{{ex}}={f:g}$: " + ", ".join(cell(r) for r in sorted(rs, key=lambda r: r["particles"]))
-             for f, rs in sorted(by_f.items())]
+    parts = [f"$F_{{ex}}={f:g}$: " + ", ".join(cell(r, other) for r, other in pairs)
+             for f, pairs in track_study.inelastic_rows(study.rows, study.restitutions, ref)]
     return "; ".join(parts) if parts else "no stationary tilted runs yet"
 
 
@@ -216,14 +200,12 @@ def pre_approach_text(study: TrackStudy) -> str:
 def split_summary(study: TrackStudy) -> str:
     """The split runs in one phrase: how many, the range of the relative change after the first
     approach and the largest |z| (text)."""
-    if not study.splits:
+    c = track_study.split_changes(study.splits)
+    if c is None:
         return "no tilted run met its own track with 10 blocks or more on either side"
-    change = [100 * s["difference"] / s["before"]["friction"] for s in study.splits]
-    z = max(abs(s["z"]) for s in study.splits)
-    beyond = sum(abs(s["z"]) > Z_STATIONARY for s in study.splits)
-    return (f"{len(study.splits)} runs, changes from {min(change):+.1f}\\% to {max(change):+.1f}\\%,"
-            f" the largest $|z|$ {z:.1f}: " + (f"none beyond ${Z_STATIONARY:g}\\sigma$" if not beyond else
-                                              f"{beyond} beyond ${Z_STATIONARY:g}\\sigma$"))
+    return (f"{c['runs']} runs, changes from {c['change_min']:+.1f}\\% to {c['change_max']:+.1f}\\%,"
+            f" the largest $|z|$ {c['z_max']:.1f}: " + (f"none beyond ${Z_STATIONARY:g}\\sigma$" if not c["beyond"]
+                                                       else f"{c['beyond']} beyond ${Z_STATIONARY:g}\\sigma$"))
 
 
 def _limit_numbers(study: TrackStudy) -> dict[str, str]:
@@ -249,9 +231,9 @@ def _limit_numbers(study: TrackStudy) -> dict[str, str]:
 
 
 def _decisive_numbers(study: TrackStudy) -> dict[str, str]:
-    d = next((p for p in study.pairs if (p["force"], p["particles"]) == (DECISIVE_FORCE, DECISIVE_SIZE)), None)
+    d = track_study.pair_at(study.pairs, DECISIVE_FORCE, DECISIVE_SIZE)
     c = study.control
-    far = [a for a in study.approaches if (a["force"], a["particles"]) == (DECISIVE_FORCE, DECISIVE_SIZE)]
+    far = track_study.approach_summary(study.approaches, DECISIVE_FORCE, DECISIVE_SIZE)
     return {
         "TRDecisiveAxial": latex.measured(c.friction, c.friction_error) if c else "not cached",
         "TRControlHalves": (f"{c.friction_first_half:.1f} and {c.friction_second_half:.1f}"
@@ -260,10 +242,11 @@ def _decisive_numbers(study: TrackStudy) -> dict[str, str]:
         "TRDecisiveTilted": latex.measured(d["tilted"], d["tilted_error"]) if d else "not cached",
         "TRRatio": f"{100 * (d['ratio'] - 1):.0f}\\%" if d else "not cached",
         "TRWidth": f"$w={latex.sig(study.width(), 3)}$" if math.isfinite(study.width()) else "not measured yet",
-        "TRApproachStraight": latex.sig(far[0]["straight"], 3) if far else "not available",
-        "TRApproachTravelled": latex.sig(min(a["travelled"] for a in far), 3) if far else "not available",
-        "TRApproachNever": str(sum(math.isinf(a["measured"]) for a in study.approaches)),
-        "TRApproachRuns": str(len(study.approaches))}
+        "TRApproachStraight": latex.sig(far["straight"], 3) if far["straight"] is not None else "not available",
+        "TRApproachTravelled": (latex.sig(far["travelled"], 3) if far["travelled"] is not None
+                                else "not available"),
+        "TRApproachNever": str(far["never"]),
+        "TRApproachRuns": str(far["runs"])}
 
 
 def _viscosity_text(v: dict | None) -> str:
@@ -299,15 +282,14 @@ def _flow_text(study: TrackStudy) -> str:
 def numbers(study: TrackStudy) -> dict[str, str]:
     """The macros of the large-force section's track paragraphs (``latex.MacroFile`` names in order)."""
     runs = campaign_data.read_table(RUNS_TABLE) if RUNS_TABLE.exists() else []
-    tested = [r for r in runs if r.stationary is not None]
+    fails = track_study.stationarity_failures(runs)
+    cost = track_study.records_footprint(study.records, FULL_CACHE)
     out = {**lane_numbers(study), **_limit_numbers(study), **_decisive_numbers(study),
            "TRViscosity": _viscosity_text(study.viscosity), "TRFlow": _flow_text(study),
-           "TRFailing": f"{sum(r.stationary is False for r in tested)} of the {len(tested)} runs",
-           "TRFailingWhy": failing_text(tested), "TRPerpendicular": perpendicular_text(study.rows),
-           "TRRuns": str(len(study.records)),
-           "TRCpuHours": f"{sum(r['wall_seconds'] for r in study.records) / 3600:.2f}",
-           "TRMegabytes":
-               f"{sum(f.stat().st_size for r in study.records for f in FULL_CACHE.glob(r['key'] + '.*')) / 1e6:.1f}"}
+           "TRFailing": f"{fails['failing']} of the {fails['tested']} runs",
+           "TRFailingWhy": failing_text(runs), "TRPerpendicular": perpendicular_text(study.rows),
+           "TRRuns": str(cost["runs"]), "TRCpuHours": f"{cost['wall_seconds'] / 3600:.2f}",
+           "TRMegabytes": f"{cost['bytes'] / 1e6:.1f}"}
     return {k: out[k] for k in NUMBER_NAMES}
 
 
@@ -317,36 +299,29 @@ def failing(runs_table: Path = RUNS_TABLE) -> list:
             if r.stationary is False]
 
 
-def failing_text(tested: list) -> str:
-    """How many of the stationarity failures of the ``tested`` runs (runs.csv rows) chance explains
-    (two-sided |z| > Z_STATIONARY of independent Gaussian halves), and how many are dilute-host runs
-    (phi < 0.8) whose friction falls from the first half to the second (the lane building up)."""
-    fails = [r for r in tested if r.stationary is False]
-    chance = len(tested) * math.erfc(Z_STATIONARY / math.sqrt(2.0))
-    dilute = [r for r in fails if r.packing_fraction < campaign_data.PACKING_FRACTION]
-    falling = sum(r.stationarity_z > 0 for r in dilute)
-    return (f"{len(fails)} of the {len(tested)} runs fail, about {chance:.0f} expected by chance at"
-            f" ${Z_STATIONARY:g}\\sigma$; {len(dilute)} of them are dilute-host runs"
-            f" ($\\varphi<{campaign_data.PACKING_FRACTION:g}$), {falling}"
+def failing_text(runs: list) -> str:
+    """How many of the stationarity failures of the ``runs`` (runs.csv rows) chance explains, and
+    how many are dilute-host runs (phi < 0.8) whose friction falls from the first half to the second
+    (the lane building up): ``track_study.stationarity_failures`` (text)."""
+    f = track_study.stationarity_failures(runs)
+    return (f"{f['failing']} of the {f['tested']} runs fail, about {f['chance']:.0f} expected by chance at"
+            f" ${Z_STATIONARY:g}\\sigma$; {f['dilute']} of them are dilute-host runs"
+            f" ($\\varphi<{campaign_data.PACKING_FRACTION:g}$), {f['falling']}"
             " of those with the friction of the first half above that of the second")
 
 
 def perpendicular_text(rows) -> str:
     """The tilted state points' mean velocity perpendicular to the pull against its error: how many,
     the rms and largest z, and the largest as a fraction of the velocity along the pull."""
-    pts = [r for r in rows if r["pull_slope"] and r["intruder_velocity_perpendicular_error"]]
-    if not pts:
+    p = track_study.perpendicular_velocity(rows)
+    if p is None:
         return "no tilted state points yet"
-    z = np.array([r["intruder_velocity_perpendicular"] / r["intruder_velocity_perpendicular_error"] for r in pts])
-    k = int(np.argmax(np.abs(z)))
-    top = pts[k]
-    return (f"over the {len(pts)} tilted state points its $z$ (mean over its error) has an rms of"
-            f" {np.sqrt(np.mean(z**2)):.2f} and is at most {z[k]:+.1f} ($\\varphi={top['packing_fraction']:g}$,"
+    top = p["top"]
+    return (f"over the {p['points']} tilted state points its $z$ (mean over its error) has an rms of"
+            f" {p['rms']:.2f} and is at most {p['z']:+.1f} ($\\varphi={top['packing_fraction']:g}$,"
             f" $F_{{ex}}={top['force']:g}$, $N={top['particles']}$: "
-            f"{100 * abs(top['intruder_velocity_perpendicular'] / top['intruder_velocity']):.1f}\\% of the velocity"
-            f" along the pull; at most"
-            f" {100 * max(abs(r['intruder_velocity_perpendicular'] / r['intruder_velocity']) for r in pts):.1f}\\%"
-            " at any point)")
+            f"{100 * p['top_fraction']:.1f}\\% of the velocity along the pull; at most"
+            f" {100 * p['max_fraction']:.1f}\\% at any point)")
 
 
 def failing_table(runs_table: Path = RUNS_TABLE) -> str:
@@ -363,7 +338,8 @@ def failing_table(runs_table: Path = RUNS_TABLE) -> str:
 def lane_numbers(study: TrackStudy) -> dict[str, str]:
     """The numbers of the maps paragraph and of the lap-by-lap comparison (text, in order of LANE_NAMES)."""
     out = {k: "not measured yet" for k in LANE_NAMES}
-    x_rows = campaign_data.select(study.rows, force=DECISIVE_FORCE, **_host(campaign_data.REFERENCE_RESTITUTION))
+    x_rows = campaign_data.select(study.rows, force=DECISIVE_FORCE,
+                                  **track_study.main_host(campaign_data.REFERENCE_RESTITUTION))
     laps = [(r["particles"], r["lap_time"]) for r in x_rows if r.get("lap_time") and math.isfinite(r["lap_time"])]
     if laps:
         out["TRLapTimes"] = ", ".join(f"{t:.1f}" for _, t in laps) + " time units for $N=" + ", ".join(

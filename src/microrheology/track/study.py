@@ -480,3 +480,104 @@ def tasks_at(tasks: Sequence, packing_fractions: Sequence[float]) -> list:
     """The tasks whose host has one of ``packing_fractions``."""
     return [t for t in tasks if any(math.isclose(t.parameters.get("packing_fraction", math.nan), phi)
                                     for phi in packing_fractions)]
+
+
+# ---------------------------------------------------------------- what the report's track text quotes
+def main_host(restitution: float | None = None) -> dict:
+    """The main host's columns for ``campaign.reader.select`` (phi, zeta0; with ``restitution`` where given)."""
+    host = dict(packing_fraction=PACKING_FRACTION, bare_friction=BARE_FRICTION)
+    return host if restitution is None else {**host, "restitution": restitution}
+
+
+def mean_track_width(maps: dict) -> float:
+    """The track width: the mean ``width`` of the tilted runs of ``maps`` (``maps_runs``) with a
+    finite one; nan without."""
+    w = [m["width"] for (tilted, _), m in maps.items() if tilted and math.isfinite(m["width"])]
+    return float(np.mean(w)) if w else math.nan
+
+
+def inelastic_rows(rows: Sequence, restitutions: Sequence[float], reference: float = REFERENCE_RESTITUTION,
+                   slope: float = geometry.GOLDEN_SLOPE) -> list[tuple[float, list[tuple]]]:
+    """The least elastic of ``restitutions`` (the sweep's tilted ones), tilted in the main host:
+    per force (ascending) its stationary rows by N, each paired with the ``reference``
+    restitution's tilted row at the same (F, N), stationary or not (None where there is none).
+    Empty where the least elastic restitution is the reference (or there is none)."""
+    eps = min(restitutions, default=reference)
+    if eps == reference:
+        return []
+    by_force: dict[float, list] = {}
+    for r in stationary_rows(campaign_data.select(rows, pull_slope=slope, **main_host(eps))):
+        by_force.setdefault(r["force"], []).append(r)
+    ref = {(r["force"], r["particles"]): r
+           for r in campaign_data.select(rows, pull_slope=slope, **main_host(reference))}
+    return [(f, [(r, ref.get((r["force"], r["particles"]))) for r in sorted(rs, key=lambda r: r["particles"])])
+            for f, rs in sorted(by_force.items())]
+
+
+def perpendicular_velocity(rows: Sequence) -> dict | None:
+    """The tilted friction-table rows with a perpendicular-velocity error (0: not measured): their
+    number ``points``, the ``rms`` of z = v_perp / error, the largest ``z`` by magnitude (signed),
+    its row ``top``, |v_perp / v| there (``top_fraction``) and the largest |v_perp / v| of any of
+    them (``max_fraction``); None without such rows."""
+    pts = [r for r in rows if not axial(r["pull_slope"]) and r["intruder_velocity_perpendicular_error"]]
+    if not pts:
+        return None
+    z = np.array([r["intruder_velocity_perpendicular"] / r["intruder_velocity_perpendicular_error"] for r in pts])
+    k = int(np.argmax(np.abs(z)))
+    top = pts[k]
+    return {"points": len(pts), "rms": float(np.sqrt(np.mean(z**2))), "z": float(z[k]), "top": top,
+            "top_fraction": abs(top["intruder_velocity_perpendicular"] / top["intruder_velocity"]),
+            "max_fraction": max(abs(r["intruder_velocity_perpendicular"] / r["intruder_velocity"]) for r in pts)}
+
+
+def stationarity_failures(runs: Sequence, packing_fraction: float = PACKING_FRACTION) -> dict:
+    """Of the ``runs`` (runs.csv rows) with a stationarity verdict: how many were ``tested``, how
+    many ``failing``, how many failures ``chance`` explains (two-sided |z| > Z_STATIONARY of
+    independent Gaussian halves), how many failures are ``dilute`` (phi < ``packing_fraction``) and
+    how many of those are ``falling`` (the friction of the first half above the second's: z > 0)."""
+    from microrheology.simulator.observables import Z_STATIONARY
+
+    tested = [r for r in runs if r.stationary is not None]
+    fails = [r for r in tested if r.stationary is False]
+    dilute = [r for r in fails if r.packing_fraction < packing_fraction]
+    return {"tested": len(tested), "failing": len(fails),
+            "chance": len(tested) * math.erfc(Z_STATIONARY / math.sqrt(2.0)),
+            "dilute": len(dilute), "falling": sum(r.stationarity_z > 0 for r in dilute)}
+
+
+def split_changes(splits: Sequence[dict]) -> dict | None:
+    """The runs split at their first approach (``approach_splits``) in numbers: how many (``runs``),
+    the smallest and largest relative change after - before in percent (``change_min``,
+    ``change_max``), the largest |z| (``z_max``) and how many have |z| > Z_STATIONARY (``beyond``);
+    None without splits."""
+    from microrheology.simulator.observables import Z_STATIONARY
+
+    if not splits:
+        return None
+    change = [100 * s["difference"] / s["before"]["friction"] for s in splits]
+    return {"runs": len(splits), "change_min": min(change), "change_max": max(change),
+            "z_max": max(abs(s["z"]) for s in splits), "beyond": sum(abs(s["z"]) > Z_STATIONARY for s in splits)}
+
+
+def pair_at(pairs: Sequence[dict], force: float, particles: int) -> dict | None:
+    """The ``direction_pairs`` entry at (F, N); None where there is none."""
+    return next((p for p in pairs if (p["force"], p["particles"]) == (force, particles)), None)
+
+
+def approach_summary(approaches: Sequence[dict], force: float, particles: int) -> dict:
+    """Of the ``approach`` dicts: the straight path (``straight``, the first run's) and the shortest
+    path ``travelled`` of the runs at (F, N) (None without one), how many runs ``never`` came
+    within the width of their track (measured inf) and how many there are (``runs``)."""
+    at = [a for a in approaches if (a["force"], a["particles"]) == (force, particles)]
+    return {"straight": at[0]["straight"] if at else None,
+            "travelled": min(a["travelled"] for a in at) if at else None,
+            "never": sum(math.isinf(a["measured"]) for a in approaches), "runs": len(approaches)}
+
+
+def records_footprint(records: Sequence[dict], cache) -> dict:
+    """The ``runs``, their summed ``wall_seconds`` and the ``bytes`` of their files in ``cache``
+    (every file named by a record's content key)."""
+    from pathlib import Path
+
+    return {"runs": len(records), "wall_seconds": sum(r["wall_seconds"] for r in records),
+            "bytes": sum(f.stat().st_size for r in records for f in Path(cache).glob(r["key"] + ".*"))}
