@@ -324,3 +324,52 @@ def test_notebooks_define_no_function_and_loop_over_no_campaign_data():
              if (r := notebook_reductions(f.read_text()))}
     assert not {k: v for k, v in found.items() if k not in NOT_YET_THIN}, "reductions belong in src/ with a test"
     assert set(found) >= NOT_YET_THIN, f"no longer computing in the notebook: {NOT_YET_THIN - set(found)}"
+
+
+#: the longest a function in src/ may be, from its ``def`` line to its last: one screen, so that a
+#: longer one is split into named steps. The numba kernels are exempt (a kernel's inner loop
+#: inlines by hand what a call would cost in the event loop)
+MAX_FUNCTION_LINES = 60
+#: decorators that make a function a numba kernel (``njit``, ``jit``, ... or anything of ``numba.``)
+KERNEL_DECORATORS = {"njit", "jit", "generated_jit", "vectorize", "guvectorize", "cfunc", "stencil"}
+
+
+def _is_kernel(node: ast.FunctionDef | ast.AsyncFunctionDef) -> bool:
+    for d in node.decorator_list:
+        f = d.func if isinstance(d, ast.Call) else d
+        if isinstance(f, ast.Name) and f.id in KERNEL_DECORATORS:
+            return True
+        if isinstance(f, ast.Attribute) and (f.attr in KERNEL_DECORATORS or ast.unparse(f).startswith("numba.")):
+            return True
+    return False
+
+
+def long_functions(source: str, limit: int = MAX_FUNCTION_LINES) -> dict[str, int]:
+    """name -> lines of every function or method (nested ones too) over ``limit`` lines, from its
+    ``def`` line to its last, that is not a numba kernel (``_is_kernel``)."""
+    return {n.name: n.end_lineno - n.lineno + 1 for n in ast.walk(ast.parse(source))
+            if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef)) and not _is_kernel(n)
+            and n.end_lineno - n.lineno + 1 > limit}
+
+
+def _function(name: str, lines: int, decorator: str = "", indent: str = "") -> str:
+    """Source of a function ``lines`` long (the def line included)."""
+    body = "".join(f"{indent}    x{i} = {i}\n" for i in range(lines - 1))
+    return (f"{indent}@{decorator}\n" if decorator else "") + f"{indent}def {name}():\n" + body
+
+
+def test_the_length_finder_sees_long_functions_and_methods_but_not_kernels():
+    source = (_function("plain", 61) + _function("short", 60) + _function("kernel", 90, "njit(cache=True)")
+              + _function("bare_kernel", 90, "njit") + _function("dotted", 90, "numba.jit(nopython=True)")
+              + _function("cached", 90, "functools.lru_cache") + "class A:\n" + _function("method", 70, indent="    "))
+    assert long_functions(source) == {"plain": 61, "cached": 90, "method": 70}
+    outer = "def outer():\n" + _function("inner", 65, indent="    ") + "    return inner\n"
+    assert long_functions(outer) == {"outer": 67, "inner": 65}
+
+
+def test_no_function_outside_the_numba_kernels_is_over_60_lines():
+    long = {f"{f.relative_to(PACKAGE)}:{name}": n for f in sorted(PACKAGE.rglob("*.py"))
+            for name, n in long_functions(f.read_text()).items()}
+    assert not long, f"functions over {MAX_FUNCTION_LINES} lines (split them into named steps): {long}"
+    seen = {name for f in PACKAGE.rglob("*.py") for name in long_functions(f.read_text(), limit=0)}
+    assert {"simulate", "direction_pairs"} <= seen  # the walk reads the package's functions
