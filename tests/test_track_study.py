@@ -367,3 +367,58 @@ def test_the_footprint_sums_the_wall_time_and_the_files_of_each_key(tmp_path):
         (tmp_path / name).write_bytes(b"x" * size)
     records = [{"key": "a", "wall_seconds": 3600.0}, {"key": "b", "wall_seconds": 1800.0}]
     assert track_study.records_footprint(records, tmp_path) == {"runs": 2, "wall_seconds": 5400.0, "bytes": 157}
+
+
+def test_the_first_maps_run_of_each_direction_is_the_smallest_seeds():
+    maps = {(True, 602): "tilted 602", (True, 601): "tilted 601", (False, 631): "along x"}
+    assert track_study.first_maps_run(maps, True) == "tilted 601"
+    assert track_study.first_maps_run(maps, False) == "along x" and track_study.first_maps_run({}, True) is None
+
+
+def test_lap_times_of_the_main_hosts_rows_along_x_at_one_force():
+    def lrow(n, lap, **kw):
+        return {**row(5000.0, n, 100.0), "lap_time": lap, **kw}
+    rows = [lrow(1000, 1.8), lrow(4000, math.nan), lrow(16000, 0.0), lrow(64000, 9.9), lrow(1000, 2.0, pull_slope=S),
+            lrow(1000, 3.0, restitution=0.1), lrow(1000, 4.0, force=1000.0), row(5000.0, 256000, 90.0)]
+    assert track_study.lap_times(rows, 5000.0) == [(1000, 1.8), (64000, 9.9)]
+
+
+def test_the_lane_density_behind_the_intruder():
+    density = np.full((5, 4), 0.2)  # (across, along); bins centred at -35, -25, -15, -5 along
+    density[2] = [0.05, 0.05, 0.05, 0.5]  # the lane behind; the bin within 10 of the intruder is not counted
+    centre, far = track_study.lane_density(density, [-40.0, 0.0, -10.0, 10.0])
+    assert centre == pytest.approx(0.05) and far == pytest.approx(0.2)
+
+
+def test_the_stripe_and_the_thermal_speed():
+    s = track_study.stripe(np.array([[0.2, 0.2], [0.05, 0.15], [0.3, 0.1]]),
+                           np.array([[1.0, 1.0], [20.0, 40.0], [2.0, 2.0]]),
+                           np.array([[0.0, 0.0], [2.0, 2.0], [0.5, 0.5]]))
+    assert s == pytest.approx({"density": 0.1, "median_density": 0.2, "temperature": 30.0, "median_temperature": 2.0,
+                               "velocity": 2.0, "median_velocity": 0.5})
+    assert track_study.thermal_speed(4.0 * track_study.viscosity_mean_mass()) == pytest.approx(2.0)
+
+
+def test_the_lap_drop_from_the_first_switch_on_lap_to_the_controls_late_laps():
+    laps = [{"tilted": True, "particles": 64000, "laps": np.array([50.0])},
+            {"tilted": False, "particles": 16000, "laps": np.array([200.0])},
+            {"tilted": False, "particles": 64000, "laps": np.array([100.0, 90.0])}]
+    lap = np.arange(12) + 0.5
+    control = (lap, np.where(lap >= 10, 80.0, 200.0))
+    assert track_study.lap_drop(laps, control, 64000) == pytest.approx({"first": 100.0, "late": 80.0, "drop": 0.2})
+    assert track_study.lap_drop(laps, None, 64000) is None and track_study.lap_drop(laps[:2], control, 64000) is None
+    assert track_study.lap_drop(laps, (lap[:5], control[1][:5]), 64000) is None  # no lap from the tenth on
+
+
+def test_dilute_pairs_take_the_tilted_points_with_a_twin_along_x_and_their_rows():
+    from microrheology.campaign.reader import StatePoint
+
+    tilted = StatePoint(0.2, 0.9, 1.0, 5000.0, 16000, S)
+    twin = tilted._replace(pull_slope=0.0)
+    ratios = {tilted: "r tilted", twin: "r axial", tilted._replace(packing_fraction=0.05): "no twin",
+              tilted._replace(particles=4000): "other N", twin._replace(particles=4000): "other N twin"}
+    frow = {**row(5000.0, 16000, 12.8), "packing_fraction": 0.2}
+    rows = [frow, {**frow, "restitution": 0.1, "pull_slope": S}]  # no tilted row at the reference restitution
+    assert track_study.dilute_pairs(ratios, rows, 16000) == [
+        {"point": tilted, "axial": "r axial", "tilted": "r tilted", "axial_row": frow, "tilted_row": None}]
+    assert track_study.distinct_records([{"key": "a"}, {"key": "b"}, {"key": "a"}]) == [{"key": "a"}, {"key": "b"}]

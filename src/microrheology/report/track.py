@@ -33,6 +33,9 @@ LIMIT_MIN_PARTICLES = 4000
 #: the boxes whose tilted runs are split at their first approach: those below N = 64000, whose runs
 #: meet their own track (the N = 64000 and larger ones do not within their runs)
 SPLIT_MAX_PARTICLES = 16000
+#: the lap from which the control along x counts as "the long run" against the switch-on runs'
+#: first lap (the text says "from the tenth lap on"): well after it first meets its track, on lap 2
+LATE_LAP = 10
 
 
 @dataclass
@@ -265,7 +268,7 @@ def _viscosity_text(v: dict | None) -> str:
 
 
 def _flow_text(study: TrackStudy) -> str:
-    tilted = next((m for (t, _), m in sorted(study.maps.items()) if t), None)
+    tilted = track_study.first_maps_run(study.maps, True)
     if not (study.viscosity and tilted):
         return "not compared yet (a tilted maps run and the viscosity are needed)"
     cmp = track_study.flow_comparison(tilted, study.viscosity)
@@ -338,45 +341,33 @@ def failing_table(runs_table: Path = RUNS_TABLE) -> str:
 def lane_numbers(study: TrackStudy) -> dict[str, str]:
     """The numbers of the maps paragraph and of the lap-by-lap comparison (text, in order of LANE_NAMES)."""
     out = {k: "not measured yet" for k in LANE_NAMES}
-    x_rows = campaign_data.select(study.rows, force=DECISIVE_FORCE,
-                                  **track_study.main_host(campaign_data.REFERENCE_RESTITUTION))
-    laps = [(r["particles"], r["lap_time"]) for r in x_rows if r.get("lap_time") and math.isfinite(r["lap_time"])]
+    laps = track_study.lap_times(study.rows, DECISIVE_FORCE)
     if laps:
         out["TRLapTimes"] = ", ".join(f"{t:.1f}" for _, t in laps) + " time units for $N=" + ", ".join(
             str(n) for n, _ in laps) + "$"
-    axial = next((m for (t, _), m in sorted(study.maps.items()) if not t), None)
-    tilted = next((m for (t, _), m in sorted(study.maps.items()) if t), None)
+    axial, tilted = track_study.first_maps_run(study.maps, False), track_study.first_maps_run(study.maps, True)
     if tilted is not None:
-        n, (a0, a1, c0, c1) = map_field(tilted, "window", "density")
-        b = (a1 - a0) / n.shape[1]
-        behind = n[:, (np.arange(n.shape[1]) + 0.5) * b + a0 < -10.0]
-        centre, far = np.nanmin(np.nanmean(behind, axis=1)), np.nanmedian(n)
+        centre, far = track_study.lane_density(*map_field(tilted, "window", "density"))
         out["TRLane"] = f"number density {centre:.2f} against {far:.2f}"
         s = tilted["record"]["summary"]
-        thermal = math.sqrt(s["temperature"] / track_study.viscosity_mean_mass())
+        thermal = track_study.thermal_speed(s["temperature"])
         out["TRSpeed"] = (f"$V\\approx{s['intruder_velocity']:.0f}$, {s['intruder_velocity'] / thermal:.0f} times the"
                           f" host's thermal speed $\\sqrt{{T/\\langle m\\rangle}}={thermal:.2f}$")
     if axial is not None:
-        n, _ = map_field(axial, "box", "density")
-        T, _ = map_field(axial, "box", "temperature")
-        v, _ = map_field(axial, "box", "velocity_1")
-        rows = (n.mean(axis=1), T.mean(axis=1), v.mean(axis=1))
-        k = int(np.argmin(rows[0]))
-        out["TRStripe"] = (f"number density {rows[0][k]:.2f} against {np.median(rows[0]):.2f}, temperature up to"
-                           f" {rows[1].max():.0f} against {np.median(rows[1]):.2f}, flowing along $x$ at up to"
-                           f" {rows[2].max():.1f} (elsewhere {np.median(rows[2]):.2f})")
+        st = track_study.stripe(*(map_field(axial, "box", name)[0]
+                                  for name in ("density", "temperature", "velocity_1")))
+        out["TRStripe"] = (f"number density {st['density']:.2f} against {st['median_density']:.2f}, temperature up to"
+                           f" {st['temperature']:.0f} against {st['median_temperature']:.2f}, flowing along $x$ at up"
+                           f" to {st['velocity']:.1f} (elsewhere {st['median_velocity']:.2f})")
     out["TRDilute"] = dilute_rates(study)
     out["TRSplit"] = split_summary(study)
     out["TRPreApproach"] = pre_approach_text(study)
     out["TRInelastic"] = inelastic(study)
-    control = study.lap_series.get((False, study.control_seed))
-    first = next((g for g in study.laps if not g["tilted"] and g["particles"] == DECISIVE_SIZE), None)
-    if control is not None and first is not None:
-        lap, z = control
-        late = z[lap >= 10]
-        if late.size:
-            out["TRLapDrop"] = (f"from {first['laps'][0]:.1f} on the first lap (switch-on runs) to {late.mean():.1f}"
-                                f" from the tenth lap on ({100 * (1 - late.mean() / first['laps'][0]):.0f}\\% lower)")
+    drop = track_study.lap_drop(study.laps, study.lap_series.get((False, study.control_seed)), DECISIVE_SIZE,
+                                from_lap=LATE_LAP)
+    if drop is not None:
+        out["TRLapDrop"] = (f"from {drop['first']:.1f} on the first lap (switch-on runs) to {drop['late']:.1f}"
+                            f" from the tenth lap on ({100 * drop['drop']:.0f}\\% lower)")
     return out
 
 
@@ -386,27 +377,19 @@ def dilute_rates(study: TrackStudy) -> str:
     (friction.csv; *: not stationary), pulled along x against tilted (text)."""
     from microrheology import dilute_host
 
-    runs = {r["key"]: r for r in study.records + study.axial_dilute}.values()  # a run listed in both counts once
-    ratios = dilute_host.rate_ratios(list(runs), packing_fractions=dilute_phis())
-    parts = []
-    for key in sorted(k for k in ratios if k.particles == DILUTE_SIZE and not k.is_axial()):
-        axial = key._replace(pull_slope=campaign_data.AXIAL_SLOPE)
-        if axial not in ratios:
-            continue
-        zeta = {}
-        for k in (axial, key):
-            rows = campaign_data.select(study.rows, packing_fraction=k.packing_fraction,
-                                        restitution=campaign_data.REFERENCE_RESTITUTION,
-                                        bare_friction=campaign_data.BARE_FRICTION, force=k.force,
-                                        particles=k.particles, pull_slope=k.pull_slope)
-            zeta[k] = (latex.measured(rows[0]["friction"], rows[0]["friction_error"])
-                       + ("" if rows[0]["stationary"] is True else "$^*$")) if rows else "--"
-        parts.append(f"$\\varphi={key.packing_fraction:g}$,"
-                     f" $F_{{ex}}={key.force:g}$: {ratios[axial].mean:.2f} along $x$"
-                     f" ({ratios[axial].runs} run{'s' * (ratios[axial].runs != 1)})"
-                     f" against {ratios[key].mean:.2f} tilted"
-                     f" ({ratios[key].runs})"
-                     f" ($\\zeta$ {zeta[axial]} against {zeta[key]})")
+    ratios = dilute_host.rate_ratios(track_study.distinct_records(study.records + study.axial_dilute),
+                                     packing_fractions=dilute_phis())
+
+    def zeta(r):
+        return (latex.measured(r["friction"], r["friction_error"]) + ("" if r["stationary"] is True else "$^*$")
+                if r else "--")
+    parts = [f"$\\varphi={d['point'].packing_fraction:g}$,"
+             f" $F_{{ex}}={d['point'].force:g}$: {d['axial'].mean:.2f} along $x$"
+             f" ({d['axial'].runs} run{'s' * (d['axial'].runs != 1)})"
+             f" against {d['tilted'].mean:.2f} tilted"
+             f" ({d['tilted'].runs})"
+             f" ($\\zeta$ {zeta(d['axial_row'])} against {zeta(d['tilted_row'])})"
+             for d in track_study.dilute_pairs(ratios, study.rows, DILUTE_SIZE)]
     if not parts:
         return "not cached yet"
     return "; ".join(parts) + ("; $^*$: not stationary" if "$^*$" in "".join(parts) else "")

@@ -29,7 +29,8 @@ from microrheology import large_force
 from microrheology.track import fields, geometry
 from microrheology.track import viscosity as host_viscosity
 from microrheology.campaign import reader as campaign_data
-from microrheology.campaign.reader import BARE_FRICTION, PACKING_FRACTION, REFERENCE_RESTITUTION, StatePoint, axial
+from microrheology.campaign.reader import (AXIAL_SLOPE, BARE_FRICTION, PACKING_FRACTION, REFERENCE_RESTITUTION,
+                                          StatePoint, axial)
 
 
 def direction_pairs(rows: Sequence, restitution: float = REFERENCE_RESTITUTION,
@@ -581,3 +582,82 @@ def records_footprint(records: Sequence[dict], cache) -> dict:
 
     return {"runs": len(records), "wall_seconds": sum(r["wall_seconds"] for r in records),
             "bytes": sum(f.stat().st_size for r in records for f in Path(cache).glob(r["key"] + ".*"))}
+
+
+def first_maps_run(maps: dict, tilted: bool) -> dict | None:
+    """The maps run (of ``maps_runs``) pulled tilted (or along x) with the smallest seed; None without."""
+    return next((m for (t, _), m in sorted(maps.items()) if t == tilted), None)
+
+
+def lap_times(rows: Sequence, force: float, restitution: float = REFERENCE_RESTITUTION) -> list[tuple[int, float]]:
+    """(N, lap time) of the main host's friction-table rows along x at ``force`` that have a lap
+    time (non-zero and finite), in the table's order."""
+    here = campaign_data.select(rows, force=force, **main_host(restitution))
+    return [(r["particles"], r["lap_time"]) for r in here if r.get("lap_time") and math.isfinite(r["lap_time"])]
+
+
+def lane_density(density: np.ndarray, extent: Sequence[float], behind: float = -10.0) -> tuple[float, float]:
+    """(the lane's number density: across the pull, the lowest of the density averaged along it
+    over the bins centred before ``behind`` (units R_s, negative: behind the intruder), the
+    window's median density) of an intruder-frame density field (across, along) of ``extent``
+    [a0, a1, c0, c1]."""
+    a0, a1 = extent[0], extent[1]
+    b = (a1 - a0) / density.shape[1]
+    lane = density[:, (np.arange(density.shape[1]) + 0.5) * b + a0 < behind]
+    return np.nanmin(np.nanmean(lane, axis=1)), np.nanmedian(density)
+
+
+def thermal_speed(temperature: float) -> float:
+    """The host's thermal speed sqrt(T / <m>) at ``temperature``."""
+    return math.sqrt(temperature / viscosity_mean_mass())
+
+
+def stripe(density: np.ndarray, temperature: np.ndarray, velocity: np.ndarray) -> dict:
+    """The stripe a pull along x leaves in the box: the box-frame fields (y, x) averaged along x;
+    the ``density`` of the thinnest row against the ``median_density``, the largest ``temperature``
+    and ``velocity`` (along x) of any row against their medians."""
+    n, T, v = density.mean(axis=1), temperature.mean(axis=1), velocity.mean(axis=1)
+    return {"density": n[int(np.argmin(n))], "median_density": np.median(n), "temperature": T.max(),
+            "median_temperature": np.median(T), "velocity": v.max(), "median_velocity": np.median(v)}
+
+
+def lap_drop(laps: Sequence[dict], control: tuple[np.ndarray, np.ndarray] | None, particles: int,
+             from_lap: float = 10.0) -> dict | None:
+    """The friction on the first lap of the switch-on runs along x at N = ``particles`` (``laps``:
+    ``switch_on_laps``) against the mean over the laps from ``from_lap`` on of the steady run
+    ``control`` (its ``lap_frictions``): ``first``, ``late`` and the relative ``drop`` 1 - late /
+    first; None where either is missing."""
+    first = next((g for g in laps if not g["tilted"] and g["particles"] == particles), None)
+    if control is None or first is None:
+        return None
+    lap, z = control
+    late = z[lap >= from_lap]
+    if not late.size:
+        return None
+    return {"first": first["laps"][0], "late": late.mean(), "drop": 1 - late.mean() / first["laps"][0]}
+
+
+def distinct_records(records: Sequence[dict]) -> list[dict]:
+    """The ``records`` with each content key once (a run listed twice counts once), in first-seen order."""
+    return list({r["key"]: r for r in records}.values())
+
+
+def dilute_pairs(ratios: dict, rows: Sequence, particles: int) -> list[dict]:
+    """Per tilted state point at N = ``particles`` of ``ratios`` (StatePoint -> rate ratio,
+    ``dilute_host.rate_ratios``) that has its along-x twin there, sorted: ``point``, the two ratios
+    (``axial``, ``tilted``) and the two friction-table rows at the reference restitution and bare
+    friction (``axial_row``, ``tilted_row``; None where the table has none)."""
+    out = []
+    for key in sorted(k for k in ratios if k.particles == particles and not k.is_axial()):
+        twin = key._replace(pull_slope=AXIAL_SLOPE)
+        if twin not in ratios:
+            continue
+        found = {}
+        for k in (twin, key):
+            sel = campaign_data.select(rows, packing_fraction=k.packing_fraction, restitution=REFERENCE_RESTITUTION,
+                                       bare_friction=BARE_FRICTION, force=k.force, particles=k.particles,
+                                       pull_slope=k.pull_slope)
+            found[k] = sel[0] if sel else None
+        out.append({"point": key, "axial": ratios[twin], "tilted": ratios[key], "axial_row": found[twin],
+                    "tilted_row": found[key]})
+    return out
