@@ -1,4 +1,4 @@
-"""The report's reduction of the track sweep (``track_study``): its table and numbers.
+"""The report's text and tables of the track sweep: ``track.study`` reduces, this module formats.
 
 ``TrackStudy`` collects what the large-force section says about the intruder's own track: the
 friction along x against along the golden slope per (F, N), the switch-on runs lap by lap, the
@@ -382,7 +382,7 @@ def dilute_rates(study: TrackStudy) -> str:
 
     def zeta(r):
         return (latex.measured(r["friction"], r["friction_error"]) + ("" if r["stationary"] is True else "$^*$")
-                if r else "--")
+                if r is not None else "--")
     parts = [f"$\\varphi={d['point'].packing_fraction:g}$,"
              f" $F_{{ex}}={d['point'].force:g}$: {d['axial'].mean:.2f} along $x$"
              f" ({d['axial'].runs} run{'s' * (d['axial'].runs != 1)})"

@@ -15,7 +15,11 @@ campaign's one reader (``campaign.reader``):
     its justification rule) and the local exponent d ln zeta / d ln F, on stationary tilted runs;
   * what the report picks from the sweep: its tilted restitutions (``tilted_restitutions``), its
     control along x (``control_key``), the lap series, maps runs, viscosity run and approaches of
-    its records (``lap_series``, ``maps_runs``, ``viscosity_run``, ``approaches``).
+    its records (``lap_series``, ``maps_runs``, ``viscosity_run``, ``approaches``);
+  * the numbers the report's text quotes (``report.track`` formats them): the inelastic host beside
+    the reference (``inelastic_rows``), the perpendicular velocity, the stationarity failures, the
+    split runs' changes, the decisive point's approaches, the lane and stripe of the maps, the lap
+    drop, the dilute hosts' rate ratios along x and tilted, and the sweep's footprint.
 Units: R_s = m_s = 1, T = 1 at F = 0.
 """
 from __future__ import annotations
