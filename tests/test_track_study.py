@@ -296,3 +296,129 @@ def test_pre_approach_limits_extrapolate_the_parts_before_the_first_approach_and
     assert track_study.block_friction(*runs[0])["friction"] > 1.4 * (50.0 + 2e5 / 4000)
     tasks = [_task(1, slope=S), _task(2), _task(3, slope=S, phi=0.2)]
     assert [t.seed for t in track_study.tilted_tasks_at(tasks)] == [1]
+
+
+def test_the_inelastic_rows_pair_each_stationary_tilted_row_with_the_reference_restitutions():
+    def at(eps, force, n, slope=S, stationary=True):
+        return dict(row(force, n, 50.0 + n / 1000, slope, stationary=stationary), restitution=eps)
+    rows = [at(0.1, 1000.0, 16000), at(0.1, 1000.0, 4000), at(0.1, 5000.0, 4000, stationary=False),
+            at(0.1, 5000.0, 16000), at(0.1, 1000.0, 4000, slope=0.0), at(0.9, 1000.0, 4000, stationary=False),
+            at(0.9, 5000.0, 16000, slope=0.0), dict(at(0.1, 1000.0, 1000), packing_fraction=0.2)]
+    assert track_study.inelastic_rows(rows, (0.9, 0.1)) == [
+        (1000.0, [(rows[1], rows[5]), (rows[0], None)]),  # by N; the reference row, stationary or not
+        (5000.0, [(rows[3], None)])]  # the reference's row at (5000, 16000) is along x: no pair
+    assert track_study.inelastic_rows(rows, (0.9,)) == [] and track_study.inelastic_rows(rows, ()) == []
+    assert track_study.main_host(0.1) == {"packing_fraction": 0.8, "bare_friction": 1.0, "restitution": 0.1}
+
+
+def test_the_perpendicular_velocity_of_the_tilted_rows():
+    def prow(slope, vp, err, v=100.0):
+        return {"pull_slope": slope, "intruder_velocity_perpendicular": vp,
+                "intruder_velocity_perpendicular_error": err, "intruder_velocity": v}
+    rows = [prow(S, 1.0, 1.0), prow(S, -2.0, 0.5, v=50.0), prow(S, 6.0, 3.0), prow(S, 9.0, 0.0), prow(0.0, 30.0, 1.0)]
+    p = track_study.perpendicular_velocity(rows)  # z = 1, -4, 2; the unmeasured and the along-x rows left out
+    assert p["points"] == 3 and p["rms"] == pytest.approx(math.sqrt(21 / 3)) and p["z"] == -4.0
+    assert p["top"] is rows[1] and p["top_fraction"] == pytest.approx(0.04) and p["max_fraction"] == pytest.approx(0.06)
+    assert track_study.perpendicular_velocity(rows[3:]) is None
+
+
+def test_stationarity_failures_count_the_tested_the_chance_and_the_falling_dilute_runs():
+    from types import SimpleNamespace
+
+    def run(phi, z, tested=True):
+        return SimpleNamespace(packing_fraction=phi, stationarity_z=z, stationary=abs(z) <= 3.0 if tested else None)
+    runs = [run(0.8, 0.1)] * 996 + [run(0.8, -3.5), run(0.2, 4.0), run(0.05, 3.3), run(0.2, -3.1)]
+    f = track_study.stationarity_failures(runs + [run(0.2, 5.0, tested=False)] * 5)
+    assert (f["tested"], f["failing"], f["dilute"], f["falling"]) == (1000, 4, 3, 2)
+    assert f["chance"] == pytest.approx(1000 * 0.0026998, rel=1e-4)  # P(|z| > 3) of a Gaussian: 0.27 %
+
+
+def test_split_changes_range_largest_z_and_those_beyond_3_sigma():
+    def split(before, after, z):
+        return {"before": {"friction": before}, "difference": after - before, "z": z}
+    c = track_study.split_changes([split(100.0, 98.0, -1.0), split(50.0, 52.0, 2.9), split(10.0, 12.0, -3.5)])
+    assert c == {"runs": 3, "change_min": pytest.approx(-2.0), "change_max": pytest.approx(20.0), "z_max": 3.5,
+                 "beyond": 1}
+    assert track_study.split_changes([]) is None
+
+
+def test_the_pair_and_the_approaches_at_one_point():
+    pairs = [{"force": 5000.0, "particles": 16000}, {"force": 5000.0, "particles": 64000}]
+    assert track_study.pair_at(pairs, 5000.0, 64000) is pairs[1] and track_study.pair_at(pairs, 1.0, 64000) is None
+
+    def a(n, measured, travelled, straight=14000.0):
+        return {"force": 5000.0, "particles": n, "measured": measured, "travelled": travelled, "straight": straight}
+    runs = [a(64000, math.inf, 4000.0), a(64000, 500.0, 3000.0), a(16000, math.inf, 100.0, 900.0)]
+    assert track_study.approach_summary(runs, 5000.0, 64000) == {"straight": 14000.0, "travelled": 3000.0,
+                                                                 "never": 2, "runs": 3}
+    assert track_study.approach_summary(runs, 20000.0, 64000) == {"straight": None, "travelled": None,
+                                                                  "never": 2, "runs": 3}
+
+
+def test_the_mean_track_width_of_the_tilted_maps_runs():
+    maps = {(True, 1): {"width": 10.0}, (True, 2): {"width": 14.0}, (True, 3): {"width": math.nan},
+            (False, 4): {"width": 100.0}}
+    assert track_study.mean_track_width(maps) == 12.0
+    assert math.isnan(track_study.mean_track_width({(False, 4): {"width": 100.0}}))
+
+
+def test_the_footprint_sums_the_wall_time_and_the_files_of_each_key(tmp_path):
+    for name, size in (("a.sim.npz", 100), ("a.json", 50), ("b.json", 7), ("ab.json", 1000), ("c.json", 1000)):
+        (tmp_path / name).write_bytes(b"x" * size)
+    records = [{"key": "a", "wall_seconds": 3600.0}, {"key": "b", "wall_seconds": 1800.0}]
+    assert track_study.records_footprint(records, tmp_path) == {"runs": 2, "wall_seconds": 5400.0, "bytes": 157}
+
+
+def test_the_first_maps_run_of_each_direction_is_the_smallest_seeds():
+    maps = {(True, 602): "tilted 602", (True, 601): "tilted 601", (False, 631): "along x"}
+    assert track_study.first_maps_run(maps, True) == "tilted 601"
+    assert track_study.first_maps_run(maps, False) == "along x" and track_study.first_maps_run({}, True) is None
+
+
+def test_lap_times_of_the_main_hosts_rows_along_x_at_one_force():
+    def lrow(n, lap, **kw):
+        return {**row(5000.0, n, 100.0), "lap_time": lap, **kw}
+    rows = [lrow(1000, 1.8), lrow(4000, math.nan), lrow(16000, 0.0), lrow(64000, 9.9), lrow(1000, 2.0, pull_slope=S),
+            lrow(1000, 3.0, restitution=0.1), lrow(1000, 4.0, force=1000.0), row(5000.0, 256000, 90.0)]
+    assert track_study.lap_times(rows, 5000.0) == [(1000, 1.8), (64000, 9.9)]
+
+
+def test_the_lane_density_behind_the_intruder():
+    density = np.full((5, 4), 0.2)  # (across, along); bins centred at -35, -25, -15, -5 along
+    density[2] = [0.05, 0.05, 0.05, 0.5]  # the lane behind; the bin within 10 of the intruder is not counted
+    centre, far = track_study.lane_density(density, [-40.0, 0.0, -10.0, 10.0])
+    assert centre == pytest.approx(0.05) and far == pytest.approx(0.2)
+
+
+def test_the_stripe_and_the_thermal_speed():
+    s = track_study.stripe(np.array([[0.2, 0.2], [0.05, 0.15], [0.3, 0.1]]),
+                           np.array([[1.0, 1.0], [20.0, 40.0], [2.0, 2.0]]),
+                           np.array([[0.0, 0.0], [2.0, 2.0], [0.5, 0.5]]))
+    assert s == pytest.approx({"density": 0.1, "median_density": 0.2, "temperature": 30.0, "median_temperature": 2.0,
+                               "velocity": 2.0, "median_velocity": 0.5})
+    assert track_study.thermal_speed(4.0 * track_study.viscosity_mean_mass()) == pytest.approx(2.0)
+
+
+def test_the_lap_drop_from_the_first_switch_on_lap_to_the_controls_late_laps():
+    laps = [{"tilted": True, "particles": 64000, "laps": np.array([50.0])},
+            {"tilted": False, "particles": 16000, "laps": np.array([200.0])},
+            {"tilted": False, "particles": 64000, "laps": np.array([100.0, 90.0])}]
+    lap = np.arange(12) + 0.5
+    control = (lap, np.where(lap >= 10, 80.0, 200.0))
+    assert track_study.lap_drop(laps, control, 64000) == pytest.approx({"first": 100.0, "late": 80.0, "drop": 0.2})
+    assert track_study.lap_drop(laps, None, 64000) is None and track_study.lap_drop(laps[:2], control, 64000) is None
+    assert track_study.lap_drop(laps, (lap[:5], control[1][:5]), 64000) is None  # no lap from the tenth on
+
+
+def test_dilute_pairs_take_the_tilted_points_with_a_twin_along_x_and_their_rows():
+    from microrheology.campaign.reader import StatePoint
+
+    tilted = StatePoint(0.2, 0.9, 1.0, 5000.0, 16000, S)
+    twin = tilted._replace(pull_slope=0.0)
+    ratios = {tilted: "r tilted", twin: "r axial", tilted._replace(packing_fraction=0.05): "no twin",
+              tilted._replace(particles=4000): "other N", twin._replace(particles=4000): "other N twin"}
+    frow = {**row(5000.0, 16000, 12.8), "packing_fraction": 0.2}
+    rows = [frow, {**frow, "restitution": 0.1, "pull_slope": S}]  # no tilted row at the reference restitution
+    assert track_study.dilute_pairs(ratios, rows, 16000) == [
+        {"point": tilted, "axial": "r axial", "tilted": "r tilted", "axial_row": frow, "tilted_row": None}]
+    assert track_study.distinct_records([{"key": "a"}, {"key": "b"}, {"key": "a"}]) == [{"key": "a"}, {"key": "b"}]

@@ -1,4 +1,4 @@
-"""The report's reduction of the track sweep (``track_study``): its table and numbers.
+"""The report's text and tables of the track sweep: ``track.study`` reduces, this module formats.
 
 ``TrackStudy`` collects what the large-force section says about the intruder's own track: the
 friction along x against along the golden slope per (F, N), the switch-on runs lap by lap, the
@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from microrheology import large_force
-from microrheology.track import fields, geometry
+from microrheology.track import fields
 from microrheology.track import study as track_study
 from microrheology.campaign import reader as campaign_data
 from microrheology.paths import FRICTION_TABLE, FULL_CACHE, RUNS_TABLE
@@ -33,6 +33,9 @@ LIMIT_MIN_PARTICLES = 4000
 #: the boxes whose tilted runs are split at their first approach: those below N = 64000, whose runs
 #: meet their own track (the N = 64000 and larger ones do not within their runs)
 SPLIT_MAX_PARTICLES = 16000
+#: the lap from which the control along x counts as "the long run" against the switch-on runs'
+#: first lap (the text says "from the tenth lap on"): well after it first meets its track, on lap 2
+LATE_LAP = 10
 
 
 @dataclass
@@ -64,8 +67,7 @@ class TrackStudy:
 
     def width(self) -> float:
         """The track width: the mean over the tilted runs with maps (nan without)."""
-        w = [m["width"] for (tilted, _), m in self.maps.items() if tilted and math.isfinite(m["width"])]
-        return float(np.mean(w)) if w else math.nan
+        return track_study.mean_track_width(self.maps)
 
 
 def arrays(record: dict, cache: Path = FULL_CACHE) -> dict:
@@ -122,12 +124,6 @@ def dilute_phis() -> tuple[float, ...]:
     return campaign_data.DILUTE_HOST.packing_fractions
 
 
-def _host(restitution: float | None = None) -> dict:
-    """The main host's columns for ``campaign_data.select`` (with a restitution where given)."""
-    host = dict(packing_fraction=campaign_data.PACKING_FRACTION, bare_friction=campaign_data.BARE_FRICTION)
-    return host if restitution is None else {**host, "restitution": restitution}
-
-
 def report_forces(study: TrackStudy, particles: int) -> list[float]:
     """The forces of the stationary tilted rows at N = ``particles`` of ``exponents``."""
     return sorted(r["force"] for r in track_study.exponent_rows(study.rows, particles))
@@ -152,24 +148,15 @@ def table(study: TrackStudy) -> str:
 
 def inelastic(study: TrackStudy) -> str:
     """The least elastic tilted host (eps = 0.1), tilted: the friction at each force against N
-    (stationary rows), beside the reference restitution's (text)."""
+    (stationary rows), beside the reference restitution's (text, ``track_study.inelastic_rows``)."""
     ref = campaign_data.REFERENCE_RESTITUTION
-    eps = min(study.restitutions, default=ref)
-    rows = track_study.stationary_rows(campaign_data.select(study.rows, pull_slope=geometry.GOLDEN_SLOPE,
-                                                            **_host(eps))) if eps != ref else []
-    by_f: dict = {}
-    for r in rows:
-        by_f.setdefault(r["force"], []).append(r)
-    nine = {(r["force"], r["particles"]): r
-            for r in campaign_data.select(study.rows, pull_slope=geometry.GOLDEN_SLOPE, **_host(ref))}
 
-    def cell(r):
-        other = nine.get((r["force"], r["particles"]))
+    def cell(r, other):
         return (f"{latex.measured(r['friction'], r['friction_error'])} ($N={r['particles']}$"
                 + (f"; $\\varepsilon={ref:g}$: {latex.measured(other['friction'], other['friction_error'])})"
                    if other else ")"))
-    parts = [f"$F_{{ex}}={f:g}$: " + ", ".join(cell(r) for r in sorted(rs, key=lambda r: r["particles"]))
-             for f, rs in sorted(by_f.items())]
+    parts = [f"$F_{{ex}}={f:g}$: " + ", ".join(cell(r, other) for r, other in pairs)
+             for f, pairs in track_study.inelastic_rows(study.rows, study.restitutions, ref)]
     return "; ".join(parts) if parts else "no stationary tilted runs yet"
 
 
@@ -216,14 +203,12 @@ def pre_approach_text(study: TrackStudy) -> str:
 def split_summary(study: TrackStudy) -> str:
     """The split runs in one phrase: how many, the range of the relative change after the first
     approach and the largest |z| (text)."""
-    if not study.splits:
+    c = track_study.split_changes(study.splits)
+    if c is None:
         return "no tilted run met its own track with 10 blocks or more on either side"
-    change = [100 * s["difference"] / s["before"]["friction"] for s in study.splits]
-    z = max(abs(s["z"]) for s in study.splits)
-    beyond = sum(abs(s["z"]) > Z_STATIONARY for s in study.splits)
-    return (f"{len(study.splits)} runs, changes from {min(change):+.1f}\\% to {max(change):+.1f}\\%,"
-            f" the largest $|z|$ {z:.1f}: " + (f"none beyond ${Z_STATIONARY:g}\\sigma$" if not beyond else
-                                              f"{beyond} beyond ${Z_STATIONARY:g}\\sigma$"))
+    return (f"{c['runs']} runs, changes from {c['change_min']:+.1f}\\% to {c['change_max']:+.1f}\\%,"
+            f" the largest $|z|$ {c['z_max']:.1f}: " + (f"none beyond ${Z_STATIONARY:g}\\sigma$" if not c["beyond"]
+                                                       else f"{c['beyond']} beyond ${Z_STATIONARY:g}\\sigma$"))
 
 
 def _limit_numbers(study: TrackStudy) -> dict[str, str]:
@@ -249,9 +234,9 @@ def _limit_numbers(study: TrackStudy) -> dict[str, str]:
 
 
 def _decisive_numbers(study: TrackStudy) -> dict[str, str]:
-    d = next((p for p in study.pairs if (p["force"], p["particles"]) == (DECISIVE_FORCE, DECISIVE_SIZE)), None)
+    d = track_study.pair_at(study.pairs, DECISIVE_FORCE, DECISIVE_SIZE)
     c = study.control
-    far = [a for a in study.approaches if (a["force"], a["particles"]) == (DECISIVE_FORCE, DECISIVE_SIZE)]
+    far = track_study.approach_summary(study.approaches, DECISIVE_FORCE, DECISIVE_SIZE)
     return {
         "TRDecisiveAxial": latex.measured(c.friction, c.friction_error) if c else "not cached",
         "TRControlHalves": (f"{c.friction_first_half:.1f} and {c.friction_second_half:.1f}"
@@ -260,10 +245,11 @@ def _decisive_numbers(study: TrackStudy) -> dict[str, str]:
         "TRDecisiveTilted": latex.measured(d["tilted"], d["tilted_error"]) if d else "not cached",
         "TRRatio": f"{100 * (d['ratio'] - 1):.0f}\\%" if d else "not cached",
         "TRWidth": f"$w={latex.sig(study.width(), 3)}$" if math.isfinite(study.width()) else "not measured yet",
-        "TRApproachStraight": latex.sig(far[0]["straight"], 3) if far else "not available",
-        "TRApproachTravelled": latex.sig(min(a["travelled"] for a in far), 3) if far else "not available",
-        "TRApproachNever": str(sum(math.isinf(a["measured"]) for a in study.approaches)),
-        "TRApproachRuns": str(len(study.approaches))}
+        "TRApproachStraight": latex.sig(far["straight"], 3) if far["straight"] is not None else "not available",
+        "TRApproachTravelled": (latex.sig(far["travelled"], 3) if far["travelled"] is not None
+                                else "not available"),
+        "TRApproachNever": str(far["never"]),
+        "TRApproachRuns": str(far["runs"])}
 
 
 def _viscosity_text(v: dict | None) -> str:
@@ -282,7 +268,7 @@ def _viscosity_text(v: dict | None) -> str:
 
 
 def _flow_text(study: TrackStudy) -> str:
-    tilted = next((m for (t, _), m in sorted(study.maps.items()) if t), None)
+    tilted = track_study.first_maps_run(study.maps, True)
     if not (study.viscosity and tilted):
         return "not compared yet (a tilted maps run and the viscosity are needed)"
     cmp = track_study.flow_comparison(tilted, study.viscosity)
@@ -299,15 +285,14 @@ def _flow_text(study: TrackStudy) -> str:
 def numbers(study: TrackStudy) -> dict[str, str]:
     """The macros of the large-force section's track paragraphs (``latex.MacroFile`` names in order)."""
     runs = campaign_data.read_table(RUNS_TABLE) if RUNS_TABLE.exists() else []
-    tested = [r for r in runs if r.stationary is not None]
+    fails = track_study.stationarity_failures(runs)
+    cost = track_study.records_footprint(study.records, FULL_CACHE)
     out = {**lane_numbers(study), **_limit_numbers(study), **_decisive_numbers(study),
            "TRViscosity": _viscosity_text(study.viscosity), "TRFlow": _flow_text(study),
-           "TRFailing": f"{sum(r.stationary is False for r in tested)} of the {len(tested)} runs",
-           "TRFailingWhy": failing_text(tested), "TRPerpendicular": perpendicular_text(study.rows),
-           "TRRuns": str(len(study.records)),
-           "TRCpuHours": f"{sum(r['wall_seconds'] for r in study.records) / 3600:.2f}",
-           "TRMegabytes":
-               f"{sum(f.stat().st_size for r in study.records for f in FULL_CACHE.glob(r['key'] + '.*')) / 1e6:.1f}"}
+           "TRFailing": f"{fails['failing']} of the {fails['tested']} runs",
+           "TRFailingWhy": failing_text(runs), "TRPerpendicular": perpendicular_text(study.rows),
+           "TRRuns": str(cost["runs"]), "TRCpuHours": f"{cost['wall_seconds'] / 3600:.2f}",
+           "TRMegabytes": f"{cost['bytes'] / 1e6:.1f}"}
     return {k: out[k] for k in NUMBER_NAMES}
 
 
@@ -317,36 +302,29 @@ def failing(runs_table: Path = RUNS_TABLE) -> list:
             if r.stationary is False]
 
 
-def failing_text(tested: list) -> str:
-    """How many of the stationarity failures of the ``tested`` runs (runs.csv rows) chance explains
-    (two-sided |z| > Z_STATIONARY of independent Gaussian halves), and how many are dilute-host runs
-    (phi < 0.8) whose friction falls from the first half to the second (the lane building up)."""
-    fails = [r for r in tested if r.stationary is False]
-    chance = len(tested) * math.erfc(Z_STATIONARY / math.sqrt(2.0))
-    dilute = [r for r in fails if r.packing_fraction < campaign_data.PACKING_FRACTION]
-    falling = sum(r.stationarity_z > 0 for r in dilute)
-    return (f"{len(fails)} of the {len(tested)} runs fail, about {chance:.0f} expected by chance at"
-            f" ${Z_STATIONARY:g}\\sigma$; {len(dilute)} of them are dilute-host runs"
-            f" ($\\varphi<{campaign_data.PACKING_FRACTION:g}$), {falling}"
+def failing_text(runs: list) -> str:
+    """How many of the stationarity failures of the ``runs`` (runs.csv rows) chance explains, and
+    how many are dilute-host runs (phi < 0.8) whose friction falls from the first half to the second
+    (the lane building up): ``track_study.stationarity_failures`` (text)."""
+    f = track_study.stationarity_failures(runs)
+    return (f"{f['failing']} of the {f['tested']} runs fail, about {f['chance']:.0f} expected by chance at"
+            f" ${Z_STATIONARY:g}\\sigma$; {f['dilute']} of them are dilute-host runs"
+            f" ($\\varphi<{campaign_data.PACKING_FRACTION:g}$), {f['falling']}"
             " of those with the friction of the first half above that of the second")
 
 
 def perpendicular_text(rows) -> str:
     """The tilted state points' mean velocity perpendicular to the pull against its error: how many,
     the rms and largest z, and the largest as a fraction of the velocity along the pull."""
-    pts = [r for r in rows if r["pull_slope"] and r["intruder_velocity_perpendicular_error"]]
-    if not pts:
+    p = track_study.perpendicular_velocity(rows)
+    if p is None:
         return "no tilted state points yet"
-    z = np.array([r["intruder_velocity_perpendicular"] / r["intruder_velocity_perpendicular_error"] for r in pts])
-    k = int(np.argmax(np.abs(z)))
-    top = pts[k]
-    return (f"over the {len(pts)} tilted state points its $z$ (mean over its error) has an rms of"
-            f" {np.sqrt(np.mean(z**2)):.2f} and is at most {z[k]:+.1f} ($\\varphi={top['packing_fraction']:g}$,"
+    top = p["top"]
+    return (f"over the {p['points']} tilted state points its $z$ (mean over its error) has an rms of"
+            f" {p['rms']:.2f} and is at most {p['z']:+.1f} ($\\varphi={top['packing_fraction']:g}$,"
             f" $F_{{ex}}={top['force']:g}$, $N={top['particles']}$: "
-            f"{100 * abs(top['intruder_velocity_perpendicular'] / top['intruder_velocity']):.1f}\\% of the velocity"
-            f" along the pull; at most"
-            f" {100 * max(abs(r['intruder_velocity_perpendicular'] / r['intruder_velocity']) for r in pts):.1f}\\%"
-            " at any point)")
+            f"{100 * p['top_fraction']:.1f}\\% of the velocity along the pull; at most"
+            f" {100 * p['max_fraction']:.1f}\\% at any point)")
 
 
 def failing_table(runs_table: Path = RUNS_TABLE) -> str:
@@ -363,44 +341,33 @@ def failing_table(runs_table: Path = RUNS_TABLE) -> str:
 def lane_numbers(study: TrackStudy) -> dict[str, str]:
     """The numbers of the maps paragraph and of the lap-by-lap comparison (text, in order of LANE_NAMES)."""
     out = {k: "not measured yet" for k in LANE_NAMES}
-    x_rows = campaign_data.select(study.rows, force=DECISIVE_FORCE, **_host(campaign_data.REFERENCE_RESTITUTION))
-    laps = [(r["particles"], r["lap_time"]) for r in x_rows if r.get("lap_time") and math.isfinite(r["lap_time"])]
+    laps = track_study.lap_times(study.rows, DECISIVE_FORCE)
     if laps:
         out["TRLapTimes"] = ", ".join(f"{t:.1f}" for _, t in laps) + " time units for $N=" + ", ".join(
             str(n) for n, _ in laps) + "$"
-    axial = next((m for (t, _), m in sorted(study.maps.items()) if not t), None)
-    tilted = next((m for (t, _), m in sorted(study.maps.items()) if t), None)
+    axial, tilted = track_study.first_maps_run(study.maps, False), track_study.first_maps_run(study.maps, True)
     if tilted is not None:
-        n, (a0, a1, c0, c1) = map_field(tilted, "window", "density")
-        b = (a1 - a0) / n.shape[1]
-        behind = n[:, (np.arange(n.shape[1]) + 0.5) * b + a0 < -10.0]
-        centre, far = np.nanmin(np.nanmean(behind, axis=1)), np.nanmedian(n)
+        centre, far = track_study.lane_density(*map_field(tilted, "window", "density"))
         out["TRLane"] = f"number density {centre:.2f} against {far:.2f}"
         s = tilted["record"]["summary"]
-        thermal = math.sqrt(s["temperature"] / track_study.viscosity_mean_mass())
+        thermal = track_study.thermal_speed(s["temperature"])
         out["TRSpeed"] = (f"$V\\approx{s['intruder_velocity']:.0f}$, {s['intruder_velocity'] / thermal:.0f} times the"
                           f" host's thermal speed $\\sqrt{{T/\\langle m\\rangle}}={thermal:.2f}$")
     if axial is not None:
-        n, _ = map_field(axial, "box", "density")
-        T, _ = map_field(axial, "box", "temperature")
-        v, _ = map_field(axial, "box", "velocity_1")
-        rows = (n.mean(axis=1), T.mean(axis=1), v.mean(axis=1))
-        k = int(np.argmin(rows[0]))
-        out["TRStripe"] = (f"number density {rows[0][k]:.2f} against {np.median(rows[0]):.2f}, temperature up to"
-                           f" {rows[1].max():.0f} against {np.median(rows[1]):.2f}, flowing along $x$ at up to"
-                           f" {rows[2].max():.1f} (elsewhere {np.median(rows[2]):.2f})")
+        st = track_study.stripe(*(map_field(axial, "box", name)[0]
+                                  for name in ("density", "temperature", "velocity_1")))
+        out["TRStripe"] = (f"number density {st['density']:.2f} against {st['median_density']:.2f}, temperature up to"
+                           f" {st['temperature']:.0f} against {st['median_temperature']:.2f}, flowing along $x$ at up"
+                           f" to {st['velocity']:.1f} (elsewhere {st['median_velocity']:.2f})")
     out["TRDilute"] = dilute_rates(study)
     out["TRSplit"] = split_summary(study)
     out["TRPreApproach"] = pre_approach_text(study)
     out["TRInelastic"] = inelastic(study)
-    control = study.lap_series.get((False, study.control_seed))
-    first = next((g for g in study.laps if not g["tilted"] and g["particles"] == DECISIVE_SIZE), None)
-    if control is not None and first is not None:
-        lap, z = control
-        late = z[lap >= 10]
-        if late.size:
-            out["TRLapDrop"] = (f"from {first['laps'][0]:.1f} on the first lap (switch-on runs) to {late.mean():.1f}"
-                                f" from the tenth lap on ({100 * (1 - late.mean() / first['laps'][0]):.0f}\\% lower)")
+    drop = track_study.lap_drop(study.laps, study.lap_series.get((False, study.control_seed)), DECISIVE_SIZE,
+                                from_lap=LATE_LAP)
+    if drop is not None:
+        out["TRLapDrop"] = (f"from {drop['first']:.1f} on the first lap (switch-on runs) to {drop['late']:.1f}"
+                            f" from the tenth lap on ({100 * drop['drop']:.0f}\\% lower)")
     return out
 
 
@@ -410,27 +377,19 @@ def dilute_rates(study: TrackStudy) -> str:
     (friction.csv; *: not stationary), pulled along x against tilted (text)."""
     from microrheology import dilute_host
 
-    runs = {r["key"]: r for r in study.records + study.axial_dilute}.values()  # a run listed in both counts once
-    ratios = dilute_host.rate_ratios(list(runs), packing_fractions=dilute_phis())
-    parts = []
-    for key in sorted(k for k in ratios if k.particles == DILUTE_SIZE and not k.is_axial()):
-        axial = key._replace(pull_slope=campaign_data.AXIAL_SLOPE)
-        if axial not in ratios:
-            continue
-        zeta = {}
-        for k in (axial, key):
-            rows = campaign_data.select(study.rows, packing_fraction=k.packing_fraction,
-                                        restitution=campaign_data.REFERENCE_RESTITUTION,
-                                        bare_friction=campaign_data.BARE_FRICTION, force=k.force,
-                                        particles=k.particles, pull_slope=k.pull_slope)
-            zeta[k] = (latex.measured(rows[0]["friction"], rows[0]["friction_error"])
-                       + ("" if rows[0]["stationary"] is True else "$^*$")) if rows else "--"
-        parts.append(f"$\\varphi={key.packing_fraction:g}$,"
-                     f" $F_{{ex}}={key.force:g}$: {ratios[axial].mean:.2f} along $x$"
-                     f" ({ratios[axial].runs} run{'s' * (ratios[axial].runs != 1)})"
-                     f" against {ratios[key].mean:.2f} tilted"
-                     f" ({ratios[key].runs})"
-                     f" ($\\zeta$ {zeta[axial]} against {zeta[key]})")
+    ratios = dilute_host.rate_ratios(track_study.distinct_records(study.records + study.axial_dilute),
+                                     packing_fractions=dilute_phis())
+
+    def zeta(r):
+        return (latex.measured(r["friction"], r["friction_error"]) + ("" if r["stationary"] is True else "$^*$")
+                if r is not None else "--")
+    parts = [f"$\\varphi={d['point'].packing_fraction:g}$,"
+             f" $F_{{ex}}={d['point'].force:g}$: {d['axial'].mean:.2f} along $x$"
+             f" ({d['axial'].runs} run{'s' * (d['axial'].runs != 1)})"
+             f" against {d['tilted'].mean:.2f} tilted"
+             f" ({d['tilted'].runs})"
+             f" ($\\zeta$ {zeta(d['axial_row'])} against {zeta(d['tilted_row'])})"
+             for d in track_study.dilute_pairs(ratios, study.rows, DILUTE_SIZE)]
     if not parts:
         return "not cached yet"
     return "; ".join(parts) + ("; $^*$: not stationary" if "$^*$" in "".join(parts) else "")

@@ -15,7 +15,11 @@ campaign's one reader (``campaign.reader``):
     its justification rule) and the local exponent d ln zeta / d ln F, on stationary tilted runs;
   * what the report picks from the sweep: its tilted restitutions (``tilted_restitutions``), its
     control along x (``control_key``), the lap series, maps runs, viscosity run and approaches of
-    its records (``lap_series``, ``maps_runs``, ``viscosity_run``, ``approaches``).
+    its records (``lap_series``, ``maps_runs``, ``viscosity_run``, ``approaches``);
+  * the numbers the report's text quotes (``report.track`` formats them): the inelastic host beside
+    the reference (``inelastic_rows``), the perpendicular velocity, the stationarity failures, the
+    split runs' changes, the decisive point's approaches, the lane and stripe of the maps, the lap
+    drop, the dilute hosts' rate ratios along x and tilted, and the sweep's footprint.
 Units: R_s = m_s = 1, T = 1 at F = 0.
 """
 from __future__ import annotations
@@ -29,7 +33,8 @@ from microrheology import large_force
 from microrheology.track import fields, geometry
 from microrheology.track import viscosity as host_viscosity
 from microrheology.campaign import reader as campaign_data
-from microrheology.campaign.reader import BARE_FRICTION, PACKING_FRACTION, REFERENCE_RESTITUTION, StatePoint, axial
+from microrheology.campaign.reader import (AXIAL_SLOPE, BARE_FRICTION, PACKING_FRACTION, REFERENCE_RESTITUTION,
+                                          StatePoint, axial)
 
 
 def direction_pairs(rows: Sequence, restitution: float = REFERENCE_RESTITUTION,
@@ -480,3 +485,183 @@ def tasks_at(tasks: Sequence, packing_fractions: Sequence[float]) -> list:
     """The tasks whose host has one of ``packing_fractions``."""
     return [t for t in tasks if any(math.isclose(t.parameters.get("packing_fraction", math.nan), phi)
                                     for phi in packing_fractions)]
+
+
+# ---------------------------------------------------------------- what the report's track text quotes
+def main_host(restitution: float | None = None) -> dict:
+    """The main host's columns for ``campaign.reader.select`` (phi, zeta0; with ``restitution`` where given)."""
+    host = dict(packing_fraction=PACKING_FRACTION, bare_friction=BARE_FRICTION)
+    return host if restitution is None else {**host, "restitution": restitution}
+
+
+def mean_track_width(maps: dict) -> float:
+    """The track width: the mean ``width`` of the tilted runs of ``maps`` (``maps_runs``) with a
+    finite one; nan without."""
+    w = [m["width"] for (tilted, _), m in maps.items() if tilted and math.isfinite(m["width"])]
+    return float(np.mean(w)) if w else math.nan
+
+
+def inelastic_rows(rows: Sequence, restitutions: Sequence[float], reference: float = REFERENCE_RESTITUTION,
+                   slope: float = geometry.GOLDEN_SLOPE) -> list[tuple[float, list[tuple]]]:
+    """The least elastic of ``restitutions`` (the sweep's tilted ones), tilted in the main host:
+    per force (ascending) its stationary rows by N, each paired with the ``reference``
+    restitution's tilted row at the same (F, N), stationary or not (None where there is none).
+    Empty where the least elastic restitution is the reference (or there is none)."""
+    eps = min(restitutions, default=reference)
+    if eps == reference:
+        return []
+    by_force: dict[float, list] = {}
+    for r in stationary_rows(campaign_data.select(rows, pull_slope=slope, **main_host(eps))):
+        by_force.setdefault(r["force"], []).append(r)
+    ref = {(r["force"], r["particles"]): r
+           for r in campaign_data.select(rows, pull_slope=slope, **main_host(reference))}
+    return [(f, [(r, ref.get((r["force"], r["particles"]))) for r in sorted(rs, key=lambda r: r["particles"])])
+            for f, rs in sorted(by_force.items())]
+
+
+def perpendicular_velocity(rows: Sequence) -> dict | None:
+    """The tilted friction-table rows with a perpendicular-velocity error (0: not measured): their
+    number ``points``, the ``rms`` of z = v_perp / error, the largest ``z`` by magnitude (signed),
+    its row ``top``, |v_perp / v| there (``top_fraction``) and the largest |v_perp / v| of any of
+    them (``max_fraction``); None without such rows."""
+    pts = [r for r in rows if not axial(r["pull_slope"]) and r["intruder_velocity_perpendicular_error"]]
+    if not pts:
+        return None
+    z = np.array([r["intruder_velocity_perpendicular"] / r["intruder_velocity_perpendicular_error"] for r in pts])
+    k = int(np.argmax(np.abs(z)))
+    top = pts[k]
+    return {"points": len(pts), "rms": float(np.sqrt(np.mean(z**2))), "z": float(z[k]), "top": top,
+            "top_fraction": abs(top["intruder_velocity_perpendicular"] / top["intruder_velocity"]),
+            "max_fraction": max(abs(r["intruder_velocity_perpendicular"] / r["intruder_velocity"]) for r in pts)}
+
+
+def stationarity_failures(runs: Sequence, packing_fraction: float = PACKING_FRACTION) -> dict:
+    """Of the ``runs`` (runs.csv rows) with a stationarity verdict: how many were ``tested``, how
+    many ``failing``, how many failures ``chance`` explains (two-sided |z| > Z_STATIONARY of
+    independent Gaussian halves), how many failures are ``dilute`` (phi < ``packing_fraction``) and
+    how many of those are ``falling`` (the friction of the first half above the second's: z > 0)."""
+    from microrheology.simulator.observables import Z_STATIONARY
+
+    tested = [r for r in runs if r.stationary is not None]
+    fails = [r for r in tested if r.stationary is False]
+    dilute = [r for r in fails if r.packing_fraction < packing_fraction]
+    return {"tested": len(tested), "failing": len(fails),
+            "chance": len(tested) * math.erfc(Z_STATIONARY / math.sqrt(2.0)),
+            "dilute": len(dilute), "falling": sum(r.stationarity_z > 0 for r in dilute)}
+
+
+def split_changes(splits: Sequence[dict]) -> dict | None:
+    """The runs split at their first approach (``approach_splits``) in numbers: how many (``runs``),
+    the smallest and largest relative change after - before in percent (``change_min``,
+    ``change_max``), the largest |z| (``z_max``) and how many have |z| > Z_STATIONARY (``beyond``);
+    None without splits."""
+    from microrheology.simulator.observables import Z_STATIONARY
+
+    if not splits:
+        return None
+    change = [100 * s["difference"] / s["before"]["friction"] for s in splits]
+    return {"runs": len(splits), "change_min": min(change), "change_max": max(change),
+            "z_max": max(abs(s["z"]) for s in splits), "beyond": sum(abs(s["z"]) > Z_STATIONARY for s in splits)}
+
+
+def pair_at(pairs: Sequence[dict], force: float, particles: int) -> dict | None:
+    """The ``direction_pairs`` entry at (F, N); None where there is none."""
+    return next((p for p in pairs if (p["force"], p["particles"]) == (force, particles)), None)
+
+
+def approach_summary(approaches: Sequence[dict], force: float, particles: int) -> dict:
+    """Of the ``approach`` dicts: the straight path (``straight``, the first run's) and the shortest
+    path ``travelled`` of the runs at (F, N) (None without one), how many runs ``never`` came
+    within the width of their track (measured inf) and how many there are (``runs``)."""
+    at = [a for a in approaches if (a["force"], a["particles"]) == (force, particles)]
+    return {"straight": at[0]["straight"] if at else None,
+            "travelled": min(a["travelled"] for a in at) if at else None,
+            "never": sum(math.isinf(a["measured"]) for a in approaches), "runs": len(approaches)}
+
+
+def records_footprint(records: Sequence[dict], cache) -> dict:
+    """The ``runs``, their summed ``wall_seconds`` and the ``bytes`` of their files in ``cache``
+    (every file named by a record's content key)."""
+    from pathlib import Path
+
+    return {"runs": len(records), "wall_seconds": sum(r["wall_seconds"] for r in records),
+            "bytes": sum(f.stat().st_size for r in records for f in Path(cache).glob(r["key"] + ".*"))}
+
+
+def first_maps_run(maps: dict, tilted: bool) -> dict | None:
+    """The maps run (of ``maps_runs``) pulled tilted (or along x) with the smallest seed; None without."""
+    return next((m for (t, _), m in sorted(maps.items()) if t == tilted), None)
+
+
+def lap_times(rows: Sequence, force: float, restitution: float = REFERENCE_RESTITUTION) -> list[tuple[int, float]]:
+    """(N, lap time) of the main host's friction-table rows along x at ``force`` that have a lap
+    time (non-zero and finite), in the table's order."""
+    here = campaign_data.select(rows, force=force, **main_host(restitution))
+    return [(r["particles"], r["lap_time"]) for r in here if r.get("lap_time") and math.isfinite(r["lap_time"])]
+
+
+def lane_density(density: np.ndarray, extent: Sequence[float], behind: float = -10.0) -> tuple[float, float]:
+    """(the lane's number density: across the pull, the lowest of the density averaged along it
+    over the bins centred before ``behind`` (units R_s, negative: behind the intruder), the
+    window's median density) of an intruder-frame density field (across, along) of ``extent``
+    [a0, a1, c0, c1]."""
+    a0, a1 = extent[0], extent[1]
+    b = (a1 - a0) / density.shape[1]
+    lane = density[:, (np.arange(density.shape[1]) + 0.5) * b + a0 < behind]
+    return np.nanmin(np.nanmean(lane, axis=1)), np.nanmedian(density)
+
+
+def thermal_speed(temperature: float) -> float:
+    """The host's thermal speed sqrt(T / <m>) at ``temperature``."""
+    return math.sqrt(temperature / viscosity_mean_mass())
+
+
+def stripe(density: np.ndarray, temperature: np.ndarray, velocity: np.ndarray) -> dict:
+    """The stripe a pull along x leaves in the box: the box-frame fields (y, x) averaged along x;
+    the ``density`` of the thinnest row against the ``median_density``, the largest ``temperature``
+    and ``velocity`` (along x) of any row against their medians."""
+    n, T, v = density.mean(axis=1), temperature.mean(axis=1), velocity.mean(axis=1)
+    return {"density": n[int(np.argmin(n))], "median_density": np.median(n), "temperature": T.max(),
+            "median_temperature": np.median(T), "velocity": v.max(), "median_velocity": np.median(v)}
+
+
+def lap_drop(laps: Sequence[dict], control: tuple[np.ndarray, np.ndarray] | None, particles: int,
+             from_lap: float = 10.0) -> dict | None:
+    """The friction on the first lap of the switch-on runs along x at N = ``particles`` (``laps``:
+    ``switch_on_laps``) against the mean over the laps from ``from_lap`` on of the steady run
+    ``control`` (its ``lap_frictions``): ``first``, ``late`` and the relative ``drop`` 1 - late /
+    first; None where either is missing."""
+    first = next((g for g in laps if not g["tilted"] and g["particles"] == particles), None)
+    if control is None or first is None:
+        return None
+    lap, z = control
+    late = z[lap >= from_lap]
+    if not late.size:
+        return None
+    return {"first": first["laps"][0], "late": late.mean(), "drop": 1 - late.mean() / first["laps"][0]}
+
+
+def distinct_records(records: Sequence[dict]) -> list[dict]:
+    """The ``records`` with each content key once (a run listed twice counts once), in first-seen order."""
+    return list({r["key"]: r for r in records}.values())
+
+
+def dilute_pairs(ratios: dict, rows: Sequence, particles: int) -> list[dict]:
+    """Per tilted state point at N = ``particles`` of ``ratios`` (StatePoint -> rate ratio,
+    ``dilute_host.rate_ratios``) that has its along-x twin there, sorted: ``point``, the two ratios
+    (``axial``, ``tilted``) and the two friction-table rows at the reference restitution and bare
+    friction (``axial_row``, ``tilted_row``; None where the table has none)."""
+    out = []
+    for key in sorted(k for k in ratios if k.particles == particles and not k.is_axial()):
+        twin = key._replace(pull_slope=AXIAL_SLOPE)
+        if twin not in ratios:
+            continue
+        found = {}
+        for k in (twin, key):
+            sel = campaign_data.select(rows, packing_fraction=k.packing_fraction, restitution=REFERENCE_RESTITUTION,
+                                       bare_friction=BARE_FRICTION, force=k.force, particles=k.particles,
+                                       pull_slope=k.pull_slope)
+            found[k] = sel[0] if sel else None
+        out.append({"point": key, "axial": ratios[twin], "tilted": ratios[key], "axial_row": found[twin],
+                    "tilted_row": found[key]})
+    return out
