@@ -367,6 +367,10 @@ LADDER_BARE_FRICTIONS = (2.0, 0.5, 0.25, 0.125)
 LADDER_RELAXATION_TIMES = 3.0
 
 
+#: the boxes of the slow equal-x pair (F / 4, zeta0 / 2 against F, zeta0): enough for its own N -> infinity limit
+SLOW_PAIR_SIZES = (4000, 16000, 64000)
+
+
 def ladder_equilibration(bare_friction: float) -> float:
     from microrheology.system import M_INTRUDER
 
@@ -376,7 +380,8 @@ def ladder_equilibration(bare_friction: float) -> float:
 def _ladder_points(quick: bool) -> list[TrackPoint]:
     """The zeta0 ladder: phi 0.8, eps 0.9, F = 5000 tilted, zeta0 = 0.25, 0.125 at N = 16000 (0.5, 1, 2
     are in the track sweep) and 0.5, 0.25, 0.125, 2 at N = 64000 (1 is there); one eps = 0.1 point
-    (zeta0 0.25, N 16000: does Phi depend on eps?). Durations: the tilted runs' 0.55 % after 50 time
+    (zeta0 0.25, N 16000: does Phi depend on eps?); two equal-x pairs, zeta0 = 0.5 at 4 F (N 16000) and
+    at F / 4 (N 4000, 16000, 64000: a limit of its own). Durations: the tilted runs' 0.55 % after 50 time
     units at N = 16000 and 0.35 % after 100 at N = 64000 give ~0.7 % and ~0.6 % (targets 1.2 %, 2 %)."""
     if quick:
         return [TrackPoint(0.8, 0.9, 0.5, 1000.0, 256, 5.0, ladder_equilibration(0.5), 701)]
@@ -387,6 +392,10 @@ def _ladder_points(quick: bool) -> list[TrackPoint]:
     points += [TrackPoint(0.8, 0.1, 0.25, LADDER_FORCE, 16000, 25.0, ladder_equilibration(0.25), 701)]
     # the same x as zeta0 = 0.25 at F = 5000 from a force four times larger: zeta(4F, 2 zeta0) = 2 zeta(F, zeta0)?
     points += [TrackPoint(0.8, 0.9, 0.5, 4 * LADDER_FORCE, 16000, 30.0, ladder_equilibration(0.5), 701)]
+    # the same x as zeta0 = 1 at F = 5000 from a force four times smaller, at half the intruder's speed:
+    # the F = 1000, zeta0 = 1 limit lies off the line through the others; is V ~ 20 too slow for the scaling?
+    points += [TrackPoint(0.8, 0.9, 0.5, LADDER_FORCE / 4, n, 40.0 if n < 64000 else 30.0, ladder_equilibration(0.5),
+                          701) for n in SLOW_PAIR_SIZES]
     return points
 
 
