@@ -113,7 +113,7 @@ if study.tilted:
     if lim:
         ax.errorbar(*map(np.array, zip(*lim)), fmt="k*-", ms=5, lw=0.8, label=r"$N\to\infty$ (three boxes or more)")
     forces = np.logspace(np.log10(800), np.log10(25000), 40)
-    ax.loglog(forces, [boltzmann_drag(SimulationParameters(packing_fraction=0.8, restitution=0.9, pulling_force=F))
+    ax.loglog(forces, [boltzmann_drag(SimulationParameters(packing_fraction=0.8, restitution=0.9, force=F))
                        for F in forces], "C5-.", lw=0.8, label="Boltzmann drag, cold host")
     ax.set_ylabel(r"$\zeta$ (tilted)")
     ax.legend(frameon=False, fontsize=5.5)

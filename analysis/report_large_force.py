@@ -70,7 +70,7 @@ if big:
         if lim[0].size:
             ax.errorbar(*lim, fmt="k*-", ms=5, lw=0.8, label=r"$N\to\infty$, justified limit")
         for enskog, style, name in ((True, "C3--", "Enskog"), (False, "C5-.", "Boltzmann")):
-            drag = [boltzmann_drag(SimulationParameters(packing_fraction=0.8, restitution=eps, pulling_force=F),
+            drag = [boltzmann_drag(SimulationParameters(packing_fraction=0.8, restitution=eps, force=F),
                                    enskog=enskog) for F in forces]
             ax.loglog(forces, drag, style, lw=0.8, label=f"{name} drag, cold host")
         ax.loglog(forces, kinetic.friction(forces, 1.0, M_INTRUDER, l0), "C7:", lw=0.8, label="paper's kinetic theory")

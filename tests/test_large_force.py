@@ -149,12 +149,12 @@ def test_host_size_plan_prices_the_size_and_length_a_cold_host_needs():
     other = dict(rec(99.0, 1000), parameters=dict(rec(99.0, 1000)["parameters"], pulling_force=5.0))
     records = [rec(2.5, 1000), rec(7.5, 1000), rec(30.0, 4000), other]
     # rates 1e-5, 3e-5, 3e-5 per disk and time unit: median 3e-5; the other force is not used
-    assert lf.cost_per_particle_time(records, pulling_force=100.0) == pytest.approx(3e-5)
+    assert lf.cost_per_particle_time(records, force=100.0) == pytest.approx(3e-5)
     (plan,) = lf.host_size_plan([row], records, excess=0.1, target_error=0.01)
     assert plan["size"] == pytest.approx(900 / (2 * 0.1 * 0.82))
     assert plan["duration"] == pytest.approx(200.0 * 16)  # 4 % -> 1 %: 16 times longer
     assert plan["cpu_hours"] == pytest.approx(3e-5 * plan["size"] * plan["duration"] / 3600)
-    assert math.isnan(lf.cost_per_particle_time(records, pulling_force=7.0))
+    assert math.isnan(lf.cost_per_particle_time(records, force=7.0))
 
 
 def _heated_row(phi, force, share, slope=0.0, eps=0.9, n=1001):

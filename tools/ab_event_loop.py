@@ -57,7 +57,7 @@ def grown_state(n: int, driven: bool, td: float, workload: str | None = None) ->
     if workload is not None:
         phi, force, slope = WORKLOADS[workload]
         p = SimulationParameters(packing_fraction=phi, restitution=0.9, bare_friction=1.0,
-                                 driving_temperature=calibrated_temperature(phi), pulling_force=force,
+                                 driving_temperature=calibrated_temperature(phi), force=force,
                                  pull_slope=slope, particles=n, intruder=True, duration=1.0, equilibration=0.5,
                                  seed=1, growth_rate=0.02)
     else:

@@ -42,10 +42,10 @@ REPO = Path(__file__).resolve().parents[1]
 
 #: a tiny run (30 disks, 2.5 time units): its flags; each case changes one thing
 TINY = {"--packing-fraction": "0.3", "--restitution": "0.9", "--bare-friction": "1", "--driving-temperature": "1",
-        "--pulling-force": "5", "--particles": "30", "--duration": "2", "--equilibration": "0.5", "--seed": "1"}
+        "--force": "5", "--particles": "30", "--duration": "2", "--equilibration": "0.5", "--seed": "1"}
 #: a run long enough to be interrupted in its measurement stage (~10-30 s)
 LONG = {"--packing-fraction": "0.6", "--restitution": "0.8", "--bare-friction": "1", "--driving-temperature": "1.3",
-        "--pulling-force": "2", "--particles": "600", "--duration": "60", "--equilibration": "2", "--seed": "5"}
+        "--force": "2", "--particles": "600", "--duration": "60", "--equilibration": "2", "--seed": "5"}
 MCT = ["mct-friction", "--sigma", "-0.3", "--v-a", "5", "--closure", "linear", "--forces", "1,2"]
 #: seconds a case may take before it counts as a hang
 CASE_TIMEOUT = 300
@@ -133,7 +133,7 @@ def _checkpoint_arrays(ctx: Context, flags: dict | None = None) -> dict:
         "for _ in range(3):\n    run.step()\n"
         "write_checkpoint(Path(sys.argv[3]), checkpoint_key(p, p.driving_temperature), run)\n")
     params = dict(packing_fraction=0.3, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
-                  pulling_force=5.0, particles=30, duration=2.0, equilibration=0.5, seed=1, **(flags or {}))
+                  force=5.0, particles=30, duration=2.0, equilibration=0.5, seed=1, **(flags or {}))
     subprocess.run([sys.executable, "-c", code, str(ctx.clone / "src"), repr(params), str(out)], check=True,
                    env=ctx.env, cwd=ctx.tmp, capture_output=True, timeout=CASE_TIMEOUT)
     with np.load(out) as d:
@@ -217,7 +217,7 @@ def checkpoint_cases() -> list[Case]:
 # ---------------------------------------------------------------- bad flags and values
 BAD_VALUES = ("nan", "inf", "-1", "1e308", "abc", "")
 SIM_VALUE_FLAGS = ("--packing-fraction", "--restitution", "--bare-friction", "--driving-temperature",
-                   "--pulling-force", "--particles", "--small-fraction", "--duration", "--equilibration", "--seed",
+                   "--force", "--particles", "--small-fraction", "--duration", "--equilibration", "--seed",
                    "--kick-interval", "--pull-slope")
 
 
@@ -288,9 +288,9 @@ def value_cases() -> list[Case]:
 
 def conflict_cases() -> list[Case]:
     return [
-        Case("conflicting flags", "--no-intruder --pulling-force 5", sim({}, "--no-intruder"), (2,), "pulling_force"),
+        Case("conflicting flags", "--no-intruder --force 5", sim({}, "--no-intruder"), (2,), "force"),
         Case("conflicting flags", "--no-intruder --pull-slope 0.5",
-             sim({"--pulling-force": "0"}, "--no-intruder", "--pull-slope", "0.5"), (2,), "pull_slope"),
+             sim({"--force": "0"}, "--no-intruder", "--pull-slope", "0.5"), (2,), "pull_slope"),
         Case("conflicting flags", "--bare-friction 0 --driving-temperature 2",
              sim({"--bare-friction": "0", "--driving-temperature": "2"}), (2,), "driving_temperature"),
         Case("conflicting flags", "--duration twice", sim({}, "--duration", "5"), (2,), "--duration"),
@@ -298,7 +298,11 @@ def conflict_cases() -> list[Case]:
         Case("conflicting flags", "--json twice", sim({}, "--json", "--json"), (2,), "--json"),
         Case("conflicting flags", "mct --sigma twice", [*MCT, "--sigma", "0"], (2,), "--sigma"),
         Case("conflicting flags", "campaign --status twice", ["campaign", "--status", "--status"], (2,), "--status"),
-        Case("conflicting flags", "--force without --out", sim({}, "--force"), (2,), "--force"),
+        Case("conflicting flags", "--overwrite without --out", sim({}, "--overwrite"), (2,), "--overwrite"),
+        Case("conflicting flags", "the old --pulling-force", sim({"--force": None}, "--pulling-force", "5"), (2,),
+             "--force"),
+        Case("conflicting flags", "the old --force (overwrite) alone", sim({}, "--out", "old", "--force"), (2,),
+             "--overwrite"),
         Case("conflicting flags", "--restart without --out", sim({}, "--restart"), (2,), "--restart"),
         Case("conflicting flags", "--checkpoint-seconds without --out", sim({}, "--checkpoint-seconds", "5"), (2,),
              "--checkpoint-seconds"),
@@ -695,7 +699,7 @@ def estimate_case(ctx: Context):
         "import sys, time, json; sys.path.insert(0, sys.argv[1])\n"
         "from microrheology.simulator import SimulationParameters, simulate, cost\n"
         "p = SimulationParameters(packing_fraction=0.6, restitution=0.8, bare_friction=1.0, driving_temperature=1.3,"
-        " pulling_force=2.0, particles=600, duration=20.0, equilibration=2.0, seed=5)\n"
+        " force=2.0, particles=600, duration=20.0, equilibration=2.0, seed=5)\n"
         "simulate(p, show_progress=False)  # compiled\n"
         "t = time.process_time(); simulate(p, show_progress=False); t = time.process_time() - t\n"
         "print(json.dumps([cost.seconds(p)[0], t]))\n")

@@ -22,7 +22,9 @@ import tempfile
 
 import numpy as np
 
-#: (name, SimulationParameters keywords): short runs covering every event type and flight kind
+#: (name, SimulationParameters keywords under their stored names, which every tree reads:
+#: ``SimulationParameters.from_dict``, a tree from before it as keywords): short runs covering every
+#: event type and flight kind
 RUNS = (("elastic", dict(packing_fraction=0.8, restitution=1.0, bare_friction=0.0, intruder=False, particles=400,
                          duration=3.0, equilibration=1.0, seed=11)),
         ("driven", dict(packing_fraction=0.8, restitution=0.9, driving_temperature=1.5, intruder=False,
@@ -47,8 +49,9 @@ CHECKOUT_KEYS = ("git", "created_utc")
 _CHILD = """
 import json, sys
 from microrheology.simulator import SimulationParameters, simulate
+make = getattr(SimulationParameters, "from_dict", None) or (lambda stored, **kw: SimulationParameters(**stored, **kw))
 for name, kw, out in json.loads(sys.argv[1]):
-    simulate(SimulationParameters(growth_rate=0.02, **kw), out=out, show_progress=False)
+    simulate(make(kw, growth_rate=0.02), out=out, show_progress=False)
 """
 
 

@@ -25,9 +25,11 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
 from microrheology.simulator import golden  # noqa: E402
+from microrheology.simulator.stored import to_stored  # noqa: E402
 
 #: what runs in the old worktree: today's golden.py loaded by path (it imports only numpy), the old
-#: engine's Run driven as ``run.run_to_end`` drives it
+#: engine's Run driven as ``run.run_to_end`` drives it, on today's golden runs under their stored
+#: names (argv[2], ``simulator.stored.to_stored``: the fields' names of the engines before the rename)
 RUNNER = r'''
 import importlib.util, io, json, sys
 import numpy as np
@@ -51,7 +53,7 @@ def run_to_end(p, resume_after):
     return run.results()
 
 out = {}
-for name, (kw, resume) in golden.GOLDEN_RUNS.items():
+for name, (kw, resume) in json.loads(sys.argv[2]).items():
     try:
         out[name] = golden.digest(*run_to_end(SimulationParameters(**kw), resume))
     except Exception as exc:  # an engine that cannot run it (a parameter it did not have)
@@ -96,8 +98,9 @@ def digests_at(commit: str) -> dict[str, str]:
         git("worktree", "add", "--detach", str(wt), commit)
         try:
             env = dict(os.environ, PYTHONPATH=str(wt / "src"), MICRORHEOLOGY_NUMBA_CACHE=str(Path(tmp) / "numba"))
-            res = subprocess.run([sys.executable, "-c", RUNNER, str(Path(golden.__file__))], cwd=wt, env=env,
-                                 capture_output=True, text=True)
+            runs = {name: [to_stored(kw), resume] for name, (kw, resume) in golden.GOLDEN_RUNS.items()}
+            res = subprocess.run([sys.executable, "-c", RUNNER, str(Path(golden.__file__)), json.dumps(runs)],
+                                 cwd=wt, env=env, capture_output=True, text=True)
             if res.returncode != 0:
                 raise RuntimeError(f"golden runs at {commit[:10]} failed:\n{res.stderr[-2000:]}")
             return json.loads(res.stdout.strip().splitlines()[-1])

@@ -80,7 +80,7 @@ def theories(phi: float, force: float, particles: int) -> dict[str, float]:
     """The cold-host frictions (paper's kinetic theory, Boltzmann, Enskog) at one state point,
     with the densities of a box of ``particles`` disks."""
     return cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=REFERENCE_RESTITUTION,
-                                                    pulling_force=force,
+                                                    force=force,
                                                     particles=particles))
 
 

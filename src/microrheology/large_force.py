@@ -34,6 +34,7 @@ from typing import Sequence
 import numpy as np
 
 from microrheology.campaign.point import AXIAL_SLOPE, BARE_FRICTION, PACKING_FRACTION, StatePoint
+from microrheology.simulator.stored import stored_value
 from microrheology.system import HOST_MASSES, SMALL_FRACTION
 
 
@@ -478,9 +479,9 @@ def set_up_share(records: Sequence[dict]) -> float:
 
 def cost_per_particle_time(records: Sequence[dict], **match) -> float:
     """Median CPU seconds per disk and time unit (duration + equilibration) of the run records whose
-    parameters equal ``match`` (e.g. packing_fraction=0.05, pulling_force=250.0); NaN if none."""
+    parameters equal ``match`` (e.g. packing_fraction=0.05, force=250.0); NaN if none."""
     rates = [r["wall_seconds"] / (p["particles"] * (p["duration"] + p["equilibration"]))
-             for r in records if all((p := r["parameters"]).get(k) == v for k, v in match.items())]
+             for r in records if all(stored_value(p := r["parameters"], k, None) == v for k, v in match.items())]
     return float(np.median(rates)) if rates else math.nan
 
 
@@ -495,7 +496,7 @@ def host_size_plan(rows: Sequence[dict], records: Sequence[dict], excess: float 
         size = float(size_for_heating(r["force"], r["friction"], r["bare_friction"], excess))
         duration = r["simulated_time"] * (r["friction_error"] / r["friction"] / target_error) ** 2
         rate = cost_per_particle_time(records, packing_fraction=r["packing_fraction"],
-                                      restitution=r["restitution"], pulling_force=r["force"],
+                                      restitution=r["restitution"], force=r["force"],
                                       bare_friction=r["bare_friction"])
         out.append({"packing_fraction": r["packing_fraction"], "restitution": r["restitution"],
                     "force": r["force"], "friction": r["friction"], "particles": r["particles"],

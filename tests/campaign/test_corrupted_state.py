@@ -207,7 +207,7 @@ def test_quick_status_on_an_empty_cache_prices_every_point(tmp_path, monkeypatch
 
 # ---------------------------------------------------------------- calibrations
 TINY_HOST = dict(packing_fraction=0.3, restitution=0.9, bare_friction=1.0, driving_temperature="auto",
-                 pulling_force=5.0, particles=30, duration=20.0, equilibration=0.5)
+                 force=5.0, particles=30, duration=20.0, equilibration=0.5)
 
 
 def _no_measuring(*a, **k):

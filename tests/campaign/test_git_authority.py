@@ -92,7 +92,7 @@ def test_a_forged_record_is_refused_whatever_its_sha256sums_line_says(committed,
 
 
 def test_a_forged_committed_calibration_with_its_line_deleted_is_refused(full, tmp_path, monkeypatch):
-    key = calibration.calibration_key(SimulationParameters(**_tiny().parameters, seed=1))
+    key = calibration.calibration_key(SimulationParameters.from_dict(_tiny().parameters, seed=1))
     folder = tmp_path / "calibration"
     folder.mkdir()
     path = folder / calibration.file_name(key)

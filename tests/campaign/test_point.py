@@ -21,11 +21,11 @@ OTHER = {"packing_fraction": 0.5, "restitution": 0.7, "bare_friction": 2.0, "for
 
 
 def test_state_point_of_parameters_old_and_new():
-    old = SimulationParameters(pulling_force=5.0, particles=250).to_dict()
+    old = SimulationParameters(force=5.0, particles=250).to_dict()
     assert "pull_slope" not in old  # a record made before the tilted pull existed
     p = StatePoint.of(old)
     assert p == (0.8, 0.9, 1.0, 5.0, 250, 0.0) and p.is_axial()
-    tilted = StatePoint.of(SimulationParameters(pulling_force=5.0, particles=250, pull_slope=GOLDEN_SLOPE).to_dict())
+    tilted = StatePoint.of(SimulationParameters(force=5.0, particles=250, pull_slope=GOLDEN_SLOPE).to_dict())
     assert not tilted.is_axial() and tilted.pull_slope == GOLDEN_SLOPE
     assert sorted([tilted, p, StatePoint(0.8, 0.9, 1.0, 1.0, 250)]) == sorted(
         [tuple(tilted), tuple(p), (0.8, 0.9, 1.0, 1.0, 250, 0.0)])
@@ -37,11 +37,13 @@ def test_the_fields_are_the_tables_columns_and_the_simulators_parameters():
     fields = set(StatePoint._fields)
     parameters = {f.name for f in dataclasses.fields(SimulationParameters)}
     p = StatePoint(0.5, 0.7, 2.0, 7.0, 60, GOLDEN_SLOPE)
-    assert set(p.parameters()) <= parameters and StatePoint.of(p.parameters()) == p
+    assert fields <= parameters and StatePoint.of(p.parameters()) == p
+    assert p.parameters() == {k: v for k, v in SimulationParameters(**p._asdict()).to_dict().items() if k in
+                              p.parameters()}  # as a record stores them
     for name, columns in (("friction", tables.FRICTION_COLUMNS), ("runs", tables.RUN_COLUMNS)):
         assert fields <= set(columns), name
         # the other way round: a simulator parameter in a table is a state-point key (or named as measured)
-        as_columns = {c for c in columns if point.PARAMETER_NAMES.get(c, c) in parameters}
+        as_columns = {c for c in columns if c in parameters}
         assert as_columns - MEASURED_NOT_KEYS[name] == fields, name
     assert set(OTHER) == fields  # this test's own list follows the type
 

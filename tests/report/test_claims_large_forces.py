@@ -108,7 +108,7 @@ def dilute_table(values):
 
 def test_density_and_dilute_law_need_an_undisturbed_host(monkeypatch):
     def boltzmann(phi, f):
-        return cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=0.9, pulling_force=f,
+        return cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=0.9, force=f,
                                                         particles=16000))["Boltzmann"]
     table = dilute_table(boltzmann)
     monkeypatch.setattr(lf, "rate_ratios", lambda records: {})  # no box meets an undisturbed host
@@ -121,7 +121,7 @@ def test_density_and_dilute_law_need_an_undisturbed_host(monkeypatch):
     sys = lf.undisturbed_sys(table, [], lf.DILUTE[0])
     assert set(sys) == set(lf.undisturbed_values(table, [], lf.DILUTE[0])) and all(v >= 0 for v in sys.values())
     kt = dilute_table(lambda phi, f: cold_host_frictions(SimulationParameters(
-        packing_fraction=phi, restitution=0.9, pulling_force=f, particles=16000))["kinetic theory"])
+        packing_fraction=phi, restitution=0.9, force=f, particles=16000))["kinetic theory"])
     assert lf.dilute_law_claim(kt, [])[0].verdict == "yes"
     assert lf.density_infinite_claim(both(table), [])[0].verdict in ("yes", "no")  # decided once every phi has values
 

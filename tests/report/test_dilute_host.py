@@ -15,7 +15,7 @@ from microrheology.track import GOLDEN_SLOPE
 def run(ratio, phi=0.2, force=5000.0, n=16000, slope=0.0, seed=1, eq=10.0, v=50.0, t=100.0):
     params = dict(packing_fraction=phi, restitution=0.9, bare_friction=1.0, pulling_force=force, particles=n,
                   duration=t, equilibration=eq, pull_slope=slope, seed=seed)
-    p = SimulationParameters(**{k: x for k, x in params.items() if k != "seed"})
+    p = SimulationParameters.from_dict({k: x for k, x in params.items() if k != "seed"})
     summary = dict(intruder_velocity=v, simulated_time=t,
                    intruder_collisions=ratio * t * boltzmann_collision_rate(p, v))
     return dict(key=f"{phi}-{force}-{n}-{slope}-{seed}", parameters=params, summary=summary, wall_seconds=3600.0)

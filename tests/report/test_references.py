@@ -35,7 +35,7 @@ def test_virial_collision_rate():
 
 def dilute(**kw):
     base = dict(packing_fraction=0.02, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
-                pulling_force=1000.0, particles=2000, duration=1.0)
+                force=1000.0, particles=2000, duration=1.0)
     return SimulationParameters(**dict(base, **kw))
 
 
@@ -80,7 +80,7 @@ def test_collision_rate_is_density_times_cross_section_times_speed():
 def test_kinetic_theory_friction_uses_the_box_free_path_and_the_intruder_mass():
     """The paper's theory at large force tends to its ballistic law sqrt(2 M F / l0), with l0 from
     the box's host densities and M = 4; the three cold-host theories come in a fixed order."""
-    p = dilute(pulling_force=1e7)
+    p = dilute(force=1e7)
     n, r, _ = references.host_species(p)
     l0 = 1.0 / sum(na * 2 * (2.0 + ra) for na, ra in zip(n, r))
     assert references.kinetic_theory_friction(p) == pytest.approx(math.sqrt(2 * 4.0 * 1e7 / l0), rel=1e-3)

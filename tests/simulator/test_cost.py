@@ -15,7 +15,7 @@ KICKS = 50.0  # per particle and time unit: kick_interval 0.02
 
 
 def params(**kw) -> SimulationParameters:
-    base = dict(packing_fraction=0.8, restitution=0.9, bare_friction=1.0, pulling_force=250.0, particles=1000,
+    base = dict(packing_fraction=0.8, restitution=0.9, bare_friction=1.0, force=250.0, particles=1000,
                 duration=200.0, equilibration=50.0)
     return SimulationParameters(**{**base, **kw})
 
@@ -56,10 +56,10 @@ def test_a_resumed_run_counts_its_events_but_not_its_seconds():
     """A resumed run's record times only its last process: its events count, its seconds do not
     (here they would set the price at a tenth)."""
     timed = [record(per_event=3e-7, key=str(i)) for i in range(5)]
-    resumed = record(measured=90.0, before=40.0, per_event=3e-7, resumed=True, pulling_force=5000.0, key="r")
+    resumed = record(measured=90.0, before=40.0, per_event=3e-7, resumed=True, force=5000.0, key="r")
     assert math.isnan(cost.Observation.of(resumed).seconds_per_event)
     m = model(*timed, *[dict(resumed, key=f"r{i}") for i in range(6)])
-    p = params(pulling_force=5000.0)
+    p = params(force=5000.0)
     assert m.seconds(p)[0] == pytest.approx(expected(p, 90.0, 40.0, 3e-7))
     assert m.sizes == [(1000, pytest.approx(3e-7), 5)]
 
@@ -88,7 +88,7 @@ def test_a_state_point_without_runs_is_scaled_along_the_parameters_it_differs_in
         assert estimate == pytest.approx(expected(p, 30.0 * 2.0, 20.0 * 3.0, 3e-7))
         assert "zeta0 1 F 250 N 1000" in basis and "scaled along bare_friction" in basis
     # another force has no line along it: the nearest state point's events, unscaled, and it says so
-    p = params(pulling_force=300.0)
+    p = params(force=300.0)
     estimate, basis = m.seconds(p)
     assert estimate == pytest.approx(expected(p, 30.0, 20.0, 3e-7)) and "scaled" not in basis
 
@@ -125,11 +125,11 @@ def test_the_committed_model_reads_the_complete_records_of_the_cache(tmp_path, m
 
 
 def test_the_state_point_is_the_campaigns():
-    """cost.POINT_PARAMETERS are campaign.point.StatePoint's fields under the simulator's names
-    (the simulator cannot import the campaign, which imports it)."""
-    from microrheology.campaign.point import PARAMETER_NAMES, StatePoint
+    """cost.POINT_PARAMETERS are campaign.point.StatePoint's fields (the simulator cannot import
+    the campaign, which imports it)."""
+    from microrheology.campaign.point import StatePoint
 
-    assert cost.POINT_PARAMETERS == tuple(PARAMETER_NAMES.get(k, k) for k in StatePoint._fields)
+    assert cost.POINT_PARAMETERS == StatePoint._fields
 
 
 #: divisions of a run's wall seconds by something that is not a constant (a rate) outside

@@ -23,6 +23,7 @@ import pytest
 from microrheology.simulator import SIMULATOR_VERSION, golden
 from microrheology.simulator.packing import INSERTION_PACKING
 from microrheology.simulator.parameters import SimulationParameters
+from microrheology.simulator.stored import to_stored
 from microrheology.simulator.fingerprint import engine_fingerprint, golden_digests
 from microrheology.simulator.run import run_to_end
 
@@ -38,7 +39,7 @@ def test_golden_runs_are_unchanged(digests):
         f"SIMULATOR_VERSION is {SIMULATOR_VERSION!r} but the golden digests are of version "
         f"{data['simulator_version']!r}: rewrite them with --write in the same commit as the bump")
     assert {k: tuple(v["parameters"].items()) for k, v in data["runs"].items()} == {
-        k: tuple(kw.items()) for k, (kw, _) in golden.GOLDEN_RUNS.items()}, \
+        k: tuple(to_stored(kw).items()) for k, (kw, _) in golden.GOLDEN_RUNS.items()}, \
         "the golden runs' parameters changed: rewrite golden.json"
     moved = {k: data["runs"][k]["numbers"] for k in digests if digests[k] != data["runs"][k]["sha256"]}
     assert not moved, (f"the engine's outputs changed in the golden runs {sorted(moved)} (committed numbers "
@@ -105,7 +106,7 @@ if __name__ == "__main__":
     runs = {}
     for name, (kw, resume) in golden.GOLDEN_RUNS.items():
         s, a = run_to_end(SimulationParameters(**kw), resume)
-        runs[name] = {"parameters": kw, "resume_after_chunks": resume, "sha256": golden.digest(s, a),
+        runs[name] = {"parameters": to_stored(kw), "resume_after_chunks": resume, "sha256": golden.digest(s, a),
                       "numbers": {k: s[k] for k in golden.DYNAMICAL}}
     today = {k: v["sha256"] for k, v in runs.items()}
     # an alias stays only while its engine's outputs are today's (else its records are verified statistically)

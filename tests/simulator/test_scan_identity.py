@@ -138,10 +138,10 @@ def test_local_psi6_is_the_linked_list_walk_bit_for_bit(k):
 def _states():
     """Run states after the growth and a little dynamics: dense with the pulled intruder (along x and
     tilted), dilute, a box narrower than the intruder's stencil, a growing packing (s < 1)."""
-    cases = (dict(packing_fraction=0.8, pulling_force=250.0, particles=600),
-             dict(packing_fraction=0.8, pulling_force=20000.0, pull_slope=0.618, particles=300),
-             dict(packing_fraction=0.05, pulling_force=1000.0, pull_slope=0.618, particles=200),
-             dict(packing_fraction=0.5, pulling_force=5.0, particles=12),
+    cases = (dict(packing_fraction=0.8, force=250.0, particles=600),
+             dict(packing_fraction=0.8, force=20000.0, pull_slope=0.618, particles=300),
+             dict(packing_fraction=0.05, force=1000.0, pull_slope=0.618, particles=200),
+             dict(packing_fraction=0.5, force=5.0, particles=12),
              dict(packing_fraction=0.8, intruder=False, particles=200))
     out = []
     for kw in cases:

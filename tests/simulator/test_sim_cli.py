@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 ARGS = ["--packing-fraction", "0.5", "--restitution", "0.9", "--bare-friction", "1", "--driving-temperature", "1.2",
-        "--pulling-force", "3", "--particles", "150", "--duration", "5", "--equilibration", "1", "--seed", "3"]
+        "--force", "3", "--particles", "150", "--duration", "5", "--equilibration", "1", "--seed", "3"]
 
 REQUIRED = ("particles", "simulated_time", "collisions", "kicks", "wall_seconds", "collisions_per_second",
             "temperature", "compressibility_factor", "collision_rate_per_particle", "intruder_velocity",
@@ -42,7 +42,7 @@ def test_json_summary_and_files(tmp_path):
 
 
 def test_no_intruder_gives_null_friction():
-    host = ARGS[:ARGS.index("--pulling-force")] + ARGS[ARGS.index("--particles"):-6]  # no pull: no intruder
+    host = ARGS[:ARGS.index("--force")] + ARGS[ARGS.index("--particles"):-6]  # no pull: no intruder
     r = cli(*host, "--no-intruder", "--duration", "2", "--equilibration", "0", "--json")
     assert r.returncode == 0, r.stderr
     rec = json.loads(r.stdout.strip().splitlines()[-1])
@@ -53,7 +53,8 @@ def test_no_intruder_gives_null_friction():
     ("--packing-fraction", "0", "packing"), ("--packing-fraction", "0.95", "packing"),
     ("--packing-fraction", "nan", "packing"), ("--restitution", "1.5", "restitution"),
     ("--restitution", "-0.2", "restitution"), ("--bare-friction", "-1", "bare"), ("--particles", "-3", "particles"),
-    ("--driving-temperature", "nan", "driving"), ("--pulling-force", "nan", "pulling"),
+    ("--driving-temperature", "nan", "driving"), ("--driving-temperature", "abc", "driving-temperature must be 'auto'"),
+    ("--force", "nan", "force"),
 ])
 def test_bad_input_one_line_exit_2(flag, value, name):
     args = list(ARGS)
@@ -70,7 +71,7 @@ def test_bad_input_one_line_exit_2(flag, value, name):
 def test_resume_after_kill_is_bit_identical(tmp_path):
     """SIGKILL a run after it wrote a checkpoint; rerunning finishes it with identical output."""
     args = ["--packing-fraction", "0.6", "--restitution", "0.8", "--bare-friction", "1", "--driving-temperature", "1.3",
-            "--pulling-force", "2", "--particles", "600", "--duration", "60", "--equilibration", "2", "--seed", "5"]
+            "--force", "2", "--particles", "600", "--duration", "60", "--equilibration", "2", "--seed", "5"]
     ref = cli(*args, "--out", str(tmp_path / "ref"), "--json")
     assert ref.returncode == 0, ref.stderr
     env = dict(os.environ, MICRORHEOLOGY_PROGRESS="0", MICRORHEOLOGY_CHECKPOINT_SECONDS="0")

@@ -69,3 +69,22 @@ def test_an_unknown_measurement_is_refused_by_the_parser(capsys):
     with pytest.raises(SystemExit) as exc:
         main([*CLI_TINY, "--measure", "mapz"])
     assert exc.value.code == 2 and "invalid choice: 'mapz'" in capsys.readouterr().err
+
+
+def test_the_renamed_flags_fail_naming_what_they_are_now(tmp_path, no_run, capsys):
+    """``--pulling-force`` became ``--force``, and ``--force`` (recompute a complete --out) became
+    ``--overwrite``: a command line of before fails with what to write now, never runs or overwrites."""
+    old = [a if a != "--force" else "--pulling-force" for a in CLI_TINY]
+    with pytest.raises(SystemExit) as exc:
+        main(old)
+    assert exc.value.code == 2 and "--pulling-force is now --force" in capsys.readouterr().err
+    out = tmp_path / "run"
+    with pytest.raises(SystemExit) as exc:
+        main([*CLI_TINY, "--out", str(out), "--force"])
+    err = capsys.readouterr().err
+    assert exc.value.code == 2 and "argument --force: expected one argument" in err and "--overwrite" in err
+    assert not list(tmp_path.iterdir())
+    at = CLI_TINY.index("--force")
+    args = build_parser().parse_args([*CLI_TINY[:at], "--force=-7", *CLI_TINY[at + 2:], "--out", str(out),
+                                      "--overwrite"])
+    assert args.overwrite and parameters(args).force == -7.0

@@ -61,13 +61,13 @@ def test_a_list_flag_may_repeat_and_a_repeated_flag_is_one_line(capsys, no_run):
 
 
 #: a value other than the default for each input with ``Input.needs``, and what takes the need away
-NEEDLESS = {"pulling_force": (5.0, dict(intruder=False)), "pull_slope": (0.5, dict(intruder=False, pulling_force=0.0)),
+NEEDLESS = {"force": (5.0, dict(intruder=False)), "pull_slope": (0.5, dict(intruder=False, force=0.0)),
             "driving_temperature": (2.0, dict(bare_friction=0.0))}
 
 
 @pytest.mark.parametrize("name", sorted(n for n, inp in INPUTS.items() if inp.needs))
 def test_an_input_that_would_be_ignored_is_refused(name):
-    """Conflicting inputs (``--no-intruder --pulling-force 5`` ran a host without a pull): every
+    """Conflicting inputs (``--no-intruder --force 5`` ran a host without a pull): every
     input with ``needs`` is refused, naming both, when what it acts on is missing."""
     assert set(NEEDLESS) == {n for n, inp in INPUTS.items() if inp.needs}  # each one of the family
     value, without = NEEDLESS[name]
@@ -80,7 +80,7 @@ def test_an_input_that_would_be_ignored_is_refused(name):
 
 def test_no_intruder_with_a_pulling_force_is_one_line(capsys, no_run):
     assert main([*CLI_TINY, "--no-intruder"]) == 2  # CLI_TINY pulls with 5
-    assert capsys.readouterr().err.startswith("error: pulling_force = 5.0 acts only with the intruder")
+    assert capsys.readouterr().err.startswith("error: force = 5.0 acts only with the intruder")
 
 
 def test_simulate_given_a_dict_names_what_it_takes():
@@ -208,7 +208,7 @@ def test_a_sound_checkpoint_passes_the_check_and_resumes_bit_identically(tmp_pat
 
 # ---------------------------------------------------------------- Ctrl-C and SIGTERM
 LONG = ["--packing-fraction", "0.6", "--restitution", "0.8", "--bare-friction", "1", "--driving-temperature", "1.3",
-        "--pulling-force", "2", "--particles", "600", "--duration", "60", "--equilibration", "2", "--seed", "5"]
+        "--force", "2", "--particles", "600", "--duration", "60", "--equilibration", "2", "--seed", "5"]
 
 
 def _cli(*args):
@@ -312,13 +312,13 @@ def test_a_calibrated_driving_temperature_the_clock_cannot_honour_is_refused_bef
         simulate(SimulationParameters(**dict(TINY, driving_temperature="auto")), show_progress=False)
 
 
-def test_a_pull_so_strong_that_its_friction_overflows_names_pulling_force(capsys, no_run):
-    """``--pulling-force 1e308``: a ZeroDivisionError traceback in the clock check (the friction
+def test_a_pull_so_strong_that_its_friction_overflows_names_force(capsys, no_run):
+    """``--force 1e308``: a ZeroDivisionError traceback in the clock check (the friction
     overflowed to inf, the velocity F / zeta to 0); found by tools/adversarial_recount.py."""
     args = list(CLI_TINY)
-    args[args.index("--pulling-force") + 1] = "1e308"
+    args[args.index("--force") + 1] = "1e308"
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # an overflow warning was a second and third line
         assert main(args) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and err[0].startswith("error: pulling_force: the run's clock"), err
+    assert len(err) == 1 and err[0].startswith("error: force: the run's clock"), err

@@ -9,7 +9,7 @@ from microrheology.simulator import SimulationParameters, simulate
 
 def free_particle(force, kick_interval, duration=20000.0, seed=2):
     p = SimulationParameters(packing_fraction=0.01, restitution=0.9, bare_friction=1.0, driving_temperature=1.5,
-                             pulling_force=force, particles=1, intruder=True, duration=duration,
+                             force=force, particles=1, intruder=True, duration=duration,
                              equilibration=20.0, kick_interval=kick_interval, block_time=10.0, seed=seed)
     return simulate(p, show_progress=False).summary
 
@@ -55,7 +55,7 @@ def test_homogeneous_cooling_law():
 
 def small_driven(**kw):
     base = dict(packing_fraction=0.6, restitution=0.8, bare_friction=1.0, driving_temperature=1.3,
-                pulling_force=2.0, particles=120, duration=4.0, equilibration=1.0, seed=11)
+                force=2.0, particles=120, duration=4.0, equilibration=1.0, seed=11)
     base.update(kw)
     return simulate(SimulationParameters(**base), show_progress=False)
 
@@ -81,7 +81,7 @@ def test_same_seed_same_output_bit_for_bit():
     (dict(bare_friction=-1.0), "bare_friction"),
     (dict(particles=-5), "particles"),
     (dict(particles=0), "particles"),
-    (dict(pulling_force=math.nan), "pulling_force"),
+    (dict(force=math.nan), "force"),
     (dict(driving_temperature=math.inf), "driving_temperature"),
     (dict(driving_temperature="hot"), "driving_temperature"),
     (dict(duration=0.0), "duration"),
@@ -94,7 +94,7 @@ def test_bad_input_names_the_parameter(kw, name):
 
 def test_negative_force_pulls_along_minus_x_with_positive_friction():
     s = simulate(SimulationParameters(packing_fraction=0.5, restitution=0.9, driving_temperature=1.0,
-                                      pulling_force=-50.0, particles=80, duration=20.0, equilibration=5.0,
+                                      force=-50.0, particles=80, duration=20.0, equilibration=5.0,
                                       seed=4), show_progress=False).summary
     assert s["intruder_velocity"] < -4 * s["intruder_velocity_error"]
     assert s["friction"] > 1.0  # at least the bare friction
@@ -110,7 +110,7 @@ def _resting_contact_run(min_bounce):
     from microrheology.simulator.run import Run
 
     p = SimulationParameters(packing_fraction=0.1, particles=2, restitution=0.1, bare_friction=0.0,
-                             pulling_force=1.0, duration=1.0, equilibration=1.0, seed=1, min_bounce=min_bounce)
+                             force=1.0, duration=1.0, equilibration=1.0, seed=1, min_bounce=min_bounce)
     run = Run(p, None)
     while run.stage < 1:
         run.step()
@@ -144,7 +144,7 @@ def test_zero_time_collision_cascade_raises_instead_of_hanging(monkeypatch):
 
 def test_resting_contact_floor_removes_the_cascade():
     """The same state point with the default floor runs through, with the floor in use and no overlap."""
-    p = SimulationParameters(restitution=0.1, pulling_force=0.5, particles=256, duration=8.0,
+    p = SimulationParameters(restitution=0.1, force=0.5, particles=256, duration=8.0,
                              equilibration=2.0, seed=1)
     s = simulate(p, show_progress=False).summary
     assert s["floor_collisions"] > 0
@@ -159,7 +159,7 @@ def _total_velocity(force, seed, duration=500.0):
     from microrheology.simulator.run import Run
 
     p = SimulationParameters(packing_fraction=0.3, restitution=0.8, bare_friction=1.0, driving_temperature=1.0,
-                             pulling_force=force, particles=40, duration=duration, equilibration=20.0, seed=seed)
+                             force=force, particles=40, duration=duration, equilibration=20.0, seed=seed)
     run = Run(p, 1.0)
     st = run.st
 
@@ -192,7 +192,7 @@ def test_free_particle_pulled_along_a_tilted_direction():
     pull vanishes within its error, and the friction is F/<v . e_F>."""
     s_golden = (math.sqrt(5.0) - 1.0) / 2.0
     p = SimulationParameters(packing_fraction=0.01, restitution=0.9, bare_friction=1.0, driving_temperature=1.5,
-                             pulling_force=3.0, particles=1, duration=20000.0, equilibration=20.0,
+                             force=3.0, particles=1, duration=20000.0, equilibration=20.0,
                              block_time=10.0, seed=2, pull_slope=s_golden)
     s = simulate(p, show_progress=False).summary
     v, err = s["intruder_velocity"], s["intruder_velocity_error"]
@@ -203,9 +203,9 @@ def test_free_particle_pulled_along_a_tilted_direction():
 
 
 def test_tilted_pull_enters_the_parameters_only_when_not_along_x():
-    base = SimulationParameters(pulling_force=5.0)
+    base = SimulationParameters(force=5.0)
     assert "pull_slope" not in base.to_dict()
-    assert SimulationParameters(pulling_force=5.0, pull_slope=0.5).to_dict()["pull_slope"] == 0.5
+    assert SimulationParameters(force=5.0, pull_slope=0.5).to_dict()["pull_slope"] == 0.5
     with pytest.raises(ValueError, match="pull_slope"):
         SimulationParameters(pull_slope=float("nan")).validate()
     with pytest.raises(ValueError, match="pull_slope"):
@@ -216,7 +216,7 @@ def test_dense_tilted_run_pulls_along_e_f():
     """phi = 0.5, F = 200 along the golden slope: the intruder moves along e_F, not along x, and the
     run is bit-reproducible."""
     s_golden = (math.sqrt(5.0) - 1.0) / 2.0
-    p = SimulationParameters(packing_fraction=0.5, restitution=0.9, driving_temperature=1.0, pulling_force=200.0,
+    p = SimulationParameters(packing_fraction=0.5, restitution=0.9, driving_temperature=1.0, force=200.0,
                              particles=200, duration=10.0, equilibration=2.0, seed=4, pull_slope=s_golden)
     a = simulate(p, show_progress=False)
     b = simulate(p, show_progress=False)

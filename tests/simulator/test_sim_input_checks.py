@@ -43,9 +43,9 @@ def test_corrupt_checkpoint_is_named_and_restart_discards_it(tmp_path, monkeypat
     assert (tmp_path / "run.json").exists() and not ck.exists()
 
 
-@pytest.mark.parametrize("flags", [["--force"], ["--restart"], ["--checkpoint-seconds", "5"]])
+@pytest.mark.parametrize("flags", [["--overwrite"], ["--restart"], ["--checkpoint-seconds", "5"]])
 def test_flags_that_act_on_out_are_refused_without_it(flags, no_run, capsys):
-    """``simulate ... --checkpoint-seconds 5`` (or --force, --restart) without --out: exit 0, no word."""
+    """``simulate ... --checkpoint-seconds 5`` (or --overwrite, --restart) without --out: exit 0, no word."""
     assert main([*CLI_TINY, *flags]) == 2
     err = capsys.readouterr().err
     assert err.startswith(f"error: {flags[0]} needs --out") and len(err.strip().splitlines()) == 1
@@ -107,12 +107,12 @@ def test_seed_is_below_2_to_the_64():
 def test_negative_numbers_in_any_notation_are_values_and_the_options_are_described(capsys):
     """argparse took -5 but not -inf or -1e3 ("expected one argument")."""
     args = build_parser().parse_args(["simulate", "--packing-fraction", "0.8", "--restitution", "0.9",
-                                      "--bare-friction", "1", "--pulling-force", "-1e3"])
-    assert args.pulling_force == -1000.0
+                                      "--bare-friction", "1", "--force", "-1e3"])
+    assert args.force == -1000.0
     args = list(CLI_TINY)
-    args[args.index("--pulling-force") + 1] = "-inf"
+    args[args.index("--force") + 1] = "-inf"
     assert main(args) == 2
-    assert "pulling_force must be a finite number" in capsys.readouterr().err
+    assert "force must be a finite number" in capsys.readouterr().err
     sub = build_parser()._subparsers._group_actions[0].choices["simulate"]
     assert sub.description and "checkpoint" in sub.description
     assert next(a for a in sub._actions if a.dest == "seed").help

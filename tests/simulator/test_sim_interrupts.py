@@ -95,7 +95,7 @@ def test_a_sigint_the_caller_ignores_stays_ignored(monkeypatch):
 
 # ---------------------------------------------------------------- where it failed: while numba compiles
 LONG = ["--packing-fraction", "0.6", "--restitution", "0.8", "--bare-friction", "1", "--driving-temperature", "1.3",
-        "--pulling-force", "2", "--particles", "600", "--duration", "60", "--equilibration", "2", "--seed", "5"]
+        "--force", "2", "--particles", "600", "--duration", "60", "--equilibration", "2", "--seed", "5"]
 #: the compiled kernels (numba index files) in the fresh cache before the signal: compilation is under
 #: way and goes on (a run compiles ~30; in trials on the code before the fix, signals at 5-12 were
 #: dropped in an llvmlite finalizer in some runs)

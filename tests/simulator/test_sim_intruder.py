@@ -17,7 +17,7 @@ from microrheology.simulator import SimulationParameters, simulate
 
 def run(**kw):
     base = dict(packing_fraction=0.8, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
-                pulling_force=5000.0, particles=300, duration=10.0, equilibration=3.0, seed=7)
+                force=5000.0, particles=300, duration=10.0, equilibration=3.0, seed=7)
     base.update(kw)
     return simulate(SimulationParameters(**base), show_progress=False).summary
 
@@ -45,7 +45,7 @@ def test_dilute_intruder_against_boltzmann_drag():
     more than their batch-means error bars, hence 200 time units and a 10 percent criterion here.
     """
     p = SimulationParameters(packing_fraction=0.02, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
-                             pulling_force=1000.0, particles=2000, duration=200.0, equilibration=5.0, seed=3)
+                             force=1000.0, particles=2000, duration=200.0, equilibration=5.0, seed=3)
     s = simulate(p, show_progress=False).summary
     zb = boltzmann_friction(p)
     assert s["max_overlap"] < 1e-9
@@ -59,7 +59,7 @@ def test_auto_driving_gives_unit_temperature_at_phi_08():
     The grown packing relaxes slowly at phi = 0.8: after 4 time units T is still ~1.5 percent low,
     after 30 it is 1.00 with a packing-to-packing spread of 0.7 percent at N = 1000 (1.7 at N = 500).
     """
-    s = run(driving_temperature="auto", pulling_force=0.0, particles=1000, duration=10.0, equilibration=30.0,
+    s = run(driving_temperature="auto", force=0.0, particles=1000, duration=10.0, equilibration=30.0,
             seed=21)
     assert s["temperature"] == pytest.approx(1.0, rel=0.02)
     assert s["driving_temperature"] > 1.0
@@ -74,7 +74,7 @@ def test_collision_partner_temperature_in_equilibrium_is_the_collision_weighted_
     disks; the equilibrium contact distribution is Maxwellian). With v = -(mu/m) u + eta
     (u = V - v, eta independent of u), <m |v|^2 |u|> / (2 <|u|>) gives exactly
     T_partner = T (m + 3 M / 2) / (m + M) = 1.4 T, not T: a check of the sampling, not of physics."""
-    p = SimulationParameters(packing_fraction=0.5, restitution=1.0, bare_friction=0.0, pulling_force=0.0,
+    p = SimulationParameters(packing_fraction=0.5, restitution=1.0, bare_friction=0.0, force=0.0,
                              particles=300, small_fraction=1.0, duration=3000.0, equilibration=20.0, seed=11)
     s = simulate(p, show_progress=False).summary
     m, big_m = 1.0, 4.0
@@ -132,7 +132,7 @@ def test_fresh_partners_in_a_dilute_host_exclude_the_rehits_and_are_still_hot():
     here: host T 2.3, partners 52, fresh partners 34, 86 % of the hits fresh; at N = 16000 the host
     is at 1.3 and the fresh partners at 47): disks set moving by the intruder's recoils, which
     no box size removes (report, dilute hosts)."""
-    s = run(packing_fraction=0.05, pulling_force=250.0, particles=4000, duration=40.0, equilibration=5.0)
+    s = run(packing_fraction=0.05, force=250.0, particles=4000, duration=40.0, equilibration=5.0)
     print({k: s[k] for k in ("temperature", "collision_partner_temperature", "fresh_partner_temperature",
                              "fresh_partner_fraction", "intruder_collisions")})
     assert s["intruder_collisions"] > 100

@@ -24,12 +24,12 @@ def test_every_planned_task_of_the_campaign_validates():
     for quick in (False, True):
         for tasks in plan(quick=quick).values():
             for t in tasks:
-                SimulationParameters(**t.parameters, seed=t.seed).validate()
+                SimulationParameters.from_dict(t.parameters, seed=t.seed).validate()
 
 
 @pytest.mark.parametrize("kw, name", [
-    (dict(pulling_force=1e15), "pulling_force"),      # ran forever
-    (dict(pulling_force=-1e300), "pulling_force"),
+    (dict(force=1e15), "force"),      # ran forever
+    (dict(force=-1e300), "force"),
     (dict(equilibration=1e300), "equilibration"),     # ran forever
     (dict(duration=1e9), "duration"),                 # blamed sample_interval, which simulate has no flag for
     (dict(driving_temperature=1e300), "driving_temperature"),  # SimulationStuckError after 10 s
@@ -48,7 +48,7 @@ def test_inputs_the_simulator_cannot_honour_are_refused_naming_the_parameter(kw,
 
 
 @pytest.mark.parametrize("flag, value, name", [
-    ("--pulling-force", "1e15", "pulling_force"), ("--equilibration", "1e300", "equilibration"),
+    ("--force", "1e15", "force"), ("--equilibration", "1e300", "equilibration"),
     ("--duration", "1e9", "duration"), ("--kick-interval", "1e300", "kick_interval"),
     ("--bare-friction", "1e300", "bare_friction"), ("--packing-fraction", "1e-300", "packing_fraction"),
     ("--driving-temperature", "1e300", "driving_temperature")])
@@ -80,7 +80,7 @@ def test_the_command_line_offers_only_what_it_can_change(no_run, capsys):
 def test_long_but_possible_runs_are_allowed():
     """Refuse only what cannot work: a long run is not an error."""
     SimulationParameters(duration=1e6).validate()
-    SimulationParameters(pulling_force=1e9).validate()
+    SimulationParameters(force=1e9).validate()
     SimulationParameters(packing_fraction=1e-4, particles=1000).validate()
 
 
@@ -252,13 +252,13 @@ def test_simulate_json_names_the_engine_and_a_finished_out_is_not_redone(tmp_pat
         m.setattr(simulation, "Run", lambda *a, **k: pytest.fail("recomputed a complete run"))
         assert main([*CLI_TINY, "--out", out, "--json"]) == 0
         captured = capsys.readouterr()
-        assert "complete" in captured.err and "--force" in captured.err
+        assert "complete" in captured.err and "--overwrite" in captured.err
         assert json.loads(captured.out.strip().splitlines()[-1]) == rec
         other = [*CLI_TINY[:-1], "2"]  # seed 2: another run
         assert main([*other, "--out", out]) == 2
         assert "other parameters" in capsys.readouterr().err
     before = (tmp_path / "run.json").stat().st_mtime_ns
-    assert main([*CLI_TINY, "--out", out, "--force"]) == 0
+    assert main([*CLI_TINY, "--out", out, "--overwrite"]) == 0
     assert (tmp_path / "run.json").stat().st_mtime_ns != before
 
 

@@ -44,7 +44,7 @@ def test_fields_from_the_sums():
 
 
 def test_maps_do_not_change_the_run():
-    kw = dict(packing_fraction=0.7, restitution=0.9, driving_temperature=1.0, pulling_force=300.0, particles=300,
+    kw = dict(packing_fraction=0.7, restitution=0.9, driving_temperature=1.0, force=300.0, particles=300,
               duration=2.0, equilibration=0.5, seed=9, pull_slope=track.GOLDEN_SLOPE)
     a = simulate(SimulationParameters(**kw), show_progress=False)
     b = simulate(SimulationParameters(**kw, measure=("maps",)), show_progress=False)

@@ -20,7 +20,7 @@ def test_registry_names_and_columns_are_unique():
 @pytest.mark.parametrize("slope", [0.0, GOLDEN_SLOPE])
 def test_backfill_from_the_arrays_equals_the_summary_of_a_run_made_now(slope):
     """For every measurement that backfills (stationarity, perpendicular error, lap time)."""
-    p = SimulationParameters(packing_fraction=0.6, restitution=0.9, driving_temperature=1.0, pulling_force=100.0,
+    p = SimulationParameters(packing_fraction=0.6, restitution=0.9, driving_temperature=1.0, force=100.0,
                              particles=150, duration=6.0, equilibration=1.0, seed=21, pull_slope=slope)
     r = simulate(p, show_progress=False)
     record = {"parameters": p.to_dict(), "summary": r.summary}
@@ -36,7 +36,7 @@ def test_backfill_from_the_arrays_equals_the_summary_of_a_run_made_now(slope):
 def test_lap_time_is_the_box_over_the_velocity_along_x():
     from microrheology.simulator.measurements.laps import lap_time
 
-    p = SimulationParameters(packing_fraction=0.6, restitution=0.9, driving_temperature=1.0, pulling_force=100.0,
+    p = SimulationParameters(packing_fraction=0.6, restitution=0.9, driving_temperature=1.0, force=100.0,
                              particles=150, duration=6.0, equilibration=1.0, seed=21, pull_slope=GOLDEN_SLOPE)
     r = simulate(p, show_progress=False).summary
     vx = r["intruder_velocity"] / math.hypot(1.0, GOLDEN_SLOPE) - r["intruder_velocity_perpendicular"] * GOLDEN_SLOPE \

@@ -72,7 +72,7 @@ def _advance_to(run, t_stop):
 @pytest.mark.parametrize("phi, eps, force, n", [(0.8, 0.7, 50.0, 150), (0.8, 0.1, 5000.0, 120),
                                                 (0.05, 0.9, 250.0, 60)])
 def test_lists_are_complete_mid_run(phi, eps, force, n):
-    p = SimulationParameters(packing_fraction=phi, restitution=eps, pulling_force=force, particles=n,
+    p = SimulationParameters(packing_fraction=phi, restitution=eps, force=force, particles=n,
                              driving_temperature=2.0, duration=1.0, equilibration=0.5, seed=3,
                              growth_rate=0.05, growth_chunk=1.0)
     run = Run(p, 2.0)

@@ -28,7 +28,7 @@ def test_henderson_and_virial_identity_large(phi):
 
 @pytest.mark.parametrize("eps", [0.9, 0.7, 0.1])
 def test_auto_driving_unit_temperature(eps):
-    p = SimulationParameters(packing_fraction=0.8, restitution=eps, pulling_force=0.0, particles=2000, intruder=False,
+    p = SimulationParameters(packing_fraction=0.8, restitution=eps, force=0.0, particles=2000, intruder=False,
                              duration=40.0, equilibration=50.0, seed=31)
     s = simulate(p, show_progress=False).summary
     print(f"eps={eps}: T_dr={s['driving_temperature']:.4f} T={s['temperature']:.4f}+-{s['temperature_error']:.4f} "
@@ -58,7 +58,7 @@ def test_kick_interval_halving(force, phi, n, duration, driving):
     for dt in (0.02, 0.01):
         runs = []
         for seed in HALVING_SEEDS:
-            p = SimulationParameters(packing_fraction=phi, restitution=0.9, pulling_force=force, particles=n,
+            p = SimulationParameters(packing_fraction=phi, restitution=0.9, force=force, particles=n,
                                      driving_temperature=driving, duration=duration, equilibration=10.0,
                                      seed=seed, kick_interval=dt)
             runs.append(simulate(p, show_progress=False).summary)
@@ -83,7 +83,7 @@ def test_dilute_intruder_boltzmann_large_host():
     ratios = []
     for seed in (2, 3):
         p = SimulationParameters(packing_fraction=0.02, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
-                                 pulling_force=1000.0, particles=16000, duration=60.0, equilibration=5.0, seed=seed)
+                                 force=1000.0, particles=16000, duration=60.0, equilibration=5.0, seed=seed)
         s = simulate(p, show_progress=False).summary
         ratios.append(s["friction"] / boltzmann_friction(p))
         print(f"dilute phi=0.02 N=16000 seed={seed}: zeta={s['friction']:.3f}+-{s['friction_error']:.3f} "

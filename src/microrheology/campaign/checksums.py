@@ -107,7 +107,7 @@ def made_now(records: Iterable[dict]) -> set[str]:
     for r in records:
         out.add(f"campaign/runs/{r['key']}.json")
         if r["parameters"].get("driving_temperature") == "auto":
-            key = calibration.calibration_key(SimulationParameters(**r["parameters"], seed=r["seed"]))
+            key = calibration.calibration_key(SimulationParameters.from_dict(r["parameters"], seed=r["seed"]))
             out.add(f"calibration/{calibration.file_name(key)}")
     return out
 

@@ -312,7 +312,7 @@ def _task(phi, eps, force, n, duration, equilibration, seed, bare_friction=BARE_
 
     p = SimulationParameters(packing_fraction=float(phi), restitution=float(eps),
                              bare_friction=float(bare_friction), driving_temperature="auto",
-                             pulling_force=float(force), particles=int(n), duration=float(duration),
+                             force=float(force), particles=int(n), duration=float(duration),
                              equilibration=float(equilibration), **extra)
     params = p.to_dict()
     params.pop("seed")
@@ -325,7 +325,7 @@ def run_seconds(parameters: dict, seed: int, model=None) -> float:
     given): what the plan sorts by and the status prices what is left with."""
     from microrheology.simulator import SimulationParameters, cost
 
-    return cost.seconds(SimulationParameters(**parameters, seed=seed), model)[0]
+    return cost.seconds(SimulationParameters.from_dict(parameters, seed=seed), model)[0]
 
 
 def task_seconds(task: Task, model=None) -> float:
@@ -529,4 +529,4 @@ def main_sweep_records(records: Iterable[dict], restitution: float | None = None
                 and (restitution is None or math.isclose(p.restitution, restitution)))
 
     sel = [r for r in records if main(StatePoint.of(r["parameters"]))]
-    return sorted(sel, key=lambda r: r["parameters"]["pulling_force"])
+    return sorted(sel, key=lambda r: StatePoint.of(r["parameters"]).force)

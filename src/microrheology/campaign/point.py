@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from typing import Mapping, NamedTuple
 
+from microrheology.simulator.stored import stored_value, to_stored
+
 PACKING_FRACTION = 0.8
 BARE_FRICTION = 1.0
 #: the restitution of the sweeps that vary something else (density, zeta0, box size, the track
@@ -17,9 +19,6 @@ REFERENCE_RESTITUTION = 0.9
 #: the pull slope of a pull along x, also of the runs recorded before the tilted pull existed
 #: (their parameters have no pull_slope)
 AXIAL_SLOPE = 0.0
-#: the simulator parameter of a state-point field where the two names differ (the parameter's name
-#: is part of every content key; the tables and the state point call it ``force``)
-PARAMETER_NAMES = {"force": "pulling_force"}
 
 
 def axial(pull_slope: float) -> bool:
@@ -51,28 +50,25 @@ class StatePoint(NamedTuple):
     def of(cls, parameters: Mapping) -> "StatePoint":
         """The state point of a run's parameters (``SimulationParameters.to_dict()``); a field with
         a default (the pull slope) takes it where the parameters lack it (older records)."""
-        return cls(*(_get(parameters, PARAMETER_NAMES.get(k, k), cls._field_defaults, k) for k in cls._fields))
+        return cls(*(stored_value(parameters, k, cls._field_defaults[k]) if k in cls._field_defaults
+                     else stored_value(parameters, k) for k in cls._fields))
 
     @classmethod
     def of_row(cls, row: Mapping) -> "StatePoint":
         """The state point of a table row (friction.csv, runs.csv: the column names are the fields)."""
-        return cls(*(_get(row, k, cls._field_defaults, k) for k in cls._fields))
+        return cls(*(row.get(k, cls._field_defaults[k]) if k in cls._field_defaults else row[k]
+                     for k in cls._fields))
 
     def is_axial(self) -> bool:
         """Pulled along x (``axial``), not along a tilted direction."""
         return axial(self.pull_slope)
 
     def parameters(self) -> dict:
-        """The simulator parameters of this state point (``of``'s inverse)."""
-        return {PARAMETER_NAMES.get(k, k): v for k, v in self._asdict().items()}
+        """The simulator parameters of this state point as they are stored (``of``'s inverse)."""
+        return to_stored(self._asdict())
 
     def label(self) -> str:
         """One line for people: phi 0.8 eps 0.9 zeta0 1 F 5 N 1000 (and ' tilted' off the x axis)."""
         return (f"phi {self.packing_fraction:g} eps {self.restitution:g} zeta0 {self.bare_friction:g} "
                 f"F {self.force:g} N {self.particles}{'' if self.is_axial() else ' tilted'}")
 
-
-def _get(mapping: Mapping, name: str, defaults: Mapping, field: str):
-    if field in defaults:
-        return mapping.get(name, defaults[field])
-    return mapping[name]

@@ -17,6 +17,7 @@ from microrheology.campaign.point import StatePoint
 from microrheology.campaign.tables import friction_rows, superseded_runs
 from microrheology.campaign.tasks import Task
 from microrheology.simulator import cost
+from microrheology.simulator.stored import stored_value
 
 #: the campaign's error target (README): a relative friction error of at most 5 percent at F >= 2;
 #: F < 2 is reported with the error it has
@@ -64,7 +65,7 @@ def status_report(plan: dict, records: list[dict], workers: int) -> str:
     status = plan_status(plan, records)
     old = superseded_runs(records, superseding_keys(plan))
     table = {StatePoint.of_row(r): r
-             for r in friction_rows([r for r in records if r["parameters"]["pulling_force"] > 0], old)}
+             for r in friction_rows([r for r in records if stored_value(r["parameters"], "force") > 0], old)}
     w = max([14] + [len(name) + 1 for name in plan])
     lines = [f"{'sweep':<{w}}{'planned':>8}{'cached':>8}{'CPU h':>9}{'CPU h left':>12}"]
     lines += [_sweep_line(name, [r for r in status if r["sweep"] == name], w) for name in plan]
@@ -91,7 +92,7 @@ def above_error_target(records: list[dict]) -> list[dict]:
     T (e / target)^2), ``extra_runs`` of the point's longest run length (with its longest
     equilibration), ``extra_cpu_hours`` as the cost model prices them on ``records``
     (``run_seconds``)."""
-    rows = friction_rows([r for r in records if r["parameters"]["pulling_force"] > 0])
+    rows = friction_rows([r for r in records if stored_value(r["parameters"], "force") > 0])
     model = cost.Model(cost.observations(records))
     groups: dict[StatePoint, list[dict]] = {}
     for r in records:

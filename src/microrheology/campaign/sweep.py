@@ -13,6 +13,7 @@ from typing import Sequence
 from microrheology.campaign import executors
 from microrheology.campaign.tasks import Task, load_valid, run_task
 from microrheology.provenance import progress
+from microrheology.simulator.stored import stored_value
 
 
 def run_sweep(tasks: Sequence[Task], cache_dir: str | os.PathLike, executor: cf.Executor | None = None,
@@ -72,9 +73,9 @@ def run_sweep(tasks: Sequence[Task], cache_dir: str | os.PathLike, executor: cf.
 def run_line(sweep: str, task: Task, record: dict, done: int, total: int, elapsed: float) -> str:
     """One progress line: state point, wall seconds, runs done / total of this sweep, ETA."""
     p = task.parameters
-    point = " ".join(f"{short} {p[k]:g}" for k, short in (("packing_fraction", "phi"), ("restitution", "eps"),
-                                                           ("bare_friction", "zeta0"), ("pulling_force", "F"),
-                                                           ("particles", "N")) if isinstance(p.get(k), (int, float)))
+    point = " ".join(f"{short} {v:g}" for k, short in (("packing_fraction", "phi"), ("restitution", "eps"),
+                                                         ("bare_friction", "zeta0"), ("force", "F"), ("particles", "N"))
+                     if isinstance(v := stored_value(p, k, None), (int, float)))
     wall = "FAILED" if record.get("failed") else f"{record.get('wall_seconds', float('nan')):.0f} s"
     eta = elapsed / done * (total - done)
     eta_text = f"{eta / 3600:.1f} h" if eta >= 3600 else f"{eta / 60:.0f} min" if eta >= 60 else f"{eta:.0f} s"

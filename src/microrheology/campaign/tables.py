@@ -27,6 +27,7 @@ from microrheology.provenance import atomic_write_text
 from microrheology.simulator import measurements
 from microrheology.simulator.measurements.motion import STATIONARITY_KEYS, friction
 from microrheology.simulator.observables import Z_STATIONARY
+from microrheology.simulator.stored import stored_value
 
 
 #: a state point fails the combined stationarity test if |Z| > this, Z = sum z_k / sqrt(n) over its
@@ -226,7 +227,7 @@ def correlator_rows(records: Iterable[dict], cache_dir: Path) -> list[dict]:
     """
     rows = []
     def key(p):
-        return p["packing_fraction"], p["restitution"], p["pulling_force"], p["particles"]
+        return p["packing_fraction"], p["restitution"], stored_value(p, "force"), p["particles"]
 
     for (phi, eps, force, n), group in sorted(_group(records, key).items()):
         grids: dict[tuple, list] = {}
@@ -252,7 +253,7 @@ def write_tables(records: list[dict], folder: Path, cache: Path, particles: int,
     """friction.csv (every cached run but those ``superseding`` reruns supersede: ``superseded_runs``),
     runs.csv (every cached run, the superseded flagged) and correlators.csv (phi = 0.8, zeta0 = 1,
     N = ``particles``, the friction sweep's N) in ``folder``."""
-    friction = complete([r for r in records if r["parameters"].get("pulling_force", 0) > 0], cache)
+    friction = complete([r for r in records if stored_value(r["parameters"], "force", 0) > 0], cache)
     old = superseded_runs(friction, superseding)
     out = [atomic_write_text(folder / TABLE_NAMES["friction"],
                              rows_to_csv(friction_rows(friction, old), FRICTION_COLUMNS)),

@@ -256,7 +256,7 @@ def simulate_point(parameters: dict, seed: int, out_stem: Path) -> dict:
     stem = Path(str(out_stem) + ".sim")
     # a calibration the full campaign needs is committed with it; any other run's goes to the user's cache
     committed = Path(out_stem).parent.resolve() == paths.FULL_CACHE.resolve()
-    result = simulate(SimulationParameters(**parameters, seed=seed), out=stem, show_progress=False,
+    result = simulate(SimulationParameters.from_dict(parameters, seed=seed), out=stem, show_progress=False,
                       calibrate_into=paths.calibration_dir() if committed else None)
     summary = {k: v for k, v in result.summary.items() if k != "provenance"}
     summary["files"] = [stem.name + ".npz", stem.name + ".json"]

@@ -1,6 +1,7 @@
 """``python -m microrheology simulate``: one event-driven run, summary as JSON."""
 from __future__ import annotations
 
+import argparse
 import json
 import sys
 
@@ -8,12 +9,41 @@ from microrheology.provenance import to_json
 
 
 def _driving(text: str):
+    """The driving temperature's text as a value: 'auto' or a number; any other text is left to
+    ``validate``, the one check of it (one line naming driving_temperature)."""
     if text == "auto":
         return "auto"
     try:
         return float(text)
     except ValueError:
-        raise ValueError(f"driving-temperature must be 'auto' or a number > 0, got {text!r}") from None
+        return text
+
+
+#: flags renamed when the force became ``--force``: the old spelling -> what it is now (argparse's
+#: one-line error naming it, never a run)
+RENAMED = {"--pulling-force": "--force (the pulling force)"}
+#: ``--force`` without a value, once "recompute a complete --out", now argparse's missing value:
+#: what to write instead (``_name_the_overwrite``)
+OVERWRITE_HINT = ("--force takes the pulling force (e.g. --force 5); to recompute a complete --out, "
+                  "overwriting it, write --overwrite")
+
+
+class _Renamed(argparse.Action):
+    """A flag that was renamed (``RENAMED``): argparse's one-line error, naming what it is now."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        parser.error(f"{option_string} is now {RENAMED[option_string]}")
+
+
+def _name_the_overwrite(parser) -> None:
+    """``--force`` without a value (the overwrite before it took the pulling force) is argparse's
+    "expected one argument" error, with what to write now (``OVERWRITE_HINT``)."""
+    plain = parser.error
+
+    def error(message):
+        plain(f"{message}: {OVERWRITE_HINT}" if message == "argument --force: expected one argument" else message)
+
+    parser.error = error
 
 
 def add_input_flags(p) -> None:
@@ -52,10 +82,14 @@ def register(subparsers) -> None:
                     "OUT.checkpoint.npz, which a rerun resumes. Units: R_s = m_s = 1, T = 1 at F_ex = 0. "
                     "Inputs are checked before anything is computed (exit code 2).")
     add_input_flags(p)
+    for old in RENAMED:
+        p.add_argument(old, action=_Renamed, nargs="?", help=argparse.SUPPRESS)
+    _name_the_overwrite(p)
     p.add_argument("--out", type=str, default=None,
                    help="write OUT.npz and OUT.json (together or not at all; checkpoint OUT.checkpoint.npz); "
-                        "if they hold this run already, say 'complete' and do nothing (see --force)")
-    p.add_argument("--force", action="store_true", help="recompute a run whose --out is complete, overwriting it")
+                        "if they hold this run already, say 'complete' and do nothing (see --overwrite)")
+    p.add_argument("--overwrite", action="store_true",
+                   help="recompute a run whose --out is complete, overwriting it")
     p.add_argument("--restart", action="store_true",
                    help="discard OUT.checkpoint.npz (e.g. a truncated one) instead of resuming from it")
     p.add_argument("--checkpoint-seconds", type=float, default=None, metavar="S",
@@ -80,11 +114,11 @@ def run(args) -> int:
     # each input checked once, here (``check_inputs``); an error offers only flags
     inputs = check_inputs(parameters(args), out=args.out, checkpoint_seconds=args.checkpoint_seconds,
                           fixed={name for name, inp in INPUTS.items() if not inp.flag})
-    if args.out is not None and not args.force:  # read after the checks: --out '' is one line naming out
+    if args.out is not None and not args.overwrite:  # read after the checks: --out '' is one line naming out
         done = finished(args.out, inputs.params)
         if done is not None:
             print(f"simulate: {args.out}.npz and {args.out}.json are complete (this run); nothing to do "
-                  "(--force recomputes it)", file=sys.stderr)
+                  "(--overwrite recomputes it)", file=sys.stderr)
             show(done, args.json)
             return 0
     result = run_checked(inputs, restart=args.restart)
@@ -95,7 +129,7 @@ def run(args) -> int:
 def needs_out(args) -> None:
     """The flags that act on --out's files need --out (``--checkpoint-seconds 5`` without it
     was accepted without a word)."""
-    given = {"--force": args.force, "--restart": args.restart,
+    given = {"--overwrite": args.overwrite, "--restart": args.restart,
              "--checkpoint-seconds": args.checkpoint_seconds is not None}
     for flag, on in given.items():
         if on and args.out is None:
@@ -115,7 +149,7 @@ def parameters(args):
 
 def finished(out: str, params) -> dict | None:
     """The summary in OUT.json if OUT.npz and OUT.json hold the run ``params`` (None if they are
-    not both there); a finished run with other parameters is an error (``--force`` overwrites)."""
+    not both there); a finished run with other parameters is an error (``--overwrite`` overwrites)."""
     from pathlib import Path
 
     stem = Path(out)
@@ -129,7 +163,7 @@ def finished(out: str, params) -> dict | None:
         return None  # unreadable: recomputed
     if made.get("parameters") != json.loads(to_json(params.to_dict())) or made.get("seed") != params.seed:
         raise ValueError(f"out: {meta} holds a finished run with other parameters; choose another --out, "
-                         "or --force to overwrite it")
+                         "or --overwrite to overwrite it")
     return summary
 
 

@@ -11,6 +11,7 @@ import numpy as np
 
 from microrheology import host_order as ho
 from microrheology.report import latex
+from microrheology.simulator.stored import stored_value
 
 NUMBERS = latex.MacroFile(("HORunsSmall", "HORunsLarge", "HOPsiSmall", "HOPsiLarge", "HOScaledSmall", "HOScaledLarge",
                            "HOLocal", "HOPsiEarly", "HOPsiLate", "HOLocalEarly", "HOLocalLate", "HOSnapshots", "HOXi",
@@ -29,7 +30,7 @@ def host_runs(records: Sequence[dict], n: int, min_duration: float = 0.0) -> lis
     of ``n`` disks lasting at least ``min_duration``."""
     return [r for r in records if (p := r["parameters"])["packing_fraction"] == 0.8
             and p["restitution"] == 0.9 and p["bare_friction"] == 1.0 and p.get("pull_slope", 0.0) == 0.0
-            and p["particles"] == n and p["pulling_force"] <= MAX_FORCE and p["duration"] >= min_duration]
+            and p["particles"] == n and stored_value(p, "force") <= MAX_FORCE and p["duration"] >= min_duration]
 
 
 def psi_values(runs: Sequence[dict]) -> np.ndarray:

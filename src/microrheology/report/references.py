@@ -64,7 +64,7 @@ def boltzmann_kappa(p: SimulationParameters, enskog: bool = False) -> float:
 
 def boltzmann_drag(p: SimulationParameters, enskog: bool = False) -> float:
     """Friction zeta = F/V of the intruder of ``p`` from F = zeta0 V + kappa V^2."""
-    return float(kinetic.boltzmann_friction(p.pulling_force, boltzmann_kappa(p, enskog), p.bare_friction))
+    return float(kinetic.boltzmann_friction(p.force, boltzmann_kappa(p, enskog), p.bare_friction))
 
 
 def boltzmann_collision_rate(p: SimulationParameters, speed: float) -> float:
@@ -85,7 +85,7 @@ def kinetic_theory_friction(p: SimulationParameters) -> float:
     free path 1 / sum_a n_a 2 (R_0 + R_a) in the host of ``p``."""
     radii, masses, intr = composition(p)
     n, r, _ = host_species(p)
-    return float(kinetic.friction(p.pulling_force, p.bare_friction, masses[intr], kinetic.free_path(n, radii[intr], r)))
+    return float(kinetic.friction(p.force, p.bare_friction, masses[intr], kinetic.free_path(n, radii[intr], r)))
 
 
 def cold_host_frictions(p: SimulationParameters) -> dict[str, float]:
@@ -102,5 +102,5 @@ def collision_rate_ratio(parameters: dict, summary: dict) -> float:
     v = summary["intruder_velocity"]
     if v is None or not (math.isfinite(v) and v > 0):  # None: a host-only run (stored as null)
         return math.nan
-    p = SimulationParameters(**{k: v for k, v in parameters.items() if k != "seed"})
+    p = SimulationParameters.from_dict({k: v for k, v in parameters.items() if k != "seed"})
     return summary["intruder_collisions"] / summary["simulated_time"] / boltzmann_collision_rate(p, v)

@@ -66,24 +66,24 @@ def free_particle(run: Callable = simulated) -> dict:
     """A free particle with friction and driving (exact OU kicks; dt = 1 would show the 0.5 percent
     splitting bias without the correction): its summary."""
     return run(SimulationParameters(packing_fraction=0.01, bare_friction=1.0, driving_temperature=1.5,
-                                    pulling_force=200.0, particles=1, duration=20000.0, equilibration=20.0,
+                                    force=200.0, particles=1, duration=20000.0, equilibration=20.0,
                                     kick_interval=1.0, block_time=10.0, seed=2)).summary
 
 
 def halving(run: Callable = simulated) -> dict:
     """The intruder at F = 5000 per kick interval of KICK_INTERVALS: its summary."""
     return {dt: run(SimulationParameters(packing_fraction=0.8, restitution=0.9, driving_temperature=1.0,
-                                         pulling_force=5000.0, particles=300, duration=10.0, equilibration=3.0,
+                                         force=5000.0, particles=300, duration=10.0, equilibration=3.0,
                                          seed=7, kick_interval=dt)).summary for dt in KICK_INTERVALS}
 
 
 def dilute(run: Callable = simulated) -> dict:
     """The dilute intruder (phi = 0.02, F = 1000) against the Boltzmann drag and collision rate."""
     p = SimulationParameters(packing_fraction=0.02, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
-                             pulling_force=1000.0, particles=2000, duration=200.0, equilibration=5.0, seed=3)
+                             force=1000.0, particles=2000, duration=200.0, equilibration=5.0, seed=3)
     s = run(p).summary
     return {"summary": s, "boltzmann": boltzmann_drag(p),
-            "rate_ratio": (s["intruder_collisions"] / p.duration) / boltzmann_collision_rate(p, p.pulling_force
+            "rate_ratio": (s["intruder_collisions"] / p.duration) / boltzmann_collision_rate(p, p.force
                                                                                              / s["friction"])}
 
 
@@ -92,7 +92,7 @@ def dilute_scan(run: Callable = simulated) -> dict:
     out = {}
     for n in SCAN_SIZES:
         q = SimulationParameters(packing_fraction=0.02, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
-                                 pulling_force=1000.0, particles=n, duration=60.0, equilibration=5.0, seed=2)
+                                 force=1000.0, particles=n, duration=60.0, equilibration=5.0, seed=2)
         s = run(q).summary
         out[n] = (s["friction"] / boltzmann_drag(q), s["friction_error"] / boltzmann_drag(q), s["temperature"])
     return out

@@ -190,7 +190,7 @@ def _measure(p, key: dict, host_summary) -> dict:
 
     def measure(td, seed, duration):
         q = SimulationParameters(packing_fraction=p.packing_fraction, restitution=p.restitution,
-                                 bare_friction=p.bare_friction, driving_temperature=td, pulling_force=0.0,
+                                 bare_friction=p.bare_friction, driving_temperature=td, force=0.0,
                                  particles=CALIBRATION_PARTICLES, small_fraction=p.small_fraction, intruder=False,
                                  duration=duration, equilibration=10.0, seed=seed,
                                  kick_interval=p.kick_interval, tc=p.tc)

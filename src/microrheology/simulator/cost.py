@@ -45,13 +45,14 @@ import numpy as np
 from microrheology import paths
 
 from .limits import growth_time
+from .stored import stored_value
 
 #: seconds per particle and time unit without any run record to go by (phi = 0.8, eps = 0.9,
 #: F = 250: the README example's CPU seconds, 11.1 s, over N (growth + equilibration + duration))
 DEFAULT_RATE = 3.5e-5
-#: the parameters that name a state point (``campaign.point.StatePoint``'s fields under the
-#: simulator's names; the force as its magnitude)
-POINT_PARAMETERS = ("packing_fraction", "restitution", "bare_friction", "pulling_force", "particles", "pull_slope")
+#: the parameters that name a state point (``campaign.point.StatePoint``'s fields; the force as
+#: its magnitude)
+POINT_PARAMETERS = ("packing_fraction", "restitution", "bare_friction", "force", "particles", "pull_slope")
 #: the bare friction an undriven host (zeta0 = 0) is compared at, on the logarithmic scale of zeta0
 ZETA0_FLOOR = 1e-3
 #: the fewest runs not resumed at one N whose median seconds per event is used (fewer: one run's
@@ -69,10 +70,10 @@ _WEIGHTS = (4.0, 4.0, 1.0, 1.0, 0.5, 1.0)
 
 
 def point_of(parameters: Mapping) -> tuple:
-    """The state point (POINT_PARAMETERS values) of a run's parameters (a dict; records made
-    before the tilted pull have no pull_slope: along x)."""
-    return tuple(abs(parameters[k]) if k == "pulling_force" else parameters.get(k, 0.0) if k == "pull_slope"
-                 else parameters[k] for k in POINT_PARAMETERS)
+    """The state point (POINT_PARAMETERS values) of a run's stored parameters (a dict; records
+    made before the tilted pull have no pull_slope: along x)."""
+    return tuple(abs(stored_value(parameters, k)) if k == "force" else stored_value(parameters, k, 0.0)
+                 if k == "pull_slope" else stored_value(parameters, k) for k in POINT_PARAMETERS)
 
 
 class Observation(NamedTuple):

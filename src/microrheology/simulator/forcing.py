@@ -43,15 +43,15 @@ def pull_direction(pull_slope: float) -> tuple[float, float]:
     return 1.0 / norm, pull_slope / norm
 
 
-def intruder_acceleration(n: int, intruder: int, pulling_force: float,
+def intruder_acceleration(n: int, intruder: int, force: float,
                           pull_slope: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """The AX and AY columns: F_ex e_F / m_0 for the intruder (index ``intruder``, -1: none), 0 for
     the host; along x (AY = 0, AX = F_ex / m_0 bit for bit) unless ``pull_slope`` != 0."""
     ex, ey = pull_direction(pull_slope)
     ax, ay = np.zeros(n), np.zeros(n)
     if intruder >= 0:
-        ax[intruder] = pulling_force * ex / M_INTRUDER
-        ay[intruder] = pulling_force * ey / M_INTRUDER
+        ax[intruder] = force * ex / M_INTRUDER
+        ay[intruder] = force * ey / M_INTRUDER
     return ax, ay
 
 

@@ -35,34 +35,35 @@ import numpy as np
 
 GOLDEN_FILE = Path(__file__).with_name("golden.json")
 
-#: name -> (SimulationParameters keywords, chunks after which the run is checkpointed and resumed or None)
+#: name -> (SimulationParameters keywords, chunks after which the run is checkpointed and resumed or None);
+#: golden.json holds the keywords under their stored names (``stored.to_stored``)
 GOLDEN_RUNS: dict[str, tuple[dict, int | None]] = {
     # driven, inelastic, pulled (parabolic flights, quartic times, floor), TC, growth
     "pulled_inelastic": (dict(packing_fraction=0.7, restitution=0.5, bare_friction=1.0, driving_temperature=1.0,
-                              pulling_force=200.0, particles=64, duration=4.0, equilibration=1.0,
+                              force=200.0, particles=64, duration=4.0, equilibration=1.0,
                               seed=20261215), None),
     # the same run, checkpointed after 30 chunks (in growth) and resumed: must give the same digest
     "pulled_inelastic_resumed": (dict(packing_fraction=0.7, restitution=0.5, bare_friction=1.0,
-                                      driving_temperature=1.0, pulling_force=200.0, particles=64, duration=4.0,
+                                      driving_temperature=1.0, force=200.0, particles=64, duration=4.0,
                                       equilibration=1.0, seed=20261215), 30),
     # elastic hard disks, no friction, no driving, no pull (straight flights only)
-    "elastic_free": (dict(packing_fraction=0.6, restitution=1.0, bare_friction=0.0, pulling_force=0.0,
+    "elastic_free": (dict(packing_fraction=0.6, restitution=1.0, bare_friction=0.0, force=0.0,
                           particles=64, duration=3.0, equilibration=0.5, seed=11), None),
     # dilute gas pulled hard: long flights, frequent neighbour-list rebuilds, wide skin
     "dilute_pulled": (dict(packing_fraction=0.05, restitution=0.9, bare_friction=1.0, driving_temperature=1.0,
-                           pulling_force=1000.0, particles=100, duration=6.0, equilibration=0.5, seed=12), None),
+                           force=1000.0, particles=100, duration=6.0, equilibration=0.5, seed=12), None),
     # dense driven host without an intruder
     "dense_host": (dict(packing_fraction=0.8, restitution=0.9, bare_friction=1.0, driving_temperature=1.3,
                         intruder=False, particles=100, duration=2.0, equilibration=0.5, seed=13), None),
     # strongly inelastic, dense, pulled: long-lasting contacts, the TC rule on a quarter of the collisions
     "collapse_tc": (dict(packing_fraction=0.8, restitution=0.1, bare_friction=1.0, driving_temperature=2.0,
-                         pulling_force=50.0, particles=100, duration=2.0, equilibration=0.5, seed=14), None),
+                         force=50.0, particles=100, duration=2.0, equilibration=0.5, seed=14), None),
     # pulled along a tilted direction (golden slope): AY != 0, 2D relative accelerations in the quartic
     "pulled_tilted": (dict(packing_fraction=0.7, restitution=0.5, bare_friction=1.0, driving_temperature=1.0,
-                           pulling_force=200.0, particles=64, duration=3.0, equilibration=0.5, seed=16,
+                           force=200.0, particles=64, duration=3.0, equilibration=0.5, seed=16,
                            pull_slope=0.6180339887498949), None),
     # pulled against -x, no bare friction (no kicks): the sign of the pull, a free-flying host
-    "pulled_backwards": (dict(packing_fraction=0.5, restitution=0.8, bare_friction=0.0, pulling_force=-300.0,
+    "pulled_backwards": (dict(packing_fraction=0.5, restitution=0.8, bare_friction=0.0, force=-300.0,
                               particles=64, duration=2.0, equilibration=0.3, seed=15), None),
 }
 

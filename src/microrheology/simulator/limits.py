@@ -84,18 +84,18 @@ def event_times(p, auto_temperature: float = 1.0) -> list[tuple[float, str, str]
     out = [(host_collision_time(p, temperature), what, name)]
     if p.bare_friction > 0:
         out.append((p.kick_interval, "the kick interval", "kick_interval"))
-    force = abs(p.pulling_force)
+    force = abs(p.force)
     if p.intruder and force > 0:
         l0 = float(free_path(host_number_densities(p.packing_fraction, p.small_fraction), R_INTRUDER,
                              np.array(HOST_RADII)))
         with np.errstate(over="ignore"):  # a force so large that the friction overflows (1e308): said below
             zeta = float(friction(force, p.bare_friction, M_INTRUDER, l0))
-        # then the intruder's free time is 0, and the run is refused naming pulling_force
+        # then the intruder's free time is 0, and the run is refused naming force
         velocity = force / zeta if math.isfinite(zeta) and zeta > 0 else math.inf
-        out.append((l0 / velocity, f"the intruder's mean free time at v ~ {velocity:.3g}", "pulling_force"))
+        out.append((l0 / velocity, f"the intruder's mean free time at v ~ {velocity:.3g}", "force"))
         if p.min_bounce > 0:
             out.append((math.sqrt(8.0 * p.min_bounce * M_INTRUDER / force),
-                        "the bounce period of a contact the pull presses (min_bounce)", "pulling_force"))
+                        "the bounce period of a contact the pull presses (min_bounce)", "force"))
     return out
 
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Any, Callable, Collection
+from typing import Any, Callable, Collection, Mapping
 
 import numpy as np
 
@@ -21,6 +21,7 @@ from microrheology.system import box_side, composition
 
 from .limits import MIN_RESTITUTION
 from .packing import max_packing_fraction
+from .stored import from_stored, to_stored
 
 #: at most this many samples (duration / sample_interval): 1e8 samples take hours of correlation
 #: work; the campaign's longest runs use ~1e7
@@ -102,7 +103,7 @@ class SimulationParameters:
         needs ~30 time units before the host temperature settles (1.5 percent low after 4).
     kick_interval: OU kick period dt; zeta0 dt/m_s = 0.02 and dt ~ 2/3 of the mean free time at phi = 0.8
         by default; convergence is tested by halving it.
-    pull_slope: direction of the pull, e_F = (1, s)/sqrt(1 + s^2) (``pulling_force`` < 0 pulls along
+    pull_slope: direction of the pull, e_F = (1, s)/sqrt(1 + s^2) (``force`` < 0 pulls along
         -e_F). 0 (default) pulls along x, which brings the intruder back onto its own path every
         lap L/V; a badly approximable slope such as ``track.GOLDEN_SLOPE`` keeps the path away
         from its earlier laps for ~L/w laps (w the track width; ``track``). Enters ``to_dict``
@@ -122,9 +123,8 @@ class SimulationParameters:
                                   required=True)
     driving_temperature: float | str = _input("auto", "temperature", "T", "'auto' (T = 1 at F = 0) or T_dr > 0",
                                               **_POSITIVE, needs="friction")
-    pulling_force: float = _input(0.0, "float", "m_s R_s/time^2", "F_ex on the intruder along +e_F (negative: "
-                                  "along -e_F, e.g. -5 or --pulling-force=-5)", lo_open=True, hi_open=True,
-                                  needs="intruder")
+    force: float = _input(0.0, "float", "m_s R_s/time^2", "F_ex on the intruder along +e_F (negative: "
+                          "along -e_F, e.g. -5 or --force=-5)", lo_open=True, hi_open=True, needs="intruder")
     particles: int = _input(1000, "int", "", "number of disks, intruder included", lo=1,
                             hi_open=True)
     small_fraction: float = _input(0.5, "float", "", "fraction of small host disks", lo=0.0, hi=1.0)
@@ -242,14 +242,25 @@ class SimulationParameters:
                                  f"leave {f.name} at its default ({f.default!r}) or give it what it acts on")
 
     def to_dict(self) -> dict[str, Any]:
-        """Every field, except those added after the campaign began while they keep their default
-        (``OPTIONAL_DEFAULTS``): the content keys of the runs cached before stay what they were."""
+        """Every field under its stored name (``stored.STORED_NAMES``), except those added after the
+        campaign began while they keep their default (``OPTIONAL_DEFAULTS``): the content keys of
+        the runs cached before stay what they were."""
         d = dataclasses.asdict(self)
         d["measure"] = sorted(d["measure"])  # JSON-ready and order-free
         for name, default in OPTIONAL_DEFAULTS.items():
             if d[name] == default or (isinstance(default, tuple) and not d[name]):
                 del d[name]
-        return d
+        return to_stored(d)
+
+    @classmethod
+    def from_dict(cls, stored: Mapping[str, Any], **fields) -> "SimulationParameters":
+        """The parameters of stored ones (``to_dict``'s, a record's, a campaign task's; the fields
+        they lack take their defaults), with ``fields`` (under the fields' names) added."""
+        kw = from_stored(stored)
+        kw.update(fields)
+        if "measure" in kw:
+            kw["measure"] = tuple(kw["measure"])
+        return cls(**kw)
 
 
 #: the parameter table: field name -> its ``Input``, in field order

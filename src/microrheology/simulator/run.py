@@ -2,7 +2,7 @@
 
 Model (paper Eq. 1, Sec. II B): 2D periodic square box; host = the paper's bidisperse smooth hard
 disks (``system``; fraction ``small_fraction`` small); optional intruder, pulled along x by
-``pulling_force`` (negative: along -x), or along a tilted direction (``pull_slope``); normal
+``force`` (negative: along -x), or along a tilted direction (``pull_slope``); normal
 restitution ``restitution`` with the TC model; bare friction ``bare_friction`` and random driving
 at ``driving_temperature`` on every particle (exact OU kicks every ``kick_interval``, see
 ``forcing``). Units: R_s = m_s = 1, time such that the host temperature is T = 1 at F_ex = 0
@@ -196,7 +196,7 @@ class Run:
             if code != 0 and float(st["par"][S.TNOW]) <= t_before:
                 raise SimulationStuckError(
                     f"simulated time stuck at t = {t_before!r} after {MAX_EVENTS_PER_CALL} events "
-                    f"(restitution = {self.p.restitution}, pulling_force = {self.p.pulling_force}, "
+                    f"(restitution = {self.p.restitution}, force = {self.p.force}, "
                     f"seed = {self.p.seed}): a zero-time collision cascade")
             ns = int(st["ipar"][S.NSAMP])
             if measure and ns:

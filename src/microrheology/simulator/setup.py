@@ -160,7 +160,7 @@ def start_dynamics(p: SimulationParameters, st: dict, driving_temperature: float
     par[S.EPS] = p.restitution
     par[S.TC] = p.tc
     par[S.MINB] = p.min_bounce
-    ax, ay = intruder_acceleration(P.shape[0], intr, p.pulling_force, p.pull_slope)
+    ax, ay = intruder_acceleration(P.shape[0], intr, p.force, p.pull_slope)
     P[:, S.AX] = ax
     P[:, S.AY] = ay
     P[:, S.LASTC] = -math.inf

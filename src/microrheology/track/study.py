@@ -30,6 +30,7 @@ from microrheology.track import fields, geometry
 from microrheology.track import viscosity as host_viscosity
 from microrheology.campaign import reader as campaign_data
 from microrheology.campaign.reader import BARE_FRICTION, PACKING_FRACTION, REFERENCE_RESTITUTION, StatePoint, axial
+from microrheology.simulator.stored import stored_value
 
 
 def direction_pairs(rows: Sequence, restitution: float = REFERENCE_RESTITUTION,
@@ -66,7 +67,7 @@ def lap_frictions(record: dict, arrays: dict, laps: int | None = None) -> tuple[
     lap = geometry.lap_time(s["box_side"], s["intruder_velocity"], slope)
     starts, means = geometry.lap_means(arrays["block_times"], v, lap)
     k = means.size if laps is None else min(laps, means.size)
-    return (starts[:k] + 0.5 * lap) / lap, p["pulling_force"] / means[:k]
+    return (starts[:k] + 0.5 * lap) / lap, stored_value(p, "force") / means[:k]
 
 
 def switch_on_laps(records: Sequence[dict], load: Callable[[dict], dict], laps: int = 5) -> list[dict]:
@@ -76,9 +77,9 @@ def switch_on_laps(records: Sequence[dict], load: Callable[[dict], dict], laps: 
     groups: dict[tuple, list[np.ndarray]] = {}
     for r in records:
         p = r["parameters"]
-        if p["equilibration"] != 0 or p["pulling_force"] == 0:
+        if p["equilibration"] != 0 or stored_value(p, "force") == 0:
             continue
-        key = (p["pulling_force"], p["particles"], not axial(campaign_data.slope_of(p)))
+        key = (stored_value(p, "force"), p["particles"], not axial(campaign_data.slope_of(p)))
         groups.setdefault(key, []).append(lap_frictions(r, load(r), laps)[1])
     out = []
     for (force, n, tilted), series in sorted(groups.items()):
@@ -127,7 +128,7 @@ def approach(record: dict, arrays: dict, width: float) -> dict:
     p, s = record["parameters"], record["summary"]
     path = geometry.path_from_blocks(arrays["block_intruder_vx"], arrays["block_intruder_vy"], p["block_time"])
     L = s["box_side"]
-    return {"force": p["pulling_force"], "particles": p["particles"], "seed": record["seed"],
+    return {"force": stored_value(p, "force"), "particles": p["particles"], "seed": record["seed"],
             "restitution": p["restitution"], "bare_friction": p["bare_friction"],
             "packing_fraction": p.get("packing_fraction"), "measured": geometry.first_approach(path, L, width),
             "straight": geometry.approach_distance(campaign_data.slope_of(p), width, L),
@@ -149,7 +150,7 @@ def block_friction(record: dict, arrays: dict, start: int = 0, stop: int | None 
     from microrheology.simulator.observables import batch_means
 
     v = _along(record, arrays)[start:stop]
-    force = record["parameters"]["pulling_force"]
+    force = stored_value(record["parameters"], "force")
     out = {"blocks": int(v.size), "time": float(v.size * record["parameters"]["block_time"]),
            "friction": math.nan, "error": math.nan}
     if v.size >= 2:
@@ -199,7 +200,7 @@ def approach_split(record: dict, arrays: dict, width: float, with_equilibration:
     diff = after["friction"] - before["friction"]
     err = math.hypot(before["error"], after["error"])
     p = record["parameters"]
-    return {"force": p["pulling_force"], "particles": p["particles"], "seed": record["seed"],
+    return {"force": stored_value(p, "force"), "particles": p["particles"], "seed": record["seed"],
             "restitution": p["restitution"], "bare_friction": p["bare_friction"], "approach": d,
             "before": before, "after": after, "difference": diff, "error": err,
             "z": diff / err if err > 0 else math.nan}
@@ -374,7 +375,7 @@ def flow_comparison(map_run: dict, visc: dict, across: Sequence[float] = (15.0, 
     n = float(np.sum(host_number_densities(p["packing_fraction"])))
     eta, alpha = visc["nu_small_k"] * n * visc["mean_mass"], n * p["bare_friction"]
     L = s["box_side"]
-    x, ux, _ = host_viscosity.brinkman_flow(p["pulling_force"], eta, alpha, L, points=512)
+    x, ux, _ = host_viscosity.brinkman_flow(stored_value(p, "force"), eta, alpha, L, points=512)
     h = L / 512
     out = []
     for a in along:

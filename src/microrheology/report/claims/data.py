@@ -16,6 +16,7 @@ import numpy as np
 from microrheology import fit, paths
 from microrheology.campaign import reader as campaign_data
 from microrheology.paths import DATA_DIR
+from microrheology.simulator.stored import stored_value
 
 RESTITUTIONS = campaign_data.RESTITUTIONS  # the main sweep's (Fig. 3)
 EPS_NAMES = {0.9: "Nine", 0.7: "Seven", 0.1: "One"}  # LaTeX macro names take letters only
@@ -120,7 +121,7 @@ def friction_fit(rows, restitution: float):
 def runs_at(records, restitution: float, force: float) -> list[dict]:
     """Runs of the main sweep at one (eps, F)."""
     return [r for r in campaign_data.main_sweep_records(records, restitution)
-            if r["parameters"]["pulling_force"] == force]
+            if stored_value(r["parameters"], "force") == force]
 
 
 def combine(verdicts) -> str:

@@ -357,7 +357,7 @@ def density_infinite_claim(table, records) -> list[Claim]:
 
 
 def theory_exponent(phi: float, f0: float, f1: float, n: int, which: str) -> float:
-    z = [cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=EPS, pulling_force=f,
+    z = [cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=EPS, force=f,
                                                   particles=n))[which] for f in (f0, f1)]
     return math.log(z[1] / z[0]) / math.log(f1 / f0)
 
@@ -376,7 +376,7 @@ def dilute_law_claim(table, records, phi: float = DILUTE[0]) -> list[Claim]:
     n = max(t["sizes"][-1] for t in limits(table, EPS, packing_fraction=phi))
     th = {w: theory_exponent(phi, f0, f1, n, w) for w in ("kinetic theory", "Boltzmann")}
     ratio = [values[f][0] / cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=EPS,
-             pulling_force=f, particles=n))["kinetic theory"] for f in (f0, f1)]
+             force=f, particles=n))["kinetic theory"] for f in (f0, f1)]
     prefactor = all(abs(r - 1) < PREFACTOR_TOL for r in ratio)
     # the law decides between the two verdicts the prefactor leaves (margin rule)
     sys = undisturbed_sys(table, records, phi)  # the forms' spread at each end, in quadrature
@@ -446,7 +446,7 @@ def dilute_theory_notes(table) -> list[Claim]:
                 continue
             value, error, what = large_force.best_estimate(t)
             p = SimulationParameters(packing_fraction=phi, restitution=EPS, bare_friction=campaign_data.BARE_FRICTION,
-                                     pulling_force=t["force"], particles=max(t["sizes"]))
+                                     force=t["force"], particles=max(t["sizes"]))
             theory = " / ".join(f"{v:.3g}" for v in cold_host_frictions(p).values())
             where = what if what == "limit" else f"${what}$"
             parts.append(f"$F={t['force']:g}$: {value:.3g}$\\pm${error:.2g} ({where}) vs {theory}")
@@ -472,7 +472,7 @@ def dilute_small_box_notes(table) -> list[Claim]:
         if not sel:
             continue
         r = sel[-1]
-        th = cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=EPS, pulling_force=r["force"],
+        th = cold_host_frictions(SimulationParameters(packing_fraction=phi, restitution=EPS, force=r["force"],
                                                       particles=campaign_data.FULL.particles))
         kt, bz, en = th["kinetic theory"], th["Boltzmann"], th["Enskog"]
         rows.append(Claim(f"lf.dilute-1000.{phi:g}", PART, "--",

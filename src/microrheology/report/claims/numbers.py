@@ -15,6 +15,7 @@ from microrheology.paths import DATA_DIR
 from microrheology.report import latex
 from microrheology.report.claims.data import EPS_NAMES, RESTITUTIONS, Campaign, runs_at
 from microrheology.report.claims.host import drift_residuals, drift_share, small_box
+from microrheology.simulator.stored import stored_value
 
 OWN_ERROR_RUNS = 10  # a point's own error sizes its runs from this many runs on (budget)
 
@@ -72,7 +73,7 @@ def campaign_numbers(c: Campaign, data_dir: Path = DATA_DIR) -> dict:
 
     def tc_frac(eps, force):
         v = [r["summary"]["tc_fraction"] for r in recs if r["parameters"]["restitution"] == eps
-             and r["parameters"]["pulling_force"] == force
+             and stored_value(r["parameters"], "force") == force
              and r["parameters"]["packing_fraction"] == campaign_data.PACKING_FRACTION]
         return float(np.mean(v)) if v else math.nan
 
@@ -194,7 +195,7 @@ def error_check(records) -> str:
         for r in recs:
             q = r["parameters"]
             if campaign_data.steady_state(r) and campaign_data.StatePoint.of(q).is_axial():
-                out.setdefault((q["packing_fraction"], q["restitution"], q["bare_friction"], q["pulling_force"],
+                out.setdefault((q["packing_fraction"], q["restitution"], q["bare_friction"], stored_value(q, "force"),
                                 q["particles"], q["duration"]), []).append(r["summary"])
         return out
 

@@ -43,7 +43,7 @@ class Ahead(Measurement):
         intr = int(st["ipar"][S.INTR])
         if intr >= 0:
             run.obs["ahead"] = run.obs["ahead"] + ahead_sums(pos, vel, st["P"][:, S.M], intr, st["par"][S.L_],
-                                                             run.p.pulling_force, run.p.pull_slope)
+                                                             run.p.force, run.p.pull_slope)
 
     def reduce(self, run):
         a = run.obs["ahead"]

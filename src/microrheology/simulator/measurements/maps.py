@@ -86,7 +86,7 @@ class Maps(Measurement):
     def probe(self, run, t, pos, vel):
         st, o = run.st, run.obs
         win, box = map_sums(pos, vel, st["P"][:, S.M], np.ascontiguousarray(st["P"][:, S.R]), int(st["ipar"][S.INTR]),
-                            float(st["par"][S.L_]), run.p.pulling_force, run.p.pull_slope)
+                            float(st["par"][S.L_]), run.p.force, run.p.pull_slope)
         o["map_window"] = o["map_window"] + win.reshape(o["map_window"].shape)
         o["map_box"] = o["map_box"] + box.reshape(o["map_box"].shape)
         o["map_samples"] = np.array(int(o["map_samples"]) + 1)

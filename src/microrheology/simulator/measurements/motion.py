@@ -17,6 +17,7 @@ from .. import layout as S
 from ..forcing import pull_direction
 from ..layout import B_KHOST, B_NCOLL, B_RATE, B_TEMP, B_VX, B_VY, NBCOL, NSCOL, S_KINT, S_NCOLL, S_T, S_X, S_Y
 from ..observables import Z_STATIONARY, batch_means, halves, trend
+from ..stored import stored_value
 from .base import Column, Measurement, combined_error, weighted_mean
 
 
@@ -85,7 +86,7 @@ class Motion(Measurement):
         p = record["parameters"]
         along, across = _along_across(arrays["block_intruder_vx"], arrays["block_intruder_vy"],
                                       p.get("pull_slope", 0.0))
-        return {**stationarity_summary(p["pulling_force"], arrays["block_times"], along),
+        return {**stationarity_summary(stored_value(p, "force"), arrays["block_times"], along),
                 "intruder_velocity_perpendicular_error": batch_means(across)[1]}
 
     def begin(self, run, t0, pos, vel):
@@ -133,7 +134,7 @@ class Motion(Measurement):
             vy = (-dx * ey + dy * ex) / tau
         else:
             v = verr = vy = math.nan
-        fr, frerr = friction(p.pulling_force, v, verr)  # nan without an intruder (v is nan)
+        fr, frerr = friction(p.force, v, verr)  # nan without an intruder (v is nan)
         summary = {
             "temperature": temp,
             "temperature_error": (batch_means(blocks[:, B_TEMP] / max(nhost, 1))[1] if nhost and blocks.size
@@ -145,7 +146,7 @@ class Motion(Measurement):
             "intruder_velocity_perpendicular_error": batch_means(v_across)[1] if intr >= 0 else math.nan,
             "friction": fr,
             "friction_error": frerr,
-            **(stationarity_summary(p.pulling_force, block_times, v_along) if intr >= 0 else {}),
+            **(stationarity_summary(p.force, block_times, v_along) if intr >= 0 else {}),
         }
         arrays = {
             "block_times": block_times,
