@@ -73,7 +73,7 @@ def test_resimulating_a_committed_state_point_agrees_within_errors():
     ref = rows[0]
     from microrheology.simulator import SimulationParameters, simulate
 
-    s = simulate(SimulationParameters(packing_fraction=0.8, restitution=0.9, pulling_force=250.0, particles=1000,
+    s = simulate(SimulationParameters(packing_fraction=0.8, restitution=0.9, force=250.0, particles=1000,
                                       duration=30.0, equilibration=20.0, seed=9001), show_progress=False).summary
     combined = math.hypot(ref["friction_error"], s["friction_error"])
     assert abs(s["friction"] - ref["friction"]) < 4 * combined, (s["friction"], s["friction_error"], ref)
@@ -128,3 +128,20 @@ def test_top_up_runs_repeat_the_parameters_of_their_points_committed_runs():
         same = [r for r in records if r["parameters"] == task.parameters and r["key"] != task.key()]
         assert same, f"no committed run with the parameters of top-up {task.parameters}"
         assert task.seed not in {r["seed"] for r in same}
+
+
+def test_every_committed_record_reads_back_to_its_parameters_and_its_key():
+    """The records on disk were written before the force was named ``force`` in the API: read back
+    (``SimulationParameters.from_dict``), their parameters write out as stored (``to_dict``) and give
+    the record's content key; so do the checkpoint keys, which hash the same ``to_dict``."""
+    runs = DATA / "campaign" / "runs"
+    records = [json.loads(p.read_text()) for p in runs.glob("*.json") if not p.name.endswith(".sim.json")]
+    records = [r for r in records if r["runner"] == "simulate"]
+    if not records:
+        pytest.skip("no campaign runs committed yet")
+    from microrheology.simulator import SimulationParameters
+
+    for r in records:
+        stored = SimulationParameters.from_dict(r["parameters"], seed=r["seed"]).to_dict()
+        assert stored.pop("seed") == r["seed"] and stored == r["parameters"], r["key"]
+        assert campaign.Task("simulate", stored, r["seed"]).key(r["runner_version"]) == r["key"]
