@@ -68,7 +68,7 @@ def record(key, force=1000.0, n=16000, eq=10.0, v=50.0, err=0.5, t=100.0, ratio=
          "particles": n, "equilibration": eq, "duration": t}
     if slope is not None:
         p["pull_slope"] = slope
-    rate = boltzmann_collision_rate(SimulationParameters(**p), v)
+    rate = boltzmann_collision_rate(SimulationParameters.from_dict(p), v)
     return {"key": key, "seed": len(key), "parameters": p,
             "summary": {"intruder_velocity": v, "intruder_velocity_error": err, "simulated_time": t,
                         "intruder_collisions": ratio * rate * t, "stationarity_z": z, "stationary": abs(z) <= 3,
