@@ -26,7 +26,7 @@
 # hosts, where the collisions lose least). Then, for the dilute hosts of the `density` sweep
 # (phi = 0.05, 0.2, eps = 0.9, N = 1000), the number of disks that keeps the bound within 10 % of
 # T = 1, the run length for a 1 % friction error, and what such a run costs at the committed
-# runs' cost per disk and time unit.
+# campaign's cost model (`simulator.cost`: events x seconds per event; growth and measurement).
 
 # %%
 
@@ -34,7 +34,7 @@ from microrheology import large_force as lf
 from microrheology import paths
 from microrheology.plotting import write_generated
 from microrheology.campaign import reader as campaign_data
-from microrheology.report import claims, latex
+from microrheology.report import latex
 
 FRICTION = paths.FRICTION_TABLE
 NUMBERS = latex.MacroFile(("HHDiluteRatioLow", "HHDiluteRatioHigh", "HHMaxRatio", "HHAffordable"),
@@ -48,11 +48,10 @@ if check:
 
 # %%
 if check:
-    records = claims.campaign_records()
     points = lf.heated_rows(rows, packing_fractions=campaign_data.DILUTE_HOST.packing_fractions,
                             restitution=campaign_data.REFERENCE_RESTITUTION,
                             particles=campaign_data.FULL.particles, bare_friction=campaign_data.BARE_FRICTION)
-    plan = lf.host_size_plan(points, records, excess=0.1, target_error=0.01)
+    plan = lf.host_size_plan(points, excess=0.1, target_error=0.01)
     lines = [f"{p['packing_fraction']:g} & {p['force']:g} & {p['friction']:.3g} & ${latex.sci(p['size'])}$ & "
              f"{p['duration']:.0f} & {latex.sig(p['cpu_hours'], 2)}\\\\" for p in plan]
     write_generated("host_heating_table.tex", latex.booktabs(

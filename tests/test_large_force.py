@@ -141,20 +141,24 @@ def test_every_committed_run_is_below_its_heating_bound():
 
 
 def test_host_size_plan_prices_the_size_and_length_a_cold_host_needs():
+    from microrheology.simulator import SimulationParameters, cost
+    from microrheology.simulator.limits import growth_time
+
     row = dict(packing_fraction=0.05, restitution=0.9, bare_friction=1.0, force=100.0, friction=10.0,
-               friction_error=0.4, simulated_time=200.0, particles=1000)
-    rec = lambda wall, n: {"wall_seconds": wall, "parameters": dict(  # noqa: E731
-        packing_fraction=0.05, restitution=0.9, bare_friction=1.0, pulling_force=100.0, particles=n,
-        duration=200.0, equilibration=50.0)}
-    other = dict(rec(99.0, 1000), parameters=dict(rec(99.0, 1000)["parameters"], pulling_force=5.0))
-    records = [rec(2.5, 1000), rec(7.5, 1000), rec(30.0, 4000), other]
-    # rates 1e-5, 3e-5, 3e-5 per disk and time unit: median 3e-5; the other force is not used
-    assert lf.cost_per_particle_time(records, force=100.0) == pytest.approx(3e-5)
-    (plan,) = lf.host_size_plan([row], records, excess=0.1, target_error=0.01)
+               friction_error=0.4, simulated_time=200.0, particles=1000, pull_slope=0.0)
+    # five timed runs at the row's state point: 30 events other than kicks per disk and time unit
+    # measured, 20 before, 3e-7 s per event
+    point = (0.05, 0.9, 1.0, 100.0, 1000, 0.0)
+    model = cost.Model([cost.Observation(point, 1.0, 30.0, 20.0, 3e-7)] * cost.MIN_TIMED_RUNS)
+    (plan,) = lf.host_size_plan([row], model, excess=0.1, target_error=0.01)
     assert plan["size"] == pytest.approx(900 / (2 * 0.1 * 0.82))
     assert plan["duration"] == pytest.approx(200.0 * 16)  # 4 % -> 1 %: 16 times longer
-    assert plan["cpu_hours"] == pytest.approx(3e-5 * plan["size"] * plan["duration"] / 3600)
-    assert math.isnan(lf.cost_per_particle_time(records, force=7.0))
+    n = math.ceil(plan["size"])
+    run = SimulationParameters(packing_fraction=0.05, restitution=0.9, bare_friction=1.0, force=100.0,
+                               particles=n, duration=plan["duration"], equilibration=0.0)
+    kicks = 1 / run.kick_interval  # per disk and time unit, exact
+    events = n * ((30.0 + kicks) * plan["duration"] + 20.0 * growth_time(run))
+    assert plan["cpu_hours"] == pytest.approx(events * 3e-7 / 3600)
 
 
 def _heated_row(phi, force, share, slope=0.0, eps=0.9, n=1001):

@@ -34,7 +34,6 @@ from typing import Sequence
 import numpy as np
 
 from microrheology.campaign.point import AXIAL_SLOPE, BARE_FRICTION, PACKING_FRACTION, StatePoint
-from microrheology.simulator.stored import stored_value
 from microrheology.system import HOST_MASSES, SMALL_FRACTION
 
 
@@ -477,30 +476,27 @@ def set_up_share(records: Sequence[dict]) -> float:
     return before / total
 
 
-def cost_per_particle_time(records: Sequence[dict], **match) -> float:
-    """Median CPU seconds per disk and time unit (duration + equilibration) of the run records whose
-    parameters equal ``match`` (e.g. packing_fraction=0.05, force=250.0); NaN if none."""
-    rates = [r["wall_seconds"] / (p["particles"] * (p["duration"] + p["equilibration"]))
-             for r in records if all(stored_value(p := r["parameters"], k, None) == v for k, v in match.items())]
-    return float(np.median(rates)) if rates else math.nan
-
-
-def host_size_plan(rows: Sequence[dict], records: Sequence[dict], excess: float = 0.1,
+def host_size_plan(rows: Sequence[dict], model=None, excess: float = 0.1,
                    target_error: float = 0.01) -> list[dict]:
     """For each friction-table row (one state point): the host size that keeps the heating bound
     within ``excess``, the run length for a relative friction error ``target_error`` (errors fall
-    as 1/sqrt(time) and do not depend on N) and what one such run costs, priced at the median
-    cost per disk and time unit of the committed runs at the same phi, eps, F and zeta0."""
+    as 1/sqrt(time) and do not depend on N) and what one such run costs by the one cost model
+    (``simulator.cost``; ``model``: the committed campaign's unless given): its growth and its
+    measurement, no equilibration (the table prices the measured time)."""
+    from microrheology.simulator import SimulationParameters, cost
+
+    model = cost.committed_model() if model is None else model
     out = []
     for r in rows:
         size = float(size_for_heating(r["force"], r["friction"], r["bare_friction"], excess))
         duration = r["simulated_time"] * (r["friction_error"] / r["friction"] / target_error) ** 2
-        rate = cost_per_particle_time(records, packing_fraction=r["packing_fraction"],
-                                      restitution=r["restitution"], force=r["force"],
-                                      bare_friction=r["bare_friction"])
+        run = SimulationParameters(packing_fraction=r["packing_fraction"], restitution=r["restitution"],
+                                   bare_friction=r["bare_friction"], force=r["force"],
+                                   particles=max(int(math.ceil(size)), r["particles"]), duration=duration,
+                                   equilibration=0.0, pull_slope=r.get("pull_slope") or AXIAL_SLOPE)
         out.append({"packing_fraction": r["packing_fraction"], "restitution": r["restitution"],
                     "force": r["force"], "friction": r["friction"], "particles": r["particles"],
-                    "size": size, "duration": duration, "cpu_hours": rate * size * duration / 3600})
+                    "size": size, "duration": duration, "cpu_hours": model.seconds(run)[0] / 3600})
     return out
 
 

@@ -134,7 +134,7 @@ def test_the_state_point_is_the_campaigns():
 
 #: divisions of a run's wall seconds by something that is not a constant (a rate) outside
 #: simulator/cost.py, not yet moved onto it (files of other owners; see issue 32): a new one fails
-OTHER_RATES = {("large_force.py", "cost_per_particle_time"), ("report/claims/numbers.py", "small_force_budget")}
+OTHER_RATES = {("report/claims/numbers.py", "small_force_budget")}
 
 
 def test_only_the_cost_model_makes_a_rate_of_wall_seconds():
