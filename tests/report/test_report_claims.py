@@ -30,6 +30,22 @@ def record(eps, force, seed, *, n=1000, v=None, rel_err=0.01, t=100.0, wall=10.0
     return dict(key=f"{eps}-{force}-{n}-{seed}", seed=seed, parameters=params, summary=summary, wall_seconds=wall)
 
 
+def timed(rec):
+    """The record with the event counts and times the cost model reads (``simulator.cost``): 30
+    events other than kicks per disk and time unit measured, 20 before, its wall seconds all of
+    them (so the model prices a run like it at exactly its wall seconds)."""
+    from microrheology.simulator import SimulationParameters
+    from microrheology.simulator.limits import growth_time
+
+    p = SimulationParameters.from_dict(rec["parameters"])
+    n, before_time, kicks = p.particles, growth_time(p) + p.equilibration, 1 / p.kick_interval
+    events = n * (30.0 + kicks) * p.duration
+    s = dict(rec["summary"], events=events, events_total=events + n * 20.0 * before_time,
+             kicks=n * kicks * p.duration, growth_time=growth_time(p), equilibration_time=p.equilibration,
+             wall_seconds=rec["wall_seconds"])
+    return dict(rec, summary=s)
+
+
 def synthetic_campaign(data_dir):
     """Main sweep at three eps (two seeds per force), and a small box at F = 5 whose friction is
     the drift model's prediction from N = 1000; calibration files in ``data_dir``."""
@@ -138,7 +154,10 @@ def test_small_force_budget(tmp_path):
     assert more == 0.0 and all(r.endswith(" & 0\\\\") for r in rows)
     # a point at 10 percent on its own runs (>= OWN_ERROR_RUNS) needs 4x its time
     point = dict(force=5.0, friction=100.0, friction_error=10.0, simulated_time=1000.0)
-    runs = [record(0.9, 5.0, 100 + k, t=100.0, wall=36.0) for k in range(claims.OWN_ERROR_RUNS)]
+    # priced by the cost model: the median seconds per event of the ten runs (seven took 36 s, three
+    # 72 s under load: 36 s, where their mean wall seconds per time unit would give 0.468 s)
+    runs = [timed(record(0.9, 5.0, 100 + k, t=100.0, wall=36.0 if k < 7 else 72.0))
+            for k in range(claims.OWN_ERROR_RUNS)]
     rows, more = claims.small_force_budget(claims.Campaign([], {0.9: [point]}, {}, runs))
     assert more == pytest.approx(3000.0 * 0.36 / 3600)
     assert rows[0] == "0.9 & 5 & 10 & 100 & 10.0 & $1\\times10^{3}$ & $4\\times10^{3}$ & -- & 0.3\\\\"

@@ -133,8 +133,8 @@ def test_the_state_point_is_the_campaigns():
 
 
 #: divisions of a run's wall seconds by something that is not a constant (a rate) outside
-#: simulator/cost.py, not yet moved onto it (files of other owners; see issue 32): a new one fails
-OTHER_RATES = {("report/claims/numbers.py", "small_force_budget")}
+#: simulator/cost.py: none (a new one fails)
+OTHER_RATES: set = set()
 
 
 def test_only_the_cost_model_makes_a_rate_of_wall_seconds():

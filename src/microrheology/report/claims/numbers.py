@@ -15,6 +15,7 @@ from microrheology.paths import DATA_DIR
 from microrheology.report import latex
 from microrheology.report.claims.data import EPS_NAMES, RESTITUTIONS, Campaign, runs_at
 from microrheology.report.claims.host import drift_residuals, drift_share, small_box
+from microrheology.simulator import SimulationParameters, cost
 from microrheology.simulator.stored import stored_value
 
 OWN_ERROR_RUNS = 10  # a point's own error sizes its runs from this many runs on (budget)
@@ -118,6 +119,7 @@ def small_force_budget(c: Campaign) -> tuple[list[str], float]:
     from the nearest larger force F_ref whose own error is trusted (where the friction has not
     thinned; sigma_v^2 T falls with F, so the nearest force is the better reference)."""
     rows, more_total = [], 0.0
+    model = cost.Model(cost.observations(c.records))
     for eps in RESTITUTIONS:
         points = sorted((r for r in c.main.get(eps, []) if r["friction"] > 0), key=lambda r: r["force"])
         runs = {r["force"]: runs_at(c.records, eps, r["force"]) for r in points}
@@ -133,16 +135,19 @@ def small_force_budget(c: Campaign) -> tuple[list[str], float]:
                 ref = trusted[ref_force]
                 need_ref = ref["simulated_time"] * (ref["friction_error"] / ref["friction"] / 0.05) ** 2
                 linear = need_ref * (ref_force / r["force"]) ** 2
-            # cost per time unit: the point's own runs, or for the linear-response rows those at F_ref
-            cost_runs = runs[ref_force] if linear else runs[r["force"]]
-            cpu_per_t = (sum(x["wall_seconds"] for x in cost_runs)
-                         / sum(x["summary"]["simulated_time"] for x in cost_runs))
-            more = max(0.0, (linear or need) - r["simulated_time"]) * cpu_per_t / 3600
+            more = max(0.0, (linear or need) - r["simulated_time"]) * _seconds_per_time(model, runs[r["force"]]) / 3600
             more_total += more
             rows.append(f"{eps:g} & {r['force']:g} & {len(runs[r['force']])} & {r['friction']:.3g}"
                         f" & {100 * e:.1f} & {latex.sci_math(r['simulated_time'])} & {latex.sci_math(need)}"
                         f" & {(latex.sci_math(linear) + f' ({ref_force:g})') if linear else '--'} & {more:.2g}\\\\")
     return rows, more_total
+
+
+def _seconds_per_time(model, runs: list[dict]) -> float:
+    """Wall seconds per measured time unit of a run like the point's first (its growth and
+    equilibration included), by the one cost model (``simulator.cost``) on the campaign's records."""
+    run = SimulationParameters.from_dict(runs[0]["parameters"])
+    return model.seconds(run)[0] / run.duration
 
 
 def small_force_budget_table(rows: list[str]) -> str:
