@@ -12,10 +12,11 @@ from dataclasses import dataclass, field
 from typing import Sequence
 
 from microrheology import asymptote, large_force, track
+from microrheology.campaign import reader as campaign_data
 from microrheology.report import latex
 
-#: the host of the collapse: the paper's phi = 0.8 at eps = 0.9, pulled along the golden slope
-PACKING_FRACTION, RESTITUTION = 0.8, 0.9
+# the host of the collapse: the main sweep's (campaign_data.PACKING_FRACTION, REFERENCE_RESTITUTION: the
+# paper's phi = 0.8 at eps = 0.9), pulled along the golden slope
 #: the smallest box that enters an N -> infinity limit (N = 1000 heats beyond the 1/N regime)
 MIN_LIMIT_PARTICLES = 4000
 
@@ -44,15 +45,16 @@ class Study:
 
 
 def study(rows: Sequence) -> Study:
-    points = asymptote.collapse_points(rows, PACKING_FRACTION, RESTITUTION)
+    points = asymptote.collapse_points(rows, campaign_data.PACKING_FRACTION, campaign_data.REFERENCE_RESTITUTION)
     limits = limit_points(rows)
     phi0 = phi0_from_limits(limits)
     spread = box_spreads(points)
     stationary = [r for r in rows if r["stationary"] is True]
-    tilted = large_force.limit_table(stationary, RESTITUTION, PACKING_FRACTION, 1.0, MIN_LIMIT_PARTICLES, 0.0,
-                                     track.GOLDEN_SLOPE)
+    tilted = large_force.limit_table(stationary, campaign_data.REFERENCE_RESTITUTION, campaign_data.PACKING_FRACTION,
+                                     campaign_data.BARE_FRICTION, MIN_LIMIT_PARTICLES, 0.0, track.GOLDEN_SLOPE)
     return Study(points, limits, phi0, spread, asymptote.equal_x_pairs(points), asymptote.local_exponents(points),
-                 limit_exponents(tilted), asymptote.kinetic_phi0(PACKING_FRACTION, RESTITUTION), tilted)
+                 limit_exponents(tilted),
+                 asymptote.kinetic_phi0(campaign_data.PACKING_FRACTION, campaign_data.REFERENCE_RESTITUTION), tilted)
 
 
 #: a box's collapse is judged on at least this many non-driven points (the quadratic form has 3 parameters)
@@ -72,7 +74,8 @@ def box_spreads(points: Sequence[dict]) -> dict:
 
 def limit_points(rows: Sequence) -> list:
     """The collapse's N -> infinity limit points of the section's host (``asymptote.limit_points``)."""
-    return asymptote.limit_points(rows, PACKING_FRACTION, RESTITUTION, min_particles=MIN_LIMIT_PARTICLES)
+    return asymptote.limit_points(rows, campaign_data.PACKING_FRACTION, campaign_data.REFERENCE_RESTITUTION,
+                                  min_particles=MIN_LIMIT_PARTICLES)
 
 
 def phi0_from_limits(limits: Sequence[dict]) -> asymptote.Phi0Estimate | None:
