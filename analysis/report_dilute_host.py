@@ -24,8 +24,8 @@
 #
 # At phi = 0.05 and 0.2 the `density` sweep's N = 1000 boxes heat to T ~ 6 ... 600 under the
 # pull. The `dilute_host` sweep repeats eps = 0.9, F = 250 ... 20000 at N = 4000, 16000 and
-# 64000; `microrheology.large_force` gives the N -> infinity limit where the data justify one
-# (else the largest box stands for it, `best_estimate`), and the three low-density theories of
+# 64000; `microrheology.large_force` gives the N -> infinity limit where the stationary boxes
+# justify one (else the largest of them stands for it, `dilute_host.stationary_estimates`), and the three low-density theories of
 # a fast intruder in a cold host (`report.references.cold_host_frictions`: the paper's kinetic
 # theory, the Boltzmann and the Enskog drag) are drawn for the far-field host at T = 1.
 # Temperatures per run: the box average, the intruder's collision partners, and its "fresh"
@@ -66,9 +66,9 @@ if big:
             pts = dilute_host.box_points(table[phi], n)
             if pts:
                 ax.errorbar(*map(np.array, zip(*pts)), fmt=m, ms=3, mfc="none", label=f"$N={n}$")
-        best = [(t["force"], *lf.best_estimate(t)) for t in table[phi] if len(t["sizes"]) >= 2]
+        best = dilute_host.stationary_estimates(rows, phi, min_sizes=2)
         for kind, fmt, lab in ((True, "k*", r"$N\to\infty$ (justified)"), (False, "kx", "largest box (no limit)")):
-            sel = [(f, v, e) for f, v, e, what in best if (what == "limit") == kind]
+            sel = [(f, v, e) for f, (v, e, what) in best.items() if (what == "limit") == kind]
             if sel:
                 ax.errorbar(*map(np.array, zip(*sel)), fmt=fmt, ms=5, label=lab)
         for (name, curve), style in zip(theory[phi].items(), ("C7:", "C0--", "C3-")):

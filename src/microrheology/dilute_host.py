@@ -87,8 +87,9 @@ def theories(phi: float, force: float, particles: int) -> dict[str, float]:
 @dataclass(frozen=True)
 class TableRow:
     """One line of the dilute-host table: a box at (phi, F, N) pulled along x, its friction, box
-    and fresh-partner temperatures and nu/nu_B; on the largest box's line (``largest``) the
-    estimate for N -> infinity (``large_force.best_estimate``) and its ratio to each theory."""
+    and fresh-partner temperatures, nu/nu_B and whether its state point is stationary; on the
+    largest box's line (``largest``) the estimate for N -> infinity (``large_force.best_estimate``
+    of the stationary boxes only; None where none is) and its ratio to each theory."""
 
     packing_fraction: float
     force: float
@@ -101,29 +102,43 @@ class TableRow:
     largest: bool
     estimate: tuple[float, float, str] | None = None
     over_theory: dict | None = None
+    stationary: bool | None = None
+
+
+def stationary_estimates(rows: Sequence[dict], phi: float, min_sizes: int = 1) -> dict[float, tuple[float, float, str]]:
+    """{F: ``large_force.best_estimate``} of the dilute host at ``phi`` pulled along x from its
+    stationary boxes only (friction.csv ``rows``), at the forces with at least ``min_sizes`` of them:
+    the table's (1) and the figure's (2) N -> infinity values."""
+    kept = [r for r in rows if r.get("stationary") is True]
+    return {t["force"]: large_force.best_estimate(t)
+            for t in large_force.limit_table(kept, REFERENCE_RESTITUTION, packing_fraction=phi)
+            if len(t["sizes"]) >= min_sizes}
 
 
 def table_rows(rows: Sequence[dict], records: Sequence[dict], phis: Sequence[float]) -> list[TableRow]:
     """The table of the dilute hosts pulled along x (friction.csv ``rows``, run ``records``), per
-    phi and force, one line per box size."""
+    phi and force, one line per box size; the estimate for N -> infinity rests on the stationary
+    boxes only (a box that fails its test is listed, flagged, and enters no limit)."""
     ratios = rate_ratios(records, packing_fractions=phis)
     out = []
     for phi in phis:
+        estimates = stationary_estimates(rows, phi)
         for t in large_force.limit_table(rows, REFERENCE_RESTITUTION, packing_fraction=phi):
             k = int(np.argmax(t["sizes"]))
-            est = large_force.best_estimate(t)
+            est = estimates.get(t["force"])
             th = theories(phi, t["force"], max(t["sizes"]))
             for i, n in enumerate(t["sizes"]):
+                top = i == k and est is not None
                 out.append(TableRow(phi, t["force"], n, float(t["friction"][i]), float(t["error"][i]),
                                     float(t["temperature"][i]), float(t["fresh_partner_temperature"][i]),
-                                    ratio_at(ratios, phi, t["force"], n), i == k, est if i == k else None,
-                                    {w: est[0] / th[w] for w in THEORIES} if i == k else None))
+                                    ratio_at(ratios, phi, t["force"], n), i == k, est if top else None,
+                                    {w: est[0] / th[w] for w in THEORIES} if top else None, t["stationary"][i]))
     return out
 
 
 def undisturbed_largest(table: Sequence[TableRow]) -> list[TableRow]:
     """The largest boxes whose intruder meets an undisturbed host (nu/nu_B >= UNDISTURBED_RATE)."""
-    return [r for r in table if r.largest and r.rate_ratio >= UNDISTURBED_RATE]
+    return [r for r in table if r.largest and r.estimate is not None and r.rate_ratio >= UNDISTURBED_RATE]
 
 
 def numbers(table: Sequence[TableRow], records: Sequence[dict], keys: set, cache_bytes: int) -> dict:
@@ -133,19 +148,23 @@ def numbers(table: Sequence[TableRow], records: Sequence[dict], keys: set, cache
     undisturbed largest boxes."""
     mine = [r for r in records if r["key"] in keys]
     largest = [r for r in table if r.largest]
+    judged = [r for r in largest if r.estimate is not None]
     fresh = [r.fresh_temperature for r in largest if math.isfinite(r.fresh_temperature)]
     ratios = [r.rate_ratio for r in table if math.isfinite(r.rate_ratio)]
     return {"runs": len(mine), "cpu_hours": sum(r["wall_seconds"] for r in mine) / 3600, "megabytes": cache_bytes / 1e6,
             "sizes": sorted({r.particles for r in table}),
-            "justified": sum(r.estimate[2] == "limit" for r in largest),
+            "justified": sum(r.estimate[2] == "limit" for r in judged),
             "temperature": (min(r.temperature for r in largest), max(r.temperature for r in largest)),
             "fresh": (min(fresh), max(fresh)) if fresh else None,
-            "enskog": (min(r.over_theory["Enskog"] for r in largest), max(r.over_theory["Enskog"] for r in largest)),
-            "kinetic": (min(r.over_theory["kinetic theory"] for r in largest),
-                        max(r.over_theory["kinetic theory"] for r in largest)),
+            "enskog": _range([r.over_theory["Enskog"] for r in judged]),
+            "kinetic": _range([r.over_theory["kinetic theory"] for r in judged]),
             "rate": (min(ratios), max(ratios)) if ratios else None,
             "undisturbed": [(r.packing_fraction, r.force, r.over_theory["Boltzmann"], r.over_theory["Enskog"])
                             for r in undisturbed_largest(table)]}
+
+
+def _range(values: Sequence[float]) -> tuple[float, float] | None:
+    return (min(values), max(values)) if values else None
 
 
 def box_points(entries: Sequence[dict], particles: int) -> list[tuple[float, float, float]]:

@@ -72,6 +72,25 @@ def test_table_rows_take_the_ratio_of_the_axial_runs_only():
     assert dilute_report.table_tex(table).count("\\\\") == 1 + 2  # the header line and two boxes
 
 
+
+def test_a_box_that_is_not_stationary_is_flagged_and_enters_no_estimate():
+    rows = [table_row(0.2, 5000.0, n, 20.0 + 1e4 / n) for n in (4000, 16000, 64000)]
+    rows[2]["stationary"] = False  # the largest box fails its test
+    table = dilute_host.table_rows(rows, [], (0.2,))
+    assert [r.stationary for r in table] == [True, True, False] and table[2].largest
+    assert table[2].estimate[2] == "N=16000" and table[2].estimate[0] == pytest.approx(20.0 + 1e4 / 16000)
+    lines = dilute_report.table_tex(table).splitlines()
+    flagged = [line for line in lines if "$^*$" in line]
+    assert len(flagged) == 1 and " & 64000 &" in flagged[0]
+    for r in rows:
+        r["stationary"] = False  # no stationary box at all: no estimate, no ratios
+    table = dilute_host.table_rows(rows, [], (0.2,))
+    assert table[2].largest and table[2].estimate is None and table[2].over_theory is None
+    rows[0]["stationary"] = True  # one stationary box: an estimate for the table, none for the figure
+    assert dilute_host.stationary_estimates(rows, 0.2)[5000.0][2] == "N=4000"
+    assert dilute_host.stationary_estimates(rows, 0.2, min_sizes=2) == {}
+
+
 def test_rate_ratios_leave_out_the_runs_reruns_superseded(monkeypatch):
     """The 15 superseded phi = 0.2, F = 5000 tilted runs were counted beside their 2 reruns
     ("tilted (17)" in the report): nu/nu_B is now of the runs friction.csv combines."""

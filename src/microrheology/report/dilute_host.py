@@ -7,6 +7,7 @@ from typing import Sequence
 from microrheology.dilute_host import TableRow
 from microrheology.dilute_lane import Rerun, Settling, drift
 from microrheology.report import latex
+from microrheology.report.large_force import FLAG
 
 NUMBERS = latex.MacroFile(("DHRuns", "DHSizes", "DHJustified", "DHTempLow", "DHTempHigh", "DHFreshLow",
                            "DHFreshHigh", "DHEnskogLow", "DHEnskogHigh", "DHKineticLow", "DHKineticHigh",
@@ -14,17 +15,18 @@ NUMBERS = latex.MacroFile(("DHRuns", "DHSizes", "DHJustified", "DHTempLow", "DHT
 
 
 def table_tex(table: Sequence[TableRow]) -> str:
-    """One line per box; the estimate for N -> infinity and its ratios on the largest box's line."""
+    """One line per box (FLAG: its state point is not stationary); the estimate for N -> infinity of
+    the stationary boxes and its ratios on the largest box's line."""
     lines = []
     for r in table:
         tail = "& &"
-        if r.largest:
+        if r.largest and r.estimate is not None:
             value, error, what = r.estimate
             what = what if what == "limit" else f"${what}$"
             tail = (rf"{latex.value_error(value, error)} ({what}) & {r.over_theory['Enskog']:.2f} & "
                     rf"{r.over_theory['kinetic theory']:.2f}")
         lines.append(rf"{r.packing_fraction:g} & {r.force:g} & {r.particles} &"
-                     rf" {latex.value_error(r.friction, r.error)} & "
+                     rf" {latex.value_error(r.friction, r.error)}{FLAG if r.stationary is False else ''} & "
                      rf"{latex.sig(r.temperature)} & {latex.sig(r.fresh_temperature)} & {latex.sig(r.rate_ratio, 2)} & "
                      rf"{tail}\\")
     return latex.longtable("llllllllll", r"$\varphi$ & $F_{ex}$ & $N$ & $\zeta$ &"
