@@ -25,9 +25,9 @@
 # At phi = 0.05 and 0.2 the `density` sweep's N = 1000 boxes heat to T ~ 6 ... 600 under the
 # pull. The `dilute_host` sweep repeats eps = 0.9, F = 250 ... 20000 at N = 4000, 16000 and
 # 64000; `microrheology.large_force` gives the N -> infinity limit where the stationary boxes
-# justify one (else the largest of them stands for it, `dilute_host.stationary_estimates`), and the three low-density theories of
-# a fast intruder in a cold host (`report.references.cold_host_frictions`: the paper's kinetic
-# theory, the Boltzmann and the Enskog drag) are drawn for the far-field host at T = 1.
+# justify one (else the largest of them stands for it, `dilute_host.stationary_estimates`), and the
+# three low-density theories of a fast intruder in a cold host (`report.references.cold_host_frictions`:
+# the paper's kinetic theory, the Boltzmann and the Enskog drag) are drawn for the far-field host at T = 1.
 # Temperatures per run: the box average, the intruder's collision partners, and its "fresh"
 # partners (not hit by it within 8 m_b / zeta0).
 
@@ -46,6 +46,7 @@ from microrheology.report import dilute_host as dilute_report
 FRICTION = paths.FRICTION_TABLE
 PHIS = claims.DILUTE_PACKING_FRACTIONS
 rows = campaign_data.read_table(FRICTION) if FRICTION.exists() else []
+records = claims.campaign_records() if FRICTION.exists() else []
 table = {phi: lf.limit_table(rows, 0.9, packing_fraction=phi) for phi in PHIS}
 big = [t for phi in PHIS for t in table[phi] if max(t["sizes"]) > campaign_data.FULL.particles]
 if not big:
@@ -91,7 +92,6 @@ if big:
 # %%
 if big:
     keys = {t.key() for t in campaign_data.plan()["dilute_host"]}
-    records = claims.campaign_records()
     dilute = dilute_host.table_rows(rows, records, PHIS)
     cache_bytes = dilute_host.cache_bytes(FULL_CACHE, keys)
     write_generated("dilute_host_table.tex", dilute_report.table_tex(dilute))
@@ -108,11 +108,10 @@ if big:
 # %%
 lane_tasks = campaign_data.plan()["dilute_lane"]
 lane = dilute_lane.scope(lane_tasks)
-lane_records = claims.campaign_records() if FRICTION.exists() else []
-reruns = dilute_lane.rerun_rows(lane_records, cache_dir=FULL_CACHE)
+reruns = dilute_lane.rerun_rows(records, cache_dir=FULL_CACHE)
 if reruns:
     old, after = dilute_lane.split_settling(
-        dilute_lane.settling_rows(lane_records, dilute_lane.block_arrays(FULL_CACHE), lane.packing_fractions,
+        dilute_lane.settling_rows(records, dilute_lane.block_arrays(FULL_CACHE), lane.packing_fractions,
                                   lane.min_force, lane.min_particles), lane.equilibration)
     exponents = dilute_lane.exponents(reruns, lane)
     write_generated("dilute_lane_table.tex", dilute_report.lane_table_tex(reruns, after))

@@ -208,7 +208,8 @@ FORM_PARAMETERS = {"linear": 2, "quadratic": 3, "sqrt": 2, "power": 2}
 def phi0_estimate(x, phi, dphi) -> Phi0Estimate:
     """``Phi0Estimate`` from the points (x, Phi +- dPhi): at least 3 (the quadratic form, which
     needs 4, is then ``unfitted``)."""
-    n = np.asarray(x).size
+    x, phi, dphi = _check_points(x, phi, dphi)
+    n = x.size
     if n < 3:
         raise ValueError(f"phi0_estimate needs at least 3 points, got {n}")
     unfitted = tuple(f for f in FORMS if FORM_PARAMETERS[f] >= n)
@@ -219,7 +220,6 @@ def phi0_estimate(x, phi, dphi) -> Phi0Estimate:
     dist = {f: abs(fits[f].phi0 - c.phi0) for f in second}
     passing = [dist[f] for f in second if f not in failing]
     sys_all = max(dist.values(), default=0.0)
-    x, phi, dphi = _check_points(x, phi, dphi)
     residuals = tuple(float(r) for r in (phi - c.params[0] - c.params[1] * x) / dphi)
     return Phi0Estimate(c.phi0, c.phi0_error, max(passing) if passing else sys_all, fits,
                         fits["power"].chi2 - c.chi2, failing, sys_all, unfitted, sys_from_failing=not passing,

@@ -152,8 +152,8 @@ def rerun_rows(records: Sequence[dict], superseded: Mapping[str, Sequence[str]] 
     (``tables.complete``); without, their mean z is NaN."""
     if superseded is None:
         superseded = status.superseded(records)
-    records = complete(records, cache_dir)
-    by_key = {r["key"]: r for r in records}
+    used = set(superseded) | {k for new in superseded.values() for k in new}
+    by_key = {r["key"]: r for r in complete([r for r in records if r["key"] in used], cache_dir)}
     points: dict[StatePoint, tuple[list[dict], set[str]]] = {}
     for old, new in superseded.items():
         if old not in by_key:

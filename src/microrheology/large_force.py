@@ -34,6 +34,7 @@ from typing import Sequence
 import numpy as np
 
 from microrheology.campaign.point import AXIAL_SLOPE, BARE_FRICTION, PACKING_FRACTION, StatePoint
+from microrheology.simulator import SimulationParameters, cost
 from microrheology.system import HOST_MASSES, SMALL_FRACTION
 
 
@@ -483,8 +484,6 @@ def host_size_plan(rows: Sequence[dict], model=None, excess: float = 0.1,
     as 1/sqrt(time) and do not depend on N) and what one such run costs by the one cost model
     (``simulator.cost``; ``model``: the committed campaign's unless given): its growth and its
     measurement, no equilibration (the table prices the measured time)."""
-    from microrheology.simulator import SimulationParameters, cost
-
     model = cost.committed_model() if model is None else model
     out = []
     for r in rows:

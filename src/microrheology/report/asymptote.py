@@ -78,9 +78,14 @@ def limit_points(rows: Sequence) -> list:
                                   min_particles=MIN_LIMIT_PARTICLES)
 
 
+def fitted_limits(limits: Sequence[dict]) -> list[dict]:
+    """The limit points Phi(0) is fitted through: the non-driven ones, in order."""
+    return [p for p in limits if not p["driven"]]
+
+
 def phi0_from_limits(limits: Sequence[dict]) -> asymptote.Phi0Estimate | None:
     """Phi(0) through the non-driven limit points (``asymptote.phi0_estimate``), None below three."""
-    kept = [p for p in limits if not p["driven"]]
+    kept = fitted_limits(limits)
     if len(kept) < 3:
         return None
     return asymptote.phi0_estimate([p["x"] for p in kept], [p["phi"] for p in kept], [p["phi_error"] for p in kept])
@@ -88,9 +93,8 @@ def phi0_from_limits(limits: Sequence[dict]) -> asymptote.Phi0Estimate | None:
 
 def worst_limit(s: Study) -> tuple[int, dict]:
     """(index, limit) of the non-driven limit furthest from the linear fit, in its errors."""
-    kept = [p for p in s.limits if not p["driven"]]
     k = max(range(len(s.phi0.residuals)), key=lambda i: abs(s.phi0.residuals[i]))
-    return k, kept[k]
+    return k, fitted_limits(s.limits)[k]
 
 
 def box_points(s: Study, particles: int) -> list[dict]:
